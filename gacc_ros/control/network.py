@@ -1,0 +1,78 @@
+"""The recurrent controller of section 3.3.5 (Figure 5).
+
+20 inputs (8 IR, 8 light, the 4 previous hidden activations), H = 4 sigmoid hidden neurons,
+4 sigmoid motor outputs. A hidden neuron is one 24-gene genotype (Figure 2): 20 input weights
+then 4 output weights. No biases: the genotype has none. The per-robot kernel is compiled
+once and shared by the batch world, the pymunk world and the ROS nodes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+N_SENSORS = 16
+N_OUTPUTS = 4
+GENES_PER_NEURON = 24  # 20 input + 4 output weights
+
+
+@numba.njit(cache=True, inline="always")
+def _sigmoid(x):
+    return 1.0 / (1.0 + math.exp(-x))
+
+
+@numba.njit(cache=True)
+def robot_step(weights, sensors, hidden, out_outputs, out_hidden):
+    """One robot: weights (H, 24), sensors (16,), hidden (H,) -> writes outputs (4,), hidden (H,)."""
+    n_hidden = weights.shape[0]
+    for j in range(n_hidden):
+        acc = 0.0
+        for i in range(N_SENSORS):
+            acc += weights[j, i] * sensors[i]
+        for i in range(n_hidden):
+            acc += weights[j, N_SENSORS + i] * hidden[i]
+        out_hidden[j] = _sigmoid(acc)
+    for k in range(N_OUTPUTS):
+        acc = 0.0
+        for j in range(n_hidden):
+            acc += weights[j, 20 + k] * out_hidden[j]
+        out_outputs[k] = _sigmoid(acc)
+
+
+@numba.njit(cache=True)
+def _batch_step(weights, sensors, hidden, outputs, new_hidden):
+    for b in range(weights.shape[0]):
+        robot_step(weights[b], sensors[b], hidden[b], outputs[b], new_hidden[b])
+
+
+def step(weights: np.ndarray, sensors: np.ndarray, hidden: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Batch-first forward pass.
+
+    weights (B, H, 24), sensors (B, 16) in [0, 1], hidden (B, H) -> outputs (B, 4), hidden (B, H).
+    The recurrent inputs 16-19 are the previous hidden activations, so H must be 4 (Table 1).
+    """
+    weights = np.ascontiguousarray(weights, dtype=np.float64)
+    sensors = np.ascontiguousarray(sensors, dtype=np.float64)
+    hidden = np.ascontiguousarray(hidden, dtype=np.float64)
+    if weights.ndim != 3 or weights.shape[1:] != (4, GENES_PER_NEURON):
+        raise ValueError(f"weights must be (B, 4, 24), got {weights.shape}")
+    if sensors.shape != (weights.shape[0], N_SENSORS) or hidden.shape != (weights.shape[0], 4):
+        raise ValueError(f"sensors (B, 16) and hidden (B, 4) expected, got {sensors.shape}, {hidden.shape}")
+    outputs = np.empty((weights.shape[0], N_OUTPUTS))
+    new_hidden = np.empty_like(hidden)
+    _batch_step(weights, sensors, hidden, outputs, new_hidden)
+    return outputs, new_hidden
+
+
+def from_ccga(genotype: np.ndarray) -> np.ndarray:
+    """A CCGA whole-network genotype (..., 96) as controller weights (..., 4, 24)."""
+    genotype = np.asarray(genotype, dtype=np.float64)
+    return genotype.reshape(genotype.shape[:-1] + (4, GENES_PER_NEURON))
+
+
+def to_ccga(weights: np.ndarray) -> np.ndarray:
+    """Controller weights (..., 4, 24) as a 96-gene CCGA genotype (..., 96)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    return weights.reshape(weights.shape[:-2] + (4 * GENES_PER_NEURON,))

@@ -1,0 +1,129 @@
+"""Simulation and neuro-evolution parameters (paper Table 1), with ranges and descriptions.
+
+Every parameter has the paper's value (or our documented reading of it, see
+docs/interpretations.md) as its default. Values come from YAML files and CLI flags; unknown
+keys and out-of-range values raise ConfigError naming the key. All lengths are metres, times
+seconds, angles radians (REP 103).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from gacc_ros.errors import ConfigError
+
+
+@dataclasses.dataclass(frozen=True)
+class Spec:
+    default: Any
+    kind: type
+    low: float | None
+    high: float | None
+    doc: str
+
+
+# name -> Spec. Grouped by the part of the system that reads it.
+SPECS: dict[str, Spec] = {
+    # --- world (section 3.1, Table 1) ---
+    "arena_size": Spec(10.0, float, 0.5, 100.0, "arena width and height [m] (Table 1: 10 m)"),
+    "zone_size": Spec(1.0, float, 0.05, 10.0, "construction-zone side, centred [m] (3.1: 100 cm)"),
+    "robot_radius": Spec(0.0275, float, 0.001, 0.5, "Khepera radius [m] (3.1: 5.5 cm diameter)"),
+    "block_size": Spec(0.01, float, 0.001, 0.5, "block side [m] (3.1: 1 cm)"),
+    "sensor_range_frac": Spec(0.05, float, 0.01, 0.5, "IR/light range as a fraction of arena width (Table 1)"),
+    "move_range_frac": Spec(0.01, float, 0.001, 0.51, "d_max as a fraction of arena width (Table 1)"),
+    "distance_bound": Spec(0.01, float, 0.0, 0.5, "delta of equation 2: distances below it read as it [m]"),
+    "grip_reach": Spec(0.05, float, 0.0, 0.5, "robot-centre to block-centre distance within which a block can be gripped [m]"),
+    "iteration_dt": Spec(0.1, float, 1e-4, 10.0, "simulated seconds per iteration (sets /clock and velocities)"),
+    "light_intensity_a": Spec(0.5, float, 0.0, 1.0, "light intensity on type A blocks (low, 3.1)"),
+    "light_intensity_b": Spec(1.0, float, 0.0, 1.0, "light intensity on type B blocks (high, 3.1)"),
+    "light_threshold": Spec(0.55, float, 0.0, 1.0, "MO-3 value below which the light setting is A (0.1), else B (1.0) (Table 4)"),
+    "gripper_threshold": Spec(0.75, float, 0.0, 1.0, "MO-2 value below which the gripper is at half width (A), else full (B) (Table 4)"),
+    "idle_epsilon": Spec(0.001, float, 0.0, 0.1, "a move shorter than this [m] counts as idle"),
+    "epochs": Spec(10, int, 1, 1000, "epochs per lifetime (Table 1)"),
+    "iterations": Spec(1000, int, 1, 100000, "iterations per epoch (Table 1)"),
+    "contact_iterations": Spec(2, int, 0, 16, "relaxation passes of the batch world's contact resolution"),
+    # --- neuro-evolution (sections 2, 4.4, Table 1) ---
+    "generations": Spec(100, int, 1, 100000, "generations per run (Table 1)"),
+    "genotypes_per_population": Spec(0, int, 0, 100000, "genotypes per population; 0 = Table 1 (10000 / team size)"),
+    "hidden": Spec(4, int, 1, 16, "hidden neurons per controller (Table 1)"),
+    "elite_fraction": Spec(0.2, float, 0.01, 1.0, "population elite portion (Table 1: 20%)"),
+    "mutation_prob": Spec(0.05, float, 0.0, 1.0, "per-gene burst-mutation probability (Table 1)"),
+    "cauchy_scale": Spec(0.3, float, 1e-6, 10.0, "scale of the Cauchy burst-mutation distribution"),
+    "gene_range": Spec(1.0, float, 0.01, 100.0, "genes are clipped to [-gene_range, gene_range] (Table 1)"),
+    "stagnation_v": Spec(5, int, 1, 1000, "V: generations without progress before GST adapts (2.3.1)"),
+    "stagnation_w": Spec(10, int, 1, 1000, "W: generations without progress before SST adapts (2.3.2)"),
+    "delta_gst": Spec(0.05, float, 0.0, 1.0, "fixed GST step (2.3)"),
+    "delta_sst": Spec(0.05, float, 0.0, 1.0, "fixed SST step (2.3)"),
+    "specialization_threshold": Spec(0.5, float, 0.0, 1.0, "S below this is specialised (2.2, 3.4)"),
+}
+
+
+def defaults() -> dict[str, Any]:
+    return {k: s.default for k, s in SPECS.items()}
+
+
+def _coerce(key: str, value: Any, source: str) -> Any:
+    spec = SPECS[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{source}: '{key}' must be a number, got {value!r}")
+    if spec.kind is int:
+        if float(value) != int(value):
+            raise ConfigError(f"{source}: '{key}' must be a whole number, got {value!r}")
+        value = int(value)
+    else:
+        value = float(value)
+        if value != value:
+            raise ConfigError(f"{source}: '{key}' is NaN")
+    if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
+        raise ConfigError(f"{source}: '{key}' = {value} is outside [{spec.low}, {spec.high}] ({spec.doc})")
+    return value
+
+
+def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "parameters") -> dict[str, Any]:
+    """Return base updated with validated overrides; unknown keys are refused."""
+    out = dict(base)
+    for key, value in overrides.items():
+        if key not in SPECS:
+            raise ConfigError(f"{source}: unknown parameter '{key}'")
+        out[key] = _coerce(key, value, source)
+    return out
+
+
+def load_yaml(path: str | Path) -> dict[str, Any]:
+    """Read a YAML mapping, turning every failure into one ConfigError line."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark else ""
+        raise ConfigError(f"{path}: malformed YAML{where}") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping of parameter names to values")
+    return data
+
+
+def load(path: str | Path | None = None, **overrides: Any) -> dict[str, Any]:
+    """Defaults, then a YAML file (its `gacc:` section if present), then keyword overrides."""
+    params = defaults()
+    if path is not None:
+        data = load_yaml(path)
+        data = data.get("gacc", data)
+        params = merge(params, data, str(path))
+    return merge(params, {k: v for k, v in overrides.items() if v is not None}, "command line")
+
+
+def population_size(params: Mapping[str, Any], team_size: int) -> int:
+    """Genotypes per population: the explicit value, else Table 1's 10000 / team size."""
+    explicit = int(params["genotypes_per_population"])
+    return explicit if explicit > 0 else max(2, 10000 // team_size)
