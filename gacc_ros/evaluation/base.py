@@ -1,0 +1,64 @@
+"""The Evaluator interface: team genotypes and seeds in, fitness and behaviour statistics out."""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Protocol
+
+import numpy as np
+
+
+@dataclasses.dataclass
+class EvalResult:
+    """Outcome of T team lifetimes (section 4.1: a lifetime is E epochs of I iterations).
+
+    fitness (T,)        the environment's fitness per lifetime (GACC: mean blocks placed per epoch)
+    placed (T, E)       blocks placed in correct sequence, per epoch
+    behaviour (T, n, 8) per-robot iteration counts of each `Behaviour` category
+    switches (T, n)     action switches A of equation 1 (section 2.2)
+    possible_switches   N of equation 1: E * (I - 1)
+    stats               name -> (T, E) array, read by the shaping fitness functions
+    """
+
+    fitness: np.ndarray
+    placed: np.ndarray
+    behaviour: np.ndarray
+    switches: np.ndarray
+    possible_switches: int
+    stats: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+
+    def specialization(self) -> np.ndarray:
+        """S = A / N per robot (equation 1), shape (T, n)."""
+        return self.switches / max(1, self.possible_switches)
+
+    def __getitem__(self, index) -> "EvalResult":
+        """The same result restricted to some lifetimes (an index or slice over T)."""
+        idx = np.atleast_1d(np.arange(len(self.fitness))[index])
+        return EvalResult(
+            self.fitness[idx], self.placed[idx], self.behaviour[idx], self.switches[idx],
+            self.possible_switches, {k: v[idx] for k, v in self.stats.items()},
+        )
+
+    @staticmethod
+    def concatenate(parts: list["EvalResult"]) -> "EvalResult":
+        return EvalResult(
+            np.concatenate([p.fitness for p in parts]),
+            np.concatenate([p.placed for p in parts]),
+            np.concatenate([p.behaviour for p in parts]),
+            np.concatenate([p.switches for p in parts]),
+            parts[0].possible_switches,
+            {k: np.concatenate([p.stats[k] for p in parts]) for k in parts[0].stats},
+        )
+
+
+class Evaluator(Protocol):
+    """Maps team genotypes to fitness.
+
+    teams (T, n, H, 24) float64 controller weights (docs/architecture.md), seeds (T,) int.
+    The same (team, seed) gives the same result in any batch and any number of processes.
+    """
+
+    env: str
+    params: dict
+
+    def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult: ...
