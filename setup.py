@@ -1,4 +1,10 @@
-"""ament_python package gacc_ros (see package.xml for the ROS dependencies)."""
+"""ament_python package gacc_ros (package.xml holds the ROS dependencies).
+
+colcon builds it with `setup.py install`/`develop`, and setup.cfg sends the console scripts
+to <prefix>/lib/gacc_ros so that `ros2 run gacc_ros <exe>` finds them. `make setup` installs
+it editable into .venv instead (pip install -e . --no-deps), scripts in .venv/bin.
+tests/test_packaging.py checks that this file and package.xml agree.
+"""
 
 from glob import glob
 
@@ -13,16 +19,19 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
-        (f"share/{PACKAGE}/config", glob("config/*.yaml")),
-        (f"share/{PACKAGE}/launch", glob("launch/*.py")),
+        (f"share/{PACKAGE}/config", sorted(glob("config/*.yaml"))),
+        (f"share/{PACKAGE}/launch", sorted(glob("launch/*.py") + glob("launch/*.xml") + glob("launch/*.yaml"))),
     ],
     package_data={PACKAGE: ["py.typed"]},
-    install_requires=["setuptools"],
+    # The Python packages of package.xml's python3-* keys, by pip name (ROS packages such as
+    # rclpy come from the ROS installation, not from pip, so they are not listed here).
+    install_requires=["setuptools", "numpy", "numba", "scipy", "PyYAML", "pymunk", "mcap"],
     zip_safe=True,
     maintainer="gacc_ros developers",
     maintainer_email="gacc-ros@example.org",
     description="Evolving behavioural specialisation in ROS 2 robot teams (GACC task)",
     license="Apache-2.0",
+    python_requires=">=3.10",
     entry_points={
         "console_scripts": [
             "gacc = gacc_ros.cli:main",

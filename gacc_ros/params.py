@@ -43,6 +43,8 @@ SPECS: dict[str, Spec] = {
     "light_threshold": Spec(0.55, float, 0.0, 1.0, "MO-3 value below which the light setting is A (0.1), else B (1.0) (Table 4)"),
     "gripper_threshold": Spec(0.75, float, 0.0, 1.0, "MO-2 value below which the gripper is at half width (A), else full (B) (Table 4)"),
     "idle_epsilon": Spec(0.001, float, 0.0, 0.1, "a move shorter than this [m] counts as idle"),
+    "sensor_world_frame": Spec(1, int, 0, 1, "1: sensor quadrants are fixed to the world axes like the dx, dy moves (I-5); 0: to the robot's heading"),
+    "carry_homing": Spec(1, int, 0, 1, "1: while carrying, the move frame's +x points at the zone (a priori zone knowledge, I-13)"),
     "epochs": Spec(10, int, 1, 1000, "epochs per lifetime (Table 1)"),
     "iterations": Spec(1000, int, 1, 100000, "iterations per epoch (Table 1)"),
     "contact_iterations": Spec(2, int, 0, 16, "relaxation passes of the batch world's contact resolution"),
@@ -59,6 +61,8 @@ SPECS: dict[str, Spec] = {
     "delta_gst": Spec(0.05, float, 0.0, 1.0, "fixed GST step (2.3)"),
     "delta_sst": Spec(0.05, float, 0.0, 1.0, "fixed SST step (2.3)"),
     "specialization_threshold": Spec(0.5, float, 0.0, 1.0, "S below this is specialised (2.2, 3.4)"),
+    "shaping_generations": Spec(20, int, 1, 100000, "CONE generations per shaping task (4.2 gives none; our choice)"),
+    "shaping_population": Spec(200, int, 2, 100000, "genotypes per population in a shaping task unless genotypes_per_population is set (4.2 gives none; Table 1's size for 50 robots)"),
 }
 
 

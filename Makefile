@@ -1,0 +1,35 @@
+# The project's commands. `make help` lists them; README.md explains them.
+SHELL := /bin/bash
+PYTHON ?= python3.11
+# A DDS domain of its own for each `make test`/`make demo` (1..100, from this make's PID), so
+# runs side by side on one machine do not hear each other. Override: make test GACC_DOMAIN_ID=7
+GACC_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
+PYTEST_ARGS ?=
+# Every ROS process the targets start stays on this machine and in its own domain.
+ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(GACC_DOMAIN_ID)
+
+.PHONY: help setup test demo bench clean
+
+help:
+	@echo "make setup   .venv (requirements.lock), gacc_msgs into install/, gacc_ros editable"
+	@echo "make test    setup, then the tests (real rclpy, DDS on loopback)"
+	@echo "make demo    setup, then the main job on the embedded default (gacc demo)"
+	@echo "make bench   setup, then benchmarks/bench_*.py -> benchmarks/out/<name>.json"
+	@echo "make clean   remove build/ and install/ (keeps .venv and the download cache)"
+
+setup:
+	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "setup: error: $(PYTHON) not found on PATH (the ROS 2 wheels need CPython 3.11); set PYTHON=..." >&2; exit 2; }
+	@$(PYTHON) scripts/setup_workspace.py
+
+test: setup
+	@$(ROS_LOCAL) && echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
+		&& python -m pytest tests $(PYTEST_ARGS)
+
+demo: setup
+	@$(ROS_LOCAL) && gacc demo
+
+bench: setup
+	@$(ROS_LOCAL) && python benchmarks/run.py
+
+clean:
+	rm -rf build install

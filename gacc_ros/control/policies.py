@@ -1,0 +1,105 @@
+"""Controllers as compiled policies: sensors in, (action, outputs) out.
+
+KIND_NETWORK: the evolved recurrent network (3.3.5), action = argmax of its outputs.
+KIND_HEURISTIC: the lesion study's hand-written controller (6.2): light and IR always on, it
+heads straight for the closest free block in sensor range, grips any block it reaches and
+carries it to the zone centre, where it retries placement every iteration; otherwise it
+wanders in a straight line in a random direction, turning away from walls.
+KIND_RANDOM: uniform random outputs each iteration.
+The heuristic expresses its choice as network-like outputs so the same actuators apply.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from gacc_ros.control.network import robot_step
+from gacc_ros.control.rng import uniform
+from gacc_ros.world.layout import (BSTATE, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_ZONE_HI, C_ZONE_LO,
+                                   CARRY, FREE, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
+
+
+@numba.njit(cache=True)
+def _argmax4(o):
+    best = 0
+    for k in range(1, 4):
+        if o[k] > o[best]:
+            best = k
+    return best
+
+
+@numba.njit(cache=True)
+def _move_towards(dx, dy, dmax, out):
+    """Outputs that move by (dx, dy), each axis capped at the network's reach of dmax / 2."""
+    cap = 0.5 * dmax * 0.999
+    s = max(abs(dx), abs(dy))
+    if s > cap:
+        dx *= cap / s
+        dy *= cap / s
+    out[0] = 0.5 + dx / dmax
+    out[1] = 0.5 + dy / dmax
+    out[2] = 0.0
+    out[3] = 0.0
+
+
+@numba.njit(cache=True)
+def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
+    dmax = cfg[C_DMAX]
+    x = rf[i, X]
+    y = rf[i, Y]
+    if ri[i, CARRY] >= 0:
+        c = 0.5 * cfg[C_L]
+        if cfg[C_HOMING] > 0.0:  # the carrying frame already points at the zone
+            _move_towards(math.hypot(c - x, c - y), 0.0, dmax, out)
+        else:
+            _move_towards(c - x, c - y, dmax, out)
+        return 0
+    best = -1
+    best_d = cfg[C_RANGE]
+    for k in range(bf.shape[0]):
+        if bi[k, BSTATE] == FREE:
+            d = math.hypot(bf[k, 0] - x, bf[k, 1] - y)
+            if d <= best_d:
+                best, best_d = k, d
+    if best >= 0 and best_d <= cfg[C_REACH]:
+        out[:] = 0.0
+        out[2] = 0.5 * cfg[C_GRIP_THR] if btype[best] == 0 else 1.0  # half width for A, full for B
+        return 2
+    if best >= 0:
+        _move_towards(bf[best, 0] - x, bf[best, 1] - y, dmax, out)
+        return 0
+    a = rf[i, WANDER]
+    step = 0.5 * dmax * 0.999
+    nx = x + step * math.cos(a)
+    ny = y + step * math.sin(a)
+    margin = cfg[C_RANGE] * 0.5
+    L = cfg[C_L]
+    if nx < margin or ny < margin or nx > L - margin or ny > L - margin:
+        # a new random heading pointing back into the arena
+        a = math.atan2(0.5 * L - y, 0.5 * L - x) + (uniform(key, t * 7919 + i) - 0.5) * math.pi
+        rf[i, WANDER] = a
+    _move_towards(step * math.cos(a), step * math.sin(a), dmax, out)
+    return 0
+
+
+@numba.njit(cache=True)
+def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions):
+    """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind."""
+    n = rf.shape[0]
+    new_hidden = np.empty(4)
+    for i in range(n):
+        kind = ri[i, KIND]
+        if kind == KIND_NETWORK:
+            robot_step(weights[i], inputs[i], rf[i, HIDDEN:HIDDEN + 4], outputs[i], new_hidden)
+            for h in range(4):
+                rf[i, HIDDEN + h] = new_hidden[h]
+            actions[i] = _argmax4(outputs[i])
+        elif kind == KIND_HEURISTIC:
+            actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
+        else:
+            for k in range(4):
+                outputs[i, k] = uniform(key, (t * n + i) * 4 + k)
+            actions[i] = _argmax4(outputs[i])

@@ -1,0 +1,83 @@
+"""Evaluators over the batch world: in-process, and a process pool over all cores (issue 4)."""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+from gacc_ros.evaluation.base import EvalResult
+from gacc_ros.evaluation.lifetime import check_teams, run_lifetimes
+from gacc_ros.task import environments
+from gacc_ros.world import batch, layout
+
+
+class BatchEvaluator:
+    """Every team of a call advances together in one compiled loop.
+
+    kinds (T, n) or (n,), optional: controller kind per robot (layout.KIND_*); default: networks.
+    """
+
+    def __init__(self, env: str, team_size: int, params: dict, substitution: bool = True):
+        self.env = str(env)
+        self.spec = environments.get(env)
+        self.team_size = self.spec.robots or int(team_size)
+        self.params = dict(params)
+        self.cfg = layout.make_cfg(self.params, substitution)
+
+    def _step(self, state, weights, behaviour, switches, record):
+        return batch.run_epoch(state, self.cfg, self.spec.allowed, weights, int(self.params["iterations"]),
+                               int(self.params["contact_iterations"]), behaviour, switches, record)
+
+    def evaluate(self, teams, seeds, kinds=None, on_epoch=None) -> EvalResult:
+        teams, seeds = check_teams(teams, seeds, self.team_size)
+        kinds = _kinds(kinds, teams.shape[:2])
+        return run_lifetimes(self.spec, self.params, self.cfg, teams, seeds, kinds, self._step, on_epoch)
+
+
+def _kinds(kinds, shape) -> np.ndarray:
+    if kinds is None:
+        return np.zeros(shape, dtype=np.int64)
+    return np.broadcast_to(np.asarray(kinds, dtype=np.int64), shape).copy()
+
+
+_WORKER: BatchEvaluator | None = None
+
+
+def _init_worker(env, team_size, params, substitution):
+    global _WORKER
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    _WORKER = BatchEvaluator(env, team_size, params, substitution)
+
+
+def _evaluate_chunk(teams, seeds, kinds):
+    return _WORKER.evaluate(teams, seeds, kinds)
+
+
+class PoolEvaluator:
+    """The batch world split over worker processes; each team's result does not depend on the
+    split, because a world only reads its own seed (determinism across process counts)."""
+
+    def __init__(self, env: str, team_size: int, params: dict, workers: int | None = None, substitution: bool = True):
+        self.local = BatchEvaluator(env, team_size, params, substitution)
+        self.env, self.params, self.team_size = self.local.env, self.local.params, self.local.team_size
+        self.workers = max(1, workers or os.cpu_count() or 1)
+        self._pool = ProcessPoolExecutor(self.workers, initializer=_init_worker,
+                                         initargs=(env, team_size, params, substitution))
+
+    def evaluate(self, teams, seeds, kinds=None) -> EvalResult:
+        teams, seeds = check_teams(teams, seeds, self.team_size)
+        kinds = _kinds(kinds, teams.shape[:2])
+        chunks = np.array_split(np.arange(len(teams)), min(self.workers, len(teams)))
+        futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
+        return EvalResult.concatenate([f.result() for f in futures])
+
+    def close(self):
+        self._pool.shutdown(cancel_futures=True)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

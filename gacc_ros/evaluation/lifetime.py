@@ -1,0 +1,58 @@
+"""A team lifetime: E epochs of I iterations, each epoch a fresh random scenario (4.1).
+
+`run_lifetimes` is shared by every evaluator; `step_epoch` is what differs (batch world or
+pymunk world).
+"""
+
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from gacc_ros.evaluation.base import EvalResult
+from gacc_ros.task import fitness
+from gacc_ros.world import layout as F
+from gacc_ros.world.state import new_epoch
+
+# step_epoch(state, weights, behaviour, switches, record) -> (stats (B, NSTAT), recording)
+EpochStepper = Callable[..., tuple]
+
+
+def check_teams(teams: np.ndarray, seeds: np.ndarray, n: int | None) -> tuple[np.ndarray, np.ndarray]:
+    teams = np.ascontiguousarray(teams, dtype=np.float64)
+    seeds = np.asarray(seeds, dtype=np.int64).reshape(-1)
+    if teams.ndim != 4 or teams.shape[2:] != (4, 24):
+        raise ValueError(f"teams must be (T, n, 4, 24), got {teams.shape}")
+    if n is not None and teams.shape[1] != n:
+        raise ValueError(f"teams have {teams.shape[1]} robots, the evaluator {n}")
+    if len(seeds) != len(teams):
+        raise ValueError(f"{len(teams)} teams but {len(seeds)} seeds")
+    if not np.isfinite(teams).all():
+        raise ValueError("teams contain NaN or infinite weights")
+    return teams, seeds
+
+
+def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: np.ndarray, kinds: np.ndarray,
+                  step_epoch: EpochStepper, on_epoch=None) -> EvalResult:
+    """Evaluate T teams; on_epoch(epoch, state, recording) sees each epoch (for bags)."""
+    T, n = teams.shape[:2]
+    E, I = int(params["epochs"]), int(params["iterations"])
+    behaviour = np.zeros((T, n, 8), dtype=np.int64)
+    switches = np.zeros((T, n), dtype=np.int64)
+    stats = np.zeros((T, E, F.NSTAT))
+    for e in range(E):
+        state = new_epoch(env, n, cfg, seeds, e, kinds)
+        start = state.copy() if on_epoch else None
+        stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
+        if on_epoch:
+            on_epoch(e, start, rec)
+    fit = fitness.lifetime_fitness(env.fitness, stats, n, I, cfg)
+    return EvalResult(
+        fitness=fit,
+        placed=stats[:, :, F.ST_PLACED].astype(np.int64),
+        behaviour=behaviour,
+        switches=switches,
+        possible_switches=E * (I - 1),
+        stats={name: stats[:, :, k] for k, name in enumerate(F.STAT_NAMES)},
+    )

@@ -1,0 +1,93 @@
+"""What CONE, MESP and CCGA share: the run RNG, exact pickle-free state, the fittest team.
+
+A generation is several ask/tell rounds (2.4 steps 2 and 3; 4.4); `done_generation` is True
+between generations, the only time `state()` may be taken. Every random draw comes from one
+PCG64 stream seeded by the run seed; its state is stored as a JSON string in the state dict,
+so `from_state` continues the same stream bit for bit.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from gacc_ros.evaluation.base import EvalResult
+from gacc_ros.params import population_size
+
+SEED_HIGH = 2**62  # evaluation seeds are drawn in [0, 2**62): they fit int64 and the evaluator's SeedSequence
+
+
+def rng_state(rng: np.random.Generator) -> np.ndarray:
+    """The bit generator's state (128-bit ints included) as a 0-d unicode array, no pickle."""
+    return np.array(json.dumps(rng.bit_generator.state))
+
+
+def rng_from_state(text: np.ndarray) -> np.random.Generator:
+    rng = np.random.Generator(np.random.PCG64())
+    rng.bit_generator.state = json.loads(str(text))
+    return rng
+
+
+class Algorithm:
+    """Base of the ask/tell algorithms. Subclasses set `name` and implement the rounds."""
+
+    name = "?"
+
+    def __init__(self, team_size: int, params: dict, seed: int):
+        self.n = int(team_size)
+        self.params = dict(params)
+        self.rng = np.random.Generator(np.random.PCG64(int(seed)))
+        self.P = population_size(params, self.n)
+        self.generation = 0
+        self.round = 0  # 0: evaluate all genotypes next; 1: evaluate the elite next
+        self.best_fitness = -np.inf
+        self.best_team = np.zeros((self.n, 4, 24))
+        self.history: dict[str, list] = {"fitness": [], "inter": [], "intra": []}
+        self.summary: dict = {}
+        self.generation_seed = 0
+
+    @property
+    def done_generation(self) -> bool:
+        return self.round == 0
+
+    def _seeds(self, trials: int) -> np.ndarray:
+        """All lifetimes of one generation share its seed (common random numbers): every
+        genotype meets the same epochs, so ranks compare genotypes, not scenarios."""
+        return np.full(trials, self.generation_seed, dtype=np.int64)
+
+    def _start_generation(self) -> None:
+        self.generation_seed = int(self.rng.integers(0, SEED_HIGH))
+
+    def _record_best(self, result: EvalResult, teams: np.ndarray) -> int:
+        """The fittest elite lifetime of this generation; keep the fittest team ever seen."""
+        k = int(np.argmax(result.fitness))
+        if result.fitness[k] > self.best_fitness:
+            self.best_fitness = float(result.fitness[k])
+            self.best_team = np.array(teams[k], dtype=np.float64)
+        return k
+
+    # --- state -------------------------------------------------------------------------
+    def _base_state(self) -> dict[str, np.ndarray]:
+        if not self.done_generation:
+            raise RuntimeError("state() is only defined between generations")
+        return {
+            "name": np.array(self.name), "team_size": np.int64(self.n), "generation": np.int64(self.generation),
+            "rng": rng_state(self.rng), "best_fitness": np.float64(self.best_fitness),
+            "best_team": self.best_team.copy(),
+            "hist_fitness": np.array(self.history["fitness"], dtype=np.float64),
+            "hist_inter": np.array(self.history["inter"], dtype=np.int64),
+            "hist_intra": np.array(self.history["intra"], dtype=np.int64),
+            "summary": np.array(json.dumps(self.summary)),
+        }
+
+    def _load_base(self, state: dict[str, np.ndarray]) -> None:
+        self.generation = int(state["generation"])
+        self.rng = rng_from_state(state["rng"])
+        self.best_fitness = float(state["best_fitness"])
+        self.best_team = np.array(state["best_team"], dtype=np.float64)
+        self.history = {"fitness": [float(x) for x in state["hist_fitness"]],
+                        "inter": [int(x) for x in state["hist_inter"]],
+                        "intra": [int(x) for x in state["hist_intra"]]}
+        self.summary = json.loads(str(state["summary"]))
+        self.round = 0

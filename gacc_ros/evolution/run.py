@@ -1,0 +1,160 @@
+"""The generation loop (sections 2.4 step 8, 4.4): evaluate, log, checkpoint, export.
+
+out_dir holds
+- checkpoint.npz: the algorithm's state and the run's settings after the last finished
+  generation, written to a temp file then os.replace'd (a kill never leaves half a file);
+  plain arrays, loaded with allow_pickle=False;
+- generations.jsonl: one JSON line per generation (the algorithm's summary + seconds);
+- best_team.json (gacc_ros.io.weights): the fittest team so far, written at the end.
+Resuming continues from checkpoint.npz with the stored parameters; since all randomness is
+in the stored RNG state and evaluation depends only on (team, seed), the resumed run ends
+bit-identical to an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from gacc_ros.errors import ConfigError
+from gacc_ros.evolution import registry
+
+CHECKPOINT = "checkpoint.npz"
+LOG = "generations.jsonl"
+
+
+def make_evaluator(env: str, team_size: int, params: dict, workers: int = 1):
+    """The "synthetic" test evaluator, else the project's simulator evaluators."""
+    if env == "synthetic":
+        from gacc_ros.evolution.synthetic import make
+
+        return make(team_size, params)
+    from gacc_ros.evaluation import make_evaluator as real
+    from gacc_ros.task import environments
+
+    robots = environments.get(env).robots
+    if robots is not None and robots != team_size:
+        raise ConfigError(f"environment '{env}' is a shaping task for {robots} robot(s), not {team_size}")
+    return real(env, team_size, params, workers=workers)
+
+
+def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
+    from gacc_ros.io import weights as wio
+
+    return wio.save_team(path, weights, meta)
+
+
+def best_team_path(out_dir: str | os.PathLike) -> Path:
+    from gacc_ros.io.weights import BEST_TEAM_FILENAME
+
+    return Path(out_dir) / BEST_TEAM_FILENAME
+
+
+def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            np.savez(fh, **arrays)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def load_checkpoint(path: str | os.PathLike) -> dict[str, np.ndarray]:
+    path = Path(path)
+    if path.is_dir():
+        path = path / CHECKPOINT
+    if not path.exists():
+        raise ConfigError(f"{path}: no checkpoint to resume from")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f"{path}: unreadable checkpoint ({exc})") from None
+
+
+def _split(ck: dict[str, np.ndarray]) -> tuple[dict, dict[str, np.ndarray]]:
+    run = json.loads(str(ck["run"]))
+    return run, {k[2:]: v for k, v in ck.items() if k.startswith("a_")}
+
+
+def _sync_log(out: Path, log: list[dict]) -> None:
+    """After a kill: keep the first len(log) lines, fill any the kill cut off from the checkpoint."""
+    path = out / LOG
+    lines = path.read_text().splitlines() if path.exists() else []
+    lines = lines[: len(log)] + [json.dumps(s) for s in log[len(lines):]]
+    path.write_text("".join(line + "\n" for line in lines))
+
+
+def _progress(summary: dict, total: int, start_gen: int, t0: float) -> None:
+    g = summary["generation"] + 1
+    rate = (time.monotonic() - t0) / max(1, g - start_gen)
+    eta = int(rate * (total - g))
+    fmt = lambda x: "-" if x is None else f"{x:.3f}"  # noqa: E731
+    line = (f"gen {g}/{total}  best {summary['best']:.3f}  mean {summary['mean']:.3f}  "
+            f"GST {fmt(summary['gst'])}  SST {fmt(summary['sst'])}  inter {summary['inter']}  "
+            f"intra {summary['intra']}  {rate:.1f} s/gen  ETA {eta // 3600}:{eta % 3600 // 60:02d}:{eta % 60:02d}")
+    end = "\n" if g == total or not sys.stderr.isatty() else "\r"
+    print(line, file=sys.stderr, end=end, flush=True)
+
+
+def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int, out_dir, generations: int,
+                  workers: int = 1, on_generation: Callable | None = None, resume: bool = False,
+                  progress: bool = True, init_controller: np.ndarray | None = None) -> dict:
+    """Run (or, with resume=True, continue) an evolution; returns the final run record.
+
+    On resume, method/env/team_size/params/seed come from the checkpoint; `generations`
+    (if not None) may extend the run.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    if resume:
+        run, astate = _split(load_checkpoint(out / CHECKPOINT))
+        params = run["params"]
+        algo = registry.from_state(run["method"], astate, params)
+        run["generations"] = int(generations or run["generations"])
+        _sync_log(out, run["log"])
+    else:
+        run = {"method": method, "env": str(env), "team_size": int(team_size), "seed": int(seed),
+               "generations": int(generations), "params": dict(params), "log": []}
+        algo = registry.create(method, team_size, params, seed, init_controller)
+        (out / LOG).write_text("")
+    evaluator = make_evaluator(run["env"], run["team_size"], params, workers)
+    start, t0 = algo.generation, time.monotonic()
+    try:
+        while algo.generation < run["generations"]:
+            t = time.monotonic()
+            while True:
+                teams, seeds = algo.ask()
+                result = evaluator.evaluate(teams, seeds)
+                algo.tell(result)
+                if algo.done_generation:
+                    break
+            summary = dict(algo.summary)
+            run["log"].append(summary)
+            state = {f"a_{k}": v for k, v in algo.state().items()}
+            save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
+            with open(out / LOG, "a") as fh:
+                fh.write(json.dumps({**summary, "seconds": round(time.monotonic() - t, 3)}) + "\n")
+            if progress:
+                _progress(summary, run["generations"], start, t0)
+            if on_generation is not None:
+                on_generation(summary["generation"], summary, algo.best_team.copy(), result)
+    finally:
+        close = getattr(evaluator, "close", None)
+        if callable(close):
+            close()
+    meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
+            "fitness": float(algo.best_fitness)}
+    export_team(best_team_path(out), algo.best_team, meta)
+    return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}

@@ -1,0 +1,63 @@
+"""The shaping phase (section 4.2) and the evolution-phase initialisation it feeds (4.4).
+
+CONE evolves the seven shaping tasks shape-1 .. shape-7 in order (obstacle avoidance with two
+robots, then detection and gripping of A and B blocks with one robot); each task's
+populations start from burst-mutated copies of the previous task's fittest controller
+(the first from uniform random genes). The result is the fittest shaped controller (4, 24).
+Decisions (docs/evolution.md): a task runs `shaping_generations` generations with
+`shaping_population` genotypes per population (4.2 gives neither); the fittest controller of
+a two-robot task is robot 0's of the fittest team (both share the team's fitness); task k's
+run seed is derived from the shaping seed and k.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from gacc_ros.evolution.run import CHECKPOINT, run_evolution
+
+SHAPED_FILENAME = "shaped_controller.json"
+TASKS = tuple(f"shape-{k}" for k in range(1, 8))
+
+
+def task_robots(task: str) -> int:
+    from gacc_ros.task import environments
+
+    return int(environments.get(task).robots)
+
+
+def shaping_params(params: dict) -> dict:
+    p = dict(params)
+    if int(p["genotypes_per_population"]) == 0:
+        p["genotypes_per_population"] = int(p["shaping_population"])
+    return p
+
+
+def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, resume: bool = False,
+                progress: bool = True, method: str = "cone") -> np.ndarray:
+    """Run the tasks (default TASKS; (name, robots) pairs may be given for tests) in order and
+    write out_dir/shaped_controller.json; returns the fittest shaped controller (4, 24).
+    With resume, finished tasks are read back from their checkpoints and a killed one continues."""
+    out = Path(out_dir)
+    p = shaping_params(params)
+    tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t) for t in (tasks or TASKS)]
+    controller, fitness, last = None, float("nan"), None
+    for k, (task, robots) in enumerate(tasks):
+        task_seed = int(np.random.SeedSequence([int(seed), k]).generate_state(1, np.uint64)[0] >> 2)
+        sub = out / f"task{k + 1}-{task}"
+        res = run_evolution(method, task, robots, p, task_seed, sub, int(p["shaping_generations"]), workers=workers,
+                            resume=resume and (sub / CHECKPOINT).exists(), progress=progress,
+                            init_controller=controller)
+        controller, fitness, last = res["best_team"][0].copy(), res["best_fitness"], task
+        if progress:
+            import sys
+
+            print(f"shaping {task}: fittest controller fitness {fitness:.3f}", file=sys.stderr)
+    from gacc_ros.io import weights as wio
+
+    wio.save_controller(out / SHAPED_FILENAME, controller, {
+        "method": method, "env": last, "generation": int(p["shaping_generations"]), "seed": int(seed),
+        "fitness": float(fitness), "phase": "shaping", "tasks": [t for t, _ in tasks]})
+    return controller

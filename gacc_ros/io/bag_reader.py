@@ -1,0 +1,248 @@
+"""Read MCAP bags (a rosbag2 directory or a single .mcap file), tolerating cut-off recordings.
+
+A complete file (footer and summary present) is read through its index, in log-time order.
+A file without a valid footer -- a recorder that was killed -- is *truncated*: by default that
+is a BagError (one line naming the file); with ``allow_truncated=True`` it is read record by
+record up to the last complete chunk. Problems always surface as BagError, never as a
+traceback from the mcap library.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Iterable, Iterator
+
+import yaml
+from mcap.reader import SeekingReader
+from mcap.records import Channel, Message, Schema
+from mcap.stream_reader import StreamReader
+
+from gacc_ros.errors import BagError
+from gacc_ros.io.msgdef import split_type_name
+
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
+@dataclass
+class RawMessage:
+    topic: str
+    type_name: str
+    t_ns: int
+    data: bytes
+    schema: Schema | None
+    channel: Channel
+
+
+def bag_files(bag_path) -> list[Path]:
+    """The .mcap files of a bag: the file itself, or those a directory bag lists/holds."""
+    path = Path(bag_path)
+    if not path.exists():
+        raise BagError(f"{path}: no such bag (file or directory)")
+    if path.is_file():
+        return [path]
+    files: list[Path] = []
+    meta = path / "metadata.yaml"
+    if meta.is_file():
+        try:
+            info = yaml.safe_load(meta.read_text(encoding="utf-8"))["rosbag2_bagfile_information"]
+            files = [path / p for p in info.get("relative_file_paths", [])]
+        except (yaml.YAMLError, TypeError, KeyError, OSError):
+            files = []  # a broken metadata.yaml: fall back to the files that are there
+        files = [f for f in files if f.is_file()]
+    if not files:
+        files = sorted(path.glob("*.mcap"))
+    if not files:
+        raise BagError(f"{path}: empty bag directory (no .mcap file)")
+    return files
+
+
+def _check_magic(path: Path) -> None:
+    try:
+        size = path.stat().st_size
+        with open(path, "rb") as f:
+            head = f.read(len(MCAP_MAGIC))
+    except OSError as exc:
+        raise BagError(f"{path}: cannot read ({exc.strerror})") from None
+    if size == 0:
+        raise BagError(f"{path}: empty file (0 bytes), not a bag")
+    if head != MCAP_MAGIC:
+        raise BagError(f"{path}: not an MCAP file (bad magic bytes)")
+
+
+def _summary(path: Path, f):
+    """The file's summary, or None when the footer is missing or broken (a truncated file)."""
+    try:
+        return SeekingReader(f).get_summary(), True
+    except Exception:  # noqa: BLE001 - mcap raises many kinds on a broken tail
+        return None, False
+
+
+def _iter_file(path: Path, topics: set[str] | None, allow_truncated: bool) -> Iterator[RawMessage]:
+    _check_magic(path)
+    with open(path, "rb") as f:
+        summary, complete = _summary(path, f)
+        if not complete and not allow_truncated:
+            raise BagError(f"{path}: truncated MCAP file (no valid footer; the recording was cut "
+                           "off); read it with --partial to get the messages of complete chunks")
+        f.seek(0)
+        if summary is not None and summary.chunk_indexes:
+            try:
+                reader = SeekingReader(f)
+                for schema, channel, msg in reader.iter_messages(
+                        topics=list(topics) if topics else None, log_time_order=True):
+                    yield _raw(schema, channel, msg)
+            except BagError:
+                raise
+            except Exception as exc:  # noqa: BLE001
+                raise BagError(f"{path}: corrupt MCAP data ({type(exc).__name__}: {exc})") from None
+            return
+        yield from _stream_file(path, f, topics)
+
+
+def _stream_file(path: Path, f, topics: set[str] | None) -> Iterator[RawMessage]:
+    """Record-by-record read: everything up to the first incomplete record or chunk."""
+    schemas: dict[int, Schema] = {}
+    channels: dict[int, Channel] = {}
+    records = StreamReader(f).records
+    while True:
+        try:
+            record = next(records)
+        except StopIteration:
+            return
+        except Exception:  # noqa: BLE001 - the cut-off tail: stop at the last complete chunk
+            return
+        if isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Channel):
+            channels[record.id] = record
+        elif isinstance(record, Message):
+            channel = channels.get(record.channel_id)
+            if channel is None:
+                raise BagError(f"{path}: message on unknown channel {record.channel_id}")
+            if topics and channel.topic not in topics:
+                continue
+            yield _raw(schemas.get(channel.schema_id), channel, record)
+
+
+def _raw(schema, channel, msg) -> RawMessage:
+    type_name = schema.name if schema is not None else ""
+    return RawMessage(channel.topic, type_name, msg.log_time, msg.data, schema, channel)
+
+
+def iter_raw(bag_path, topics: Iterable[str] | None = None,
+             allow_truncated: bool = False) -> Iterator[RawMessage]:
+    """Undecoded messages of every file of the bag, file by file."""
+    wanted = set(topics) if topics else None
+    for path in bag_files(bag_path):
+        yield from _iter_file(path, wanted, allow_truncated)
+
+
+# -- decoding ---------------------------------------------------------------------------------
+_CLASSES: dict[str, object] = {}
+
+
+def message_class(type_name: str):
+    """The generated rclpy class for 'pkg/msg/Type', or None if that package is not installed."""
+    if type_name not in _CLASSES:
+        pkg, ns, name = split_type_name(type_name)
+        try:
+            _CLASSES[type_name] = getattr(importlib.import_module(f"{pkg}.{ns}"), name)
+        except (ImportError, AttributeError):
+            _CLASSES[type_name] = None
+    return _CLASSES[type_name]
+
+
+class _Decoder:
+    """rclpy deserialization when the type is installed; otherwise mcap_ros2's decoder built
+    from the definition in the bag (objects with the same field names), so a bag can be read
+    on a machine without our interface packages."""
+
+    def __init__(self):
+        self._dynamic: dict[int, object] = {}
+
+    def __call__(self, raw: RawMessage):
+        cls = message_class(raw.type_name) if raw.type_name else None
+        if cls is not None:
+            from rclpy.serialization import deserialize_message
+
+            return deserialize_message(raw.data, cls)
+        if raw.schema is None:
+            raise BagError(f"topic {raw.topic} has no schema; cannot decode it")
+        key = raw.schema.id
+        if key not in self._dynamic:
+            from mcap_ros2.decoder import DecoderFactory
+
+            self._dynamic[key] = DecoderFactory().decoder_for("cdr", raw.schema)
+        return self._dynamic[key](raw.data)
+
+
+def read_messages(bag_path, topics: Iterable[str] | None = None,
+                  allow_truncated: bool = False) -> Iterator[tuple[str, str, int, object]]:
+    """Yield (topic, type_name, t_ns, message) for every message of the bag."""
+    decode = _Decoder()
+    for raw in iter_raw(bag_path, topics, allow_truncated):
+        try:
+            msg = decode(raw)
+        except BagError:
+            raise
+        except Exception as exc:  # noqa: BLE001
+            raise BagError(f"{bag_path}: cannot decode a {raw.type_name} on {raw.topic} "
+                           f"({type(exc).__name__}: {exc})") from None
+        yield raw.topic, raw.type_name, raw.t_ns, msg
+
+
+# -- summary ----------------------------------------------------------------------------------
+@dataclass
+class TopicInfo:
+    name: str
+    type_name: str
+    count: int = 0
+    qos: str = ""
+    type_hash: str = ""
+
+
+@dataclass
+class BagInfo:
+    path: Path
+    files: list[Path]
+    topics: dict[str, TopicInfo] = field(default_factory=dict)
+    message_count: int = 0
+    start_ns: int | None = None
+    end_ns: int | None = None
+    size_bytes: int = 0
+    truncated: bool = False  # some file has no valid footer (read with allow_truncated)
+
+    @property
+    def duration_ns(self) -> int:
+        return 0 if self.start_ns is None else self.end_ns - self.start_ns
+
+
+def bag_info(bag_path, allow_truncated: bool = False) -> BagInfo:
+    """Topics, counts and time range, from a full pass over the messages (exact for partial
+    bags too, whose summary is missing)."""
+    files = bag_files(bag_path)
+    info = BagInfo(Path(bag_path), files, size_bytes=sum(f.stat().st_size for f in files))
+    for path in files:
+        _check_magic(path)
+        with open(path, "rb") as f:
+            summary, complete = _summary(path, f)
+        info.truncated |= not complete
+        for ch in (summary.channels.values() if summary else ()):  # topics without messages too
+            schema = summary.schemas.get(ch.schema_id)
+            info.topics.setdefault(ch.topic, TopicInfo(
+                ch.topic, schema.name if schema else "", qos=ch.metadata.get("offered_qos_profiles", ""),
+                type_hash=ch.metadata.get("topic_type_hash", "")))
+    for raw in iter_raw(bag_path, allow_truncated=allow_truncated):
+        t = info.topics.get(raw.topic)
+        if t is None:
+            meta = raw.channel.metadata
+            t = info.topics[raw.topic] = TopicInfo(raw.topic, raw.type_name,
+                                                   qos=meta.get("offered_qos_profiles", ""),
+                                                   type_hash=meta.get("topic_type_hash", ""))
+        t.count += 1
+        info.message_count += 1
+        info.start_ns = raw.t_ns if info.start_ns is None else min(info.start_ns, raw.t_ns)
+        info.end_ns = raw.t_ns if info.end_ns is None else max(info.end_ns, raw.t_ns)
+    return info

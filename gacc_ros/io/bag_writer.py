@@ -1,0 +1,216 @@
+"""Write rosbag2-compatible MCAP directory bags (DIR/DIR_0.mcap + metadata.yaml, version 9).
+
+Works in-process without a ROS graph (the embedded evolution) and from a node (pass the
+received message or its serialized bytes). Chunks are compressed and written straight to
+the file as each one completes (the file is unbuffered) and at least every
+``flush_interval_s``, so a process killed mid-run leaves a bag readable up to its last
+complete chunk; metadata.yaml is written at open and replaced atomically at close.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from pathlib import Path
+
+import yaml
+from mcap.writer import CompressionType, Writer
+
+from gacc_ros.errors import BagError
+from gacc_ros.io import msgdef
+
+BAG_VERSION = 9
+ROS_DISTRO = "kilted"
+_COMPRESSION = {"zstd": CompressionType.ZSTD, "lz4": CompressionType.LZ4, "none": CompressionType.NONE}
+
+
+class _UnbufferedFile:
+    """A file whose every write reaches the OS at once. mcap writes each finished chunk in a
+    few large writes, so no Python-side buffer can hold a complete chunk when we are killed.
+    (Not an io.RawIOBase: mcap would wrap that in a BufferedWriter.)"""
+
+    def __init__(self, path: Path):
+        self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self._pos = 0
+
+    def write(self, data) -> int:
+        view = memoryview(data)
+        while view:
+            n = os.write(self._fd, view)
+            view = view[n:]
+            self._pos += n
+        return len(data)
+
+    def tell(self) -> int:
+        return self._pos
+
+    def flush(self) -> None:
+        pass  # nothing is buffered
+
+    def close(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+
+
+def qos_yaml(profiles) -> str:
+    """offered_qos_profiles as rosbag2 (bag version 9) writes it: a YAML list in a string.
+
+    ``profiles`` is an rclpy QoSProfile, a list of them, or None (the default: reliable,
+    volatile, keep_last 10)."""
+    if profiles is None:
+        from rclpy.qos import QoSProfile
+
+        profiles = QoSProfile(depth=10)
+    if not isinstance(profiles, (list, tuple)):
+        profiles = [profiles]
+
+    def dur(d):
+        ns = int(d.nanoseconds)
+        return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+
+    out = [
+        {
+            "history": p.history.name.lower(),
+            "depth": int(p.depth),
+            "reliability": p.reliability.name.lower(),
+            "durability": p.durability.name.lower(),
+            "deadline": dur(p.deadline),
+            "lifespan": dur(p.lifespan),
+            "liveliness": p.liveliness.name.lower(),
+            "liveliness_lease_duration": dur(p.liveliness_lease_duration),
+            "avoid_ros_namespace_conventions": bool(p.avoid_ros_namespace_conventions),
+        }
+        for p in profiles
+    ]
+    return yaml.safe_dump(out, sort_keys=False, default_flow_style=False)
+
+
+class BagWriter:
+    """``with BagWriter(dir) as bag: bag.add_topic(...); bag.write(topic, msg, t_ns)``."""
+
+    def __init__(self, dir_path, compression: str = "zstd", chunk_size: int = 1 << 20,
+                 flush_interval_s: float | None = 1.0):
+        if compression not in _COMPRESSION:
+            raise BagError(f"{dir_path}: unknown compression {compression!r} (zstd, lz4, none)")
+        self.dir = Path(dir_path)
+        if self.dir.exists() and any(self.dir.iterdir()):
+            raise BagError(f"{self.dir}: bag directory exists and is not empty")
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.file_name = f"{self.dir.name}_0.mcap"
+        self._file = _UnbufferedFile(self.dir / self.file_name)
+        self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
+        self._mcap.start(profile="ros2", library="gacc_ros bag_writer (mcap python)")
+        self._flush_interval = flush_interval_s
+        self._last_flush = time.monotonic()
+        self._schemas: dict[str, int] = {}
+        self._topics: dict[str, dict] = {}  # topic -> {channel, type, qos, hash, count}
+        self._start: int | None = None
+        self._end: int | None = None
+        self._closed = False
+        self._write_metadata()
+
+    # -- topics and messages -------------------------------------------------------------
+    def add_topic(self, topic: str, msg_type_name: str, qos=None) -> None:
+        """Register ``topic`` of type 'pkg/msg/Type' with its offered QoS profile(s)."""
+        if topic in self._topics:
+            if self._topics[topic]["type"] != msg_type_name:
+                raise BagError(f"{self.dir}: topic {topic} already added with another type")
+            return
+        if msg_type_name not in self._schemas:
+            text = msgdef.full_definition(msg_type_name)
+            self._schemas[msg_type_name] = self._mcap.register_schema(
+                name=msg_type_name, encoding="ros2msg", data=text.encode("utf-8"))
+        qos_text = qos_yaml(qos)
+        meta = {"offered_qos_profiles": qos_text}
+        type_hash = msgdef.type_hash(msg_type_name)
+        if type_hash:
+            meta["topic_type_hash"] = type_hash
+        channel = self._mcap.register_channel(topic=topic, message_encoding="cdr",
+                                              schema_id=self._schemas[msg_type_name], metadata=meta)
+        self._topics[topic] = {"channel": channel, "type": msg_type_name, "qos": qos_text,
+                               "hash": type_hash or "", "count": 0}
+        self._write_metadata()
+
+    def write(self, topic: str, msg, t_ns: int) -> None:
+        """Append a ROS message (or its CDR bytes) on ``topic`` at time ``t_ns``."""
+        info = self._topics.get(topic)
+        if info is None:
+            raise BagError(f"{self.dir}: topic {topic} was not added (call add_topic first)")
+        if isinstance(msg, (bytes, bytearray, memoryview)):
+            data = bytes(msg)
+        else:
+            from rclpy.serialization import serialize_message
+
+            data = serialize_message(msg)
+        t_ns = int(t_ns)
+        self._mcap.add_message(channel_id=info["channel"], log_time=t_ns, publish_time=t_ns,
+                               data=data, sequence=info["count"])
+        info["count"] += 1
+        self._start = t_ns if self._start is None else min(self._start, t_ns)
+        self._end = t_ns if self._end is None else max(self._end, t_ns)
+        if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
+            self.flush()
+
+    def flush(self) -> None:
+        """End the chunk in progress and hand it to the OS (it survives a kill from now on)."""
+        self._mcap.flush()
+        self._last_flush = time.monotonic()
+
+    # -- metadata -------------------------------------------------------------------------
+    @property
+    def message_count(self) -> int:
+        return sum(t["count"] for t in self._topics.values())
+
+    def metadata(self) -> dict:
+        start = self._start or 0
+        duration = (self._end - self._start) if self._start is not None else 0
+        count = self.message_count
+        return {"rosbag2_bagfile_information": {
+            "version": BAG_VERSION,
+            "storage_identifier": "mcap",
+            "duration": {"nanoseconds": duration},
+            "starting_time": {"nanoseconds_since_epoch": start},
+            "message_count": count,
+            "topics_with_message_count": [
+                {"topic_metadata": {"name": name, "type": t["type"], "serialization_format": "cdr",
+                                    "offered_qos_profiles": t["qos"],
+                                    "type_description_hash": t["hash"]},
+                 "message_count": t["count"]}
+                for name, t in self._topics.items()
+            ],
+            # rosbag2's own compression layer is unused: MCAP compresses its chunks itself
+            "compression_format": "",
+            "compression_mode": "",
+            "relative_file_paths": [self.file_name],
+            "files": [{"path": self.file_name, "starting_time": {"nanoseconds_since_epoch": start},
+                       "duration": {"nanoseconds": duration}, "message_count": count}],
+            "custom_data": {"writer": "gacc_ros"},
+            "ros_distro": ROS_DISTRO,
+        }}
+
+    def _write_metadata(self) -> None:
+        text = yaml.safe_dump(self.metadata(), sort_keys=False, default_flow_style=False)
+        tmp = self.dir / "metadata.yaml.tmp"
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, self.dir / "metadata.yaml")
+
+    # -- closing ---------------------------------------------------------------------------
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        info = self.metadata()["rosbag2_bagfile_information"]
+        # rosbag2's MCAP plugin keeps a copy of the bag metadata inside the file as well
+        self._mcap.add_metadata("rosbag2", {
+            "serialized_metadata": yaml.safe_dump(info, sort_keys=False),
+            "ros_distro": ROS_DISTRO})
+        self._mcap.finish()
+        self._file.close()
+        self._write_metadata()
+
+    def __enter__(self) -> "BagWriter":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,215 @@
+"""robot_controller: one evolved controller (section 3.3.5) driving a real ROS 2 robot.
+
+    ros2 run gacc_ros robot_controller --ros-args --params-file config/epuck2.yaml \
+        -p weights_file:=robot_0.json
+
+Subscribes the 8 IR (sensor_msgs/Range) and 8 light (sensor_msgs/Illuminance) topics and the
+odometry; every 1/control_rate_hz seconds it maps the latest readings onto the 16 inputs
+(gacc_ros.deploy.sensors), steps the network (gacc_ros.control.network, the same kernel the
+simulation uses), and executes the chosen action: a move becomes a clamped Twist on cmd_vel,
+the gripper and light settings go to their topics (gacc_ros.deploy.commands). Safety rules are
+in gacc_ros.deploy.safety. Parameters: gacc_ros.deploy.config (docs/deploy.md).
+
+The trace topic carries, per iteration, TRACE_LEN float64 values laid out as TRACE_SLICES, so a
+log or a test can recompute each step with the simulated controller.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+import rclpy
+import rclpy.exceptions
+import rclpy.executors
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+from sensor_msgs.msg import Illuminance, Range
+from std_msgs.msg import Float64, Float64MultiArray, UInt8
+
+from gacc_ros.control import network
+from gacc_ros.deploy import commands, safety, sensors
+from gacc_ros.deploy import config as deploy_config
+from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.io import weights as weights_io
+from gacc_ros.world.actions import Action
+
+TRACE_SLICES = {"inputs": slice(0, 16), "hidden_before": slice(16, 20), "outputs": slice(20, 24),
+                "hidden_after": slice(24, 28), "action": 28, "light_setting": 29, "iteration": 30}
+TRACE_LEN = 31
+# Transient-local: a logger or test that subscribes late still gets the first iterations.
+TRACE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _descriptor(name: str, spec: deploy_config.Param) -> ParameterDescriptor:
+    d = ParameterDescriptor(name=name, description=spec.doc)
+    if spec.low is not None and isinstance(spec.default, float):
+        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
+    elif spec.low is not None and isinstance(spec.default, int) and not isinstance(spec.default, bool):
+        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)]
+    return d
+
+
+def _checked_override(name: str, spec: deploy_config.Param, given: Parameter) -> Parameter:
+    """A params-file value, checked here so that a wrong one reads as one plain line."""
+    value = given.value
+    if isinstance(spec.default, float) and given.type_ == Parameter.Type.INTEGER:
+        value = float(value)  # a YAML '1' for a double parameter is meant as 1.0
+        given = Parameter(name, Parameter.Type.DOUBLE, value)
+    want = Parameter.Type.from_parameter_value(spec.default)
+    if given.type_ != want:
+        raise ConfigError(f"parameter '{name}' must be of type {want.name.lower()}, got {value!r}")
+    if spec.low is not None and isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not spec.low <= value <= spec.high:
+            raise ConfigError(f"parameter '{name}' = {value!r} is outside [{spec.low}, {spec.high}] ({spec.doc})")
+    return given
+
+
+class RobotController(Node):
+    def __init__(self) -> None:
+        super().__init__("robot_controller")
+        self.cfg = self._declare_all()
+        self.weights, self.meta = weights_io.load(self.cfg.weights_file, robot=self.cfg.robot)
+        self.weights = self.weights[None]  # (1, 4, 24): network.step is batch-first
+        self.hidden = np.zeros((1, 4))  # recurrent inputs start at zero
+        self.light_setting = sensors.LIGHT_OFF  # sensors start inactive (3.3.1)
+        self.iteration = 0  # network steps taken (stale ticks do not step it)
+        network.step(self.weights, np.zeros((1, 16)), self.hidden)  # load the compiled kernel now
+
+        self.ir = [(0.0, None)] * 8  # (proximity, receipt time)
+        self.light = [(0.0, None)] * 8  # (scaled light, receipt time)
+        self.heading, self.odom_time = 0.0, None
+        self.last_command = None  # time of the last non-zero Twist
+
+        for i, topic in enumerate(self.cfg.ir_topics):
+            self.create_subscription(Range, topic, lambda m, i=i: self._on_ir(i, m), qos_profile_sensor_data)
+        for i, topic in enumerate(self.cfg.light_topics):
+            self.create_subscription(Illuminance, topic, lambda m, i=i: self._on_light(i, m), qos_profile_sensor_data)
+        self.create_subscription(Odometry, self.cfg.odom_topic, self._on_odom, qos_profile_sensor_data)
+        self.cmd_pub = self.create_publisher(Twist, self.cfg.cmd_vel_topic, 10)
+        self.gripper_pub = self.create_publisher(Float64, self.cfg.gripper_topic, 10)
+        self.light_pub = self.create_publisher(UInt8, self.cfg.light_setting_topic, 10)
+        self.trace_pub = self.create_publisher(Float64MultiArray, self.cfg.trace_topic, TRACE_QOS)
+        period = 1.0 / self.cfg.control_rate_hz
+        self.create_timer(period, self._tick)
+        # The watchdog runs faster than the network so a Twist never outlives command_timeout by much.
+        self.create_timer(min(period, self.cfg.command_timeout) / 4.0, self._watchdog)
+        self.get_logger().info(
+            f"running {self.cfg.weights_file} (robot {self.cfg.robot}, {self.meta.get('method')} on "
+            f"{self.meta.get('env')}, fitness {self.meta.get('fitness')}) at {self.cfg.control_rate_hz} Hz")
+
+    # --- parameters ---
+    def _declare_all(self) -> deploy_config.DeployConfig:
+        overrides = self._parameter_overrides
+        values = {}
+        for name, spec in deploy_config.SPECS.items():
+            given = overrides.get(name)
+            if given is not None:
+                overrides[name] = _checked_override(name, spec, given)
+            values[name] = self.declare_parameter(name, spec.default, _descriptor(name, spec)).value
+        unknown = sorted(k for k in overrides if not self.has_parameter(k))
+        if unknown:
+            raise ConfigError(f"unknown parameter '{unknown[0]}' (see gacc_ros/deploy/config.py)")
+        values = {k: list(v) if isinstance(v, (list, tuple)) or hasattr(v, "tolist") else v for k, v in values.items()}
+        return deploy_config.check(values)
+
+    # --- sensor callbacks: store the mapped value and its receipt time ---
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_ir(self, i: int, msg: Range) -> None:
+        lo, hi = self.cfg.ir_min_range, self.cfg.ir_max_range
+        if self.cfg.ir_range_from_message and msg.max_range > msg.min_range:
+            lo, hi = msg.min_range, msg.max_range
+        self.ir[i] = (sensors.ir_proximity(msg.range, lo, hi), self._now())
+
+    def _on_light(self, i: int, msg: Illuminance) -> None:
+        scaled = sensors.light_scaled(msg.illuminance, self.cfg.light_lux_ambient, self.cfg.light_lux_full)
+        self.light[i] = (scaled, self._now())
+
+    def _on_odom(self, msg: Odometry) -> None:
+        q = msg.pose.pose.orientation
+        self.heading, self.odom_time = commands.yaw_from_quaternion(q.x, q.y, q.z, q.w), self._now()
+
+    # --- control ---
+    def _send(self, v: float, omega: float, now: float) -> None:
+        v, omega = commands.clamp(v, omega, self.cfg.max_linear_speed, self.cfg.max_angular_speed)
+        msg = Twist()
+        msg.linear.x, msg.angular.z = float(v), float(omega)
+        self.cmd_pub.publish(msg)
+        self.last_command = now if (v or omega) else None
+
+    def _tick(self) -> None:
+        now = self._now()
+        last_seen = {t: s[1] for t, s in zip(self.cfg.ir_topics, self.ir)}
+        last_seen.update({t: s[1] for t, s in zip(self.cfg.light_topics, self.light)})
+        last_seen[self.cfg.odom_topic] = self.odom_time
+        stale = safety.stale_topics(last_seen, now, self.cfg.sensor_timeout)
+        if stale:
+            self._send(0.0, 0.0, now)
+            self.get_logger().warning(f"stopped: no fresh data on {', '.join(stale)}", throttle_duration_sec=2.0)
+            return
+        light_vals = [sensors.light_input(s[0], self.light_setting, self.cfg.light_a_max, self.cfg.light_b_min)
+                      for s in self.light]
+        inputs = sensors.assemble([s[0] for s in self.ir], light_vals, self.cfg.ir_quadrants, self.cfg.light_quadrants)
+        hidden_before = self.hidden
+        outputs, self.hidden = network.step(self.weights, inputs[None], hidden_before)
+        decision = commands.decide(outputs[0], self.cfg.d_max, self.cfg.gripper_threshold, self.cfg.light_threshold)
+        setting_used = self.light_setting
+        if decision.action in (Action.MOVE_X, Action.MOVE_Y):
+            v, omega = commands.move_twist(decision.dx, decision.dy, self.heading, self.cfg.d_max,
+                                           self.cfg.cruise_speed, self.cfg.heading_gain, self.cfg.align_tolerance)
+            self._send(v, omega, now)
+        else:
+            self._send(0.0, 0.0, now)  # only a move iteration moves the robot (3.3.3)
+            if decision.gripper is not None:
+                self.gripper_pub.publish(Float64(data=decision.gripper))
+            if decision.light is not None:
+                self.light_setting = decision.light  # active until the next light action (3.3.1)
+                self.light_pub.publish(UInt8(data=decision.light))
+        if self.cfg.publish_trace:
+            trace = np.concatenate([inputs, hidden_before[0], outputs[0], self.hidden[0],
+                                    [float(decision.action), float(setting_used), float(self.iteration)]])
+            self.trace_pub.publish(Float64MultiArray(data=trace.tolist()))
+        self.iteration += 1
+
+    def _watchdog(self) -> None:
+        now = self._now()
+        if self.last_command is not None and safety.command_expired(self.last_command, now, self.cfg.command_timeout):
+            self._send(0.0, 0.0, now)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; a bad weights file or parameter prints one line and exits 2."""
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = None
+    code = 0
+    try:
+        node = RobotController()
+        rclpy.spin(node)
+    except (GaccError, rclpy.exceptions.ParameterException) as exc:
+        print(f"robot_controller: error: {exc}", file=sys.stderr)
+        code = 2
+    except KeyboardInterrupt:
+        pass
+    except rclpy.executors.ExternalShutdownException:
+        pass
+    finally:
+        if node is not None:
+            try:
+                node._send(0.0, 0.0, node._now())  # leave the wheels stopped
+            except Exception:  # noqa: BLE001 - context may already be shut down
+                pass
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

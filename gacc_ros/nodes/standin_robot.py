@@ -1,0 +1,191 @@
+"""standin_robot: an e-puck2-like robot simulated in pymunk, speaking the e-puck2 driver's topics.
+
+It lets the whole deploy path (robot_controller -> cmd_vel -> wheels -> sensors -> back) run on
+a machine with no robot. It publishes ps0..ps7 (sensor_msgs/Range, metres to the nearest wall
+or obstacle along each sensor's beam, +inf when none, REP 117), ls0..ls7
+(sensor_msgs/Illuminance from the block lamps) and odom (nav_msgs/Odometry, ground truth), and
+drives a pymunk body from the cmd_vel Twist with differential-drive kinematics: wheel speeds
+v -/+ omega L/2, each limited to max_wheel_speed, and walls stop the body by contact. Like
+robot drivers, it stops the wheels when no cmd_vel arrived for cmd_timeout seconds.
+
+The arena is the square [0, arena_size]^2 with walls; `blocks` is a flat list x, y, type
+(1 = A, 2 = B) of lamps (section 3.1: type A dim, type B bright). A light sensor reads
+ambient + (full - ambient) x intensity x max(0, 1 - d / light_range) of the nearest lamp
+within its half-angle, as the simulated light sensors do (3.3.1). Lamps are not obstacles.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import pymunk
+import rclpy
+import rclpy.executors
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.node import Node
+from rclpy.qos import qos_profile_sensor_data
+from sensor_msgs.msg import Illuminance, Range
+from std_msgs.msg import Float64, UInt8
+
+from gacc_ros import params as sim_params
+
+_SIM = sim_params.defaults()
+EPUCK_BEARINGS_DEG = [-17.0, -46.0, -90.0, -151.0, 151.0, 90.0, 46.0, 17.0]  # ps0..ps7
+
+PARAMS = {
+    "arena_size": (1.0, "[m] side of the square arena [0, size]^2"),
+    "start_x": (0.5, "[m] start position"),
+    "start_y": (0.5, "[m]"),
+    "start_yaw": (0.0, "[rad] start heading, CCW from +x"),
+    "blocks": ([0.0], "flat x, y, type (1 A, 2 B) lamp list; [0.0] for none"),
+    "robot_radius": (0.037, "[m] e-puck2 body radius"),
+    "wheel_separation": (0.053, "[m] e-puck2 axle length"),
+    "max_wheel_speed": (0.154, "[m/s] e-puck2 wheel speed limit"),
+    "sensor_bearings_deg": (EPUCK_BEARINGS_DEG, "bearing of ps_i / ls_i, CCW from heading [deg]"),
+    "ir_min_range": (0.005, "[m] Range.min_range"),
+    "ir_max_range": (0.07, "[m] Range.max_range"),
+    "ir_field_of_view": (0.5, "[rad] IR beam width (3 rays)"),
+    "light_range": (0.5, "[m] distance at which a lamp fades to ambient"),
+    "light_half_angle_deg": (30.0, "[deg] a light sensor sees lamps within this of its bearing"),
+    "light_lux_ambient": (0.0, "[lux] reading with no lamp in view"),
+    "light_lux_full": (1000.0, "[lux] reading of an intensity-1 lamp at contact"),
+    "light_intensity_a": (_SIM["light_intensity_a"], "intensity of type A lamps (3.1)"),
+    "light_intensity_b": (_SIM["light_intensity_b"], "intensity of type B lamps (3.1)"),
+    "physics_rate_hz": (50.0, "pymunk steps per second"),
+    "sensor_rate_hz": (20.0, "sensor and odometry messages per second"),
+    "cmd_timeout": (0.5, "[s] wheels stop when cmd_vel is older than this"),
+}
+
+
+class StandinRobot(Node):
+    def __init__(self) -> None:
+        super().__init__("standin_robot")
+        p = {k: self.declare_parameter(k, d, ParameterDescriptor(description=doc)).value
+             for k, (d, doc) in PARAMS.items()}
+        self.p = p
+        self.space = pymunk.Space()
+        size = p["arena_size"]
+        corners = [(0, 0), (size, 0), (size, size), (0, size)]
+        for a, b in zip(corners, corners[1:] + corners[:1]):
+            wall = pymunk.Segment(self.space.static_body, a, b, 0.005)
+            self.space.add(wall)
+        radius = p["robot_radius"]
+        self.body = pymunk.Body(0.15, pymunk.moment_for_circle(0.15, 0, radius))
+        self.body.position = (p["start_x"], p["start_y"])
+        self.body.angle = p["start_yaw"]
+        shape = pymunk.Circle(self.body, radius)
+        shape.filter = pymunk.ShapeFilter(group=1)  # its own sensors do not see it
+        self.space.add(self.body, shape)
+        flat = list(p["blocks"])
+        intensity = {1: p["light_intensity_a"], 2: p["light_intensity_b"]}
+        self.lamps = [(flat[i], flat[i + 1], intensity[int(flat[i + 2])])
+                      for i in range(0, len(flat) - 2, 3) if int(flat[i + 2]) in intensity]
+
+        self.cmd = (0.0, 0.0)
+        self.cmd_time = None
+        self.velocity = (0.0, 0.0)  # the wheel-limited (v, omega) actually driven
+        self.gripper, self.light_setting = None, 0
+        self.create_subscription(Twist, "cmd_vel", self._on_cmd, 10)
+        self.create_subscription(Float64, "gripper", lambda m: setattr(self, "gripper", m.data), 10)
+        self.create_subscription(UInt8, "light_setting", lambda m: setattr(self, "light_setting", m.data), 10)
+        self.ps = [self.create_publisher(Range, f"ps{i}", qos_profile_sensor_data) for i in range(8)]
+        self.ls = [self.create_publisher(Illuminance, f"ls{i}", qos_profile_sensor_data) for i in range(8)]
+        self.odom = self.create_publisher(Odometry, "odom", qos_profile_sensor_data)
+        self.dt = 1.0 / p["physics_rate_hz"]
+        self.create_timer(self.dt, self._physics)
+        self.create_timer(1.0 / p["sensor_rate_hz"], self._publish)
+
+    def _now(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_cmd(self, msg: Twist) -> None:
+        self.cmd, self.cmd_time = (msg.linear.x, msg.angular.z), self._now()
+
+    def wheel_limited(self, v: float, omega: float) -> tuple[float, float]:
+        """Differential drive: (v, omega) -> wheel speeds, each limited, -> (v, omega)."""
+        half, vmax = self.p["wheel_separation"] / 2.0, self.p["max_wheel_speed"]
+        left = max(-vmax, min(vmax, v - omega * half))
+        right = max(-vmax, min(vmax, v + omega * half))
+        return (left + right) / 2.0, (right - left) / (2.0 * half)
+
+    def _physics(self) -> None:
+        v, omega = self.cmd
+        if self.cmd_time is None or self._now() - self.cmd_time > self.p["cmd_timeout"]:
+            v, omega = 0.0, 0.0  # driver-side command timeout
+        v, omega = self.wheel_limited(v, omega)
+        heading = self.body.angle
+        # Wheels do not slip sideways: impose the velocity, let contacts with walls push back.
+        self.body.velocity = (v * math.cos(heading), v * math.sin(heading))
+        self.body.angular_velocity = omega
+        self.space.step(self.dt)
+        self.velocity = (v, omega)
+
+    def _ir_range(self, bearing: float) -> float:
+        x, y = self.body.position
+        radius, reach = self.p["robot_radius"], self.p["ir_max_range"]
+        best = math.inf
+        half = self.p["ir_field_of_view"] / 2.0
+        for offset in (-half, 0.0, half):
+            a = self.body.angle + bearing + offset
+            c, s = math.cos(a), math.sin(a)
+            start = (x + radius * c, y + radius * s)
+            end = (x + (radius + reach) * c, y + (radius + reach) * s)
+            hit = self.space.segment_query_first(start, end, 0.0, pymunk.ShapeFilter(group=1))
+            if hit is not None:
+                best = min(best, hit.alpha * reach)
+        return best
+
+    def _lux(self, bearing: float) -> float:
+        x, y = self.body.position
+        heading = self.body.angle + bearing
+        half = math.radians(self.p["light_half_angle_deg"])
+        best = 0.0
+        for lx, ly, intensity in self.lamps:
+            d = math.hypot(lx - x, ly - y)
+            off = math.atan2(ly - y, lx - x) - heading
+            off = math.atan2(math.sin(off), math.cos(off))
+            if abs(off) <= half:
+                best = max(best, intensity * max(0.0, 1.0 - d / self.p["light_range"]))
+        return self.p["light_lux_ambient"] + (self.p["light_lux_full"] - self.p["light_lux_ambient"]) * best
+
+    def _publish(self) -> None:
+        stamp = self.get_clock().now().to_msg()
+        for i, bearing_deg in enumerate(self.p["sensor_bearings_deg"]):
+            bearing = math.radians(bearing_deg)
+            r = Range(radiation_type=Range.INFRARED, field_of_view=self.p["ir_field_of_view"],
+                      min_range=self.p["ir_min_range"], max_range=self.p["ir_max_range"],
+                      range=float(self._ir_range(bearing)))
+            r.header.stamp, r.header.frame_id = stamp, f"ps{i}"
+            self.ps[i].publish(r)
+            lum = Illuminance(illuminance=float(self._lux(bearing)), variance=0.0)
+            lum.header.stamp, lum.header.frame_id = stamp, f"ls{i}"
+            self.ls[i].publish(lum)
+        odom = Odometry()
+        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
+        (x, y), yaw = self.body.position, self.body.angle
+        odom.pose.pose.position.x, odom.pose.pose.position.y = float(x), float(y)
+        odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+        v, omega = self.velocity
+        odom.twist.twist.linear.x, odom.twist.twist.angular.z = float(v), float(omega)
+        self.odom.publish(odom)
+
+
+def main(argv: list[str] | None = None) -> int:
+    rclpy.init(args=argv if argv is not None else sys.argv)
+    node = StandinRobot()
+    try:
+        rclpy.spin(node)
+    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,43 @@
+"""Fitness functions: the GACC task performance (3) and the shaping tasks' (4.2; I-11).
+
+Each maps per-epoch statistics (T, E, NSTAT) to one value per lifetime (T,), the mean over
+epochs. GACC: blocks placed in correct sequence. The paper gives no shaping fitness; ours:
+  avoid          distance moved (as a fraction of the most possible) x (1 - time near obstacles)
+  detect_x       mean best light reading while the sensors are set for type x
+  grip_x         1 if a type x block was gripped, plus up to 0.5 for the closest approach
+  detect_grip_x  half of detect_x plus grip_x
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gacc_ros.world import layout as F
+
+
+def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg: np.ndarray) -> np.ndarray:
+    steps = float(n * iterations)
+    if kind == "gacc":
+        per_epoch = stats[..., F.ST_PLACED]
+    elif kind == "avoid":
+        reach = steps * 0.5 * cfg[F.C_DMAX]
+        per_epoch = np.minimum(stats[..., F.ST_MOVED] / reach, 1.0) * (1.0 - stats[..., F.ST_NEAR] / steps)
+    elif kind.startswith("detect_grip_"):
+        per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg)
+    elif kind.startswith("detect_"):
+        per_epoch = _detect(kind[-1], stats, steps)
+    elif kind.startswith("grip_"):
+        per_epoch = _grip(kind[-1], stats, cfg)
+    else:
+        raise ValueError(f"unknown fitness {kind!r}")
+    return per_epoch.mean(axis=-1)
+
+
+def _detect(block: str, stats, steps):
+    return stats[..., F.ST_LIGHT_A if block == "a" else F.ST_LIGHT_B] / steps
+
+
+def _grip(block: str, stats, cfg):
+    grips = stats[..., F.ST_GRIPS_A if block == "a" else F.ST_GRIPS_B]
+    closest = np.minimum(stats[..., F.ST_MIN_DIST], cfg[F.C_RANGE]) / cfg[F.C_RANGE]
+    return (grips > 0).astype(float) + 0.5 * (1.0 - closest)

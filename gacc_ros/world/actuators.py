@@ -1,0 +1,133 @@
+"""Actions: moving, the gripper, the light setting, carrying and placing (3.3.3-3.3.5, 3.2).
+
+One action per robot per iteration (3.3.5): MO-0/MO-1 highest -> move by
+dx = d_max (MO-0 - 0.5), dy = d_max (MO-1 - 0.5) in the world frame, the heading turning to the
+direction of motion (I-8), and while carrying a block the move's +x axis points at the zone
+(I-13); MO-2 -> gripper: a robot carrying a block drops it where it stands,
+else it grips the closest free block within reach whose type matches the width (MO-2 below the
+threshold: half width, type A; else full width, type B; Table 4, I-9); MO-3 -> light
+sensors set for A (value below threshold, 0.1 in Table 4) or B (1.0). A robot carrying a block
+inside the zone tries to place it every iteration (I-10); the assembly rule decides.
+`act` runs before contact resolution, `settle` after it, so the pymunk and batch worlds share
+everything but contacts.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+from gacc_ros.task.assembly import try_place
+from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_DMAX, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+                                   C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, HEADING, LAST_ACTION, PLACED,
+                                   SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_GRIPS_B,
+                                   ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, IR, LIGHT, X, Y)
+
+# Behaviour categories (gacc_ros.world.actions.Behaviour)
+B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE = range(8)
+
+
+@numba.njit(cache=True)
+def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t):
+    """Apply each robot's action; moves are written to rf as proposed positions."""
+    n = rf.shape[0]
+    dmax = cfg[C_DMAX]
+    for i in range(n):
+        a = actions[i]
+        cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions switched between (eq. 1)
+        if t > 0 and cls != ri[i, LAST_ACTION]:
+            switches[i] += 1
+        ri[i, LAST_ACTION] = cls
+        carried = ri[i, CARRY]
+        if a <= 1:
+            dx = dmax * (outputs[i, 0] - 0.5)
+            dy = dmax * (outputs[i, 1] - 0.5)
+            if carried >= 0 and cfg[C_HOMING] > 0.0:
+                # a priori zone knowledge (3, I-13): the carrying frame's +x points at the zone
+                phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
+                c, s = math.cos(phi), math.sin(phi)
+                dx, dy = c * dx - s * dy, s * dx + c * dy
+            dist = math.sqrt(dx * dx + dy * dy)
+            if dist < cfg[C_IDLE_EPS]:
+                behaviour[i, B_IDLE] += 1
+            else:
+                rf[i, X] += dx
+                rf[i, Y] += dy
+                rf[i, HEADING] = math.atan2(dy, dx)
+                stats[ST_MOVED] += dist
+                if carried < 0:
+                    behaviour[i, B_MOVE] += 1
+                else:
+                    behaviour[i, B_CARRY_A if btype[carried] == 0 else B_CARRY_B] += 1
+        elif a == 2:
+            width = 0 if outputs[i, 2] < cfg[C_GRIP_THR] else 1
+            behaviour[i, B_GRIP_A + width] += 1
+            if carried >= 0:
+                bi[carried, BSTATE] = FREE
+                bf[carried, 0] = rf[i, X]
+                bf[carried, 1] = rf[i, Y]
+                ri[i, CARRY] = -1
+                stats[ST_DROPS] += 1
+            else:
+                best = -1
+                best_d = cfg[C_REACH]
+                for k in range(bf.shape[0]):
+                    if bi[k, BSTATE] == FREE and btype[k] == width:
+                        d = math.hypot(bf[k, 0] - rf[i, X], bf[k, 1] - rf[i, Y])
+                        if d <= best_d:
+                            best, best_d = k, d
+                if best >= 0:
+                    bi[best, BSTATE] = CARRIED
+                    ri[i, CARRY] = best
+                    stats[ST_GRIPS_A + width] += 1
+        else:
+            setting = SETTING_A if outputs[i, 3] < cfg[C_LIGHT_THR] else SETTING_B
+            ri[i, SETTING] = setting
+            behaviour[i, B_DETECT_A if setting == SETTING_A else B_DETECT_B] += 1
+
+
+@numba.njit(cache=True)
+def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, allowed, stats):
+    """After contacts: carried blocks follow their robots, and carriers in the zone place."""
+    n = rf.shape[0]
+    lo = cfg[C_ZONE_LO]
+    hi = cfg[C_ZONE_HI]
+    shaping = bf.shape[0] <= 2  # the closest approach to a block only matters in shaping tasks
+    for i in range(n):
+        if shaping:
+            for k in range(bf.shape[0]):
+                if bi[k, BSTATE] == FREE:
+                    d = math.hypot(bf[k, 0] - rf[i, X], bf[k, 1] - rf[i, Y])
+                    if d < stats[ST_MIN_DIST]:
+                        stats[ST_MIN_DIST] = d
+        near = 0.0
+        for q in range(8):
+            if rf[i, IR + q] > near:
+                near = rf[i, IR + q]
+        if near >= 0.8:
+            stats[ST_NEAR] += 1
+        best_light = 0.0
+        for q in range(8):
+            if rf[i, LIGHT + q] > best_light:
+                best_light = rf[i, LIGHT + q]
+        if ri[i, SETTING] == SETTING_A:
+            stats[ST_LIGHT_A] += best_light
+        elif ri[i, SETTING] == SETTING_B:
+            stats[ST_LIGHT_B] += best_light
+        k = ri[i, CARRY]
+        if k < 0:
+            continue
+        x = rf[i, X]
+        y = rf[i, Y]
+        bf[k, 0] = x
+        bf[k, 1] = y
+        if lo <= x <= hi and lo <= y <= hi:
+            stats[ST_ATTEMPTS] += 1
+            s = try_place(cells, sizes, n_structures, allowed, btype[k], remaining, cfg[C_SUBST] > 0.0)
+            if s >= 0:
+                remaining[btype[k]] -= 1
+                bi[k, BSTATE] = PLACED
+                bi[k, BSTRUCT] = s
+                ri[i, CARRY] = -1
+                stats[ST_PLACED] += 1

@@ -1,0 +1,55 @@
+"""Contact resolution of the batch world (the one place it differs from the pymunk world).
+
+Robots are discs of radius R. After the proposed moves, overlapping pairs are pushed apart
+along their centre line, each by half the overlap, for a few relaxation passes; then robots
+are kept inside the walls. Blocks are not pushed (in pymunk, free blocks are light bodies a
+robot can nudge). See docs/interpretations.md, I-12.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+from gacc_ros.world.grid import build, cell_of
+from gacc_ros.world.layout import C_CELL, C_GRID, C_L, C_R, X, Y
+
+
+@numba.njit(cache=True)
+def resolve(rf, cfg, passes, include, head, nxt):
+    n = rf.shape[0]
+    R = cfg[C_R]
+    L = cfg[C_L]
+    cell = cfg[C_CELL]
+    grid = int(cfg[C_GRID])
+    two_r = 2.0 * R
+    for _ in range(passes):
+        build(rf[:, X], rf[:, Y], include, cell, grid, head, nxt)
+        moved = False
+        for i in range(n):
+            cx, cy = cell_of(rf[i, X], rf[i, Y], cell, grid)
+            for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+                for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+                    j = head[gx * grid + gy]
+                    while j >= 0:
+                        if j > i:
+                            dx = rf[j, X] - rf[i, X]
+                            dy = rf[j, Y] - rf[i, Y]
+                            d2 = dx * dx + dy * dy
+                            if d2 < two_r * two_r:
+                                d = math.sqrt(d2)
+                                if d < 1e-12:
+                                    dx, dy, d = 1.0, 0.0, 1.0  # coincident: separate along x
+                                push = 0.5 * (two_r - d) / d
+                                rf[i, X] -= dx * push
+                                rf[i, Y] -= dy * push
+                                rf[j, X] += dx * push
+                                rf[j, Y] += dy * push
+                                moved = True
+                        j = nxt[j]
+        if not moved:
+            break
+    for i in range(n):
+        rf[i, X] = min(max(rf[i, X], R), L - R)
+        rf[i, Y] = min(max(rf[i, Y], R), L - R)

@@ -1,0 +1,74 @@
+"""Field layout of the batch-first world arrays and the compiled constants (cfg) array.
+
+World state for B worlds of n robots and Q blocks (docs/architecture.md):
+  rf (B, n, RF) float64   robot floats: x, y [m], heading [rad], hidden[4], ir[8], light[8], ...
+  ri (B, n, RI) int64     robot ints: light setting (0 off, 1 A, 2 B), carried block (-1 none), ...
+  bf (B, Q, 2) float64    block positions [m]
+  bi (B, Q, BI) int64     block ints: state (0 free, 1 carried, 2 placed), structure index
+Numba reads module-level ints as compile-time constants, so these names cost nothing.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+# robot float fields
+X, Y, HEADING = 0, 1, 2
+HIDDEN = 3  # 4 values
+IR = 7  # 8 values
+LIGHT = 15  # 8 values
+IR_SEEN = 23  # 1.0 once an obstacle has been in IR range (3.3.2)
+WANDER = 24  # heuristic controller's wander direction [rad]
+RF = 25
+
+# robot int fields
+SETTING, CARRY, LAST_ACTION, KIND = 0, 1, 2, 3
+RI = 4
+SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
+KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM = 0, 1, 2
+
+# block int fields
+BSTATE, BSTRUCT = 0, 1
+BI = 2
+FREE, CARRIED, PLACED = 0, 1, 2
+
+# per-epoch statistics (stats (B, NSTAT) float64)
+ST_PLACED, ST_MOVED, ST_NEAR, ST_LIGHT_A, ST_LIGHT_B, ST_GRIPS_A, ST_GRIPS_B, ST_DROPS, ST_MIN_DIST, ST_ATTEMPTS = range(10)
+NSTAT = 10
+STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a", "grips_b", "drops", "min_block_dist", "place_attempts")
+
+# cfg (float64 array) indices
+C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
+C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
+C_WORLD_FRAME, C_HOMING = 16, 17
+NCFG = 18
+
+
+def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
+    """Constants of the world, in SI units, derived from the Table 1 parameters."""
+    L = float(params["arena_size"])
+    rng = float(params["sensor_range_frac"]) * L
+    cfg = np.zeros(NCFG)
+    cfg[C_L] = L
+    cfg[C_ZONE_LO] = (L - float(params["zone_size"])) / 2
+    cfg[C_ZONE_HI] = (L + float(params["zone_size"])) / 2
+    cfg[C_R] = float(params["robot_radius"])
+    cfg[C_RANGE] = rng
+    cfg[C_DMAX] = float(params["move_range_frac"]) * L
+    cfg[C_DELTA] = min(float(params["distance_bound"]), 0.5 * rng)
+    cfg[C_REACH] = float(params["grip_reach"])
+    cfg[C_INT_A] = float(params["light_intensity_a"])
+    cfg[C_INT_B] = float(params["light_intensity_b"])
+    cfg[C_LIGHT_THR] = float(params["light_threshold"])
+    cfg[C_GRIP_THR] = float(params["gripper_threshold"])
+    cfg[C_IDLE_EPS] = float(params["idle_epsilon"])
+    # grid cells no smaller than the sensor range, so a 3x3 neighbourhood covers it
+    grid = max(1, int(math.floor(L / max(rng, 2 * cfg[C_R], cfg[C_REACH]))))
+    cfg[C_GRID] = grid
+    cfg[C_CELL] = L / grid
+    cfg[C_SUBST] = 1.0 if substitution else 0.0
+    cfg[C_WORLD_FRAME] = float(params["sensor_world_frame"])
+    cfg[C_HOMING] = float(params["carry_homing"])
+    return cfg

@@ -1,0 +1,138 @@
+"""The reference world: the same sensors, controllers, actions and rules as the batch world
+(world/step.py), with pymunk resolving robot-robot, robot-wall and robot-block contacts.
+
+Robots are massive discs that do not rotate (their heading is set by the action, I-8); free
+blocks are light boxes a robot can push; carried and placed blocks leave the physics. Each
+iteration a moving robot gets the velocity that covers its move in one iteration_dt, pymunk
+steps once, and velocities are zeroed again (3.3.3: "move a given distance, and then stop").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pymunk
+
+from gacc_ros.world import layout as F
+from gacc_ros.world.batch import Recording
+from gacc_ros.world.state import WorldState
+from gacc_ros.world.step import after_contacts, before_contacts
+
+BLOCK_MASS = 0.01  # kg; a Khepera is about 0.08 kg, a 1 cm block much lighter
+ROBOT_MASS = 0.08
+
+
+class PymunkWorld:
+    """One world (B = 1 slice of a WorldState) stepped through pymunk."""
+
+    def __init__(self, state: WorldState, b: int, cfg: np.ndarray, allowed: np.ndarray, params: dict,
+                 weights: np.ndarray):
+        self.s = state
+        self.b = b
+        self.cfg = cfg
+        self.allowed = allowed
+        self.dt = float(params["iteration_dt"])
+        self.weights = np.ascontiguousarray(weights, dtype=np.float64)
+        n, Q = state.rf.shape[1], state.bf.shape[1]
+        g = int(cfg[F.C_GRID])
+        self.si = np.zeros((4, max(g * g, n, Q, 1)), dtype=np.int64)
+        self.sf = np.zeros((n, 16))
+        self.outputs = np.zeros((n, 4))
+        self.actions = np.zeros(n, dtype=np.int64)
+        self.space = pymunk.Space()
+        self.space.damping = 1.0
+        # Chipmunk integrates positions before it solves contacts, and corrects overlap through
+        # a bias velocity in the following step; a tiny slop and bias make that correction
+        # nearly complete in one extra step (see step()).
+        self.space.collision_slop = 1e-4
+        self.space.collision_bias = 1e-30
+        L = cfg[F.C_L]
+        walls = [((0, 0), (L, 0)), ((L, 0), (L, L)), ((L, L), (0, L)), ((0, L), (0, 0))]
+        for a, c in walls:
+            seg = pymunk.Segment(self.space.static_body, a, c, 0.0)
+            seg.elasticity, seg.friction = 0.0, 0.0
+            self.space.add(seg)
+        self.robots = []
+        for i in range(n):
+            body = pymunk.Body(ROBOT_MASS, float("inf"))
+            body.position = (float(state.rf[b, i, F.X]), float(state.rf[b, i, F.Y]))
+            shape = pymunk.Circle(body, cfg[F.C_R])
+            shape.elasticity, shape.friction = 0.0, 0.0
+            self.space.add(body, shape)
+            self.robots.append(body)
+        self.blocks: list[pymunk.Body | None] = [None] * Q
+        self._sync_blocks()
+
+    def _sync_blocks(self):
+        """Free blocks are in the physics, carried and placed ones are not."""
+        bf, bi = self.s.bf[self.b], self.s.bi[self.b]
+        size = 0.01
+        for k in range(bf.shape[0]):
+            free = bi[k, F.BSTATE] == F.FREE
+            body = self.blocks[k]
+            if free and body is None:
+                body = pymunk.Body(BLOCK_MASS, float("inf"))
+                body.position = (float(bf[k, 0]), float(bf[k, 1]))
+                shape = pymunk.Poly.create_box(body, (size, size))
+                shape.elasticity, shape.friction = 0.0, 0.0
+                self.space.add(body, shape)
+                self.blocks[k] = body
+            elif not free and body is not None:
+                self.space.remove(body, *body.shapes)
+                self.blocks[k] = None
+
+    def _stop(self):
+        for body in self.robots:
+            body.velocity = (0.0, 0.0)
+        for body in self.blocks:
+            if body is not None:
+                body.velocity = (0.0, 0.0)
+
+    def step(self, t: int, behaviour, switches, stats):
+        s, b = self.s, self.b
+        rf = s.rf[b]
+        old = rf[:, [F.X, F.Y]].copy()
+        before_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.weights, s.keys[b], t, self.si,
+                        self.sf, behaviour, switches, stats, self.outputs, self.actions)
+        self._sync_blocks()
+        for i, body in enumerate(self.robots):
+            body.velocity = ((rf[i, F.X] - old[i, 0]) / self.dt, (rf[i, F.Y] - old[i, 1]) / self.dt)
+        self.space.step(self.dt)  # the move
+        self._stop()
+        self.space.step(self.dt)  # pushes overlaps apart; moves nothing when there is no contact
+        self._stop()
+        for i, body in enumerate(self.robots):
+            rf[i, F.X], rf[i, F.Y] = body.position
+        for k, body in enumerate(self.blocks):
+            if body is not None:
+                s.bf[b, k] = body.position
+        after_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, s.cells[b], s.sizes[b], s.n_structures[b],
+                       s.remaining[b], self.allowed, stats)
+        self._sync_blocks()
+
+
+def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int, behaviour, switches,
+              record: bool = False) -> tuple[np.ndarray, Recording]:
+    """The pymunk counterpart of world.batch.run_epoch: same arguments, same outputs."""
+    B, n, Q = state.shape
+    stats = np.zeros((B, F.NSTAT))
+    stats[:, F.ST_MIN_DIST] = np.inf
+    rec = Recording.empty(B, iterations, n, Q, record)
+    for b in range(B):
+        world = PymunkWorld(state, b, cfg, allowed, params, weights[b])
+        if record:
+            _snapshot(rec, b, 0, state, 0)
+        for t in range(iterations):
+            world.step(t, behaviour[b], switches[b], stats[b])
+            if record:
+                rec.actions[b, t] = world.actions
+                rec.outputs[b, t] = world.outputs
+                _snapshot(rec, b, t + 1, state, int(stats[b, F.ST_PLACED]))
+    return stats, rec
+
+
+def _snapshot(rec: Recording, b: int, t: int, s: WorldState, placed: int):
+    rec.pose[b, t] = s.rf[b][:, [F.X, F.Y, F.HEADING]]
+    rec.carrying[b, t] = s.ri[b, :, F.CARRY]
+    rec.blocks[b, t, :, :2] = s.bf[b]
+    rec.blocks[b, t, :, 2] = s.bi[b, :, F.BSTATE]
+    rec.placed[b, t] = placed

@@ -1,0 +1,123 @@
+"""IR proximity and light sensors (sections 3.3.1, 3.3.2; interpretations I-4 to I-7).
+
+Each robot has 8 quadrants of 45 degrees, quadrant q covering bearings [q, q+1) * 45 degrees
+counter-clockwise from the world's +x axis (I-5: the frame of the dx, dy moves), or from the
+robot's heading when sensor_world_frame is 0. A sensor reads the closest object in its quadrant within
+range r: value = (r - max(d, delta)) / (r - delta), in [0, 1], where the floor delta is
+equation 2's bound (read as a lower bound on distance, which is what prevents singularities).
+Distances are from the robot's centre: to another robot's rim, to a wall, to a block's centre.
+Light quadrants see only free blocks of the type the light setting selects, times that type's
+intensity. IR readings start random and are recomputed whenever an obstacle is in range; once
+a robot has met an obstacle, a reading with nothing in range is 0.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from gacc_ros.world.grid import cell_of
+from gacc_ros.world.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_WORLD_FRAME, FREE, HEADING,
+                                   IR, IR_SEEN, LIGHT, SETTING, SETTING_OFF, X, Y, BSTATE)
+
+TWO_PI = 2.0 * math.pi
+QUADRANT = math.pi / 4.0
+
+
+@numba.njit(cache=True, inline="always")
+def reading(d, rng, delta):
+    """Normalised proximity in [0, 1]; 0 beyond range."""
+    if d > rng:
+        return 0.0
+    if d < delta:
+        d = delta
+    return (rng - d) / (rng - delta)
+
+
+@numba.njit(cache=True, inline="always")
+def quadrant(dx, dy, heading):
+    a = math.atan2(dy, dx) - heading
+    a = a - TWO_PI * math.floor(a / TWO_PI)
+    q = int(a / QUADRANT)
+    return 7 if q > 7 else q
+
+
+@numba.njit(cache=True)
+def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
+    """Update rf's IR/light fields of one world and write network inputs (n, 16).
+
+    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build).
+    """
+    n = rf.shape[0]
+    rng = cfg[C_RANGE]
+    delta = cfg[C_DELTA]
+    L = cfg[C_L]
+    R = cfg[C_R]
+    cell = cfg[C_CELL]
+    grid = int(cfg[C_GRID])
+    ir = np.zeros(8)
+    light = np.zeros(8)
+    for i in range(n):
+        x = rf[i, X]
+        y = rf[i, Y]
+        h = 0.0 if cfg[C_WORLD_FRAME] > 0.0 else rf[i, HEADING]
+        ir[:] = 0.0
+        light[:] = 0.0
+        seen = False
+        # walls: the perpendicular foot on each wall, at bearings 0, pi/2, pi, -pi/2
+        for w in range(4):
+            if w == 0:
+                d, wx, wy = L - x, 1.0, 0.0
+            elif w == 1:
+                d, wx, wy = L - y, 0.0, 1.0
+            elif w == 2:
+                d, wx, wy = x, -1.0, 0.0
+            else:
+                d, wx, wy = y, 0.0, -1.0
+            if d <= rng:
+                seen = True
+                q = quadrant(wx, wy, h)
+                v = reading(d, rng, delta)
+                if v > ir[q]:
+                    ir[q] = v
+        setting = ri[i, SETTING]
+        cx, cy = cell_of(x, y, cell, grid)
+        for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+            for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+                j = rhead[gx * grid + gy]
+                while j >= 0:
+                    if j != i:
+                        dx = rf[j, X] - x
+                        dy = rf[j, Y] - y
+                        d = math.sqrt(dx * dx + dy * dy) - R
+                        if d <= rng:
+                            seen = True
+                            q = quadrant(dx, dy, h)
+                            v = reading(d, rng, delta)
+                            if v > ir[q]:
+                                ir[q] = v
+                    j = rnext[j]
+                if setting != SETTING_OFF:
+                    k = bhead[gx * grid + gy]
+                    while k >= 0:
+                        if bi[k, BSTATE] == FREE and btype[k] == setting - 1:
+                            dx = bf[k, 0] - x
+                            dy = bf[k, 1] - y
+                            d = math.sqrt(dx * dx + dy * dy)
+                            if d <= rng:
+                                q = quadrant(dx, dy, h)
+                                v = reading(d, rng, delta) * (cfg[C_INT_A] if btype[k] == 0 else cfg[C_INT_B])
+                                if v > light[q]:
+                                    light[q] = v
+                        k = bnext[k]
+        if seen or rf[i, IR_SEEN] > 0.0:
+            for q in range(8):
+                rf[i, IR + q] = ir[q]
+        if seen:
+            rf[i, IR_SEEN] = 1.0
+        for q in range(8):
+            rf[i, LIGHT + q] = light[q]
+            inputs[i, q] = rf[i, IR + q]  # SI-0..7: IR (3.3.5; interpretation I-2)
+            inputs[i, 8 + q] = light[q]  # SI-8..15: light

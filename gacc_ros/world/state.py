@@ -1,0 +1,99 @@
+"""World state of B worlds as batch-first arrays, and the random start of an epoch (3.1)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from gacc_ros.world import layout as F
+
+
+@dataclasses.dataclass
+class WorldState:
+    """B worlds, n robots, Q blocks, K structures of at most S blocks (see world/layout.py)."""
+
+    rf: np.ndarray  # (B, n, RF)
+    ri: np.ndarray  # (B, n, RI)
+    bf: np.ndarray  # (B, Q, 2)
+    bi: np.ndarray  # (B, Q, BI)
+    btype: np.ndarray  # (Q,)
+    cells: np.ndarray  # (B, K, S, 3)
+    sizes: np.ndarray  # (B, K)
+    n_structures: np.ndarray  # (B, 1)
+    remaining: np.ndarray  # (B, 2) blocks of each type not yet placed
+    keys: np.ndarray  # (B,) uint64 random keys of the compiled controllers
+
+    @property
+    def shape(self) -> tuple[int, int, int]:
+        return self.rf.shape[0], self.rf.shape[1], self.bf.shape[1]
+
+    def copy(self) -> "WorldState":
+        return WorldState(*(np.copy(getattr(self, f.name)) for f in dataclasses.fields(self)))
+
+    def world(self, b: int) -> dict:
+        """A plain snapshot of world b (positions in metres) for rendering and messages."""
+        return {
+            "robot_xy": self.rf[b, :, [F.X, F.Y]].T.copy(),
+            "robot_heading": self.rf[b, :, F.HEADING].copy(),
+            "carrying": self.ri[b, :, F.CARRY].copy(),
+            "light_setting": self.ri[b, :, F.SETTING].copy(),
+            "block_xy": self.bf[b].copy(),
+            "block_type": self.btype.copy(),
+            "block_state": self.bi[b, :, F.BSTATE].copy(),
+            "structures": [self.cells[b, s, : self.sizes[b, s]].tolist() for s in range(int(self.n_structures[b, 0]))],
+        }
+
+
+def _outside_zone(rng, count, cfg, margin, box):
+    """Uniform positions outside the construction zone (3.1), optionally inside a spawn box."""
+    L, lo, hi = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI]
+    if box is not None:
+        # the box itself is placed at random, clear of the zone and the walls
+        while True:
+            corner = rng.uniform(margin, L - margin - box, size=2)
+            if corner[0] + box < lo - margin or corner[0] > hi + margin or corner[1] + box < lo - margin or corner[1] > hi + margin:
+                break
+        return corner + rng.uniform(0.0, box, size=(count, 2))
+    out = np.empty((count, 2))
+    filled = 0
+    while filled < count:
+        p = rng.uniform(margin, L - margin, size=(2 * (count - filled) + 4, 2))
+        inside = (p[:, 0] > lo - margin) & (p[:, 0] < hi + margin) & (p[:, 1] > lo - margin) & (p[:, 1] < hi + margin)
+        p = p[~inside][: count - filled]
+        out[filled: filled + len(p)] = p
+        filled += len(p)
+    return out
+
+
+def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray) -> WorldState:
+    """The start of epoch `epoch` for each seed: random robots, headings, IR values and blocks.
+
+    World b depends only on (seeds[b], epoch), whatever else is in the batch (determinism).
+    kinds (B, n): each robot's controller kind (layout.KIND_*).
+    """
+    B = len(seeds)
+    Q = env.blocks
+    rf = np.zeros((B, n, F.RF))
+    ri = np.zeros((B, n, F.RI), dtype=np.int64)
+    bf = np.zeros((B, max(Q, 1), 2))[:, :Q]
+    bi = np.zeros((B, Q, F.BI), dtype=np.int64)
+    keys = np.zeros(B, dtype=np.uint64)
+    R = cfg[F.C_R]
+    for b, seed in enumerate(seeds):
+        rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(epoch)]))
+        box = env.spawn_box
+        rf[b, :, [F.X, F.Y]] = _outside_zone(rng, n, cfg, R, box).T
+        rf[b, :, F.HEADING] = rng.uniform(-np.pi, np.pi, n)
+        rf[b, :, F.IR:F.IR + 8] = rng.uniform(0.0, 1.0, (n, 8))  # 3.3.2: IR starts random
+        rf[b, :, F.WANDER] = rng.uniform(-np.pi, np.pi, n)
+        if Q:
+            bf[b] = _outside_zone(rng, Q, cfg, cfg[F.C_DELTA], box)
+        keys[b] = rng.integers(0, 2**63, dtype=np.uint64)
+    ri[:, :, F.CARRY] = -1
+    ri[:, :, F.KIND] = kinds
+    bi[:, :, F.BSTRUCT] = -1
+    K, S = env.structures, env.structure_size
+    remaining = np.tile(np.array([env.blocks_a, env.blocks_b], dtype=np.int64), (B, 1))
+    return WorldState(rf, ri, np.ascontiguousarray(bf), bi, env.block_types(), np.zeros((B, K, S, 3), dtype=np.int64),
+                      np.zeros((B, K), dtype=np.int64), np.zeros((B, 1), dtype=np.int64), remaining, keys)

@@ -1,0 +1,212 @@
+"""gacc_ros as a ROS 2 package: package.xml, setup.py, a colcon-style install, make setup's
+install/, gacc_ros.rosenv and setup's one-line errors."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from catkin_pkg.package import parse_package
+
+import gacc_ros
+from gacc_ros.rosenv import ros_env
+
+ROOT = Path(__file__).resolve().parent.parent
+PY = f"python{sys.version_info.major}.{sys.version_info.minor}"
+EXECUTABLES = {"gacc", "world_node", "controller_node", "evolution_manager", "robot_controller", "standin_robot"}
+ROS_DEPENDS = {"rclpy", "gacc_msgs", "std_msgs", "rosgraph_msgs", "geometry_msgs", "sensor_msgs",
+               "visualization_msgs"}
+PIP_NAME = {"yaml": "pyyaml"}  # rosdep key stem -> pip distribution, where they differ
+
+
+def canonical(name: str) -> str:
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+@pytest.fixture(scope="module")
+def package():
+    warnings: list[str] = []
+    pkg = parse_package(str(ROOT / "package.xml"), warnings=warnings)
+    assert warnings == []
+    return pkg
+
+
+@pytest.fixture(scope="module")
+def setup_kwargs():
+    """setup.py's arguments, as setuptools sees them (setup.py is run, not parsed as text)."""
+    from distutils.core import run_setup
+
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        dist = run_setup("setup.py", stop_after="init")
+    finally:
+        os.chdir(cwd)
+    return dist
+
+
+def test_package_xml_is_valid_format_3_ament_python(package):
+    package.validate()  # raises on invalid content
+    assert package.package_format == 3
+    assert package.get_build_type() == "ament_python"
+    assert package.name == "gacc_ros"
+    depends = {d.name for d in package.exec_depends}
+    assert ROS_DEPENDS <= depends
+    assert {"python3-numpy", "python3-pymunk-pip", "python3-mcap-pip"} <= depends
+
+
+def test_interface_package_xml_is_valid_format_3():
+    warnings: list[str] = []
+    pkg = parse_package(str(ROOT / "msg_defs" / "gacc_msgs" / "package.xml"), warnings=warnings)
+    pkg.validate()
+    assert warnings == []
+    assert pkg.package_format == 3 and pkg.get_build_type() == "ament_cmake"
+    assert [g.name for g in pkg.member_of_groups] == ["rosidl_interface_packages"]
+    assert "rosidl_default_generators" in {d.name for d in pkg.buildtool_depends}
+
+
+def test_setup_py_agrees_with_package_xml(package, setup_kwargs):
+    d = setup_kwargs
+    assert d.get_name() == package.name == (ROOT / "resource" / package.name).name
+    assert d.get_version() == package.version == gacc_ros.__version__
+    assert d.get_license() == package.licenses[0]
+    assert d.get_maintainer_email() == package.maintainers[0].email
+    # python3-* dependencies of package.xml are setup.py's install_requires, by pip name
+    xml_py = set()
+    for dep in package.exec_depends:
+        if dep.name.startswith("python3-"):
+            stem = dep.name.removeprefix("python3-").removesuffix("-pip")
+            xml_py.add(canonical(PIP_NAME.get(stem, stem)))
+    setup_py = {canonical(re.split(r"[<>=!~ ;\[]", r, maxsplit=1)[0]) for r in d.install_requires} - {"setuptools"}
+    assert xml_py == setup_py
+    # the ROS side: every ROS dependency is installed in this workspace (ament index)
+    from ament_index_python.packages import get_package_prefix
+
+    ros = {dep.name for dep in package.exec_depends if not dep.name.startswith("python3-")}
+    for name in sorted(ros):
+        assert Path(get_package_prefix(name)).is_dir(), name
+    for name in sorted(setup_py):
+        assert importlib.metadata.version(name)
+    # what ament_python needs installed into share/
+    data = {dest: list(files) for dest, files in d.data_files}
+    assert data["share/ament_index/resource_index/packages"] == ["resource/gacc_ros"]
+    assert "package.xml" in data["share/gacc_ros"]
+    scripts = {ep.split("=")[0].strip() for ep in d.entry_points["console_scripts"]}
+    assert EXECUTABLES <= scripts
+
+
+def colcon_style_install(prefix: Path, work: Path) -> subprocess.CompletedProcess:
+    """What colcon's ament_python build runs for a package (without --symlink-install)."""
+    work.mkdir(parents=True, exist_ok=True)
+    cmd = [sys.executable, "setup.py", "egg_info", "--egg-base", str(work),
+           "build", "--build-base", str(work / "build"),
+           "install", "--prefix", str(prefix), "--record", str(work / "install.log"),
+           "--single-version-externally-managed"]
+    return subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def test_colcon_style_install_puts_executables_where_ros2_run_looks(tmp_path, monkeypatch):
+    prefix = tmp_path / "install" / "gacc_ros"
+    out = colcon_style_install(prefix, tmp_path / "build")
+    assert out.returncode == 0, out.stdout[-3000:]
+
+    from ament_index_python.packages import get_package_prefix, get_package_share_directory
+
+    monkeypatch.setenv("AMENT_PREFIX_PATH", str(prefix))
+    assert Path(get_package_prefix("gacc_ros")) == prefix
+    share = Path(get_package_share_directory("gacc_ros"))
+    assert (share / "package.xml").read_text() == (ROOT / "package.xml").read_text()
+    for config in (ROOT / "config").glob("*.yaml"):
+        assert (share / "config" / config.name).is_file()
+    for name in sorted(EXECUTABLES):  # `ros2 run gacc_ros <name>` runs <prefix>/lib/gacc_ros/<name>
+        exe = prefix / "lib" / "gacc_ros" / name
+        assert exe.is_file() and os.access(exe, os.X_OK), exe
+    assert not (prefix / "bin" / "gacc").exists()
+    site = prefix / "lib" / PY / "site-packages"
+    assert (site / "gacc_ros" / "rosenv.py").is_file()
+
+    env = dict(os.environ, PYTHONPATH=str(site), AMENT_PREFIX_PATH=str(prefix))
+    run = subprocess.run([str(prefix / "lib" / "gacc_ros" / "gacc"), "--version"], env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout[-3000:]
+    assert run.stdout.strip() == f"gacc_ros {gacc_ros.__version__}"
+
+
+def test_make_setup_lays_out_install_like_colcon(ros_workspace):
+    from ament_index_python.packages import get_package_share_directory
+
+    assert Path(get_package_share_directory("gacc_ros")) == ros_workspace / "share" / "gacc_ros"
+    assert Path(get_package_share_directory("gacc_msgs")) == ros_workspace / "share" / "gacc_msgs"
+    for name in sorted(EXECUTABLES):
+        exe = ros_workspace / "lib" / "gacc_ros" / name
+        assert exe.is_file() and os.access(exe, os.X_OK), exe
+    text = (ros_workspace / "setup.sh").read_text()
+    for var in ("PATH", "AMENT_PREFIX_PATH", "LD_LIBRARY_PATH", "PYTHONPATH"):
+        assert f"_gacc_prepend {var} " in text
+
+
+def test_setup_sh_puts_the_workspace_in_place(ros_workspace):
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("AMENT_PREFIX_PATH", "PYTHONPATH", "LD_LIBRARY_PATH", "ROS_AUTOMATIC_DISCOVERY_RANGE")}
+    env["PATH"] = "/usr/bin:/bin"
+    script = (f". {ros_workspace}/setup.sh && . {ros_workspace}/setup.sh && "
+              "python -c 'import os, gacc_msgs.msg, gacc_ros; "
+              "print(os.environ[\"AMENT_PREFIX_PATH\"]); print(os.environ[\"ROS_AUTOMATIC_DISCOVERY_RANGE\"])'")
+    out = subprocess.run(["sh", "-c", script], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                         text=True, timeout=120)
+    assert out.returncode == 0, out.stdout[-2000:]
+    ament, discovery = out.stdout.split()[-2:]
+    assert ament.split(":")[0] == str(ros_workspace)
+    assert len(ament.split(":")) == len(set(ament.split(":")))  # sourcing twice adds nothing
+    assert discovery == "LOCALHOST"
+
+
+def test_ros_env_for_subprocesses(ros_workspace):
+    env = ros_env(domain_id=42, base={"PATH": "/usr/bin", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})
+    assert env["ROS_DOMAIN_ID"] == "42"
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert env["LD_LIBRARY_PATH"].split(":")[0] == str(ros_workspace / "lib")
+    assert env["AMENT_PREFIX_PATH"].split(":")[0] == str(ros_workspace)
+    assert env["PYTHONPATH"].split(":")[0] == str(ros_workspace / "lib" / PY / "site-packages")
+    assert env["PATH"].endswith(":/usr/bin")
+    keep = ros_env(base={"ROS_DOMAIN_ID": "9", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"}, localhost=False)
+    assert keep["ROS_DOMAIN_ID"] == "9" and keep["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"
+    with pytest.raises(ValueError):
+        ros_env(domain_id=233)
+
+
+def load_setup_script():
+    spec = importlib.util.spec_from_file_location("setup_workspace", ROOT / "scripts" / "setup_workspace.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_setup_stops_with_one_line_when_cmake_is_missing(tmp_path):
+    tools = tmp_path / "bin"
+    tools.mkdir()
+    for tool in ("cc", "c++", "make", "sh"):  # everything setup checks for, except cmake
+        found = subprocess.run(["sh", "-c", f"command -v {tool}"], stdout=subprocess.PIPE, text=True).stdout.strip()
+        (tools / tool).symlink_to(found)
+    out = subprocess.run([sys.executable, str(ROOT / "scripts" / "setup_workspace.py")],
+                         env=dict(os.environ, PATH=str(tools)), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True, timeout=60)
+    assert out.returncode == 2
+    assert out.stderr.strip().splitlines() == [out.stderr.strip()]
+    assert out.stderr.startswith("setup: error: cmake not found")
+
+
+def test_setup_stops_with_one_line_when_the_registry_is_unreachable(tmp_path, monkeypatch):
+    setup = load_setup_script()
+    for var, value in (("PIP_CONFIG_FILE", os.devnull), ("PIP_INDEX_URL", "http://127.0.0.1:9/simple"),
+                       ("PIP_EXTRA_INDEX_URL", ""), ("PIP_FIND_LINKS", ""), ("PIP_NO_INDEX", "")):
+        monkeypatch.setenv(var, value)
+    with pytest.raises(setup.SetupError, match="cannot download ros-kilted-std-msgs==5.5.1 from the package registry"):
+        setup.fill_wheelhouse(tmp_path, [("ros-kilted-std-msgs", "5.5.1")], Path(sys.prefix) / "bin" / "pip")
+    assert list(tmp_path.iterdir()) == []

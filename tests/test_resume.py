@@ -1,0 +1,93 @@
+"""Checkpoints and resume: a run killed with SIGKILL at a random point and resumed with
+`gacc evolve --resume` ends bit-identical to an uninterrupted run (docs/evolution.md)."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gacc_ros import params as P
+from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint, run_evolution
+
+GENS = 40
+OVERRIDES = dict(epochs=1, iterations=20, genotypes_per_population=24)
+# the child slows the synthetic evaluator down so that the kill lands mid-run
+CHILD = """
+import sys, time
+from gacc_ros import params as P
+from gacc_ros.evolution import synthetic
+from gacc_ros.evolution.run import run_evolution
+slow = synthetic.SyntheticEvaluator.evaluate
+def evaluate(self, teams, seeds):
+    time.sleep(0.02)
+    return slow(self, teams, seeds)
+synthetic.SyntheticEvaluator.evaluate = evaluate
+run_evolution(sys.argv[1], "synthetic", 4, P.load(**{ovr}), 9, sys.argv[2], {gens}, progress=False)
+""".format(ovr=OVERRIDES, gens=GENS)
+
+
+def log_lines(out):
+    lines = [json.loads(x) for x in (Path(out) / LOG).read_text().splitlines()]
+    for line in lines:
+        line.pop("seconds", None)  # wall time (absent in lines restored from the checkpoint) is the one thing allowed to differ
+    return lines
+
+
+def assert_same_checkpoint(a, b):
+    ca, cb = load_checkpoint(a), load_checkpoint(b)
+    assert ca.keys() == cb.keys()
+    for k in ca:
+        assert np.array_equal(ca[k], cb[k]), k
+
+
+@pytest.mark.parametrize("method", ["cone", "ccga"])
+def test_kill9_then_resume_is_bit_identical(tmp_path, method):
+    ref = tmp_path / "ref"
+    run_evolution(method, "synthetic", 4, P.load(**OVERRIDES), 9, ref, GENS, progress=False)
+    out = tmp_path / "killed"
+    child = subprocess.Popen([sys.executable, "-c", CHILD, method, str(out)])
+    deadline = time.monotonic() + 60
+    while not (out / CHECKPOINT).exists():
+        assert child.poll() is None and time.monotonic() < deadline, "child ended before its first checkpoint"
+        time.sleep(0.01)
+    delay = float(np.random.default_rng().uniform(0.0, 0.5))  # a random point in the run
+    time.sleep(delay)
+    os.kill(child.pid, signal.SIGKILL)
+    child.wait()
+    done = int(load_checkpoint(out)["a_generation"])
+    assert 0 < done < GENS, f"kill after {delay:.3f} s did not land mid-run ({done} generations)"
+    rc = subprocess.run([sys.executable, "-c", "import sys; from gacc_ros.cli import main; sys.exit(main(sys.argv[1:]))",
+                         "evolve", "--resume", str(out), "--quiet"], capture_output=True, text=True)
+    assert rc.returncode == 0, rc.stderr
+    assert_same_checkpoint(ref / CHECKPOINT, out / CHECKPOINT)
+    assert log_lines(out) == log_lines(ref)
+    assert (out / "best_team.json").read_text() == (ref / "best_team.json").read_text()
+
+
+def test_checkpoint_is_plain_data_and_log_is_repaired(tmp_path):
+    params = P.load(**OVERRIDES)
+    ref = tmp_path / "ref"
+    run_evolution("cone-2", "synthetic", 3, params, 1, ref, 5, progress=False)
+    part = tmp_path / "part"
+    run_evolution("cone-2", "synthetic", 3, params, 1, part, 3, progress=False)
+    with np.load(part / CHECKPOINT, allow_pickle=False) as data:  # would raise on object arrays
+        assert int(data["a_generation"]) == 3 and all(data[k].dtype != object for k in data.files)
+    # a kill between the checkpoint and the log line: the log lost its last line
+    lines = (part / LOG).read_text().splitlines()
+    (part / LOG).write_text("\n".join(lines[:2]) + "\n")
+    run_evolution(None, None, None, None, None, part, 5, resume=True, progress=False)
+    assert_same_checkpoint(ref / CHECKPOINT, part / CHECKPOINT)
+    got, want = log_lines(part), log_lines(ref)
+    assert got == want
+
+
+def test_resume_without_checkpoint_is_a_clear_error(tmp_path):
+    from gacc_ros.cli import main
+
+    assert main(["evolve", "--resume", str(tmp_path)]) == 2
