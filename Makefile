@@ -4,6 +4,7 @@ PYTHON ?= python3.11
 # A DDS domain of its own for each `make test`/`make demo` (1..100, from this make's PID), so
 # runs side by side on one machine do not hear each other. Override: make test GACC_DOMAIN_ID=7
 GACC_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
+TESTS ?= tests
 PYTEST_ARGS ?=
 # Every ROS process the targets start stays on this machine and in its own domain.
 ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(GACC_DOMAIN_ID)
@@ -23,7 +24,7 @@ setup:
 
 test: setup
 	@$(ROS_LOCAL) && echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
-		&& python -m pytest tests $(PYTEST_ARGS)
+		&& python -m pytest $(TESTS) $(PYTEST_ARGS)
 
 demo: setup
 	@$(ROS_LOCAL) && gacc demo

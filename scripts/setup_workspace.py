@@ -271,14 +271,23 @@ def build_msgs(key: str) -> Path:
     for var in ("PYTHONPATH", "CMAKE_PREFIX_PATH", "COLCON_PREFIX_PATH"):
         env.pop(var, None)
     log("gacc_msgs: building with cmake (first time on a machine: about a minute)")
-    run(["cmake", "-S", str(MSG_SRC), "-B", str(build),
-         f"-DCMAKE_PREFIX_PATH={VENV}", f"-DCMAKE_INSTALL_PREFIX={stage}",
-         f"-DPython3_EXECUTABLE={VENV / 'bin' / 'python'}",
-         "-DBUILD_TESTING=OFF", "-DGACC_MSGS_UNITY_BUILD=ON"],
-        "configuring gacc_msgs (cmake)", logfile=BUILD / "logs" / "gacc_msgs-cmake.log", env=env)
     jobs = str(os.cpu_count() or 2)
-    run(["cmake", "--build", str(build), "--parallel", jobs],
-        "building gacc_msgs", logfile=BUILD / "logs" / "gacc_msgs-build.log", env=env)
+
+    def configure_and_build(unity: str) -> None:
+        run(["cmake", "-S", str(MSG_SRC), "-B", str(build),
+             f"-DCMAKE_PREFIX_PATH={VENV}", f"-DCMAKE_INSTALL_PREFIX={stage}",
+             f"-DPython3_EXECUTABLE={VENV / 'bin' / 'python'}",
+             "-DBUILD_TESTING=OFF", f"-DGACC_MSGS_UNITY_BUILD={unity}"],
+            "configuring gacc_msgs (cmake)", logfile=BUILD / "logs" / "gacc_msgs-cmake.log", env=env)
+        run(["cmake", "--build", str(build), "--parallel", jobs],
+            "building gacc_msgs", logfile=BUILD / "logs" / "gacc_msgs-build.log", env=env)
+
+    try:
+        configure_and_build("ON")
+    except SetupError:
+        # The unity build only saves time; if some generated code does not combine, build plainly.
+        log("gacc_msgs: the unity build failed; building file by file instead")
+        configure_and_build("OFF")
     run(["cmake", "--install", str(build)],
         "installing gacc_msgs", logfile=BUILD / "logs" / "gacc_msgs-install.log", env=env)
     log(f"gacc_msgs: built ({time.monotonic() - t0:.0f} s)")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import re
 import select
 import subprocess
 import sys
@@ -188,6 +189,23 @@ def stop_peer(peer: subprocess.Popen) -> str:
         peer.kill()
         _, err = peer.communicate()
     return err
+
+
+def test_every_field_is_documented():
+    """docs/messages.md has a section per interface with a row per field (source files, no ROS)."""
+    root = Path(__file__).resolve().parent.parent
+    docs = (root / "docs" / "messages.md").read_text()
+    sections = {m.group(1): m.group(2) for m in re.finditer(r"^### (\w+)\n(.*?)(?=^##|\Z)", docs, re.M | re.S)}
+    sources = sorted((root / "msg_defs" / "gacc_msgs").glob("*/*.*"))
+    assert {p.stem for p in sources} >= REQUIRED_MSGS | REQUIRED_SRVS
+    for path in sources:
+        assert path.stem in sections, f"docs/messages.md has no section for {path.stem}"
+        for line in path.read_text().splitlines():
+            line = line.split("#", 1)[0].strip()
+            if not line or line == "---" or "=" in line:  # comments, separator, constants
+                continue
+            field = line.split()[1]
+            assert f"| {field} |" in sections[path.stem], f"{path.stem}.{field} is not in docs/messages.md"
 
 
 def test_installed_interfaces_include_the_required_ones(ros_workspace):

@@ -15,21 +15,16 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint, run_evolution
 
-GENS = 40
-OVERRIDES = dict(epochs=1, iterations=20, genotypes_per_population=24)
-# the child slows the synthetic evaluator down so that the kill lands mid-run
-CHILD = """
-import sys, time
-from gacc_ros import params as P
-from gacc_ros.evolution import synthetic
-from gacc_ros.evolution.run import run_evolution
-slow = synthetic.SyntheticEvaluator.evaluate
-def evaluate(self, teams, seeds):
-    time.sleep(0.02)
-    return slow(self, teams, seeds)
-synthetic.SyntheticEvaluator.evaluate = evaluate
-run_evolution(sys.argv[1], "synthetic", 4, P.load(**{ovr}), 9, sys.argv[2], {gens}, progress=False)
-""".format(ovr=OVERRIDES, gens=GENS)
+GENS = 30
+OVERRIDES = dict(epochs=1, iterations=1500, genotypes_per_population=24, generations=GENS)
+TEAM = 6
+# the user's own command, on a real environment, with the bag recording summaries only
+CLI = ["evolve", "--env", "1", "--team", str(TEAM), "--generations", str(GENS), "--epochs", "1",
+       "--iterations", "1500", "--population", "24", "--seed", "9", "--quiet", "--record-every", "0"]
+
+
+def gacc(*args):
+    return [sys.executable, "-c", "import sys; from gacc_ros.cli import main; sys.exit(main(sys.argv[1:]))", *args]
 
 
 def log_lines(out):
@@ -49,9 +44,9 @@ def assert_same_checkpoint(a, b):
 @pytest.mark.parametrize("method", ["cone", "ccga"])
 def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     ref = tmp_path / "ref"
-    run_evolution(method, "synthetic", 4, P.load(**OVERRIDES), 9, ref, GENS, progress=False)
+    run_evolution(method, "1", TEAM, P.load(**OVERRIDES), 9, ref, GENS, progress=False)
     out = tmp_path / "killed"
-    child = subprocess.Popen([sys.executable, "-c", CHILD, method, str(out)])
+    child = subprocess.Popen(gacc(*CLI, "--method", method, "--out", str(out)))
     deadline = time.monotonic() + 60
     while not (out / CHECKPOINT).exists():
         assert child.poll() is None and time.monotonic() < deadline, "child ended before its first checkpoint"
@@ -62,8 +57,8 @@ def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     child.wait()
     done = int(load_checkpoint(out)["a_generation"])
     assert 0 < done < GENS, f"kill after {delay:.3f} s did not land mid-run ({done} generations)"
-    rc = subprocess.run([sys.executable, "-c", "import sys; from gacc_ros.cli import main; sys.exit(main(sys.argv[1:]))",
-                         "evolve", "--resume", str(out), "--quiet"], capture_output=True, text=True)
+    rc = subprocess.run(gacc("evolve", "--resume", str(out), "--quiet", "--record-every", "0"),
+                        capture_output=True, text=True)
     assert rc.returncode == 0, rc.stderr
     assert_same_checkpoint(ref / CHECKPOINT, out / CHECKPOINT)
     assert log_lines(out) == log_lines(ref)

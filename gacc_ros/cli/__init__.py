@@ -40,6 +40,9 @@ def main(argv: list[str] | None = None) -> int:
     except GaccError as exc:
         print(f"gacc {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print(f"gacc {args.command}: interrupted", file=sys.stderr)
         return 130

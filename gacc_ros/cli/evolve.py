@@ -54,6 +54,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--shaped", default=None, metavar="FILE", help="shaped controller (or team: robot 0) to start from")
     p.add_argument("--resume", type=Path, default=None, metavar="DIR", help="continue the run in DIR")
     p.add_argument("--quiet", action="store_true", help="no progress line")
+    p.add_argument("--no-bag", action="store_true", help="do not record an MCAP bag into DIR/bag")
+    p.add_argument("--record-every", type=int, default=1, metavar="K",
+                   help="record the fittest team's lifetime at full resolution every K generations (0: never)")
+    p.add_argument("--record-epochs", type=int, default=1, metavar="E", help="epochs of each recorded lifetime")
     add_param_flags(p)
     p.set_defaults(func=run)
 
@@ -64,8 +68,12 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise ConfigError(f"--workers must be at least 1, got {args.workers}")
     if args.resume is not None:
-        res = run_evolution(None, None, None, None, None, args.resume, args.generations, workers=args.workers,
-                            resume=True, progress=not args.quiet)
+        recorder = _recorder(args, args.resume, *_settings(args.resume))
+        try:
+            res = run_evolution(None, None, None, None, None, args.resume, args.generations, workers=args.workers,
+                                resume=True, progress=not args.quiet, on_generation=_hook(recorder))
+        finally:
+            _close(recorder)
         out = args.resume
     else:
         missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
@@ -81,11 +89,50 @@ def run(args: argparse.Namespace) -> int:
             from gacc_ros.io import weights as wio
 
             init, _ = wio.load(args.shaped, robot=0)
-        res = run_evolution(args.method, str(args.env), args.team, params, args.seed, args.out,
-                            int(params["generations"]), workers=args.workers, progress=not args.quiet,
-                            init_controller=init)
+        recorder = _recorder(args, args.out, args.method, str(args.env), args.team, params, args.seed)
+        try:
+            res = run_evolution(args.method, str(args.env), args.team, params, args.seed, args.out,
+                                int(params["generations"]), workers=args.workers, progress=not args.quiet,
+                                init_controller=init, on_generation=_hook(recorder))
+        finally:
+            _close(recorder)
         out = args.out
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
     print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
+    if recorder is not None:
+        print(f"bag: {recorder.bag.dir}")
     return 0
+
+
+def _settings(run_dir: Path):
+    import json
+
+    from gacc_ros.evolution.run import CHECKPOINT, load_checkpoint
+
+    run = json.loads(str(load_checkpoint(Path(run_dir) / CHECKPOINT)["run"]))
+    return run["method"], run["env"], run["team_size"], run["params"], run["seed"]
+
+
+def _recorder(args, out: Path, method, env, team, params, seed):
+    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions), unless --no-bag."""
+    if args.no_bag:
+        return None
+    from gacc_ros.io.recording import EvolutionRecorder
+
+    if args.record_every < 0 or args.record_epochs < 1:
+        raise ConfigError("--record-every must be >= 0 and --record-epochs >= 1")
+    bag, k = Path(out) / "bag", 1
+    while bag.exists():
+        k += 1
+        bag = Path(out) / f"bag_{k}"
+    return EvolutionRecorder(bag, method, env, team, params, seed, args.record_every, args.record_epochs)
+
+
+def _hook(recorder):
+    return None if recorder is None else recorder.on_generation
+
+
+def _close(recorder):
+    if recorder is not None:
+        recorder.close()

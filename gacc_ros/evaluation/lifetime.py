@@ -46,6 +46,7 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
         start = state.copy() if on_epoch else None
         stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
         if on_epoch:
+            rec.final = state
             on_epoch(e, start, rec)
     fit = fitness.lifetime_fitness(env.fitness, stats, n, I, cfg)
     return EvalResult(

@@ -32,10 +32,13 @@ def opposite(side: int) -> int:
 def parse(text: str, name: str = "schema") -> list[tuple[int, tuple[int, ...]]]:
     """'A(E) B(N,S,E) A(End)' -> [(0, (0,)), (1, (1, 3, 0)), (0, ())]."""
     entries = []
-    for token in re.findall(r"[AB]\([^)]*\)|\S+", text.replace(";", " ")):
-        match = _ENTRY.match(token)
+    leftover = re.sub(r"[AB]\s*\([^)]*\)", " ", text).replace(",", " ").replace(";", " ").split()
+    if leftover:
+        raise ConfigError(f"{name}: cannot read schema entry {leftover[0]!r} (expected e.g. A(E) or B(N,S) or A(End))")
+    for token in re.findall(r"[AB]\s*\([^)]*\)", text):
+        match = _ENTRY.match(token.replace(" ", ""))
         if not match:
-            raise ConfigError(f"{name}: cannot read schema entry {token!r} (expected e.g. A(E) or B(N,S) or A(End))")
+            raise ConfigError(f"{name}: cannot read schema entry {token!r}")
         sides = tuple(s.strip() for s in match.group(2).split(",") if s.strip())
         if sides == ("End",):
             entries.append((TYPES.index(match.group(1)), ()))

@@ -19,7 +19,8 @@ import math
 import numba
 
 from gacc_ros.task.assembly import try_place
-from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_DMAX, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+from gacc_ros.world.grid import cell_of
+from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, HEADING, LAST_ACTION, PLACED,
                                    SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_GRIPS_B,
                                    ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, IR, LIGHT, X, Y)
@@ -29,8 +30,30 @@ B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE
 
 
 @numba.njit(cache=True)
-def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t):
-    """Apply each robot's action; moves are written to rf as proposed positions."""
+def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext):
+    """Index of the closest free block of a type (-1: any type) within reach, or -1."""
+    grid = int(cfg[C_GRID])
+    cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+    best = -1
+    best_d = reach
+    for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+        for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+            k = bhead[gx * grid + gy]
+            while k >= 0:
+                if bi[k, BSTATE] == FREE and (block_type < 0 or btype[k] == block_type):
+                    d = math.hypot(bf[k, 0] - x, bf[k, 1] - y)
+                    if d < best_d or (d == best_d and (best < 0 or k < best)):
+                        best, best_d = k, d
+                k = bnext[k]
+    return best
+
+
+@numba.njit(cache=True)
+def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext):
+    """Apply each robot's action; moves are written to rf as proposed positions.
+
+    bhead/bnext: the grid of free blocks (grid.build), so a grip looks at 3x3 cells only.
+    """
     n = rf.shape[0]
     dmax = cfg[C_DMAX]
     for i in range(n):
@@ -70,13 +93,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 ri[i, CARRY] = -1
                 stats[ST_DROPS] += 1
             else:
-                best = -1
-                best_d = cfg[C_REACH]
-                for k in range(bf.shape[0]):
-                    if bi[k, BSTATE] == FREE and btype[k] == width:
-                        d = math.hypot(bf[k, 0] - rf[i, X], bf[k, 1] - rf[i, Y])
-                        if d <= best_d:
-                            best, best_d = k, d
+                best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext)
                 if best >= 0:
                     bi[best, BSTATE] = CARRIED
                     ri[i, CARRY] = best

@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from gacc_ros.world import contacts
-from gacc_ros.world.layout import BSTATE, C_GRID, CARRY, HEADING, NSTAT, ST_MIN_DIST, X, Y
+from gacc_ros.world.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
 from gacc_ros.world.step import after_contacts, before_contacts
 
@@ -22,15 +22,20 @@ class Recording:
     """Per-iteration trajectory of B worlds over I iterations of one epoch.
 
     pose (B, I+1, n, 3) x, y, heading; actions (B, I, n); outputs (B, I, n, 4);
-    carrying (B, I+1, n); blocks (B, I+1, Q, 3) x, y, state; placed (B, I+1).
+    inputs (B, I, n, 16) the sensor readings each action was chosen from; setting (B, I+1, n)
+    light setting; carrying (B, I+1, n); blocks (B, I+1, Q, 4) x, y, state, structure;
+    placed (B, I+1).
     """
 
     pose: np.ndarray
     actions: np.ndarray
     outputs: np.ndarray
+    inputs: np.ndarray
+    setting: np.ndarray
     carrying: np.ndarray
     blocks: np.ndarray
     placed: np.ndarray
+    final: "WorldState | None" = None  # the world after the epoch (set by the lifetime runner)
 
     @staticmethod
     def empty(B, I, n, Q, on: bool) -> "Recording":
@@ -40,48 +45,51 @@ class Recording:
         else:
             I1 = I + 1
         return Recording(np.zeros((B, I1, n, 3)), np.zeros((B, I, n), dtype=np.int64), np.zeros((B, I, n, 4)),
-                         np.zeros((B, I1, n), dtype=np.int64), np.zeros((B, I1, Q, 3)), np.zeros((B, I1), dtype=np.int64))
+                         np.zeros((B, I, n, 16)), np.zeros((B, I1, n), dtype=np.int64),
+                         np.zeros((B, I1, n), dtype=np.int64), np.zeros((B, I1, Q, 4)), np.zeros((B, I1), dtype=np.int64))
 
 
 @numba.njit(cache=True)
-def _snapshot(rec_pose, rec_carry, rec_blocks, rec_placed, b, t, rf, ri, bf, bi, placed):
+def _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t, rf, ri, bf, bi, placed):
     for i in range(rf.shape[0]):
         rec_pose[b, t, i, 0] = rf[i, X]
         rec_pose[b, t, i, 1] = rf[i, Y]
         rec_pose[b, t, i, 2] = rf[i, HEADING]
+        rec_setting[b, t, i] = ri[i, SETTING]
         rec_carry[b, t, i] = ri[i, CARRY]
     for k in range(bf.shape[0]):
         rec_blocks[b, t, k, 0] = bf[k, 0]
         rec_blocks[b, t, k, 1] = bf[k, 1]
         rec_blocks[b, t, k, 2] = bi[k, BSTATE]
+        rec_blocks[b, t, k, 3] = bi[k, BSTRUCT]
     rec_placed[b, t] = placed
 
 
 @numba.njit(cache=True)
 def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, allowed, weights,
-               iterations, passes, behaviour, switches, stats, rec_pose, rec_actions, rec_outputs, rec_carry,
-               rec_blocks, rec_placed):
+               iterations, passes, behaviour, switches, stats, rec_pose, rec_actions, rec_outputs, rec_inputs,
+               rec_setting, rec_carry, rec_blocks, rec_placed):
     B, n = rf.shape[0], rf.shape[1]
     record = rec_pose.shape[0] > 0
     si = np.zeros((4, max(int(cfg[C_GRID]) ** 2, n, bf.shape[1], 1)), dtype=np.int64)
     sf = np.zeros((n, 16))
     outputs = np.zeros((n, 4))
     actions = np.zeros(n, dtype=np.int64)
-    include = np.ones(n, dtype=np.bool_)
     for b in range(B):
         if record:
-            _snapshot(rec_pose, rec_carry, rec_blocks, rec_placed, b, 0, rf[b], ri[b], bf[b], bi[b], 0)
+            _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, rf[b], ri[b], bf[b], bi[b], 0)
         for t in range(iterations):
             before_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, weights[b], keys[b], t, si, sf,
                             behaviour[b], switches[b], stats[b], outputs, actions)
-            contacts.resolve(rf[b], cfg, passes, include, si[0], si[1, :n])
+            contacts.resolve(rf[b], cfg, passes, si[0, : int(cfg[C_GRID]) ** 2], si[1, :n])
             after_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, cells[b], sizes[b], n_structures[b],
                            remaining[b], allowed, stats[b])
             if record:
                 rec_actions[b, t] = actions
                 rec_outputs[b, t] = outputs
-                _snapshot(rec_pose, rec_carry, rec_blocks, rec_placed, b, t + 1, rf[b], ri[b], bf[b], bi[b],
-                          int(stats[b, 0]))
+                rec_inputs[b, t] = sf
+                _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, rf[b], ri[b], bf[b],
+                          bi[b], int(stats[b, 0]))
 
 
 def run_epoch(state: WorldState, cfg, allowed, weights, iterations: int, passes: int,
@@ -97,6 +105,6 @@ def run_epoch(state: WorldState, cfg, allowed, weights, iterations: int, passes:
     rec = Recording.empty(B, iterations, n, Q, record)
     _run_epoch(state.rf, state.ri, state.bf, state.bi, state.btype, state.cells, state.sizes, state.n_structures,
                state.remaining, state.keys, cfg, allowed, np.ascontiguousarray(weights, dtype=np.float64),
-               iterations, passes, behaviour, switches, stats, rec.pose, rec.actions, rec.outputs, rec.carrying,
-               rec.blocks, rec.placed)
+               iterations, passes, behaviour, switches, stats, rec.pose, rec.actions, rec.outputs, rec.inputs,
+               rec.setting, rec.carrying, rec.blocks, rec.placed)
     return stats, rec

@@ -11,24 +11,32 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
-from gacc_ros.world.grid import build, cell_of
 from gacc_ros.world.layout import C_CELL, C_GRID, C_L, C_R, X, Y
 
 
 @numba.njit(cache=True)
-def resolve(rf, cfg, passes, include, head, nxt):
+def resolve(rf, cfg, passes, head, nxt):
+    """head/nxt: the robots' grid from before the moves. Moves and pushes are far shorter than
+    a cell, so every overlapping pair is still within each other's 3x3 cells."""
     n = rf.shape[0]
     R = cfg[C_R]
     L = cfg[C_L]
     cell = cfg[C_CELL]
     grid = int(cfg[C_GRID])
     two_r = 2.0 * R
+    cells = np.empty((n, 2), dtype=np.int64)
+    for c in range(grid * grid):  # each robot's cell, from the lists themselves
+        j = head[c]
+        while j >= 0:
+            cells[j, 0] = c // grid
+            cells[j, 1] = c % grid
+            j = nxt[j]
     for _ in range(passes):
-        build(rf[:, X], rf[:, Y], include, cell, grid, head, nxt)
         moved = False
         for i in range(n):
-            cx, cy = cell_of(rf[i, X], rf[i, Y], cell, grid)
+            cx, cy = cells[i]
             for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
                 for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
                     j = head[gx * grid + gy]

@@ -15,7 +15,7 @@ import pymunk
 from gacc_ros.world import layout as F
 from gacc_ros.world.batch import Recording
 from gacc_ros.world.state import WorldState
-from gacc_ros.world.step import after_contacts, before_contacts
+from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
 
 BLOCK_MASS = 0.01  # kg; a Khepera is about 0.08 kg, a 1 cm block much lighter
 ROBOT_MASS = 0.08
@@ -93,6 +93,45 @@ class PymunkWorld:
         old = rf[:, [F.X, F.Y]].copy()
         before_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.weights, s.keys[b], t, self.si,
                         self.sf, behaviour, switches, stats, self.outputs, self.actions)
+        self._contacts_and_settle(old, stats)
+
+    # -- the iteration in halves, for controllers that run elsewhere (gacc_ros.nodes.world_node) --
+    def sense(self, t: int) -> np.ndarray:
+        """The sensing part of step(t): the network inputs (n, 16), 8 IR then 8 light (a view)."""
+        s, b = self.s, self.b
+        sense_only(s.rf[b], s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.si, self.sf)
+        return self.sf[: s.rf.shape[1], :16]
+
+    def apply(self, t: int, outputs: np.ndarray, actions: np.ndarray, behaviour, switches, stats,
+              skip: np.ndarray | None = None) -> None:
+        """The rest of step(t) after sense(t), with the controllers' outputs (n, 4) and actions (n,).
+
+        sense(t) + apply(t, ...) with the outputs decide() would give is exactly step(t).
+        skip (n,) bool: robots without a command this step; they do nothing (their pose,
+        heading, last action, switch and behaviour counts are left as they were), though
+        contacts may still push them.
+        """
+        s, b = self.s, self.b
+        rf, ri = s.rf[b], s.ri[b]
+        self.outputs[:] = outputs
+        self.actions[:] = actions
+        old = rf[:, [F.X, F.Y]].copy()
+        saved = None
+        if skip is not None and skip.any():
+            idx = np.flatnonzero(skip)
+            saved = (idx, rf[idx].copy(), ri[idx].copy(), behaviour[idx].copy(), switches[idx].copy())
+            self.outputs[idx] = (0.5, 0.5, 0.0, 0.0)  # a zero move: touches no block, no setting
+            self.actions[idx] = 0
+        act_only(rf, ri, s.bf[b], s.bi[b], s.btype, self.cfg, self.si, self.outputs, self.actions, behaviour, switches,
+                 stats, t)
+        if saved is not None:
+            idx, rf_i, ri_i, beh_i, sw_i = saved
+            rf[idx], ri[idx], behaviour[idx], switches[idx] = rf_i, ri_i, beh_i, sw_i
+        self._contacts_and_settle(old, stats)
+
+    def _contacts_and_settle(self, old: np.ndarray, stats) -> None:
+        s, b = self.s, self.b
+        rf = s.rf[b]
         self._sync_blocks()
         for i, body in enumerate(self.robots):
             body.velocity = ((rf[i, F.X] - old[i, 0]) / self.dt, (rf[i, F.Y] - old[i, 1]) / self.dt)
@@ -126,13 +165,16 @@ def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int,
             if record:
                 rec.actions[b, t] = world.actions
                 rec.outputs[b, t] = world.outputs
+                rec.inputs[b, t] = world.sf
                 _snapshot(rec, b, t + 1, state, int(stats[b, F.ST_PLACED]))
     return stats, rec
 
 
 def _snapshot(rec: Recording, b: int, t: int, s: WorldState, placed: int):
     rec.pose[b, t] = s.rf[b][:, [F.X, F.Y, F.HEADING]]
+    rec.setting[b, t] = s.ri[b, :, F.SETTING]
     rec.carrying[b, t] = s.ri[b, :, F.CARRY]
     rec.blocks[b, t, :, :2] = s.bf[b]
     rec.blocks[b, t, :, 2] = s.bi[b, :, F.BSTATE]
+    rec.blocks[b, t, :, 3] = s.bi[b, :, F.BSTRUCT]
     rec.placed[b, t] = placed

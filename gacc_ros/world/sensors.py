@@ -37,7 +37,21 @@ def reading(d, rng, delta):
 
 
 @numba.njit(cache=True, inline="always")
+def _octant(dx, dy):
+    """floor(atan2(dy, dx) mod 2 pi / 45 deg) by comparisons alone."""
+    if dy > 0.0 or (dy == 0.0 and dx >= 0.0):
+        if dx > 0.0:
+            return 0 if dy < dx else 1
+        return 2 if dy > -dx else 3
+    if dx < 0.0:
+        return 4 if -dy < -dx else 5
+    return 6 if -dy > dx else 7
+
+
+@numba.njit(cache=True, inline="always")
 def quadrant(dx, dy, heading):
+    if heading == 0.0:
+        return _octant(dx, dy)
     a = math.atan2(dy, dx) - heading
     a = a - TWO_PI * math.floor(a / TWO_PI)
     q = int(a / QUADRANT)
@@ -59,6 +73,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     grid = int(cfg[C_GRID])
     ir = np.zeros(8)
     light = np.zeros(8)
+    reach_r2 = (rng + R) * (rng + R)
+    rng2 = rng * rng
     for i in range(n):
         x = rf[i, X]
         y = rf[i, Y]
@@ -83,6 +99,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                 if v > ir[q]:
                     ir[q] = v
         setting = ri[i, SETTING]
+        intensity = cfg[C_INT_A] if setting == 1 else cfg[C_INT_B]
         cx, cy = cell_of(x, y, cell, grid)
         for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
             for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
@@ -91,7 +108,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                     if j != i:
                         dx = rf[j, X] - x
                         dy = rf[j, Y] - y
-                        d = math.sqrt(dx * dx + dy * dy) - R
+                        d2 = dx * dx + dy * dy
+                        d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
                         if d <= rng:
                             seen = True
                             q = quadrant(dx, dy, h)
@@ -105,10 +123,11 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         if bi[k, BSTATE] == FREE and btype[k] == setting - 1:
                             dx = bf[k, 0] - x
                             dy = bf[k, 1] - y
-                            d = math.sqrt(dx * dx + dy * dy)
-                            if d <= rng:
+                            d2 = dx * dx + dy * dy
+                            if d2 <= rng2:
+                                d = math.sqrt(d2)
                                 q = quadrant(dx, dy, h)
-                                v = reading(d, rng, delta) * (cfg[C_INT_A] if btype[k] == 0 else cfg[C_INT_B])
+                                v = reading(d, rng, delta) * intensity
                                 if v > light[q]:
                                     light[q] = v
                         k = bnext[k]

@@ -36,7 +36,41 @@ def before_contacts(rf, ri, bf, bi, btype, cfg, weights, key, t, scratch_i, scra
     inputs = scratch_f[:n, :16]
     sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs)
     decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions)
-    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t)
+    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext)
 
 
 after_contacts = actuators.settle
+
+
+# -- the same iteration in halves, for a world whose controllers run elsewhere (ROS nodes) ------
+# sense_only + (controllers) + act_only is before_contacts with decide() done by someone else;
+# before_contacts itself is left as it is, so the embedded worlds are untouched.
+
+@numba.njit(cache=True)
+def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
+    """The sensing part of before_contacts: fills scratch_f[:n, :16] with the network inputs."""
+    n = rf.shape[0]
+    Q = bf.shape[0]
+    g = int(cfg[C_GRID])
+    cell = cfg[C_CELL]
+    rhead = scratch_i[0, : g * g]
+    rnext = scratch_i[1, :n]
+    bhead = scratch_i[2, : g * g]
+    bnext = scratch_i[3, :Q]
+    include_r = np.ones(n, dtype=np.bool_)
+    grid.build(rf[:, X], rf[:, Y], include_r, cell, g, rhead, rnext)
+    include_b = np.empty(Q, dtype=np.bool_)
+    for k in range(Q):
+        include_b[k] = bi[k, BSTATE] == FREE
+    grid.build(bf[:, 0], bf[:, 1], include_b, cell, g, bhead, bnext)
+    inputs = scratch_f[:n, :16]
+    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs)
+
+
+@numba.njit(cache=True)
+def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t):
+    """The acting part of before_contacts, after sense_only (whose grids scratch_i still holds)."""
+    g = int(cfg[C_GRID])
+    bhead = scratch_i[2, : g * g]
+    bnext = scratch_i[3, : bf.shape[0]]
+    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext)

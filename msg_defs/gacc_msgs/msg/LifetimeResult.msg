@@ -11,3 +11,4 @@ uint32[] behaviour         # behaviour counts, shape [n, 8] (gacc_ros.world.acti
 uint32[] switches          # action switches A per robot (equation 1), length n
 uint32[] possible_switches # possible action switches N per robot, length n
 float64[] specialization   # degree of specialization S = A / N per robot, length n, in [0, 1]
+uint32[] faults            # steps without a valid motor command per robot (graph evaluation), length n

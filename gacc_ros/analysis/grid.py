@@ -1,0 +1,457 @@
+"""The experiment grid on Ray (sections 4, 5, 6): methods x environments x team sizes x runs.
+
+Each run is one Ray task: evolve (gacc_ros.evolution.run.run_evolution), then the test phase
+of its fittest team (4.5), then, for the methods in `lesion_methods`, the lesion study (6.2)
+on the same test seeds. A local Ray instance is started by default
+(ray.init(num_cpus=..., include_dashboard=False)); `address` joins an existing cluster (every
+node needs this package installed, and OUT on a shared filesystem for resuming killed runs;
+finished runs' rows come back to the driver in any case).
+
+Config (YAML; config/experiment_tiny.yaml, config/experiment_local.yaml)::
+
+    name: tiny
+    methods: [cone, mesp, ccga]          # any of gacc_ros.evolution.registry
+    envs: ["1", "4"]                     # Table 3 environments
+    teams: [4]                           # team sizes
+    runs: 2                              # runs per (method, env, team)
+    seed: 0                              # grid seed
+    test_lifetimes: 100                  # 4.5
+    lesion_methods: [cone]               # 6.2
+    cpus_per_run: 1                      # Ray num_cpus per task = evaluation processes
+    shaping: {generations: 10, population: 100, seed: 1}   # 4.2 once per grid; or null
+    params: {generations: 20, epochs: 3, iterations: 500}  # Table 1 overrides (gacc_ros.params)
+
+Layout of OUT::
+
+    grid.json                         the resolved config (a different grid in the same OUT is refused)
+    shaping/shaped_controller.json    when shaping is on
+    runs/<method>/env<E>/team<N>/run<R>/  checkpoint.npz, generations.jsonl, best_team.json,
+                                      rows.csv, robots.csv, done.json (the marker, written last)
+    results.csv                       ONE tidy table: a row per run, test lifetime and lesion state
+
+Determinism: a run's seed is a pure function of (grid seed, method, env, team, run)
+(`run_seed`), evolution depends only on its seed, and test lifetimes on the run seed
+(test_phase.test_seeds), so a task gives the same rows on any worker, in any order.
+Resuming: a run with done.json is skipped (its files are not touched); one with a checkpoint
+continues from it (run_evolution(resume=True)); the rest start fresh.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import hashlib
+import io
+import json
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gacc_ros import params as P
+from gacc_ros.errors import ConfigError
+
+MARKER = "done.json"
+ROWS = "rows.csv"
+ROBOTS = "robots.csv"
+RESULTS = "results.csv"
+GRID_FILE = "grid.json"
+SHAPING_DIR = "shaping"
+
+KEYS = {"name", "methods", "envs", "teams", "runs", "seed", "test_lifetimes", "lesion_methods", "cpus_per_run",
+        "shaping", "params", "out"}
+
+RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "population", "epochs", "iterations",
+               "best_fitness", "evolve_seconds", "seconds_per_generation", "test_seconds", "max_placeable",
+               "max_placeable_exact"]
+
+
+def columns() -> list[str]:
+    from gacc_ros.analysis.test_phase import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
+
+    return (RUN_COLUMNS + ["lifetime", "test_seed", "lesioned", "n_lesioned", "placed", "placed_total", "drops",
+                           "mean_S", "n_specialised"]
+            + [f"n_{k}" for k in list(LABEL_KEYS.values()) + [CONSTRUCTOR_IDLE]]
+            + [f"team_{g}" for g in GROUPS])
+
+
+@dataclasses.dataclass(frozen=True)
+class GridConfig:
+    name: str
+    methods: tuple[str, ...]
+    envs: tuple[str, ...]
+    teams: tuple[int, ...]
+    runs: int
+    seed: int
+    test_lifetimes: int
+    lesion_methods: tuple[str, ...]
+    cpus_per_run: int
+    shaping: dict | None
+    params: dict  # the full, validated parameter set
+    out: str | None = None
+
+    def as_dict(self) -> dict:
+        d = dataclasses.asdict(self)
+        d.pop("out")
+        return json.loads(json.dumps(d))
+
+    def specs(self) -> list["RunSpec"]:
+        return [RunSpec(m, e, n, r, run_seed(self.seed, m, e, n, r))
+                for m in self.methods for e in self.envs for n in self.teams for r in range(self.runs)]
+
+
+@dataclasses.dataclass(frozen=True)
+class RunSpec:
+    method: str
+    env: str
+    team: int
+    run: int
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.method} env {self.env} team {self.team} run {self.run}"
+
+    def directory(self, out: Path) -> Path:
+        return Path(out) / "runs" / self.method / f"env{self.env}" / f"team{self.team}" / f"run{self.run:02d}"
+
+
+def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
+    """A run's seed: a pure function of the grid seed and (method, env, team, run), in [0, 2^62)."""
+    digest = hashlib.sha256(f"{method}|{env}|{int(team)}|{int(run)}".encode()).digest()
+    words = [int(grid_seed)] + [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
+    return int(np.random.SeedSequence(words).generate_state(1, np.uint64)[0] >> np.uint64(2))
+
+
+def _list(raw: dict, key: str, where: str, kind=str) -> tuple:
+    value = raw.get(key)
+    if isinstance(value, (str, int)) and not isinstance(value, bool):
+        value = [value]
+    if not isinstance(value, list) or not value:
+        raise ConfigError(f"{where}: '{key}' must be a non-empty list")
+    try:
+        out = tuple(kind(v) for v in value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{where}: '{key}' holds a value that is not {kind.__name__}") from None
+    if len(set(out)) != len(out):
+        raise ConfigError(f"{where}: '{key}' repeats a value")
+    return out
+
+
+def _int(raw: dict, key: str, where: str, default: int, low: int) -> int:
+    value = raw.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise ConfigError(f"{where}: '{key}' must be a whole number >= {low}, got {value!r}")
+    return value
+
+
+def parse_config(raw: Any, where: str = "config") -> GridConfig:
+    """Validate a grid config mapping; every problem raises one ConfigError line."""
+    from gacc_ros.evolution import registry
+    from gacc_ros.task import environments
+
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: expected a mapping")
+    unknown = sorted(set(raw) - KEYS)
+    if unknown:
+        raise ConfigError(f"{where}: unknown key(s) {unknown} (known: {', '.join(sorted(KEYS))})")
+    methods = _list(raw, "methods", where)
+    for m in methods:
+        registry._get(m)
+    envs = _list(raw, "envs", where, str)
+    for e in envs:
+        spec = environments.get(e)
+        if spec.robots is not None:
+            raise ConfigError(f"{where}: '{e}' is a shaping task, not a GACC environment")
+    teams = _list(raw, "teams", where, int)
+    if min(teams) < 1:
+        raise ConfigError(f"{where}: team sizes must be at least 1")
+    lesion = tuple(raw.get("lesion_methods", ["cone"]) or ())
+    bad = [m for m in lesion if m not in methods]
+    if bad:
+        raise ConfigError(f"{where}: lesion_methods {bad} are not among the grid's methods")
+    shaping = raw.get("shaping")
+    if shaping is not None:
+        if not isinstance(shaping, dict) or set(shaping) - {"generations", "population", "seed"}:
+            raise ConfigError(f"{where}: 'shaping' must be null or a mapping of generations, population, seed")
+    params_raw = raw.get("params") or {}
+    if not isinstance(params_raw, dict):
+        raise ConfigError(f"{where}: 'params' must be a mapping of parameter names to values")
+    params = P.merge(P.defaults(), params_raw, f"{where}: params")
+    if shaping is not None:
+        sh = {"shaping_generations": shaping.get("generations", params["shaping_generations"]),
+              "shaping_population": shaping.get("population", params["shaping_population"])}
+        params = P.merge(params, sh, f"{where}: shaping")
+        shaping = {"generations": params["shaping_generations"], "population": params["shaping_population"],
+                   "seed": _int(shaping, "seed", f"{where}: shaping", 0, 0)}
+    name = str(raw.get("name", Path(where).stem))
+    return GridConfig(name=name, methods=methods, envs=envs, teams=teams, runs=_int(raw, "runs", where, 1, 1),
+                      seed=_int(raw, "seed", where, 0, 0), test_lifetimes=_int(raw, "test_lifetimes", where, 100, 1),
+                      lesion_methods=lesion, cpus_per_run=_int(raw, "cpus_per_run", where, 1, 1), shaping=shaping,
+                      params=params, out=str(raw["out"]) if raw.get("out") else None)
+
+
+def load_config(path: str | os.PathLike) -> GridConfig:
+    return parse_config(P.load_yaml(path), str(path))
+
+
+# ---------------------------------------------------------------- files
+
+def _write_text_atomic(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def csv_text(rows: list[dict], cols: list[str] | None = None) -> str:
+    buf = io.StringIO()
+    cols = cols or (list(rows[0]) if rows else [])
+    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
+    w.writeheader()
+    for r in rows:
+        w.writerow({k: r.get(k, "") for k in cols})
+    return buf.getvalue()
+
+
+def write_csv(path: Path, rows: list[dict], cols: list[str] | None = None) -> None:
+    _write_text_atomic(Path(path), csv_text(rows, cols))
+
+
+def read_csv(path: str | os.PathLike) -> list[dict]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def is_done(run_dir: Path) -> bool:
+    return (Path(run_dir) / MARKER).exists() and (Path(run_dir) / ROWS).exists()
+
+
+# ---------------------------------------------------------------- one run
+
+def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion: bool, workers: int = 1,
+                init_controller: list | None = None) -> dict:
+    """Evolve, test and (optionally) lesion one run; writes its files, returns {'rows', 'robots', ...}.
+
+    Pure function of its arguments (all randomness from spec['seed']). Runs in a Ray worker.
+    """
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    from gacc_ros.analysis.lesion import run_lesion
+    from gacc_ros.analysis.test_phase import lifetime_rows, robot_rows, run_test_phase
+    from gacc_ros.evaluation import make_evaluator
+    from gacc_ros.evolution.run import CHECKPOINT, LOG, run_evolution
+    from gacc_ros.task.capacity import max_placeable
+
+    s = RunSpec(**spec)
+    d = s.directory(Path(out))
+    d.mkdir(parents=True, exist_ok=True)
+    resume = (d / CHECKPOINT).exists()
+    init = None if init_controller is None else np.asarray(init_controller, dtype=np.float64)
+    res = run_evolution(s.method, s.env, s.team, params, s.seed, d, int(params["generations"]), workers=workers,
+                        resume=resume, progress=False, init_controller=init)
+    log = [json.loads(line) for line in (d / LOG).read_text().splitlines() if line.strip()]
+    evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
+    mp, exact = max_placeable(s.env)
+    common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
+              "generations": len(log), "population": P.population_size(params, s.team),
+              "epochs": int(params["epochs"]), "iterations": int(params["iterations"]),
+              "best_fitness": round(float(res["best_fitness"]), 6), "evolve_seconds": round(evolve_s, 3),
+              "seconds_per_generation": round(evolve_s / max(1, len(log)), 4), "max_placeable": mp,
+              "max_placeable_exact": bool(exact)}
+    thr = float(params["specialization_threshold"])
+    ev = make_evaluator(s.env, s.team, params, workers=workers)
+    try:
+        team = res["best_team"]
+        base = run_test_phase(ev, team, s.seed, test_lifetimes, threshold=thr)
+        rows = lifetime_rows(base, {**common, "test_seconds": round(base.seconds, 3)}, False, 0, thr)
+        robots = [{"lesioned": False, **r} for r in robot_rows(base)]
+        if lesion:
+            mask, les = run_lesion(ev, team, s.seed, base)
+            rows += lifetime_rows(les, {**common, "test_seconds": round(les.seconds if mask.any() else 0.0, 3)},
+                                  True, int(mask.sum()), thr)
+            robots += [{"lesioned": True, **r} for r in robot_rows(les)]
+    finally:
+        close = getattr(ev, "close", None)
+        if callable(close):
+            close()
+    cols = columns()
+    write_csv(d / ROWS, rows, cols)
+    write_csv(d / ROBOTS, robots)
+    summary = {"spec": spec, "best_fitness": common["best_fitness"], "evolve_seconds": evolve_s,
+               "generations": len(log), "test_mean": float(np.mean([r["placed"] for r in rows if not r["lesioned"]])),
+               "resumed": resume}
+    _write_text_atomic(d / MARKER, json.dumps(summary, indent=1) + "\n")
+    return {**summary, "rows_csv": csv_text(rows, cols), "robots_csv": csv_text(robots)}
+
+
+# ---------------------------------------------------------------- the grid
+
+def _fingerprint_check(out: Path, cfg: GridConfig) -> None:
+    path = out / GRID_FILE
+    want = cfg.as_dict()
+    if path.exists():
+        try:
+            have = json.loads(path.read_text())
+        except ValueError:
+            raise ConfigError(f"{path}: unreadable grid file") from None
+        if have != want:
+            diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
+            raise ConfigError(f"{out} holds a different grid (differs in {', '.join(diff)}); use another --out")
+    else:
+        _write_text_atomic(path, json.dumps(want, indent=1) + "\n")
+
+
+def _log(msg: str, quiet: bool) -> None:
+    if not quiet:
+        print(msg, file=sys.stderr, flush=True)
+
+
+def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarray | None:
+    """The grid's shaped controller (4.2), made once (in the driver) and reused; None if shaping is off."""
+    if cfg.shaping is None:
+        return None
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, run_shaping
+    from gacc_ros.io import weights as wio
+
+    path = out / SHAPING_DIR / SHAPED_FILENAME
+    if not path.exists():
+        _log(f"shaping phase: 7 tasks x {cfg.shaping['generations']} generations", quiet)
+        run_shaping(out / SHAPING_DIR, cfg.params, int(cfg.shaping["seed"]), resume=True, progress=False)
+    controller, _ = wio.load(path, robot=0)
+    return controller
+
+
+def assemble(cfg: GridConfig, out: Path) -> tuple[Path, list[RunSpec]]:
+    """Concatenate finished runs' rows (grid order) into OUT/results.csv; returns (path, missing runs)."""
+    cols, lines, missing = columns(), [], []
+    for s in cfg.specs():
+        d = s.directory(out)
+        if not is_done(d):
+            missing.append(s)
+            continue
+        text = (d / ROWS).read_text().splitlines()
+        if not text or text[0].split(",") != cols:
+            raise ConfigError(f"{d / ROWS}: columns differ from this version's table; rerun it into a new --out")
+        lines.extend(text[1:])
+    path = out / RESULTS
+    _write_text_atomic(path, "\n".join([",".join(cols)] + lines) + "\n")
+    return path, missing
+
+
+def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None, num_cpus: int | None = None,
+             quiet: bool = False) -> dict:
+    """Run every unfinished run of the grid on Ray; returns {'results', 'ran', 'skipped', 'failed', 'missing'}."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    _fingerprint_check(out, cfg)
+    specs = cfg.specs()
+    todo = [s for s in specs if not is_done(s.directory(out))]
+    _log(f"grid '{cfg.name}': {len(specs)} runs ({len(cfg.methods)} methods x {len(cfg.envs)} envs x "
+         f"{len(cfg.teams)} team sizes x {cfg.runs} runs), {len(specs) - len(todo)} already done, {len(todo)} to run",
+         quiet)
+    failed: list[tuple[RunSpec, str]] = []
+    if todo:
+        init = ensure_shaping(cfg, out, quiet)
+        import ray
+
+        started = False
+        if not ray.is_initialized():
+            if address:
+                ray.init(address=address, include_dashboard=False, log_to_driver=not quiet)
+            else:
+                ray.init(num_cpus=num_cpus or os.cpu_count() or 1, include_dashboard=False, log_to_driver=not quiet,
+                         configure_logging=False)
+            started = True
+        try:
+            failed = _dispatch(ray, cfg, out, todo, init, quiet)
+        finally:
+            if started:
+                ray.shutdown()
+    results, missing = assemble(cfg, out)
+    _log(f"results: {results} ({len(specs) - len(missing)}/{len(specs)} runs)", quiet)
+    return {"results": results, "ran": len(todo) - len(failed), "skipped": len(specs) - len(todo),
+            "failed": failed, "missing": missing}
+
+
+def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool) -> list:
+    task = ray.remote(execute_run).options(num_cpus=cfg.cpus_per_run, max_retries=0)
+    init_list = None if init is None else np.asarray(init).tolist()
+    refs = {}
+    for s in todo:
+        ref = task.remote(dataclasses.asdict(s), cfg.params, str(out.resolve()), cfg.test_lifetimes,
+                          s.method in cfg.lesion_methods, cfg.cpus_per_run, init_list)
+        refs[ref] = s
+    t0, done, failed = time.monotonic(), 0, []
+    pending = list(refs)
+    while pending:
+        ready, pending = ray.wait(pending, num_returns=1)
+        s = refs[ready[0]]
+        done += 1
+        try:
+            res = ray.get(ready[0])
+        except Exception as exc:  # a run's failure must not lose the others
+            failed.append((s, f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}"))
+            _log(f"[{done}/{len(todo)}] {s.key}: FAILED {failed[-1][1]}", quiet)
+            continue
+        d = s.directory(out)
+        if not is_done(d):  # no shared filesystem with the worker: keep its rows here
+            _write_text_atomic(d / ROWS, res["rows_csv"])
+            _write_text_atomic(d / ROBOTS, res["robots_csv"])
+            _write_text_atomic(d / MARKER, json.dumps({k: res[k] for k in res if not k.endswith("_csv")}) + "\n")
+        el = time.monotonic() - t0
+        eta = el / done * (len(todo) - done)
+        _log(f"[{done}/{len(todo)}] {s.key}: best {res['best_fitness']:.3f}, test {res['test_mean']:.3f} blocks, "
+             f"evolution {res['evolve_seconds']:.1f} s{' (resumed)' if res['resumed'] else ''}; "
+             f"elapsed {el:.0f} s, ETA {eta:.0f} s", quiet)
+    return failed
+
+
+# ---------------------------------------------------------------- projection
+
+def makespan(durations: list[float], cpus: int, cpus_per_run: int = 1) -> float:
+    """Wall time of independent runs on `cpus` CPUs, longest first onto the least loaded slot (LPT)."""
+    slots = max(1, int(cpus) // max(1, int(cpus_per_run)))
+    load = np.zeros(slots)
+    for d in sorted(durations, reverse=True):
+        load[np.argmin(load)] += d
+    return float(load.max()) if len(durations) else 0.0
+
+
+PAPER_METHODS = ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3")
+
+
+def project_paper_grid(records: list[dict], cpus: int, methods=PAPER_METHODS, envs=tuple(range(1, 11)),
+                       teams=(50, 100), runs: int = 20, generations: int = 100, test_lifetimes: int = 100,
+                       lesion_methods=("cone",)) -> dict:
+    """Projected wall time of the paper's grid on `cpus` CPUs (one run per CPU), from measured records
+    (benchmarks/bench_experiment.py): `generation_<cone|ccga>_team<N>` seconds per generation in
+    environment 10, and `epoch_env<E>` per-epoch costs that scale the other environments. CONE's
+    time stands for MESP and CONE-1/2/3 (same lifetimes per generation). A run's test phase (and
+    lesion) costs test_lifetimes lifetimes at the measured seconds per lifetime."""
+    gen = {(r["method"], int(r["team"])): r for r in records if r["name"].startswith("generation_")}
+    epoch = {str(r["env"]): float(r["value"]) for r in records if r["name"].startswith("epoch_env")}
+    ref = epoch.get("10", 1.0)
+    durations = []
+    for m in methods:
+        fam = "ccga" if m == "ccga" else "cone"
+        for n in teams:
+            g = gen[(fam, int(n))]
+            per_lifetime = float(g["value"]) / max(1, int(g.get("lifetimes_per_generation") or 1))
+            for e in envs:
+                f = epoch.get(str(e), ref) / ref
+                test = test_lifetimes * per_lifetime * f * (2 if m in lesion_methods else 1)
+                durations += [generations * float(g["value"]) * f + test] * runs
+    wall = makespan(durations, cpus)
+    return {"runs": len(durations), "core_hours": sum(durations) / 3600, "wall_hours": wall / 3600,
+            "longest_run_hours": max(durations) / 3600, "cpus": cpus}

@@ -1,0 +1,115 @@
+"""`gacc demo`: the main job. A CONE evolution on the embedded default (environment 4, 20
+robots, sized to a few minutes on 2 cores), recorded to an MCAP bag, verified by
+re-simulation, drawn as pictures, and summarised.
+
+    gacc demo                      # writes runs/demo/
+    gacc demo --generations 5      # quicker
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from gacc_ros import params as P
+from gacc_ros.errors import ConfigError
+
+DEFAULT = {"method": "cone", "env": "4", "team": 20, "generations": 25, "seed": 1,
+           "params": {"epochs": 2, "iterations": 400, "genotypes_per_population": 40}}
+MARKER = ".gacc-demo"
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("demo", help="run the main job: a recorded CONE evolution", description=__doc__,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=Path, default=Path("runs/demo"), metavar="DIR")
+    p.add_argument("--generations", type=int, default=DEFAULT["generations"], metavar="G")
+    p.add_argument("--seed", type=int, default=DEFAULT["seed"])
+    p.add_argument("--workers", type=int, default=2, metavar="W")
+    p.set_defaults(func=run)
+
+
+def _fresh(out: Path) -> None:
+    """Reuse DIR only if an earlier demo made it; never delete a user's directory."""
+    if out.exists() and any(out.iterdir()):
+        if not (out / MARKER).exists():
+            raise ConfigError(f"{out}: exists and was not made by `gacc demo`; choose another --out")
+        shutil.rmtree(out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / MARKER).write_text("made by gacc demo; the next demo replaces this directory\n")
+
+
+def _fitness_plot(log_path: Path, png: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows = [json.loads(line) for line in log_path.read_text().splitlines() if line.strip()]
+    gens = [r["generation"] + 1 for r in rows]
+    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
+    ax.plot(gens, [r["best"] for r in rows], "o-", label="fittest team")
+    ax.plot(gens, [r["mean"] for r in rows], "s--", label="mean team")
+    ax.set_xlabel("generation")
+    ax.set_ylabel("blocks placed per epoch")
+    ax.set_title("CONE on environment 4")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)
+
+
+def _last_state(bag: Path) -> dict:
+    from gacc_ros.analysis.render import world_state_from_msg
+    from gacc_ros.io.bag_reader import read_messages
+    from gacc_ros.io.recording import STATE
+
+    last = None
+    for _, _, _, msg in read_messages(bag, topics=[STATE]):
+        last = msg
+    return world_state_from_msg(last)
+
+
+def run(args) -> int:
+    from gacc_ros.analysis.render import render_png
+    from gacc_ros.evolution.run import run_evolution
+    from gacc_ros.io.recording import EvolutionRecorder
+    from gacc_ros.io.verify import verify_bag
+    from gacc_ros.task import capacity
+
+    if args.generations < 1 or args.workers < 1:
+        raise ConfigError("--generations and --workers must be at least 1")
+    out = args.out
+    _fresh(out)
+    params = P.merge(P.defaults(), DEFAULT["params"], "demo defaults")
+    m, env, n = DEFAULT["method"], DEFAULT["env"], DEFAULT["team"]
+    every = max(1, args.generations // 5)
+    print(f"gacc demo: {m.upper()} on environment {env}, {n} robots, {args.generations} generations, "
+          f"{params['epochs']} epochs x {params['iterations']} iterations, seed {args.seed}")
+    recorder = EvolutionRecorder(out / "bag", m, env, n, params, args.seed, record_every=every, record_epochs=1)
+    try:
+        res = run_evolution(m, env, n, params, args.seed, out, args.generations, workers=args.workers,
+                            on_generation=recorder.on_generation)
+    finally:
+        recorder.close()
+    ok, message = verify_bag(out / "bag")
+    _fitness_plot(out / "generations.jsonl", out / "fitness.png")
+    state = _last_state(out / "bag")
+    render_png(state, out / "arena.png", title=f"fittest team, end of its recorded lifetime (env {env})")
+    best_gen = int(np.argmax([g["best"] for g in res["log"]]))
+    cap, _ = capacity.max_placeable(env)
+    print()
+    print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (best in generation {best_gen + 1}; "
+          f"a perfect team could place {cap})")
+    print(f"bag verified by re-simulation: {'yes' if ok else 'NO'} ({message})")
+    print("outputs:")
+    for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "arena at the end of the last recorded lifetime"),
+                       ("bag", "MCAP bag: gacc info / gacc replay / gacc render"), ("best_team.json", "fittest team's weights"),
+                       ("generations.jsonl", "one line per generation"), ("checkpoint.npz", "resume with gacc evolve --resume")):
+        print(f"  {out / name}  ({what})")
+    return 0 if ok else 1

@@ -1,0 +1,109 @@
+"""`gacc graph`: start the ROS 2 graph (world, controllers, manager) from a params file.
+
+    gacc graph --params config/graph.yaml
+    gacc graph --params config/graph.yaml --domain 7 --only world_node controller_0
+
+One subprocess per section of the params file, exactly as launch/gacc_graph.launch.py starts
+them on a ROS 2 install: world* -> world_node, controller* -> controller_node,
+evolution_manager* -> evolution_manager, node name = section name. Every process gets
+ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the ROS_DOMAIN_ID (--domain, else $ROS_DOMAIN_ID,
+else one from the PID). It returns when the manager exits (or, without a manager, on Ctrl-C),
+stopping the others with SIGINT, then SIGKILL after a grace period.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import subprocess
+import sys
+import time
+
+EXECUTABLES = (("world", "gacc_ros.nodes.world_node"), ("controller", "gacc_ros.nodes.controller_node"),
+               ("evolution_manager", "gacc_ros.nodes.evolution_manager"))
+
+
+def processes(data: dict) -> list[tuple[str, str]]:
+    """(section/node name, module) for each process section of a params file, in file order."""
+    out = []
+    for name in data:
+        if name.startswith("/"):
+            continue  # /** and other wildcards: parameters, not processes
+        for prefix, module in EXECUTABLES:
+            if name.startswith(prefix):
+                out.append((name, module))
+                break
+        else:
+            from gacc_ros.errors import ConfigError
+
+            raise ConfigError(f"section '{name}' is not world*, controller* or evolution_manager*")
+    return out
+
+
+def command(module: str, name: str, params_file: str) -> list[str]:
+    return [sys.executable, "-m", module, "--ros-args", "--params-file", params_file, "-r", f"__node:={name}"]
+
+
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("graph", help="start the ROS 2 graph (world, controllers, manager) from a params file",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--params", required=True, metavar="FILE", help="ROS 2 params file (config/graph.yaml)")
+    p.add_argument("--domain", type=int, default=None, metavar="ID", help="ROS_DOMAIN_ID for every process")
+    p.add_argument("--only", nargs="+", default=None, metavar="SECTION", help="start only these sections")
+    p.add_argument("--grace", type=float, default=5.0, metavar="S", help="seconds to wait after SIGINT")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gacc_ros.errors import ConfigError
+    from gacc_ros.nodes.common import check_params_file
+    from gacc_ros.rosenv import default_domain_id, ros_env
+
+    data = check_params_file(args.params)
+    procs = processes(data)
+    if args.only:
+        unknown = [s for s in args.only if s not in dict(procs)]
+        if unknown:
+            raise ConfigError(f"{args.params}: no section {unknown[0]!r}")
+        procs = [p for p in procs if p[0] in args.only]
+    domain = args.domain if args.domain is not None else int(os.environ.get("ROS_DOMAIN_ID") or default_domain_id())
+    env = ros_env(domain_id=domain)
+    print(f"gacc graph: ROS_DOMAIN_ID={domain}, {', '.join(n for n, _ in procs)}", file=sys.stderr, flush=True)
+    children = [(name, subprocess.Popen(command(module, name, os.path.abspath(args.params)), env=env))
+                for name, module in procs]
+    signal.signal(signal.SIGTERM, _interrupt)
+    managers = [p for name, p in children if name.startswith("evolution_manager")]
+    code = 0
+    try:
+        while True:
+            if managers and all(p.poll() is not None for p in managers):
+                code = max(p.returncode for p in managers)
+                break
+            dead = [(n, p.returncode) for n, p in children if p.poll() is not None and p.returncode != 0]
+            if dead:
+                print(f"gacc graph: {dead[0][0]} exited with {dead[0][1]}", file=sys.stderr)
+                code = dead[0][1] if dead[0][1] > 0 else 1
+                break
+            if not managers and all(p.poll() is not None for _, p in children):
+                break
+            time.sleep(0.1)
+    except KeyboardInterrupt:
+        code = 0
+    finally:
+        for _, p in children:
+            if p.poll() is None:
+                p.send_signal(signal.SIGINT)
+        deadline = time.monotonic() + args.grace
+        for name, p in children:
+            try:
+                p.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                print(f"gacc graph: {name} did not stop; killing it", file=sys.stderr)
+                p.kill()
+                p.wait()
+    return code

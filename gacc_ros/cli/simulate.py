@@ -1,0 +1,79 @@
+"""`gacc simulate`: run one team lifetime and report fitness, S and labels (sections 3, 2.2, 3.4).
+
+    gacc simulate --env 1 --team 50 --controller heuristic --seed 3 --png arena.png
+    gacc simulate --env 4 --team 20 --controller runs/demo/best_team.json
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from gacc_ros import params as P
+from gacc_ros.errors import ConfigError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("simulate", help="run one team lifetime", description=__doc__,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--env", required=True, help="environment 1-10 or shape-1..7")
+    p.add_argument("--team", type=int, default=None, metavar="N", help="robots (default: the weights file's team)")
+    p.add_argument("--controller", default="heuristic", help="heuristic, random, or a weights file")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--epochs", type=int, default=None)
+    p.add_argument("--iterations", type=int, default=None)
+    p.add_argument("--world", choices=("batch", "pymunk"), default="pymunk",
+                   help="pymunk: the reference physics; batch: the fast world")
+    p.add_argument("--params", default=None, metavar="FILE", help="YAML parameter file")
+    p.add_argument("--png", type=Path, default=None, metavar="FILE", help="draw the final arena")
+    p.set_defaults(func=run)
+
+
+def _team(args) -> tuple[np.ndarray, int]:
+    from gacc_ros.world import layout as F
+
+    if args.controller in ("heuristic", "random"):
+        if not args.team or args.team < 1:
+            raise ConfigError("--team N (at least 1) is needed with the heuristic or random controller")
+        kind = F.KIND_HEURISTIC if args.controller == "heuristic" else F.KIND_RANDOM
+        return np.zeros((args.team, 4, 24)), kind
+    from gacc_ros.io import weights as wio
+
+    team, _ = wio.load(args.controller)
+    team = team[None] if team.ndim == 2 else team
+    if args.team and args.team != len(team):
+        if len(team) != 1:
+            raise ConfigError(f"{args.controller}: holds {len(team)} controllers, not --team {args.team}")
+        team = np.repeat(team, args.team, axis=0)  # one controller cloned over the team
+    return team, F.KIND_NETWORK
+
+
+def run(args) -> int:
+    from gacc_ros.analysis import specialization as spec
+    from gacc_ros.evaluation import make_evaluator
+
+    params = P.load(args.params, epochs=args.epochs, iterations=args.iterations)
+    team, kind = _team(args)
+    ev = make_evaluator(args.env, len(team), params, kind=args.world)
+    if ev.team_size != len(team):
+        raise ConfigError(f"environment {args.env} is a shaping task for {ev.team_size} robot(s)")
+    final = {}
+    result = ev.evaluate(team[None], np.array([args.seed]), kinds=kind,
+                         on_epoch=lambda e, start, rec: final.update(state=rec.final))
+    s = result.specialization()[0]
+    names = [spec.label_name(x) for x in spec.labels(result.behaviour[0], s, params["specialization_threshold"])]
+    print(f"env {args.env}, {len(team)} robots, {args.controller}, seed {args.seed}: fitness {result.fitness[0]:.3f} "
+          f"(blocks placed per epoch: {', '.join(str(v) for v in result.placed[0])})")
+    for i, (si, name) in enumerate(zip(s, names)):
+        print(f"  robot {i:3d}  S {si:.3f}  {name}")
+    if args.png:
+        from gacc_ros.analysis.render import render_png
+
+        world = final["state"].world(0)
+        render_png({**world, "fitness": float(result.placed[0, -1]), "env": args.env,
+                    "step": int(params["iterations"])}, args.png,
+                   title=f"env {args.env}, {args.controller}, seed {args.seed}: final arena")
+        print(f"arena: {args.png}")
+    return 0

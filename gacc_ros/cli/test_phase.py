@@ -1,0 +1,91 @@
+"""`gacc test-phase RUN_DIR`: the test phase (4.5) of a run's fittest team, optionally with the
+lesion study (6.2): L lifetimes without evolution, task performance per lifetime, each robot's
+S and label, the specializations that emerged.
+
+    gacc test-phase runs/cone --lifetimes 100
+    gacc test-phase runs/cone --lifetimes 100 --lesion --out runs/cone/test
+
+RUN_DIR is a `gacc evolve` run directory (best_team.json; the parameters come from its
+checkpoint.npz). Writes OUT/test_rows.csv (one row per lifetime, the columns of the grid's
+results.csv) and OUT/test_robots.csv (one row per robot); OUT defaults to RUN_DIR.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from gacc_ros.errors import ConfigError
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser("test-phase", help="test a run's fittest team for L lifetimes (4.5), optionally lesioned (6.2)",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a gacc evolve run directory")
+    p.add_argument("--lifetimes", type=int, default=100, metavar="L", help="test lifetimes [100, section 4.5]")
+    p.add_argument("--lesion", action="store_true", help="also replace the constructors by the heuristic (6.2)")
+    p.add_argument("--seed", type=int, default=None, metavar="S", help="test seed [the run's seed]")
+    p.add_argument("--workers", type=int, default=1, metavar="W", help="evaluation processes")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder [RUN_DIR]")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from gacc_ros import params as P
+    from gacc_ros.analysis.grid import columns, write_csv
+    from gacc_ros.analysis.lesion import run_lesion
+    from gacc_ros.analysis.test_phase import LABEL_KEYS, lifetime_rows, robot_rows, run_test_phase
+    from gacc_ros.evaluation import make_evaluator
+    from gacc_ros.evolution.run import best_team_path, load_checkpoint
+    from gacc_ros.io import weights as wio
+    from gacc_ros.task.capacity import max_placeable
+
+    if args.lifetimes < 1:
+        raise ConfigError(f"--lifetimes must be at least 1, got {args.lifetimes}")
+    if args.workers < 1:
+        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
+    if not args.run_dir.is_dir():
+        raise ConfigError(f"{args.run_dir}: no such run directory")
+    team, meta = wio.load(best_team_path(args.run_dir))
+    run_info = json.loads(str(load_checkpoint(args.run_dir)["run"]))
+    params = P.merge(P.defaults(), run_info["params"], f"{args.run_dir}: stored parameters")
+    env, n = str(run_info["env"]), int(team.shape[0])
+    seed = int(run_info["seed"] if args.seed is None else args.seed)
+    thr = float(params["specialization_threshold"])
+    mp, exact = max_placeable(env)
+    common = {"method": run_info["method"], "env": env, "team": n, "run": "", "seed": seed,
+              "generations": len(run_info.get("log", [])), "population": P.population_size(params, n),
+              "epochs": params["epochs"], "iterations": params["iterations"], "best_fitness": meta["fitness"],
+              "max_placeable": mp, "max_placeable_exact": exact}
+    ev = make_evaluator(env, n, params, workers=args.workers)
+    try:
+        base = run_test_phase(ev, team, seed, args.lifetimes, threshold=thr, progress=True)
+        rows = lifetime_rows(base, {**common, "test_seconds": round(base.seconds, 3)}, False, 0, thr)
+        robots = [{"lesioned": False, **r} for r in robot_rows(base)]
+        results = [("fittest team", base, 0)]
+        if args.lesion:
+            mask, les = run_lesion(ev, team, seed, base, progress=True)
+            rows += lifetime_rows(les, {**common, "test_seconds": round(les.seconds, 3)}, True, int(mask.sum()), thr)
+            robots += [{"lesioned": True, **r} for r in robot_rows(les)]
+            results.append(("lesioned team", les, int(mask.sum())))
+    finally:
+        close = getattr(ev, "close", None)
+        if callable(close):
+            close()
+    out = args.out or args.run_dir
+    write_csv(out / "test_rows.csv", rows, columns())
+    write_csv(out / "test_robots.csv", robots)
+    print(f"{common['method']} on env {env}, {n} robots, {args.lifetimes} test lifetimes "
+          f"(most placeable per epoch: {mp}{'' if exact else ' (lower bound)'}):")
+    for name, res, k in results:
+        counts = {LABEL_KEYS.get(code, code): 0 for code in LABEL_KEYS}
+        counts.update({k2: v for k2, v in res.team_counts().items()})
+        shown = ", ".join(f"{k2} {v}" for k2, v in counts.items() if v)
+        extra = f" ({k} constructors replaced by the heuristic)" if name == "lesioned team" else ""
+        print(f"  {name}{extra}: placed {res.fitness.mean():.3f} +- {res.fitness.std(ddof=1) if res.lifetimes > 1 else 0:.3f} "
+              f"blocks per epoch; robots: {shown}")
+        emerged = [g for g, v in res.emerged().items() if v and g != "any_specialised"]
+        print(f"    specializations that emerged: {', '.join(emerged) or 'none'}")
+    print(f"outputs: {out / 'test_rows.csv'}, {out / 'test_robots.csv'}")
+    return 0

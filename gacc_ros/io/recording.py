@@ -1,0 +1,116 @@
+"""Recording an embedded evolution to a rosbag2 MCAP bag (issue 7).
+
+Always recorded: the run's settings once (/gacc/run, JSON), each generation's summary
+(/evolution/generation_summary) and its fittest team's genotypes (/evolution/team, one
+ControllerWeights per robot). For selected lifetimes, every `record_every` generations (by
+default each generation's fittest team), a showcase lifetime of that team is re-run and
+recorded at full resolution: /clock, /robot_<i>/sensors, /robot_<i>/motor_cmd, /world/state
+and its result (/evolution/lifetime). Its seed is derived from (run seed, generation), so
+`gacc replay --verify` can re-simulate it from the bag alone. Bag time is simulated time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from gacc_ros import __version__
+from gacc_ros.evaluation import BatchEvaluator
+from gacc_ros.io import messages
+from gacc_ros.io.bag_writer import BagWriter
+
+RUN, SUMMARY, TEAM, LIFETIME = "/gacc/run", "/evolution/generation_summary", "/evolution/team", "/evolution/lifetime"
+STATE, CLOCK = "/world/state", "/clock"
+
+
+def sensors_topic(i: int) -> str:
+    return f"/robot_{i}/sensors"
+
+
+def command_topic(i: int) -> str:
+    return f"/robot_{i}/motor_cmd"
+
+
+def showcase_seed(run_seed: int, generation: int) -> int:
+    return int(np.random.SeedSequence([int(run_seed), int(generation), 0x5EED]).generate_state(1)[0])
+
+
+def showcase_params(params: dict, record_epochs: int) -> dict:
+    return {**params, "epochs": min(int(record_epochs), int(params["epochs"]))}
+
+
+def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
+                    t0: float) -> float:
+    """Run `team` for one showcase lifetime and write it at full resolution from sim time t0.
+
+    Returns the sim time after it. World: the batch world (the same as `verify` re-runs).
+    """
+    n = team.shape[0]
+    for i in range(n):
+        bag.add_topic(sensors_topic(i), "gacc_msgs/msg/RobotSensors")
+        bag.add_topic(command_topic(i), "gacc_msgs/msg/MotorCommand")
+    for topic, kind in ((STATE, "gacc_msgs/msg/WorldState"), (CLOCK, "rosgraph_msgs/msg/Clock"),
+                        (LIFETIME, "gacc_msgs/msg/LifetimeResult")):
+        bag.add_topic(topic, kind)
+    from rosgraph_msgs.msg import Clock
+
+    ev = BatchEvaluator(env, n, params)
+    dt, I = float(params["iteration_dt"]), int(params["iterations"])
+    clock = [t0]
+
+    def on_epoch(e, start, rec):
+        for t in range(I + 1):
+            now = clock[0] + t * dt
+            ns = int(round(now * 1e9))
+            bag.write(CLOCK, Clock(clock=messages.stamp(now)), ns)
+            bag.write(STATE, messages.world_state(rec, 0, t, ev.spec.block_types(), env, seed, e, dt, I), ns)
+            if t == I:
+                break
+            for i in range(n):
+                k = int(rec.carrying[0, t, i])
+                ctype = 0 if k < 0 else int(ev.spec.block_types()[k]) + 1
+                bag.write(sensors_topic(i), messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], ctype, k), ns)
+                bag.write(command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
+        clock[0] += (I + 1) * dt
+
+    result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
+    bag.write(LIFETIME, messages.lifetime_result(env, seed, generation, result), int(round(clock[0] * 1e9)))
+    return clock[0]
+
+
+class EvolutionRecorder:
+    """`on_generation` hook for gacc_ros.evolution.run.run_evolution."""
+
+    def __init__(self, bag_dir, method: str, env: str, team_size: int, params: dict, seed: int,
+                 record_every: int = 1, record_epochs: int = 1):
+        self.bag = BagWriter(bag_dir)
+        self.method, self.env, self.seed = method, str(env), int(seed)
+        self.params = dict(params)
+        self.record_every = max(0, int(record_every))
+        self.lifetime_params = showcase_params(self.params, record_epochs)
+        self.clock = 0.0
+        self.best_so_far = -np.inf
+        for topic, kind in ((RUN, "std_msgs/msg/String"), (SUMMARY, "gacc_msgs/msg/GenerationSummary"),
+                            (TEAM, "gacc_msgs/msg/ControllerWeights")):
+            self.bag.add_topic(topic, kind)
+        info = {"method": method, "env": self.env, "team_size": int(team_size), "seed": self.seed,
+                "params": self.params, "lifetime_params": self.lifetime_params, "world": "batch",
+                "gacc_ros": __version__}
+        self.bag.write(RUN, messages.json_string(info), 0)
+
+    def on_generation(self, generation: int, summary: dict, best_team: np.ndarray, result) -> None:
+        self.best_so_far = max(self.best_so_far, float(summary["best"]))
+        ns = int(round(self.clock * 1e9))
+        for i, controller in enumerate(best_team):
+            self.bag.write(TEAM, messages.weights(self.method, i, generation, controller), ns)
+        if self.record_every and generation % self.record_every == 0:
+            self.clock = record_lifetime(self.bag, self.env, best_team, showcase_seed(self.seed, generation),
+                                         self.lifetime_params, generation, self.clock)
+        evaluations = int(len(result.fitness)) if result is not None else 0
+        self.bag.write(SUMMARY, messages.generation_summary(self.method, self.env, summary, self.best_so_far,
+                                                            evaluations, float(summary.get("seconds", 0.0))),
+                       int(round(self.clock * 1e9)))
+        self.clock += float(self.params["iteration_dt"])
+        self.bag.flush()
+
+    def close(self) -> None:
+        self.bag.close()

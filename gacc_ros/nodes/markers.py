@@ -1,0 +1,105 @@
+"""The world as a visualization_msgs/MarkerArray for RViz and Foxglove (frame `world`, metres).
+
+Namespaces: arena (wall outline), zone (construction zone), blocks_a / blocks_b (free blocks by
+type: A dim orange, B bright yellow), robots (discs, red when the last step was a fault),
+headings (a line per robot), carried (blocks in grippers, drawn above their robot) and
+structures (placed blocks in the zone, coloured by type).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from gacc_ros.world import layout as F
+
+FRAME = "world"
+COLOR_A = (1.0, 0.55, 0.0, 1.0)
+COLOR_B = (1.0, 0.95, 0.2, 1.0)
+COLOR_ROBOT = (0.2, 0.45, 0.9, 0.9)
+COLOR_FAULT = (0.9, 0.1, 0.1, 0.9)
+
+
+def _color(rgba):
+    from std_msgs.msg import ColorRGBA
+
+    return ColorRGBA(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]), a=float(rgba[3]))
+
+
+def _point(x, y, z=0.0):
+    from geometry_msgs.msg import Point
+
+    return Point(x=float(x), y=float(y), z=float(z))
+
+
+def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = None, block_size: float = 0.01):
+    """MarkerArray of world b of a WorldState at time `stamp` (builtin_interfaces/Time)."""
+    from visualization_msgs.msg import Marker, MarkerArray
+
+    L, lo, hi, R = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI], cfg[F.C_R]
+    arr = MarkerArray()
+
+    def marker(ns, kind, mid=0):
+        m = Marker(ns=ns, id=mid, type=kind, action=Marker.ADD)
+        m.header.frame_id = FRAME
+        m.header.stamp = stamp
+        m.pose.orientation.w = 1.0
+        return m
+
+    m = marker("arena", Marker.LINE_STRIP)
+    m.scale.x = 0.02
+    m.points = [_point(0, 0), _point(L, 0), _point(L, L), _point(0, L), _point(0, 0)]
+    m.color = _color((0.8, 0.8, 0.8, 1.0))
+    arr.markers.append(m)
+
+    m = marker("zone", Marker.CUBE)
+    m.pose.position = _point((lo + hi) / 2, (lo + hi) / 2, -0.001)
+    m.scale.x = m.scale.y = float(hi - lo)
+    m.scale.z = 0.001
+    m.color = _color((0.3, 0.8, 0.3, 0.35))
+    arr.markers.append(m)
+
+    bf, bi, btype = state.bf[b], state.bi[b], state.btype
+    for ns, t, col in (("blocks_a", 0, COLOR_A), ("blocks_b", 1, COLOR_B)):
+        m = marker(ns, Marker.CUBE_LIST)
+        m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4  # drawn larger than 1 cm to be seen
+        m.color = _color(col)
+        m.points = [_point(bf[k, 0], bf[k, 1], block_size * 2) for k in range(len(btype))
+                    if btype[k] == t and bi[k, F.BSTATE] == F.FREE]
+        arr.markers.append(m)
+
+    rf, ri = state.rf[b], state.ri[b]
+    n = rf.shape[0]
+    m = marker("robots", Marker.SPHERE_LIST)
+    m.scale.x = m.scale.y = 2 * float(R)
+    m.scale.z = 0.01
+    m.points = [_point(rf[i, F.X], rf[i, F.Y], 0.005) for i in range(n)]
+    m.colors = [_color(COLOR_FAULT if faults is not None and faults[i] else COLOR_ROBOT) for i in range(n)]
+    arr.markers.append(m)
+
+    m = marker("headings", Marker.LINE_LIST)
+    m.scale.x = 0.005
+    m.color = _color((0.0, 0.0, 0.0, 1.0))
+    for i in range(n):
+        x, y, h = rf[i, F.X], rf[i, F.Y], rf[i, F.HEADING]
+        m.points += [_point(x, y, 0.012), _point(x + 1.5 * R * math.cos(h), y + 1.5 * R * math.sin(h), 0.012)]
+    arr.markers.append(m)
+
+    m = marker("carried", Marker.CUBE_LIST)
+    m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4
+    for i in range(n):
+        k = ri[i, F.CARRY]
+        if k >= 0:
+            m.points.append(_point(rf[i, F.X], rf[i, F.Y], 0.03))
+            m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
+    arr.markers.append(m)
+
+    m = marker("structures", Marker.CUBE_LIST)
+    m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4
+    for k in range(len(btype)):
+        if bi[k, F.BSTATE] == F.PLACED:
+            m.points.append(_point(bf[k, 0], bf[k, 1], block_size * 2))
+            m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
+    arr.markers.append(m)
+    return arr

@@ -1,0 +1,255 @@
+"""world_node: the pymunk world (gacc_ros.world.pymunk_world) as a ROS 2 node.
+
+    ros2 run gacc_ros world_node --ros-args --params-file config/graph.yaml
+
+Per robot i it publishes /robot_<i>/sensors (gacc_msgs/RobotSensors: the 16 inputs the core's
+sense step computes, 8 IR then 8 light) and takes /robot_<i>/motor_cmd (gacc_msgs/MotorCommand,
+outputs MO-0..3 and the action) for the same step. It runs exactly the core's iteration, split
+in two: PymunkWorld.sense(t), then PymunkWorld.apply(t, outputs, actions) with the commands, so
+a lifetime through the graph equals the embedded evaluator's step for step.
+
+Lockstep mode: step t is applied when every robot's command for t arrived, or command_timeout
+passed; a robot without a valid command does nothing that step and counts as a fault.
+Free mode: a step every 1/rate_hz s with the commands that arrived.
+Also: /clock (sim time, iteration_dt per step), /world/state (gacc_msgs/WorldState), /world/markers
+(visualization_msgs/MarkerArray), services /world/reset_epoch (ResetEpoch) and /world/get_state.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+from rclpy.node import Node
+
+from gacc_ros.errors import ConfigError
+from gacc_ros.nodes import common as C
+from gacc_ros.nodes import markers
+from gacc_ros.task import environments
+from gacc_ros.world import layout as F
+from gacc_ros.world.pymunk_world import PymunkWorld
+from gacc_ros.world.state import new_epoch
+
+
+class WorldNode(Node):
+    def __init__(self, name: str = "world_node"):
+        super().__init__(name)
+        from gacc_msgs.msg import MotorCommand, RobotSensors, WorldState
+        from gacc_msgs.srv import GetWorldState, ResetEpoch
+        from rosgraph_msgs.msg import Clock
+        from visualization_msgs.msg import MarkerArray
+
+        self.v = C.declare(self, {**C.TABLE1, **C.SHARED, **C.WORLD})
+        self.params = C.table1(self.v)
+        if self.v["mode"] not in ("lockstep", "free"):
+            raise ConfigError(f"parameter 'mode' must be 'lockstep' or 'free', got {self.v['mode']!r}")
+        self.lockstep = self.v["mode"] == "lockstep"
+        self.spec = environments.get(self.v["env"])
+        self.n = self.spec.robots or int(self.v["robots"])
+        self.cfg = F.make_cfg(self.params)
+        self.dt = float(self.params["iteration_dt"])
+        self.iterations = int(self.params["iterations"])
+        self._RobotSensors, self._WorldState, self._Clock = RobotSensors, WorldState, Clock
+
+        self.sensor_pubs = [self.create_publisher(RobotSensors, C.sensors_topic(i), C.sensors_qos()) for i in range(self.n)]
+        self.cmd_subs = [self.create_subscription(MotorCommand, C.command_topic(i), lambda m, i=i: self._on_command(i, m),
+                                                  C.commands_qos()) for i in range(self.n)]
+        self.state_pub = self.create_publisher(WorldState, C.STATE_TOPIC, C.state_qos())
+        self.marker_pub = self.create_publisher(MarkerArray, C.MARKERS_TOPIC, C.markers_qos())
+        self.clock_pub = self.create_publisher(Clock, "/clock", C.clock_qos())
+        self.create_service(ResetEpoch, C.RESET_SERVICE, self._on_reset)
+        self.create_service(GetWorldState, C.GET_STATE_SERVICE, self._on_get_state)
+
+        self.phase = "idle"  # idle -> connecting -> waiting (for step t's commands) -> ... -> done
+        self.t = 0
+        self.total_steps = 0  # over all epochs: /clock never goes back
+        self.outputs = np.zeros((self.n, 4))
+        self.actions = np.zeros(self.n, dtype=np.int64)
+        self.received = np.zeros(self.n, dtype=bool)
+        self.fault_now = np.zeros(self.n, dtype=bool)
+        self.gripper = np.zeros(self.n, dtype=np.int64)
+        self.refused = 0
+        self.finished = False
+        self.exit_code = 0
+        self.seed, self.epoch, self.env_name = int(self.v["seed"]), int(self.v["epoch"]), str(self.v["env"])
+        self.state = None
+        period = 1.0 / self.v["rate_hz"] if not self.lockstep else min(max(self.v["command_timeout"] / 5, 0.001), 0.02)
+        self.create_timer(period, self._tick)
+        self.get_logger().info(f"world: env {self.env_name}, {self.n} robots, {self.iterations} iterations, "
+                               f"{self.v['mode']} mode")
+        if self.v["autostart"]:
+            self.reset(self.env_name, self.seed, self.epoch)
+
+    # -- epochs ------------------------------------------------------------------------------
+    def reset(self, env: str, seed: int, epoch: int) -> None:
+        spec = environments.get(env)
+        n = spec.robots or int(self.v["robots"])
+        if n != self.n:
+            raise ConfigError(f"environment '{env}' needs {n} robots; this world has {self.n}")
+        self.spec, self.env_name, self.seed, self.epoch = spec, str(env), int(seed), int(epoch)
+        kinds = np.zeros((1, self.n), dtype=np.int64)
+        self.state = new_epoch(spec, self.n, self.cfg, np.array([self.seed]), self.epoch, kinds)
+        self.world = PymunkWorld(self.state, 0, self.cfg, spec.allowed, self.params, np.zeros((self.n, 4, 24)))
+        self.stats = np.zeros(F.NSTAT)
+        self.stats[F.ST_MIN_DIST] = np.inf
+        self.behaviour = np.zeros((self.n, 8), dtype=np.int64)
+        self.switches = np.zeros(self.n, dtype=np.int64)
+        self.faults = np.zeros(self.n, dtype=np.int64)
+        self.fault_now[:] = False
+        self.gripper[:] = 0
+        self.outputs[:] = 0.0
+        self.actions[:] = 0
+        self.t = 0
+        self.prev_pose = self.state.rf[0][:, [F.X, F.Y, F.HEADING]].copy()
+        self.phase = "connecting"
+        self.connect_deadline = time.monotonic() + self.v["start_timeout"]
+        self._publish_state(force=True)
+        self._tick()
+
+    def _connected(self) -> bool:
+        return all(p.get_subscription_count() > 0 for p in self.sensor_pubs) and \
+            all(s.get_publisher_count() > 0 for s in self.cmd_subs)
+
+    def _begin_step(self) -> None:
+        inputs = self.world.sense(self.t)
+        ri = self.state.ri[0]
+        self.received[:] = False
+        self.phase = "waiting"
+        self.deadline = time.monotonic() + self.v["command_timeout"]
+        for i, pub in enumerate(self.sensor_pubs):
+            pub.publish(C.sensors_msg(self._RobotSensors, self.t, i, inputs[i], ri[i, F.SETTING], self.gripper[i],
+                                      ri[i, F.CARRY], self.state.btype))
+
+    def _advance(self) -> None:
+        skip = ~self.received
+        self.fault_now[:] = skip
+        if skip.any():
+            self.faults[skip] += 1
+            self.get_logger().warning(f"step {self.t}: no command from robot(s) {np.flatnonzero(skip).tolist()} "
+                                      f"(they do nothing; faults so far {int(self.faults.sum())})",
+                                      throttle_duration_sec=1.0)
+        self.prev_pose = self.state.rf[0][:, [F.X, F.Y, F.HEADING]].copy()
+        self.world.apply(self.t, self.outputs, self.actions, self.behaviour, self.switches, self.stats, skip)
+        grip = (~skip) & (self.actions == 2)
+        self.gripper[grip] = np.where(self.outputs[grip, 2] < self.cfg[F.C_GRIP_THR], 1, 2)
+        self.t += 1
+        self.total_steps += 1
+        self.clock_pub.publish(self._Clock(clock=C.time_msg(self.total_steps * self.dt)))
+        done = self.t >= self.iterations
+        if done:
+            self.phase = "done"
+        self._publish_state(force=done)
+        k = self.v["markers_every"]
+        if k and (self.t % k == 0 or done):
+            self._publish_markers()
+        if not done:
+            self._begin_step()
+            return
+        self.get_logger().info(f"epoch {self.epoch} of seed {self.seed} done: {int(self.stats[F.ST_PLACED])} placed, "
+                               f"{int(self.faults.sum())} faults, {self.refused} refused commands")
+        if self.v["loop"]:
+            epoch, seed = self.epoch + 1, self.seed
+            if epoch >= int(self.params["epochs"]):
+                epoch, seed = 0, seed + 1
+            self.reset(self.env_name, seed, epoch)
+        elif self.v["autostart"] and self.v["exit_when_done"]:
+            self.finished = True
+
+    def _tick(self) -> None:
+        if self.phase == "connecting":
+            if self._connected() or time.monotonic() > self.connect_deadline:
+                if not self._connected():
+                    self.get_logger().warning("start: not every robot's controller is connected; starting anyway")
+                self._begin_step()
+                if not self.lockstep:
+                    return  # the next tick applies this step
+        elif self.phase == "waiting":
+            if not self.lockstep or time.monotonic() > self.deadline:
+                self._advance()
+
+    def _on_command(self, i: int, msg) -> None:
+        why = C.check_command(msg, i)
+        if why is not None:
+            self.refused += 1
+            self.get_logger().error(f"robot {i}: refused motor command for step {msg.step}: {why}")
+            return
+        if self.phase != "waiting" or msg.step != self.t:
+            return  # a command for a step that is over (after a timeout or a reset)
+        self.outputs[i] = msg.outputs
+        self.actions[i] = msg.action
+        self.received[i] = True
+        if self.lockstep and self.received.all():
+            self._advance()
+
+    # -- state -----------------------------------------------------------------------------------
+    def state_msg(self):
+        from gacc_msgs.msg import BlockState, Pose2D, RobotState, Structure
+
+        m = self._WorldState()
+        m.stamp = C.time_msg(self.total_steps * self.dt)
+        m.env, m.step, m.iterations, m.done = self.env_name, self.t, self.iterations, self.phase == "done"
+        if self.state is None:
+            return m
+        m.seed, m.epoch = self.seed, self.epoch
+        s = self.state
+        rf, ri, bf, bi, btype = s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype
+        for i in range(self.n):
+            r = RobotState(robot_id=i, pose=Pose2D(x=float(rf[i, F.X]), y=float(rf[i, F.Y]), theta=float(rf[i, F.HEADING])))
+            dx, dy = rf[i, F.X] - self.prev_pose[i, 0], rf[i, F.Y] - self.prev_pose[i, 1]
+            dh = math.remainder(rf[i, F.HEADING] - self.prev_pose[i, 2], 2 * math.pi)
+            r.linear_speed = float(math.hypot(dx, dy) / self.dt) if self.t else 0.0
+            r.angular_speed = float(dh / self.dt) if self.t else 0.0
+            r.light_setting, r.gripper_setting = int(ri[i, F.SETTING]), int(self.gripper[i])
+            r.carried_block, r.last_action = int(ri[i, F.CARRY]), int(self.actions[i])
+            r.outputs, r.fault = self.outputs[i], bool(self.fault_now[i])
+            m.robots.append(r)
+        carrier = {int(ri[i, F.CARRY]): i for i in range(self.n) if ri[i, F.CARRY] >= 0}
+        for k in range(len(btype)):
+            m.blocks.append(BlockState(block_id=k, type=int(btype[k]) + 1, pose=Pose2D(x=float(bf[k, 0]), y=float(bf[k, 1])),
+                                       carried_by=carrier.get(k, -1), placed=bool(bi[k, F.BSTATE] == F.PLACED),
+                                       structure_id=int(bi[k, F.BSTRUCT])))
+        for sid in range(int(s.n_structures[0, 0])):
+            size = int(s.sizes[0, sid])
+            ids = [k for k in range(len(btype)) if bi[k, F.BSTATE] == F.PLACED and bi[k, F.BSTRUCT] == sid]
+            m.structures.append(Structure(structure_id=sid, block_ids=ids,
+                                          block_types=[int(c) + 1 for c in s.cells[0, sid, :size, 2]],
+                                          correct=size, required=int(self.spec.structure_size), complete=size >= self.spec.structure_size))
+        m.fitness = float(self.stats[F.ST_PLACED])
+        m.stats = self.stats.tolist()
+        m.behaviour = self.behaviour.reshape(-1).tolist()
+        m.switches = self.switches.tolist()
+        m.faults = self.faults.tolist()
+        return m
+
+    def _publish_state(self, force: bool = False) -> None:
+        k = self.v["state_every"]
+        if force or (k and self.t % k == 0):
+            self.state_pub.publish(self.state_msg())
+
+    def _publish_markers(self) -> None:
+        self.marker_pub.publish(markers.build(self.state, 0, self.cfg, C.time_msg(self.total_steps * self.dt),
+                                              self.fault_now, float(self.params["block_size"])))
+
+    # -- services --------------------------------------------------------------------------------
+    def _on_reset(self, request, response):
+        try:
+            self.reset(request.env or self.env_name, int(request.seed), int(request.epoch))
+            response.success, response.message = True, ""
+        except Exception as exc:  # noqa: BLE001 - the caller gets the reason
+            response.success, response.message = False, str(exc)
+            self.get_logger().error(f"reset_epoch refused: {exc}")
+        return response
+
+    def _on_get_state(self, request, response):
+        response.state = self.state_msg()
+        return response
+
+
+def main(argv: list[str] | None = None) -> int:
+    return C.run_node("world_node", WorldNode, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

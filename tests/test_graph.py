@@ -1,0 +1,233 @@
+"""The ROS 2 graph (issue 6): world_node, controller_node(s) and evolution_manager in separate
+processes on real DDS (loopback, this session's ROS_DOMAIN_ID).
+
+- a lifetime through the graph equals the embedded pymunk evaluator step for step (poses,
+  actions, outputs) and in fitness, for the same seeds and genotypes (read back from the
+  manager's MCAP bag);
+- a controller killed mid-run: the world goes on with timeouts, faults are recorded, all exit 0;
+- NaN / bad motor commands are refused with an error naming the robot;
+- a bad params file: one line on stderr, non-zero exit.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from gacc_ros import params as P
+from gacc_ros.control.network import robot_step
+from gacc_ros.evaluation import make_evaluator
+from gacc_ros.task import environments
+from gacc_ros.world import layout as F
+from gacc_ros.world.pymunk_world import PymunkWorld
+from gacc_ros.world.state import new_epoch
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def write_params(path: Path, iterations=30, timeout=2.0, controllers=((0, 1), (2,)), manager=None, world=None) -> Path:
+    data = {"/**": {"ros__parameters": {"env": "1", "robots": 3, "epochs": 1, "iterations": iterations,
+                                        "genotypes_per_population": 2}},
+            "world_node": {"ros__parameters": {"mode": "lockstep", "command_timeout": timeout, "start_timeout": 20.0,
+                                               "state_every": 1, "markers_every": 10, **(world or {})}}}
+    for k, ids in enumerate(controllers):
+        data[f"controller_{k}"] = {"ros__parameters": {"robot_ids": list(ids)}}
+    if manager is not None:
+        data["evolution_manager"] = {"ros__parameters": {"method": "cone", "generations": 1, "run_seed": 3,
+                                                         "evaluator": "graph", **manager}}
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    return path
+
+
+def node_cmd(module: str, name: str, params: Path) -> list[str]:
+    return [sys.executable, "-m", f"gacc_ros.nodes.{module}", "--ros-args", "--params-file", str(params),
+            "-r", f"__node:={name}"]
+
+
+class Proc:
+    """A node process whose stderr is collected by a thread (so it never blocks on a full pipe)."""
+
+    def __init__(self, cmd, env):
+        self.p = subprocess.Popen(cmd, env=env, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                  stderr=subprocess.PIPE, text=True)
+        self.lines: list[str] = []
+        self.t = threading.Thread(target=self._read, daemon=True)
+        self.t.start()
+
+    def _read(self):
+        for line in self.p.stderr:
+            self.lines.append(line)
+
+    def text(self) -> str:
+        return "".join(self.lines)
+
+    def wait_for(self, needle: str, timeout: float) -> bool:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if needle in self.text():
+                return True
+            if self.p.poll() is not None:
+                time.sleep(0.2)
+                return needle in self.text()
+            time.sleep(0.05)
+        return False
+
+    def stop(self, timeout=10.0) -> int:
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGINT)
+        try:
+            self.p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+            self.p.wait()
+        self.t.join(timeout=5)
+        return self.p.returncode
+
+
+def read_bag(bag: Path) -> dict[str, list]:
+    from gacc_ros.io.bag_reader import read_messages
+
+    out: dict[str, list] = {}
+    for topic, _, _, msg in read_messages(bag):
+        out.setdefault(topic, []).append(msg)
+    return out
+
+
+def test_split_step_equals_step():
+    """PymunkWorld.sense + robot_step + apply is the embedded iteration, bit for bit (no ROS)."""
+    p = P.load(epochs=1, iterations=60)
+    n, seed = 4, 11
+    team = np.random.default_rng(5).uniform(-1, 1, (1, n, 4, 24))
+    recs = []
+    result = make_evaluator("1", n, p, kind="pymunk").evaluate(team, np.array([seed]), on_epoch=lambda e, s, r: recs.append(r))
+    spec, cfg = environments.get("1"), F.make_cfg(p)
+    st = new_epoch(spec, n, cfg, np.array([seed]), 0, np.zeros((1, n), dtype=np.int64))
+    w = PymunkWorld(st, 0, cfg, spec.allowed, p, np.zeros((n, 4, 24)))
+    stats = np.zeros(F.NSTAT)
+    stats[F.ST_MIN_DIST] = np.inf
+    beh, sw, hidden = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4))
+    for t in range(60):
+        inputs = w.sense(t).copy()
+        out, act = np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
+        for i in range(n):
+            nh = np.empty(4)
+            robot_step(np.ascontiguousarray(team[0, i]), inputs[i], hidden[i], out[i], nh)
+            hidden[i], act[i] = nh, int(np.argmax(out[i]))
+        w.apply(t, out, act, beh, sw, stats)
+        assert np.array_equal(out, recs[0].outputs[0, t]) and np.array_equal(act, recs[0].actions[0, t])
+        assert np.array_equal(st.rf[0][:, [F.X, F.Y, F.HEADING]], recs[0].pose[0, t + 1])
+    assert np.array_equal(beh, result.behaviour[0]) and np.array_equal(sw, result.switches[0])
+
+
+def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_subprocess_env):
+    bag = tmp_path / "bag"
+    params = write_params(tmp_path / "graph.yaml", iterations=30, manager={"bag": str(bag)})
+    run = subprocess.run([sys.executable, "-c", "import sys; from gacc_ros.cli import main; sys.exit(main())", "graph", "--params", str(params)],
+                         env=ros_subprocess_env, capture_output=True, text=True, timeout=90)
+    assert run.returncode == 0, run.stderr[-3000:]
+    msgs = read_bag(bag)
+    weights, states, lifetimes = msgs["/evolution/team_weights"], msgs["/world/state"], msgs["/evolution/lifetime"]
+    assert len(lifetimes) >= 2 and len(weights) == 3 * len(lifetimes)
+    p = P.load(epochs=1, iterations=30, genotypes_per_population=2)
+    ev = make_evaluator("1", 3, p, kind="pymunk")
+    for k, life in enumerate(lifetimes):
+        team = np.array([np.asarray(w.data).reshape(4, 24) for w in weights[3 * k: 3 * k + 3]])[None]
+        assert [w.robot_id for w in weights[3 * k: 3 * k + 3]] == [0, 1, 2]
+        recs = []
+        res = ev.evaluate(team, np.array([life.seed], dtype=np.int64), on_epoch=lambda e, s, r: recs.append(r))
+        rec = recs[0]
+        steps = [s for s in states[31 * k: 31 * k + 31]]
+        assert [s.step for s in steps] == list(range(31)) and all(s.seed == life.seed for s in steps)
+        for s in steps:
+            pose = np.array([[r.pose.x, r.pose.y, r.pose.theta] for r in s.robots])
+            assert np.array_equal(pose, rec.pose[0, s.step]), f"lifetime {k} step {s.step}: poses differ"
+            if s.step:
+                assert np.array_equal([r.last_action for r in s.robots], rec.actions[0, s.step - 1])
+                assert np.array_equal(np.array([r.outputs for r in s.robots]), rec.outputs[0, s.step - 1])
+        assert life.fitness == res.fitness[0] and list(life.placed) == res.placed[0].tolist()
+        assert list(life.behaviour) == res.behaviour[0].reshape(-1).tolist()
+        assert list(life.switches) == res.switches[0].tolist() and list(life.faults) == [0, 0, 0]
+    # the lifetimes really did something: robots moved
+    assert any(np.any(np.asarray(life.behaviour).reshape(3, 8)[:, 0] > 0) for life in lifetimes)
+
+
+def test_killed_controller_world_keeps_stepping(tmp_path, ros_workspace, ros_subprocess_env):
+    bag = tmp_path / "bag"
+    params = write_params(tmp_path / "graph.yaml", iterations=60, timeout=0.05, manager={"bag": str(bag)})
+    env = ros_subprocess_env
+    world = Proc(node_cmd("world_node", "world_node", params), env)
+    c0 = Proc(node_cmd("controller_node", "controller_0", params), env)
+    c1 = Proc(node_cmd("controller_node", "controller_1", params), env)
+    manager = Proc(node_cmd("evolution_manager", "evolution_manager", params), env)
+    try:
+        assert world.wait_for("done:", 40), world.text()[-2000:]  # the first epoch finished with all controllers
+        c1.p.kill()  # robot 2's controller dies mid-run
+        c1.p.wait()
+        assert manager.p.wait(timeout=60) == 0, manager.text()[-3000:]
+    finally:
+        codes = {"world": world.stop(), "controller_0": c0.stop(), "manager": manager.stop()}
+        c1.stop()
+    assert codes == {"world": 0, "controller_0": 0, "manager": 0}, (codes, world.text()[-2000:])
+    assert "no command from robot(s) [2]" in world.text()
+    lifetimes = read_bag(bag)["/evolution/lifetime"]
+    assert list(lifetimes[0].faults) == [0, 0, 0]
+    last = list(lifetimes[-1].faults)
+    assert last[0] == last[1] == 0 and last[2] == 60, last  # every step of a later lifetime timed out
+    assert "faults" in manager.text()
+
+
+def test_bad_motor_commands_are_refused(tmp_path, ros_workspace, ros_subprocess_env):
+    import rclpy
+    from gacc_msgs.msg import MotorCommand
+
+    from gacc_ros.nodes import common as C
+
+    with pytest.raises((AssertionError, ValueError, TypeError)):
+        MotorCommand(outputs=[0.1, 0.2, 0.3, 0.4, 0.5])  # float64[4]: a wrong size cannot even be sent
+    params = write_params(tmp_path / "graph.yaml", controllers=())
+    world = Proc(node_cmd("world_node", "world_node", params), ros_subprocess_env)
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = rclpy.create_node("bad_commander", context=ctx)
+        pubs = [node.create_publisher(MotorCommand, C.command_topic(i), C.commands_qos()) for i in (0, 1)]
+        deadline = time.monotonic() + 30
+        while not all(p.get_subscription_count() for p in pubs) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert all(p.get_subscription_count() for p in pubs), world.text()[-2000:]
+        pubs[1].publish(MotorCommand(step=0, robot_id=1, outputs=[0.5, float("nan"), 0.1, 0.2], action=0))
+        pubs[0].publish(MotorCommand(step=0, robot_id=0, outputs=[0.5, 0.4, 0.1, 0.2], action=9))
+        assert world.wait_for("robot 0: refused", 15), world.text()[-2000:]
+        assert world.wait_for("robot 1: refused", 5), world.text()[-2000:]
+    finally:
+        rclpy.shutdown(context=ctx)
+        code = world.stop()
+    text = world.text()
+    assert "robot 1: refused motor command for step 0" in text and "NaN" in text
+    assert "robot 0: refused motor command for step 0: action 9 is not 0..3" in text
+    assert code == 0
+
+
+@pytest.mark.parametrize("content,needle", [
+    ("world_node:\n  ros__parameters:\n    mode: [lockstep\n", "malformed YAML"),
+    ("world_node:\n  ros__parameters:\n    command_timeout: -1.0\n", "command_timeout"),
+    ("world_node:\n  ros__parameters:\n    comand_timeout: 1.0\n", "unknown parameter 'comand_timeout'"),
+    ("world_node:\n  ros__parameters:\n    mode: sometimes\n", "mode"),
+])
+def test_bad_params_file_one_line(tmp_path, ros_subprocess_env, content, needle):
+    path = tmp_path / "bad.yaml"
+    path.write_text(content)
+    r = subprocess.run(node_cmd("world_node", "world_node", path), env=ros_subprocess_env,
+                       capture_output=True, text=True, timeout=60)
+    lines = [line for line in r.stderr.splitlines() if line.strip()]
+    assert r.returncode != 0
+    assert len(lines) == 1 and lines[0].startswith("world_node: error:") and needle in lines[0], r.stderr

@@ -1,0 +1,197 @@
+"""The experiment grid on a real local Ray instance (2 CPUs): the tidy table, skipping finished
+runs, and resuming after the driver (and the Ray instance it started) is SIGKILLed."""
+
+from __future__ import annotations
+
+import csv
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+
+from gacc_ros.analysis import grid
+from gacc_ros.cli import main
+from gacc_ros.task.capacity import max_placeable
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY = ROOT / "config" / "experiment_tiny.yaml"
+TIMING = {"evolve_seconds", "seconds_per_generation", "test_seconds"}
+
+
+def gacc(*args, cwd=None, **kw) -> subprocess.Popen:
+    code = "import sys; from gacc_ros.cli import main; sys.exit(main(sys.argv[1:]))"
+    return subprocess.Popen([sys.executable, "-c", code, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True, **kw)
+
+
+def finish(proc: subprocess.Popen, timeout: float = 120) -> tuple[int, str]:
+    out, _ = proc.communicate(timeout=timeout)
+    return proc.returncode, out
+
+
+def read(path: Path) -> list[dict]:
+    with open(path, newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def session_pids(sid: int) -> list[int]:
+    """Processes in session `sid` (the driver we started and the Ray instance it started)."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        if int(fields[3]) == sid and fields[0] != "Z":
+            pids.append(int(entry.name))
+    return pids
+
+
+def kill_session(sid: int) -> None:
+    for _ in range(20):
+        pids = session_pids(sid)
+        if not pids:
+            return
+        for pid in pids:
+            try:
+                os.kill(pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        time.sleep(0.1)
+
+
+def test_tiny_grid_on_local_ray(tmp_path):
+    out = tmp_path / "tiny"
+    rc, log = finish(gacc("experiment", "--config", TINY, "--out", out, "--num-cpus", 2))
+    assert rc == 0, log
+    cfg = grid.load_config(TINY)
+    rows = read(out / grid.RESULTS)
+    assert list(rows[0]) == grid.columns()
+    runs = cfg.specs()
+    lesioned = [s for s in runs if s.method in cfg.lesion_methods]
+    assert len(rows) == (len(runs) + len(lesioned)) * cfg.test_lifetimes
+    keys = {(r["method"], r["env"], r["team"], r["run"], r["lifetime"], r["lesioned"]) for r in rows}
+    assert len(keys) == len(rows)
+    seeds = {(s.method, s.env, str(s.team), str(s.run)): s.seed for s in runs}
+    cap, exact = max_placeable("1")
+    for r in rows:
+        assert int(r["seed"]) == seeds[(r["method"], r["env"], r["team"], r["run"])]
+        assert int(r["max_placeable"]) == cap and r["max_placeable_exact"] == str(exact)
+        assert 0 <= float(r["placed"]) <= cap
+        assert r["lesioned"] in ("True", "False")
+        assert r["lesioned"] == "False" or r["method"] in cfg.lesion_methods
+        label_cols = [c for c in grid.columns() if c.startswith("n_") and c not in
+                      ("n_lesioned", "n_specialised", "n_constructor_idle")]
+        assert sum(int(r[c]) for c in label_cols) == int(r["team"])
+        assert int(r["generations"]) == cfg.params["generations"]
+    # every run's lifetimes 0..L-1 in each lesion state
+    for s in runs:
+        got = sorted(int(r["lifetime"]) for r in rows if r["method"] == s.method and r["run"] == str(s.run)
+                     and r["lesioned"] == "False")
+        assert got == list(range(cfg.test_lifetimes))
+    # same command again: nothing reruns
+    rc, log = finish(gacc("experiment", "--config", TINY, "--out", out, "--num-cpus", 2))
+    assert rc == 0 and "0 runs ran, 4 skipped" in log, log
+
+
+def test_killed_grid_resumes_without_redoing_finished_runs(tmp_path):
+    config = tmp_path / "kill.yaml"
+    config.write_text(yaml.safe_dump({
+        "name": "kill", "methods": ["cone", "mesp"], "envs": ["1"], "teams": [4], "runs": 3, "test_lifetimes": 3,
+        "params": {"generations": 25, "epochs": 1, "iterations": 40, "genotypes_per_population": 8}}))
+    cfg = grid.load_config(config)
+    out = tmp_path / "killed"
+    proc = gacc("experiment", "--config", config, "--out", out, "--num-cpus", 2)
+    dirs = [s.directory(out) for s in cfg.specs()]
+    deadline = time.monotonic() + 90
+    while sum(grid.is_done(d) for d in dirs) < 2:
+        assert proc.poll() is None, proc.communicate()[0]
+        assert time.monotonic() < deadline, "no run finished in time"
+        time.sleep(0.02)
+    os.kill(proc.pid, signal.SIGKILL)  # the driver ...
+    kill_session(proc.pid)  # ... and the Ray instance it started, workers mid-run included
+    proc.wait()
+    proc.stdout.close()
+    finished = [d for d in dirs if grid.is_done(d)]
+    partial = [d for d in dirs if not grid.is_done(d) and (d / "checkpoint.npz").exists()]
+    assert 2 <= len(finished) < len(dirs)
+    snapshot = {p: (p.stat().st_mtime_ns, p.read_bytes()) for d in finished for p in d.iterdir()}
+
+    rc, log = finish(gacc("experiment", "--config", config, "--out", out, "--num-cpus", 2))
+    assert rc == 0, log
+    assert f"{len(dirs) - len(finished)} runs ran, {len(finished)} skipped" in log, log
+    for p, (mtime, data) in snapshot.items():
+        assert p.stat().st_mtime_ns == mtime and p.read_bytes() == data, f"{p} was rewritten"
+    for d in partial:
+        import json
+
+        assert json.loads((d / grid.MARKER).read_text())["resumed"] is True
+    rows = read(out / grid.RESULTS)
+    assert len(rows) == (6 + 3) * 3
+
+    # the resumed grid's table equals an uninterrupted one (timing columns aside)
+    rc, log = finish(gacc("experiment", "--config", config, "--out", tmp_path / "whole", "--num-cpus", 2))
+    assert rc == 0, log
+    whole = read(tmp_path / "whole" / grid.RESULTS)
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMING} for r in rs]  # noqa: E731
+    assert strip(rows) == strip(whole)
+
+
+def test_run_seed_is_a_pure_function_of_the_run():
+    a = grid.run_seed(0, "cone", "4", 50, 3)
+    assert a == grid.run_seed(0, "cone", "4", 50, 3)
+    others = {grid.run_seed(0, "mesp", "4", 50, 3), grid.run_seed(0, "cone", "5", 50, 3),
+              grid.run_seed(0, "cone", "4", 100, 3), grid.run_seed(0, "cone", "4", 50, 4),
+              grid.run_seed(1, "cone", "4", 50, 3)}
+    assert a not in others and len(others) == 5
+    assert 0 <= a < 2 ** 62
+    # pinned: a change here changes every run of every grid
+    assert grid.run_seed(0, "cone", "1", 4, 0) == grid.load_config(TINY).specs()[0].seed
+
+
+@pytest.mark.parametrize("bad, needle", [
+    ({"methods": ["cone", "nope"]}, "unknown method 'nope'"),
+    ({"envs": ["11"]}, "unknown environment '11'"),
+    ({"envs": ["shape-1"]}, "shaping task"),
+    ({"teams": [0]}, "team sizes"),
+    ({"runs": 0}, "'runs'"),
+    ({"colour": "red"}, "unknown key"),
+    ({"params": {"epochs": 0}}, "'epochs'"),
+    ({"lesion_methods": ["ccga"]}, "lesion_methods"),
+])
+def test_bad_config_is_one_line_exit_2(tmp_path, capsys, bad, needle):
+    raw = yaml.safe_load(TINY.read_text())
+    raw.update(bad)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    assert main(["experiment", "--config", str(path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
+
+
+def test_a_different_grid_in_the_same_out_is_refused(tmp_path, capsys):
+    out = tmp_path / "o"
+    out.mkdir()
+    cfg = grid.load_config(TINY)
+    grid._fingerprint_check(out, cfg)
+    raw = yaml.safe_load(TINY.read_text())
+    raw["runs"] = 3
+    path = tmp_path / "other.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    assert main(["experiment", "--config", str(path), "--out", str(out)]) == 2
+    assert "holds a different grid" in capsys.readouterr().err
+
+
+def test_makespan_longest_first():
+    assert grid.makespan([], 4) == 0.0
+    assert grid.makespan([10, 10, 10, 10], 4) == 10
+    assert grid.makespan([10, 10, 10, 10], 2) == 20
+    assert grid.makespan([7, 5, 4, 3, 1], 2) == 10  # LPT: {7, 3} {5, 4, 1}
+    assert grid.makespan([10, 10], 4, cpus_per_run=2) == 10

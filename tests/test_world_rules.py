@@ -1,0 +1,132 @@
+"""Sensor, actuator, gripper, light-setting and placement rules with hand-computed values."""
+
+import math
+
+import numpy as np
+import pytest
+
+from gacc_ros.world import layout as F
+from tests.worlds import Bench
+
+RANGE, DELTA = 0.5, 0.01  # 0.05 x 10 m; equation 2's bound
+
+
+def at(origin, dist, deg):
+    return (origin[0] + dist * math.cos(math.radians(deg)), origin[1] + dist * math.sin(math.radians(deg)))
+
+
+def test_type_b_block_at_100_degrees_lights_quadrant_2_only_with_setting_b():
+    robot = (3.0, 3.0)
+    bench = Bench([robot], [at(robot, 0.20, 100)], [1])
+    bench.ri[0, F.SETTING] = F.SETTING_B
+    light = bench.sense()[0, 8:]
+    expected = (RANGE - 0.20) / (RANGE - DELTA) * 1.0  # B intensity 1.0
+    assert light[2] == pytest.approx(expected, abs=1e-12)
+    assert np.count_nonzero(light) == 1
+    bench.ri[0, F.SETTING] = F.SETTING_A
+    assert not bench.sense()[0, 8:].any()
+
+
+def test_type_a_block_reads_its_lower_intensity_and_nothing_beyond_range():
+    robot = (3.0, 3.0)
+    bench = Bench([robot], [at(robot, 0.30, 10), at(robot, 0.51, 200)], [0, 0])
+    bench.ri[0, F.SETTING] = F.SETTING_A
+    light = bench.sense()[0, 8:]
+    assert light[0] == pytest.approx(0.5 * (RANGE - 0.30) / (RANGE - DELTA), abs=1e-12)
+    assert light[4] == 0.0  # 0.51 m is out of range
+
+
+def test_light_sensors_are_off_until_activated():
+    robot = (3.0, 3.0)
+    bench = Bench([robot], [at(robot, 0.1, 45)], [0])
+    assert not bench.sense()[0, 8:].any()
+
+
+def test_ir_reads_robots_rim_and_walls_and_keeps_random_values_until_first_obstacle():
+    bench = Bench([(3.0, 3.0), (7.0, 7.0)])
+    start = bench.rf[:, F.IR:F.IR + 8].copy()
+    ir = bench.sense()[:, :8]
+    np.testing.assert_array_equal(ir, start)  # nothing in range: the random start values stay
+    bench.rf[1, [F.X, F.Y]] = at((3.0, 3.0), 0.3, 300)  # robot 1 at 300 degrees, rim 0.2725 m away
+    ir = bench.sense()[:, :8]
+    assert ir[0, 6] == pytest.approx((RANGE - (0.3 - 0.0275)) / (RANGE - DELTA), abs=1e-12)
+    assert np.count_nonzero(ir[0]) == 1
+    bench.rf[1, [F.X, F.Y]] = (9.8, 5.0)  # robot 1 next to the east wall, 0.2 m away
+    ir = bench.sense()[:, :8]
+    assert not ir[0].any()  # robot 0 has met an obstacle before: nothing in range now reads 0
+    assert ir[1, 0] == pytest.approx((RANGE - 0.2) / (RANGE - DELTA), abs=1e-12)
+
+
+def test_distances_below_delta_read_as_delta():
+    bench = Bench([(3.0, 3.0)], [(3.005, 3.0)], [1])
+    bench.ri[0, F.SETTING] = F.SETTING_B
+    assert bench.sense()[0, 8] == 1.0
+
+
+def test_move_uses_equation_dx_dy_and_turns_heading():
+    bench = Bench([(3.0, 3.0)])
+    bench.step([[0.9, 0.3, 0.1, 0.1]])
+    assert bench.rf[0, F.X] == pytest.approx(3.0 + 0.1 * 0.4)
+    assert bench.rf[0, F.Y] == pytest.approx(3.0 - 0.1 * 0.2)
+    assert bench.rf[0, F.HEADING] == pytest.approx(math.atan2(-0.02, 0.04))
+    assert bench.behaviour[0, 0] == 1  # MOVE
+
+
+def test_tiny_move_is_idle():
+    bench = Bench([(3.0, 3.0)])
+    bench.step([[0.505, 0.5, 0.1, 0.1]])  # 0.5 mm < idle_epsilon
+    assert bench.rf[0, F.X] == 3.0 and bench.behaviour[0, 7] == 1
+
+
+@pytest.mark.parametrize("value,setting", [(0.54, F.SETTING_A), (0.56, F.SETTING_B), (0.1, F.SETTING_A), (1.0, F.SETTING_B)])
+def test_light_setting_thresholds(value, setting):
+    bench = Bench([(3.0, 3.0)])
+    bench.step([[0.0, 0.0, 0.0, value]])
+    assert bench.ri[0, F.SETTING] == setting
+
+
+def test_gripper_width_must_match_block_type():
+    robot = (3.0, 3.0)
+    bench = Bench([robot], [(3.03, 3.0), (3.0, 3.04)], [0, 1])
+    bench.step([[0, 0, 0.9, 0]])  # full width: grips the B block, not the nearer A
+    assert bench.ri[0, F.CARRY] == 1 and bench.s.bi[0, 1, F.BSTATE] == F.CARRIED
+    assert bench.behaviour[0, 4] == 1  # GRIP_B
+
+
+def test_gripper_cannot_reach_beyond_grip_reach():
+    bench = Bench([(3.0, 3.0)], [(3.06, 3.0)], [0])
+    bench.step([[0, 0, 0.5, 0]])
+    assert bench.ri[0, F.CARRY] == -1
+
+
+def test_carried_block_follows_then_is_dropped_where_the_robot_stands():
+    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0])
+    bench.step([[0, 0, 0.5, 0]])
+    bench.step([[1.0, 0.5, 0, 0]])  # carrying: +x points at the zone centre (5, 5)
+    d = 0.05 / math.sqrt(2)
+    np.testing.assert_allclose(bench.rf[0, :2], [3.0 + d, 3.0 + d], atol=1e-12)
+    np.testing.assert_allclose(bench.s.bf[0, 0], bench.rf[0, :2])
+    assert bench.behaviour[0, 1] == 1  # CARRY_A
+    bench.step([[0, 0, 0.9, 0]])  # a gripper action while carrying drops the block
+    assert bench.ri[0, F.CARRY] == -1 and bench.s.bi[0, 0, F.BSTATE] == F.FREE
+    np.testing.assert_allclose(bench.s.bf[0, 0], bench.rf[0, :2])
+
+
+def test_carrier_inside_the_zone_places_its_block():
+    bench = Bench([(5.0, 5.0)], [(5.01, 5.0)], [1])
+    bench.step([[0, 0, 0.9, 0]])
+    assert bench.s.bi[0, 0, F.BSTATE] == F.PLACED
+    assert bench.stats[F.ST_PLACED] == 1 and bench.s.sizes[0, 0] == 1
+
+
+def test_carrier_outside_the_zone_keeps_its_block():
+    bench = Bench([(4.4, 5.0)], [(4.41, 5.0)], [1])
+    bench.step([[0, 0, 0.9, 0]])
+    assert bench.s.bi[0, 0, F.BSTATE] == F.CARRIED and bench.stats[F.ST_PLACED] == 0
+
+
+def test_action_switches_count_changes_between_move_gripper_light():
+    bench = Bench([(3.0, 3.0)])
+    for out in ([0.9, 0, 0, 0], [0, 0.9, 0, 0], [0, 0, 0.9, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9]):
+        bench.step([out])
+    assert bench.switches[0] == 2  # move, move, gripper, light, light
