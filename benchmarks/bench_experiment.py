@@ -3,7 +3,8 @@
     python benchmarks/bench_experiment.py            # measure, write benchmarks/out/experiment.json, print
     python benchmarks/run.py experiment              # the same through `make bench`
 
-Measured (one core, this machine): one real generation (run_evolution, checkpoint included)
+Measured (CPU seconds of one single-threaded process on this machine, so that other load on
+the machine does not inflate them; wall seconds are kept beside them): one real generation (run_evolution, checkpoint included)
 of CONE and of CCGA at Table 1 sizes: team 50 and 100, 10000 / team genotypes per
 population, lifetimes of 10 epochs x 1000 iterations, environment 10, the populations
 started from uniform random genes. MESP and CONE-1/2/3 evaluate the same m + e lifetimes
@@ -41,14 +42,16 @@ def _generation(method: str, env: str, team: int, params: dict) -> dict:
     from gacc_ros.evolution.run import run_evolution
 
     with tempfile.TemporaryDirectory() as tmp:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         res = run_evolution(method, env, team, params, 1, tmp, 1, progress=False)
-        seconds = time.perf_counter() - t
+        seconds, cpu = time.perf_counter() - t, time.process_time() - c
     algo = res["algorithm"]
     lifetimes = int(algo.summary.get("lifetimes", 0)) or None
-    return {"name": f"generation_{method}_team{team}", "value": round(seconds, 3), "unit": "s", "method": method,
-            "env": env, "team": team, "population": P.population_size(params, team), "epochs": params["epochs"],
-            "iterations": params["iterations"], "lifetimes_per_generation": lifetimes}
+    # value: CPU seconds of this (single-threaded) process, which other load on the machine
+    # does not inflate; wall_s: the wall time it took here
+    return {"name": f"generation_{method}_team{team}", "value": round(cpu, 3), "unit": "s", "wall_s": round(seconds, 3),
+            "method": method, "env": env, "team": team, "population": P.population_size(params, team),
+            "epochs": params["epochs"], "iterations": params["iterations"], "lifetimes_per_generation": lifetimes}
 
 
 def _env_costs(team: int = 100, lifetimes: int = 8) -> list[dict]:
@@ -60,9 +63,9 @@ def _env_costs(team: int = 100, lifetimes: int = 8) -> list[dict]:
     for env in map(str, range(1, 11)):
         ev = make_evaluator(env, team, params)
         ev.evaluate(teams[:1], np.arange(1))  # compile / warm
-        t = time.perf_counter()
+        c = time.process_time()
         ev.evaluate(teams, np.arange(lifetimes))
-        s = (time.perf_counter() - t) / lifetimes
+        s = (time.process_time() - c) / lifetimes
         out.append({"name": f"epoch_env{env}", "value": round(s, 4), "unit": "s", "env": env, "team": team,
                     "iterations": 1000})
     return out

@@ -195,3 +195,66 @@ def test_makespan_longest_first():
     assert grid.makespan([10, 10, 10, 10], 2) == 20
     assert grid.makespan([7, 5, 4, 3, 1], 2) == 10  # LPT: {7, 3} {5, 4, 1}
     assert grid.makespan([10, 10], 4, cpus_per_run=2) == 10
+
+
+def _synthetic_results(path: Path) -> None:
+    """A results table in which CONE clearly beats CCGA/MESP and the ablations in env 4, and
+    its lesioned teams (with constructors) fall back; env 1: all alike."""
+    import numpy as np
+
+    rng = np.random.default_rng(0)
+    rows = []
+    level = {"1": {**{m: 5.0 for m in ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3")}, "les": 2.0},
+             "4": {"cone": 30.0, "mesp": 20.0, "ccga": 20.0, "cone-1": 20.0, "cone-2": 20.0, "cone-3": 20.0, "les": 12.0}}
+    for env, lv in level.items():
+        for method in ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"):
+            for run in range(6):
+                mean_run = rng.normal(lv[method], 1.0)
+                for lesioned in ((False, True) if method == "cone" else (False,)):
+                    base = rng.normal(lv["les"], 1.0) if lesioned else mean_run
+                    for k in range(5):
+                        rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 1, "lifetime": k,
+                                     "lesioned": lesioned, "n_lesioned": 3 if method == "cone" else 0,
+                                     "placed": round(base + rng.normal(0, 0.5), 3), "max_placeable": 40,
+                                     "team_constructor": method == "cone" and env == "4", "team_any_specialised": True})
+    grid.write_csv(path, rows, list(rows[0]))
+
+
+def test_report_on_a_synthetic_table(tmp_path):
+    from gacc_ros.analysis import report
+
+    _synthetic_results(tmp_path / "results.csv")
+    md = report.make_report(tmp_path / "results.csv", tmp_path / "rep", command="gacc report x --out y").read_text()
+    rows = report.load_results(tmp_path / "results.csv")
+    runs = report.run_table(rows)
+    found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),
+                                              report.load_yaml(report.PAPER))}
+    assert found["CONE vs CCGA/MESP, environments 4-10"][3] == "reproduced"
+    assert found["CONE vs CCGA/MESP, environments 1-3"][3] == "reproduced"
+    assert found["Lesion drop"][3] == "reproduced"
+    assert found["Ablation collapse (CONE-1/2/3)"][3] == "reproduced"
+    assert found["Specializations (fraction of teams)"][3].startswith("partly reproduced")
+    assert "gacc report x --out y" in md and "| 4 | 40 |" in md
+    for name in ("table6.csv", "table6.md", "significance.csv", "normality.csv", "specialization.csv",
+                 "figure6-7_methods_team20.png", "figure8-9_ablations_team20.png"):
+        assert (tmp_path / "rep" / name).stat().st_size > 0
+    sig = read(tmp_path / "rep" / "significance.csv")
+    methods_env4 = [r for r in sig if r["unit"] == "run" and r["family"] == "methods" and r["env"] == "4"]
+    assert len(methods_env4) == 3 and all(r["bonferroni_m"] == "3" for r in methods_env4)
+
+
+def test_projection_of_the_paper_grid():
+    recs = [{"name": f"epoch_env{e}", "value": 0.5 if e < 10 else 1.0, "env": str(e)} for e in range(1, 11)]
+    recs += [{"name": f"generation_{m}_team{n}", "value": v, "method": m, "team": n, "lifetimes_per_generation": lt}
+             for (m, n, v, lt) in (("cone", 50, 10.0, 60), ("ccga", 50, 40.0, 240), ("cone", 100, 10.0, 30),
+                                   ("ccga", 100, 40.0, 120))]
+    p = grid.project_paper_grid(recs, cpus=2400)
+    assert p["runs"] == 2400
+    # longest: CCGA, env 10, team 100: 100 generations x 40 s + 100 test lifetimes x 40/120 s
+    assert p["longest_run_hours"] == pytest.approx((100 * 40 + 100 * 40 / 120) / 3600)
+    assert p["wall_hours"] == pytest.approx(p["longest_run_hours"])  # one CPU per run
+    one = grid.project_paper_grid(recs, cpus=1)
+    assert one["wall_hours"] == pytest.approx(one["core_hours"])
+    per_env = [0.5] * 9 + [1.0]
+    cone = sum(100 * 10.0 * f + 100 * 10.0 / lt * f * 2 for f in per_env for lt in (60, 30)) * 20
+    assert one["core_hours"] > cone / 3600  # cone alone is a part of it

@@ -130,3 +130,35 @@ def test_action_switches_count_changes_between_move_gripper_light():
     for out in ([0.9, 0, 0, 0], [0, 0.9, 0, 0], [0, 0, 0.9, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9]):
         bench.step([out])
     assert bench.switches[0] == 2  # move, move, gripper, light, light
+
+
+def test_world_frame_quadrants_ignore_heading_and_robot_frame_ones_turn_with_it():
+    robot = (3.0, 3.0)
+    bench = Bench([robot], [at(robot, 0.2, 100)], [1])
+    bench.ri[0, F.SETTING] = F.SETTING_B
+    bench.rf[0, F.HEADING] = math.radians(90)
+    assert np.flatnonzero(bench.sense()[0, 8:]).tolist() == [2]  # world frame (I-5): heading ignored
+    robot_frame = Bench([robot], [at(robot, 0.2, 100)], [1], sensor_world_frame=0)
+    robot_frame.ri[0, F.SETTING] = F.SETTING_B
+    robot_frame.rf[0, F.HEADING] = math.radians(90)
+    assert np.flatnonzero(robot_frame.sense()[0, 8:]).tolist() == [0]  # 100 - 90 = 10 degrees
+
+
+def test_without_homing_a_carrier_moves_in_the_world_frame():
+    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0], carry_homing=0)
+    bench.step([[0, 0, 0.5, 0]])
+    bench.step([[1.0, 0.5, 0, 0]])
+    np.testing.assert_allclose(bench.rf[0, :2], [3.05, 3.0], atol=1e-12)
+
+
+def test_epochs_start_with_robots_and_blocks_outside_the_zone():
+    from gacc_ros import params as P
+    from gacc_ros.task import environments
+    from gacc_ros.world.state import new_epoch
+
+    cfg = F.make_cfg(P.defaults())
+    s = new_epoch(environments.get("10"), 100, cfg, [1, 2], 3, np.zeros((2, 100), dtype=np.int64))
+    for xy in (s.rf[:, :, [F.X, F.Y]], s.bf):
+        inside = ((xy > 4.5) & (xy < 5.5)).all(axis=-1)
+        assert not inside.any() and (xy > 0).all() and (xy < 10).all()
+    assert ((s.rf[:, :, F.IR:F.IR + 8] > 0) & (s.rf[:, :, F.IR:F.IR + 8] < 1)).all()  # 3.3.2: random IR start

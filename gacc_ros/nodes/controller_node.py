@@ -15,6 +15,7 @@ counts it as a fault).
 
 from __future__ import annotations
 
+import os
 import sys
 
 import numpy as np
@@ -121,7 +122,7 @@ class ControllerNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return C.run_node("controller_node", ControllerNode, argv)
+    return C.run_node("controller_node", ControllerNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
 
 
 if __name__ == "__main__":

@@ -32,6 +32,10 @@ from gacc_ros.task import environments, fitness
 from gacc_ros.world import layout as F
 
 
+class TimeoutError_(GaccError):
+    """Something the run waits for did not come in time."""
+
+
 class EvolutionManager(Node):
     def __init__(self, name: str = "evolution_manager"):
         super().__init__(name)
@@ -79,21 +83,23 @@ class EvolutionManager(Node):
         self.exit_code = 0
         self.lifetimes = 0
         self.faults_total = 0
+        self.loaded_once: set[int] = set()
 
     # -- spinning from inside the run -----------------------------------------------------------
     def spin_until(self, done, timeout: float, what: str):
         deadline = time.monotonic() + timeout
         while not done():
             if time.monotonic() > deadline:
-                raise GaccError(f"timed out after {timeout:.0f} s waiting for {what}")
+                raise TimeoutError_(f"timed out after {timeout:.0f} s waiting for {what}")
             self._ex.spin_once(timeout_sec=0.05)
             if self.stop_flag():
                 raise KeyboardInterrupt
 
-    def call(self, client, request, what: str):
-        self.spin_until(client.service_is_ready, self.v["connect_timeout"], f"service {client.srv_name}")
+    def call(self, client, request, what: str, timeout: float | None = None):
+        timeout = timeout or self.v["connect_timeout"]
+        self.spin_until(client.service_is_ready, timeout, f"service {client.srv_name}")
         future = client.call_async(request)
-        self.spin_until(future.done, self.v["connect_timeout"], what)
+        self.spin_until(future.done, timeout, what)
         return future.result()
 
     def _on_state(self, msg) -> None:
@@ -117,9 +123,16 @@ class EvolutionManager(Node):
             for i in range(n):
                 w = ControllerWeights(method=self.v["method"], robot_id=i, generation=generation, shape=[4, 24],
                                       data=teams[k, i].reshape(-1).tolist())
-                res = self.call(self.load_clients[i], LoadController.Request(weights=w), f"robot {i}'s controller")
-                if not res.success:
+                try:  # a controller that was there and went away: its robot's steps become faults
+                    res = self.call(self.load_clients[i], LoadController.Request(weights=w), f"robot {i}'s controller",
+                                    timeout=1.0 if i in self.loaded_once else None)
+                except TimeoutError_ as exc:
+                    self.get_logger().error(f"robot {i}: controller unreachable ({exc}); its steps count as faults")
+                    res = None
+                if res is not None and not res.success:
                     raise GaccError(f"robot {i}'s controller refused the weights: {res.message}")
+                if res is not None:
+                    self.loaded_once.add(i)
                 if self.bag is not None:
                     self.bag.write("/evolution/team_weights", w, time.time_ns())
             for e in range(E):

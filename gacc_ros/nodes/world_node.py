@@ -18,6 +18,7 @@ Also: /clock (sim time, iteration_dt per step), /world/state (gacc_msgs/WorldSta
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 
@@ -248,7 +249,7 @@ class WorldNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return C.run_node("world_node", WorldNode, argv)
+    return C.run_node("world_node", WorldNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
 
 
 if __name__ == "__main__":

@@ -13,19 +13,22 @@ import math
 import numba
 import numpy as np
 
-from gacc_ros.world.layout import C_CELL, C_GRID, C_L, C_R, X, Y
+from gacc_ros.world.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
 
 
 @numba.njit(cache=True)
 def resolve(rf, cfg, passes, head, nxt):
     """head/nxt: the robots' grid from before the moves. Moves and pushes are far shorter than
-    a cell, so every overlapping pair is still within each other's 3x3 cells."""
+    a cell, so every overlapping pair is still within each other's 3x3 cells. A robot whose
+    closest neighbour (rf NEAREST2, from the sensing) was farther than two moves and two radii
+    of pushing cannot touch anyone this iteration and is skipped."""
     n = rf.shape[0]
     R = cfg[C_R]
     L = cfg[C_L]
-    cell = cfg[C_CELL]
     grid = int(cfg[C_GRID])
     two_r = 2.0 * R
+    reach = 2.0 * two_r + 2.0 * math.sqrt(2.0) * 0.5 * cfg[C_DMAX]
+    reach2 = reach * reach
     cells = np.empty((n, 2), dtype=np.int64)
     for c in range(grid * grid):  # each robot's cell, from the lists themselves
         j = head[c]
@@ -36,6 +39,8 @@ def resolve(rf, cfg, passes, head, nxt):
     for _ in range(passes):
         moved = False
         for i in range(n):
+            if rf[i, NEAREST2] > reach2:
+                continue
             cx, cy = cells[i]
             for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
                 for gy in range(max(cy - 1, 0), min(cy + 2, grid)):

@@ -21,7 +21,8 @@ IR = 7  # 8 values
 LIGHT = 15  # 8 values
 IR_SEEN = 23  # 1.0 once an obstacle has been in IR range (3.3.2)
 WANDER = 24  # heuristic controller's wander direction [rad]
-RF = 25
+NEAREST2 = 25  # squared centre distance to the closest robot in sensor range (contacts skip the rest)
+RF = 26
 
 # robot int fields
 SETTING, CARRY, LAST_ACTION, KIND = 0, 1, 2, 3

@@ -20,7 +20,7 @@ import numpy as np
 
 from gacc_ros.world.grid import cell_of
 from gacc_ros.world.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_WORLD_FRAME, FREE, HEADING,
-                                   IR, IR_SEEN, LIGHT, SETTING, SETTING_OFF, X, Y, BSTATE)
+                                   IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
 QUADRANT = math.pi / 4.0
@@ -82,6 +82,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         ir[:] = 0.0
         light[:] = 0.0
         seen = False
+        nearest2 = np.inf
         # walls: the perpendicular foot on each wall, at bearings 0, pi/2, pi, -pi/2
         for w in range(4):
             if w == 0:
@@ -109,6 +110,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         dx = rf[j, X] - x
                         dy = rf[j, Y] - y
                         d2 = dx * dx + dy * dy
+                        if d2 < nearest2:
+                            nearest2 = d2
                         d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
                         if d <= rng:
                             seen = True
@@ -131,6 +134,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                                 if v > light[q]:
                                     light[q] = v
                         k = bnext[k]
+        rf[i, NEAREST2] = nearest2
         if seen or rf[i, IR_SEEN] > 0.0:
             for q in range(8):
                 rf[i, IR + q] = ir[q]

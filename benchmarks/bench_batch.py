@@ -1,0 +1,66 @@
+"""The batch evaluator's speed against the pymunk world, measured in the same run (issue 4).
+
+Environment 10, random-weight network teams, one epoch of ITERATIONS iterations per world.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+
+import numpy as np
+from common import ENV, peak_rss_mb, setup
+
+from gacc_ros import params as P
+from gacc_ros.evaluation import PoolEvaluator
+from gacc_ros.world import batch, pymunk_world
+
+ITERATIONS = 500
+
+
+def batch_rate(robots: int, worlds: int) -> float:
+    params, env, cfg, weights, state, (beh, sw) = setup(robots, worlds)
+    batch.run_epoch(state.copy(), cfg, env.allowed, weights, 5, 2, beh.copy(), sw.copy())  # compile, warm up
+    t = time.perf_counter()
+    batch.run_epoch(state, cfg, env.allowed, weights, ITERATIONS, int(params["contact_iterations"]), beh, sw)
+    return worlds * robots * ITERATIONS / (time.perf_counter() - t)
+
+
+def pool_rate(robots: int, worlds: int, workers: int) -> float:
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": ITERATIONS})
+    teams = np.random.default_rng(0).uniform(-1, 1, (worlds, robots, 4, 24))
+    with PoolEvaluator(ENV, robots, params, workers=workers) as pool:
+        pool.evaluate(teams[:workers], np.arange(workers))  # start and compile in the workers
+        t = time.perf_counter()
+        pool.evaluate(teams, np.arange(worlds))
+        return worlds * robots * ITERATIONS / (time.perf_counter() - t)
+
+
+def pymunk_rate(robots: int) -> float:
+    params, env, cfg, weights, state, (beh, sw) = setup(robots, 1)
+    pymunk_world.run_epoch(state.copy(), cfg, env.allowed, params, weights, 5, beh, sw)
+    t = time.perf_counter()
+    pymunk_world.run_epoch(state, cfg, env.allowed, params, weights, 100, beh, sw)
+    return robots * 100 / (time.perf_counter() - t)
+
+
+def run() -> list[dict]:
+    out = []
+    cond = {"env": ENV, "iterations": ITERATIONS, "controllers": "random-weight networks"}
+    for robots in (50, 100):
+        reference = pymunk_rate(robots)
+        out.append({"name": "pymunk world", "value": round(reference), "unit": "robot-steps/s", "robots": robots,
+                    "processes": 1, **cond})
+        for worlds in (1, 8, 32, 64):
+            r = batch_rate(robots, worlds)
+            out.append({"name": "batch world", "value": round(r), "unit": "robot-steps/s", "robots": robots,
+                        "batch": worlds, "processes": 1, **cond})
+        workers = os.cpu_count() or 1
+        r = pool_rate(robots, 64, workers)
+        out.append({"name": "batch world, process pool", "value": round(r), "unit": "robot-steps/s",
+                    "robots": robots, "batch": 64, "processes": workers, **cond})
+        out.append({"name": "pool speed-up over pymunk", "value": round(r / reference, 1), "unit": "x",
+                    "robots": robots, "batch": 64, "processes": workers, **cond})
+    out.append({"name": "peak memory (this process, all of the above)", "value": round(peak_rss_mb(), 1),
+                "unit": "MB", "batch": 64, "robots": 100, **cond})
+    return out

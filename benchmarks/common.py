@@ -1,0 +1,28 @@
+"""Shared setup of the world benchmarks: environment 10, random-weight network teams."""
+
+from __future__ import annotations
+
+import resource
+
+import numpy as np
+
+from gacc_ros import params as P
+from gacc_ros.task import environments
+from gacc_ros.world import layout as F
+from gacc_ros.world.state import new_epoch
+
+ENV = "10"
+
+
+def setup(robots: int, worlds: int, seed: int = 0):
+    params = P.defaults()
+    env = environments.get(ENV)
+    cfg = F.make_cfg(params)
+    weights = np.random.default_rng(seed).uniform(-1, 1, (worlds, robots, 4, 24))
+    state = new_epoch(env, robots, cfg, np.arange(worlds) + seed, 0, np.zeros((worlds, robots), dtype=np.int64))
+    counters = (np.zeros((worlds, robots, 8), dtype=np.int64), np.zeros((worlds, robots), dtype=np.int64))
+    return params, env, cfg, weights, state, counters
+
+
+def peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0

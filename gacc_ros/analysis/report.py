@@ -1,0 +1,489 @@
+"""The report of an experiment grid (sections 5 and 6): Figures 6-9, Table 6 beside the paper's,
+the significance table, normality, the specialization fractions and the paper's findings
+checked one by one.
+
+    gacc report runs/local/results.csv --out docs/results
+
+Reads the tidy results.csv of gacc_ros.analysis.grid (and grid.json beside it, for the scale).
+Writes, in OUT: report.md, table6.md/.csv, significance.md/.csv, normality.csv,
+specialization.md/.csv, figure6-7_methods_team<N>.png, figure8-9_ablations_team<N>.png,
+figure_specialization.png, and (with a benchmark file) the projection of the paper's grid.
+
+Unit of analysis: one data set is one (method, lesioned, environment, team size); its values
+are the runs' mean test-phase performances (the unit the paper's 20 runs give: "task
+performance was calculated over 100 lifetimes and 20 simulation runs"). The same tests over
+all test lifetimes pooled (n = runs x lifetimes, lifetimes of one team are not independent
+samples of the method) are in significance.csv with unit = lifetime.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections import defaultdict
+from pathlib import Path
+
+import numpy as np
+
+from gacc_ros.analysis import stats
+from gacc_ros.analysis.test_phase import GROUPS
+from gacc_ros.errors import ConfigError
+from gacc_ros.params import load_yaml
+
+PAPER = Path(__file__).resolve().parents[2] / "config" / "paper_table6.yaml"
+MAIN = ("cone", "mesp", "ccga")
+ABLATIONS = ("cone-1", "cone-2", "cone-3")
+LESIONED = "cone_lesioned"
+COLORS = {"ccga": "#1f77b4", "mesp": "#ff7f0e", "cone": "#2ca02c", "cone-1": "#9467bd", "cone-2": "#8c564b",
+          "cone-3": "#e377c2", LESIONED: "#7f7f7f"}
+FAMILIES = {
+    "methods": [("ccga", "mesp"), ("ccga", "cone"), ("mesp", "cone")],
+    "lesion": [("cone", LESIONED)],
+    "ablation": [("cone", a) for a in ABLATIONS] + [(a, b) for a in ABLATIONS for b in ("ccga", "mesp")],
+}
+SHOWN_GROUPS = ("constructor", "constructor_idle", "idle", "mover", "gripper", "detector", "any_specialised")
+
+
+# ---------------------------------------------------------------- data
+
+def _bool(v: str) -> bool:
+    return str(v).strip().lower() in ("true", "1")
+
+
+def load_results(path: str | Path) -> list[dict]:
+    path = Path(path)
+    if path.is_dir():
+        path = path / "results.csv"
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.DictReader(fh))
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
+    need = {"method", "env", "team", "run", "lifetime", "lesioned", "placed"}
+    if not rows or need - set(rows[0]):
+        raise ConfigError(f"{path}: not a results table (needs columns {', '.join(sorted(need))})")
+    for r in rows:
+        r["team"], r["lifetime"] = int(r["team"]), int(r["lifetime"])
+        r["run"] = int(r["run"]) if str(r["run"]).strip() != "" else 0
+        r["lesioned"] = _bool(r["lesioned"])
+        r["placed"] = float(r["placed"])
+        r["dataset"] = LESIONED if (r["lesioned"] and r["method"] == "cone") else (
+            f"{r['method']}_lesioned" if r["lesioned"] else r["method"])
+    return rows
+
+
+def env_key(e: str):
+    return (0, int(e)) if str(e).isdigit() else (1, str(e))
+
+
+def run_table(rows: list[dict]) -> list[dict]:
+    """One record per (dataset, env, team, run): mean test performance and the run's columns."""
+    by = defaultdict(list)
+    for r in rows:
+        by[(r["dataset"], r["env"], r["team"], r["run"])].append(r)
+    out = []
+    for (ds, env, team, run), rs in by.items():
+        first = rs[0]
+        rec = {"dataset": ds, "method": first["method"], "env": env, "team": team, "run": run,
+               "placed": float(np.mean([r["placed"] for r in rs])), "lifetimes": len(rs),
+               "n_lesioned": int(first.get("n_lesioned") or 0),
+               "max_placeable": int(first.get("max_placeable") or 0),
+               "evolve_seconds": float(first.get("evolve_seconds") or 0.0),
+               "seconds_per_generation": float(first.get("seconds_per_generation") or 0.0),
+               "best_fitness": float(first.get("best_fitness") or 0.0)}
+        for g in GROUPS:
+            rec[f"team_{g}"] = _bool(first.get(f"team_{g}", "False"))
+        out.append(rec)
+    return sorted(out, key=lambda r: (r["dataset"], env_key(r["env"]), r["team"], r["run"]))
+
+
+def datasets(rows: list[dict], runs: list[dict], unit: str) -> dict[tuple, dict[str, list[float]]]:
+    """(env, team) -> dataset -> values (per-run means, or every lifetime)."""
+    groups: dict[tuple, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
+    for r in (runs if unit == "run" else rows):
+        groups[(r["env"], r["team"])][r["dataset"]].append(r["placed"])
+    return {k: dict(v) for k, v in sorted(groups.items(), key=lambda kv: (env_key(kv[0][0]), kv[0][1]))}
+
+
+def significance(rows, runs) -> list[dict]:
+    out = []
+    for unit in ("run", "lifetime"):
+        groups = datasets(rows, runs, unit)
+        for fam, pairs in FAMILIES.items():
+            for r in stats.compare(groups, pairs, family="cell"):
+                env, team = r.pop("cell")
+                out.append({"unit": unit, "family": fam, "env": env, "team": team, **r})
+    return out
+
+
+def normality(rows, runs) -> list[dict]:
+    out = []
+    for unit in ("run", "lifetime"):
+        for (env, team), sets in datasets(rows, runs, unit).items():
+            for ds, vals in sorted(sets.items()):
+                out.append({"unit": unit, "dataset": ds, "env": env, "team": team, **stats.normality(vals).as_dict()})
+    return out
+
+
+# ---------------------------------------------------------------- tables
+
+def _fmt(x, digits=2) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    if isinstance(x, float):
+        return f"{x:.{digits}f}" if abs(x) >= 1e-3 or x == 0 else f"{x:.1e}"
+    return str(x)
+
+
+def md_table(headers: list[str], body: list[list]) -> str:
+    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
+    lines += ["| " + " | ".join(_fmt(c) for c in row) + " |" for row in body]
+    return "\n".join(lines) + "\n"
+
+
+def write_csv(path: Path, recs: list[dict]) -> None:
+    if not recs:
+        path.write_text("")
+        return
+    cols = list(recs[0])
+    for r in recs:
+        cols += [k for k in r if k not in cols]
+    with open(path, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=cols, lineterminator="\n")
+        w.writeheader()
+        w.writerows(recs)
+
+
+def _mean(runs, ds, env, team):
+    v = [r["placed"] for r in runs if r["dataset"] == ds and r["env"] == env and r["team"] == team]
+    return (float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else 0.0, len(v)) if v else None
+
+
+def table6(runs: list[dict], paper: dict) -> tuple[list[dict], str]:
+    envs = sorted({r["env"] for r in runs}, key=env_key)
+    teams = sorted({r["team"] for r in runs})
+    cols = ["cone", LESIONED, "ccga", "mesp"] + [a for a in ABLATIONS if any(r["dataset"] == a for r in runs)]
+    prow = (paper or {}).get("table6", {}).get("rows", {})
+    recs, body = [], []
+    for e in envs:
+        cap = next((r["max_placeable"] for r in runs if r["env"] == e), 0)
+        rec = {"env": e, "max_placeable": cap}
+        line = [e, cap]
+        for c in cols:
+            ours = [_mean(runs, c, e, n) for n in teams]
+            for n, m in zip(teams, ours):
+                rec[f"{c}_team{n}"] = None if m is None else round(m[0], 3)
+            line.append(" / ".join("-" if m is None else f"{m[0]:.2f}" for m in ours))
+            if c in ("cone", LESIONED, "ccga", "mesp"):
+                pv = prow.get(str(e), {}).get(c)
+                rec[f"{c}_paper_50_100"] = "" if pv is None else f"{pv[0]}/{pv[1]}"
+                line.append("-" if pv is None else f"{pv[0]} / {pv[1]}")
+        recs.append(rec)
+        body.append(line)
+    heads = ["env", "max/epoch"]
+    for c in cols:
+        label = "lesioned CONE" if c == LESIONED else c.upper()
+        heads.append(f"{label} ours (team {' / '.join(map(str, teams))})")
+        if c in ("cone", LESIONED, "ccga", "mesp"):
+            heads.append(f"{label} paper (50 / 100)")
+    return recs, md_table(heads, body)
+
+
+def spec_table(runs: list[dict]) -> tuple[list[dict], str]:
+    recs = []
+    for ds in sorted({r["dataset"] for r in runs}):
+        for label, envs in (("1-3", {"1", "2", "3"}), ("4-10", {str(k) for k in range(4, 11)})):
+            rs = [r for r in runs if r["dataset"] == ds and r["env"] in envs]
+            if not rs:
+                continue
+            rec = {"dataset": ds, "envs": label, "teams": len(rs)}
+            for g in SHOWN_GROUPS:
+                rec[g] = round(float(np.mean([r[f"team_{g}"] for r in rs])), 3)
+            recs.append(rec)
+    body = [[r["dataset"], r["envs"], r["teams"]] + [r[g] for g in SHOWN_GROUPS] for r in recs]
+    return recs, md_table(["data set", "envs", "teams"] + list(SHOWN_GROUPS), body)
+
+
+# ---------------------------------------------------------------- figures
+
+def _bars(ax, runs, envs, team, names, paper_rows=None, paper_idx=None):
+    width = 0.8 / max(1, len(names))
+    x = np.arange(len(envs))
+    for k, ds in enumerate(names):
+        ms = [_mean(runs, ds, e, team) for e in envs]
+        mean = [m[0] if m else np.nan for m in ms]
+        sd = [m[1] if m else 0 for m in ms]
+        ax.bar(x + (k - (len(names) - 1) / 2) * width, mean, width, yerr=sd, capsize=2, color=COLORS.get(ds),
+               label=("lesioned CONE" if ds == LESIONED else ds.upper()))
+        if paper_rows and paper_idx is not None:
+            pv = [paper_rows.get(str(e), {}).get(ds, [np.nan, np.nan])[paper_idx] for e in envs]
+            ax.plot(x + (k - (len(names) - 1) / 2) * width, pv, "o", mfc="none", mec=COLORS.get(ds), ms=6)
+    caps = [next((r["max_placeable"] for r in runs if r["env"] == e), np.nan) for e in envs]
+    ax.plot(x, caps, "k_", ms=18, label="most placeable per epoch")
+    ax.set_xticks(x, [f"env {e}" for e in envs])
+    ax.set_ylabel("blocks placed in correct sequence (per epoch)")
+    ax.legend(fontsize=7)
+
+
+def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    made = []
+    envs = sorted({r["env"] for r in runs}, key=env_key)
+    teams = sorted({r["team"] for r in runs})
+    prow = (paper or {}).get("table6", {}).get("rows", {})
+    present = {r["dataset"] for r in runs}
+    for n in teams:
+        idx = 0 if n <= 75 else 1  # the paper's nearest team size: 50 (Figure 6) or 100 (Figure 7)
+        names = [m for m in ("ccga", "mesp", "cone") if m in present]
+        if names:
+            fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(envs) + 2), 4))
+            _bars(ax, runs, envs, n, names, prow, idx)
+            ax.set_title(f"Figures 6/7: test-phase task performance, team {n}\n"
+                         f"(bars: ours, mean +- SD over runs; circles: paper, team {(50, 100)[idx]})", fontsize=9)
+            name = f"figure6-7_methods_team{n}.png"
+            fig.tight_layout()
+            fig.savefig(out / name, dpi=110)
+            plt.close(fig)
+            made.append(name)
+        names = [m for m in ("cone",) + ABLATIONS if m in present]
+        if len(names) > 1:
+            fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(envs) + 2), 4))
+            _bars(ax, runs, envs, n, names)
+            ax.set_title(f"Figures 8/9: CONE without GDM (CONE-1), SDM (CONE-2), both (CONE-3)\n"
+                         f"team {n}, mean +- SD over runs", fontsize=9)
+            name = f"figure8-9_ablations_team{n}.png"
+            fig.tight_layout()
+            fig.savefig(out / name, dpi=110)
+            plt.close(fig)
+            made.append(name)
+    recs, _ = spec_table(runs)
+    if recs:
+        fig, ax = plt.subplots(figsize=(8, 4))
+        labels = [f"{r['dataset']}\nenvs {r['envs']}" for r in recs]
+        x = np.arange(len(recs))
+        shown = SHOWN_GROUPS[:-1]
+        w = 0.8 / len(shown)
+        for k, g in enumerate(shown):
+            ax.bar(x + (k - (len(shown) - 1) / 2) * w, [r[g] for r in recs], w, label=g)
+        ax.set_xticks(x, labels, fontsize=6)
+        ax.set_ylabel("fraction of teams")
+        ax.set_ylim(0, 1.05)
+        ax.legend(fontsize=7, ncol=3)
+        ax.set_title("Specializations that emerged (5.2):\nfraction of fittest teams with >= 1 such robot", fontsize=9)
+        fig.tight_layout()
+        fig.savefig(out / "figure_specialization.png", dpi=110)
+        plt.close(fig)
+        made.append("figure_specialization.png")
+    return made
+
+
+# ---------------------------------------------------------------- findings
+
+def _verdict(k: int, total: int, flat: bool = False) -> str:
+    if total == 0:
+        return "not tested (no such cells in this grid)"
+    if flat:
+        return "not testable (every team compared placed 0 blocks)"
+    if k == total:
+        return "reproduced"
+    return "partly reproduced" if k else "not reproduced"
+
+
+def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -> list[tuple[str, str, str, str]]:
+    """(name, paper's claim, ours, verdict) for each of the paper's findings."""
+    claims = (paper or {}).get("findings", {})
+    s = [r for r in sig if r["unit"] == "run"]
+    hard = lambda e: str(e).isdigit() and int(e) >= 4  # noqa: E731
+    out = []
+    allzero = all(r["placed"] == 0 for r in runs)
+    zero_note = " All evolved teams placed 0 blocks in every test lifetime, so no difference can appear." if allzero else ""
+
+    def flat(names, pred) -> bool:
+        """Every run of these data sets in these environments placed nothing."""
+        rs = [r for r in runs if r["dataset"] in names and pred(r["env"])]
+        return bool(rs) and all(r["placed"] == 0 for r in rs)
+
+    def cells(fam, pred):
+        return sorted({(r["env"], r["team"]) for r in s if r["family"] == fam and pred(r["env"])},
+                      key=lambda c: (env_key(c[0]), c[1]))
+
+    def get(fam, env, team, a, b):
+        for r in s:
+            if r["family"] == fam and r["env"] == env and r["team"] == team and {r["a"], r["b"]} == {a, b}:
+                return r
+        return None
+
+    # 1. CONE vs CCGA/MESP, envs 4-10
+    cs = [c for c in cells("methods", hard) if get("methods", *c, "ccga", "cone") and get("methods", *c, "mesp", "cone")]
+    win = [c for c in cs if all(get("methods", *c, o, "cone")["higher"] == "cone" for o in ("ccga", "mesp"))]
+    higher = [c for c in cs if all(get("methods", *c, o, "cone")["mean_b"] > get("methods", *c, o, "cone")["mean_a"]
+                                   for o in ("ccga", "mesp"))]
+    out.append(("CONE vs CCGA/MESP, environments 4-10", claims.get("methods_4_10", ""),
+                f"CONE significantly above both in {len(win)} of {len(cs)} (env, team) cells; its mean is above both "
+                f"in {len(higher)} of {len(cs)}.{zero_note}", _verdict(len(win), len(cs), flat(MAIN, hard))))
+    # 2. envs 1-3
+    cs = [c for c in cells("methods", lambda e: not hard(e))]
+    quiet = [c for c in cs if not any(r["significant"] and r["higher"] == "cone" for r in s
+                                      if r["family"] == "methods" and (r["env"], r["team"]) == c)]
+    out.append(("CONE vs CCGA/MESP, environments 1-3", claims.get("methods_1_3", ""),
+                f"no significant CONE advantage in {len(quiet)} of {len(cs)} cells.{zero_note}",
+                _verdict(len(quiet), len(cs), flat(MAIN, lambda e: not hard(e)))))
+    # 3. lesion
+    cs = [c for c in cells("lesion", lambda e: True) if get("lesion", *c, "cone", LESIONED)]
+    drop = [c for c in cs if get("lesion", *c, "cone", LESIONED)["higher"] == "cone"]
+    cone_runs = [r for r in runs if r["dataset"] == LESIONED]
+    with_c = sum(r["n_lesioned"] > 0 for r in cone_runs)
+    out.append(("Lesion drop", claims.get("lesion", ""),
+                f"lesioned teams significantly below unlesioned in {len(drop)} of {len(cs)} cells; constructors "
+                f"emerged (and were replaced) in {with_c} of {len(cone_runs)} CONE teams"
+                + (" - with no constructor the lesioned team is the unlesioned one." if with_c == 0 else ".")
+                + zero_note, _verdict(len(drop), len(cs), flat(("cone", LESIONED), lambda e: True))
+                if with_c else "not testable (no constructors emerged)"))
+    # 4. ablation collapse
+    cs = [c for c in cells("ablation", hard)]
+    ok = []
+    for c in cs:
+        pairs = [get("ablation", *c, "cone", a) for a in ABLATIONS]
+        pairs = [p for p in pairs if p]
+        if pairs and all(p["higher"] == "cone" for p in pairs):
+            ok.append(c)
+    same = [r for r in s if r["family"] == "ablation" and r["a"] in ABLATIONS]
+    comparable = sum(not r["significant"] for r in same)
+    out.append(("Ablation collapse (CONE-1/2/3)", claims.get("ablation", ""),
+                f"CONE significantly above every ablation in {len(ok)} of {len(cs)} cells of environments 4-10; "
+                f"ablations comparable to CCGA/MESP in {comparable} of {len(same)} comparisons.{zero_note}",
+                _verdict(len(ok), len(cs), flat(("cone",) + ABLATIONS, hard))))
+    # 5. specializations
+    recs, _ = spec_table(runs)
+    desc = "; ".join(f"{r['dataset']} envs {r['envs']}: constructor {r['constructor']:.2f}, constructor/idle "
+                     f"{r['constructor_idle']:.2f}, idle {r['idle']:.2f}, any {r['any_specialised']:.2f}"
+                     for r in recs if r["dataset"] in MAIN)
+    cone_hard = [r for r in recs if r["dataset"] == "cone" and r["envs"] == "4-10"]
+    others_c = [r for r in recs if r["dataset"] in ("ccga", "mesp") and r["constructor"] > 0]
+    if cone_hard and cone_hard[0]["constructor"] > 0 and not others_c:
+        verdict = "partly reproduced (constructors only under CONE)"
+    elif cone_hard:
+        verdict = "not reproduced"
+    else:
+        verdict = "not tested (no CONE teams in environments 4-10)"
+    out.append(("Specializations (fraction of teams)", claims.get("specialization", ""), desc + ".", verdict))
+    # 6. normality
+    n = [r for r in norm if r["unit"] == "run" and r["normal"] is not None]
+    k = sum(r["normal"] for r in n)
+    untestable = sum(r["normal"] is None for r in norm if r["unit"] == "run")
+    out.append(("Normality (KS)", claims.get("normality", ""),
+                f"{k} of {len(n)} testable run-level data sets normal by Lilliefors' KS (p >= 0.05); {untestable} "
+                f"not testable (fewer than 3 runs or zero variance).", _verdict(k, len(n))))
+    return out
+
+
+# ---------------------------------------------------------------- projection
+
+def projection_md(bench: list[dict]) -> str:
+    gens = [r for r in bench if r["name"].startswith("generation_")]
+    walls = [r for r in bench if r["name"].startswith("paper_grid_wall_")]
+    lines = ["Measured at paper scale (one core of this machine; Table 1 sizes, 10 epochs x 1000 iterations, "
+             "environment 10, one generation each):\n",
+             md_table(["method", "team", "genotypes/population", "lifetimes/generation", "s/generation"],
+                      [[r["method"], r["team"], r["population"], r.get("lifetimes_per_generation"), r["value"]]
+                       for r in gens])]
+    if walls:
+        lines.append("\nProjected wall time of the paper's grid (6 methods x 10 envs x teams 50/100 x 20 runs x 100 "
+                     "generations = 2400 runs, plus test phases and CONE lesions), one run per CPU:\n")
+        lines.append(md_table(["CPUs", "wall time [h]", "core-hours", "longest run [h]"],
+                              [[r["cpus"], r["value"], r["core_hours"], r["longest_run_hours"]] for r in walls]))
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- the report
+
+def make_report(results: str | Path, out: str | Path, paper_path: str | Path | None = None,
+                bench_path: str | Path | None = None, command: str | None = None) -> Path:
+    results = Path(results)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = load_results(results)
+    paper = load_yaml(paper_path or PAPER)
+    runs = run_table(rows)
+    sig = significance(rows, runs)
+    norm = normality(rows, runs)
+    t6, t6_md = table6(runs, paper)
+    sp, sp_md = spec_table(runs)
+    write_csv(out / "table6.csv", t6)
+    (out / "table6.md").write_text(t6_md)
+    write_csv(out / "significance.csv", sig)
+    write_csv(out / "normality.csv", norm)
+    write_csv(out / "specialization.csv", sp)
+    (out / "specialization.md").write_text(sp_md)
+    write_csv(out / "runs.csv", runs)
+    sig_run = [r for r in sig if r["unit"] == "run"]
+    sig_md = md_table(["family", "env", "team", "a", "b", "mean a", "mean b", "t", "p", "m", "p Bonferroni",
+                       "significant", "higher"],
+                      [[r["family"], r["env"], r["team"], r["a"], r["b"], r["mean_a"], r["mean_b"], r["t"], r["p"],
+                        r["bonferroni_m"], r["p_bonferroni"], "yes" if r["significant"] else "no", r["higher"]]
+                       for r in sig_run])
+    (out / "significance.md").write_text(sig_md)
+    figs = figures(runs, out, paper)
+    found = findings(runs, sig, norm, paper)
+
+    grid_file = results.parent / "grid.json" if results.is_file() else results / "grid.json"
+    grid_cfg = json.loads(grid_file.read_text()) if grid_file.exists() else None
+    bench = json.loads(Path(bench_path).read_text()) if bench_path else None
+    if bench is not None:
+        (out / "bench_experiment.json").write_text(json.dumps(bench, indent=1) + "\n")
+
+    md = ["# Reproduction report: CONE vs CCGA/MESP on GACC (sections 5 and 6)\n"]
+    if command:
+        md.append(f"Made by:\n\n```\n{command}\n```\n")
+    md.append(f"Source table: `{results}` ({len(rows)} rows, {len({(r['dataset'], r['env'], r['team'], r['run']) for r in runs})} "
+              f"test phases).\n")
+    if grid_cfg:
+        p = grid_cfg["params"]
+        md.append("## Scale\n")
+        md.append(f"Grid `{grid_cfg['name']}`: methods {', '.join(grid_cfg['methods'])}; environments "
+                  f"{', '.join(grid_cfg['envs'])}; team sizes {', '.join(map(str, grid_cfg['teams']))}; "
+                  f"{grid_cfg['runs']} runs each; {p['generations']} generations; "
+                  f"{p['genotypes_per_population'] or '10000 / team'} genotypes per population; lifetimes of "
+                  f"{p['epochs']} epochs x {p['iterations']} iterations; {grid_cfg['test_lifetimes']} test lifetimes; "
+                  f"lesion on {', '.join(grid_cfg['lesion_methods']) or 'none'}; shaping "
+                  f"{'off' if not grid_cfg['shaping'] else json.dumps(grid_cfg['shaping'])}; grid seed {grid_cfg['seed']}.\n")
+        md.append("Paper: CCGA, MESP, CONE and CONE-1/2/3 x environments 1-10 x teams 50, 100 x 20 runs; 100 "
+                  "generations; 200 / 100 genotypes per population (Table 1); lifetimes of 10 epochs x 1000 "
+                  "iterations; 100 test lifetimes.\n")
+    md.append("## The paper's findings against ours\n")
+    md.append("Statistics on run-level data sets (each value: a run's mean over its test lifetimes), two-sided "
+              "Student's t-tests, Bonferroni at 0.95 with m = the comparisons in the (environment, team, family) cell.\n")
+    md.append(md_table(["finding", "paper", "ours", "verdict"], [list(f) for f in found]))
+    md.append("\n## Table 6: blocks placed per epoch, ours beside the paper's\n")
+    md.append("Ours: mean over runs of the test-phase mean; the paper's A / B are teams 50 / 100. "
+              "`max/epoch` is the most blocks a perfect team can place (gacc_ros.task.capacity).\n")
+    md.append(t6_md)
+    md.append("\n## Figures\n")
+    md += [f"![{f}]({f})\n" for f in figs]
+    md.append("\n## Significance (run level)\n")
+    md.append(sig_md)
+    md.append("\nThe lifetime-level tests (n = runs x lifetimes) are in `significance.csv` (unit = lifetime); "
+              "normality per data set in `normality.csv`.\n")
+    md.append("\n## Specializations (5.2)\n")
+    md.append("Fraction of the fittest teams with at least one robot of each specialization over the test phase "
+              "(label rules: gacc_ros/analysis/specialization.py, test_phase.py).\n")
+    md.append(sp_md)
+    per_method = defaultdict(list)
+    for r in runs:
+        if r["dataset"] in MAIN + ABLATIONS:
+            per_method[r["dataset"]].append(r)
+    md.append("\n## Cost of this grid\n")
+    md.append(md_table(["method", "runs", "mean evolution s/run", "mean s/generation", "mean best training fitness"],
+                       [[m, len(v), float(np.mean([r["evolve_seconds"] for r in v])),
+                         float(np.mean([r["seconds_per_generation"] for r in v])),
+                         float(np.mean([r["best_fitness"] for r in v]))] for m, v in sorted(per_method.items())]))
+    if bench is not None:
+        md.append("\n## Projected wall time of the paper's full grid\n")
+        md.append(projection_md(bench))
+    (out / "report.md").write_text("\n".join(md))
+    return out / "report.md"

@@ -1,0 +1,77 @@
+"""Recording an embedded evolution to MCAP and `gacc replay --verify` (issue 7)."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from gacc_ros import params as P
+from gacc_ros.evolution.run import run_evolution
+from gacc_ros.io.bag_reader import read_messages
+from gacc_ros.io.bag_writer import BagWriter
+from gacc_ros.io.recording import CLOCK, LIFETIME, STATE, SUMMARY, EvolutionRecorder
+from gacc_ros.io.verify import verify_bag
+
+PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 30, "genotypes_per_population": 8})
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory, ros_workspace):
+    out = tmp_path_factory.mktemp("run")
+    rec = EvolutionRecorder(out / "bag", "cone", "1", 3, PARAMS, 5, record_every=1)
+    try:
+        run_evolution("cone", "1", 3, PARAMS, 5, out, 2, on_generation=rec.on_generation, progress=False)
+    finally:
+        rec.close()
+    return out / "bag"
+
+
+def test_bag_holds_summaries_lifetimes_and_trajectories(bag):
+    topics = {}
+    for topic, _, _, msg in read_messages(bag):
+        topics.setdefault(topic, []).append(msg)
+    assert [m.generation for m in topics[SUMMARY]] == [0, 1]
+    assert len(topics[LIFETIME]) == 2
+    assert len(topics[STATE]) == 2 * 31  # I + 1 states per recorded lifetime of one epoch
+    assert len(topics["/robot_2/motor_cmd"]) == 2 * 30
+    cmd = topics["/robot_0/motor_cmd"][0]
+    assert cmd.action == int(np.argmax(cmd.outputs))
+
+
+def test_clock_is_simulated_time(bag):
+    stamps = [(m.clock.sec + m.clock.nanosec * 1e-9, t) for topic, _, t, m in read_messages(bag, [CLOCK])]
+    assert stamps[1][0] - stamps[0][0] == pytest.approx(PARAMS["iteration_dt"])
+    assert all(abs(s - t * 1e-9) < 1e-6 for s, t in stamps)  # bag time is sim time
+
+
+def test_verify_passes_on_the_recorded_bag(bag):
+    ok, message = verify_bag(bag)
+    assert ok, message
+
+
+def _altered_copy(src, dst):
+    """Rewrite the bag with one robot of one world state moved by a millimetre."""
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.io.bag_reader import bag_info
+
+    info = bag_info(src)
+    with BagWriter(dst) as out:
+        for topic in info.topics.values():
+            out.add_topic(topic.name, topic.type_name)
+        done = False
+        for topic, _, t, msg in read_messages(src):
+            if topic == STATE and not done and msg.step == 10:
+                msg.robots[1].pose.x += 0.001
+                done = True
+            out.write(topic, serialize_message(msg), t)
+
+
+def test_verify_fails_clearly_on_an_altered_trajectory(bag, tmp_path, ros_subprocess_env):
+    _altered_copy(bag, tmp_path / "altered")
+    ok, message = verify_bag(tmp_path / "altered")
+    assert not ok and "step 10" in message and "robot 1" in message
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "replay", "--verify", str(tmp_path / "altered")],
+                         capture_output=True, text=True, env=ros_subprocess_env)
+    assert run.returncode == 1 and "MISMATCH" in (run.stdout + run.stderr)
