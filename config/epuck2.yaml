@@ -15,14 +15,19 @@
     cmd_vel_topic: cmd_vel
     gripper_topic: gripper          # the e-puck2 has no gripper: an add-on listens here
     light_setting_topic: light_setting
+    carrying_topic: carrying        # the gripper add-on's "holding a block" state
+    carrying_type: bool             # std_msgs/Bool; 'uint8' for std_msgs/UInt8 (non-zero = holding)
     trace_topic: ~/network_trace
     publish_trace: true
 
-    # Sensor bearings (CCW from heading): ps0 -17, ps1 -46, ps2 -90, ps3 -151, ps4 151,
-    # ps5 90, ps6 46, ps7 17 deg; network quadrant q spans [45q, 45q+45) deg. ps2 (-90 = 270)
-    # sits on the 5/6 boundary and is given quadrant 5 so every quadrant has one sensor.
-    ir_quadrants: [7, 6, 5, 4, 3, 2, 1, 0]
-    light_quadrants: [7, 6, 5, 4, 3, 2, 1, 0]
+    # Sensor bearings [rad, REP 103: CCW from the robot's heading], ps_i and ls_i share a housing:
+    # ps0 -17, ps1 -46, ps2 -90, ps3 -151, ps4 151, ps5 90, ps6 46, ps7 17 deg (beam directions
+    # of Webots' E-puck.proto). Each iteration a sensor feeds quadrant
+    # floor(((bearing + heading) mod 360 deg) / 45 deg) with the odometry heading (sensor_world_frame 1,
+    # as the controllers are evolved), or floor((bearing mod 360 deg) / 45 deg) with sensor_world_frame 0.
+    ir_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
+    light_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
+    sensor_world_frame: 1           # keep as the controller was evolved (gacc_ros.params)
     ir_range_from_message: true     # the driver fills Range.min_range / max_range
     ir_min_range: 0.005             # used only if the messages carry no limits [m]
     ir_max_range: 0.07
@@ -34,6 +39,9 @@
     d_max: 0.1                      # as evolved: move_range_frac 0.01 x 10 m arena (Table 1)
     light_threshold: 0.55
     gripper_threshold: 0.75
+    carry_homing: 1                 # as evolved: while carrying, the move frame's +x points at the zone
+    zone_x: 0.5                     # calibrate: construction-zone centre in the odom frame [m]
+    zone_y: 0.5                     #   (0.5, 0.5: the centre of standin_robot's default 1 m arena)
 
     cruise_speed: 0.12              # [m/s] below the e-puck2's 0.154 m/s wheel limit
     heading_gain: 4.0

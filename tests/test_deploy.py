@@ -29,14 +29,17 @@ from nav_msgs.msg import Odometry  # noqa: E402
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import qos_profile_sensor_data  # noqa: E402
 from sensor_msgs.msg import Illuminance, Range  # noqa: E402
-from std_msgs.msg import Float64MultiArray  # noqa: E402
+from std_msgs.msg import Bool, Float64, Float64MultiArray  # noqa: E402
 
 from gacc_ros import __version__  # noqa: E402
 from gacc_ros.control import network  # noqa: E402
 from gacc_ros.deploy import commands, sensors  # noqa: E402
+from gacc_ros.deploy.config import EPUCK_BEARINGS  # noqa: E402
 from gacc_ros.io import weights as wio  # noqa: E402
 from gacc_ros.nodes.robot_controller import TRACE_LEN, TRACE_QOS, TRACE_SLICES  # noqa: E402
 from gacc_ros.world.actions import Action  # noqa: E402
+from gacc_ros.world.sensors import quadrant as sim_quadrant  # noqa: E402
+from tests.test_deploy_frames import sim_move  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 PROFILE = ROOT / "config" / "epuck2.yaml"
@@ -174,6 +177,9 @@ class World:
         self.ps = [node.create_publisher(Range, f"ps{i}", 10) for i in range(8)]
         self.ls = [node.create_publisher(Illuminance, f"ls{i}", 10) for i in range(8)]
         self.odom_pub = None
+        self.carrying_pub = node.create_publisher(Bool, "carrying", 10)
+        self.carrying = []
+        node.create_subscription(Bool, "carrying", lambda m: self.carrying.append((self.now(), m.data)), 10)
 
     def now(self):
         return time.monotonic()
@@ -198,8 +204,9 @@ class World:
             self.spin(0.1, every)
         assert self.traces, "robot_controller published no trace (see its log in the test's tmp_path)"
 
-    def play(self, ranges, luxes, yaw, skip=()):
-        """Publish one reading on every sensor topic (except those in skip) and the odometry."""
+    def play(self, ranges, luxes, yaw, skip=(), x=0.0, y=0.0, carrying=None):
+        """Publish one reading on every sensor topic (except those in skip), the odometry pose and,
+        unless None, the carrying state."""
         for i in range(8):
             if f"ps{i}" not in skip:
                 self.ps[i].publish(Range(range=float(ranges[i]), min_range=0.005, max_range=0.07))
@@ -210,7 +217,10 @@ class World:
                 self.odom_pub = self.node.create_publisher(Odometry, "odom", 10)
             m = Odometry()
             m.pose.pose.orientation.z, m.pose.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+            m.pose.pose.position.x, m.pose.pose.position.y = float(x), float(y)
             self.odom_pub.publish(m)
+        if carrying is not None:
+            self.carrying_pub.publish(Bool(data=bool(carrying)))
 
 
 def check_traces(traces, weights):
@@ -239,55 +249,85 @@ def controller_params(weights_file, **extra):
 
 # ---------------------------------------------------------------- the deploy path
 
+def sim_quadrants(bearings, yaw):
+    """The simulation's quadrant (world frame, I-5) of each sensor's world bearing bearing + yaw."""
+    return [sim_quadrant(math.cos(b + yaw), math.sin(b + yaw), 0.0) for b in bearings]
+
+
+def expected_inputs(ranges, luxes, yaw, setting):
+    """The e-puck2 profile's inputs for these readings at this heading, by the simulation's rule."""
+    ir = [sensors.ir_proximity(r, 0.005, 0.07) for r in ranges]
+    lt = [sensors.light_input(sensors.light_scaled(x, 0.0, 1000.0), setting, 0.5, 0.5) for x in luxes]
+    return sensors.assemble(ir, lt, sim_quadrants(EPUCK_BEARINGS, yaw), sim_quadrants(EPUCK_BEARINGS, yaw))
+
+
+ZONE = (0.5, 0.5)  # config/epuck2.yaml zone_x, zone_y
+SIM_OFFSET = 5.0 - 0.5  # the simulated arena's zone centre (5, 5) minus the profile's
+
+
 def _search_controller(phases):
-    """A seeded random controller that, on these inputs, both moves and switches its light setting."""
-    for seed in range(500):
+    """A seeded random controller that, on these phases in turn, switches its light setting and
+    moves while carrying (the last phase)."""
+    for seed in range(2000):
         team = np.random.default_rng(seed).uniform(-1, 1, (2, 4, 24))
-        actions = set()
-        for ranges, luxes in phases:
-            hidden, setting = np.zeros((1, 4)), 0
-            for _ in range(15):
-                ir = [sensors.ir_proximity(r, 0.005, 0.07) for r in ranges]
-                lt = [sensors.light_input(sensors.light_scaled(x, 0.0, 1000.0), setting, 0.5, 0.5) for x in luxes]
-                out, hidden = network.step(team[1][None], sensors.assemble(ir, lt, range(8)[::-1], range(8)[::-1])[None], hidden)
+        actions, carried_moves = set(), 0
+        hidden, setting = np.zeros((1, 4)), 0
+        for k, ph in enumerate(phases):
+            for step in range(20):
+                inputs = expected_inputs(ph["ranges"], ph["luxes"], ph["yaw"], setting)
+                out, hidden = network.step(team[1][None], inputs[None], hidden)
                 d = commands.decide(out[0], 0.1, 0.75, 0.55)
                 actions.add(d.action)
                 setting = d.light if d.light is not None else setting
-        if Action.LIGHT in actions and (Action.MOVE_X in actions or Action.MOVE_Y in actions):
+                if ph["carrying"] and step >= 5 and d.action in (Action.MOVE_X, Action.MOVE_Y):
+                    carried_moves += 1
+        if Action.LIGHT in actions and carried_moves >= 10:
             return team
     raise AssertionError("no suitable seeded controller")
 
 
 def test_exported_controller_chooses_the_simulated_actions_for_the_same_readings(world, tmp_path):
-    phases = [([0.02, 0.05, math.inf, 0.01, 0.06, math.inf, 0.03, 0.004], [300.0, 0, 0, 900.0, 0, 0, 100.0, 700.0]),
-              ([math.inf] * 8, [0.0, 450.0, 0, 0, 800.0, 0, 0, 0])]
+    """Readings, heading, position and carrying state played to the node: its inputs are the
+    simulation's world-frame quadrants of what was published, its actions the network's, and each
+    move it drives is the simulation's move for that pose (turned towards the zone while carrying)."""
+    phases = [dict(ranges=[0.02, 0.05, math.inf, 0.01, 0.06, math.inf, 0.03, 0.004],
+                   luxes=[300.0, 0, 0, 900.0, 0, 0, 100.0, 700.0], yaw=0.3, x=0.2, y=0.3, carrying=False),
+              dict(ranges=[math.inf] * 8, luxes=[0.0, 450.0, 0, 0, 800.0, 0, 0, 0], yaw=2.0, x=0.8, y=0.1,
+                   carrying=True)]
     team = _search_controller(phases)
     wfile = export_controller(tmp_path, team, robot=1)
     world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile), PROFILE)
     phase = [0]
-    play = lambda: world.play(*phases[phase[0]], yaw=0.3)  # noqa: E731
+    play = lambda: world.play(**phases[phase[0]])  # noqa: E731
     world.wait_for_trace(play)
     world.spin(2.0, play)
     phase[0] = 1
-    world.spin(2.0, play)
+    world.spin(2.5, play)
     check_traces(world.traces, team[1])
 
-    def expected(ranges, luxes, setting):
-        ir = [sensors.ir_proximity(r, 0.005, 0.07) for r in ranges]
-        lt = [sensors.light_input(sensors.light_scaled(x, 0.0, 1000.0), setting, 0.5, 0.5) for x in luxes]
-        return sensors.assemble(ir, lt, [7, 6, 5, 4, 3, 2, 1, 0], [7, 6, 5, 4, 3, 2, 1, 0])
-
-    seen_phases, seen_settings = set(), set()
+    seen_phases, seen_settings, carried_moves = set(), set(), 0
     for _, t in world.traces:  # the inputs are the e-puck2 profile's mapping of what was published
         setting = int(t[TRACE_SLICES["light_setting"]])
-        want = np.stack([expected(*ph, setting) for ph in phases])
+        want = np.stack([expected_inputs(ph["ranges"], ph["luxes"], ph["yaw"], setting) for ph in phases])
         close = np.isclose(t[TRACE_SLICES["inputs"]], want, rtol=0, atol=1e-6)  # Range.range is float32
         # At the switch some topics already carry phase 1: each input is one of the phases' values.
         assert close.any(axis=0).all(), f"inputs {t[:16]} match no published reading"
         seen_phases.update(np.flatnonzero(close.all(axis=1)).tolist())
         seen_settings.add(setting)
+        x, y, yaw = t[TRACE_SLICES["pose"]]
+        carrying = bool(t[TRACE_SLICES["carrying"]])
+        ph = next((ph for ph in phases if (ph["x"], ph["y"], ph["carrying"]) == (pytest.approx(x), pytest.approx(y),
+                                                                                 carrying)), None)
+        action = int(t[TRACE_SLICES["action"]])
+        if ph is None or action not in (Action.MOVE_X, Action.MOVE_Y):
+            continue  # at the switch the odometry and the carrying state may come from two phases
+        outputs = t[TRACE_SLICES["outputs"]]
+        want_move = sim_move(x + SIM_OFFSET, y + SIM_OFFSET, outputs, carrying)  # same zone-relative pose
+        assert t[TRACE_SLICES["move"]] == pytest.approx(want_move, abs=1e-12)
+        carried_moves += carrying
     assert seen_phases == {0, 1}
     assert seen_settings & {sensors.LIGHT_A, sensors.LIGHT_B}  # the light action changed the mapping
+    assert carried_moves >= 3  # moves while carrying were turned towards the zone, as in the simulation
 
 
 def test_controller_drives_the_standin_robot_in_the_commanded_direction(world, tmp_path):
@@ -318,6 +358,60 @@ def test_random_controller_in_the_standin_arena_matches_the_simulation(world, tm
     world.spin(3.0)
     check_traces(world.traces, team[2])
     assert max(t[:8].max() for _, t in world.traces) > 0.3  # the wall is seen by the IR inputs
+
+
+def _grip(world, width, want, limit=30.0):
+    """Publish one gripper message at a time until the stand-in reports carrying == want."""
+    pub = world.node.create_publisher(Float64, "gripper", 10)
+    end = world.now() + limit
+    while not world.odom and world.now() < end:
+        world.spin(0.1)
+    while world.now() < end:
+        if world.carrying and world.carrying[-1][1] == want:
+            return
+        pub.publish(Float64(data=width))  # toggles only if it arrives: then carrying changes
+        world.spin(0.5)
+    raise AssertionError(f"standin_robot never reported carrying = {want}")
+
+
+def test_standin_gripper_grips_matching_lamp_and_drops_it(world):
+    # a type B lamp under the robot, a type A lamp 3 cm away, a type B lamp out of reach
+    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.5, "start_y": 0.5,
+                                                       "blocks": [0.5, 0.5, 2.0, 0.53, 0.5, 1.0, 0.7, 0.7, 2.0]})
+    end = world.now() + 30
+    while not world.carrying and world.now() < end:
+        world.spin(0.1)
+    assert world.carrying and world.carrying[-1][1] is False
+    _grip(world, 0.5, True)  # half width: grips the type A lamp (3 cm, within grip_reach 5 cm)
+    _grip(world, 0.5, False)  # the next gripper action drops it
+    _grip(world, 1.0, True)  # full width: the type B lamp under the robot
+
+
+def test_carrying_robot_drives_towards_the_zone(world, tmp_path):
+    """Full loop: the stand-in grips the lamp it stands on and reports carrying; the controller,
+    whose move is +x, then drives at the zone centre (0.5, 0.5) instead of east (I-13)."""
+    w, direction = move_weights(mo1=0.0)
+    assert direction == pytest.approx(0.0)
+    wfile = export_controller(tmp_path, w[None], robot=0)
+    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.5, "start_y": 0.08, "start_yaw": 0.0,
+                                                       "blocks": [0.5, 0.08, 1.0]})
+    _grip(world, 0.5, True)
+    world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile), PROFILE)
+    world.wait_for_trace()
+    start = world.odom[-1]
+    world.spin(3.0)
+    check_traces(world.traces, w)
+    end = world.odom[-1]
+    dx, dy = end[1] - start[1], end[2] - start[2]
+    assert math.hypot(dx, dy) > 0.1
+    assert abs(commands.wrap(math.atan2(dy, dx) - math.pi / 2)) < math.radians(15)  # north, at the zone
+    assert end[2] < 0.5  # not yet past the zone centre
+    late = [t for _, t in world.traces][3:]
+    assert late and all(t[TRACE_SLICES["carrying"]] == 1.0 for t in late)
+    for t in late:
+        mx, my = t[TRACE_SLICES["move"]]
+        x, y = t[TRACE_SLICES["pose"]][:2]
+        assert math.atan2(my, mx) == pytest.approx(math.atan2(ZONE[1] - y, ZONE[0] - x), abs=1e-9)
 
 
 # ---------------------------------------------------------------- safety rules
@@ -444,11 +538,16 @@ def test_robot_controller_rejects_bad_file_with_one_line(tmp_path, case):
     assert res.stderr.splitlines() == [f"robot_controller: error: {msg}"]
 
 
-def test_robot_controller_rejects_bad_parameter_with_one_line(tmp_path):
+@pytest.mark.parametrize("param, message", [
+    ("max_linear_speed:=-0.5", "parameter 'max_linear_speed' = -0.5 is outside [0.0, 10.0]"),
+    ("ir_quadrants:=[7,6,5,4,3,2,1,0]", "parameter 'ir_quadrants' is no longer used: replaced by 'ir_bearings'"),
+    ("light_bearings:=[0.0,1.0]", "parameter 'light_bearings' needs 8 entries, got 2"),
+])
+def test_robot_controller_rejects_bad_parameter_with_one_line(tmp_path, param, message):
     wfile = wio.save_controller(tmp_path / "c.json", np.zeros((4, 24)), META)
     cmd = [sys.executable, "-m", "gacc_ros.nodes.robot_controller", "--ros-args", "--params-file", str(PROFILE),
-           "-p", f"weights_file:={wfile}", "-p", "max_linear_speed:=-0.5", "-r", "__ns:=/deploy_bad"]
+           "-p", f"weights_file:={wfile}", "-p", param, "-r", "__ns:=/deploy_bad"]
     res = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     assert res.returncode == 2
-    assert len(res.stderr.splitlines()) == 1
-    assert res.stderr.startswith("robot_controller: error: parameter 'max_linear_speed' = -0.5 is outside [0.0, 10.0]")
+    assert len(res.stderr.splitlines()) == 1, res.stderr
+    assert res.stderr.startswith(f"robot_controller: error: {message}"), res.stderr

@@ -191,29 +191,30 @@ def test_bad_motor_commands_are_refused(tmp_path, ros_workspace, ros_subprocess_
 
     from gacc_ros.nodes import common as C
 
-    # (MotorCommand.outputs is float64[4]: a wrong size never reaches the world as such; rclpy's
-    # serializer truncates a longer array, see docs/graph.md. The world refuses what it can see.)
     params = write_params(tmp_path / "graph.yaml", controllers=())
     world = Proc(node_cmd("world_node", "world_node", params), ros_subprocess_env)
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     try:
         node = rclpy.create_node("bad_commander", context=ctx)
-        pubs = [node.create_publisher(MotorCommand, C.command_topic(i), C.commands_qos()) for i in (0, 1)]
+        pubs = [node.create_publisher(MotorCommand, C.command_topic(i), C.commands_qos()) for i in (0, 1, 2)]
         deadline = time.monotonic() + 30
         while not all(p.get_subscription_count() for p in pubs) and time.monotonic() < deadline:
             time.sleep(0.05)
         assert all(p.get_subscription_count() for p in pubs), world.text()[-2000:]
         pubs[1].publish(MotorCommand(step=0, robot_id=1, outputs=[0.5, float("nan"), 0.1, 0.2], action=0))
         pubs[0].publish(MotorCommand(step=0, robot_id=0, outputs=[0.5, 0.4, 0.1, 0.2], action=9))
+        pubs[2].publish(MotorCommand(step=0, robot_id=2, outputs=[0.5, 0.4, 0.1, 0.2, 0.3], action=0))
         assert world.wait_for("robot 0: refused", 15), world.text()[-2000:]
         assert world.wait_for("robot 1: refused", 5), world.text()[-2000:]
+        assert world.wait_for("robot 2: refused", 5), world.text()[-2000:]
     finally:
         rclpy.shutdown(context=ctx)
         code = world.stop()
     text = world.text()
     assert "robot 1: refused motor command for step 0" in text and "NaN" in text
     assert "robot 0: refused motor command for step 0: action 9 is not 0..3" in text
+    assert "robot 2: refused motor command for step 0: outputs has 5 values, expected 4" in text
     assert code == 0
 
 

@@ -67,6 +67,9 @@ def test_seeds(run_seed: int, lifetimes: int) -> np.ndarray:
     return (ss.generate_state(int(lifetimes), np.uint64) >> np.uint64(2)).astype(np.int64)
 
 
+test_seeds.__test__ = False  # not a pytest test, whatever imports it
+
+
 def constructor_idle(behaviour: np.ndarray, s: np.ndarray, threshold: float = 0.5,
                      share: float = 0.1) -> np.ndarray:
     """(..., 8) counts, (...) S -> (...) bool: specialised, carry + idle > 50%, each >= `share`."""
@@ -95,6 +98,8 @@ class TestPhaseResult:
     robot_S (n,), robot_labels (n,), robot_cidle (n,)  per robot over the whole test phase
     kinds (n,)     controller kind per robot (layout.KIND_*), seeds (L,), seconds
     """
+
+    __test__ = False  # not a pytest test class
 
     fitness: np.ndarray
     placed: np.ndarray

@@ -16,7 +16,18 @@ from gacc_ros import params as sim_params
 from gacc_ros.errors import ConfigError
 
 _SIM = sim_params.defaults()
-EPUCK_QUADRANTS = [7, 6, 5, 4, 3, 2, 1, 0]  # ps0 (front right, -17 deg) .. ps7 (front left, +17 deg)
+# e-puck2 ps0..ps7 (and ls0..ls7, same housings) beam bearings [rad], CCW from the heading (REP 103):
+# about -17, -46, -90, -151, 151, 90, 46, 17 deg (Webots' E-puck.proto sensor orientations; the
+# housings themselves sit at about -18, -49, -90, -153 deg ... around the body).
+EPUCK_BEARINGS = [-0.30, -0.80, -math.pi / 2, -2.64, 2.64, math.pi / 2, 0.80, 0.30]
+CARRYING_TYPES = ("bool", "uint8")
+# Parameters of earlier versions, with what replaced them (the node names it instead of 'unknown').
+REMOVED = {
+    "ir_quadrants": "replaced by 'ir_bearings' (each sensor's bearing in radians, CCW from the heading; "
+                    "the quadrant now follows the odometry heading, docs/deploy.md)",
+    "light_quadrants": "replaced by 'light_bearings' (each sensor's bearing in radians, CCW from the heading; "
+                       "the quadrant now follows the odometry heading, docs/deploy.md)",
+}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -36,16 +47,24 @@ SPECS: dict[str, Param] = {
     # --- topics ---
     "ir_topics": Param([f"ps{i}" for i in range(8)], None, None, "8 IR proximity topics (sensor_msgs/Range)"),
     "light_topics": Param([f"ls{i}" for i in range(8)], None, None, "8 light topics (sensor_msgs/Illuminance)"),
-    "odom_topic": Param("odom", None, None, "odometry (nav_msgs/Odometry) giving the heading"),
+    "odom_topic": Param("odom", None, None, "odometry (nav_msgs/Odometry): heading and position"),
     "cmd_vel_topic": Param("cmd_vel", None, None, "wheel command (geometry_msgs/Twist)"),
     "gripper_topic": Param("gripper", None, None, "gripper width setting, std_msgs/Float64 (0.5 half, 1.0 full; Table 4)"),
     "light_setting_topic": Param("light_setting", None, None, "light-sensor setting, std_msgs/UInt8 (0 off, 1 A, 2 B)"),
+    "carrying_topic": Param("carrying", None, None, "whether the gripper holds a block (see carrying_type); "
+                            "not carrying until a message arrives"),
+    "carrying_type": Param("bool", None, None, "message type of carrying_topic: 'bool' (std_msgs/Bool) or "
+                           "'uint8' (std_msgs/UInt8, non-zero = carrying)"),
     "trace_topic": Param("~/network_trace", None, None, "per-iteration inputs/hidden/outputs/action (Float64MultiArray)"),
     "publish_trace": Param(True, None, None, "publish the network trace (for logging and tests)"),
     # --- sensor mapping (section 3.3.1, 3.3.2) ---
-    "ir_quadrants": Param(list(EPUCK_QUADRANTS), 0, 7,
-                          "network IR input (quadrant, CCW from heading in 45 deg steps) fed by each IR topic"),
-    "light_quadrants": Param(list(EPUCK_QUADRANTS), 0, 7, "network light input fed by each light topic"),
+    "ir_bearings": Param(list(EPUCK_BEARINGS), None, None,
+                         "[rad] bearing of each IR topic's sensor, CCW from the robot's heading (REP 103)"),
+    "light_bearings": Param(list(EPUCK_BEARINGS), None, None,
+                            "[rad] bearing of each light topic's sensor, CCW from the robot's heading"),
+    "sensor_world_frame": Param(int(_SIM["sensor_world_frame"]), 0, 1,
+                                "1: quadrant q = world bearings [45q, 45q+45) deg from odom +x (the simulation's "
+                                "default, the frame of the dx, dy moves); 0: from the robot's heading"),
     "ir_range_from_message": Param(True, None, None, "use each Range message's min_range/max_range for scaling"),
     "ir_min_range": Param(0.005, 0.0, 10.0, "[m] range at or below which proximity reads 1"),
     "ir_max_range": Param(0.07, 0.0, 10.0, "[m] range at or beyond which proximity reads 0"),
@@ -60,6 +79,11 @@ SPECS: dict[str, Param] = {
                    "[m] simulated move per iteration the network was evolved with (Table 1)"),
     "light_threshold": Param(_SIM["light_threshold"], 0.0, 1.0, "MO-3 below this selects light setting A, else B"),
     "gripper_threshold": Param(_SIM["gripper_threshold"], 0.0, 1.0, "MO-2 below this sets half width (A), else full (B)"),
+    "carry_homing": Param(int(_SIM["carry_homing"]), 0, 1,
+                          "1: while carrying, the move frame's +x points at the zone centre "
+                          "(as evolved, I-13); 0: off"),
+    "zone_x": Param(0.0, -1e6, 1e6, "[m] construction-zone centre in the odometry frame (carry_homing)"),
+    "zone_y": Param(0.0, -1e6, 1e6, "[m] construction-zone centre in the odometry frame (carry_homing)"),
     # --- motion law ---
     "cruise_speed": Param(0.12, 0.0, 10.0, "[m/s] forward speed for the longest move (|dx, dy| = d_max / sqrt 2)"),
     "heading_gain": Param(4.0, 0.0, 100.0, "[1/s] angular speed per radian of heading error"),
@@ -90,13 +114,17 @@ def check(values: Mapping[str, Any]) -> DeployConfig:
     missing = [k for k in SPECS if k not in values]
     if missing:
         raise ConfigError(f"missing parameter '{missing[0]}'")
-    for key in ("ir_topics", "light_topics", "ir_quadrants", "light_quadrants"):
+    for key in ("ir_topics", "light_topics", "ir_bearings", "light_bearings"):
         if len(values[key]) != 8:
             raise ConfigError(f"parameter '{key}' needs 8 entries, got {len(values[key])}")
-    for key in ("ir_quadrants", "light_quadrants"):
-        bad = [q for q in values[key] if not 0 <= q <= 7]
+    for key in ("ir_bearings", "light_bearings"):
+        bad = [b for b in values[key] if not (math.isfinite(b) and abs(b) <= 2 * math.pi)]
         if bad:
-            raise ConfigError(f"parameter '{key}' has quadrant {bad[0]} outside 0..7")
+            raise ConfigError(f"parameter '{key}' has bearing {bad[0]!r} outside [-2 pi, 2 pi] rad "
+                              "(give radians, not degrees)")
+    if values["carrying_type"] not in CARRYING_TYPES:
+        raise ConfigError(f"parameter 'carrying_type' = {values['carrying_type']!r} is not one of "
+                          f"{', '.join(CARRYING_TYPES)}")
     if not values["ir_min_range"] < values["ir_max_range"]:
         raise ConfigError("parameter 'ir_min_range' must be below 'ir_max_range'")
     if not values["light_lux_ambient"] < values["light_lux_full"]:

@@ -2,9 +2,11 @@
 
 Input order is the genotype's (docs/architecture.md): 0-7 IR proximity, 8-15 light, input q
 of each group being sensor quadrant q, bearings [q*45, (q+1)*45) deg counter-clockwise from
-the heading. A robot's sensors sit at fixed bearings, so the params map each topic to a
-quadrant; a quadrant no topic feeds reads 0, and two topics on one quadrant give the larger
-reading (the closer obstacle or block, as in the simulation).
+the world +x axis (sensor_world_frame = 1, the simulation's default) or from the heading (0).
+A robot's sensors sit at fixed bearings in its own frame, so which quadrant a topic feeds
+depends on the odometry heading: gacc_ros.deploy.frames.sensor_quadrants gives the mapping
+each iteration, `assemble` applies it. A quadrant no topic feeds reads 0, and two topics on
+one quadrant give the larger reading (the closer obstacle or block, as in the simulation).
 
 Light-setting semantics on a real robot. In the simulation a light setting (MO-3) makes the
 sensors see only one block type: setting A the dim type A lights, setting B the bright type B

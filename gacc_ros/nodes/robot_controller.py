@@ -3,10 +3,13 @@
     ros2 run gacc_ros robot_controller --ros-args --params-file config/epuck2.yaml \
         -p weights_file:=robot_0.json
 
-Subscribes the 8 IR (sensor_msgs/Range) and 8 light (sensor_msgs/Illuminance) topics and the
-odometry; every 1/control_rate_hz seconds it maps the latest readings onto the 16 inputs
-(gacc_ros.deploy.sensors), steps the network (gacc_ros.control.network, the same kernel the
-simulation uses), and executes the chosen action: a move becomes a clamped Twist on cmd_vel,
+Subscribes the 8 IR (sensor_msgs/Range) and 8 light (sensor_msgs/Illuminance) topics, the
+odometry (heading and position) and the gripper's carrying state (std_msgs/Bool or UInt8);
+every 1/control_rate_hz seconds it maps the latest readings onto the 16 inputs
+(gacc_ros.deploy.sensors; each sensor's quadrant follows the odometry heading,
+gacc_ros.deploy.frames), steps the network (gacc_ros.control.network, the same kernel the
+simulation uses), and executes the chosen action: a move (turned towards the zone while the
+carrying topic says a block is held, gacc_ros.deploy.frames) becomes a clamped Twist on cmd_vel,
 the gripper and light settings go to their topics (gacc_ros.deploy.commands). Safety rules are
 in gacc_ros.deploy.safety. Parameters: gacc_ros.deploy.config (docs/deploy.md).
 
@@ -30,18 +33,21 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
-from std_msgs.msg import Float64, Float64MultiArray, UInt8
+from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt8
 
 from gacc_ros.control import network
-from gacc_ros.deploy import commands, safety, sensors
+from gacc_ros.deploy import commands, frames, safety, sensors
 from gacc_ros.deploy import config as deploy_config
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.io import weights as weights_io
 from gacc_ros.world.actions import Action
 
+# pose: odometry x, y, heading used this iteration; carrying: 1.0 / 0.0; move: the (dx, dy)
+# driven in odometry axes after the carry-homing rotation (0, 0 for a non-move action).
 TRACE_SLICES = {"inputs": slice(0, 16), "hidden_before": slice(16, 20), "outputs": slice(20, 24),
-                "hidden_after": slice(24, 28), "action": 28, "light_setting": 29, "iteration": 30}
-TRACE_LEN = 31
+                "hidden_after": slice(24, 28), "action": 28, "light_setting": 29, "iteration": 30,
+                "pose": slice(31, 34), "carrying": 34, "move": slice(35, 37)}
+TRACE_LEN = 37
 # Transient-local: a logger or test that subscribes late still gets the first iterations.
 TRACE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
@@ -83,7 +89,8 @@ class RobotController(Node):
 
         self.ir = [(0.0, None)] * 8  # (proximity, receipt time)
         self.light = [(0.0, None)] * 8  # (scaled light, receipt time)
-        self.heading, self.odom_time = 0.0, None
+        self.x, self.y, self.heading, self.odom_time = 0.0, 0.0, 0.0, None
+        self.carrying = False  # until the carrying topic says otherwise
         self.last_command = None  # time of the last non-zero Twist
 
         for i, topic in enumerate(self.cfg.ir_topics):
@@ -91,6 +98,9 @@ class RobotController(Node):
         for i, topic in enumerate(self.cfg.light_topics):
             self.create_subscription(Illuminance, topic, lambda m, i=i: self._on_light(i, m), qos_profile_sensor_data)
         self.create_subscription(Odometry, self.cfg.odom_topic, self._on_odom, qos_profile_sensor_data)
+        carrying_msg = Bool if self.cfg.carrying_type == "bool" else UInt8
+        # best effort + volatile: compatible with any publisher's QoS
+        self.create_subscription(carrying_msg, self.cfg.carrying_topic, self._on_carrying, qos_profile_sensor_data)
         self.cmd_pub = self.create_publisher(Twist, self.cfg.cmd_vel_topic, 10)
         self.gripper_pub = self.create_publisher(Float64, self.cfg.gripper_topic, 10)
         self.light_pub = self.create_publisher(UInt8, self.cfg.light_setting_topic, 10)
@@ -113,6 +123,9 @@ class RobotController(Node):
                 overrides[name] = _checked_override(name, spec, given)
             values[name] = self.declare_parameter(name, spec.default, _descriptor(name, spec)).value
         unknown = sorted(k for k in overrides if not self.has_parameter(k))
+        removed = [k for k in unknown if k in deploy_config.REMOVED]
+        if removed:
+            raise ConfigError(f"parameter '{removed[0]}' is no longer used: {deploy_config.REMOVED[removed[0]]}")
         if unknown:
             raise ConfigError(f"unknown parameter '{unknown[0]}' (see gacc_ros/deploy/config.py)")
         values = {k: list(v) if isinstance(v, (list, tuple)) or hasattr(v, "tolist") else v for k, v in values.items()}
@@ -133,8 +146,12 @@ class RobotController(Node):
         self.light[i] = (scaled, self._now())
 
     def _on_odom(self, msg: Odometry) -> None:
-        q = msg.pose.pose.orientation
+        q, p = msg.pose.pose.orientation, msg.pose.pose.position
+        self.x, self.y = p.x, p.y
         self.heading, self.odom_time = commands.yaw_from_quaternion(q.x, q.y, q.z, q.w), self._now()
+
+    def _on_carrying(self, msg) -> None:
+        self.carrying = bool(msg.data)
 
     # --- control ---
     def _send(self, v: float, omega: float, now: float) -> None:
@@ -156,13 +173,20 @@ class RobotController(Node):
             return
         light_vals = [sensors.light_input(s[0], self.light_setting, self.cfg.light_a_max, self.cfg.light_b_min)
                       for s in self.light]
-        inputs = sensors.assemble([s[0] for s in self.ir], light_vals, self.cfg.ir_quadrants, self.cfg.light_quadrants)
+        world_frame = bool(self.cfg.sensor_world_frame)
+        x, y, heading, carrying = self.x, self.y, self.heading, self.carrying  # one pose for the whole iteration
+        inputs = sensors.assemble([s[0] for s in self.ir], light_vals,
+                                  frames.sensor_quadrants(self.cfg.ir_bearings, heading, world_frame),
+                                  frames.sensor_quadrants(self.cfg.light_bearings, heading, world_frame))
         hidden_before = self.hidden
         outputs, self.hidden = network.step(self.weights, inputs[None], hidden_before)
         decision = commands.decide(outputs[0], self.cfg.d_max, self.cfg.gripper_threshold, self.cfg.light_threshold)
         setting_used = self.light_setting
+        move = (0.0, 0.0)
         if decision.action in (Action.MOVE_X, Action.MOVE_Y):
-            v, omega = commands.move_twist(decision.dx, decision.dy, self.heading, self.cfg.d_max,
+            move = frames.world_move(decision.dx, decision.dy, x, y, carrying, bool(self.cfg.carry_homing),
+                                     self.cfg.zone_x, self.cfg.zone_y)
+            v, omega = commands.move_twist(move[0], move[1], heading, self.cfg.d_max,
                                            self.cfg.cruise_speed, self.cfg.heading_gain, self.cfg.align_tolerance)
             self._send(v, omega, now)
         else:
@@ -174,7 +198,8 @@ class RobotController(Node):
                 self.light_pub.publish(UInt8(data=decision.light))
         if self.cfg.publish_trace:
             trace = np.concatenate([inputs, hidden_before[0], outputs[0], self.hidden[0],
-                                    [float(decision.action), float(setting_used), float(self.iteration)]])
+                                    [float(decision.action), float(setting_used), float(self.iteration),
+                                     x, y, heading, float(carrying), move[0], move[1]]])
             self.trace_pub.publish(Float64MultiArray(data=trace.tolist()))
         self.iteration += 1
 

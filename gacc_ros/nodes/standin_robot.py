@@ -12,6 +12,13 @@ The arena is the square [0, arena_size]^2 with walls; `blocks` is a flat list x,
 (1 = A, 2 = B) of lamps (section 3.1: type A dim, type B bright). A light sensor reads
 ambient + (full - ambient) x intensity x max(0, 1 - d / light_range) of the nearest lamp
 within its half-angle, as the simulated light sensors do (3.3.1). Lamps are not obstacles.
+
+Gripper, as the simulated one (3.3.4, Table 4, I-9): each message on `gripper` (std_msgs/Float64,
+the width robot_controller sends) drops the lamp it holds where the robot stands, or, holding
+none, grips the closest free lamp within grip_reach of the robot's centre whose type matches
+the width (below 0.75: half width, type A; else full, type B). A held lamp moves with the robot
+and lights no sensor (the simulation's sensors see free blocks only). `carrying`
+(std_msgs/Bool) says whether a lamp is held, at the sensor rate and on every change.
 """
 
 from __future__ import annotations
@@ -28,12 +35,13 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
-from std_msgs.msg import Float64, UInt8
+from std_msgs.msg import Bool, Float64, UInt8
 
 from gacc_ros import params as sim_params
 
 _SIM = sim_params.defaults()
-EPUCK_BEARINGS_DEG = [-17.0, -46.0, -90.0, -151.0, 151.0, 90.0, 46.0, 17.0]  # ps0..ps7
+# ps0..ps7 (= ls0..ls7), as gacc_ros.deploy.config.EPUCK_BEARINGS (Webots' E-puck.proto)
+EPUCK_BEARINGS_DEG = [-17.2, -45.8, -90.0, -151.3, 151.3, 90.0, 45.8, 17.2]
 
 PARAMS = {
     "arena_size": (1.0, "[m] side of the square arena [0, size]^2"),
@@ -57,6 +65,8 @@ PARAMS = {
     "physics_rate_hz": (50.0, "pymunk steps per second"),
     "sensor_rate_hz": (20.0, "sensor and odometry messages per second"),
     "cmd_timeout": (0.5, "[s] wheels stop when cmd_vel is older than this"),
+    "grip_reach": (_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped"),
+    "gripper_threshold": (_SIM["gripper_threshold"], "gripper width below this grips type A, else type B"),
 }
 
 
@@ -81,19 +91,22 @@ class StandinRobot(Node):
         self.space.add(self.body, shape)
         flat = list(p["blocks"])
         intensity = {1: p["light_intensity_a"], 2: p["light_intensity_b"]}
-        self.lamps = [(flat[i], flat[i + 1], intensity[int(flat[i + 2])])
+        # [x, y, type, intensity] per lamp (mutable: a held lamp moves with the robot)
+        self.lamps = [[flat[i], flat[i + 1], int(flat[i + 2]), intensity[int(flat[i + 2])]]
                       for i in range(0, len(flat) - 2, 3) if int(flat[i + 2]) in intensity]
+        self.held = None  # index into self.lamps of the lamp the gripper holds
 
         self.cmd = (0.0, 0.0)
         self.cmd_time = None
         self.velocity = (0.0, 0.0)  # the wheel-limited (v, omega) actually driven
         self.gripper, self.light_setting = None, 0
         self.create_subscription(Twist, "cmd_vel", self._on_cmd, 10)
-        self.create_subscription(Float64, "gripper", lambda m: setattr(self, "gripper", m.data), 10)
+        self.create_subscription(Float64, "gripper", self._on_gripper, 10)
         self.create_subscription(UInt8, "light_setting", lambda m: setattr(self, "light_setting", m.data), 10)
         self.ps = [self.create_publisher(Range, f"ps{i}", qos_profile_sensor_data) for i in range(8)]
         self.ls = [self.create_publisher(Illuminance, f"ls{i}", qos_profile_sensor_data) for i in range(8)]
         self.odom = self.create_publisher(Odometry, "odom", qos_profile_sensor_data)
+        self.carrying_pub = self.create_publisher(Bool, "carrying", 10)
         self.dt = 1.0 / p["physics_rate_hz"]
         self.create_timer(self.dt, self._physics)
         self.create_timer(1.0 / p["sensor_rate_hz"], self._publish)
@@ -103,6 +116,27 @@ class StandinRobot(Node):
 
     def _on_cmd(self, msg: Twist) -> None:
         self.cmd, self.cmd_time = (msg.linear.x, msg.angular.z), self._now()
+
+    def _on_gripper(self, msg: Float64) -> None:
+        self.gripper = msg.data
+        self.grip(msg.data)
+        self.carrying_pub.publish(Bool(data=self.held is not None))
+
+    def grip(self, width: float) -> int | None:
+        """One gripper action: drop the held lamp here, else grip the closest matching one in reach."""
+        x, y = self.body.position
+        if self.held is not None:
+            self.lamps[self.held][:2] = [x, y]
+            self.held = None
+            return None
+        want = 1 if width < self.p["gripper_threshold"] else 2
+        best, best_d = None, self.p["grip_reach"]
+        for k, (lx, ly, kind, _) in enumerate(self.lamps):
+            d = math.hypot(lx - x, ly - y)
+            if kind == want and d <= best_d:
+                best, best_d = k, d
+        self.held = best
+        return best
 
     def wheel_limited(self, v: float, omega: float) -> tuple[float, float]:
         """Differential drive: (v, omega) -> wheel speeds, each limited, -> (v, omega)."""
@@ -122,6 +156,8 @@ class StandinRobot(Node):
         self.body.angular_velocity = omega
         self.space.step(self.dt)
         self.velocity = (v, omega)
+        if self.held is not None:
+            self.lamps[self.held][:2] = list(self.body.position)
 
     def _ir_range(self, bearing: float) -> float:
         x, y = self.body.position
@@ -143,7 +179,9 @@ class StandinRobot(Node):
         heading = self.body.angle + bearing
         half = math.radians(self.p["light_half_angle_deg"])
         best = 0.0
-        for lx, ly, intensity in self.lamps:
+        for k, (lx, ly, _, intensity) in enumerate(self.lamps):
+            if k == self.held:
+                continue
             d = math.hypot(lx - x, ly - y)
             off = math.atan2(ly - y, lx - x) - heading
             off = math.atan2(math.sin(off), math.cos(off))
@@ -171,6 +209,7 @@ class StandinRobot(Node):
         v, omega = self.velocity
         odom.twist.twist.linear.x, odom.twist.twist.angular.z = float(v), float(omega)
         self.odom.publish(odom)
+        self.carrying_pub.publish(Bool(data=self.held is not None))
 
 
 def main(argv: list[str] | None = None) -> int:

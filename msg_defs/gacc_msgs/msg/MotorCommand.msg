@@ -9,5 +9,5 @@ uint8 ACTION_LIGHT=3       # MO-3, light detection sensor setting
 
 uint32 step                # simulation iteration the command is for (the sensors' step)
 uint32 robot_id            # robot index in the team, 0..n-1
-float64[4] outputs         # motor outputs MO-0..MO-3, sigmoid activations in [0, 1]
 uint8 action               # ACTION_*: argmax(outputs)
+float64[] outputs          # motor outputs MO-0..MO-3 (exactly 4), sigmoid activations in [0, 1]; unbounded so that a wrong size reaches the world and is refused

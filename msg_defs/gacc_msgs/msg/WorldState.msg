@@ -11,7 +11,7 @@ float64 fitness            # fitness so far this epoch: blocks placed in correct
 # Added for the world node (issue 6); all per-epoch, reset by ResetEpoch.
 uint32 iterations          # iterations of this epoch (the epoch is done at step == iterations)
 bool done                  # true once step == iterations (no further steps this epoch)
-float64[] stats            # per-epoch statistics, gacc_ros.world.layout.STAT_NAMES order
 uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-major
 uint32[] switches          # action switches this epoch, length n
 uint32[] faults            # steps this epoch without a valid motor command, per robot, length n
+float64[10] stats          # per-epoch statistics (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
