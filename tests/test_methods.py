@@ -118,10 +118,11 @@ def test_cli_has_a_flag_per_parameter_and_refuses_bad_values(tmp_path, capsys):
     help_text = build_parser()._subparsers._group_actions[0].choices["evolve"].format_help()
     for key in P.SPECS:
         assert "--" + key.replace("_", "-") in help_text
-    assert main(["evolve", "--method", "cone", "--env", "synthetic", "--team", "3", "--out", str(tmp_path),
+    assert main(["evolve", "--method", "cone", "--env", "1", "--team", "3", "--out", str(tmp_path),
                  "--elite-fraction", "1.5"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "elite_fraction" in err[0]
-    assert main(["evolve", "--method", "mesp", "--env", "synthetic", "--team", "3", "--out", str(tmp_path),
+    assert main(["evolve", "--method", "mesp", "--env", "1", "--team", "3", "--out", str(tmp_path),
                  "--generations", "2", "--population", "12", "--epochs", "1", "--iterations", "10", "--quiet"]) == 0
     assert len((tmp_path / "generations.jsonl").read_text().splitlines()) == 2
+    assert (tmp_path / "bag" / "metadata.yaml").exists()  # the run was recorded
