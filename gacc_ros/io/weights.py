@@ -22,7 +22,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -30,6 +29,7 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.errors import WeightsError
+from gacc_ros.io.atomic import write_atomic
 
 FORMAT = "gacc_ros.weights"
 FORMAT_VERSION = 1
@@ -88,17 +88,7 @@ def _write_atomic(path: Path, doc: dict[str, Any]) -> None:
         text = json.dumps(doc, allow_nan=False, indent=1, default=_plain)
     except (TypeError, ValueError) as exc:
         raise WeightsError(f"{path}: cannot write ({exc})") from None
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.write("\n")
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, text + "\n")
 
 
 def _document(kind: str, arr: np.ndarray, meta: Mapping[str, Any]) -> dict[str, Any]:
