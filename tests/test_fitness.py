@@ -32,8 +32,11 @@ def test_avoid_rewards_distance_and_penalises_time_near_obstacles():
 def test_grip_and_detect_fitness():
     assert lifetime_fitness("grip_b", stats(grips_b=1, min_block_dist=0.0), 1, 10, CFG)[0] == 1.5
     assert lifetime_fitness("grip_a", stats(min_block_dist=0.25), 1, 10, CFG)[0] == pytest.approx(0.25)
-    assert lifetime_fitness("detect_a", stats(light_a=4.0), 1, 10, CFG)[0] == pytest.approx(0.4)
-    assert lifetime_fitness("detect_grip_a", stats(light_a=4.0, grips_a=1, min_block_dist=0.0), 1, 10, CFG)[0] == pytest.approx(1.7)
+    # 10 iterations, set for A in 5 of them, best readings summing to 4.0 then
+    assert lifetime_fitness("detect_a", stats(light_a=4.0, set_a=5), 1, 10, CFG)[0] == pytest.approx((1.0 + 3.2) / 10)
+    assert lifetime_fitness("detect_b", stats(light_a=4.0, set_a=5), 1, 10, CFG)[0] == 0.0
+    assert lifetime_fitness("detect_grip_a", stats(light_a=4.0, set_a=5, grips_a=1, min_block_dist=0.0), 1, 10,
+                            CFG)[0] == pytest.approx(0.5 * 0.42 + 1.5)
 
 
 def test_table_1_population_sizes():

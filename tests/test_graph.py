@@ -11,7 +11,6 @@ processes on real DDS (loopback, this session's ROS_DOMAIN_ID).
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys

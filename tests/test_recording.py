@@ -10,7 +10,7 @@ from gacc_ros import params as P
 from gacc_ros.evolution.run import run_evolution
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.io.bag_writer import BagWriter
-from gacc_ros.io.recording import CLOCK, LIFETIME, STATE, SUMMARY, EvolutionRecorder
+from gacc_ros.io.recording import CLOCK, LIFETIME, MARKERS, STATE, SUMMARY, EvolutionRecorder
 from gacc_ros.io.verify import verify_bag
 
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 30, "genotypes_per_population": 8})
@@ -33,7 +33,8 @@ def test_bag_holds_summaries_lifetimes_and_trajectories(bag):
         topics.setdefault(topic, []).append(msg)
     assert [m.generation for m in topics[SUMMARY]] == [0, 1]
     assert len(topics[LIFETIME]) == 2
-    assert len(topics[STATE]) == 2 * 31  # I + 1 states per recorded lifetime of one epoch
+    assert len(topics[STATE]) == len(topics[MARKERS]) == 2 * 31  # I + 1 per recorded one-epoch lifetime
+    assert {m.ns for m in topics[MARKERS][0].markers} >= {"arena", "zone", "blocks_a", "blocks_b", "robots"}
     assert len(topics["/robot_2/motor_cmd"]) == 2 * 30
     cmd = topics["/robot_0/motor_cmd"][0]
     assert cmd.action == int(np.argmax(cmd.outputs))

@@ -162,3 +162,16 @@ def test_epochs_start_with_robots_and_blocks_outside_the_zone():
         inside = ((xy > 4.5) & (xy < 5.5)).all(axis=-1)
         assert not inside.any() and (xy > 0).all() and (xy < 10).all()
     assert ((s.rf[:, :, F.IR:F.IR + 8] > 0) & (s.rf[:, :, F.IR:F.IR + 8] < 1)).all()  # 3.3.2: random IR start
+
+
+def test_shaping_tasks_start_robots_and_blocks_in_one_box():
+    from gacc_ros import params as P
+    from gacc_ros.task import environments
+    from gacc_ros.world.state import new_epoch
+
+    cfg = F.make_cfg(P.defaults())
+    env = environments.get("shape-4")
+    for seed in range(20):
+        s = new_epoch(env, 1, cfg, [seed], 0, np.zeros((1, 1), dtype=np.int64))
+        gap = np.abs(s.rf[0, 0, [F.X, F.Y]] - s.bf[0, 0])
+        assert (gap <= env.spawn_box).all()

@@ -42,6 +42,7 @@ FAMILIES = {
     "lesion": [("cone", LESIONED)],
     "ablation": [("cone", a) for a in ABLATIONS] + [(a, b) for a in ABLATIONS for b in ("ccga", "mesp")],
 }
+FLOOR = 0.01  # below 1% of the placeable blocks a comparison of methods says nothing
 SHOWN_GROUPS = ("constructor", "constructor_idle", "idle", "mover", "gripper", "detector", "any_specialised")
 
 
@@ -288,7 +289,7 @@ def _verdict(k: int, total: int, flat: bool = False) -> str:
     if total == 0:
         return "not tested (no such cells in this grid)"
     if flat:
-        return "not testable (every team compared placed 0 blocks)"
+        return "not testable (floor: every team compared placed under 1% of the placeable blocks)"
     if k == total:
         return "reproduced"
     return "partly reproduced" if k else "not reproduced"
@@ -306,7 +307,7 @@ def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -
     def flat(names, pred) -> bool:
         """Every run of these data sets in these environments placed nothing."""
         rs = [r for r in runs if r["dataset"] in names and pred(r["env"])]
-        return bool(rs) and all(r["placed"] == 0 for r in rs)
+        return bool(rs) and all(r["placed"] < FLOOR * max(1, r["max_placeable"]) for r in rs)
 
     def cells(fam, pred):
         return sorted({(r["env"], r["team"]) for r in s if r["family"] == fam and pred(r["env"])},
@@ -387,8 +388,9 @@ def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -
 def projection_md(bench: list[dict]) -> str:
     gens = [r for r in bench if r["name"].startswith("generation_")]
     walls = [r for r in bench if r["name"].startswith("paper_grid_wall_")]
-    lines = ["Measured at paper scale (one core of this machine; Table 1 sizes, 10 epochs x 1000 iterations, "
-             "environment 10, one generation each):\n",
+    lines = ["Measured at paper scale (CPU seconds of one single-threaded process on this machine, "
+             "benchmarks/bench_experiment.py; Table 1 sizes, 10 epochs x 1000 iterations, environment 10, "
+             "one generation each; other environments scaled by their measured lifetime cost):\n",
              md_table(["method", "team", "genotypes/population", "lifetimes/generation", "s/generation"],
                       [[r["method"], r["team"], r["population"], r.get("lifetimes_per_generation"), r["value"]]
                        for r in gens])]

@@ -18,8 +18,7 @@ import numpy as np
 
 from gacc_ros.control.network import robot_step
 from gacc_ros.control.rng import uniform
-from gacc_ros.world.layout import (BSTATE, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_ZONE_HI, C_ZONE_LO,
-                                   CARRY, FREE, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
+from gacc_ros.world.layout import (BSTATE, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, CARRY, FREE, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
 
 
 @numba.njit(cache=True)

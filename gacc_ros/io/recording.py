@@ -4,8 +4,8 @@ Always recorded: the run's settings once (/gacc/run, JSON), each generation's su
 (/evolution/generation_summary) and its fittest team's genotypes (/evolution/team, one
 ControllerWeights per robot). For selected lifetimes, every `record_every` generations (by
 default each generation's fittest team), a showcase lifetime of that team is re-run and
-recorded at full resolution: /clock, /robot_<i>/sensors, /robot_<i>/motor_cmd, /world/state
-and its result (/evolution/lifetime). Its seed is derived from (run seed, generation), so
+recorded at full resolution: /clock, /robot_<i>/sensors, /robot_<i>/motor_cmd, /world/state,
+/world/markers and its result (/evolution/lifetime). Its seed is derived from (run seed, generation), so
 `gacc replay --verify` can re-simulate it from the bag alone. Bag time is simulated time.
 """
 
@@ -15,11 +15,11 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.io import messages
+from gacc_ros.io import markers, messages
 from gacc_ros.io.bag_writer import BagWriter
 
 RUN, SUMMARY, TEAM, LIFETIME = "/gacc/run", "/evolution/generation_summary", "/evolution/team", "/evolution/lifetime"
-STATE, CLOCK = "/world/state", "/clock"
+STATE, CLOCK, MARKERS = "/world/state", "/clock", "/world/markers"
 
 
 def sensors_topic(i: int) -> str:
@@ -49,11 +49,12 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
         bag.add_topic(sensors_topic(i), "gacc_msgs/msg/RobotSensors")
         bag.add_topic(command_topic(i), "gacc_msgs/msg/MotorCommand")
     for topic, kind in ((STATE, "gacc_msgs/msg/WorldState"), (CLOCK, "rosgraph_msgs/msg/Clock"),
-                        (LIFETIME, "gacc_msgs/msg/LifetimeResult")):
+                        (MARKERS, "visualization_msgs/msg/MarkerArray"), (LIFETIME, "gacc_msgs/msg/LifetimeResult")):
         bag.add_topic(topic, kind)
     from rosgraph_msgs.msg import Clock
 
     ev = BatchEvaluator(env, n, params)
+    btype = ev.spec.block_types()
     dt, I = float(params["iteration_dt"]), int(params["iterations"])
     clock = [t0]
 
@@ -62,12 +63,13 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
             now = clock[0] + t * dt
             ns = int(round(now * 1e9))
             bag.write(CLOCK, Clock(clock=messages.stamp(now)), ns)
-            bag.write(STATE, messages.world_state(rec, 0, t, ev.spec.block_types(), env, seed, e, dt, I), ns)
+            bag.write(STATE, messages.world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
+            bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, ev.cfg, messages.stamp(now)), ns)
             if t == I:
                 break
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                ctype = 0 if k < 0 else int(ev.spec.block_types()[k]) + 1
+                ctype = 0 if k < 0 else int(btype[k]) + 1
                 bag.write(sensors_topic(i), messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], ctype, k), ns)
                 bag.write(command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
         clock[0] += (I + 1) * dt

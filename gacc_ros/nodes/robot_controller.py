@@ -19,7 +19,6 @@ log or a test can recompute each step with the simulated controller.
 
 from __future__ import annotations
 
-import math
 import sys
 
 import numpy as np

@@ -27,7 +27,7 @@ from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.nodes import common as C
-from gacc_ros.nodes import markers
+from gacc_ros.io import markers
 from gacc_ros.task import environments
 from gacc_ros.world import layout as F
 from gacc_ros.world.pymunk_world import PymunkWorld

@@ -3,7 +3,9 @@
 Each maps per-epoch statistics (T, E, NSTAT) to one value per lifetime (T,), the mean over
 epochs. GACC: blocks placed in correct sequence. The paper gives no shaping fitness; ours:
   avoid          distance moved (as a fraction of the most possible) x (1 - time near obstacles)
-  detect_x       mean best light reading while the sensors are set for type x
+  detect_x       per robot-iteration: 0.2 while the sensors are set for type x, plus 0.8 x the
+                 best light reading then (so that choosing the setting is rewarded before the
+                 block is in range)
   grip_x         1 if a type x block was gripped, plus up to 0.5 for the closest approach
   detect_grip_x  half of detect_x plus grip_x
 """
@@ -34,7 +36,9 @@ def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg:
 
 
 def _detect(block: str, stats, steps):
-    return stats[..., F.ST_LIGHT_A if block == "a" else F.ST_LIGHT_B] / steps
+    a = block == "a"
+    reading = stats[..., F.ST_LIGHT_A if a else F.ST_LIGHT_B]
+    return (0.2 * stats[..., F.ST_SET_A if a else F.ST_SET_B] + 0.8 * reading) / steps
 
 
 def _grip(block: str, stats, cfg):

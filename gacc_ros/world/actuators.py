@@ -22,8 +22,7 @@ from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
 from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, HEADING, LAST_ACTION, PLACED,
-                                   SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_GRIPS_B,
-                                   ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, IR, LIGHT, X, Y)
+                                   SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
 # Behaviour categories (gacc_ros.world.actions.Behaviour)
 B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE = range(8)
@@ -130,8 +129,10 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, al
                 best_light = rf[i, LIGHT + q]
         if ri[i, SETTING] == SETTING_A:
             stats[ST_LIGHT_A] += best_light
+            stats[ST_SET_A] += 1
         elif ri[i, SETTING] == SETTING_B:
             stats[ST_LIGHT_B] += best_light
+            stats[ST_SET_B] += 1
         k = ri[i, CARRY]
         if k < 0:
             continue

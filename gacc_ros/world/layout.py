@@ -37,8 +37,10 @@ FREE, CARRIED, PLACED = 0, 1, 2
 
 # per-epoch statistics (stats (B, NSTAT) float64)
 ST_PLACED, ST_MOVED, ST_NEAR, ST_LIGHT_A, ST_LIGHT_B, ST_GRIPS_A, ST_GRIPS_B, ST_DROPS, ST_MIN_DIST, ST_ATTEMPTS = range(10)
-NSTAT = 10
-STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a", "grips_b", "drops", "min_block_dist", "place_attempts")
+ST_SET_A, ST_SET_B = 10, 11  # robot-iterations with the light sensors set for A / for B
+NSTAT = 12
+STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a", "grips_b", "drops", "min_block_dist",
+              "place_attempts", "set_a", "set_b")
 
 # cfg (float64 array) indices
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)

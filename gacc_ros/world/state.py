@@ -45,16 +45,22 @@ class WorldState:
         }
 
 
+def _spawn_box(rng, cfg, box):
+    """Lower-left corner of a box of side `box` placed at random clear of the zone and walls."""
+    L, lo, hi, margin = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI], cfg[F.C_R]
+    while True:
+        c = rng.uniform(margin, L - margin - box, size=2)
+        if c[0] + box < lo - margin or c[0] > hi + margin or c[1] + box < lo - margin or c[1] > hi + margin:
+            return c
+
+
 def _outside_zone(rng, count, cfg, margin, box):
-    """Uniform positions outside the construction zone (3.1), optionally inside a spawn box."""
+    """Uniform positions outside the construction zone (3.1), or inside a spawn box
+    (corner, side) that robots and blocks share (shaping tasks, I-11)."""
     L, lo, hi = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI]
     if box is not None:
-        # the box itself is placed at random, clear of the zone and the walls
-        while True:
-            corner = rng.uniform(margin, L - margin - box, size=2)
-            if corner[0] + box < lo - margin or corner[0] > hi + margin or corner[1] + box < lo - margin or corner[1] > hi + margin:
-                break
-        return corner + rng.uniform(0.0, box, size=(count, 2))
+        corner, side = box
+        return corner + rng.uniform(0.0, side, size=(count, 2))
     out = np.empty((count, 2))
     filled = 0
     while filled < count:
@@ -82,7 +88,7 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
     R = cfg[F.C_R]
     for b, seed in enumerate(seeds):
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(epoch)]))
-        box = env.spawn_box
+        box = None if env.spawn_box is None else (_spawn_box(rng, cfg, env.spawn_box), env.spawn_box)
         rf[b, :, [F.X, F.Y]] = _outside_zone(rng, n, cfg, R, box).T
         rf[b, :, F.HEADING] = rng.uniform(-np.pi, np.pi, n)
         rf[b, :, F.IR:F.IR + 8] = rng.uniform(0.0, 1.0, (n, 8))  # 3.3.2: IR starts random

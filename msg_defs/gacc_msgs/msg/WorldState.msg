@@ -14,4 +14,4 @@ bool done                  # true once step == iterations (no further steps this
 uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-major
 uint32[] switches          # action switches this epoch, length n
 uint32[] faults            # steps this epoch without a valid motor command, per robot, length n
-float64[10] stats          # per-epoch statistics (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
+float64[12] stats          # per-epoch statistics (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order

@@ -103,3 +103,18 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
             m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
     arr.markers.append(m)
     return arr
+
+
+def state_at(rec, b: int, t: int, btype: np.ndarray):
+    """World b of a Recording (gacc_ros.world.batch) after t iterations, shaped like a WorldState
+    for `build` (only the fields it reads)."""
+    from types import SimpleNamespace
+
+    n, Q = rec.pose.shape[2], rec.blocks.shape[2]
+    rf = np.zeros((1, n, F.RF))
+    rf[0, :, [F.X, F.Y, F.HEADING]] = rec.pose[b, t].T
+    ri = np.zeros((1, n, F.RI), dtype=np.int64)
+    ri[0, :, F.CARRY] = rec.carrying[b, t]
+    bi = np.zeros((1, Q, F.BI), dtype=np.int64)
+    bi[0, :, F.BSTATE] = rec.blocks[b, t, :, 2]
+    return SimpleNamespace(rf=rf, ri=ri, bf=rec.blocks[b, t, None, :, :2], bi=bi, btype=btype)
