@@ -36,10 +36,22 @@ def test_type_a_block_reads_its_lower_intensity_and_nothing_beyond_range():
     assert light[4] == 0.0  # 0.51 m is out of range
 
 
-def test_light_sensors_are_off_until_activated():
+def test_light_sensors_are_off_until_activated_when_initial_light_is_off():
     robot = (3.0, 3.0)
-    bench = Bench([robot], [at(robot, 0.1, 45)], [0])
+    bench = Bench([robot], [at(robot, 0.1, 45)], [0], initial_light=0)
+    assert bench.ri[0, F.SETTING] == F.SETTING_OFF
     assert not bench.sense()[0, 8:].any()
+
+
+def test_epochs_start_with_light_sensors_set_for_a_or_b():
+    from gacc_ros import params as P
+    from gacc_ros.task import environments
+    from gacc_ros.world.state import new_epoch
+
+    cfg = F.make_cfg(P.defaults())
+    s = new_epoch(environments.get("4"), 50, cfg, [1, 2], 0, np.zeros((2, 50), dtype=np.int64))
+    settings = s.ri[:, :, F.SETTING]
+    assert set(np.unique(settings)) == {F.SETTING_A, F.SETTING_B}
 
 
 def test_ir_reads_robots_rim_and_walls_and_keeps_random_values_until_first_obstacle():
@@ -107,7 +119,9 @@ def test_carried_block_follows_then_is_dropped_where_the_robot_stands():
     np.testing.assert_allclose(bench.rf[0, :2], [3.0 + d, 3.0 + d], atol=1e-12)
     np.testing.assert_allclose(bench.s.bf[0, 0], bench.rf[0, :2])
     assert bench.behaviour[0, 1] == 1  # CARRY_A
-    bench.step([[0, 0, 0.9, 0]])  # a gripper action while carrying drops the block
+    bench.step([[0, 0, 0.5, 0]])  # the same width again keeps the A block
+    assert bench.ri[0, F.CARRY] == 0
+    bench.step([[0, 0, 0.9, 0]])  # full width releases it
     assert bench.ri[0, F.CARRY] == -1 and bench.s.bi[0, 0, F.BSTATE] == F.FREE
     np.testing.assert_allclose(bench.s.bf[0, 0], bench.rf[0, :2])
 

@@ -1,13 +1,15 @@
 """Actions: moving, the gripper, the light setting, carrying and placing (3.3.3-3.3.5, 3.2).
 
-One action per robot per iteration (3.3.5): MO-0/MO-1 highest -> move by
-dx = d_max (MO-0 - 0.5), dy = d_max (MO-1 - 0.5) in the world frame, the heading turning to the
-direction of motion (I-8), and while carrying a block the move's +x axis points at the zone
-(I-13); MO-2 -> gripper: a robot carrying a block drops it where it stands,
-else it grips the closest free block within reach whose type matches the width (MO-2 below the
-threshold: half width, type A; else full width, type B; Table 4, I-9); MO-3 -> light
-sensors set for A (value below threshold, 0.1 in Table 4) or B (1.0). A robot carrying a block
-inside the zone tries to place it every iteration (I-10); the assembly rule decides.
+One action per robot per iteration (3.3.5):
+- MO-0 or MO-1 highest: move by dx = d_max (MO-0 - 0.5), dy = d_max (MO-1 - 0.5) in the world
+  frame, the heading turning to the direction of motion (I-8); while carrying a block, the
+  move's +x axis points at the zone (I-13).
+- MO-2: the gripper at half width (MO-2 below the threshold, type A) or full width (type B)
+  (Table 4, I-9). Not carrying: grip the closest free block of that type within reach.
+  Carrying: the same width keeps the block, the other width releases it where the robot is.
+- MO-3: light sensors set for A (below the threshold; 0.1 in Table 4) or B (1.0).
+A robot carrying a block inside the zone tries to place it every iteration (I-10); the
+assembly rule decides.
 `act` runs before contact resolution, `settle` after it, so the pymunk and batch worlds share
 everything but contacts.
 """
@@ -85,7 +87,10 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
         elif a == 2:
             width = 0 if outputs[i, 2] < cfg[C_GRIP_THR] else 1
             behaviour[i, B_GRIP_A + width] += 1
-            if carried >= 0:
+            if carried >= 0 and btype[carried] == width:
+                pass  # the gripper already holds this block at this width
+            elif carried >= 0:
+                # the other width releases the block (Table 4: each type needs its own setting)
                 bi[carried, BSTATE] = FREE
                 bf[carried, 0] = rf[i, X]
                 bf[carried, 1] = rf[i, Y]

@@ -45,8 +45,8 @@ STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a
 # cfg (float64 array) indices
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
-C_WORLD_FRAME, C_HOMING = 16, 17
-NCFG = 18
+C_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT = 16, 17, 18
+NCFG = 19
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
@@ -74,4 +74,5 @@ def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     cfg[C_SUBST] = 1.0 if substitution else 0.0
     cfg[C_WORLD_FRAME] = float(params["sensor_world_frame"])
     cfg[C_HOMING] = float(params["carry_homing"])
+    cfg[C_INITIAL_LIGHT] = float(params["initial_light"])
     return cfg

@@ -96,6 +96,8 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
         if Q:
             bf[b] = _outside_zone(rng, Q, cfg, cfg[F.C_DELTA], box)
         keys[b] = rng.integers(0, 2**63, dtype=np.uint64)
+        light = int(cfg[F.C_INITIAL_LIGHT])
+        ri[b, :, F.SETTING] = rng.integers(F.SETTING_A, F.SETTING_B + 1, n) if light == 3 else light
     ri[:, :, F.CARRY] = -1
     ri[:, :, F.KIND] = kinds
     bi[:, :, F.BSTRUCT] = -1

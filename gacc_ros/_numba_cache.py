@@ -1,0 +1,28 @@
+"""Numba's on-disk cache, keyed by the compiled sources.
+
+numba invalidates a cached function when its own file changes, not when a constant it imports
+from another module (the array layout, say) does; a stale cache would then compute with old
+field indices. So the cache lives in a folder named after a hash of every source file of the
+compiled layers: any change starts a fresh cache.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+_PACKAGE = Path(__file__).resolve().parent
+_COMPILED = ("world", "control", "task")
+
+
+def configure() -> None:
+    if "NUMBA_CACHE_DIR" in os.environ:
+        return
+    digest = hashlib.sha256()
+    for folder in _COMPILED:
+        for path in sorted((_PACKAGE / folder).glob("*.py")):
+            digest.update(path.name.encode())
+            digest.update(path.read_bytes())
+    root = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "gacc_ros" / "numba"
+    os.environ["NUMBA_CACHE_DIR"] = str(root / digest.hexdigest()[:16])
