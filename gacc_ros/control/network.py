@@ -23,28 +23,49 @@ def _sigmoid(x):
     return 1.0 / (1.0 + math.exp(-x))
 
 
+@numba.njit(cache=True, inline="always")
+def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
+    """The network of robot rows without array views (which cost reference counting in the
+    hot loop): weights W[w] (4, 24), sensors X[x, :16], hidden H[h, hcol:hcol+4] -> outputs
+    O[o, :4], new hidden NH[nh, nhcol:nhcol+4] (may be the same cells as the old hidden).
+
+    The four neurons are summed side by side (independent chains run in parallel on the CPU),
+    each still over its inputs in order, so the result is the plain sequential sum.
+    """
+    a0 = a1 = a2 = a3 = 0.0
+    for i in range(N_SENSORS):
+        v = X[x, i]
+        a0 += W[w, 0, i] * v
+        a1 += W[w, 1, i] * v
+        a2 += W[w, 2, i] * v
+        a3 += W[w, 3, i] * v
+    for i in range(4):
+        v = H[h, hcol + i]
+        a0 += W[w, 0, N_SENSORS + i] * v
+        a1 += W[w, 1, N_SENSORS + i] * v
+        a2 += W[w, 2, N_SENSORS + i] * v
+        a3 += W[w, 3, N_SENSORS + i] * v
+    h0, h1, h2, h3 = _sigmoid(a0), _sigmoid(a1), _sigmoid(a2), _sigmoid(a3)
+    NH[nh, nhcol], NH[nh, nhcol + 1], NH[nh, nhcol + 2], NH[nh, nhcol + 3] = h0, h1, h2, h3
+    for k in range(N_OUTPUTS):
+        acc = W[w, 0, 20 + k] * h0
+        acc += W[w, 1, 20 + k] * h1
+        acc += W[w, 2, 20 + k] * h2
+        acc += W[w, 3, 20 + k] * h3
+        O[o, k] = _sigmoid(acc)
+
+
 @numba.njit(cache=True)
 def robot_step(weights, sensors, hidden, out_outputs, out_hidden):
-    """One robot: weights (H, 24), sensors (16,), hidden (H,) -> writes outputs (4,), hidden (H,)."""
-    n_hidden = weights.shape[0]
-    for j in range(n_hidden):
-        acc = 0.0
-        for i in range(N_SENSORS):
-            acc += weights[j, i] * sensors[i]
-        for i in range(n_hidden):
-            acc += weights[j, N_SENSORS + i] * hidden[i]
-        out_hidden[j] = _sigmoid(acc)
-    for k in range(N_OUTPUTS):
-        acc = 0.0
-        for j in range(n_hidden):
-            acc += weights[j, 20 + k] * out_hidden[j]
-        out_outputs[k] = _sigmoid(acc)
+    """One robot: weights (4, 24), sensors (16,), hidden (4,) -> writes outputs (4,), hidden (4,)."""
+    forward(weights.reshape((1, 4, 24)), 0, sensors.reshape((1, N_SENSORS)), 0, hidden.reshape((1, 4)), 0, 0,
+            out_outputs.reshape((1, N_OUTPUTS)), 0, out_hidden.reshape((1, 4)), 0, 0)
 
 
 @numba.njit(cache=True)
 def _batch_step(weights, sensors, hidden, outputs, new_hidden):
     for b in range(weights.shape[0]):
-        robot_step(weights[b], sensors[b], hidden[b], outputs[b], new_hidden[b])
+        forward(weights, b, sensors, b, hidden, b, 0, outputs, b, new_hidden, b, 0)
 
 
 def step(weights: np.ndarray, sensors: np.ndarray, hidden: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

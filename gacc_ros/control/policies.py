@@ -16,16 +16,17 @@ import math
 import numba
 import numpy as np
 
-from gacc_ros.control.network import robot_step
+from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
 from gacc_ros.world.layout import (BSTATE, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, CARRY, FREE, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
 
 
-@numba.njit(cache=True)
-def _argmax4(o):
+@numba.njit(cache=True, inline="always")
+def _argmax4(o, i):
+    """The first of the highest of row i's four outputs (3.3.5)."""
     best = 0
     for k in range(1, 4):
-        if o[k] > o[best]:
+        if o[i, k] > o[i, best]:
             best = k
     return best
 
@@ -88,17 +89,14 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
 def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions):
     """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind."""
     n = rf.shape[0]
-    new_hidden = np.empty(4)
     for i in range(n):
         kind = ri[i, KIND]
         if kind == KIND_NETWORK:
-            robot_step(weights[i], inputs[i], rf[i, HIDDEN:HIDDEN + 4], outputs[i], new_hidden)
-            for h in range(4):
-                rf[i, HIDDEN + h] = new_hidden[h]
-            actions[i] = _argmax4(outputs[i])
+            forward(weights, i, inputs, i, rf, i, HIDDEN, outputs, i, rf, i, HIDDEN)  # hidden state in place
+            actions[i] = _argmax4(outputs, i)
         elif kind == KIND_HEURISTIC:
             actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
         else:
             for k in range(4):
                 outputs[i, k] = uniform(key, (t * n + i) * 4 + k)
-            actions[i] = _argmax4(outputs[i])
+            actions[i] = _argmax4(outputs, i)
