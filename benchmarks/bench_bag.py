@@ -1,8 +1,11 @@
 """Bag write throughput: BagWriter with rclpy serialization, chunked and compressed, as a
 recording run uses it. `run()` returns records {"name", "value", "unit", ...conditions}.
 
-The 'recording overhead on a lifetime' record needs the world (gacc_ros.evaluation) and is
-added beside these once it exists.
+Recording overhead: one lifetime of a 20-robot team on environment 4 (1 epoch x 400
+iterations) run bare, then run and recorded at full resolution (sensors and commands of every
+robot, world state, markers and /clock every iteration), as gacc_ros.io.recording does for
+each generation's showcase lifetime; and that overhead spread over one evolution generation,
+which records one such lifetime beside the lifetimes it evaluates.
 """
 
 from __future__ import annotations
@@ -60,8 +63,42 @@ def _one(kind: str, compression: str, n: int) -> list[dict]:
     ]
 
 
+def _recording_overhead() -> list[dict]:
+    import numpy as np
+
+    from gacc_ros import params as P
+    from gacc_ros.evaluation import BatchEvaluator
+    from gacc_ros.io.bag_writer import BagWriter
+    from gacc_ros.io.recording import record_lifetime
+
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 400, "genotypes_per_population": 40})
+    team = np.random.default_rng(0).uniform(-1, 1, (20, 4, 24))
+    ev = BatchEvaluator("4", 20, params)
+    ev.evaluate(team[None], np.array([1]))  # compile
+    t = time.perf_counter()
+    ev.evaluate(team[None], np.array([1]))
+    bare = time.perf_counter() - t
+    tmp = Path(tempfile.mkdtemp())
+    try:
+        with BagWriter(tmp / "bag") as bag:
+            t = time.perf_counter()
+            record_lifetime(bag, "4", team, 1, params, 0, 0.0)
+            recorded = time.perf_counter() - t
+    finally:
+        shutil.rmtree(tmp)
+    lifetimes_per_generation = 40 // 4 + 2  # CONE: m + e lifetimes (docs/interpretations.md, I-20)
+    cond = {"env": "4", "robots": 20, "iterations": 400, "epochs": 1}
+    return [
+        {"name": "recording overhead, one recorded lifetime", "value": round(100 * (recorded - bare) / bare, 1),
+         "unit": "%", **cond},
+        {"name": "recording overhead, one CONE generation", "value":
+         round(100 * (recorded - bare) / (bare * lifetimes_per_generation), 1), "unit": "%",
+         "lifetimes_per_generation": lifetimes_per_generation, **cond},
+    ]
+
+
 def run() -> list[dict]:
-    records = []
+    records = _recording_overhead()
     for kind, n in (("string_64B", 20000), ("marker_array_10x10", 2000)):
         for compression in ("zstd", "lz4"):
             records += _one(kind, compression, n)

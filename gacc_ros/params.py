@@ -45,7 +45,7 @@ SPECS: dict[str, Spec] = {
     "idle_epsilon": Spec(0.001, float, 0.0, 0.1, "a move shorter than this [m] counts as idle"),
     "sensor_world_frame": Spec(1, int, 0, 1, "1: sensor quadrants are fixed to the world axes like the dx, dy moves (I-5); 0: to the robot's heading"),
     "carry_homing": Spec(1, int, 0, 1, "1: while carrying, the move frame's +x points at the zone (a priori zone knowledge, I-13)"),
-    "initial_light": Spec(3, int, 0, 3, "light setting at the start of an epoch: 0 off, 1 A, 2 B, 3 A or B at random (I-7: robots start out searching with their light sensors, 3.4)"),
+    "initial_light": Spec(1, int, 0, 3, "light setting at the start of an epoch: 0 off, 1 A, 2 B, 3 A or B at random (I-7a: robots start out searching with their light sensors, 3.4)"),
     "epochs": Spec(10, int, 1, 1000, "epochs per lifetime (Table 1)"),
     "iterations": Spec(1000, int, 1, 100000, "iterations per epoch (Table 1)"),
     "contact_iterations": Spec(2, int, 0, 16, "relaxation passes of the batch world's contact resolution"),

@@ -128,3 +128,15 @@ def test_numpy_meta_values_are_written_as_plain_numbers(tmp_path):
     with pytest.raises(WeightsError, match="t2.json: cannot write"):
         wio.save_team(tmp_path / "t2.json", team(), dict(META, env=object()))
     assert not (tmp_path / "t2.json").exists()
+
+
+def test_a_run_with_a_wider_gene_range_records_it_and_loads(tmp_path):
+    from gacc_ros.io import weights as wio
+
+    team = np.full((2, 4, 24), 3.0)
+    meta = {"method": "cone", "env": "4", "generation": 1, "seed": 0, "fitness": 1.0, "gene_range": 5.0}
+    wio.save_team(tmp_path / "t.json", team, meta)
+    back, got = wio.load(tmp_path / "t.json")
+    assert np.array_equal(back, team) and got["gene_range"] == 5.0
+    with pytest.raises(wio.WeightsError, match=r"outside the gene range \[-1, 1\]"):
+        wio.save_team(tmp_path / "u.json", team, {**meta, "gene_range": 1.0})

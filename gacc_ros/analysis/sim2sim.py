@@ -14,7 +14,7 @@ CONTROLLERS = {"heuristic": F.KIND_HEURISTIC, "random": F.KIND_RANDOM}
 
 def samples(world: str, env: str, controller: str, team: int, seeds, params, metric: str = "fitness") -> np.ndarray:
     """One value per seed: the lifetime fitness, or the mean over epochs of a statistic
-    (random teams place nothing, so for them the distance moved is what can differ)."""
+    (random teams place nothing, so for them time spent near obstacles is what contacts change)."""
     cls = BatchEvaluator if world == "batch" else PymunkEvaluator
     ev = cls(env, team, params)
     teams = np.zeros((len(seeds), ev.team_size, 4, 24))

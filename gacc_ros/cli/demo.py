@@ -1,6 +1,10 @@
 """`gacc demo`: the main job. A CONE evolution on the embedded default (environment 4, 20
-robots, sized to a few minutes on 2 cores), recorded to an MCAP bag, verified by
-re-simulation, drawn as pictures, and summarised.
+robots, Table 1 population, sized to a few minutes on 2 cores), recorded to an MCAP bag,
+verified by re-simulation, drawn as pictures, and summarised.
+
+It departs from Table 1 in one place, and says so: genes range over [-5, 5], not [-1, 1].
+With the paper's range our networks are low-gain reflexes that find no training signal in
+a demo's budget (docs/results/README.md); the wider range shows a rising curve.
 
     gacc demo                      # writes runs/demo/
     gacc demo --generations 5      # quicker
@@ -18,8 +22,8 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 
-DEFAULT = {"method": "cone", "env": "4", "team": 20, "generations": 25, "seed": 1,
-           "params": {"epochs": 2, "iterations": 400, "genotypes_per_population": 40}}
+DEFAULT = {"method": "cone", "env": "4", "team": 20, "generations": 40, "seed": 1,
+           "params": {"epochs": 2, "iterations": 1000, "gene_range": 5.0}}
 MARKER = ".gacc-demo"
 
 
@@ -88,9 +92,11 @@ def run(args) -> int:
     _fresh(out)
     params = P.merge(P.defaults(), DEFAULT["params"], "demo defaults")
     m, env, n = DEFAULT["method"], DEFAULT["env"], DEFAULT["team"]
-    every = max(1, args.generations // 5)
+    every = max(1, args.generations // 4)
     print(f"gacc demo: {m.upper()} on environment {env}, {n} robots, {args.generations} generations, "
-          f"{params['epochs']} epochs x {params['iterations']} iterations, seed {args.seed}")
+          f"{P.population_size(params, n)} genotypes per population, {params['epochs']} epochs x "
+          f"{params['iterations']} iterations, seed {args.seed}; genes in [-{params['gene_range']:g}, "
+          f"{params['gene_range']:g}] (Table 1: [-1, 1], see `gacc demo --help`)")
     recorder = EvolutionRecorder(out / "bag", m, env, n, params, args.seed, record_every=every, record_epochs=1)
     try:
         res = run_evolution(m, env, n, params, args.seed, out, args.generations, workers=args.workers,

@@ -146,6 +146,6 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
         if callable(close):
             close()
     meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
-            "fitness": float(algo.best_fitness)}
+            "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
     export_team(best_team_path(out), algo.best_team, meta)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}

@@ -59,5 +59,5 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
 
     wio.save_controller(out / SHAPED_FILENAME, controller, {
         "method": method, "env": last, "generation": int(p["shaping_generations"]), "seed": int(seed),
-        "fitness": float(fitness), "phase": "shaping", "tasks": [t for t, _ in tasks]})
+        "fitness": float(fitness), "gene_range": float(p["gene_range"]), "phase": "shaping", "tasks": [t for t, _ in tasks]})
     return controller

@@ -37,12 +37,21 @@ SUPPORTED_VERSIONS = (1,)
 # The evolution run loop writes RUN_DIR/BEST_TEAM_FILENAME with save_team.
 BEST_TEAM_FILENAME = "best_team.json"
 NETWORK = {"inputs": 16, "recurrent": 4, "hidden": 4, "outputs": 4, "genes_per_neuron": 24}
-GENE_RANGE = 1.0  # Table 1: genes are clipped to [-1, 1]
+GENE_RANGE = 1.0  # Table 1: genes are clipped to [-1, 1]; a run with another gene_range records it in meta
+MAX_GENE_RANGE = 100.0  # the params.SPECS bound of gene_range
 REQUIRED_META = ("method", "env", "generation", "seed", "fitness")
 _SHAPE = (NETWORK["hidden"], NETWORK["genes_per_neuron"])
 
 
-def _check_array(weights: Any, where: str, team: bool) -> np.ndarray:
+def _gene_range(meta: Mapping[str, Any], where: str) -> float:
+    """The run's gene range from meta.gene_range (Table 1's 1.0 when absent)."""
+    value = meta.get("gene_range", GENE_RANGE) if isinstance(meta, Mapping) else GENE_RANGE
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.number)) or not 0 < value <= MAX_GENE_RANGE:
+        raise WeightsError(f"{where}: 'meta.gene_range' must be a number in (0, {MAX_GENE_RANGE:g}], got {value!r}")
+    return float(value)
+
+
+def _check_array(weights: Any, where: str, team: bool, gene_range: float = GENE_RANGE) -> np.ndarray:
     """Shape, finiteness and gene range; `where` names the file (or 'weights') in the message."""
     try:
         arr = np.asarray(weights, dtype=np.float64)
@@ -53,9 +62,9 @@ def _check_array(weights: Any, where: str, team: bool) -> np.ndarray:
         raise WeightsError(f"{where}: weights have shape {arr.shape}, expected {want}")
     if not np.all(np.isfinite(arr)):
         raise WeightsError(f"{where}: weights contain NaN or infinite values")
-    if np.any(np.abs(arr) > GENE_RANGE):
+    if np.any(np.abs(arr) > gene_range):
         worst = float(arr.flat[np.argmax(np.abs(arr))])
-        raise WeightsError(f"{where}: weight {worst!r} is outside the gene range [-1, 1]")
+        raise WeightsError(f"{where}: weight {worst!r} is outside the gene range [-{gene_range:g}, {gene_range:g}]")
     return arr
 
 
@@ -106,7 +115,7 @@ def _document(kind: str, arr: np.ndarray, meta: Mapping[str, Any]) -> dict[str, 
 def save_team(path: str | os.PathLike, weights: np.ndarray, meta: Mapping[str, Any]) -> Path:
     """Write a team (n, 4, 24). meta needs method, env, generation, seed, fitness; team_size is added."""
     path = Path(path)
-    arr = _check_array(weights, "weights", team=True)
+    arr = _check_array(weights, "weights", team=True, gene_range=_gene_range(meta, "meta"))
     meta = _check_meta(meta, "meta")
     meta["team_size"] = int(arr.shape[0])
     _write_atomic(path, _document("team", arr, meta))
@@ -116,7 +125,7 @@ def save_team(path: str | os.PathLike, weights: np.ndarray, meta: Mapping[str, A
 def save_controller(path: str | os.PathLike, weights: np.ndarray, meta: Mapping[str, Any]) -> Path:
     """Write one robot's controller (4, 24). meta as for save_team (plus e.g. 'robot')."""
     path = Path(path)
-    arr = _check_array(weights, "weights", team=False)
+    arr = _check_array(weights, "weights", team=False, gene_range=_gene_range(meta, "meta"))
     meta = _check_meta(meta, "meta")
     _write_atomic(path, _document("controller", arr, meta))
     return path
@@ -166,7 +175,7 @@ def load(path: str | os.PathLike, robot: int | None = None) -> tuple[np.ndarray,
     if doc["network"] != NETWORK:
         raise WeightsError(f"{path}: network {doc['network']!r} is not the supported {NETWORK!r}")
     meta = _check_meta(doc["meta"], str(path))
-    arr = _check_array(doc["weights"], str(path), team=(kind == "team"))
+    arr = _check_array(doc["weights"], str(path), team=(kind == "team"), gene_range=_gene_range(meta, str(path)))
     if kind == "team" and meta.get("team_size", arr.shape[0]) != arr.shape[0]:
         raise WeightsError(f"{path}: 'meta.team_size' is {meta['team_size']!r} but the file holds {arr.shape[0]} robots")
     meta.update(kind=kind, format_version=version, gacc_ros_version=doc.get("gacc_ros_version"),

@@ -1,0 +1,25 @@
+# The local grid with the gene range widened to [-5, 5] (Table 1: [-1, 1]), the demo's one departure.
+#   gacc experiment --config config/experiment_local.yaml --out runs/local-gene5 --num-cpus 2
+#   gacc report runs/local-gene5/results.csv --out docs/results/gene_range_5 --bench benchmarks/out/experiment.json
+# Scale against the paper (sections 4.4, 4.5, Table 1):
+#   6 methods (cone, mesp, ccga, cone-1/2/3) x envs 1, 4, 10 x team 20 x 2 runs = 36 runs
+#   (paper: 3 methods + 3 ablations x 10 envs x teams 50/100 x 20 runs = 2400 runs);
+#   25 generations (paper 100), 60 genotypes per population (paper 10000 / team: 200 / 100),
+#   lifetimes of 2 epochs x 1000 iterations (paper 10 x 1000), 100 test lifetimes (as the paper);
+#   shaping once per grid: 7 tasks x 20 generations x 200 genotypes on 2 x 1000-iteration lifetimes.
+name: local-gene5
+methods: [cone, mesp, ccga, cone-1, cone-2, cone-3]
+envs: ["1", "4", "10"]
+teams: [20]
+runs: 2
+seed: 2011
+test_lifetimes: 100
+lesion_methods: [cone]
+cpus_per_run: 1
+shaping: {generations: 20, population: 200, seed: 1}
+params:
+  generations: 25
+  genotypes_per_population: 60
+  epochs: 2
+  iterations: 1000
+  gene_range: 5.0
