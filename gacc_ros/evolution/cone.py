@@ -88,7 +88,9 @@ class Cone(Algorithm):
     def _reproduce(self, elites, s, lab, best_f):
         gst, sst = self.adapt.gst, self.adapt.sst
         if self.inter:
-            partner = select_partners(elites, s, lab, gst, sst, self.gdm, self.sdm, self.rng)
+            # genes in gene-range units, so that GST means the same whatever the range (E-6)
+            scaled = elites / float(self.params["gene_range"])
+            partner = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng)
         else:
             partner = np.full((self.n, self.u), -1, dtype=np.int64)
         kids = self.m - self.e
