@@ -76,3 +76,11 @@ def test_verify_fails_clearly_on_an_altered_trajectory(bag, tmp_path, ros_subpro
     run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "replay", "--verify", str(tmp_path / "altered")],
                          capture_output=True, text=True, env=ros_subprocess_env)
     assert run.returncode == 1 and "MISMATCH" in (run.stdout + run.stderr)
+
+
+def test_the_committed_sample_bag_re_simulates_exactly(ros_workspace):
+    from pathlib import Path
+
+    sample = Path(__file__).resolve().parents[1] / "bags" / "sample"
+    ok, message = verify_bag(sample)
+    assert ok, f"{message} (re-record bags/sample as bags/README.md says)"

@@ -68,15 +68,19 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     plt.close(fig)
 
 
-def _last_state(bag: Path) -> dict:
+def _best_recorded_state(bag: Path) -> tuple[dict, int]:
+    """The last world state of the recorded lifetime that placed the most blocks."""
     from gacc_ros.analysis.render import world_state_from_msg
     from gacc_ros.io.bag_reader import read_messages
-    from gacc_ros.io.recording import STATE
+    from gacc_ros.io.recording import LIFETIME, STATE
 
-    last = None
-    for _, _, _, msg in read_messages(bag, topics=[STATE]):
-        last = msg
-    return world_state_from_msg(last)
+    last, best = {}, None
+    for topic, _, _, msg in read_messages(bag, topics=[STATE, LIFETIME]):
+        if topic == STATE:
+            last[msg.seed] = msg
+        elif best is None or msg.fitness > best.fitness:
+            best = msg
+    return world_state_from_msg(last[best.seed]), int(best.generation)
 
 
 def run(args) -> int:
@@ -105,8 +109,9 @@ def run(args) -> int:
         recorder.close()
     ok, message = verify_bag(out / "bag")
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
-    state = _last_state(out / "bag")
-    render_png(state, out / "arena.png", title=f"fittest team, end of its recorded lifetime (env {env})")
+    state, generation = _best_recorded_state(out / "bag")
+    render_png(state, out / "arena.png",
+               title=f"generation {generation + 1}'s fittest team at the end of its recorded lifetime (env {env})")
     best_gen = int(np.argmax([g["best"] for g in res["log"]]))
     cap, _ = capacity.max_placeable(env)
     print()
@@ -114,7 +119,7 @@ def run(args) -> int:
           f"a perfect team could place {cap})")
     print(f"bag verified by re-simulation: {'yes' if ok else 'NO'} ({message})")
     print("outputs:")
-    for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "arena at the end of the last recorded lifetime"),
+    for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "arena at the end of the best recorded lifetime"),
                        ("bag", "MCAP bag: gacc info / gacc replay / gacc render"), ("best_team.json", "fittest team's weights"),
                        ("generations.jsonl", "one line per generation"), ("checkpoint.npz", "resume with gacc evolve --resume")):
         print(f"  {out / name}  ({what})")

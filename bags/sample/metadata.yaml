@@ -1,0 +1,293 @@
+rosbag2_bagfile_information:
+  version: 9
+  storage_identifier: mcap
+  duration:
+    nanoseconds: 60700000000
+  starting_time:
+    nanoseconds_since_epoch: 0
+  message_count: 13875
+  topics_with_message_count:
+  - topic_metadata:
+      name: /gacc/run
+      type: std_msgs/msg/String
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_df668c740482bbd48fb39d76a70dfd4bd59db1288021743503259e948f6b1a18
+    message_count: 1
+  - topic_metadata:
+      name: /evolution/generation_summary
+      type: gacc_msgs/msg/GenerationSummary
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_53b5696aa6f6e80bd2d4d0911287d8a6836efb6bacd8b9b5f2eb63c71036b37a
+    message_count: 6
+  - topic_metadata:
+      name: /evolution/team
+      type: gacc_msgs/msg/ControllerWeights
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_dec6e17aced048599dac1c4eb58dff65195967b1371ecdc473d8bd01a862efcc
+    message_count: 60
+  - topic_metadata:
+      name: /robot_0/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_0/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_1/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_1/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_2/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_2/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_3/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_3/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_4/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_4/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_5/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_5/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_6/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_6/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_7/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_7/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_8/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_8/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /robot_9/sensors
+      type: gacc_msgs/msg/RobotSensors
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_d250cf29dea2d7533e51fa025327e1608cbfaafa4de00ab7fc0cbf3a5b54289b
+    message_count: 600
+  - topic_metadata:
+      name: /robot_9/motor_cmd
+      type: gacc_msgs/msg/MotorCommand
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_77e7d08a36667e251481cca2214661bf53f2e7e7ba9782d1c94bab6548f46b47
+    message_count: 600
+  - topic_metadata:
+      name: /world/state
+      type: gacc_msgs/msg/WorldState
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_a6fae56eae9b069d5fcf09f99c416eacf8372a77d4bbe1616a3426900d1aafac
+    message_count: 602
+  - topic_metadata:
+      name: /clock
+      type: rosgraph_msgs/msg/Clock
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
+    message_count: 602
+  - topic_metadata:
+      name: /world/markers
+      type: visualization_msgs/msg/MarkerArray
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf
+    message_count: 602
+  - topic_metadata:
+      name: /evolution/lifetime
+      type: gacc_msgs/msg/LifetimeResult
+      serialization_format: cdr
+      offered_qos_profiles: "- history: keep_last\n  depth: 10\n  reliability: reliable\n\
+        \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
+        \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
+        \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
+      type_description_hash: RIHS01_9b9acae6dce2fbcf8dffacf1c102b0536b5c4dd6978046945c0d2967ef0c1ee6
+    message_count: 2
+  compression_format: ''
+  compression_mode: ''
+  relative_file_paths:
+  - sample_0.mcap
+  files:
+  - path: sample_0.mcap
+    starting_time:
+      nanoseconds_since_epoch: 0
+    duration:
+      nanoseconds: 60700000000
+    message_count: 13875
+  custom_data:
+    writer: gacc_ros
+  ros_distro: kilted
