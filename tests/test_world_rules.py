@@ -48,10 +48,11 @@ def test_epochs_start_with_light_sensors_set_for_a_or_b():
     from gacc_ros.task import environments
     from gacc_ros.world.state import new_epoch
 
-    cfg = F.make_cfg(P.defaults())
-    s = new_epoch(environments.get("4"), 50, cfg, [1, 2], 0, np.zeros((2, 50), dtype=np.int64))
-    settings = s.ri[:, :, F.SETTING]
-    assert set(np.unique(settings)) == {F.SETTING_A, F.SETTING_B}
+    env, kinds = environments.get("4"), np.zeros((2, 50), dtype=np.int64)
+    s = new_epoch(env, 50, F.make_cfg(P.defaults()), [1, 2], 0, kinds)
+    assert (s.ri[:, :, F.SETTING] == F.SETTING_A).all()  # default: Table 4's first setting
+    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_light": 3})), [1, 2], 0, kinds)
+    assert set(np.unique(s.ri[:, :, F.SETTING])) == {F.SETTING_A, F.SETTING_B}
 
 
 def test_ir_reads_robots_rim_and_walls_and_keeps_random_values_until_first_obstacle():

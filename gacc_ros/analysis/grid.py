@@ -45,7 +45,6 @@ import io
 import json
 import os
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -53,6 +52,7 @@ from typing import Any
 import numpy as np
 
 from gacc_ros import params as P
+from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
 
 MARKER = "done.json"
@@ -202,17 +202,7 @@ def load_config(path: str | os.PathLike) -> GridConfig:
 # ---------------------------------------------------------------- files
 
 def _write_text_atomic(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    write_atomic(path, text)
 
 
 def csv_text(rows: list[dict], cols: list[str] | None = None) -> str:

@@ -14,7 +14,6 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform

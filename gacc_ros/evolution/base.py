@@ -13,6 +13,7 @@ import json
 import numpy as np
 
 from gacc_ros.evaluation.base import EvalResult
+from gacc_ros.evolution import operators as ops
 from gacc_ros.params import population_size
 
 SEED_HIGH = 2**62  # evaluation seeds are drawn in [0, 2**62): they fit int64 and the evaluator's SeedSequence
@@ -50,6 +51,11 @@ class Algorithm:
     @property
     def done_generation(self) -> bool:
         return self.round == 0
+
+    def _mutate(self, genes: np.ndarray) -> np.ndarray:
+        """Step 6 (2.4): burst mutation of every gene with probability mutation_prob."""
+        p = self.params
+        return ops.burst_mutation(genes, self.rng, p["mutation_prob"], p["cauchy_scale"], p["gene_range"])
 
     def _seeds(self, trials: int) -> np.ndarray:
         """All lifetimes of one generation share its seed (common random numbers): every

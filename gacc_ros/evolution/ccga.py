@@ -39,10 +39,6 @@ class Ccga(Algorithm):
             flat = np.asarray(init_controller, dtype=np.float64).reshape(96)
             self.pop = self._mutate(np.broadcast_to(flat, shape))
 
-    def _mutate(self, genes):
-        p = self.params
-        return ops.burst_mutation(genes, self.rng, p["mutation_prob"], p["cauchy_scale"], p["gene_range"])
-
     def ask(self):
         if self.round == 0:
             self._start_generation()

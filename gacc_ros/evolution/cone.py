@@ -48,10 +48,6 @@ class Cone(Algorithm):
         self.adapt = Adaptation(self.rng.uniform(), self.rng.uniform(), params, self.gdm, self.sdm)
         self.s_history: list[np.ndarray] = []
 
-    def _mutate(self, genes):
-        p = self.params
-        return ops.burst_mutation(genes, self.rng, p["mutation_prob"], p["cauchy_scale"], p["gene_range"])
-
     # --- ask / tell ----------------------------------------------------------------------
     def ask(self):
         if self.round == 0:
