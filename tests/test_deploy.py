@@ -204,6 +204,14 @@ class World:
             self.spin(0.1, every)
         assert self.traces, "robot_controller published no trace (see its log in the test's tmp_path)"
 
+    def wait_for_odom(self, limit=10.0):
+        """The test's own odometry subscription can lag the controller's by a few messages."""
+        end = self.now() + limit
+        while not self.odom and self.now() < end:
+            self.spin(0.1)
+        assert self.odom, "standin_robot published no odometry"
+        return self.odom[-1]
+
     def play(self, ranges, luxes, yaw, skip=(), x=0.0, y=0.0, carrying=None):
         """Publish one reading on every sensor topic (except those in skip), the odometry pose and,
         unless None, the carrying state."""
@@ -336,7 +344,7 @@ def test_controller_drives_the_standin_robot_in_the_commanded_direction(world, t
     world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.3, "start_y": 0.3, "start_yaw": math.pi})
     world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile), PROFILE)
     world.wait_for_trace()
-    start = world.odom[-1]
+    start = world.wait_for_odom()
     world.spin(4.0)
     check_traces(world.traces, w)
     assert all(int(t[TRACE_SLICES["action"]]) == Action.MOVE_X for _, t in world.traces)
@@ -398,7 +406,7 @@ def test_carrying_robot_drives_towards_the_zone(world, tmp_path):
     _grip(world, 0.5, True)
     world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile), PROFILE)
     world.wait_for_trace()
-    start = world.odom[-1]
+    start = world.wait_for_odom()
     world.spin(3.0)
     check_traces(world.traces, w)
     end = world.odom[-1]
