@@ -85,7 +85,24 @@ class Algorithm:
             "hist_inter": np.array(self.history["inter"], dtype=np.int64),
             "hist_intra": np.array(self.history["intra"], dtype=np.int64),
             "summary": np.array(json.dumps(self.summary)),
+            "pop": self.pop.copy(),
         }
+
+    def state(self) -> dict[str, np.ndarray]:
+        """Plain arrays that from_state() restores exactly (between generations only)."""
+        return self._base_state()
+
+    @classmethod
+    def from_state(cls, state: dict[str, np.ndarray], params: dict) -> "Algorithm":
+        """The algorithm exactly as state() left it (checkpoint resume)."""
+        algo = cls(int(state["team_size"]), params, 0)
+        algo._load_base(state)
+        algo.pop = np.array(state["pop"], dtype=np.float64)
+        algo._load_extra(state)
+        return algo
+
+    def _load_extra(self, state: dict[str, np.ndarray]) -> None:
+        """What a method keeps beyond the common state (CONE: S history, GST/SST)."""
 
     def _load_base(self, state: dict[str, np.ndarray]) -> None:
         self.generation = int(state["generation"])

@@ -82,14 +82,3 @@ class Ccga(Algorithm):
         self.round = 0
         self.generation += 1
 
-    def state(self):
-        st = self._base_state()
-        st["pop"] = self.pop.copy()
-        return st
-
-    @classmethod
-    def from_state(cls, state, params):
-        algo = cls(int(state["team_size"]), params, 0)
-        algo._load_base(state)
-        algo.pop = np.array(state["pop"], dtype=np.float64)
-        return algo

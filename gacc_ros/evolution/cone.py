@@ -117,18 +117,13 @@ class Cone(Algorithm):
     # --- state ---------------------------------------------------------------------------
     def state(self):
         st = self._base_state()
-        st.update(pop=self.pop.copy(), s_history=np.array(self.s_history, dtype=np.float64).reshape(-1, self.n),
+        st.update(s_history=np.array(self.s_history, dtype=np.float64).reshape(-1, self.n),
                   **{f"adapt_{k}": v for k, v in self.adapt.state().items()})
         return st
 
-    @classmethod
-    def from_state(cls, state, params):
-        algo = cls(int(state["team_size"]), params, 0)
-        algo._load_base(state)
-        algo.pop = np.array(state["pop"], dtype=np.float64)
-        algo.s_history = [row.copy() for row in np.asarray(state["s_history"], dtype=np.float64)]
-        algo.adapt.load({k[len("adapt_"):]: v for k, v in state.items() if k.startswith("adapt_")})
-        return algo
+    def _load_extra(self, state):
+        self.s_history = [row.copy() for row in np.asarray(state["s_history"], dtype=np.float64)]
+        self.adapt.load({k[len("adapt_"):]: v for k, v in state.items() if k.startswith("adapt_")})
 
 
 class Mesp(Cone):
