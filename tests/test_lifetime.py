@@ -99,3 +99,13 @@ def test_bad_team_arrays_are_refused():
         ev.evaluate(np.full((1, 4, 4, 24), np.nan), np.array([1]))
     with pytest.raises(ValueError, match=r"\(T, n, 4, 24\)"):
         ev.evaluate(np.zeros((1, 4, 24)), np.array([1]))
+
+
+@pytest.mark.parametrize("env", list(environments.registry()))
+def test_every_registered_environment_runs_a_lifetime(env):
+    spec = environments.get(env)
+    n = spec.robots or 6
+    result = BatchEvaluator(env, n, short(iterations=30, epochs=1)).evaluate(random_teams(2, n), np.array([1, 2]))
+    assert result.fitness.shape == (2,) and np.isfinite(result.fitness).all()
+    assert result.behaviour.sum() == 2 * n * 30  # one behaviour category per robot-iteration
+    assert (result.placed <= spec.blocks).all()
