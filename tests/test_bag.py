@@ -26,14 +26,7 @@ from gacc_ros.io import msgdef
 from gacc_ros.io.bag_reader import bag_info, read_messages
 from gacc_ros.io.bag_writer import BagWriter
 
-ROOT = Path(__file__).resolve().parents[1]
-GACC_CLI = "import sys; from gacc_ros.cli import main; sys.exit(main())"
-
-try:
-    import gacc_msgs.msg as gm
-except ImportError:
-    gm = None
-    assert not (ROOT / "install").is_dir(), "install/ exists: source install/setup.sh before pytest"
+from tests.generated_msgs import GACC_CLI, ROOT, gm  # noqa: F401
 
 
 def ros_env() -> dict:

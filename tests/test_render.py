@@ -14,14 +14,7 @@ from PIL import Image
 from gacc_ros.analysis.render import TYPE_COLOURS, normalise, render_gif, render_png, world_state_from_msg
 from gacc_ros.io.bag_writer import BagWriter
 
-ROOT = Path(__file__).resolve().parents[1]
-GACC_CLI = "import sys; from gacc_ros.cli import main; sys.exit(main())"
-
-try:
-    import gacc_msgs.msg as gm
-except ImportError:
-    gm = None
-    assert not (ROOT / "install").is_dir(), "install/ exists: source install/setup.sh before pytest"
+from tests.generated_msgs import GACC_CLI, ROOT, gm  # noqa: F401
 
 
 def state(step: int = 0) -> dict:
