@@ -22,12 +22,13 @@
 
     # Sensor bearings [rad, REP 103: CCW from the robot's heading], ps_i and ls_i share a housing:
     # ps0 -17, ps1 -46, ps2 -90, ps3 -151, ps4 151, ps5 90, ps6 46, ps7 17 deg (beam directions
-    # of Webots' E-puck.proto). Each iteration a sensor feeds quadrant
-    # floor(((bearing + heading) mod 360 deg) / 45 deg) with the odometry heading (sensor_world_frame 1,
-    # as the controllers are evolved), or floor((bearing mod 360 deg) / 45 deg) with sensor_world_frame 0.
+    # of Webots' E-puck.proto). A sensor feeds quadrant floor((bearing mod 360 deg) / 45 deg)
+    # (sensor_world_frame 0, as the controllers are evolved), or, with sensor_world_frame 1,
+    # floor(((bearing + heading) mod 360 deg) / 45 deg) with the odometry heading.
     ir_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
     light_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
-    sensor_world_frame: 1           # keep as the controller was evolved (gacc_ros.params)
+    sensor_world_frame: 0           # keep as the controller was evolved (gacc_ros.params)
+    move_frame: 1                   # dx, dy in the robot's frame, as evolved (gacc_ros.params)
     ir_range_from_message: true     # the driver fills Range.min_range / max_range
     ir_min_range: 0.005             # used only if the messages carry no limits [m]
     ir_max_range: 0.07

@@ -13,6 +13,6 @@ lesion_methods: []
 cpus_per_run: 1
 shaping: {generations: 20, population: 200, seed: 1}
 params:
-  generations: 20
+  generations: 50
   epochs: 2
   iterations: 1000

@@ -132,6 +132,28 @@ def test_round_one_evaluates_every_genotype_once(small):
     assert np.array_equal(elite_teams[0], np.take_along_axis(algo.pop, best[..., None, None], 2)[:, :, 0])
 
 
+@pytest.mark.parametrize("method", registry.names())
+@pytest.mark.parametrize("individual", [1, 0])
+def test_individual_credit_goes_to_each_robots_genotypes(small, method, individual):
+    """Round 1: population i's fittest genotype comes from the lifetime that credited robot i most."""
+    params, ev = small
+    algo = registry.create(method, 3, P.merge(params, {"individual_credit": individual}), 5)
+    teams, seeds = algo.ask()
+    res = ev.evaluate(teams, seeds)
+    T = len(teams)
+    res.robot_fitness = np.random.default_rng(0).permutation(T * 3).reshape(T, 3).astype(float)  # no ties
+    algo.tell(res)
+    credit = res.robot_fitness if individual else np.repeat(res.fitness[:, None], 3, axis=1)
+    for i in range(3):
+        order, best = algo.order[i], algo.elite_idx[i]
+        if order.ndim == 1:  # CCGA: (P,) genotypes per lifetime
+            lifetimes = [int(np.flatnonzero(order == best[0])[0])]
+        else:  # CONE family: every sub-population's fittest neuron
+            lifetimes = [int(np.flatnonzero(order[j] == best[j, 0])[0]) for j in range(order.shape[0])]
+        for t in lifetimes:
+            assert credit[t, i] == credit[:, i].max()
+
+
 def test_elite_survives_unmutated_and_fitness_overwrites(small):
     params, ev = small
     algo = registry.create("cone", 3, params, 6)

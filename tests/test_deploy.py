@@ -91,8 +91,10 @@ def test_decide_follows_table_4():
 
 # ---------------------------------------------------------------- helpers for the ROS tests
 
-def move_weights(mo0=0.9, mo1=0.6):
-    """A controller that always moves: no input weights, so every hidden neuron reads 0.5."""
+def move_weights(mo0=0.9, mo1=0.0):
+    """A controller that always moves, by default straight ahead (MO-1 = 0.5: no sideways part in
+    the robot's frame, I-8): no input weights, so every hidden neuron reads 0.5. Returns the
+    weights and the move's bearing relative to the heading."""
     w = np.zeros((4, 24))
     w[:, 20], w[:, 21], w[:, 22], w[:, 23] = mo0, mo1, -0.9, -0.9
     out = network.step(w[None], np.zeros((1, 16)), np.zeros((1, 4)))[0][0]
@@ -258,8 +260,8 @@ def controller_params(weights_file, **extra):
 # ---------------------------------------------------------------- the deploy path
 
 def sim_quadrants(bearings, yaw):
-    """The simulation's quadrant (world frame, I-5) of each sensor's world bearing bearing + yaw."""
-    return [sim_quadrant(math.cos(b + yaw), math.sin(b + yaw), 0.0) for b in bearings]
+    """The simulation's quadrant (the robot's frame, I-5) of each sensor's world bearing bearing + yaw."""
+    return [sim_quadrant(math.cos(b + yaw), math.sin(b + yaw), yaw) for b in bearings]
 
 
 def expected_inputs(ranges, luxes, yaw, setting):
@@ -296,7 +298,7 @@ def _search_controller(phases):
 
 def test_exported_controller_chooses_the_simulated_actions_for_the_same_readings(world, tmp_path):
     """Readings, heading, position and carrying state played to the node: its inputs are the
-    simulation's world-frame quadrants of what was published, its actions the network's, and each
+    simulation's quadrants of what was published, its actions the network's, and each
     move it drives is the simulation's move for that pose (turned towards the zone while carrying)."""
     phases = [dict(ranges=[0.02, 0.05, math.inf, 0.01, 0.06, math.inf, 0.03, 0.004],
                    luxes=[300.0, 0, 0, 900.0, 0, 0, 100.0, 700.0], yaw=0.3, x=0.2, y=0.3, carrying=False),
@@ -330,7 +332,7 @@ def test_exported_controller_chooses_the_simulated_actions_for_the_same_readings
         if ph is None or action not in (Action.MOVE_X, Action.MOVE_Y):
             continue  # at the switch the odometry and the carrying state may come from two phases
         outputs = t[TRACE_SLICES["outputs"]]
-        want_move = sim_move(x + SIM_OFFSET, y + SIM_OFFSET, outputs, carrying)  # same zone-relative pose
+        want_move = sim_move(x + SIM_OFFSET, y + SIM_OFFSET, outputs, carrying, heading=yaw)  # same zone-relative pose
         assert t[TRACE_SLICES["move"]] == pytest.approx(want_move, abs=1e-12)
         carried_moves += carrying
     assert seen_phases == {0, 1}
@@ -341,18 +343,19 @@ def test_exported_controller_chooses_the_simulated_actions_for_the_same_readings
 def test_controller_drives_the_standin_robot_in_the_commanded_direction(world, tmp_path):
     w, direction = move_weights()
     wfile = export_controller(tmp_path, np.stack([w, -w]), robot=0)
-    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.3, "start_y": 0.3, "start_yaw": math.pi})
+    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.7, "start_y": 0.4, "start_yaw": 2.5})
     world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile), PROFILE)
     world.wait_for_trace()
     start = world.wait_for_odom()
-    world.spin(4.0)
+    world.spin(3.0)
     check_traces(world.traces, w)
     assert all(int(t[TRACE_SLICES["action"]]) == Action.MOVE_X for _, t in world.traces)
     end = world.odom[-1]
     dx, dy = end[1] - start[1], end[2] - start[2]
-    assert math.hypot(dx, dy) > 0.1  # it drove, after turning round from facing west
-    assert abs(commands.wrap(math.atan2(dy, dx) - direction)) < math.radians(15)
-    assert abs(commands.wrap(end[3] - direction)) < math.radians(10)  # and faces the commanded way
+    assert direction == 0.0  # straight ahead in the robot's frame
+    assert math.hypot(dx, dy) > 0.1  # it drove
+    assert abs(commands.wrap(math.atan2(dy, dx) - start[3])) < math.radians(10)  # along its heading
+    assert abs(commands.wrap(end[3] - start[3])) < math.radians(5)  # without turning
 
 
 def test_random_controller_in_the_standin_arena_matches_the_simulation(world, tmp_path):
@@ -382,17 +385,27 @@ def _grip(world, width, want, limit=30.0):
     raise AssertionError(f"standin_robot never reported carrying = {want}")
 
 
-def test_standin_gripper_grips_matching_lamp_and_drops_it(world):
-    # a type B lamp under the robot, a type A lamp 3 cm away, a type B lamp out of reach
-    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.5, "start_y": 0.5,
-                                                       "blocks": [0.5, 0.5, 2.0, 0.53, 0.5, 1.0, 0.7, 0.7, 2.0]})
+def test_standin_gripper_keeps_its_width_like_the_simulated_one(world):
+    # a type A lamp 3 cm away, a type B lamp 4 cm away; the gripper starts closed
+    world.procs.start("gacc_ros.nodes.standin_robot", {"start_x": 0.5, "start_y": 0.5, "initial_gripper": 0,
+                                                       "blocks": [0.53, 0.5, 1.0, 0.5, 0.54, 2.0]})
     end = world.now() + 30
     while not world.carrying and world.now() < end:
         world.spin(0.1)
     assert world.carrying and world.carrying[-1][1] is False
-    _grip(world, 0.5, True)  # half width: grips the type A lamp (3 cm, within grip_reach 5 cm)
-    _grip(world, 0.5, False)  # the next gripper action drops it
-    _grip(world, 1.0, True)  # full width: the type B lamp under the robot
+    _grip(world, 0.5, True)  # half width: grips the type A lamp, not the B one
+    pub = world.node.create_publisher(Float64, "gripper", 10)
+    while pub.get_subscription_count() == 0 and world.now() < end:
+        world.spin(0.1)
+    seen = len(world.carrying)
+    pub.publish(Float64(data=0.5))
+    world.spin(1.0)
+    assert all(c for _, c in world.carrying[seen:])  # the same width keeps it
+    seen = len(world.carrying)
+    pub.publish(Float64(data=1.0))  # the other width drops A; the width stays full, so it takes B
+    world.spin(1.5)
+    changes = [c for _, c in world.carrying[seen:]]
+    assert False in changes and changes[-1] is True and changes.index(False) < len(changes) - 1
 
 
 def test_carrying_robot_drives_towards_the_zone(world, tmp_path):
@@ -458,17 +471,15 @@ def test_standin_stops_when_cmd_vel_stops(world):
 
 
 def test_speeds_are_clamped(world, tmp_path):
-    w, direction = move_weights()
+    w, direction = move_weights(mo1=-0.19)  # ahead and a little right: the law turns and drives at once
+    assert -0.35 < direction < -0.15  # inside the align tolerance
     wfile = export_controller(tmp_path, w[None], robot=0)
     world.procs.start("gacc_ros.nodes.robot_controller", controller_params(
         wfile, cruise_speed=1.0, heading_gain=50.0, max_linear_speed=0.05, max_angular_speed=0.5), PROFILE)
-    yaw = [direction]
-    play = lambda: world.play([math.inf] * 8, [0.0] * 8, yaw=yaw[0])  # noqa: E731
+    play = lambda: world.play([math.inf] * 8, [0.0] * 8, yaw=0.4)  # noqa: E731
     world.wait_for_trace(play)
     world.cmds.clear()
-    world.spin(1.5, play)  # aligned: the law asks for 0.63 m/s
-    yaw[0] = direction + 1.0
-    world.spin(1.5, play)  # 1 rad off: the law asks for -50 rad/s
+    world.spin(2.0, play)  # the law asks for about 0.5 m/s and -12 rad/s
     assert all(abs(v) <= 0.05 + 1e-12 and abs(w) <= 0.5 + 1e-12 for _, v, w in world.cmds)
     assert any(v == pytest.approx(0.05) for _, v, _ in world.cmds)
     assert any(w == pytest.approx(-0.5) for _, _, w in world.cmds)

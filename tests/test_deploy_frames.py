@@ -89,9 +89,11 @@ def test_a_reading_reaches_the_input_of_the_world_quadrant_it_faces():
 
 # ---------------------------------------------------------------- carry homing
 
-def sim_move(x, y, outputs, carrying, homing=1, arena=10.0):
-    """The displacement the simulation's actuators give one robot at (x, y) for these outputs."""
-    bench = Bench([(x, y)], blocks=[(x, y)], types=[0], carry_homing=homing, arena_size=arena)
+def sim_move(x, y, outputs, carrying, homing=1, arena=10.0, heading=0.0, body=1):
+    """The displacement the simulation's actuators give one robot at (x, y, heading) for these outputs."""
+    bench = Bench([(x, y)], blocks=[(x, y)], types=[0], carry_homing=homing, arena_size=arena, move_frame=body,
+                  initial_gripper=0)  # a closed gripper: the block under it is only gripped when asked
+    bench.rf[0, F.HEADING] = heading
     if carrying:
         bench.ri[0, F.CARRY] = 0
         bench.s.bi[0, 0, F.BSTATE] = F.CARRIED
@@ -99,23 +101,25 @@ def sim_move(x, y, outputs, carrying, homing=1, arena=10.0):
     return bench.rf[0, F.X] - x, bench.rf[0, F.Y] - y
 
 
-def _deploy_move(x, y, outputs, carrying, homing, arena):
+def _deploy_move(x, y, heading, outputs, carrying, homing, body, arena):
     d_max = P.defaults()["move_range_frac"] * arena
     d = commands.decide(np.asarray(outputs), d_max, 0.75, 0.55)
-    return frames.world_move(d.dx, d.dy, x, y, carrying, homing, arena / 2, arena / 2)
+    return frames.world_move(d.dx, d.dy, x, y, heading, carrying, homing, body, arena / 2, arena / 2)
 
 
+@pytest.mark.parametrize("body", [1, 0])
 @pytest.mark.parametrize("carrying", [True, False])
 @pytest.mark.parametrize("homing", [1, 0])
-def test_homing_move_equals_the_simulations_for_random_poses(carrying, homing):
+def test_move_equals_the_simulations_for_random_poses(carrying, homing, body):
     rng = np.random.default_rng(3)
     arena = 10.0
     for _ in range(200):
         x, y = rng.uniform(0.5, arena - 0.5, 2)
+        heading = rng.uniform(-math.pi, math.pi)
         outputs = rng.uniform(0, 1, 4)
         outputs[rng.integers(2)] = 0.99  # a move action (MO-0 or MO-1 largest)
-        got = _deploy_move(x, y, outputs, carrying, homing, arena)
-        want = sim_move(x, y, outputs, carrying, homing, arena)
+        got = _deploy_move(x, y, heading, outputs, carrying, homing, body, arena)
+        want = sim_move(x, y, outputs, carrying, homing, arena, heading, body)
         assert got == pytest.approx(want, abs=1e-12)
 
 
@@ -126,8 +130,11 @@ def test_homing_points_the_move_frame_at_the_zone():
     dx, dy = frames.homing_move(0.0, 0.1, 1.0, 1.0, 3.0, 1.0)  # +y stays 90 deg left of the zone
     assert (dx, dy) == (pytest.approx(0.0), pytest.approx(0.1))
     assert frames.homing_move(0.03, -0.02, 2.0, 2.0, 2.0, 2.0) == (0.03, -0.02)  # at the centre: phi = 0
-    assert frames.world_move(0.03, -0.02, 0.0, 0.0, False, True, 5.0, 5.0) == (0.03, -0.02)
-    assert frames.world_move(0.03, -0.02, 0.0, 0.0, True, False, 5.0, 5.0) == (0.03, -0.02)
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, False, True, False, 5.0, 5.0) == (0.03, -0.02)
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, True, False, False, 5.0, 5.0) == (0.03, -0.02)
+    # the robot's frame: +x is the heading, here +y of the world
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, math.pi / 2, False, True, True, 5.0, 5.0) == \
+        (pytest.approx(0.02), pytest.approx(0.03))
 
 
 # ---------------------------------------------------------------- parameters
@@ -141,7 +148,8 @@ def _values(**changes):
 
 def test_config_defaults_follow_the_simulation():
     cfg = deploy_config.check(_values())
-    assert cfg.sensor_world_frame == P.defaults()["sensor_world_frame"] == 1
+    assert cfg.sensor_world_frame == P.defaults()["sensor_world_frame"] == 0
+    assert cfg.move_frame == P.defaults()["move_frame"] == 1
     assert cfg.carry_homing == P.defaults()["carry_homing"] == 1
     assert len(cfg.ir_bearings) == len(cfg.light_bearings) == 8
 

@@ -40,6 +40,19 @@ def test_same_seed_same_lifetime_step_by_step_and_other_seeds_differ():
     assert not np.array_equal(rec3[0].pose[1], rec1[0].pose[1])
 
 
+def test_each_robot_is_credited_with_the_blocks_it_placed():
+    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 400})
+    result = BatchEvaluator("4", 10, params).evaluate(np.zeros((2, 10, 4, 24)), np.array([1, 2]),
+                                                      kinds=F.KIND_HEURISTIC)
+    per_robot = result.robot_fitness * 2  # blocks per epoch -> blocks in the lifetime
+    np.testing.assert_array_equal(per_robot, np.round(per_robot))
+    np.testing.assert_array_equal(per_robot.sum(axis=1), result.placed.sum(axis=1))
+    assert (per_robot > 0).sum() >= 5  # shared out over several robots, not all to one
+    np.testing.assert_array_equal(result.credit(False), np.repeat(result.fitness[:, None], 10, axis=1))
+    shaping = BatchEvaluator("shape-4", 1, params).evaluate(random_teams(2, 1), np.array([1, 2]))
+    np.testing.assert_array_equal(shaping.credit(True)[:, 0], shaping.fitness)  # no per-robot measure there
+
+
 def test_heuristic_team_of_50_places_blocks_in_sequence_in_environment_1():
     params = P.merge(P.defaults(), {"epochs": 2})
     ev = BatchEvaluator("1", 50, params)

@@ -100,10 +100,43 @@ def test_light_setting_thresholds(value, setting):
 
 def test_gripper_width_must_match_block_type():
     robot = (3.0, 3.0)
-    bench = Bench([robot], [(3.03, 3.0), (3.0, 3.04)], [0, 1])
+    bench = Bench([robot], [(3.03, 3.0), (3.0, 3.04)], [0, 1], initial_gripper=0)
     bench.step([[0, 0, 0.9, 0]])  # full width: grips the B block, not the nearer A
     assert bench.ri[0, F.CARRY] == 1 and bench.s.bi[0, 1, F.BSTATE] == F.CARRIED
     assert bench.behaviour[0, 4] == 1  # GRIP_B
+
+
+def test_persistent_gripper_grips_what_it_meets_while_moving():
+    # starts at half width (A): passes the B block within reach, grips the A block it reaches
+    bench = Bench([(3.0, 3.0)], [(3.08, 3.0), (3.0, 3.03)], [0, 1])
+    assert bench.ri[0, F.GRIP] == F.GRIP_A
+    bench.step([[0.9, 0.5, 0.1, 0.1]])  # move 4 cm east; the A block is then 4 cm away
+    assert bench.ri[0, F.CARRY] == -1 and bench.rf[0, F.X] == pytest.approx(3.04)
+    bench.step([[0.9, 0.5, 0.1, 0.1]])  # a move again: the gripper takes the A block first
+    assert bench.ri[0, F.CARRY] == 0 and bench.s.bi[0, 1, F.BSTATE] == F.FREE
+    assert bench.stats[F.ST_GRIPS_A] == 1 and bench.behaviour[0, 1] == 1  # the move counted as CARRY_A
+
+
+@pytest.mark.parametrize("persistent", [1, 0])
+def test_gripper_keeps_the_width_of_its_last_action_only_when_persistent(persistent):
+    bench = Bench([(3.0, 3.0)], [(3.08, 3.0)], [1], initial_gripper=0, gripper_persistent=persistent)
+    bench.step([[0, 0, 0.9, 0]])  # full width, nothing within reach
+    assert bench.ri[0, F.GRIP] == F.GRIP_B and bench.ri[0, F.CARRY] == -1
+    bench.step([[0.9, 0.5, 0.1, 0.1]])
+    bench.step([[0.9, 0.5, 0.1, 0.1]])
+    assert bench.ri[0, F.CARRY] == (0 if persistent else -1)
+
+
+def test_epochs_start_with_the_gripper_at_half_width():
+    from gacc_ros import params as P
+    from gacc_ros.task import environments
+    from gacc_ros.world.state import new_epoch
+
+    env, kinds = environments.get("4"), np.zeros((2, 50), dtype=np.int64)
+    s = new_epoch(env, 50, F.make_cfg(P.defaults()), [1, 2], 0, kinds)
+    assert (s.ri[:, :, F.GRIP] == F.GRIP_A).all()
+    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_gripper": 3})), [1, 2], 0, kinds)
+    assert set(np.unique(s.ri[:, :, F.GRIP])) == {F.GRIP_A, F.GRIP_B}
 
 
 def test_gripper_cannot_reach_beyond_grip_reach():
@@ -113,7 +146,7 @@ def test_gripper_cannot_reach_beyond_grip_reach():
 
 
 def test_carried_block_follows_then_is_dropped_where_the_robot_stands():
-    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0])
+    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0], initial_gripper=0)
     bench.step([[0, 0, 0.5, 0]])
     bench.step([[1.0, 0.5, 0, 0]])  # carrying: +x points at the zone centre (5, 5)
     d = 0.05 / math.sqrt(2)
@@ -149,17 +182,29 @@ def test_action_switches_count_changes_between_move_gripper_light():
 
 def test_world_frame_quadrants_ignore_heading_and_robot_frame_ones_turn_with_it():
     robot = (3.0, 3.0)
-    bench = Bench([robot], [at(robot, 0.2, 100)], [1])
+    bench = Bench([robot], [at(robot, 0.2, 100)], [1], sensor_world_frame=1)
     bench.ri[0, F.SETTING] = F.SETTING_B
     bench.rf[0, F.HEADING] = math.radians(90)
-    assert np.flatnonzero(bench.sense()[0, 8:]).tolist() == [2]  # world frame (I-5): heading ignored
-    robot_frame = Bench([robot], [at(robot, 0.2, 100)], [1], sensor_world_frame=0)
+    assert np.flatnonzero(bench.sense()[0, 8:]).tolist() == [2]  # world frame: heading ignored
+    robot_frame = Bench([robot], [at(robot, 0.2, 100)], [1])  # the default (I-5)
     robot_frame.ri[0, F.SETTING] = F.SETTING_B
     robot_frame.rf[0, F.HEADING] = math.radians(90)
     assert np.flatnonzero(robot_frame.sense()[0, 8:]).tolist() == [0]  # 100 - 90 = 10 degrees
 
 
-def test_without_homing_a_carrier_moves_in_the_world_frame():
+def test_moves_are_in_the_robots_frame_and_turn_it():
+    bench = Bench([(3.0, 3.0)])
+    bench.rf[0, F.HEADING] = math.radians(90)
+    bench.step([[0.9, 0.6, 0.1, 0.1]])  # forward 4 cm, left 1 cm of a robot facing +y (I-8)
+    assert bench.rf[0, [F.X, F.Y]] == pytest.approx([3.0 - 0.01, 3.0 + 0.04])
+    assert bench.rf[0, F.HEADING] == pytest.approx(math.radians(90) + math.atan2(0.01, 0.04))
+    world = Bench([(3.0, 3.0)], move_frame=0)
+    world.rf[0, F.HEADING] = math.radians(90)
+    world.step([[0.9, 0.6, 0.1, 0.1]])
+    assert world.rf[0, [F.X, F.Y]] == pytest.approx([3.04, 3.01])
+
+
+def test_without_homing_a_carrier_moves_in_its_own_frame():
     bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0], carry_homing=0)
     bench.step([[0, 0, 0.5, 0]])
     bench.step([[1.0, 0.5, 0, 0]])

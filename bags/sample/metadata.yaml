@@ -245,7 +245,7 @@ rosbag2_bagfile_information:
         \  durability: volatile\n  deadline:\n    sec: 0\n    nsec: 0\n  lifespan:\n\
         \    sec: 0\n    nsec: 0\n  liveliness: system_default\n  liveliness_lease_duration:\n\
         \    sec: 0\n    nsec: 0\n  avoid_ros_namespace_conventions: false\n"
-      type_description_hash: RIHS01_a6fae56eae9b069d5fcf09f99c416eacf8372a77d4bbe1616a3426900d1aafac
+      type_description_hash: RIHS01_1a76291c1e7736d43d7057f024b9ed26b950d199b97e95f0b8c78d6a0c383c84
     message_count: 602
   - topic_metadata:
       name: /clock

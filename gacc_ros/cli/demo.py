@@ -2,9 +2,8 @@
 robots, Table 1 population, sized to a few minutes on 2 cores), recorded to an MCAP bag,
 verified by re-simulation, drawn as pictures, and summarised.
 
-It departs from Table 1 in one place, and says so: genes range over [-5, 5], not [-1, 1].
-With the paper's range our networks are low-gain reflexes that find no training signal in
-a demo's budget (docs/results/README.md); the wider range shows a rising curve.
+Table 1's parameters throughout (genes in [-1, 1]), with two lifetime epochs instead of
+ten to fit the budget; the fittest team's climb is in fitness.png.
 
     gacc demo                      # writes runs/demo/
     gacc demo --generations 5      # quicker
@@ -23,7 +22,7 @@ from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 
 DEFAULT = {"method": "cone", "env": "4", "team": 20, "generations": 40, "seed": 1,
-           "params": {"epochs": 2, "iterations": 1000, "gene_range": 5.0}}
+           "params": {"epochs": 2, "iterations": 1000}}
 MARKER = ".gacc-demo"
 
 
@@ -99,8 +98,7 @@ def run(args) -> int:
     every = max(1, args.generations // 4)
     print(f"gacc demo: {m.upper()} on environment {env}, {n} robots, {args.generations} generations, "
           f"{P.population_size(params, n)} genotypes per population, {params['epochs']} epochs x "
-          f"{params['iterations']} iterations, seed {args.seed}; genes in [-{params['gene_range']:g}, "
-          f"{params['gene_range']:g}] (Table 1: [-1, 1], see `gacc demo --help`)")
+          f"{params['iterations']} iterations, seed {args.seed}")
     recorder = EvolutionRecorder(out / "bag", m, env, n, params, args.seed, record_every=every, record_epochs=1)
     try:
         res = run_evolution(m, env, n, params, args.seed, out, args.generations, workers=args.workers,

@@ -1,7 +1,11 @@
-"""`gacc simulate`: run one team lifetime and report fitness, S and labels (sections 3, 2.2, 3.4).
+"""`gacc simulate`: run team lifetimes and report fitness, S and labels (sections 3, 2.2, 3.4).
 
     gacc simulate --env 1 --team 50 --controller heuristic --seed 3 --png arena.png
     gacc simulate --env 4 --team 20 --controller runs/demo/best_team.json
+    gacc simulate --env 4 --team 20 --controller heuristic --world batch --lifetimes 20
+
+With --lifetimes L, seeds S .. S+L-1 are run and the mean and standard deviation of the
+fitness are reported (a reference for evolved teams' test phases).
 """
 
 from __future__ import annotations
@@ -22,6 +26,7 @@ def register(subparsers) -> None:
     p.add_argument("--team", type=int, default=None, metavar="N", help="robots (default: the weights file's team)")
     p.add_argument("--controller", default="heuristic", help="heuristic, random, or a weights file")
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--lifetimes", type=int, default=1, metavar="L", help="lifetimes, seeds S..S+L-1 [1]")
     p.add_argument("--epochs", type=int, default=None)
     p.add_argument("--iterations", type=int, default=None)
     p.add_argument("--world", choices=("batch", "pymunk"), default="pymunk",
@@ -55,10 +60,19 @@ def run(args) -> int:
     from gacc_ros.evaluation import make_evaluator
 
     params = P.load(args.params, epochs=args.epochs, iterations=args.iterations)
+    if args.lifetimes < 1:
+        raise ConfigError(f"--lifetimes must be at least 1, got {args.lifetimes}")
     team, kind = _team(args)
     ev = make_evaluator(args.env, len(team), params, kind=args.world)
     if ev.team_size != len(team):
         raise ConfigError(f"environment {args.env} is a shaping task for {ev.team_size} robot(s)")
+    if args.lifetimes > 1:
+        L = args.lifetimes
+        result = ev.evaluate(np.repeat(team[None], L, axis=0), args.seed + np.arange(L), kinds=kind)
+        f = result.fitness
+        print(f"env {args.env}, {len(team)} robots, {args.controller}, seeds {args.seed}..{args.seed + L - 1}: "
+              f"fitness {f.mean():.3f} +- {f.std(ddof=1):.3f} (min {f.min():.3f}, max {f.max():.3f}) over {L} lifetimes")
+        return 0
     final = {}
     result = ev.evaluate(team[None], np.array([args.seed]), kinds=kind,
                          on_epoch=lambda e, start, rec: final.update(state=rec.final))

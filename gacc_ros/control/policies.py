@@ -17,7 +17,7 @@ import numba
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
-from gacc_ros.world.layout import (BSTATE, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, CARRY, FREE, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
+from gacc_ros.world.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -32,7 +32,7 @@ def _argmax4(o, i):
 
 @numba.njit(cache=True)
 def _move_towards(dx, dy, dmax, out):
-    """Outputs that move by (dx, dy), each axis capped at the network's reach of dmax / 2."""
+    """Outputs that move by (dx, dy) in the move frame, each axis capped at the network's reach of dmax / 2."""
     cap = 0.5 * dmax * 0.999
     s = max(abs(dx), abs(dy))
     if s > cap:
@@ -45,6 +45,15 @@ def _move_towards(dx, dy, dmax, out):
 
 
 @numba.njit(cache=True)
+def _move_world(rf, i, dx, dy, cfg, out):
+    """_move_towards for a world-frame (dx, dy), turned into the robot's frame if moves use it (I-8)."""
+    if cfg[C_BODY_MOVES] > 0.0:
+        c, s = math.cos(rf[i, HEADING]), math.sin(rf[i, HEADING])
+        dx, dy = c * dx + s * dy, -s * dx + c * dy
+    _move_towards(dx, dy, cfg[C_DMAX], out)
+
+
+@numba.njit(cache=True)
 def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
     dmax = cfg[C_DMAX]
     x = rf[i, X]
@@ -54,7 +63,7 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
         if cfg[C_HOMING] > 0.0:  # the carrying frame already points at the zone
             _move_towards(math.hypot(c - x, c - y), 0.0, dmax, out)
         else:
-            _move_towards(c - x, c - y, dmax, out)
+            _move_world(rf, i, c - x, c - y, cfg, out)
         return 0
     best = -1
     best_d = cfg[C_RANGE]
@@ -68,7 +77,7 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
         out[2] = 0.5 * cfg[C_GRIP_THR] if btype[best] == 0 else 1.0  # half width for A, full for B
         return 2
     if best >= 0:
-        _move_towards(bf[best, 0] - x, bf[best, 1] - y, dmax, out)
+        _move_world(rf, i, bf[best, 0] - x, bf[best, 1] - y, cfg, out)
         return 0
     a = rf[i, WANDER]
     step = 0.5 * dmax * 0.999
@@ -80,7 +89,7 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
         # a new random heading pointing back into the arena
         a = math.atan2(0.5 * L - y, 0.5 * L - x) + (uniform(key, t * 7919 + i) - 0.5) * math.pi
         rf[i, WANDER] = a
-    _move_towards(step * math.cos(a), step * math.sin(a), dmax, out)
+    _move_world(rf, i, step * math.cos(a), step * math.sin(a), cfg, out)
     return 0
 
 

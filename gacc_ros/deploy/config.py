@@ -63,8 +63,11 @@ SPECS: dict[str, Param] = {
     "light_bearings": Param(list(EPUCK_BEARINGS), None, None,
                             "[rad] bearing of each light topic's sensor, CCW from the robot's heading"),
     "sensor_world_frame": Param(int(_SIM["sensor_world_frame"]), 0, 1,
-                                "1: quadrant q = world bearings [45q, 45q+45) deg from odom +x (the simulation's "
-                                "default, the frame of the dx, dy moves); 0: from the robot's heading"),
+                                "0: quadrant q = bearings [45q, 45q+45) deg from the robot's heading (the "
+                                "simulation's default); 1: from odom +x"),
+    "move_frame": Param(int(_SIM["move_frame"]), 0, 1,
+                        "1: the network's dx, dy are in the robot's frame, +x its heading (the simulation's "
+                        "default); 0: in odom axes"),
     "ir_range_from_message": Param(True, None, None, "use each Range message's min_range/max_range for scaling"),
     "ir_min_range": Param(0.005, 0.0, 10.0, "[m] range at or below which proximity reads 1"),
     "ir_max_range": Param(0.07, 0.0, 10.0, "[m] range at or beyond which proximity reads 0"),

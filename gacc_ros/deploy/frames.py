@@ -1,19 +1,21 @@
 """The two frame rules of the simulation, for a robot that knows its pose from odometry.
 
-1. Sensor quadrants (gacc_ros.world.sensors, interpretation I-5). With sensor_world_frame = 1
-   (the simulation's default) network input q of each sensor group covers the WORLD bearings
+1. Sensor quadrants (gacc_ros.world.sensors, interpretation I-5). With sensor_world_frame = 0
+   (the simulation's default) the quadrants turn with the robot: floor((b mod 2 pi) / 45 deg)
+   for a sensor at bearing b, whatever the heading. With sensor_world_frame = 1 network input q of each sensor group covers the WORLD bearings
    [q*45, (q+1)*45) deg counter-clockwise from +x, the frame of the network's dx, dy moves. A
    physical sensor sits at a fixed bearing b in the robot frame (REP 103: radians, CCW from the
    robot's +x, its heading); with odometry heading theta it looks along world bearing b + theta,
    so its reading feeds quadrant floor(((b + theta) mod 2 pi) / 45 deg), recomputed every
-   iteration. With sensor_world_frame = 0 the quadrants turn with the robot: floor((b mod 2 pi)
-   / 45 deg), whatever the heading. Several readings on one quadrant: the largest counts
+   iteration. Several readings on one quadrant: the largest counts
    (gacc_ros.deploy.sensors.assemble), as the simulation keeps the closest object.
 2. Carry homing (gacc_ros.world.actuators, I-13; "a priori knowledge of the location of the
    construction zone", section 3). With carry_homing = 1, while the robot carries a block the
    move (dx, dy) read from the outputs is expressed in a frame whose +x axis points from the
    robot at the zone centre: it is rotated by phi = atan2(zone_y - y, zone_x - x) before it
-   becomes a Twist. Not carrying, or carry_homing = 0: the move is used as it is.
+   becomes a Twist. Not carrying, or carry_homing = 0: with move_frame = 1 (the simulation's
+   default, I-8) the move is in the robot's own frame, +x its heading: it is rotated by the
+   odometry heading; with move_frame = 0 it is already in world (odom) axes.
 
 Pure functions of plain floats; the tests compare them with the simulation's own kernels.
 """
@@ -51,9 +53,13 @@ def homing_move(dx: float, dy: float, x: float, y: float, zone_x: float, zone_y:
     return c * dx - s * dy, s * dx + c * dy
 
 
-def world_move(dx: float, dy: float, x: float, y: float, carrying: bool, carry_homing: bool,
-               zone_x: float, zone_y: float) -> tuple[float, float]:
-    """The move to drive, in odometry axes: homed while carrying (if carry_homing), else as given."""
+def world_move(dx: float, dy: float, x: float, y: float, heading: float, carrying: bool, carry_homing: bool,
+               body_frame: bool, zone_x: float, zone_y: float) -> tuple[float, float]:
+    """The move to drive, in odometry axes: homed while carrying (if carry_homing), else turned
+    by the heading (if body_frame), else as given (gacc_ros.world.actuators.act)."""
     if carrying and carry_homing:
         return homing_move(dx, dy, x, y, zone_x, zone_y)
+    if body_frame:
+        c, s = math.cos(heading), math.sin(heading)
+        return c * dx - s * dy, s * dx + c * dy
     return dx, dy

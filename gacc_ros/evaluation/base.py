@@ -18,6 +18,8 @@ class EvalResult:
     switches (T, n)     action switches A of equation 1 (section 2.2)
     possible_switches   N of equation 1: E * (I - 1)
     stats               name -> (T, E) array, read by the shaping fitness functions
+    robot_fitness (T, n) each robot's own share: GACC, the blocks it placed per epoch; other
+                        environments, the team's fitness (E-16: individual credit)
     """
 
     fitness: np.ndarray
@@ -26,6 +28,13 @@ class EvalResult:
     switches: np.ndarray
     possible_switches: int
     stats: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    robot_fitness: np.ndarray | None = None
+
+    def credit(self, individual: bool) -> np.ndarray:
+        """The fitness each robot's genotypes receive, (T, n): the team's, or the robot's own."""
+        if individual and self.robot_fitness is not None:
+            return self.robot_fitness
+        return np.repeat(self.fitness[:, None], self.behaviour.shape[1], axis=1)
 
     def specialization(self) -> np.ndarray:
         """S = A / N per robot (equation 1), shape (T, n)."""
@@ -37,6 +46,7 @@ class EvalResult:
         return EvalResult(
             self.fitness[idx], self.placed[idx], self.behaviour[idx], self.switches[idx],
             self.possible_switches, {k: v[idx] for k, v in self.stats.items()},
+            None if self.robot_fitness is None else self.robot_fitness[idx],
         )
 
     @staticmethod
@@ -48,6 +58,7 @@ class EvalResult:
             np.concatenate([p.switches for p in parts]),
             parts[0].possible_switches,
             {k: np.concatenate([p.stats[k] for p in parts]) for k in parts[0].stats},
+            None if any(p.robot_fitness is None for p in parts) else np.concatenate([p.robot_fitness for p in parts]),
         )
 
 

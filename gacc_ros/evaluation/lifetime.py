@@ -41,10 +41,12 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
     behaviour = np.zeros((T, n, 8), dtype=np.int64)
     switches = np.zeros((T, n), dtype=np.int64)
     stats = np.zeros((T, E, F.NSTAT))
+    robot_placed = np.zeros((T, n))
     for e in range(E):
         state = new_epoch(env, n, cfg, seeds, e, kinds)
         start = state.copy() if on_epoch else None
         stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
+        robot_placed += state.ri[:, :, F.N_PLACED]
         if on_epoch:
             rec.final = state
             on_epoch(e, start, rec)
@@ -56,4 +58,5 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
         switches=switches,
         possible_switches=E * (I - 1),
         stats={name: stats[:, :, k] for k, name in enumerate(F.STAT_NAMES)},
+        robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
     )

@@ -52,6 +52,10 @@ class Algorithm:
     def done_generation(self) -> bool:
         return self.round == 0
 
+    def _credit(self, result: EvalResult) -> np.ndarray:
+        """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16)."""
+        return result.credit(int(self.params["individual_credit"]) == 1)
+
     def _mutate(self, genes: np.ndarray) -> np.ndarray:
         """Step 6 (2.4): burst mutation of every gene with probability mutation_prob."""
         p = self.params

@@ -55,15 +55,15 @@ class Ccga(Algorithm):
     def tell(self, result: EvalResult):
         if self.round == 0:
             fit = np.empty((self.n, self.P))
-            np.put_along_axis(fit, self.order, np.broadcast_to(result.fitness, self.order.shape), axis=1)
+            np.put_along_axis(fit, self.order, self._credit(result).T, axis=1)
             self.mean_fitness = float(np.mean(result.fitness))
             self.elite_idx = np.argsort(-fit, axis=1, kind="stable")[:, : self.e]
             self.utility = float(np.take_along_axis(fit, self.elite_idx[:, :1], axis=1).mean())
             self.round = 1
             return
         k = self._record_best(result, self.teams)
-        rank = ops.rank_order(result.fitness)
-        elites = np.take_along_axis(self.pop, self.idx[:, rank, None], axis=1)  # (n, e, 96) rank-ordered
+        rank = np.stack([ops.rank_order(c) for c in self._credit(result).T])  # (n, e) per population
+        elites = np.take_along_axis(self.pop, np.take_along_axis(self.idx, rank, axis=1)[..., None], axis=1)
         kids = self.P - self.e
         new = np.empty_like(self.pop)
         new[:, : self.e] = elites

@@ -63,7 +63,8 @@ class Cone(Algorithm):
     def tell(self, result: EvalResult):
         if self.round == 0:
             self.fit = np.empty((self.n, self.u, self.m))
-            np.put_along_axis(self.fit, self.order, np.broadcast_to(result.fitness, self.order.shape), axis=2)
+            credit = self._credit(result).T  # (n, T)
+            np.put_along_axis(self.fit, self.order, np.broadcast_to(credit[:, None, :], self.order.shape), axis=2)
             self.mean_fitness = float(np.mean(result.fitness))
             # rank-k elite genotypes of every sub-population form controller k (utility order)
             self.elite_idx = np.argsort(-self.fit, axis=2, kind="stable")[..., : self.e]
@@ -73,9 +74,10 @@ class Cone(Algorithm):
         k = self._record_best(result, self.teams)
         s = degree(result.switches[k], result.possible_switches)
         lab = spec_labels(result.behaviour[k], s, float(self.params["specialization_threshold"]))
-        # step 3: the elite lifetime's fitness overwrites; re-rank the elite by it
-        rank = ops.rank_order(result.fitness)
-        elites = np.take_along_axis(self.pop, self.elite_idx[:, :, rank, None], axis=2)
+        # step 3: the elite lifetime's fitness overwrites; re-rank each population's elite by it
+        rank = np.stack([ops.rank_order(c) for c in self._credit(result).T])  # (n, e)
+        elites = np.take_along_axis(self.pop, np.take_along_axis(self.elite_idx, rank[:, None, :], axis=2)[..., None],
+                                    axis=2)
         self._reproduce(elites, s, lab, float(result.fitness[k]))
         self.round = 0
         self.generation += 1

@@ -118,6 +118,7 @@ class EvolutionManager(Node):
         stats = np.zeros((T, E, F.NSTAT))
         behaviour = np.zeros((T, n, 8), dtype=np.int64)
         switches = np.zeros((T, n), dtype=np.int64)
+        robot_placed = np.zeros((T, n))
         self.faults = np.zeros((T, n), dtype=np.int64)
         for k in range(T):
             for i in range(n):
@@ -147,13 +148,15 @@ class EvolutionManager(Node):
                 stats[k, e] = np.asarray(m.stats, dtype=np.float64)
                 behaviour[k] += np.asarray(m.behaviour, dtype=np.int64).reshape(n, 8)
                 switches[k] += np.asarray(m.switches, dtype=np.int64)
+                robot_placed[k] += np.asarray(m.robot_placed, dtype=np.float64)
                 self.faults[k] += np.asarray(m.faults, dtype=np.int64)
             if self.faults[k].any():
                 self.get_logger().warning(f"lifetime {k} (seed {int(seeds[k])}): faults per robot {self.faults[k].tolist()}")
         fit = fitness.lifetime_fitness(self.spec.fitness, stats, n, I, self.cfg)
         return EvalResult(fitness=fit, placed=stats[:, :, F.ST_PLACED].astype(np.int64), behaviour=behaviour,
                           switches=switches, possible_switches=E * (I - 1),
-                          stats={name: stats[:, :, j] for j, name in enumerate(F.STAT_NAMES)})
+                          stats={name: stats[:, :, j] for j, name in enumerate(F.STAT_NAMES)},
+                          robot_fitness=fitness.robot_fitness(self.spec.fitness, robot_placed, fit, E))
 
     def evaluate(self, teams, seeds, generation):
         if self.v["evaluator"] == "graph":

@@ -14,11 +14,13 @@ ambient + (full - ambient) x intensity x max(0, 1 - d / light_range) of the near
 within its half-angle, as the simulated light sensors do (3.3.1). Lamps are not obstacles.
 
 Gripper, as the simulated one (3.3.4, Table 4, I-9): each message on `gripper` (std_msgs/Float64,
-the width robot_controller sends) drops the lamp it holds where the robot stands, or, holding
-none, grips the closest free lamp within grip_reach of the robot's centre whose type matches
-the width (below 0.75: half width, type A; else full, type B). A held lamp moves with the robot
-and lights no sensor (the simulation's sensors see free blocks only). `carrying`
-(std_msgs/Bool) says whether a lamp is held, at the sensor rate and on every change.
+the width robot_controller sends; below 0.75 half width, type A, else full, type B) sets the
+width. Holding a lamp, the same width keeps it and the other drops it where the robot stands;
+holding none, it grips the closest free lamp of the width's type within grip_reach of the
+robot's centre. With gripper_persistent the width stays set and a matching lamp that comes
+within reach is gripped on the next physics step; the width starts as initial_gripper. A held
+lamp moves with the robot and lights no sensor (the simulation's sensors see free blocks only).
+`carrying` (std_msgs/Bool) says whether a lamp is held, at the sensor rate and on every change.
 """
 
 from __future__ import annotations
@@ -67,6 +69,8 @@ PARAMS = {
     "cmd_timeout": (0.5, "[s] wheels stop when cmd_vel is older than this"),
     "grip_reach": (_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped"),
     "gripper_threshold": (_SIM["gripper_threshold"], "gripper width below this grips type A, else type B"),
+    "gripper_persistent": (bool(_SIM["gripper_persistent"]), "the gripper keeps its width and grips a matching lamp it meets"),
+    "initial_gripper": (min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)"),
 }
 
 
@@ -99,7 +103,8 @@ class StandinRobot(Node):
         self.cmd = (0.0, 0.0)
         self.cmd_time = None
         self.velocity = (0.0, 0.0)  # the wheel-limited (v, omega) actually driven
-        self.gripper, self.light_setting = None, 0
+        self.gripper = {1: 0.5, 2: 1.0}.get(int(p["initial_gripper"]))  # the width set last (None: closed)
+        self.light_setting = 0
         self.create_subscription(Twist, "cmd_vel", self._on_cmd, 10)
         self.create_subscription(Float64, "gripper", self._on_gripper, 10)
         self.create_subscription(UInt8, "light_setting", lambda m: setattr(self, "light_setting", m.data), 10)
@@ -123,13 +128,15 @@ class StandinRobot(Node):
         self.carrying_pub.publish(Bool(data=self.held is not None))
 
     def grip(self, width: float) -> int | None:
-        """One gripper action: drop the held lamp here, else grip the closest matching one in reach."""
+        """One gripper action: the same width keeps the held lamp, the other drops it here;
+        holding none, grip the closest matching lamp in reach."""
         x, y = self.body.position
-        if self.held is not None:
-            self.lamps[self.held][:2] = [x, y]
-            self.held = None
-            return None
         want = 1 if width < self.p["gripper_threshold"] else 2
+        if self.held is not None:
+            if self.lamps[self.held][2] != want:
+                self.lamps[self.held][:2] = [x, y]
+                self.held = None
+            return self.held
         best, best_d = None, self.p["grip_reach"]
         for k, (lx, ly, kind, _) in enumerate(self.lamps):
             d = math.hypot(lx - x, ly - y)
@@ -158,6 +165,8 @@ class StandinRobot(Node):
         self.velocity = (v, omega)
         if self.held is not None:
             self.lamps[self.held][:2] = list(self.body.position)
+        elif self.p["gripper_persistent"] and self.gripper is not None and self.grip(self.gripper) is not None:
+            self.carrying_pub.publish(Bool(data=True))
 
     def _ir_range(self, bearing: float) -> float:
         x, y = self.body.position

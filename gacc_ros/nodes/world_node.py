@@ -70,7 +70,6 @@ class WorldNode(Node):
         self.actions = np.zeros(self.n, dtype=np.int64)
         self.received = np.zeros(self.n, dtype=bool)
         self.fault_now = np.zeros(self.n, dtype=bool)
-        self.gripper = np.zeros(self.n, dtype=np.int64)
         self.refused = 0
         self.finished = False
         self.exit_code = 0
@@ -99,7 +98,6 @@ class WorldNode(Node):
         self.switches = np.zeros(self.n, dtype=np.int64)
         self.faults = np.zeros(self.n, dtype=np.int64)
         self.fault_now[:] = False
-        self.gripper[:] = 0
         self.outputs[:] = 0.0
         self.actions[:] = 0
         self.t = 0
@@ -120,7 +118,7 @@ class WorldNode(Node):
         self.phase = "waiting"
         self.deadline = time.monotonic() + self.v["command_timeout"]
         for i, pub in enumerate(self.sensor_pubs):
-            pub.publish(C.sensors_msg(self._RobotSensors, self.t, i, inputs[i], ri[i, F.SETTING], self.gripper[i],
+            pub.publish(C.sensors_msg(self._RobotSensors, self.t, i, inputs[i], ri[i, F.SETTING], ri[i, F.GRIP],
                                       ri[i, F.CARRY], self.state.btype))
 
     def _advance(self) -> None:
@@ -133,8 +131,6 @@ class WorldNode(Node):
                                       throttle_duration_sec=1.0)
         self.prev_pose = self.state.rf[0][:, [F.X, F.Y, F.HEADING]].copy()
         self.world.apply(self.t, self.outputs, self.actions, self.behaviour, self.switches, self.stats, skip)
-        grip = (~skip) & (self.actions == 2)
-        self.gripper[grip] = np.where(self.outputs[grip, 2] < self.cfg[F.C_GRIP_THR], 1, 2)
         self.t += 1
         self.total_steps += 1
         self.clock_pub.publish(self._Clock(clock=C.time_msg(self.total_steps * self.dt)))
@@ -202,7 +198,7 @@ class WorldNode(Node):
             dh = math.remainder(rf[i, F.HEADING] - self.prev_pose[i, 2], 2 * math.pi)
             r.linear_speed = float(math.hypot(dx, dy) / self.dt) if self.t else 0.0
             r.angular_speed = float(dh / self.dt) if self.t else 0.0
-            r.light_setting, r.gripper_setting = int(ri[i, F.SETTING]), int(self.gripper[i])
+            r.light_setting, r.gripper_setting = int(ri[i, F.SETTING]), int(ri[i, F.GRIP])
             r.carried_block, r.last_action = int(ri[i, F.CARRY]), int(self.actions[i])
             r.outputs, r.fault = self.outputs[i], bool(self.fault_now[i])
             m.robots.append(r)
@@ -221,6 +217,7 @@ class WorldNode(Node):
         m.stats = self.stats.tolist()
         m.behaviour = self.behaviour.reshape(-1).tolist()
         m.switches = self.switches.tolist()
+        m.robot_placed = self.state.ri[0][:, F.N_PLACED].tolist()
         m.faults = self.faults.tolist()
         return m
 

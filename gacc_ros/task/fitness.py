@@ -45,3 +45,13 @@ def _grip(block: str, stats, cfg):
     grips = stats[..., F.ST_GRIPS_A if block == "a" else F.ST_GRIPS_B]
     closest = np.minimum(stats[..., F.ST_MIN_DIST], cfg[F.C_RANGE]) / cfg[F.C_RANGE]
     return (grips > 0).astype(float) + 0.5 * (1.0 - closest)
+
+
+def robot_fitness(kind: str, robot_placed: np.ndarray, team_fitness: np.ndarray, epochs: int) -> np.ndarray:
+    """Each robot's own share (E-16), (T, n): in GACC the blocks it placed per epoch
+    (robot_placed (T, n) summed over the lifetime); other tasks have no per-robot measure,
+    so every robot gets the team's fitness (T,)."""
+    if kind == "gacc":
+        return np.asarray(robot_placed, dtype=np.float64) / epochs
+    return np.repeat(np.asarray(team_fitness, dtype=np.float64)[:, None], robot_placed.shape[1], axis=1)
+

@@ -7,6 +7,10 @@ One action per robot per iteration (3.3.5):
 - MO-2: the gripper at half width (MO-2 below the threshold, type A) or full width (type B)
   (Table 4, I-9). Not carrying: grip the closest free block of that type within reach.
   Carrying: the same width keeps the block, the other width releases it where the robot is.
+  With `gripper_persistent` (I-9) the gripper stays at its last width, and at the start of an
+  iteration a free robot grips the closest block of that type within reach, whatever its
+  action: a robot can move and grip at once (5.2.1's constructors; 6.2's heuristic "gripped
+  any block it encountered").
 - MO-3: light sensors set for A (below the threshold; 0.1 in Table 4) or B (1.0).
 A robot carrying a block inside the zone tries to place it every iteration (I-10); the
 assembly rule decides.
@@ -22,8 +26,8 @@ import numba
 
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
-from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
-                                   C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, HEADING, LAST_ACTION, PLACED,
+from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_BODY_MOVES, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+                                   C_GRIP_PERSIST, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
 # Behaviour categories (gacc_ros.world.actions.Behaviour)
@@ -50,6 +54,17 @@ def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext
 
 
 @numba.njit(cache=True)
+def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
+    """Robot i grips the closest free block of type `width` within reach; its index or -1."""
+    best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext)
+    if best >= 0:
+        bi[best, BSTATE] = CARRIED
+        ri[i, CARRY] = best
+        stats[ST_GRIPS_A + width] += 1
+    return best
+
+
+@numba.njit(cache=True)
 def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext):
     """Apply each robot's action; moves are written to rf as proposed positions.
 
@@ -64,6 +79,8 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
             switches[i] += 1
         ri[i, LAST_ACTION] = cls
         carried = ri[i, CARRY]
+        if carried < 0 and cfg[C_GRIP_PERSIST] > 0.0 and ri[i, GRIP] != GRIP_CLOSED:
+            carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         if a <= 1:
             dx = dmax * (outputs[i, 0] - 0.5)
             dy = dmax * (outputs[i, 1] - 0.5)
@@ -71,6 +88,9 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 # a priori zone knowledge (3, I-13): the carrying frame's +x points at the zone
                 phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
                 c, s = math.cos(phi), math.sin(phi)
+                dx, dy = c * dx - s * dy, s * dx + c * dy
+            elif cfg[C_BODY_MOVES] > 0.0:  # the robot's own frame: +x is its heading (I-8)
+                c, s = math.cos(rf[i, HEADING]), math.sin(rf[i, HEADING])
                 dx, dy = c * dx - s * dy, s * dx + c * dy
             dist = math.sqrt(dx * dx + dy * dy)
             if dist < cfg[C_IDLE_EPS]:
@@ -86,6 +106,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                     behaviour[i, B_CARRY_A if btype[carried] == 0 else B_CARRY_B] += 1
         elif a == 2:
             width = 0 if outputs[i, 2] < cfg[C_GRIP_THR] else 1
+            ri[i, GRIP] = width + 1
             behaviour[i, B_GRIP_A + width] += 1
             if carried >= 0 and btype[carried] == width:
                 pass  # the gripper already holds this block at this width
@@ -97,11 +118,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 ri[i, CARRY] = -1
                 stats[ST_DROPS] += 1
             else:
-                best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext)
-                if best >= 0:
-                    bi[best, BSTATE] = CARRIED
-                    ri[i, CARRY] = best
-                    stats[ST_GRIPS_A + width] += 1
+                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         else:
             setting = SETTING_A if outputs[i, 3] < cfg[C_LIGHT_THR] else SETTING_B
             ri[i, SETTING] = setting
@@ -153,4 +170,5 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, al
                 bi[k, BSTATE] = PLACED
                 bi[k, BSTRUCT] = s
                 ri[i, CARRY] = -1
+                ri[i, N_PLACED] += 1
                 stats[ST_PLACED] += 1

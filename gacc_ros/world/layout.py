@@ -25,8 +25,9 @@ NEAREST2 = 25  # squared centre distance to the closest robot in sensor range (c
 RF = 26
 
 # robot int fields
-SETTING, CARRY, LAST_ACTION, KIND = 0, 1, 2, 3
-RI = 4
+SETTING, CARRY, LAST_ACTION, KIND, GRIP, N_PLACED = 0, 1, 2, 3, 4, 5  # N_PLACED: blocks this robot placed this epoch
+RI = 6
+GRIP_CLOSED, GRIP_A, GRIP_B = 0, 1, 2  # gripper width: closed, half (type A), full (type B)
 SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
 KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM = 0, 1, 2
 
@@ -45,8 +46,8 @@ STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a
 # cfg (float64 array) indices
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
-C_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT = 16, 17, 18
-NCFG = 19
+C_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_BODY_MOVES = 16, 17, 18, 19, 20, 21
+NCFG = 22
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
@@ -75,4 +76,7 @@ def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     cfg[C_WORLD_FRAME] = float(params["sensor_world_frame"])
     cfg[C_HOMING] = float(params["carry_homing"])
     cfg[C_INITIAL_LIGHT] = float(params["initial_light"])
+    cfg[C_GRIP_PERSIST] = float(params["gripper_persistent"])
+    cfg[C_INITIAL_GRIP] = float(params["initial_gripper"])
+    cfg[C_BODY_MOVES] = float(params["move_frame"])
     return cfg

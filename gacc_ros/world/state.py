@@ -98,6 +98,8 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
         keys[b] = rng.integers(0, 2**63, dtype=np.uint64)
         light = int(cfg[F.C_INITIAL_LIGHT])
         ri[b, :, F.SETTING] = rng.integers(F.SETTING_A, F.SETTING_B + 1, n) if light == 3 else light
+        grip = int(cfg[F.C_INITIAL_GRIP])
+        ri[b, :, F.GRIP] = rng.integers(F.GRIP_A, F.GRIP_B + 1, n) if grip == 3 else grip
     ri[:, :, F.CARRY] = -1
     ri[:, :, F.KIND] = kinds
     bi[:, :, F.BSTRUCT] = -1

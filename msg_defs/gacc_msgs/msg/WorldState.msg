@@ -13,5 +13,6 @@ uint32 iterations          # iterations of this epoch (the epoch is done at step
 bool done                  # true once step == iterations (no further steps this epoch)
 uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-major
 uint32[] switches          # action switches this epoch, length n
+uint32[] robot_placed      # blocks each robot placed this epoch, length n (individual credit, E-16)
 uint32[] faults            # steps this epoch without a valid motor command, per robot, length n
 float64[12] stats          # per-epoch statistics (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
