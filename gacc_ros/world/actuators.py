@@ -34,15 +34,17 @@ from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_BODY_MOVES, C_CELL, C_DMAX
 B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE = range(8)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext):
     """Index of the closest free block of a type (-1: any type) within reach, or -1."""
     grid = int(cfg[C_GRID])
-    cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+    # only the cells the reach overlaps (usually one: the grip reach is far below a cell)
+    x0, y0 = cell_of(x - reach, y - reach, cfg[C_CELL], grid)
+    x1, y1 = cell_of(x + reach, y + reach, cfg[C_CELL], grid)
     best = -1
     best_d = reach
-    for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
-        for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+    for gx in range(x0, x1 + 1):
+        for gy in range(y0, y1 + 1):
             k = bhead[gx * grid + gy]
             while k >= 0:
                 if bi[k, BSTATE] == FREE and (block_type < 0 or btype[k] == block_type):
@@ -53,7 +55,7 @@ def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext
     return best
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline="always")
 def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
     """Robot i grips the closest free block of type `width` within reach; its index or -1."""
     best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext)

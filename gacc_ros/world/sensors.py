@@ -49,13 +49,18 @@ def _octant(dx, dy):
 
 
 @numba.njit(cache=True, inline="always")
+def _rel_octant(dx, dy, c, s):
+    """The octant of (dx, dy) seen from a heading with cosine c and sine s (I-5)."""
+    return _octant(c * dx + s * dy, c * dy - s * dx)
+
+
+@numba.njit(cache=True, inline="always")
 def quadrant(dx, dy, heading):
+    """Sensor quadrant (0..7) of the world vector (dx, dy) for a robot at `heading` [rad]:
+    bearings [45q, 45q + 45) degrees counter-clockwise from the heading."""
     if heading == 0.0:
         return _octant(dx, dy)
-    a = math.atan2(dy, dx) - heading
-    a = a - TWO_PI * math.floor(a / TWO_PI)
-    q = int(a / QUADRANT)
-    return 7 if q > 7 else q
+    return _rel_octant(dx, dy, math.cos(heading), math.sin(heading))
 
 
 @numba.njit(cache=True)
@@ -79,6 +84,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         x = rf[i, X]
         y = rf[i, Y]
         h = 0.0 if cfg[C_WORLD_FRAME] > 0.0 else rf[i, HEADING]
+        hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
         ir[:] = 0.0
         light[:] = 0.0
         seen = False
@@ -95,7 +101,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                 d, wx, wy = y, 0.0, -1.0
             if d <= rng:
                 seen = True
-                q = quadrant(wx, wy, h)
+                q = _rel_octant(wx, wy, hc, hs)
                 v = reading(d, rng, delta)
                 if v > ir[q]:
                     ir[q] = v
@@ -115,7 +121,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
                         if d <= rng:
                             seen = True
-                            q = quadrant(dx, dy, h)
+                            q = _rel_octant(dx, dy, hc, hs)
                             v = reading(d, rng, delta)
                             if v > ir[q]:
                                 ir[q] = v
@@ -129,7 +135,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                             d2 = dx * dx + dy * dy
                             if d2 <= rng2:
                                 d = math.sqrt(d2)
-                                q = quadrant(dx, dy, h)
+                                q = _rel_octant(dx, dy, hc, hs)
                                 v = reading(d, rng, delta) * intensity
                                 if v > light[q]:
                                     light[q] = v
