@@ -53,6 +53,17 @@ def test_each_robot_is_credited_with_the_blocks_it_placed():
     np.testing.assert_array_equal(shaping.credit(True)[:, 0], shaping.fitness)  # no per-robot measure there
 
 
+def test_sensed_heuristic_places_only_the_type_its_sensors_and_gripper_start_on():
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 1000})
+    result = BatchEvaluator("4", 20, params).evaluate(np.zeros((2, 20, 4, 24)), np.array([1, 2]),
+                                                      kinds=F.KIND_SENSED)
+    assert (result.placed >= 10).all()  # it forages with the network's inputs alone
+    assert result.stats["grips_b"].sum() == 0 and (result.placed <= 22).all()  # light and gripper stay on A
+    privileged = BatchEvaluator("4", 20, params).evaluate(np.zeros((2, 20, 4, 24)), np.array([1, 2]),
+                                                          kinds=F.KIND_HEURISTIC)
+    assert privileged.stats["grips_b"].sum() > 0 and (privileged.placed > result.placed).all()
+
+
 def test_heuristic_team_of_50_places_blocks_in_sequence_in_environment_1():
     params = P.merge(P.defaults(), {"epochs": 2})
     ev = BatchEvaluator("1", 50, params)

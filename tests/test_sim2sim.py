@@ -5,12 +5,13 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.analysis.sim2sim import compare, samples
+from gacc_ros.world import layout as F
 
 SEEDS = np.arange(50)
 TEAM = 50
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 200})
-CASES = [(env, ctrl, metric) for env in ("1", "4", "10")
-         for ctrl, metric in (("heuristic", "fitness"), ("random", "near_obstacle"))]
+METRIC = {"heuristic": "fitness", "random": "near_obstacle", "sensed": "moved"}  # one per registered controller
+CASES = [(env, ctrl, METRIC[ctrl]) for env in ("1", "4", "10") for ctrl in F.CONTROLLER_KINDS]
 
 
 @pytest.mark.parametrize("env,controller,metric", CASES)

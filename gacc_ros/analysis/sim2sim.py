@@ -9,7 +9,7 @@ from scipy import stats
 from gacc_ros.evaluation import BatchEvaluator, PymunkEvaluator
 from gacc_ros.world import layout as F
 
-CONTROLLERS = {"heuristic": F.KIND_HEURISTIC, "random": F.KIND_RANDOM}
+CONTROLLERS = F.CONTROLLER_KINDS
 
 
 def samples(world: str, env: str, controller: str, team: int, seeds, params, metric: str = "fitness") -> np.ndarray:

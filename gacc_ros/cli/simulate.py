@@ -24,7 +24,7 @@ def register(subparsers) -> None:
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--env", required=True, help="environment 1-10 or shape-1..7")
     p.add_argument("--team", type=int, default=None, metavar="N", help="robots (default: the weights file's team)")
-    p.add_argument("--controller", default="heuristic", help="heuristic, random, or a weights file")
+    p.add_argument("--controller", default="heuristic", help="heuristic, sensed (the heuristic with the robot's own sensors), random, or a weights file")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--lifetimes", type=int, default=1, metavar="L", help="lifetimes, seeds S..S+L-1 [1]")
     p.add_argument("--epochs", type=int, default=None)
@@ -39,11 +39,10 @@ def register(subparsers) -> None:
 def _team(args) -> tuple[np.ndarray, int]:
     from gacc_ros.world import layout as F
 
-    if args.controller in ("heuristic", "random"):
+    if args.controller in F.CONTROLLER_KINDS:
         if not args.team or args.team < 1:
-            raise ConfigError("--team N (at least 1) is needed with the heuristic or random controller")
-        kind = F.KIND_HEURISTIC if args.controller == "heuristic" else F.KIND_RANDOM
-        return np.zeros((args.team, 4, 24)), kind
+            raise ConfigError(f"--team N (at least 1) is needed with the {args.controller} controller")
+        return np.zeros((args.team, 4, 24)), F.CONTROLLER_KINDS[args.controller]
     from gacc_ros.io import weights as wio
 
     team, _ = wio.load(args.controller)

@@ -6,7 +6,12 @@ heads straight for the closest free block in sensor range, grips any block it re
 carries it to the zone centre, where it retries placement every iteration; otherwise it
 wanders in a straight line in a random direction, turning away from walls.
 KIND_RANDOM: uniform random outputs each iteration.
-The heuristic expresses its choice as network-like outputs so the same actuators apply.
+KIND_SENSED: the same heuristic limited to what the network gets (I-18a): its own 16 sensor
+inputs, its light setting and gripper width as they start (A), no positions. It heads for the
+brightest light quadrant, else away from the nearest IR obstacle (a random turn within 60
+degrees of straight away), else straight on; the
+persistent gripper (I-9) takes what it reaches, and the carrying frame (I-13) brings it home.
+The heuristics express their choice as network-like outputs so the same actuators apply.
 """
 
 from __future__ import annotations
@@ -17,7 +22,7 @@ import numba
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
-from gacc_ros.world.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, WANDER, X, Y)
+from gacc_ros.world.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -94,6 +99,31 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
 
 
 @numba.njit(cache=True)
+def _sensed(i, rf, ri, inputs, cfg, key, t, out):
+    dmax = cfg[C_DMAX]
+    step = 0.5 * dmax * 0.999
+    if ri[i, CARRY] >= 0:
+        _move_towards(step, 0.0, dmax, out)  # +x of the carrying frame points at the zone (I-13)
+        return 0
+    light, ql, ir, qi = 0.0, 0, 0.0, 0
+    for q in range(8):
+        if inputs[i, 8 + q] > light:
+            light, ql = inputs[i, 8 + q], q
+        if inputs[i, q] > ir:
+            ir, qi = inputs[i, q], q
+    frame = 0.0 if cfg[C_WORLD_FRAME] > 0.0 else rf[i, HEADING]  # the quadrants' frame (I-5)
+    if light > 0.0:
+        a = frame + (ql + 0.5) * math.pi / 4
+    elif ir > 0.5:
+        # away from the obstacle, in a random direction within 60 degrees of straight away (6.2)
+        a = frame + (qi + 0.5) * math.pi / 4 + math.pi + (uniform(key, t * 7919 + i) - 0.5) * math.pi / 1.5
+    else:
+        a = rf[i, HEADING]  # straight on
+    _move_world(rf, i, step * math.cos(a), step * math.sin(a), cfg, out)
+    return 0
+
+
+@numba.njit(cache=True)
 def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions):
     """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind."""
     n = rf.shape[0]
@@ -104,6 +134,8 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
             actions[i] = _argmax4(outputs, i)
         elif kind == KIND_HEURISTIC:
             actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
+        elif kind == KIND_SENSED:
+            actions[i] = _sensed(i, rf, ri, inputs, cfg, key, t, outputs[i])
         else:
             for k in range(4):
                 outputs[i, k] = uniform(key, (t * n + i) * 4 + k)

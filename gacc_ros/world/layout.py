@@ -2,7 +2,8 @@
 
 World state for B worlds of n robots and Q blocks (docs/architecture.md):
   rf (B, n, RF) float64   robot floats: x, y [m], heading [rad], hidden[4], ir[8], light[8], ...
-  ri (B, n, RI) int64     robot ints: light setting (0 off, 1 A, 2 B), carried block (-1 none), ...
+  ri (B, n, RI) int64     robot ints: light setting (0 off, 1 A, 2 B), carried block (-1 none),
+                          gripper width (0 closed, 1 A, 2 B), blocks placed this epoch, ...
   bf (B, Q, 2) float64    block positions [m]
   bi (B, Q, BI) int64     block ints: state (0 free, 1 carried, 2 placed), structure index
 Numba reads module-level ints as compile-time constants, so these names cost nothing.
@@ -29,7 +30,9 @@ SETTING, CARRY, LAST_ACTION, KIND, GRIP, N_PLACED = 0, 1, 2, 3, 4, 5  # N_PLACED
 RI = 6
 GRIP_CLOSED, GRIP_A, GRIP_B = 0, 1, 2  # gripper width: closed, half (type A), full (type B)
 SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
-KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM = 0, 1, 2
+KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM, KIND_SENSED = 0, 1, 2, 3
+# the hand-written controllers by name (gacc simulate --controller, the sim2sim checks)
+CONTROLLER_KINDS = {"heuristic": KIND_HEURISTIC, "random": KIND_RANDOM, "sensed": KIND_SENSED}
 
 # block int fields
 BSTATE, BSTRUCT = 0, 1
