@@ -227,6 +227,16 @@ def _bars(ax, runs, envs, team, names, paper_rows=None, paper_idx=None):
     ax.legend(fontsize=7)
 
 
+def _save(fig, out: Path, name: str) -> str:
+    """Write and close a figure; its file name."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(out / name, dpi=110)
+    plt.close(fig)
+    return name
+
+
 def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
     import matplotlib
 
@@ -246,22 +256,14 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
             _bars(ax, runs, envs, n, names, prow, idx)
             ax.set_title(f"Figures 6/7: test-phase task performance, team {n}\n"
                          f"(bars: ours, mean +- SD over runs; circles: paper, team {(50, 100)[idx]})", fontsize=9)
-            name = f"figure6-7_methods_team{n}.png"
-            fig.tight_layout()
-            fig.savefig(out / name, dpi=110)
-            plt.close(fig)
-            made.append(name)
+            made.append(_save(fig, out, f"figure6-7_methods_team{n}.png"))
         names = [m for m in ("cone",) + ABLATIONS if m in present]
         if len(names) > 1:
             fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(envs) + 2), 4))
             _bars(ax, runs, envs, n, names)
             ax.set_title(f"Figures 8/9: CONE without GDM (CONE-1), SDM (CONE-2), both (CONE-3)\n"
                          f"team {n}, mean +- SD over runs", fontsize=9)
-            name = f"figure8-9_ablations_team{n}.png"
-            fig.tight_layout()
-            fig.savefig(out / name, dpi=110)
-            plt.close(fig)
-            made.append(name)
+            made.append(_save(fig, out, f"figure8-9_ablations_team{n}.png"))
     recs, _ = spec_table(runs)
     if recs:
         fig, ax = plt.subplots(figsize=(8, 4))
@@ -276,10 +278,7 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
         ax.set_ylim(0, 1.05)
         ax.legend(fontsize=7, ncol=3)
         ax.set_title("Specializations that emerged (5.2):\nfraction of fittest teams with >= 1 such robot", fontsize=9)
-        fig.tight_layout()
-        fig.savefig(out / "figure_specialization.png", dpi=110)
-        plt.close(fig)
-        made.append("figure_specialization.png")
+        made.append(_save(fig, out, "figure_specialization.png"))
     return made
 
 
