@@ -20,9 +20,9 @@ ITERATIONS = 500
 
 def batch_rate(robots: int, worlds: int) -> float:
     params, env, cfg, weights, state, (beh, sw) = setup(robots, worlds)
-    batch.run_epoch(state.copy(), cfg, env.allowed, weights, 5, 2, beh.copy(), sw.copy())  # compile, warm up
+    batch.run_epoch(state.copy(), cfg, env.rule, weights, 5, 2, beh.copy(), sw.copy())  # compile, warm up
     t = time.perf_counter()
-    batch.run_epoch(state, cfg, env.allowed, weights, ITERATIONS, int(params["contact_iterations"]), beh, sw)
+    batch.run_epoch(state, cfg, env.rule, weights, ITERATIONS, int(params["contact_iterations"]), beh, sw)
     return worlds * robots * ITERATIONS / (time.perf_counter() - t)
 
 
@@ -38,9 +38,9 @@ def pool_rate(robots: int, worlds: int, workers: int) -> float:
 
 def pymunk_rate(robots: int) -> float:
     params, env, cfg, weights, state, (beh, sw) = setup(robots, 1)
-    pymunk_world.run_epoch(state.copy(), cfg, env.allowed, params, weights, 5, beh, sw)
+    pymunk_world.run_epoch(state.copy(), cfg, env.rule, params, weights, 5, beh, sw)
     t = time.perf_counter()
-    pymunk_world.run_epoch(state, cfg, env.allowed, params, weights, 100, beh, sw)
+    pymunk_world.run_epoch(state, cfg, env.rule, params, weights, 100, beh, sw)
     return robots * 100 / (time.perf_counter() - t)
 
 

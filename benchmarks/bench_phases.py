@@ -30,9 +30,9 @@ def _decide(rf, ri, bf, bi, btype, cfg, w, sf, key, outputs, actions, its):
 
 
 @numba.njit
-def _settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, allowed, stats, its):
+def _settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats, its):
     for _ in range(its):
-        actuators.settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, allowed, stats)
+        actuators.settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats)
 
 
 def run() -> list[dict]:
@@ -45,7 +45,7 @@ def run() -> list[dict]:
         "sensing (grids + IR + light)": lambda k: _sense(rf, ri, bf, bi, st.btype, cfg, si, sf, k),
         "controllers (the network)": lambda k: _decide(rf, ri, bf, bi, st.btype, cfg, w[0], sf, st.keys[0], out, act, k),
         "carrying and placement": lambda k: _settle(rf, ri, bf, bi, st.btype, cfg, st.cells[0], st.sizes[0],
-                                                    st.n_structures[0], st.remaining[0], env.allowed, stats, k),
+                                                    st.n_structures[0], st.remaining[0], env.rule, stats, k),
     }
     records = []
     for name, fn in phases.items():

@@ -13,9 +13,9 @@ ITERATIONS = 200
 
 def rate(robots: int) -> float:
     params, env, cfg, weights, state, (beh, sw) = setup(robots, 1)
-    pymunk_world.run_epoch(state.copy(), cfg, env.allowed, params, weights, 5, beh, sw)  # compile, warm up
+    pymunk_world.run_epoch(state.copy(), cfg, env.rule, params, weights, 5, beh, sw)  # compile, warm up
     t = time.perf_counter()
-    pymunk_world.run_epoch(state, cfg, env.allowed, params, weights, ITERATIONS, beh, sw)
+    pymunk_world.run_epoch(state, cfg, env.rule, params, weights, ITERATIONS, beh, sw)
     return ITERATIONS / (time.perf_counter() - t)
 
 

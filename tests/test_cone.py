@@ -40,12 +40,12 @@ def _elites(diffs):
 def test_select_partners_greedy_by_smallest_difference():
     el = _elites([0.0, 0.1, 0.25])  # d01 = 0.1, d12 = 0.15, d02 = 0.25
     s, lab = np.zeros(3), np.ones(3, dtype=int)
-    part = select_partners(el, s, lab, gst=0.2, sst=0.5, gdm=True, sdm=True, rng=RNG)
+    part, _ = select_partners(el, s, lab, gst=0.2, sst=0.5, gdm=True, sdm=True, rng=RNG)
     assert part[:, 0].tolist() == [1, 0, -1]  # 0-1 taken first, so 2 recombines within
-    part = select_partners(el, s, lab, gst=0.05, sst=0.5, gdm=True, sdm=True, rng=RNG)
+    part, _ = select_partners(el, s, lab, gst=0.05, sst=0.5, gdm=True, sdm=True, rng=RNG)
     assert part[:, 0].tolist() == [-1, -1, -1]  # GST below every difference
     lab2 = np.array([1, 2, 2])  # SDM now only allows 1-2
-    part = select_partners(el, s, lab2, gst=0.2, sst=0.5, gdm=True, sdm=True, rng=RNG)
+    part, _ = select_partners(el, s, lab2, gst=0.2, sst=0.5, gdm=True, sdm=True, rng=RNG)
     assert part[:, 0].tolist() == [-1, 2, 1]
 
 
@@ -53,13 +53,13 @@ def test_select_partners_ablations():
     el = _elites([0.0, 0.9, 1.8])  # genetically far apart
     s, lab = np.array([0.1, 0.12, 0.3]), np.ones(3, dtype=int)
     # CONE-1 (no GDM): SDM alone; 0-1 closest in S, 2 is 0.18 away from 1 (< SST 0.2) but 1 is taken
-    part = select_partners(el, s, lab, gst=0.0, sst=0.2, gdm=False, sdm=True, rng=RNG)
+    part, _ = select_partners(el, s, lab, gst=0.0, sst=0.2, gdm=False, sdm=True, rng=RNG)
     assert part[:, 0].tolist() == [1, 0, -1]
     # CONE-2 (no SDM): labels ignored, GDM decides; all differences >= 0.9
-    part = select_partners(el, s, np.array([1, 2, 3]), gst=1.0, sst=0.0, gdm=True, sdm=False, rng=RNG)
+    part, _ = select_partners(el, s, np.array([1, 2, 3]), gst=1.0, sst=0.0, gdm=True, sdm=False, rng=RNG)
     assert part[:, 0].tolist() == [1, 0, -1]
     # CONE-3: unregulated, exactly one pair among three populations
-    part = select_partners(el, s, lab, gst=0.0, sst=0.0, gdm=False, sdm=False, rng=np.random.default_rng(1))
+    part, _ = select_partners(el, s, lab, gst=0.0, sst=0.0, gdm=False, sdm=False, rng=np.random.default_rng(1))
     assert sorted(part[:, 0].tolist()).count(-1) == 1
 
 
@@ -176,3 +176,49 @@ def test_shaped_initialisation_maps_neuron_j_to_subpopulation_j():
     assert abs(changed.mean() - 0.05) < 0.01  # burst mutation, p = 0.05 per gene
     ccga = registry.create("ccga", 2, params, 0, init_controller=seedc)
     assert abs((ccga.pop != seedc.reshape(96)).mean() - 0.05) < 0.01
+
+
+def test_cone_1_breaks_ties_of_delta_s_with_the_run_stream():
+    """All S equal: |S_i - S_l| ties for every pair. Under the old reading the pairs came out in
+    index order (0-1, 2-3) every generation; now the run's stream orders them, reproducibly."""
+    el = np.arange(6, dtype=float).reshape(6, 1, 1, 1)
+    s, lab = np.zeros(6), np.ones(6, dtype=int)
+    pairings = set()
+    for seed in range(8):
+        a, _ = select_partners(el, s, lab, gst=0.0, sst=0.5, gdm=False, sdm=True, rng=np.random.default_rng(seed))
+        b, _ = select_partners(el, s, lab, gst=0.0, sst=0.5, gdm=False, sdm=True, rng=np.random.default_rng(seed))
+        assert np.array_equal(a, b)
+        pairings.add(tuple(a[:, 0].tolist()))
+    assert len(pairings) > 1 and pairings != {(1, 0, 3, 2, 5, 4)}
+
+
+def test_selection_reports_what_the_gdm_and_sdm_judged():
+    el = _elites([0.0, 0.1, 0.25])  # d01 = 0.1, d12 = 0.15, d02 = 0.25
+    s, lab = np.array([0.1, 0.15, 0.6]), np.array([1, 1, 2])
+    _, m = select_partners(el, s, lab, gst=0.2, sst=0.1, gdm=True, sdm=True, rng=RNG)
+    assert m["sdm_similar"] == pytest.approx(1 / 3)  # only 0-1: same label and |dS| 0.05 < 0.1
+    assert m["gdm_similar"] == 1.0  # its one sub-population pair differs by 0.1 < 0.2
+    _, m = select_partners(el, s, lab, gst=0.2, sst=0.1, gdm=True, sdm=False, rng=RNG)
+    assert m["sdm_similar"] == pytest.approx(1 / 3) and m["gdm_similar"] == pytest.approx(2 / 3)
+
+
+def test_cone_and_its_ablations_log_different_metrics_from_one_seed():
+    """In the batch world (6 robots, short lifetimes) the four variants part ways in their logs."""
+    from gacc_ros.evaluation import make_evaluator
+
+    params = P.load(epochs=1, iterations=200, genotypes_per_population=20)
+    ev = make_evaluator("4", 6, params)
+    logs = {}
+    for method in ("cone", "cone-1", "cone-2", "cone-3"):
+        algo = registry.create(method, 6, params, 1)
+        rows = []
+        for _ in range(3):
+            while True:
+                teams, seeds = algo.ask()
+                algo.tell(ev.evaluate(teams, seeds))
+                if algo.done_generation:
+                    break
+            rows.append({k: algo.summary[k] for k in ("sdm_similar", "gdm_similar", "inter", "gst", "sst")})
+        logs[method] = rows
+        assert all(0.0 <= r["sdm_similar"] <= 1.0 for r in rows)
+    assert len({repr(v) for v in logs.values()}) == 4

@@ -92,7 +92,7 @@ def test_a_reading_reaches_the_input_of_the_world_quadrant_it_faces():
 def sim_move(x, y, outputs, carrying, homing=1, arena=10.0, heading=0.0, body=1):
     """The displacement the simulation's actuators give one robot at (x, y, heading) for these outputs."""
     bench = Bench([(x, y)], blocks=[(x, y)], types=[0], carry_homing=homing, arena_size=arena, move_frame=body,
-                  initial_gripper=0)  # a closed gripper: the block under it is only gripped when asked
+                  initial_gripper=0, type_choice=0)  # a closed gripper: the block under it is only gripped when asked
     bench.rf[0, F.HEADING] = heading
     if carrying:
         bench.ri[0, F.CARRY] = 0

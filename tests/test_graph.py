@@ -110,7 +110,7 @@ def test_split_step_equals_step():
     result = make_evaluator("1", n, p, kind="pymunk").evaluate(team, np.array([seed]), on_epoch=lambda e, s, r: recs.append(r))
     spec, cfg = environments.get("1"), F.make_cfg(p)
     st = new_epoch(spec, n, cfg, np.array([seed]), 0, np.zeros((1, n), dtype=np.int64))
-    w = PymunkWorld(st, 0, cfg, spec.allowed, p, np.zeros((n, 4, 24)))
+    w = PymunkWorld(st, 0, cfg, spec.rule, p, np.zeros((n, 4, 24)))
     stats = np.zeros(F.NSTAT)
     stats[F.ST_MIN_DIST] = np.inf
     beh, sw, hidden = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4))

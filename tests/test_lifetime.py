@@ -89,8 +89,8 @@ def test_batch_and_pymunk_trajectories_agree_without_contacts():
     n = state.rf.shape[1]
     teams = random_teams(1, n, seed=4)
     out = {}
-    for name, fn in (("batch", lambda s, beh, sw: batch.run_epoch(s, cfg, env.allowed, teams, 20, 2, beh, sw, True)),
-                     ("pymunk", lambda s, beh, sw: pymunk_world.run_epoch(s, cfg, env.allowed, params, teams, 20, beh, sw, True))):
+    for name, fn in (("batch", lambda s, beh, sw: batch.run_epoch(s, cfg, env.rule, teams, 20, 2, beh, sw, True)),
+                     ("pymunk", lambda s, beh, sw: pymunk_world.run_epoch(s, cfg, env.rule, params, teams, 20, beh, sw, True))):
         beh, sw = np.zeros((1, n, 8), dtype=np.int64), np.zeros((1, n), dtype=np.int64)
         out[name] = fn(state.copy(), beh, sw)[1]
     moved = np.abs(out["batch"].pose[0, -1, :, :2] - out["batch"].pose[0, 0, :, :2]).max()

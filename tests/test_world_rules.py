@@ -49,10 +49,11 @@ def test_epochs_start_with_light_sensors_set_for_a_or_b():
     from gacc_ros.world.state import new_epoch
 
     env, kinds = environments.get("4"), np.zeros((2, 50), dtype=np.int64)
-    s = new_epoch(env, 50, F.make_cfg(P.defaults()), [1, 2], 0, kinds)
-    assert (s.ri[:, :, F.SETTING] == F.SETTING_A).all()  # default: Table 4's first setting
-    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_light": 3})), [1, 2], 0, kinds)
-    assert set(np.unique(s.ri[:, :, F.SETTING])) == {F.SETTING_A, F.SETTING_B}
+    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_light": 1})), [1, 2], 0, kinds)
+    assert (s.ri[:, :, F.SETTING] == F.SETTING_A).all()  # Table 4's first setting
+    s = new_epoch(env, 50, F.make_cfg(P.defaults()), [1, 2], 0, kinds)  # default: A or B at random (I-7a)
+    share_b = float((s.ri[:, :, F.SETTING] == F.SETTING_B).mean())
+    assert set(np.unique(s.ri[:, :, F.SETTING])) == {F.SETTING_A, F.SETTING_B} and 0.35 < share_b < 0.65
 
 
 def test_ir_reads_robots_rim_and_walls_and_keeps_random_values_until_first_obstacle():
@@ -100,7 +101,7 @@ def test_light_setting_thresholds(value, setting):
 
 def test_gripper_width_must_match_block_type():
     robot = (3.0, 3.0)
-    bench = Bench([robot], [(3.03, 3.0), (3.0, 3.04)], [0, 1], initial_gripper=0)
+    bench = Bench([robot], [(3.03, 3.0), (3.0, 3.04)], [0, 1], initial_gripper=0, type_choice=0)
     bench.step([[0, 0, 0.9, 0]])  # full width: grips the B block, not the nearer A
     assert bench.ri[0, F.CARRY] == 1 and bench.s.bi[0, 1, F.BSTATE] == F.CARRIED
     assert bench.behaviour[0, 4] == 1  # GRIP_B
@@ -119,7 +120,7 @@ def test_persistent_gripper_grips_what_it_meets_while_moving():
 
 @pytest.mark.parametrize("persistent", [1, 0])
 def test_gripper_keeps_the_width_of_its_last_action_only_when_persistent(persistent):
-    bench = Bench([(3.0, 3.0)], [(3.08, 3.0)], [1], initial_gripper=0, gripper_persistent=persistent)
+    bench = Bench([(3.0, 3.0)], [(3.08, 3.0)], [1], initial_gripper=0, gripper_persistent=persistent, type_choice=0)
     bench.step([[0, 0, 0.9, 0]])  # full width, nothing within reach
     assert bench.ri[0, F.GRIP] == F.GRIP_B and bench.ri[0, F.CARRY] == -1
     bench.step([[0.9, 0.5, 0.1, 0.1]])
@@ -127,15 +128,15 @@ def test_gripper_keeps_the_width_of_its_last_action_only_when_persistent(persist
     assert bench.ri[0, F.CARRY] == (0 if persistent else -1)
 
 
-def test_epochs_start_with_the_gripper_at_half_width():
+def test_epochs_start_with_the_gripper_at_half_width_under_separate_settings():
     from gacc_ros import params as P
     from gacc_ros.task import environments
     from gacc_ros.world.state import new_epoch
 
     env, kinds = environments.get("4"), np.zeros((2, 50), dtype=np.int64)
-    s = new_epoch(env, 50, F.make_cfg(P.defaults()), [1, 2], 0, kinds)
+    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"type_choice": 0})), [1, 2], 0, kinds)
     assert (s.ri[:, :, F.GRIP] == F.GRIP_A).all()
-    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_gripper": 3})), [1, 2], 0, kinds)
+    s = new_epoch(env, 50, F.make_cfg(P.merge(P.defaults(), {"initial_gripper": 3, "type_choice": 0})), [1, 2], 0, kinds)
     assert set(np.unique(s.ri[:, :, F.GRIP])) == {F.GRIP_A, F.GRIP_B}
 
 
@@ -146,7 +147,7 @@ def test_gripper_cannot_reach_beyond_grip_reach():
 
 
 def test_carried_block_follows_then_is_dropped_where_the_robot_stands():
-    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0], initial_gripper=0)
+    bench = Bench([(3.0, 3.0)], [(3.01, 3.0)], [0], initial_gripper=0, type_choice=0)
     bench.step([[0, 0, 0.5, 0]])
     bench.step([[1.0, 0.5, 0, 0]])  # carrying: +x points at the zone centre (5, 5)
     d = 0.05 / math.sqrt(2)
@@ -161,20 +162,20 @@ def test_carried_block_follows_then_is_dropped_where_the_robot_stands():
 
 
 def test_carrier_inside_the_zone_places_its_block():
-    bench = Bench([(5.0, 5.0)], [(5.01, 5.0)], [1])
+    bench = Bench([(5.0, 5.0)], [(5.01, 5.0)], [1], type_choice=0)
     bench.step([[0, 0, 0.9, 0]])
     assert bench.s.bi[0, 0, F.BSTATE] == F.PLACED
     assert bench.stats[F.ST_PLACED] == 1 and bench.s.sizes[0, 0] == 1
 
 
 def test_carrier_outside_the_zone_keeps_its_block():
-    bench = Bench([(4.4, 5.0)], [(4.41, 5.0)], [1])
+    bench = Bench([(4.4, 5.0)], [(4.41, 5.0)], [1], type_choice=0)
     bench.step([[0, 0, 0.9, 0]])
     assert bench.s.bi[0, 0, F.BSTATE] == F.CARRIED and bench.stats[F.ST_PLACED] == 0
 
 
 def test_action_switches_count_changes_between_move_gripper_light():
-    bench = Bench([(3.0, 3.0)])
+    bench = Bench([(3.0, 3.0)], switch_categories=0, specialization_period=1)  # the reading until 2026-12-16
     for out in ([0.9, 0, 0, 0], [0, 0.9, 0, 0], [0, 0, 0.9, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9]):
         bench.step([out])
     assert bench.switches[0] == 2  # move, move, gripper, light, light
@@ -235,3 +236,83 @@ def test_shaping_tasks_start_robots_and_blocks_in_one_box():
         s = new_epoch(env, 1, cfg, [seed], 0, np.zeros((1, 1), dtype=np.int64))
         gap = np.abs(s.rf[0, 0, [F.X, F.Y]] - s.bf[0, 0])
         assert (gap <= env.spawn_box).all()
+
+
+# --- I-9a: one type choice; I-17: S over activity periods; I-10: placed blocks on their grid ---
+
+@pytest.mark.parametrize("type_choice", [1, 0])
+def test_a_light_action_chooses_the_type_for_the_gripper_too(type_choice):
+    """One light action to B is enough to grip a B block (I-9a); under the old reading the
+    gripper stays at half width, so the robot passes the B block by."""
+    bench = Bench([(3.0, 3.0)], [(3.03, 3.0)], [1], type_choice=type_choice)
+    bench.step([[0, 0, 0, 0.9]])  # light action, B
+    assert bench.ri[0, F.SETTING] == F.SETTING_B
+    bench.step([[0.5, 0.5, 0, 0.1]])  # a zero move: only the open gripper can act
+    assert bench.ri[0, F.CARRY] == (0 if type_choice else -1)
+
+
+def test_epochs_start_with_the_gripper_at_the_light_settings_width_under_one_type_choice():
+    from gacc_ros import params as P
+    from gacc_ros.task import environments
+    from gacc_ros.world.state import new_epoch
+
+    cfg = F.make_cfg(P.merge(P.defaults(), {"initial_light": 3, "initial_gripper": 1}))
+    s = new_epoch(environments.get("4"), 50, cfg, [1, 2], 0, np.zeros((2, 50), dtype=np.int64))
+    np.testing.assert_array_equal(s.ri[:, :, F.GRIP], s.ri[:, :, F.SETTING])
+    assert set(np.unique(s.ri[:, :, F.GRIP])) == {F.GRIP_A, F.GRIP_B}
+
+
+def test_the_gripper_action_grips_then_drops_and_closes_until_the_next_type_choice():
+    bench = Bench([(3.0, 3.0)], [(3.03, 3.0)], [0])
+    bench.step([[0, 0, 0.1, 0]])  # gripper action, whatever MO-2's value: A, the light setting
+    assert bench.ri[0, F.CARRY] == 0 and bench.behaviour[0, 3] == 1  # GRIP_A
+    bench.step([[0, 0, 0.9, 0]])  # holding: the gripper action drops it where the robot stands
+    assert bench.ri[0, F.CARRY] == -1 and bench.ri[0, F.GRIP] == F.GRIP_CLOSED
+    assert bench.stats[F.ST_DROPS] == 1 and bench.s.bi[0, 0, F.BSTATE] == F.FREE
+    bench.step([[0.5, 0.5, 0, 0]])  # closed: it does not take the block again
+    assert bench.ri[0, F.CARRY] == -1
+    bench.step([[0, 0, 0, 0.1]])  # a light action (A) opens it at A's width
+    bench.step([[0.5, 0.5, 0, 0]])
+    assert bench.ri[0, F.CARRY] == 0
+
+
+def test_a_gripper_action_in_the_iteration_the_open_gripper_grips_keeps_the_block():
+    bench = Bench([(3.0, 3.0)], [(3.03, 3.0)], [0])
+    bench.step([[0, 0, 0.9, 0]])  # the open gripper takes the A first; the action must not drop it
+    assert bench.ri[0, F.CARRY] == 0 and bench.stats[F.ST_DROPS] == 0
+
+
+def test_switches_are_counted_between_the_dominant_categories_of_activity_periods():
+    """Periods of 2 iterations: (move, move) (detect, detect) (detect, move) -> move, detect,
+    move (a tie goes to the lower category) -> 2 switches of N = 3 - 1 = 2 possible."""
+    from gacc_ros.analysis.specialization import possible_switches
+
+    bench = Bench([(3.0, 3.0)], specialization_period=2, switch_categories=1)
+    for out in ([0.9, 0.5, 0, 0], [0.9, 0.5, 0, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9], [0, 0, 0, 0.9], [0.9, 0.5, 0, 0]):
+        bench.step([out])
+    assert bench.switches[0] == 2
+    assert possible_switches(1, 6, 2) == 2
+    assert possible_switches(10, 1000, 50) == 190
+
+
+def test_carry_and_move_are_one_category_apart_when_s_counts_behaviours():
+    """A grip turns move into carry: a switch with switch_categories 1, none with actions (0)."""
+    counts = {}
+    for kind in (0, 1):
+        bench = Bench([(3.0, 3.0)], [(3.08, 3.0)], [0], specialization_period=1, switch_categories=kind)
+        for _ in range(4):
+            bench.step([[0.9, 0.5, 0, 0]])  # 4 cm a step: grips the A block on the third
+        counts[kind] = int(bench.switches[0])
+    assert counts == {0: 0, 1: 1}
+
+
+def test_placed_blocks_take_their_cells_of_the_structure_face_to_face():
+    """Environment 1, one structure at the zone's centre: an A starts it at position 0, the B
+    joins its east face one block size (1 cm) away."""
+    bench = Bench([(5.0, 5.0), (5.2, 5.0)], [(5.02, 5.0), (5.23, 5.0)], [0, 1])
+    bench.step([[0, 0, 0.9, 0], [0, 0, 0, 0.9]])  # robot 0 grips the A (placed at once); robot 1 chooses B
+    bench.step([[0.5, 0.5, 0, 0], [0.5, 0.5, 0, 0]])  # robot 1's open gripper takes the B, which is placed
+    assert bench.stats[F.ST_PLACED] == 2
+    np.testing.assert_allclose(bench.s.bf[0, 0], [5.0, 5.0])
+    np.testing.assert_allclose(bench.s.bf[0, 1], [5.01, 5.0])
+    assert bench.s.cells[0, 0, :2].tolist() == [[0, 0, 0, 0], [1, 0, 1, 1]]

@@ -15,7 +15,8 @@ class Bench:
     """One world with robots at `robots` (n, 2) and blocks at `blocks` (Q, 2) of `types`."""
 
     def __init__(self, robots, blocks=(), types=(), env="1", **overrides):
-        self.params = P.merge(P.defaults(), overrides)
+        # hand-built worlds start every robot on A unless a test says otherwise (I-7a's default is random)
+        self.params = P.merge(P.defaults(), {"initial_light": 1, **overrides})
         self.cfg = F.make_cfg(self.params)
         base = environments.get(env)
         self.env = base
@@ -56,7 +57,7 @@ class Bench:
                       self.switches, self.stats, self.t, bh, bn)
         if settle:
             after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, s.cells[0], s.sizes[0],
-                           s.n_structures[0], s.remaining[0], self.env.allowed, self.stats)
+                           s.n_structures[0], s.remaining[0], self.env.rule, self.stats)
         self.t += 1
         return actions
 

@@ -34,6 +34,7 @@ from matplotlib.patches import Circle, Rectangle  # noqa: E402
 from gacc_ros.errors import GaccError  # noqa: E402
 
 TYPE_COLOURS = ("#e69f00", "#0072b2")  # A orange, B blue (colour-blind safe)
+STRUCTURE_ZOOM = 4  # 1 cm blocks are a pixel wide in a 1.2 m view
 DEFAULTS = {"zone_centre": (5.0, 5.0), "zone_size": 1.0, "arena": 10.0, "block_size": 0.01,
             "robot_radius": 0.0275}
 
@@ -72,7 +73,8 @@ def normalise(state: dict) -> dict:
             anchor, cells = (anchors[k] if anchors is not None else spread), st
         cell = s.get("cell_size") or (s["block_size"] if anchors is not None or isinstance(st, dict)
                                       else s["zone_size"] / 25)
-        cells = np.asarray(cells, float).reshape(-1, 3)  # grid (i, j, type) from the anchor
+        cells = np.asarray(cells, float)
+        cells = cells.reshape(-1, cells.shape[-1] if cells.size else 3)[:, :3]  # grid (i, j, type) from the anchor
         structures.append(np.column_stack([anchor[0] + cells[:, 0] * cell,
                                            anchor[1] + cells[:, 1] * cell, cells[:, 2]]))
         cell_sizes.append(cell)
@@ -115,8 +117,9 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
         ax.set_aspect("equal")
         ax.add_patch(Rectangle((zc[0] - zs / 2, zc[1] - zs / 2), zs, zs, facecolor="#f0f0f0",
                                edgecolor="k", lw=1.0, ls="--", zorder=0))
+        in_structures = scale and len(s["structures"]) > 0  # the zone panel draws them magnified
         for t in (0, 1):
-            for mask, edge in ((free, "none"), (placed, "k")):
+            for mask, edge in ((free, "none"), (placed & ~in_structures, "k")):
                 xy = s["block_xy"][mask & (s["block_type"] == t)]
                 if scale:
                     for x, y in xy:
@@ -126,7 +129,10 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
                     ax.scatter(xy[:, 0], xy[:, 1], s=10, marker="s", c=TYPE_COLOURS[t],
                                edgecolors=edge, linewidths=0.4, zorder=2)
         for k, cells in enumerate(s["structures"] if scale else []):  # too small at arena scale
-            c = s["structure_cell"][k]
+            c = s["structure_cell"][k] * STRUCTURE_ZOOM
+            if len(cells):  # magnified about the structure's first block, so 1 cm blocks show
+                cells = cells.copy()
+                cells[:, :2] = cells[0, :2] + STRUCTURE_ZOOM * (cells[:, :2] - cells[0, :2])
             for x, y, t in cells:
                 ax.add_patch(Rectangle((x - c / 2, y - c / 2), c, c, facecolor=TYPE_COLOURS[int(t)],
                                        edgecolor="k", lw=0.4, zorder=3))
@@ -153,7 +159,8 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
     m = zs * 0.6
     ax_zone.set_xlim(zc[0] - m, zc[0] + m)
     ax_zone.set_ylim(zc[1] - m, zc[1] + m)
-    ax_zone.set_title("construction zone (to scale)", fontsize=9)
+    ax_zone.set_title(f"construction zone; structures magnified {STRUCTURE_ZOOM}x about their first block",
+                      fontsize=9)
     handles = [Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[0], label="block A"),
                Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[1], label="block B"),
                Rectangle((0, 0), 1, 1, fill=False, edgecolor="#009e73", label="structure")]

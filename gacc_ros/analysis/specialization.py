@@ -33,6 +33,12 @@ LABEL_NAMES: dict[int, str] = {
 }
 
 
+def possible_switches(epochs: int, iterations: int, period: int) -> int:
+    """N of equation 1: one possible switch between consecutive whole activity periods of
+    `period` iterations, within each epoch (I-17); a trailing partial period is not counted."""
+    return epochs * max(0, iterations // period - 1)
+
+
 def degree(switches: np.ndarray, possible_switches: int) -> np.ndarray:
     """S = A / N (equation 1): 0 is a perfect specialist, 1 switches every iteration."""
     return np.asarray(switches, dtype=np.float64) / max(1, int(possible_switches))

@@ -84,7 +84,7 @@ def run(args) -> int:
     if args.png:
         from gacc_ros.analysis.render import render_png
 
-        world = final["state"].world(0)
+        world = final["state"].world(0, ev.cfg)
         render_png({**world, "fitness": float(result.placed[0, -1]), "env": args.env,
                     "step": int(params["iterations"])}, args.png,
                    title=f"env {args.env}, {args.controller}, seed {args.seed}: final arena")

@@ -22,7 +22,7 @@ import numba
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
-from gacc_ros.world.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
+from gacc_ros.world.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -79,6 +79,10 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
                 best, best_d = k, d
     if best >= 0 and best_d <= cfg[C_REACH]:
         out[:] = 0.0
+        if cfg[C_TYPE_CHOICE] > 0.0 and ri[i, SETTING] != btype[best] + 1:
+            # one type choice (I-9a): a light action sets the type, the persistent gripper then grips
+            out[3] = 0.5 * cfg[C_LIGHT_THR] if btype[best] == 0 else 1.0
+            return 3
         out[2] = 0.5 * cfg[C_GRIP_THR] if btype[best] == 0 else 1.0  # half width for A, full for B
         return 2
     if best >= 0:

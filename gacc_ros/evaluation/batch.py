@@ -27,7 +27,7 @@ class BatchEvaluator:
         self.cfg = layout.make_cfg(self.params, substitution)
 
     def _step(self, state, weights, behaviour, switches, record):
-        return batch.run_epoch(state, self.cfg, self.spec.allowed, weights, int(self.params["iterations"]),
+        return batch.run_epoch(state, self.cfg, self.spec.rule, weights, int(self.params["iterations"]),
                                int(self.params["contact_iterations"]), behaviour, switches, record)
 
     def evaluate(self, teams, seeds, kinds=None, on_epoch=None) -> EvalResult:

@@ -12,6 +12,7 @@ import numpy as np
 
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.task import fitness
+from gacc_ros.analysis.specialization import possible_switches
 from gacc_ros.world import layout as F
 from gacc_ros.world.state import new_epoch
 
@@ -56,7 +57,7 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
         placed=stats[:, :, F.ST_PLACED].astype(np.int64),
         behaviour=behaviour,
         switches=switches,
-        possible_switches=E * (I - 1),
+        possible_switches=possible_switches(E, I, int(params["specialization_period"])),
         stats={name: stats[:, :, k] for k, name in enumerate(F.STAT_NAMES)},
         robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
     )

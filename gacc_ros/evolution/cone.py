@@ -88,9 +88,10 @@ class Cone(Algorithm):
         if self.inter:
             # genes in gene-range units, so that GST means the same whatever the range (E-6)
             scaled = elites / float(self.params["gene_range"])
-            partner = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng)
+            partner, judged = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng)
         else:
             partner = np.full((self.n, self.u), -1, dtype=np.int64)
+            judged = {"sdm_similar": None, "gdm_similar": None}
         kids = self.m - self.e
         new = np.empty_like(self.pop)
         new[:, :, : self.e] = elites
@@ -114,6 +115,7 @@ class Cone(Algorithm):
         self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": gst, "sst": sst, "inter": inter, "intra": intra,
                         "utility": float(self.utility[:, 0].mean()), "specialised": int(np.sum(lab >= 0)),
+                        "mean_S": float(np.mean(s)), "labels": int(len(np.unique(lab))), **judged,
                         "lifetimes": self.m + self.e}
 
     # --- state ---------------------------------------------------------------------------

@@ -10,7 +10,7 @@ Decisions (docs/evolution.md):
 - A sub-population recombines with at most one partner per generation: candidate pairs are
   accepted greedily from the most similar (smallest difference) down, ties by index.
 - Without the GDM (CONE-1) every same-position pair of SDM-similar populations is similar,
-  ordered by |S_i - S_l|; without the SDM (CONE-2) every population pair is a candidate;
+  ordered by |S_i - S_l|, ties broken by the run's random stream; without the SDM (CONE-2) every population pair is a candidate;
   without both (CONE-3) inter-population recombination is unregulated: candidate population
   pairs come in a random order. MESP has no inter-population recombination at all.
 """
@@ -44,26 +44,44 @@ def gdm_differences(elites: np.ndarray, i: int, others: np.ndarray) -> np.ndarra
 
 
 def select_partners(elites: np.ndarray, s: np.ndarray, labels: np.ndarray, gst: float, sst: float,
-                    gdm: bool, sdm: bool, rng: np.random.Generator) -> np.ndarray:
-    """(n, u) int: partner population of sub-population (i, j) for recombination, -1 = within."""
+                    gdm: bool, sdm: bool, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, float | None]]:
+    """Partner population of each sub-population for recombination, and what the metrics judged.
+
+    Returns partner (n, u) int (-1 = recombine within) and metrics: `sdm_similar`, the fraction
+    of population pairs that the SDM judges similar; `gdm_similar`, the fraction of candidate
+    same-position sub-population pairs (of SDM-similar populations, or of all populations
+    without the SDM) that the GDM judges similar (None when there is no candidate). Both are
+    measured for every variant, whether or not it acts on them.
+    """
     n, u = elites.shape[:2]
-    similar = sdm_similar(s, labels, sst) if sdm else ~np.eye(n, dtype=bool)
-    random_key = None if (gdm or sdm) else rng.random((n, n))  # CONE-3 only draws here
-    cands: list[tuple[float, int, int, int]] = []
+    sdm_pairs = sdm_similar(s, labels, sst)
+    similar = sdm_pairs if sdm else ~np.eye(n, dtype=bool)
+    # CONE-1 breaks ties of |S_i - S_l| with it, CONE-3 orders by it (E-7)
+    random_key = None if gdm else rng.random((n, n))
+    cands: list[tuple[float, float, int, int, int]] = []
+    judged = close = 0
     for i in range(n - 1):
         others = np.nonzero(similar[i, i + 1:])[0] + i + 1
         if len(others) == 0:
             continue
+        diff = gdm_differences(elites, i, others)
+        judged += diff.size
+        close += int(np.count_nonzero(diff < gst))
         if gdm:
-            diff = gdm_differences(elites, i, others)
             for k, j in zip(*np.nonzero(diff < gst)):
-                cands.append((float(diff[k, j]), i, int(others[k]), int(j)))
+                cands.append((float(diff[k, j]), 0.0, i, int(others[k]), int(j)))
         else:
             for l in others:
-                key = abs(float(s[i]) - float(s[l])) if sdm else float(random_key[i, l])
-                cands.extend((key, i, int(l), j) for j in range(u))
+                if sdm:
+                    key = (abs(float(s[i]) - float(s[l])), float(random_key[i, l]))
+                else:
+                    key = (float(random_key[i, l]), 0.0)
+                cands.extend(key + (i, int(l), j) for j in range(u))
     partner = np.full((n, u), -1, dtype=np.int64)
-    for _, i, l, j in sorted(cands):
+    for _, _, i, l, j in sorted(cands):
         if partner[i, j] < 0 and partner[l, j] < 0:
             partner[i, j], partner[l, j] = l, i
-    return partner
+    pairs = n * (n - 1) // 2
+    metrics = {"sdm_similar": float(np.triu(sdm_pairs, 1).sum()) / pairs if pairs else None,
+               "gdm_similar": close / judged if judged else None}
+    return partner, metrics

@@ -96,7 +96,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     arr.markers.append(m)
 
     m = marker("structures", Marker.CUBE_LIST)
-    m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4
+    m.scale.x = m.scale.y = m.scale.z = float(block_size)  # to scale: placed blocks sit on their grid, face to face
     for k in range(len(btype)):
         if bi[k, F.BSTATE] == F.PLACED:
             m.points.append(_point(bf[k, 0], bf[k, 1], block_size * 2))

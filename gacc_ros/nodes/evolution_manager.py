@@ -26,6 +26,7 @@ from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.evaluation import make_evaluator
+from gacc_ros.analysis.specialization import possible_switches
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.nodes import common as C
 from gacc_ros.task import environments, fitness
@@ -154,7 +155,7 @@ class EvolutionManager(Node):
                 self.get_logger().warning(f"lifetime {k} (seed {int(seeds[k])}): faults per robot {self.faults[k].tolist()}")
         fit = fitness.lifetime_fitness(self.spec.fitness, stats, n, I, self.cfg)
         return EvalResult(fitness=fit, placed=stats[:, :, F.ST_PLACED].astype(np.int64), behaviour=behaviour,
-                          switches=switches, possible_switches=E * (I - 1),
+                          switches=switches, possible_switches=possible_switches(E, I, int(self.params["specialization_period"])),
                           stats={name: stats[:, :, j] for j, name in enumerate(F.STAT_NAMES)},
                           robot_fitness=fitness.robot_fitness(self.spec.fitness, robot_placed, fit, E))
 

@@ -91,7 +91,7 @@ class WorldNode(Node):
         self.spec, self.env_name, self.seed, self.epoch = spec, str(env), int(seed), int(epoch)
         kinds = np.zeros((1, self.n), dtype=np.int64)
         self.state = new_epoch(spec, self.n, self.cfg, np.array([self.seed]), self.epoch, kinds)
-        self.world = PymunkWorld(self.state, 0, self.cfg, spec.allowed, self.params, np.zeros((self.n, 4, 24)))
+        self.world = PymunkWorld(self.state, 0, self.cfg, spec.rule, self.params, np.zeros((self.n, 4, 24)))
         self.stats = np.zeros(F.NSTAT)
         self.stats[F.ST_MIN_DIST] = np.inf
         self.behaviour = np.zeros((self.n, 8), dtype=np.int64)

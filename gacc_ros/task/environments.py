@@ -39,8 +39,9 @@ class Environment:
         return schema_mod.parse(self.schema_text, f"environment {self.name}")
 
     @functools.cached_property
-    def allowed(self) -> np.ndarray:
-        return schema_mod.allowed_table(self.schema)
+    def rule(self) -> np.ndarray:
+        """The schema as the assembly kernel reads it, (L, 6) int64 (schema.rule_table)."""
+        return schema_mod.rule_table(self.schema)
 
     @property
     def structure_size(self) -> int:

@@ -1,13 +1,8 @@
-"""Construction schemas (Table 2) and the assembly rule (section 3.2).
+"""Construction schemas (Table 2): parsing, and the tables the assembly rule reads (3.2).
 
-Interpretation I-3 (docs/interpretations.md): a schema is read as a set of local attachment
-rules. Entry k = T_k(sides) followed by entry k+1 = T_{k+1} says "a T_{k+1} block may be
-attached to any listed side of a T_k block". A placement is in correct sequence when the new
-block attaches to a free face of a placed block and that pair is allowed in either direction:
-as successor (the placed block's side leads to it) or as predecessor (the new block's own
-allowed side faces the placed block), the two cases of the worked example in 3.2. Any block
-may start a structure, at most `structures` structures exist (Table 3), and a structure holds
-at most as many blocks as the schema has entries.
+`rule_table` gives the kernel (gacc_ros.task.assembly) the schema in order; `allowed_table`
+is the LOCAL reading's pair table (I-3): entry k = T_k(sides) followed by T_{k+1} lets a
+T_{k+1} block attach on a listed side of a T_k block, and the predecessor the other way round.
 """
 
 from __future__ import annotations
@@ -62,6 +57,18 @@ def allowed_table(entries: list[tuple[int, tuple[int, ...]]]) -> np.ndarray:
             allowed[t_here, side, t_next] = True  # successor on the placed block's side
             allowed[t_next, opposite(side), t_here] = True  # predecessor: its side faces the placed block
     return allowed
+
+
+def rule_table(entries: list[tuple[int, tuple[int, ...]]]) -> np.ndarray:
+    """The schema as the assembly kernel reads it: (L, 6) int64 rows of
+    (type, E, N, W, S side flags, first listed side or -1 for End)."""
+    table = np.zeros((len(entries), 6), dtype=np.int64)
+    for k, (t, sides) in enumerate(entries):
+        table[k, 0] = t
+        for side in sides:
+            table[k, 1 + side] = 1
+        table[k, 5] = sides[0] if sides else -1
+    return table
 
 
 def block_counts(entries) -> tuple[int, int]:

@@ -26,12 +26,15 @@ import numba
 
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
-from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_BODY_MOVES, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
-                                   C_GRIP_PERSIST, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
+from gacc_ros.world.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_BODY_MOVES, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+                                   C_GRIP_PERSIST, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
 # Behaviour categories (gacc_ros.world.actions.Behaviour)
 B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE = range(8)
+# behaviour category -> what S switches between with switch_categories 1 (I-17):
+# move, carry, grip, detect, idle (the two types of each count as one)
+_SWITCH_GROUP = (0, 1, 1, 2, 2, 3, 3, 4)
 
 
 @numba.njit(cache=True, inline="always")
@@ -66,6 +69,36 @@ def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
     return best
 
 
+@numba.njit(cache=True, inline="always")
+def _count_period(i, ri, cfg, behaviour_index, cls, switches, t):
+    """Equation 1's switches over activity periods (I-17): every `specialization_period`
+    iterations the period's dominant category (lowest index on ties) is compared with the
+    previous period's; a different one is a switch."""
+    cat = cls if cfg[C_SWITCH_KIND] == 0.0 else _SWITCH_GROUP[behaviour_index]
+    ri[i, PERIOD_COUNTS + cat] += 1
+    if (t + 1) % int(cfg[C_PERIOD]) != 0:
+        return
+    dom = 0
+    for c in range(1, N_SWITCH_CATEGORIES):
+        if ri[i, PERIOD_COUNTS + c] > ri[i, PERIOD_COUNTS + dom]:
+            dom = c
+    if ri[i, PERIOD_LAST] >= 0 and dom != ri[i, PERIOD_LAST]:
+        switches[i] += 1
+    ri[i, PERIOD_LAST] = dom
+    for c in range(N_SWITCH_CATEGORIES):
+        ri[i, PERIOD_COUNTS + c] = 0
+
+
+@numba.njit(cache=True, inline="always")
+def _release(i, carried, rf, ri, bf, bi, stats):
+    """Drop the carried block where the robot stands."""
+    bi[carried, BSTATE] = FREE
+    bf[carried, 0] = rf[i, X]
+    bf[carried, 1] = rf[i, Y]
+    ri[i, CARRY] = -1
+    stats[ST_DROPS] += 1
+
+
 @numba.njit(cache=True)
 def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext):
     """Apply each robot's action; moves are written to rf as proposed positions.
@@ -74,13 +107,11 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
     """
     n = rf.shape[0]
     dmax = cfg[C_DMAX]
+    one_type = cfg[C_TYPE_CHOICE] > 0.0
     for i in range(n):
         a = actions[i]
-        cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions switched between (eq. 1)
-        if t > 0 and cls != ri[i, LAST_ACTION]:
-            switches[i] += 1
-        ri[i, LAST_ACTION] = cls
-        carried = ri[i, CARRY]
+        cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions of equation 1 (switch_categories 0)
+        held = carried = ri[i, CARRY]
         if carried < 0 and cfg[C_GRIP_PERSIST] > 0.0 and ri[i, GRIP] != GRIP_CLOSED:
             carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         if a <= 1:
@@ -96,39 +127,62 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 dx, dy = c * dx - s * dy, s * dx + c * dy
             dist = math.sqrt(dx * dx + dy * dy)
             if dist < cfg[C_IDLE_EPS]:
-                behaviour[i, B_IDLE] += 1
+                beh = B_IDLE
             else:
                 rf[i, X] += dx
                 rf[i, Y] += dy
                 rf[i, HEADING] = math.atan2(dy, dx)
                 stats[ST_MOVED] += dist
                 if carried < 0:
-                    behaviour[i, B_MOVE] += 1
+                    beh = B_MOVE
                 else:
-                    behaviour[i, B_CARRY_A if btype[carried] == 0 else B_CARRY_B] += 1
+                    beh = B_CARRY_A if btype[carried] == 0 else B_CARRY_B
+        elif a == 2 and one_type:
+            # I-9a: the gripper works at the type's width; it drops what it holds, else grips
+            width = GRIP_A - 1 if ri[i, SETTING] != SETTING_B else GRIP_B - 1
+            beh = B_GRIP_A + width
+            if held >= 0:
+                _release(i, held, rf, ri, bf, bi, stats)
+                ri[i, GRIP] = GRIP_CLOSED  # so that it leaves the block instead of re-gripping it
+            elif carried < 0:  # (a block the open gripper took this iteration stays held)
+                ri[i, GRIP] = width + 1
+                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         elif a == 2:
             width = 0 if outputs[i, 2] < cfg[C_GRIP_THR] else 1
             ri[i, GRIP] = width + 1
-            behaviour[i, B_GRIP_A + width] += 1
+            beh = B_GRIP_A + width
             if carried >= 0 and btype[carried] == width:
                 pass  # the gripper already holds this block at this width
             elif carried >= 0:
                 # the other width releases the block (Table 4: each type needs its own setting)
-                bi[carried, BSTATE] = FREE
-                bf[carried, 0] = rf[i, X]
-                bf[carried, 1] = rf[i, Y]
-                ri[i, CARRY] = -1
-                stats[ST_DROPS] += 1
+                _release(i, carried, rf, ri, bf, bi, stats)
             else:
                 _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         else:
             setting = SETTING_A if outputs[i, 3] < cfg[C_LIGHT_THR] else SETTING_B
             ri[i, SETTING] = setting
-            behaviour[i, B_DETECT_A if setting == SETTING_A else B_DETECT_B] += 1
+            if one_type:  # I-9a: Table 4's pairs, light setting and gripper width, as one choice
+                ri[i, GRIP] = GRIP_A if setting == SETTING_A else GRIP_B
+            beh = B_DETECT_A if setting == SETTING_A else B_DETECT_B
+        behaviour[i, beh] += 1
+        ri[i, LAST_ACTION] = cls
+        _count_period(i, ri, cfg, beh, cls, switches, t)
 
 
 @numba.njit(cache=True)
-def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, allowed, stats):
+def structure_anchor(s, n_slots, cfg):
+    """Centre [m] of structure s's site: the zone is split into a near-square grid of n_slots
+    sites, one per concurrent structure, so the structures never overlap (I-10)."""
+    cols = 1
+    while cols * cols < n_slots:
+        cols += 1
+    rows = (n_slots + cols - 1) // cols
+    lo, hi = cfg[C_ZONE_LO], cfg[C_ZONE_HI]
+    return lo + (s % cols + 0.5) * (hi - lo) / cols, lo + (s // cols + 0.5) * (hi - lo) / rows
+
+
+@numba.njit(cache=True)
+def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, rule, stats):
     """After contacts: carried blocks follow their robots, and carriers in the zone place."""
     n = rf.shape[0]
     lo = cfg[C_ZONE_LO]
@@ -166,11 +220,16 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, al
         bf[k, 1] = y
         if lo <= x <= hi and lo <= y <= hi:
             stats[ST_ATTEMPTS] += 1
-            s = try_place(cells, sizes, n_structures, allowed, btype[k], remaining, cfg[C_SUBST] > 0.0)
+            s = try_place(cells, sizes, n_structures, rule, btype[k], remaining, cfg[C_SUBST] > 0.0, int(cfg[C_RULE]))
             if s >= 0:
                 remaining[btype[k]] -= 1
                 bi[k, BSTATE] = PLACED
                 bi[k, BSTRUCT] = s
+                # the block takes its cell of the structure's grid, joined face to face (3.2)
+                ax, ay = structure_anchor(s, cells.shape[0], cfg)
+                c = sizes[s] - 1
+                bf[k, 0] = ax + cells[s, c, 0] * cfg[C_BLOCK]
+                bf[k, 1] = ay + cells[s, c, 1] * cfg[C_BLOCK]
                 ri[i, CARRY] = -1
                 ri[i, N_PLACED] += 1
                 stats[ST_PLACED] += 1

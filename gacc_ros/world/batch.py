@@ -66,7 +66,7 @@ def _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t, rf
 
 
 @numba.njit(cache=True)
-def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, allowed, weights,
+def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, rule, weights,
                iterations, passes, behaviour, switches, stats, rec_pose, rec_actions, rec_outputs, rec_inputs,
                rec_setting, rec_carry, rec_blocks, rec_placed):
     B, n = rf.shape[0], rf.shape[1]
@@ -83,7 +83,7 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                             behaviour[b], switches[b], stats[b], outputs, actions)
             contacts.resolve(rf[b], cfg, passes, si[0, : int(cfg[C_GRID]) ** 2], si[1, :n])
             after_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, cells[b], sizes[b], n_structures[b],
-                           remaining[b], allowed, stats[b])
+                           remaining[b], rule, stats[b])
             if record:
                 rec_actions[b, t] = actions
                 rec_outputs[b, t] = outputs
@@ -92,7 +92,7 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                           bi[b], int(stats[b, 0]))
 
 
-def run_epoch(state: WorldState, cfg, allowed, weights, iterations: int, passes: int,
+def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: int,
               behaviour, switches, record: bool = False) -> tuple[np.ndarray, Recording]:
     """Advance every world of `state` through one epoch in place.
 
@@ -104,7 +104,7 @@ def run_epoch(state: WorldState, cfg, allowed, weights, iterations: int, passes:
     stats[:, ST_MIN_DIST] = np.inf
     rec = Recording.empty(B, iterations, n, Q, record)
     _run_epoch(state.rf, state.ri, state.bf, state.bi, state.btype, state.cells, state.sizes, state.n_structures,
-               state.remaining, state.keys, cfg, allowed, np.ascontiguousarray(weights, dtype=np.float64),
+               state.remaining, state.keys, cfg, rule, np.ascontiguousarray(weights, dtype=np.float64),
                iterations, passes, behaviour, switches, stats, rec.pose, rec.actions, rec.outputs, rec.inputs,
                rec.setting, rec.carrying, rec.blocks, rec.placed)
     return stats, rec

@@ -27,7 +27,12 @@ RF = 26
 
 # robot int fields
 SETTING, CARRY, LAST_ACTION, KIND, GRIP, N_PLACED = 0, 1, 2, 3, 4, 5  # N_PLACED: blocks this robot placed this epoch
-RI = 6
+# equation 1's activity periods (I-17): the last period's dominant category (-1: none yet), then
+# this period's count of each switch category
+PERIOD_LAST = 6
+PERIOD_COUNTS = 7  # N_SWITCH_CATEGORIES values
+N_SWITCH_CATEGORIES = 5
+RI = PERIOD_COUNTS + N_SWITCH_CATEGORIES
 GRIP_CLOSED, GRIP_A, GRIP_B = 0, 1, 2  # gripper width: closed, half (type A), full (type B)
 SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
 KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM, KIND_SENSED = 0, 1, 2, 3
@@ -50,7 +55,8 @@ STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
 C_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_BODY_MOVES = 16, 17, 18, 19, 20, 21
-NCFG = 22
+C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK = 22, 23, 24, 25, 26
+NCFG = 27
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
@@ -82,4 +88,9 @@ def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     cfg[C_GRIP_PERSIST] = float(params["gripper_persistent"])
     cfg[C_INITIAL_GRIP] = float(params["initial_gripper"])
     cfg[C_BODY_MOVES] = float(params["move_frame"])
+    cfg[C_RULE] = float(params["assembly_rule"])
+    cfg[C_TYPE_CHOICE] = float(params["type_choice"])
+    cfg[C_PERIOD] = float(params["specialization_period"])
+    cfg[C_SWITCH_KIND] = float(params["switch_categories"])
+    cfg[C_BLOCK] = float(params["block_size"])
     return cfg

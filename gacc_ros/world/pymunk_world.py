@@ -24,12 +24,12 @@ ROBOT_MASS = 0.08
 class PymunkWorld:
     """One world (B = 1 slice of a WorldState) stepped through pymunk."""
 
-    def __init__(self, state: WorldState, b: int, cfg: np.ndarray, allowed: np.ndarray, params: dict,
+    def __init__(self, state: WorldState, b: int, cfg: np.ndarray, rule: np.ndarray, params: dict,
                  weights: np.ndarray):
         self.s = state
         self.b = b
         self.cfg = cfg
-        self.allowed = allowed
+        self.rule = rule
         self.dt = float(params["iteration_dt"])
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         n, Q = state.rf.shape[1], state.bf.shape[1]
@@ -145,11 +145,11 @@ class PymunkWorld:
             if body is not None:
                 s.bf[b, k] = body.position
         after_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, s.cells[b], s.sizes[b], s.n_structures[b],
-                       s.remaining[b], self.allowed, stats)
+                       s.remaining[b], self.rule, stats)
         self._sync_blocks()
 
 
-def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int, behaviour, switches,
+def run_epoch(state: WorldState, cfg, rule, params, weights, iterations: int, behaviour, switches,
               record: bool = False) -> tuple[np.ndarray, Recording]:
     """The pymunk counterpart of world.batch.run_epoch: same arguments, same outputs."""
     B, n, Q = state.shape
@@ -157,7 +157,7 @@ def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int,
     stats[:, F.ST_MIN_DIST] = np.inf
     rec = Recording.empty(B, iterations, n, Q, record)
     for b in range(B):
-        world = PymunkWorld(state, b, cfg, allowed, params, weights[b])
+        world = PymunkWorld(state, b, cfg, rule, params, weights[b])
         if record:
             _snapshot(rec, b, 0, state, 0)
         for t in range(iterations):

@@ -18,7 +18,7 @@ class WorldState:
     bf: np.ndarray  # (B, Q, 2)
     bi: np.ndarray  # (B, Q, BI)
     btype: np.ndarray  # (Q,)
-    cells: np.ndarray  # (B, K, S, 3)
+    cells: np.ndarray  # (B, K, S, 4) gx, gy, type, schema position (task/assembly.py)
     sizes: np.ndarray  # (B, K)
     n_structures: np.ndarray  # (B, 1)
     remaining: np.ndarray  # (B, 2) blocks of each type not yet placed
@@ -31,8 +31,14 @@ class WorldState:
     def copy(self) -> "WorldState":
         return WorldState(*(np.copy(getattr(self, f.name)) for f in dataclasses.fields(self)))
 
-    def world(self, b: int) -> dict:
-        """A plain snapshot of world b (positions in metres) for rendering and messages."""
+    def world(self, b: int, cfg: np.ndarray | None = None) -> dict:
+        """A plain snapshot of world b (positions in metres) for rendering and messages; with the
+        world's cfg, each structure as its blocks' world positions, else its abstract grid."""
+        n_st = int(self.n_structures[b, 0])
+        if cfg is None:
+            structures = [self.cells[b, s, : self.sizes[b, s], :3].tolist() for s in range(n_st)]
+        else:
+            structures = [{"xy": self.structure_xy(b, s, cfg)} for s in range(n_st)]
         return {
             "robot_xy": self.rf[b, :, [F.X, F.Y]].T.copy(),
             "robot_heading": self.rf[b, :, F.HEADING].copy(),
@@ -41,8 +47,17 @@ class WorldState:
             "block_xy": self.bf[b].copy(),
             "block_type": self.btype.copy(),
             "block_state": self.bi[b, :, F.BSTATE].copy(),
-            "structures": [self.cells[b, s, : self.sizes[b, s]].tolist() for s in range(int(self.n_structures[b, 0]))],
+            "structures": structures,
         }
+
+    def structure_xy(self, b: int, s: int, cfg: np.ndarray) -> np.ndarray:
+        """(k, 3) world x, y [m] and type of structure s's blocks in world b, in placement order:
+        its site's centre plus its grid cells times the block size (world/actuators.settle)."""
+        from gacc_ros.world.actuators import structure_anchor
+
+        ax, ay = structure_anchor(s, self.cells.shape[1], cfg)
+        c = self.cells[b, s, : self.sizes[b, s]]
+        return np.column_stack([ax + c[:, 0] * cfg[F.C_BLOCK], ay + c[:, 1] * cfg[F.C_BLOCK], c[:, 2]]).astype(float)
 
 
 def _spawn_box(rng, cfg, box):
@@ -100,10 +115,13 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
         ri[b, :, F.SETTING] = rng.integers(F.SETTING_A, F.SETTING_B + 1, n) if light == 3 else light
         grip = int(cfg[F.C_INITIAL_GRIP])
         ri[b, :, F.GRIP] = rng.integers(F.GRIP_A, F.GRIP_B + 1, n) if grip == 3 else grip
+    if cfg[F.C_TYPE_CHOICE] > 0:  # one type choice (I-9a): the gripper starts at the light setting's width
+        ri[:, :, F.GRIP] = ri[:, :, F.SETTING]
     ri[:, :, F.CARRY] = -1
+    ri[:, :, F.PERIOD_LAST] = -1
     ri[:, :, F.KIND] = kinds
     bi[:, :, F.BSTRUCT] = -1
     K, S = env.structures, env.structure_size
     remaining = np.tile(np.array([env.blocks_a, env.blocks_b], dtype=np.int64), (B, 1))
-    return WorldState(rf, ri, np.ascontiguousarray(bf), bi, env.block_types(), np.zeros((B, K, S, 3), dtype=np.int64),
+    return WorldState(rf, ri, np.ascontiguousarray(bf), bi, env.block_types(), np.zeros((B, K, S, 4), dtype=np.int64),
                       np.zeros((B, K), dtype=np.int64), np.zeros((B, 1), dtype=np.int64), remaining, keys)

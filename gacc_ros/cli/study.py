@@ -1,0 +1,133 @@
+"""`gacc study --out DIR`: can specialization emerge in this world? (docs/interpretations.md
+I-3b, I-9a, I-17). Writes DIR/world_study.md with its CSV/JSON and pictures:
+
+    gacc study --out docs/results/world --team runs/a_only/best_team.json \\
+        --runs cone=runs/cone cone-1=runs/cone1 cone-2=runs/cone2 cone-3=runs/cone3
+
+- reachability of the type B settings, random networks and mutants of --team, both readings;
+- the heuristic team's placements and refused attempts per environment, both rules;
+- S and label distributions of random, hand-written and --team/--runs teams, both readings;
+- the CONE metric logs of --runs (GDM/SDM fractions, inter-population recombinations, GST, SST).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+
+from gacc_ros.errors import ConfigError
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("study", help="measure whether specialization can emerge (type reach, rule, S)",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--out", type=Path, required=True, metavar="DIR")
+    p.add_argument("--team", type=Path, default=None, metavar="FILE", help="a team whose mutants to test (weights file)")
+    p.add_argument("--runs", nargs="*", default=[], metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
+    p.add_argument("--env", default="4")
+    p.add_argument("--robots", type=int, default=20)
+    p.add_argument("--lifetimes", type=int, default=20, help="lifetimes per S distribution and reachability")
+    p.set_defaults(func=run)
+
+
+def _runs(specs: list[str]) -> dict[str, Path]:
+    out = {}
+    for item in specs:
+        name, sep, path = item.partition("=")
+        if not sep or not name:
+            raise ConfigError(f"--runs: expected NAME=DIR, got {item!r}")
+        if not (Path(path) / "generations.jsonl").is_file():
+            raise ConfigError(f"--runs {name}: {path} has no generations.jsonl")
+        out[name] = Path(path)
+    return out
+
+
+def _table(rows: list[dict], cols: list[str], fmt=lambda v: f"{v:.3f}" if isinstance(v, float) else str(v)) -> str:
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r[c]) if r.get(c) is not None else "-" for c in cols) + " |")
+    return "\n".join(lines)
+
+
+def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
+    for name, rows in logs.items():
+        g = [r["generation"] + 1 for r in rows]
+        for ax, key in zip(axes, ("best", "sdm_similar", "gdm_similar", "inter")):
+            ax.plot(g, [r[key] if r[key] is not None else float("nan") for r in rows], label=name)
+        axes[1].plot(g, [r["sst"] for r in rows], ":", color=axes[1].lines[-1].get_color())
+        axes[2].plot(g, [r["gst"] for r in rows], ":", color=axes[2].lines[-1].get_color())
+    titles = ("fittest team (blocks per epoch)", "SDM-similar pairs (solid), SST (dotted)",
+              "GDM-similar pairs (solid), GST (dotted)", "inter-population children")
+    for ax, title in zip(axes, titles):
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("generation")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def run(args) -> int:
+    from gacc_ros import params as P
+    from gacc_ros.analysis import world_study as ws
+    from gacc_ros.io import weights as wio
+    from gacc_ros.io.atomic import write_atomic
+
+    if args.robots < 1 or args.lifetimes < 1:
+        raise ConfigError("--robots and --lifetimes must be at least 1")
+    runs = _runs(args.runs)
+    base = wio.load(args.team)[0] if args.team else None
+    args.out.mkdir(parents=True, exist_ok=True)
+    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000}, "study")
+    teams = {f"team {args.team.name}": base} if base is not None else {}
+    for name, path in runs.items():
+        if (path / "best_team.json").is_file():
+            teams[f"fittest {name} team"] = wio.load(path / "best_team.json")[0]
+    print("study: reachability ...", file=sys.stderr, flush=True)
+    reach = ws.reachability(params, args.env, args.robots, args.lifetimes, base_team=base)
+    print("study: assembly rule ...", file=sys.stderr, flush=True)
+    binding = ws.rule_binding(params)
+    print("study: S and labels ...", file=sys.stderr, flush=True)
+    dist = ws.s_distribution(params, args.env, args.robots, args.lifetimes, teams=teams)
+    logs = {name: ws.metric_log(path / "generations.jsonl") for name, path in runs.items()}
+    data = {"reachability": reach, "rule_binding": binding, "s_distribution": dist, "metric_logs": logs}
+    write_atomic(args.out / "world_study.json", json.dumps(data, indent=1).encode())
+    if logs:
+        _plot_metrics(logs, args.out / "cone_metrics.png")
+    command = "gacc " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if Path(sys.argv[0]).name == "gacc" else "gacc study"
+    md = [f"# Can specialization emerge? (env {args.env}, {args.robots} robots, 2 x 1000 iterations)", "",
+          f"Made by `{command}`; numbers in world_study.json.", "",
+          "## Reaching type B (I-9a)", "",
+          "Share of robots that ever reach both B settings of Table 4 (type_choice 1: one B light action; "
+          "0: a B light action and a B gripper action).", "",
+          _table(reach, ["source", "type_choice", "robots", "reached_b", "light_action_a", "carried_b", "fitness"]), "",
+          "## Does the assembly rule bind? (I-3b)", "",
+          "The heuristic team of 6.2 (it retries a refused block every iteration), blocks placed per epoch and "
+          "refused placement attempts per epoch; rule 0 = local pairs (the old reading), 1 = sequence.", "",
+          _table(binding, ["env", "rule", "controller", "placed", "placed_sd", "refused_per_epoch", "refused_share", "capacity",
+                           "blocks", "table6_lesioned_50"]), "",
+          "## S and labels (I-17)", "",
+          _table([{**r, "labels": ", ".join(f"{k} {v:.2f}" for k, v in sorted(r["labels"].items(), key=lambda kv: -kv[1]))}
+                  for r in dist], ["controller", "reading", "S_mean", "S_q10", "S_median", "S_q90", "specialised",
+                                   "labels"]), ""]
+    if logs:
+        md += ["## CONE's metrics per generation", "", "![CONE metrics](cone_metrics.png)", ""]
+        summary = [{"run": name, "generations": len(rows), "GST moves": ws.moves([r["gst"] for r in rows]),
+                    "SST moves": ws.moves([r["sst"] for r in rows]),
+                    "SDM fraction in (0, 1)": sum(1 for r in rows if r["sdm_similar"] not in (None, 0.0, 1.0)),
+                    "inter children (mean)": sum(r["inter"] for r in rows) / max(len(rows), 1)}
+                   for name, rows in logs.items()]
+        md += [_table(summary, list(summary[0])), ""]
+    write_atomic(args.out / "world_study.md", "\n".join(md).encode())
+    print(f"study: {args.out / 'world_study.md'}")
+    return 0
