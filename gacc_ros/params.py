@@ -75,6 +75,17 @@ SPECS: dict[str, Spec] = {
 }
 
 
+# Parameters added after files were first written, with the value that reproduces what such a
+# file's run did: a bag or checkpoint without them is read with these, not today's defaults.
+RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0}
+
+
+def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> dict[str, Any]:
+    """The full parameter dict of a recorded run (bag, checkpoint): RECORDED_BEFORE fills the
+    parameters its writer did not know yet."""
+    return merge(defaults(), {**RECORDED_BEFORE, **values}, source)
+
+
 def defaults() -> dict[str, Any]:
     return {k: s.default for k, s in SPECS.items()}
 

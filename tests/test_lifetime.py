@@ -54,7 +54,8 @@ def test_each_robot_is_credited_with_the_blocks_it_placed():
 
 
 def test_sensed_heuristic_places_only_the_type_its_sensors_and_gripper_start_on():
-    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 1000})
+    # all start on A (I-7a's old default) under local pairs (I-3), so A alone can reach 22
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 1000, "initial_light": 1, "assembly_rule": 0})
     result = BatchEvaluator("4", 20, params).evaluate(np.zeros((2, 20, 4, 24)), np.array([1, 2]),
                                                       kinds=F.KIND_SENSED)
     assert (result.placed >= 10).all()  # it forages with the network's inputs alone

@@ -84,3 +84,14 @@ def test_the_committed_sample_bag_re_simulates_exactly(ros_workspace):
     sample = Path(__file__).resolve().parents[1] / "bags" / "sample"
     ok, message = verify_bag(sample)
     assert ok, f"{message} (re-record bags/sample as bags/README.md says)"
+
+
+def test_parameters_a_recorded_run_lacks_take_the_readings_it_ran_under():
+    """A bag written before 2026-12-16 has no type_choice, assembly_rule, ...: it re-simulates
+    with the readings of its day (params.RECORDED_BEFORE), not with today's defaults."""
+    from gacc_ros import params as P
+
+    old = {k: v for k, v in P.defaults().items() if k not in P.RECORDED_BEFORE}
+    full = P.recorded(old)
+    assert {k: full[k] for k in P.RECORDED_BEFORE} == P.RECORDED_BEFORE
+    assert P.recorded({**old, "assembly_rule": 1})["assembly_rule"] == 1  # a recorded value wins

@@ -17,7 +17,7 @@ from gacc_ros.evaluation import make_evaluator
 from gacc_ros.world import layout
 from gacc_ros.world.actions import Behaviour
 
-PARAMS = P.load(epochs=2, iterations=60)
+PARAMS = P.load(epochs=2, iterations=60, specialization_period=10)  # 6 activity periods an epoch
 N = 4
 
 

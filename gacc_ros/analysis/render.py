@@ -4,6 +4,7 @@ Input is a plain dict, so the world can feed it directly:
     step            int
     robot_xy        (n, 2) metres        robot_heading (n,) radians
     carrying        (n,) block index or -1
+    light_setting   (n,) 0 off, 1 A, 2 B (the robot's type, I-9a; optional)
     block_xy        (Q, 2) metres        block_type (Q,) 0 = A, 1 = B
     block_state     (Q,) 0 free, 1 carried, 2 placed
     structures      list, one per structure: its grid cells (i, j, type) relative to
@@ -34,6 +35,7 @@ from matplotlib.patches import Circle, Rectangle  # noqa: E402
 from gacc_ros.errors import GaccError  # noqa: E402
 
 TYPE_COLOURS = ("#e69f00", "#0072b2")  # A orange, B blue (colour-blind safe)
+ROBOT_COLOURS = ("#cccccc", "#f5d59a", "#9cc3e0")  # light sensors off, set for A, set for B (lighter)
 STRUCTURE_ZOOM = 4  # 1 cm blocks are a pixel wide in a 1.2 m view
 DEFAULTS = {"zone_centre": (5.0, 5.0), "zone_size": 1.0, "arena": 10.0, "block_size": 0.01,
             "robot_radius": 0.0275}
@@ -47,12 +49,13 @@ def normalise(state: dict) -> dict:
     out["robot_xy"] = np.asarray(s.get("robot_xy", np.zeros((0, 2))), float).reshape(-1, 2)
     out["robot_heading"] = np.asarray(s.get("robot_heading", np.zeros(n_rob)), float).reshape(-1)
     out["carrying"] = np.asarray(s.get("carrying", -np.ones(n_rob)), int).reshape(-1)
+    out["light_setting"] = np.asarray(s.get("light_setting", np.zeros(n_rob)), int).reshape(-1)
     out["block_xy"] = np.asarray(s.get("block_xy", np.zeros((0, 2))), float).reshape(-1, 2)
     q = len(out["block_xy"])
     out["block_type"] = np.asarray(s.get("block_type", np.zeros(q)), int).reshape(-1)
     out["block_state"] = np.asarray(s.get("block_state", np.zeros(q)), int).reshape(-1)
-    if not (len(out["robot_heading"]) == len(out["carrying"]) == n_rob):
-        raise GaccError("world state: robot_xy, robot_heading and carrying disagree in length")
+    if not (len(out["robot_heading"]) == len(out["carrying"]) == len(out["light_setting"]) == n_rob):
+        raise GaccError("world state: robot_xy, robot_heading, carrying and light_setting disagree in length")
     if not (len(out["block_type"]) == len(out["block_state"]) == q):
         raise GaccError("world state: block_xy, block_type and block_state disagree in length")
     anchors = s.get("structure_anchors")
@@ -102,6 +105,7 @@ def world_state_from_msg(msg) -> dict:
         "robot_heading": np.array([r.pose.theta for r in robots], float),
         "carrying": np.array([index.get(int(r.carried_block), -1) if r.carried_block >= 0 else -1
                               for r in robots], int),
+        "light_setting": np.array([int(r.light_setting) for r in robots], int),
         "block_xy": block_xy, "block_type": block_type, "block_state": block_state,
         "structures": structures,
     }
@@ -143,7 +147,8 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
                 ax.annotate(f"S{k}", hi, fontsize=7, color="#009e73", zorder=5)
         for i, ((x, y), th) in enumerate(zip(s["robot_xy"], s["robot_heading"])):
             r = s["robot_radius"] if scale else arena * 0.012
-            ax.add_patch(Circle((x, y), r, facecolor="#cccccc", edgecolor="k", lw=0.8, zorder=4))
+            face = ROBOT_COLOURS[s["light_setting"][i]] if 0 <= s["light_setting"][i] < 3 else ROBOT_COLOURS[0]
+            ax.add_patch(Circle((x, y), r, facecolor=face, edgecolor="k", lw=0.8, zorder=4))
             ax.plot([x, x + r * np.cos(th)], [y, y + r * np.sin(th)], "k-", lw=0.8, zorder=5)
             b = s["carrying"][i]
             if 0 <= b < len(s["block_type"]):  # carried block drawn at the gripper, in front
@@ -163,6 +168,8 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
                       fontsize=9)
     handles = [Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[0], label="block A"),
                Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[1], label="block B"),
+               Circle((0, 0), 1, facecolor=ROBOT_COLOURS[1], edgecolor="k", label="robot, type A"),
+               Circle((0, 0), 1, facecolor=ROBOT_COLOURS[2], edgecolor="k", label="robot, type B"),
                Rectangle((0, 0), 1, 1, fill=False, edgecolor="#009e73", label="structure")]
     ax_zone.legend(handles=handles, fontsize=7, loc="upper right")
     parts = [f"step {s.get('step', 0)}"]

@@ -13,6 +13,8 @@ from collections import defaultdict
 
 import numpy as np
 
+from gacc_ros import params as P
+
 from gacc_ros.errors import BagError
 from gacc_ros.evaluation import BatchEvaluator
 from gacc_ros.io.bag_reader import read_messages
@@ -41,7 +43,7 @@ def verify_bag(path) -> tuple[bool, str]:
     run, teams, lifetimes, states = _load(path)
     if not lifetimes:
         return False, f"{path}: no recorded lifetimes to verify"
-    params = run["lifetime_params"]
+    params = P.recorded(run["lifetime_params"], f"{path}: recorded parameters")
     checked = 0
     for life in lifetimes:
         team_parts = teams.get(life.generation, {})
