@@ -67,6 +67,7 @@ SPECS: dict[str, Spec] = {
     "gene_range": Spec(1.0, float, 0.01, 100.0, "genes are clipped to [-gene_range, gene_range] (Table 1)"),
     "stagnation_v": Spec(5, int, 1, 1000, "V: generations without progress before GST adapts (2.3.1)"),
     "stagnation_w": Spec(10, int, 1, 1000, "W: generations without progress before SST adapts (2.3.2)"),
+    "stagnation_signal": Spec(1, int, 0, 1, "what 'not progressed in V/W generations' watches (E-10a): 1 each population's fittest controller (2.4 step 7: 'one of the fittest controllers'); 0 the fittest team's fitness"),
     "delta_gst": Spec(0.05, float, 0.0, 1.0, "fixed GST step (2.3)"),
     "delta_sst": Spec(0.05, float, 0.0, 1.0, "fixed SST step (2.3)"),
     "specialization_threshold": Spec(0.5, float, 0.0, 1.0, "S below this is specialised (2.2, 3.4)"),
@@ -77,7 +78,8 @@ SPECS: dict[str, Spec] = {
 
 # Parameters added after files were first written, with the value that reproduces what such a
 # file's run did: a bag or checkpoint without them is read with these, not today's defaults.
-RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0}
+RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0,
+                   "stagnation_signal": 0}
 
 
 def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> dict[str, Any]:

@@ -222,3 +222,20 @@ def test_cone_and_its_ablations_log_different_metrics_from_one_seed():
         logs[method] = rows
         assert all(0.0 <= r["sdm_similar"] <= 1.0 for r in rows)
     assert len({repr(v) for v in logs.values()}) == 4
+
+
+def test_one_stagnant_controller_adapts_gst_while_the_team_still_progresses():
+    """E-10a: population 1's fittest controller stalls for V = 3 generations while population 0
+    (and the team) keep progressing: GST adapts once with the per-controller signal, never
+    with the team signal (the reading until 2026-12-16)."""
+    fit = [1.0, 2.0, 3.0, 4.0]
+    ctrl = [[1.0, 5.0], [2.0, 4.0], [3.0, 4.0], [4.0, 3.0]]
+    inter = [0, 0, 0, 0]
+    gst = {}
+    for signal in (1, 0):
+        params = P.load(stagnation_v=3, stagnation_w=50, delta_gst=0.1, stagnation_signal=signal)
+        ad = Adaptation(0.5, 0.5, params, gdm=True, sdm=True, n=2)
+        for g in range(4):
+            ad.update(fit[g], np.array(inter[: g + 1]), np.zeros((g + 1, 2)), np.array(ctrl[g]))
+        gst[signal] = round(ad.gst, 6)
+    assert gst == {1: 0.6, 0: 0.5}  # R(3) = R(0): "stagnated" -> GST + 0.1

@@ -1,12 +1,16 @@
 """Self-regulation of GST and SST (sections 2.3, 2.3.1, 2.3.2, 2.4 step 7).
 
 Bookkeeping (a paper gap, docs/evolution.md):
-- the fitness tracked is F(g), the fitness of the fittest elite team of generation g (the
-  team of the fittest n controllers, step 3); generation g *progresses* iff F(g) is above
-  every earlier F;
-- a stagnation counter per threshold counts generations without progress; it restarts at 0
-  on progress and after each adaptation, so "not progressed in V generations" fires once
-  every V stagnant generations (V = 5 for GST, W = 10 for SST);
+- "If the fitness of one of the fittest controllers has not progressed in V (W) generations"
+  (2.4 step 7), `stagnation_signal: 1` (default, E-10a): the fitness tracked is each
+  population's fittest controller's fitness in the elite round, f_i(g) (its robot's credit in
+  the fittest team it was evaluated in); population i *progresses* in g iff f_i(g) is above
+  every earlier f_i. Each population counts its generations without progress; when one of
+  them reaches V (W) the threshold adapts once and every population's V (W) count restarts;
+- `stagnation_signal: 0` (the reading until 2026-12-16): one signal, F(g), the fitness of the
+  fittest elite team; the counters restart on its progress and after each adaptation;
+- either way "not progressed in V generations" fires at most once every V generations
+  (V = 5 for GST, W = 10 for SST);
 - "recombinations between populations increased over the previous V generations" compares
   R(g), this generation's inter-population recombinations, with R(g - V), the count at the
   start of the stagnant window: R(g) > R(g - V) -> decrement GST (rule 1), else increment (rule 2);
@@ -47,39 +51,47 @@ def sst_direction(s_history: np.ndarray, w: int) -> int:
 class Adaptation:
     """GST/SST and their stagnation counters; `update` runs once per generation, after recombination."""
 
-    def __init__(self, gst: float, sst: float, params: dict, gdm: bool, sdm: bool):
+    def __init__(self, gst: float, sst: float, params: dict, gdm: bool, sdm: bool, n: int = 1):
         self.gst, self.sst = float(gst), float(sst)
         self.gdm, self.sdm = gdm, sdm
         self.v, self.w = int(params["stagnation_v"]), int(params["stagnation_w"])
         self.delta_gst, self.delta_sst = float(params["delta_gst"]), float(params["delta_sst"])
         self.gst_max = 2.0 * float(params["gene_range"])
-        self.stagnant_v = 0
-        self.stagnant_w = 0
-        self.best = -np.inf
+        self.per_controller = int(params.get("stagnation_signal", 1)) == 1
+        k = n if self.per_controller else 1
+        self.stagnant_v = np.zeros(k, dtype=np.int64)
+        self.stagnant_w = np.zeros(k, dtype=np.int64)
+        self.best = np.full(k, -np.inf)
 
-    def update(self, fitness: float, inter_history: np.ndarray, s_history: np.ndarray) -> None:
-        """fitness F(g); histories up to and including generation g."""
-        if fitness > self.best:
-            self.best = float(fitness)
-            self.stagnant_v = self.stagnant_w = 0
+    def update(self, fitness, inter_history: np.ndarray, s_history: np.ndarray, controllers=None) -> None:
+        """fitness F(g) of the fittest team; controllers (n,) f_i(g) of each population's fittest
+        controller (used with stagnation_signal 1); histories up to and including generation g."""
+        signal = controllers if self.per_controller and controllers is not None else fitness
+        f = np.atleast_1d(np.asarray(signal, dtype=np.float64))
+        progressed = f > self.best
+        self.best = np.where(progressed, f, self.best)
+        if not self.per_controller and progressed.all():
+            self.stagnant_v[:] = self.stagnant_w[:] = 0  # team signal: progress restarts both
             return
-        self.stagnant_v += 1
-        self.stagnant_w += 1
-        if self.stagnant_v >= self.v:
-            self.stagnant_v = 0
+        self.stagnant_v = np.where(progressed, 0, self.stagnant_v + 1)
+        self.stagnant_w = np.where(progressed, 0, self.stagnant_w + 1)
+        if (self.stagnant_v >= self.v).any():
+            self.stagnant_v[:] = 0
             if self.gdm:
                 step = gst_direction(inter_history, self.v) * self.delta_gst
                 self.gst = float(np.clip(self.gst + step, 0.0, self.gst_max))
-        if self.stagnant_w >= self.w:
-            self.stagnant_w = 0
+        if (self.stagnant_w >= self.w).any():
+            self.stagnant_w[:] = 0
             if self.sdm:
                 step = sst_direction(s_history, self.w) * self.delta_sst
                 self.sst = float(np.clip(self.sst + step, 0.0, 1.0))
 
     def state(self) -> dict[str, np.ndarray]:
-        return {"gst": np.float64(self.gst), "sst": np.float64(self.sst), "best_f": np.float64(self.best),
-                "stagnant": np.array([self.stagnant_v, self.stagnant_w], dtype=np.int64)}
+        return {"gst": np.float64(self.gst), "sst": np.float64(self.sst), "best_f": self.best.copy(),
+                "stagnant": np.stack([self.stagnant_v, self.stagnant_w])}
 
     def load(self, state: dict[str, np.ndarray]) -> None:
-        self.gst, self.sst, self.best = float(state["gst"]), float(state["sst"]), float(state["best_f"])
-        self.stagnant_v, self.stagnant_w = (int(x) for x in state["stagnant"])
+        self.gst, self.sst = float(state["gst"]), float(state["sst"])
+        self.best = np.array(state["best_f"], dtype=np.float64).reshape(-1)
+        stagnant = np.asarray(state["stagnant"], dtype=np.int64).reshape(2, -1)
+        self.stagnant_v, self.stagnant_w = stagnant[0].copy(), stagnant[1].copy()

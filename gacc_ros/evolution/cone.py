@@ -45,7 +45,7 @@ class Cone(Algorithm):
             seedc = np.asarray(init_controller, dtype=np.float64).reshape(self.u, 24)
             self.pop = self._mutate(np.broadcast_to(seedc[None, :, None, :], shape))
         # 2.3: GST and SST start uniformly in [0, 1]
-        self.adapt = Adaptation(self.rng.uniform(), self.rng.uniform(), params, self.gdm, self.sdm)
+        self.adapt = Adaptation(self.rng.uniform(), self.rng.uniform(), params, self.gdm, self.sdm, self.n)
         self.s_history: list[np.ndarray] = []
 
     # --- ask / tell ----------------------------------------------------------------------
@@ -78,12 +78,12 @@ class Cone(Algorithm):
         rank = np.stack([ops.rank_order(c) for c in self._credit(result).T])  # (n, e)
         elites = np.take_along_axis(self.pop, np.take_along_axis(self.elite_idx, rank[:, None, :], axis=2)[..., None],
                                     axis=2)
-        self._reproduce(elites, s, lab, float(result.fitness[k]))
+        self._reproduce(elites, s, lab, float(result.fitness[k]), self._credit(result).max(axis=0))
         self.round = 0
         self.generation += 1
 
     # --- steps 4-7 -----------------------------------------------------------------------
-    def _reproduce(self, elites, s, lab, best_f):
+    def _reproduce(self, elites, s, lab, best_f, controller_f):
         gst, sst = self.adapt.gst, self.adapt.sst
         if self.inter:
             # genes in gene-range units, so that GST means the same whatever the range (E-6)
@@ -111,7 +111,7 @@ class Cone(Algorithm):
         self.history["inter"].append(inter)
         self.history["intra"].append(intra)
         self.s_history.append(np.asarray(s, dtype=np.float64))
-        self.adapt.update(best_f, np.array(self.history["inter"]), np.array(self.s_history))
+        self.adapt.update(best_f, np.array(self.history["inter"]), np.array(self.s_history), controller_f)
         self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": gst, "sst": sst, "inter": inter, "intra": intra,
                         "utility": float(self.utility[:, 0].mean()), "specialised": int(np.sum(lab >= 0)),
