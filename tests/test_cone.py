@@ -8,7 +8,7 @@ from gacc_ros import params as P
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.adaptation import Adaptation, gst_direction, sst_direction
 from gacc_ros.evolution.selection import gdm_differences, sdm_similar, select_partners
-from gacc_ros.evolution.synthetic import SyntheticEvaluator
+from gacc_ros.evaluation.synthetic import SyntheticEvaluator
 
 RNG = np.random.default_rng(0)
 

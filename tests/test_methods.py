@@ -7,7 +7,7 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.evolution import registry
-from gacc_ros.evolution.synthetic import SyntheticEvaluator
+from gacc_ros.evaluation.synthetic import SyntheticEvaluator
 
 PARAMS = P.load(epochs=1, iterations=20, genotypes_per_population=24)
 N = 4

@@ -1,21 +1,31 @@
-"""Evaluators: team genotypes and seeds in, fitness out (docs/architecture.md)."""
+"""Evaluators: team genotypes and seeds in, fitness out (docs/architecture.md).
+
+REGISTRY holds every evaluator by name; tests/test_contracts.py runs over each entry. The
+graph evaluator (gacc_ros.nodes.graph_evaluator) needs a ROS node, so the evolution manager
+makes it itself; it follows the same protocol.
+"""
 
 from __future__ import annotations
 
 from gacc_ros.evaluation.base import EvalResult, Evaluator
 from gacc_ros.evaluation.batch import BatchEvaluator, PoolEvaluator
 from gacc_ros.evaluation.reference import PymunkEvaluator
+from gacc_ros.evaluation.synthetic import NAME as SYNTHETIC, SyntheticEvaluator
 
 # name -> factory(env, team_size, params, workers)
 REGISTRY = {
     "batch": lambda env, n, params, workers=1: BatchEvaluator(env, n, params) if workers <= 1 else PoolEvaluator(env, n, params, workers),
     "pymunk": lambda env, n, params, workers=1: PymunkEvaluator(env, n, params),
+    SYNTHETIC: lambda env, n, params, workers=1: SyntheticEvaluator(n, params),
 }
 
 
-def make_evaluator(env: str, team_size: int, params: dict, workers: int = 1, kind: str = "batch") -> Evaluator:
-    """The evaluator for an environment; `workers` > 1 spreads the batch world over processes."""
+def make_evaluator(env: str, team_size: int, params: dict, workers: int = 1, kind: str | None = None) -> Evaluator:
+    """The evaluator for an environment: `kind` names a REGISTRY entry (default: "synthetic"
+    for the env of that name, else "batch"); `workers` > 1 spreads the batch world over processes."""
+    kind = kind or (SYNTHETIC if str(env) == SYNTHETIC else "batch")
     return REGISTRY[kind](env, team_size, params, workers)
 
 
-__all__ = ["EvalResult", "Evaluator", "BatchEvaluator", "PoolEvaluator", "PymunkEvaluator", "make_evaluator", "REGISTRY"]
+__all__ = ["EvalResult", "Evaluator", "BatchEvaluator", "PoolEvaluator", "PymunkEvaluator", "SyntheticEvaluator",
+           "make_evaluator", "REGISTRY"]

@@ -63,13 +63,34 @@ class EvalResult:
 
 
 class Evaluator(Protocol):
-    """Maps team genotypes to fitness.
+    """Maps team genotypes to fitness; every entry of gacc_ros.evaluation.REGISTRY is one.
 
-    teams (T, n, H, 24) float64 controller weights (docs/architecture.md), seeds (T,) int.
-    The same (team, seed) gives the same result in any batch and any number of processes.
+    evaluate(teams (T, n, 4, 24) float64 controller weights (docs/architecture.md),
+    seeds (T,) int) -> EvalResult over the T lifetimes. The same (team, seed) gives the same
+    result in any batch and any number of processes. close() frees what the evaluator holds
+    (worker processes, ROS clients); an evaluator is also a context manager that closes.
     """
 
     env: str
     params: dict
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult: ...
+
+    def close(self) -> None: ...
+
+    def __enter__(self) -> "Evaluator": ...
+
+    def __exit__(self, *exc) -> None: ...
+
+
+class Closing:
+    """close() (nothing to free by default) and context-manager use, for evaluators."""
+
+    def close(self) -> None:
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -7,13 +7,13 @@ from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
-from gacc_ros.evaluation.base import EvalResult
+from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.evaluation.lifetime import check_teams, run_lifetimes
 from gacc_ros.task import environments
 from gacc_ros.world import batch, layout
 
 
-class BatchEvaluator:
+class BatchEvaluator(Closing):
     """Every team of a call advances together in one compiled loop.
 
     kinds (T, n) or (n,), optional: controller kind per robot (layout.KIND_*); default: networks.
@@ -55,7 +55,7 @@ def _evaluate_chunk(teams, seeds, kinds):
     return _WORKER.evaluate(teams, seeds, kinds)
 
 
-class PoolEvaluator:
+class PoolEvaluator(Closing):
     """The batch world split over worker processes; each team's result does not depend on the
     split, because a world only reads its own seed (determinism across process counts)."""
 
@@ -73,11 +73,5 @@ class PoolEvaluator:
         futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
         return EvalResult.concatenate([f.result() for f in futures])
 
-    def close(self):
+    def close(self) -> None:
         self._pool.shutdown(cancel_futures=True)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()

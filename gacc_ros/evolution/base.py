@@ -1,14 +1,23 @@
-"""What CONE, MESP and CCGA share: the run RNG, exact pickle-free state, the fittest team.
+"""What CONE, MESP and CCGA share: the ask/tell contract, the run RNG, exact pickle-free
+state, the fittest team.
 
-A generation is several ask/tell rounds (2.4 steps 2 and 3; 4.4); `done_generation` is True
-between generations, the only time `state()` may be taken. Every random draw comes from one
+The contract (every registered method; tests/test_contracts.py checks it):
+- `ask() -> (teams (T, n, 4, 24) float64, seeds (T,) int64)`: the lifetimes to evaluate next;
+- `tell(result: EvalResult)` with the result of exactly those T lifetimes; it returns the
+  generation's metrics (the `summary` dict: generation, best, mean, best_ever, gst, sst,
+  inter, intra, ...) after the generation's last round, else None.
+A generation is several ask/tell rounds (2.4 steps 2 and 3; 4.4); `run_generation` is the one
+loop over them. `done_generation` is True between generations, the only time `state()` may
+be taken. Every random draw comes from one
 PCG64 stream seeded by the run seed; its state is stored as a JSON string in the state dict,
 so `from_state` continues the same stream bit for bit.
 """
 
 from __future__ import annotations
 
+import abc
 import json
+from typing import Callable
 
 import numpy as np
 
@@ -30,10 +39,19 @@ def rng_from_state(text: np.ndarray) -> np.random.Generator:
     return rng
 
 
-class Algorithm:
-    """Base of the ask/tell algorithms. Subclasses set `name` and implement the rounds."""
+class Algorithm(abc.ABC):
+    """Base of the ask/tell algorithms. Subclasses set `name` and implement `ask` and one
+    round of `tell` (`_tell`); the public `tell` adds the generation's metrics."""
 
     name = "?"
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        # compatibility: a method that still defines its round as `tell` (cone.py until the
+        # rename) gets it moved to `_tell`, so every method returns its metrics the same way
+        if "tell" in cls.__dict__:
+            cls._tell = cls.__dict__["tell"]
+            cls.tell = Algorithm.tell
 
     def __init__(self, team_size: int, params: dict, seed: int):
         self.n = int(team_size)
@@ -51,6 +69,20 @@ class Algorithm:
     @property
     def done_generation(self) -> bool:
         return self.round == 0
+
+    @abc.abstractmethod
+    def ask(self) -> tuple[np.ndarray, np.ndarray]:
+        """The next round's lifetimes: teams (T, n, 4, 24) float64 and seeds (T,) int64."""
+
+    @abc.abstractmethod
+    def _tell(self, result: EvalResult) -> None:
+        """Take the result of the lifetimes the last `ask` returned (one round)."""
+
+    def tell(self, result: EvalResult) -> dict | None:
+        """Take the result of the last ask's T lifetimes; the generation's metrics (a copy of
+        `summary`) when this round ended the generation, else None."""
+        self._tell(result)
+        return dict(self.summary) if self.done_generation else None
 
     def _credit(self, result: EvalResult) -> np.ndarray:
         """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16)."""
@@ -118,3 +150,16 @@ class Algorithm:
                         "intra": [int(x) for x in state["hist_intra"]]}
         self.summary = json.loads(str(state["summary"]))
         self.round = 0
+
+
+def run_generation(algo: Algorithm, evaluate: Callable[[np.ndarray, np.ndarray], EvalResult]):
+    """One generation: ask/tell rounds until it ends. Returns (metrics, last round's result,
+    lifetimes evaluated)."""
+    lifetimes = 0
+    while True:
+        teams, seeds = algo.ask()
+        result = evaluate(teams, seeds)
+        lifetimes += len(seeds)
+        metrics = algo.tell(result)
+        if metrics is not None:
+            return metrics, result, lifetimes

@@ -52,7 +52,7 @@ class Ccga(Algorithm):
         self.teams = np.ascontiguousarray(from_ccga(genomes.transpose(1, 0, 2)))
         return self.teams, self._seeds(self.teams.shape[0])
 
-    def tell(self, result: EvalResult):
+    def _tell(self, result: EvalResult) -> None:
         if self.round == 0:
             fit = np.empty((self.n, self.P))
             np.put_along_axis(fit, self.order, self._credit(result).T, axis=1)

@@ -23,26 +23,24 @@ from typing import Callable
 import numpy as np
 
 from gacc_ros.errors import ConfigError
+from gacc_ros.evaluation import SYNTHETIC, make_evaluator
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.evolution import registry
+from gacc_ros.evolution.base import run_generation
 
 CHECKPOINT = "checkpoint.npz"
 LOG = "generations.jsonl"
 
 
-def make_evaluator(env: str, team_size: int, params: dict, workers: int = 1):
-    """The "synthetic" test evaluator, else the project's simulator evaluators."""
-    if env == "synthetic":
-        from gacc_ros.evolution.synthetic import make
-
-        return make(team_size, params)
-    from gacc_ros.evaluation import make_evaluator as real
+def check_team_size(env: str, team_size: int) -> None:
+    """A shaping task fixes its team size; refuse another one (ConfigError)."""
+    if env == SYNTHETIC:
+        return
     from gacc_ros.task import environments
 
     robots = environments.get(env).robots
     if robots is not None and robots != team_size:
         raise ConfigError(f"environment '{env}' is a shaping task for {robots} robot(s), not {team_size}")
-    return real(env, team_size, params, workers=workers)
 
 
 def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
@@ -120,18 +118,12 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                "generations": int(generations), "params": dict(params), "log": []}
         algo = registry.create(method, team_size, params, seed, init_controller)
         (out / LOG).write_text("")
-    evaluator = make_evaluator(run["env"], run["team_size"], params, workers)
+    check_team_size(run["env"], run["team_size"])
     start, t0 = algo.generation, time.monotonic()
-    try:
+    with make_evaluator(run["env"], run["team_size"], params, workers) as evaluator:
         while algo.generation < run["generations"]:
             t = time.monotonic()
-            while True:
-                teams, seeds = algo.ask()
-                result = evaluator.evaluate(teams, seeds)
-                algo.tell(result)
-                if algo.done_generation:
-                    break
-            summary = dict(algo.summary)
+            summary, result, _ = run_generation(algo, evaluator.evaluate)
             run["log"].append(summary)
             state = {f"a_{k}": v for k, v in algo.state().items()}
             save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
@@ -141,10 +133,6 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                 _progress(summary, run["generations"], start, t0)
             if on_generation is not None:
                 on_generation(summary["generation"], summary, algo.best_team.copy(), result)
-    finally:
-        close = getattr(evaluator, "close", None)
-        if callable(close):
-            close()
     meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
             "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
     export_team(best_team_path(out), algo.best_team, meta)
