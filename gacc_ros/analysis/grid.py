@@ -272,9 +272,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
                                   True, int(mask.sum()), thr)
             robots += [{"lesioned": True, **r} for r in robot_rows(les)]
     finally:
-        close = getattr(ev, "close", None)
-        if callable(close):
-            close()
+        ev.close()
     cols = columns()
     write_csv(d / ROWS, rows, cols)
     write_csv(d / ROBOTS, robots)

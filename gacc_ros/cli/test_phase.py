@@ -70,9 +70,7 @@ def run(args: argparse.Namespace) -> int:
             robots += [{"lesioned": True, **r} for r in robot_rows(les)]
             results.append(("lesioned team", les, int(mask.sum())))
     finally:
-        close = getattr(ev, "close", None)
-        if callable(close):
-            close()
+        ev.close()
     out = args.out or args.run_dir
     write_csv(out / "test_rows.csv", rows, columns())
     write_csv(out / "test_robots.csv", robots)
