@@ -3,7 +3,7 @@ recording run uses it. `run()` returns records {"name", "value", "unit", ...cond
 
 Recording overhead: one lifetime of a 20-robot team on environment 4 (1 epoch x 400
 iterations) run bare, then run and recorded at full resolution (sensors and commands of every
-robot, world state, markers and /clock every iteration), as gacc_ros.io.recording does for
+robot, world state, markers and /clock every iteration), as gacc_ros.recording.recorder does for
 each generation's showcase lifetime; and that overhead spread over one evolution generation,
 which records one such lifetime beside the lifetimes it evaluates.
 """
@@ -69,7 +69,7 @@ def _recording_overhead() -> list[dict]:
     from gacc_ros import params as P
     from gacc_ros.evaluation import BatchEvaluator
     from gacc_ros.io.bag_writer import BagWriter
-    from gacc_ros.io.recording import record_lifetime
+    from gacc_ros.recording.recorder import record_lifetime
 
     params = P.merge(P.defaults(), {"epochs": 1, "iterations": 400, "genotypes_per_population": 40})
     team = np.random.default_rng(0).uniform(-1, 1, (20, 4, 24))

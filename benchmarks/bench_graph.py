@@ -24,7 +24,7 @@ def _one(n: int, domain: int) -> dict:
     from gacc_msgs.msg import WorldState
     from gacc_msgs.srv import ResetEpoch
 
-    from gacc_ros.nodes import common as C
+    from gacc_ros.interface import topics
     from gacc_ros.rosenv import ros_env
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_graph_"))
@@ -56,9 +56,9 @@ def _one(n: int, domain: int) -> dict:
         ex = SingleThreadedExecutor(context=ctx)
         ex.add_node(node)
         final = {}
-        node.create_subscription(WorldState, C.STATE_TOPIC, lambda m: final.setdefault("m", m) if m.done else None,
-                                 C.state_qos())
-        client = node.create_client(ResetEpoch, C.RESET_SERVICE)
+        node.create_subscription(WorldState, topics.STATE, lambda m: final.setdefault("m", m) if m.done else None,
+                                 topics.state_qos())
+        client = node.create_client(ResetEpoch, topics.RESET_SERVICE)
         deadline = time.monotonic() + 60
         while not client.service_is_ready() and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.1)

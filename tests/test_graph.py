@@ -189,7 +189,7 @@ def test_bad_motor_commands_are_refused(tmp_path, ros_workspace, ros_subprocess_
     import rclpy
     from gacc_msgs.msg import MotorCommand
 
-    from gacc_ros.nodes import common as C
+    from gacc_ros.interface import topics as C
 
     params = write_params(tmp_path / "graph.yaml", controllers=())
     world = Proc(node_cmd("world_node", "world_node", params), ros_subprocess_env)

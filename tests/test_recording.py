@@ -10,8 +10,8 @@ from gacc_ros import params as P
 from gacc_ros.evolution.run import run_evolution
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.io.bag_writer import BagWriter
-from gacc_ros.io.recording import CLOCK, LIFETIME, MARKERS, STATE, SUMMARY, EvolutionRecorder
-from gacc_ros.io.verify import verify_bag
+from gacc_ros.recording.recorder import CLOCK, LIFETIME, MARKERS, STATE, SUMMARY, EvolutionRecorder
+from gacc_ros.recording.verify import verify_bag
 
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 30, "genotypes_per_population": 8})
 

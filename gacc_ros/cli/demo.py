@@ -71,7 +71,7 @@ def _best_recorded_state(bag: Path) -> tuple[dict, int]:
     """The last world state of the recorded lifetime that placed the most blocks."""
     from gacc_ros.analysis.render import world_state_from_msg
     from gacc_ros.io.bag_reader import read_messages
-    from gacc_ros.io.recording import LIFETIME, STATE
+    from gacc_ros.interface.topics import LIFETIME, STATE
 
     last, best = {}, None
     for topic, _, _, msg in read_messages(bag, topics=[STATE, LIFETIME]):
@@ -85,8 +85,8 @@ def _best_recorded_state(bag: Path) -> tuple[dict, int]:
 def run(args) -> int:
     from gacc_ros.analysis.render import render_png
     from gacc_ros.evolution.run import run_evolution
-    from gacc_ros.io.recording import EvolutionRecorder
-    from gacc_ros.io.verify import verify_bag
+    from gacc_ros.recording.recorder import EvolutionRecorder
+    from gacc_ros.recording.verify import verify_bag
     from gacc_ros.task import capacity
 
     if args.generations < 1 or args.workers < 1:

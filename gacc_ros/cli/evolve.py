@@ -118,7 +118,7 @@ def _recorder(args, out: Path, method, env, team, params, seed):
     """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions), unless --no-bag."""
     if args.no_bag:
         return None
-    from gacc_ros.io.recording import EvolutionRecorder
+    from gacc_ros.recording.recorder import EvolutionRecorder
 
     if args.record_every < 0 or args.record_epochs < 1:
         raise ConfigError("--record-every must be >= 0 and --record-epochs >= 1")

@@ -61,7 +61,7 @@ def register(subparsers) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
-    from gacc_ros.nodes.common import check_params_file
+    from gacc_ros.interface.parameters import check_params_file
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)

@@ -8,12 +8,8 @@ with the QoS its original publisher offered.
 from __future__ import annotations
 
 import sys
-import time
 
-import yaml
-
-from gacc_ros.errors import BagError, GaccError
-from gacc_ros.io.bag_reader import bag_info, iter_raw, message_class
+from gacc_ros.errors import GaccError
 
 
 def register(subparsers) -> None:
@@ -33,7 +29,7 @@ def register(subparsers) -> None:
 
 def run(args) -> int:
     if args.verify:
-        from gacc_ros.io.verify import verify_bag
+        from gacc_ros.recording.verify import verify_bag
 
         ok, message = verify_bag(args.bag)
         print(f"gacc replay --verify: {'OK' if ok else 'MISMATCH'}: {message}",
@@ -43,91 +39,9 @@ def run(args) -> int:
         raise GaccError(f"--rate must be > 0, got {args.rate}")
     if args.start < 0:
         raise GaccError(f"--start must be >= 0, got {args.start}")
+    from gacc_ros.nodes.bag_player import replay
+
     count, n_topics, wall = replay(args.bag, rate=args.rate, start_s=args.start,
                                    topics=args.topics, delay_s=args.delay)
     print(f"gacc replay: published {count} messages on {n_topics} topics in {wall:.2f} s")
     return 0
-
-
-def qos_from_yaml(text: str):
-    """The first offered QoS profile recorded for a topic (bag v9 strings or v8 integers)."""
-    from rclpy.duration import Duration
-    from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
-                           ReliabilityPolicy)
-
-    try:
-        profiles = yaml.safe_load(text) if text else None
-    except yaml.YAMLError:
-        profiles = None
-    if not profiles:
-        return QoSProfile(depth=10)
-    p = profiles[0]
-
-    def policy(enum, value, default):
-        if isinstance(value, int):
-            return enum(value)
-        return enum.__members__.get(str(value).upper(), default)
-
-    def dur(d):
-        return Duration(seconds=int(d.get("sec", 0)), nanoseconds=int(d.get("nsec", 0))) if d else Duration()
-
-    return QoSProfile(
-        history=policy(HistoryPolicy, p.get("history"), HistoryPolicy.KEEP_LAST),
-        depth=max(1, int(p.get("depth") or 10)),
-        reliability=policy(ReliabilityPolicy, p.get("reliability"), ReliabilityPolicy.RELIABLE),
-        durability=policy(DurabilityPolicy, p.get("durability"), DurabilityPolicy.VOLATILE),
-        deadline=dur(p.get("deadline")), lifespan=dur(p.get("lifespan")),
-        liveliness=policy(LivelinessPolicy, p.get("liveliness"), LivelinessPolicy.SYSTEM_DEFAULT),
-        liveliness_lease_duration=dur(p.get("liveliness_lease_duration")),
-        avoid_ros_namespace_conventions=bool(p.get("avoid_ros_namespace_conventions", False)),
-    )
-
-
-def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, node_name="gacc_replay"):
-    """Publish the bag's messages at their recorded spacing / ``rate``; returns
-    (messages published, topics, wall seconds)."""
-    info = bag_info(bag)
-    if topics:
-        missing = sorted(set(topics) - set(info.topics))
-        if missing:
-            raise BagError(f"{bag}: no topic(s) {', '.join(missing)} in the bag")
-    wanted = {name: t for name, t in info.topics.items() if not topics or name in topics}
-    if not wanted or info.start_ns is None:
-        raise BagError(f"{bag}: nothing to replay (no messages on the selected topics)")
-
-    import rclpy
-
-    rclpy.init()
-    node = rclpy.create_node(node_name)
-    try:
-        pubs = {}
-        for name, t in wanted.items():
-            cls = message_class(t.type_name)
-            if cls is None:
-                print(f"gacc replay: skipping {name}: type {t.type_name} is not installed "
-                      "(source its install/setup.sh)", file=sys.stderr)
-                continue
-            pubs[name] = node.create_publisher(cls, name, qos_from_yaml(t.qos))
-        time.sleep(max(0.0, delay_s))
-        t_from = info.start_ns + int(start_s * 1e9)
-        count, first, wall0 = 0, None, time.monotonic()
-        for raw in iter_raw(bag, topics=list(pubs)):
-            if raw.t_ns < t_from:
-                continue
-            if first is None:
-                first, wall0 = raw.t_ns, time.monotonic()
-            wait = wall0 + (raw.t_ns - first) / 1e9 / rate - time.monotonic()
-            if wait > 0:
-                time.sleep(wait)
-            pubs[raw.topic].publish(raw.data)
-            count += 1
-        wall = time.monotonic() - wall0
-        # DDS sends asynchronously: leaving at once would drop what is still in flight
-        from rclpy.duration import Duration
-
-        for pub in pubs.values():
-            pub.wait_for_all_acked(Duration(seconds=linger_s))
-        return count, len(pubs), wall
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()

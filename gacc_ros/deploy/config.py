@@ -14,6 +14,7 @@ from typing import Any, Mapping
 
 from gacc_ros import params as sim_params
 from gacc_ros.errors import ConfigError
+from gacc_ros.params import Spec
 
 _SIM = sim_params.defaults()
 # e-puck2 ps0..ps7 (and ls0..ls7, same housings) beam bearings [rad], CCW from the heading (REP 103):
@@ -30,15 +31,12 @@ REMOVED = {
 }
 
 
-@dataclasses.dataclass(frozen=True)
-class Param:
-    default: Any  # its Python type is the ROS parameter type
-    low: float | None
-    high: float | None
-    doc: str
+def Param(default: Any, low: float | None, high: float | None, doc: str) -> Spec:  # noqa: N802 - reads as a type
+    """A params.Spec whose kind is the default's type (which is the ROS parameter type)."""
+    return Spec(default, type(default), low, high, doc)
 
 
-SPECS: dict[str, Param] = {
+SPECS: dict[str, Spec] = {
     # --- what to run ---
     "weights_file": Param("", None, None, "weights file (gacc export); a team file needs 'robot'"),
     "robot": Param(0, 0, 1000, "which robot of a team file to run (0-based); 0 for a controller file"),

@@ -50,13 +50,24 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
         if on_epoch:
             rec.final = state
             on_epoch(e, start, rec)
-    fit = fitness.lifetime_fitness(env.fitness, stats, n, I, cfg)
+    return collect(env, cfg, stats, behaviour, switches, robot_placed, I)
+
+
+def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, switches: np.ndarray,
+            robot_placed: np.ndarray, iterations: int) -> EvalResult:
+    """The EvalResult of T lifetimes out of their epochs' counts, whatever world ran them.
+
+    stats (T, E, NSTAT) per epoch; behaviour (T, n, 8), switches (T, n), robot_placed (T, n)
+    summed over the epochs; env: the task.environments entry.
+    """
+    n, E = behaviour.shape[1], stats.shape[1]
+    fit = fitness.lifetime_fitness(env.fitness, stats, n, iterations, cfg)
     return EvalResult(
         fitness=fit,
         placed=stats[:, :, F.ST_PLACED].astype(np.int64),
         behaviour=behaviour,
         switches=switches,
-        possible_switches=E * (I - 1),
+        possible_switches=E * (iterations - 1),
         stats={name: stats[:, :, k] for k, name in enumerate(F.STAT_NAMES)},
         robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
     )

@@ -13,6 +13,7 @@ bit-identical to an uninterrupted one.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
@@ -23,7 +24,7 @@ from typing import Callable
 import numpy as np
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.evaluation import SYNTHETIC, make_evaluator
+from gacc_ros.evaluation import SYNTHETIC, Evaluator, make_evaluator
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
@@ -99,14 +100,20 @@ def _progress(summary: dict, total: int, start_gen: int, t0: float) -> None:
 
 def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int, out_dir, generations: int,
                   workers: int = 1, on_generation: Callable | None = None, resume: bool = False,
-                  progress: bool = True, init_controller: np.ndarray | None = None) -> dict:
+                  progress: bool = True, init_controller: np.ndarray | None = None,
+                  evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
     """Run (or, with resume=True, continue) an evolution; returns the final run record.
 
+    The one run loop, whatever evaluates: `evaluator` (the caller's, which the caller closes;
+    default: gacc_ros.evaluation.make_evaluator's, closed here). on_generation(generation,
+    metrics, best_team, last round's result) runs after each generation's checkpoint and log
+    line; log_extra() adds fields to that line. out_dir None: no files.
     On resume, method/env/team_size/params/seed come from the checkpoint; `generations`
     (if not None) may extend the run.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = Path(out_dir) if out_dir else None
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
     if resume:
         run, astate = _split(load_checkpoint(out / CHECKPOINT))
         params = run["params"]
@@ -117,23 +124,29 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
         run = {"method": method, "env": str(env), "team_size": int(team_size), "seed": int(seed),
                "generations": int(generations), "params": dict(params), "log": []}
         algo = registry.create(method, team_size, params, seed, init_controller)
-        (out / LOG).write_text("")
+        if out is not None:
+            (out / LOG).write_text("")
     check_team_size(run["env"], run["team_size"])
     start, t0 = algo.generation, time.monotonic()
-    with make_evaluator(run["env"], run["team_size"], params, workers) as evaluator:
+    with contextlib.ExitStack() as owned:
+        if evaluator is None:
+            evaluator = owned.enter_context(make_evaluator(run["env"], run["team_size"], params, workers))
         while algo.generation < run["generations"]:
             t = time.monotonic()
             summary, result, _ = run_generation(algo, evaluator.evaluate)
             run["log"].append(summary)
-            state = {f"a_{k}": v for k, v in algo.state().items()}
-            save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
-            with open(out / LOG, "a") as fh:
-                fh.write(json.dumps({**summary, "seconds": round(time.monotonic() - t, 3)}) + "\n")
+            if out is not None:
+                state = {f"a_{k}": v for k, v in algo.state().items()}
+                save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
+                line = {**summary, "seconds": round(time.monotonic() - t, 3), **(log_extra() if log_extra else {})}
+                with open(out / LOG, "a") as fh:
+                    fh.write(json.dumps(line) + "\n")
             if progress:
                 _progress(summary, run["generations"], start, t0)
             if on_generation is not None:
                 on_generation(summary["generation"], summary, algo.best_team.copy(), result)
-    meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
-            "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
-    export_team(best_team_path(out), algo.best_team, meta)
+    if out is not None:
+        meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
+                "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
+        export_team(best_team_path(out), algo.best_team, meta)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}

@@ -23,16 +23,9 @@ from rclpy.node import Node
 
 from gacc_ros.control.network import robot_step
 from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.interface import messages, parameters, topics
 from gacc_ros.io import weights as weights_io
-from gacc_ros.nodes import common as C
-
-
-def _argmax4(o: np.ndarray) -> int:
-    best = 0
-    for k in range(1, 4):
-        if o[k] > o[best]:  # the first of equal maxima, as policies._argmax4
-            best = k
-    return best
+from gacc_ros.nodes.entry import run_node
 
 
 class ControllerNode(Node):
@@ -41,7 +34,7 @@ class ControllerNode(Node):
         from gacc_msgs.msg import ControllerWeights, MotorCommand, RobotSensors
         from gacc_msgs.srv import LoadController
 
-        self.v = C.declare(self, C.CONTROLLER)
+        self.v = parameters.declare(self, parameters.CONTROLLER, known=parameters.GRAPH)
         ids = [int(i) for i in self.v["robot_ids"]]
         if not ids or min(ids) < 0 or len(set(ids)) != len(ids):
             raise ConfigError(f"parameter 'robot_ids' must be distinct non-negative robot indices, got {ids}")
@@ -58,16 +51,15 @@ class ControllerNode(Node):
                     self.weights[i] = np.ascontiguousarray(arr[i])
                 else:
                     raise ConfigError(f"{self.v['weights_file']}: team has {arr.shape[0]} robots; robot {i} does not exist")
-        self._MotorCommand = MotorCommand
         self._out = np.zeros(4)
         self._new_hidden = np.zeros(4)
         robot_step(np.zeros((4, 24)), np.zeros(16), np.zeros(4), self._out, self._new_hidden)  # compile now
-        self.pubs = {i: self.create_publisher(MotorCommand, C.command_topic(i), C.commands_qos()) for i in ids}
-        self.subs = [self.create_subscription(RobotSensors, C.sensors_topic(i), lambda m, i=i: self._on_sensors(i, m),
-                                              C.sensors_qos()) for i in ids]
-        self.srvs = [self.create_service(LoadController, C.load_service(i), lambda q, r, i=i: self._on_load(i, q, r))
+        self.pubs = {i: self.create_publisher(MotorCommand, topics.command_topic(i), topics.commands_qos()) for i in ids}
+        self.subs = [self.create_subscription(RobotSensors, topics.sensors_topic(i), lambda m, i=i: self._on_sensors(i, m),
+                                              topics.sensors_qos()) for i in ids]
+        self.srvs = [self.create_service(LoadController, topics.load_service(i), lambda q, r, i=i: self._on_load(i, q, r))
                      for i in ids]
-        self.create_subscription(ControllerWeights, C.WEIGHTS_TOPIC, self._on_weights_topic, C.latched_qos())
+        self.create_subscription(ControllerWeights, topics.WEIGHTS, self._on_weights_topic, topics.latched_qos())
         self.steps = 0
         self.get_logger().info(f"controllers for robots {ids}; weights for {sorted(self.weights)}"
                                + (f" from {self.v['weights_file']}" if self.v["weights_file"] else ""))
@@ -111,18 +103,16 @@ class ControllerNode(Node):
             return
         if msg.step == 0:
             self.hidden[robot] = np.zeros(4)  # a new epoch: the recurrent inputs start at zero
-        inputs = C.command_inputs(msg)
+        inputs = messages.sensor_inputs(msg)
         out, new_hidden = np.empty(4), np.empty(4)
         robot_step(weights, inputs, self.hidden[robot], out, new_hidden)
         self.hidden[robot] = new_hidden
-        cmd = self._MotorCommand(step=msg.step, robot_id=robot, action=_argmax4(out))
-        cmd.outputs = out
-        self.pubs[robot].publish(cmd)
+        self.pubs[robot].publish(messages.command(msg.step, robot, out, int(np.argmax(out))))  # first of equal maxima
         self.steps += 1
 
 
 def main(argv: list[str] | None = None) -> int:
-    return C.run_node("controller_node", ControllerNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
+    return run_node("controller_node", ControllerNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
 
 
 if __name__ == "__main__":

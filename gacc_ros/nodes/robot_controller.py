@@ -22,14 +22,9 @@ from __future__ import annotations
 import sys
 
 import numpy as np
-import rclpy
-import rclpy.exceptions
-import rclpy.executors
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.node import Node
-from rclpy.parameter import Parameter
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
 from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt8
@@ -37,8 +32,9 @@ from std_msgs.msg import Bool, Float64, Float64MultiArray, UInt8
 from gacc_ros.control import network
 from gacc_ros.deploy import commands, frames, safety, sensors
 from gacc_ros.deploy import config as deploy_config
-from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.interface import parameters
 from gacc_ros.io import weights as weights_io
+from gacc_ros.nodes.entry import run_node
 from gacc_ros.world.actions import Action
 
 # pose: odometry x, y, heading used this iteration; carrying: 1.0 / 0.0; move: the (dx, dy)
@@ -49,30 +45,6 @@ TRACE_SLICES = {"inputs": slice(0, 16), "hidden_before": slice(16, 20), "outputs
 TRACE_LEN = 37
 # Transient-local: a logger or test that subscribes late still gets the first iterations.
 TRACE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-
-
-def _descriptor(name: str, spec: deploy_config.Param) -> ParameterDescriptor:
-    d = ParameterDescriptor(name=name, description=spec.doc)
-    if spec.low is not None and isinstance(spec.default, float):
-        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
-    elif spec.low is not None and isinstance(spec.default, int) and not isinstance(spec.default, bool):
-        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)]
-    return d
-
-
-def _checked_override(name: str, spec: deploy_config.Param, given: Parameter) -> Parameter:
-    """A params-file value, checked here so that a wrong one reads as one plain line."""
-    value = given.value
-    if isinstance(spec.default, float) and given.type_ == Parameter.Type.INTEGER:
-        value = float(value)  # a YAML '1' for a double parameter is meant as 1.0
-        given = Parameter(name, Parameter.Type.DOUBLE, value)
-    want = Parameter.Type.from_parameter_value(spec.default)
-    if given.type_ != want:
-        raise ConfigError(f"parameter '{name}' must be of type {want.name.lower()}, got {value!r}")
-    if spec.low is not None and isinstance(value, (int, float)) and not isinstance(value, bool):
-        if not spec.low <= value <= spec.high:
-            raise ConfigError(f"parameter '{name}' = {value!r} is outside [{spec.low}, {spec.high}] ({spec.doc})")
-    return given
 
 
 class RobotController(Node):
@@ -114,20 +86,7 @@ class RobotController(Node):
 
     # --- parameters ---
     def _declare_all(self) -> deploy_config.DeployConfig:
-        overrides = self._parameter_overrides
-        values = {}
-        for name, spec in deploy_config.SPECS.items():
-            given = overrides.get(name)
-            if given is not None:
-                overrides[name] = _checked_override(name, spec, given)
-            values[name] = self.declare_parameter(name, spec.default, _descriptor(name, spec)).value
-        unknown = sorted(k for k in overrides if not self.has_parameter(k))
-        removed = [k for k in unknown if k in deploy_config.REMOVED]
-        if removed:
-            raise ConfigError(f"parameter '{removed[0]}' is no longer used: {deploy_config.REMOVED[removed[0]]}")
-        if unknown:
-            raise ConfigError(f"unknown parameter '{unknown[0]}' (see gacc_ros/deploy/config.py)")
-        values = {k: list(v) if isinstance(v, (list, tuple)) or hasattr(v, "tolist") else v for k, v in values.items()}
+        values = parameters.declare(self, deploy_config.SPECS, removed=deploy_config.REMOVED)
         return deploy_config.check(values)
 
     # --- sensor callbacks: store the mapped value and its receipt time ---
@@ -208,31 +167,16 @@ class RobotController(Node):
             self._send(0.0, 0.0, now)
 
 
+    def close(self) -> None:
+        try:
+            self._send(0.0, 0.0, self._now())  # leave the wheels stopped
+        except Exception:  # noqa: BLE001 - the context may already be shut down
+            pass
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; a bad weights file or parameter prints one line and exits 2."""
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    node = None
-    code = 0
-    try:
-        node = RobotController()
-        rclpy.spin(node)
-    except (GaccError, rclpy.exceptions.ParameterException) as exc:
-        print(f"robot_controller: error: {exc}", file=sys.stderr)
-        code = 2
-    except KeyboardInterrupt:
-        pass
-    except rclpy.executors.ExternalShutdownException:
-        pass
-    finally:
-        if node is not None:
-            try:
-                node._send(0.0, 0.0, node._now())  # leave the wheels stopped
-            except Exception:  # noqa: BLE001 - context may already be shut down
-                pass
-            node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return code
+    return run_node("robot_controller", RobotController, argv, file_specs=None)
 
 
 if __name__ == "__main__":

@@ -29,56 +29,59 @@ import math
 import sys
 
 import pymunk
-import rclpy
-import rclpy.executors
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
 from std_msgs.msg import Bool, Float64, UInt8
 
 from gacc_ros import params as sim_params
+from gacc_ros.deploy.config import EPUCK_BEARINGS
+from gacc_ros.interface import parameters
+from gacc_ros.nodes.entry import run_node
+from gacc_ros.params import Spec
 
 _SIM = sim_params.defaults()
-# ps0..ps7 (= ls0..ls7), as gacc_ros.deploy.config.EPUCK_BEARINGS (Webots' E-puck.proto)
-EPUCK_BEARINGS_DEG = [-17.2, -45.8, -90.0, -151.3, 151.3, 90.0, 45.8, 17.2]
+
+
+def _spec(default, doc: str) -> Spec:
+    return Spec(default, type(default), None, None, doc)
+
 
 PARAMS = {
-    "arena_size": (1.0, "[m] side of the square arena [0, size]^2"),
-    "start_x": (0.5, "[m] start position"),
-    "start_y": (0.5, "[m]"),
-    "start_yaw": (0.0, "[rad] start heading, CCW from +x"),
-    "blocks": ([0.0], "flat x, y, type (1 A, 2 B) lamp list; [0.0] for none"),
-    "robot_radius": (0.037, "[m] e-puck2 body radius"),
-    "wheel_separation": (0.053, "[m] e-puck2 axle length"),
-    "max_wheel_speed": (0.154, "[m/s] e-puck2 wheel speed limit"),
-    "sensor_bearings_deg": (EPUCK_BEARINGS_DEG, "bearing of ps_i / ls_i, CCW from heading [deg]"),
-    "ir_min_range": (0.005, "[m] Range.min_range"),
-    "ir_max_range": (0.07, "[m] Range.max_range"),
-    "ir_field_of_view": (0.5, "[rad] IR beam width (3 rays)"),
-    "light_range": (0.5, "[m] distance at which a lamp fades to ambient"),
-    "light_half_angle_deg": (30.0, "[deg] a light sensor sees lamps within this of its bearing"),
-    "light_lux_ambient": (0.0, "[lux] reading with no lamp in view"),
-    "light_lux_full": (1000.0, "[lux] reading of an intensity-1 lamp at contact"),
-    "light_intensity_a": (_SIM["light_intensity_a"], "intensity of type A lamps (3.1)"),
-    "light_intensity_b": (_SIM["light_intensity_b"], "intensity of type B lamps (3.1)"),
-    "physics_rate_hz": (50.0, "pymunk steps per second"),
-    "sensor_rate_hz": (20.0, "sensor and odometry messages per second"),
-    "cmd_timeout": (0.5, "[s] wheels stop when cmd_vel is older than this"),
-    "grip_reach": (_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped"),
-    "gripper_threshold": (_SIM["gripper_threshold"], "gripper width below this grips type A, else type B"),
-    "gripper_persistent": (bool(_SIM["gripper_persistent"]), "the gripper keeps its width and grips a matching lamp it meets"),
-    "initial_gripper": (min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)"),
+    "arena_size": _spec(1.0, "[m] side of the square arena [0, size]^2"),
+    "start_x": _spec(0.5, "[m] start position"),
+    "start_y": _spec(0.5, "[m]"),
+    "start_yaw": _spec(0.0, "[rad] start heading, CCW from +x"),
+    "blocks": _spec([0.0], "flat x, y, type (1 A, 2 B) lamp list; [0.0] for none"),
+    "robot_radius": _spec(0.037, "[m] e-puck2 body radius"),
+    "wheel_separation": _spec(0.053, "[m] e-puck2 axle length"),
+    "max_wheel_speed": _spec(0.154, "[m/s] e-puck2 wheel speed limit"),
+    "sensor_bearings": _spec(list(EPUCK_BEARINGS), "[rad] bearing of ps_i / ls_i, CCW from the heading (as robot_controller's ir_bearings)"),
+    "ir_min_range": _spec(0.005, "[m] Range.min_range"),
+    "ir_max_range": _spec(0.07, "[m] Range.max_range"),
+    "ir_field_of_view": _spec(0.5, "[rad] IR beam width (3 rays)"),
+    "light_range": _spec(0.5, "[m] distance at which a lamp fades to ambient"),
+    "light_half_angle": _spec(math.pi / 6, "[rad] a light sensor sees lamps within this of its bearing"),
+    "light_lux_ambient": _spec(0.0, "[lux] reading with no lamp in view"),
+    "light_lux_full": _spec(1000.0, "[lux] reading of an intensity-1 lamp at contact"),
+    "light_intensity_a": _spec(_SIM["light_intensity_a"], "intensity of type A lamps (3.1)"),
+    "light_intensity_b": _spec(_SIM["light_intensity_b"], "intensity of type B lamps (3.1)"),
+    "physics_rate_hz": _spec(50.0, "pymunk steps per second"),
+    "sensor_rate_hz": _spec(20.0, "sensor and odometry messages per second"),
+    "cmd_timeout": _spec(0.5, "[s] wheels stop when cmd_vel is older than this"),
+    "grip_reach": _spec(_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped"),
+    "gripper_threshold": _spec(_SIM["gripper_threshold"], "gripper width below this grips type A, else type B"),
+    "gripper_persistent": _spec(bool(_SIM["gripper_persistent"]), "the gripper keeps its width and grips a matching lamp it meets"),
+    "initial_gripper": _spec(min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)"),
 }
 
 
 class StandinRobot(Node):
     def __init__(self) -> None:
         super().__init__("standin_robot")
-        p = {k: self.declare_parameter(k, d, ParameterDescriptor(description=doc)).value
-             for k, (d, doc) in PARAMS.items()}
+        p = parameters.declare(self, PARAMS)
         self.p = p
         self.space = pymunk.Space()
         size = p["arena_size"]
@@ -186,7 +189,7 @@ class StandinRobot(Node):
     def _lux(self, bearing: float) -> float:
         x, y = self.body.position
         heading = self.body.angle + bearing
-        half = math.radians(self.p["light_half_angle_deg"])
+        half = self.p["light_half_angle"]
         best = 0.0
         for k, (lx, ly, _, intensity) in enumerate(self.lamps):
             if k == self.held:
@@ -200,8 +203,7 @@ class StandinRobot(Node):
 
     def _publish(self) -> None:
         stamp = self.get_clock().now().to_msg()
-        for i, bearing_deg in enumerate(self.p["sensor_bearings_deg"]):
-            bearing = math.radians(bearing_deg)
+        for i, bearing in enumerate(self.p["sensor_bearings"]):
             r = Range(radiation_type=Range.INFRARED, field_of_view=self.p["ir_field_of_view"],
                       min_range=self.p["ir_min_range"], max_range=self.p["ir_max_range"],
                       range=float(self._ir_range(bearing)))
@@ -222,17 +224,7 @@ class StandinRobot(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    rclpy.init(args=argv if argv is not None else sys.argv)
-    node = StandinRobot()
-    try:
-        rclpy.spin(node)
-    except (KeyboardInterrupt, rclpy.executors.ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        if rclpy.ok():
-            rclpy.shutdown()
-    return 0
+    return run_node("standin_robot", StandinRobot, argv, file_specs=None)
 
 
 if __name__ == "__main__":

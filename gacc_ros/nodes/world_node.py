@@ -26,10 +26,11 @@ import numpy as np
 from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.nodes import common as C
+from gacc_ros.interface import messages, parameters, topics
 from gacc_ros.io import markers
+from gacc_ros.nodes.entry import run_node
 from gacc_ros.task import environments
-from gacc_ros.world import layout as F
+from gacc_ros.world import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 
@@ -42,26 +43,29 @@ class WorldNode(Node):
         from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
 
-        self.v = C.declare(self, {**C.TABLE1, **C.SHARED, **C.WORLD})
-        self.params = C.table1(self.v)
+        self.v = parameters.declare(self, {**parameters.TABLE1, **parameters.SHARED, **parameters.WORLD},
+                                    known=parameters.GRAPH)
+        self.params = parameters.table1(self.v)
         if self.v["mode"] not in ("lockstep", "free"):
             raise ConfigError(f"parameter 'mode' must be 'lockstep' or 'free', got {self.v['mode']!r}")
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
         self.n = self.spec.robots or int(self.v["robots"])
-        self.cfg = F.make_cfg(self.params)
+        self.cfg = layout.make_cfg(self.params)
         self.dt = float(self.params["iteration_dt"])
         self.iterations = int(self.params["iterations"])
-        self._RobotSensors, self._WorldState, self._Clock = RobotSensors, WorldState, Clock
+        self._WorldState, self._Clock = WorldState, Clock
 
-        self.sensor_pubs = [self.create_publisher(RobotSensors, C.sensors_topic(i), C.sensors_qos()) for i in range(self.n)]
-        self.cmd_subs = [self.create_subscription(MotorCommand, C.command_topic(i), lambda m, i=i: self._on_command(i, m),
-                                                  C.commands_qos()) for i in range(self.n)]
-        self.state_pub = self.create_publisher(WorldState, C.STATE_TOPIC, C.state_qos())
-        self.marker_pub = self.create_publisher(MarkerArray, C.MARKERS_TOPIC, C.markers_qos())
-        self.clock_pub = self.create_publisher(Clock, "/clock", C.clock_qos())
-        self.create_service(ResetEpoch, C.RESET_SERVICE, self._on_reset)
-        self.create_service(GetWorldState, C.GET_STATE_SERVICE, self._on_get_state)
+        self.sensor_pubs = [self.create_publisher(RobotSensors, topics.sensors_topic(i), topics.sensors_qos())
+                            for i in range(self.n)]
+        self.cmd_subs = [self.create_subscription(MotorCommand, topics.command_topic(i),
+                                                  lambda m, i=i: self._on_command(i, m), topics.commands_qos())
+                         for i in range(self.n)]
+        self.state_pub = self.create_publisher(WorldState, topics.STATE, topics.state_qos())
+        self.marker_pub = self.create_publisher(MarkerArray, topics.MARKERS, topics.markers_qos())
+        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.clock_qos())
+        self.create_service(ResetEpoch, topics.RESET_SERVICE, self._on_reset)
+        self.create_service(GetWorldState, topics.GET_STATE_SERVICE, self._on_get_state)
 
         self.phase = "idle"  # idle -> connecting -> waiting (for step t's commands) -> ... -> done
         self.t = 0
@@ -92,8 +96,8 @@ class WorldNode(Node):
         kinds = np.zeros((1, self.n), dtype=np.int64)
         self.state = new_epoch(spec, self.n, self.cfg, np.array([self.seed]), self.epoch, kinds)
         self.world = PymunkWorld(self.state, 0, self.cfg, spec.allowed, self.params, np.zeros((self.n, 4, 24)))
-        self.stats = np.zeros(F.NSTAT)
-        self.stats[F.ST_MIN_DIST] = np.inf
+        self.stats = np.zeros(layout.NSTAT)
+        self.stats[layout.ST_MIN_DIST] = np.inf
         self.behaviour = np.zeros((self.n, 8), dtype=np.int64)
         self.switches = np.zeros(self.n, dtype=np.int64)
         self.faults = np.zeros(self.n, dtype=np.int64)
@@ -101,7 +105,7 @@ class WorldNode(Node):
         self.outputs[:] = 0.0
         self.actions[:] = 0
         self.t = 0
-        self.prev_pose = self.state.rf[0][:, [F.X, F.Y, F.HEADING]].copy()
+        self.prev_pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]].copy()
         self.phase = "connecting"
         self.connect_deadline = time.monotonic() + self.v["start_timeout"]
         self._publish_state(force=True)
@@ -118,8 +122,9 @@ class WorldNode(Node):
         self.phase = "waiting"
         self.deadline = time.monotonic() + self.v["command_timeout"]
         for i, pub in enumerate(self.sensor_pubs):
-            pub.publish(C.sensors_msg(self._RobotSensors, self.t, i, inputs[i], ri[i, F.SETTING], ri[i, F.GRIP],
-                                      ri[i, F.CARRY], self.state.btype))
+            carried = int(ri[i, layout.CARRY])
+            pub.publish(messages.sensors(self.t, i, inputs[i], ri[i, layout.SETTING], ri[i, layout.GRIP], carried,
+                                         messages.carried_type(carried, self.state.btype)))
 
     def _advance(self) -> None:
         skip = ~self.received
@@ -129,11 +134,11 @@ class WorldNode(Node):
             self.get_logger().warning(f"step {self.t}: no command from robot(s) {np.flatnonzero(skip).tolist()} "
                                       f"(they do nothing; faults so far {int(self.faults.sum())})",
                                       throttle_duration_sec=1.0)
-        self.prev_pose = self.state.rf[0][:, [F.X, F.Y, F.HEADING]].copy()
+        self.prev_pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]].copy()
         self.world.apply(self.t, self.outputs, self.actions, self.behaviour, self.switches, self.stats, skip)
         self.t += 1
         self.total_steps += 1
-        self.clock_pub.publish(self._Clock(clock=C.time_msg(self.total_steps * self.dt)))
+        self.clock_pub.publish(self._Clock(clock=messages.time(self.total_steps * self.dt)))
         done = self.t >= self.iterations
         if done:
             self.phase = "done"
@@ -144,7 +149,7 @@ class WorldNode(Node):
         if not done:
             self._begin_step()
             return
-        self.get_logger().info(f"epoch {self.epoch} of seed {self.seed} done: {int(self.stats[F.ST_PLACED])} placed, "
+        self.get_logger().info(f"epoch {self.epoch} of seed {self.seed} done: {int(self.stats[layout.ST_PLACED])} placed, "
                                f"{int(self.faults.sum())} faults, {self.refused} refused commands")
         if self.v["loop"]:
             epoch, seed = self.epoch + 1, self.seed
@@ -167,7 +172,7 @@ class WorldNode(Node):
                 self._advance()
 
     def _on_command(self, i: int, msg) -> None:
-        why = C.check_command(msg, i)
+        why = messages.check_command(msg, i)
         if why is not None:
             self.refused += 1
             self.get_logger().error(f"robot {i}: refused motor command for step {msg.step}: {why}")
@@ -182,44 +187,34 @@ class WorldNode(Node):
 
     # -- state -----------------------------------------------------------------------------------
     def state_msg(self):
-        from gacc_msgs.msg import BlockState, Pose2D, RobotState, Structure
-
-        m = self._WorldState()
-        m.stamp = C.time_msg(self.total_steps * self.dt)
-        m.env, m.step, m.iterations, m.done = self.env_name, self.t, self.iterations, self.phase == "done"
+        seconds = self.total_steps * self.dt
         if self.state is None:
+            m = self._WorldState(env=self.env_name, step=self.t, iterations=self.iterations, done=self.phase == "done")
+            m.stamp = messages.time(seconds)
             return m
-        m.seed, m.epoch = self.seed, self.epoch
         s = self.state
         rf, ri, bf, bi, btype = s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype
-        for i in range(self.n):
-            r = RobotState(robot_id=i, pose=Pose2D(x=float(rf[i, F.X]), y=float(rf[i, F.Y]), theta=float(rf[i, F.HEADING])))
-            dx, dy = rf[i, F.X] - self.prev_pose[i, 0], rf[i, F.Y] - self.prev_pose[i, 1]
-            dh = math.remainder(rf[i, F.HEADING] - self.prev_pose[i, 2], 2 * math.pi)
-            r.linear_speed = float(math.hypot(dx, dy) / self.dt) if self.t else 0.0
-            r.angular_speed = float(dh / self.dt) if self.t else 0.0
-            r.light_setting, r.gripper_setting = int(ri[i, F.SETTING]), int(ri[i, F.GRIP])
-            r.carried_block, r.last_action = int(ri[i, F.CARRY]), int(self.actions[i])
-            r.outputs, r.fault = self.outputs[i], bool(self.fault_now[i])
-            m.robots.append(r)
-        carrier = {int(ri[i, F.CARRY]): i for i in range(self.n) if ri[i, F.CARRY] >= 0}
-        for k in range(len(btype)):
-            m.blocks.append(BlockState(block_id=k, type=int(btype[k]) + 1, pose=Pose2D(x=float(bf[k, 0]), y=float(bf[k, 1])),
-                                       carried_by=carrier.get(k, -1), placed=bool(bi[k, F.BSTATE] == F.PLACED),
-                                       structure_id=int(bi[k, F.BSTRUCT])))
+        pose = rf[:, [layout.X, layout.Y, layout.HEADING]]
+        linear, angular = np.zeros(self.n), np.zeros(self.n)
+        if self.t:
+            for i in range(self.n):
+                dx, dy = pose[i, 0] - self.prev_pose[i, 0], pose[i, 1] - self.prev_pose[i, 1]
+                linear[i] = math.hypot(dx, dy) / self.dt
+                angular[i] = math.remainder(pose[i, 2] - self.prev_pose[i, 2], 2 * math.pi) / self.dt
+        blocks = np.column_stack([bf[:, 0], bf[:, 1], bi[:, layout.BSTATE], bi[:, layout.BSTRUCT]])
+        structures = []
         for sid in range(int(s.n_structures[0, 0])):
             size = int(s.sizes[0, sid])
-            ids = [k for k in range(len(btype)) if bi[k, F.BSTATE] == F.PLACED and bi[k, F.BSTRUCT] == sid]
-            m.structures.append(Structure(structure_id=sid, block_ids=ids,
-                                          block_types=[int(c) + 1 for c in s.cells[0, sid, :size, 2]],
-                                          correct=size, required=int(self.spec.structure_size), complete=size >= self.spec.structure_size))
-        m.fitness = float(self.stats[F.ST_PLACED])
-        m.stats = self.stats.tolist()
-        m.behaviour = self.behaviour.reshape(-1).tolist()
-        m.switches = self.switches.tolist()
-        m.robot_placed = self.state.ri[0][:, F.N_PLACED].tolist()
-        m.faults = self.faults.tolist()
-        return m
+            ids = [k for k in range(len(btype)) if bi[k, layout.BSTATE] == layout.PLACED and bi[k, layout.BSTRUCT] == sid]
+            structures.append(messages.structure(sid, ids, [int(c) + 1 for c in s.cells[0, sid, :size, 2]], correct=size,
+                                                 required=int(self.spec.structure_size)))
+        counts = {"stats": self.stats, "behaviour": self.behaviour, "switches": self.switches,
+                  "robot_placed": ri[:, layout.N_PLACED], "faults": self.faults}
+        return messages.world_state(seconds, self.env_name, self.seed, self.epoch, self.t, self.iterations,
+                                    self.phase == "done", pose, ri[:, layout.SETTING], ri[:, layout.CARRY], blocks, btype,
+                                    structures, self.stats[layout.ST_PLACED], actions=self.actions, outputs=self.outputs,
+                                    gripper=ri[:, layout.GRIP], speeds=(linear, angular), faults_now=self.fault_now,
+                                    counts=counts)
 
     def _publish_state(self, force: bool = False) -> None:
         k = self.v["state_every"]
@@ -227,7 +222,7 @@ class WorldNode(Node):
             self.state_pub.publish(self.state_msg())
 
     def _publish_markers(self) -> None:
-        self.marker_pub.publish(markers.build(self.state, 0, self.cfg, C.time_msg(self.total_steps * self.dt),
+        self.marker_pub.publish(markers.build(self.state, 0, self.cfg, messages.time(self.total_steps * self.dt),
                                               self.fault_now, float(self.params["block_size"])))
 
     # -- services --------------------------------------------------------------------------------
@@ -246,7 +241,7 @@ class WorldNode(Node):
 
 
 def main(argv: list[str] | None = None) -> int:
-    return C.run_node("world_node", WorldNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
+    return run_node("world_node", WorldNode, argv, executor=os.environ.get("GACC_EXECUTOR", "events"))
 
 
 if __name__ == "__main__":

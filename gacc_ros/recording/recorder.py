@@ -15,19 +15,12 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.io import markers, messages
+from gacc_ros.interface import messages, topics
+from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
+from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
 
-RUN, SUMMARY, TEAM, LIFETIME = "/gacc/run", "/evolution/generation_summary", "/evolution/team", "/evolution/lifetime"
-STATE, CLOCK, MARKERS = "/world/state", "/clock", "/world/markers"
-
-
-def sensors_topic(i: int) -> str:
-    return f"/robot_{i}/sensors"
-
-
-def command_topic(i: int) -> str:
-    return f"/robot_{i}/motor_cmd"
+__all__ = ["CLOCK", "LIFETIME", "MARKERS", "RUN", "STATE", "SUMMARY", "TEAM", "EvolutionRecorder", "record_lifetime"]
 
 
 def showcase_seed(run_seed: int, generation: int) -> int:
@@ -46,11 +39,10 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
     """
     n = team.shape[0]
     for i in range(n):
-        bag.add_topic(sensors_topic(i), "gacc_msgs/msg/RobotSensors")
-        bag.add_topic(command_topic(i), "gacc_msgs/msg/MotorCommand")
-    for topic, kind in ((STATE, "gacc_msgs/msg/WorldState"), (CLOCK, "rosgraph_msgs/msg/Clock"),
-                        (MARKERS, "visualization_msgs/msg/MarkerArray"), (LIFETIME, "gacc_msgs/msg/LifetimeResult")):
-        bag.add_topic(topic, kind)
+        bag.add_topic(topics.sensors_topic(i), topics.SENSORS_TYPE)
+        bag.add_topic(topics.command_topic(i), topics.COMMAND_TYPE)
+    for topic in (STATE, CLOCK, MARKERS, LIFETIME):
+        bag.add_topic(topic, topics.TYPES[topic])
     from rosgraph_msgs.msg import Clock
 
     ev = BatchEvaluator(env, n, params)
@@ -62,16 +54,17 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
         for t in range(I + 1):
             now = clock[0] + t * dt
             ns = int(round(now * 1e9))
-            bag.write(CLOCK, Clock(clock=messages.stamp(now)), ns)
-            bag.write(STATE, messages.world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
-            bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, ev.cfg, messages.stamp(now)), ns)
+            bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
+            bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
+            bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, ev.cfg, messages.time(now)), ns)
             if t == I:
                 break
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                ctype = 0 if k < 0 else int(btype[k]) + 1
-                bag.write(sensors_topic(i), messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], ctype, k), ns)
-                bag.write(command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
+                sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                          messages.carried_type(k, btype))  # a Recording keeps no gripper width
+                bag.write(topics.sensors_topic(i), sensed, ns)
+                bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
         clock[0] += (I + 1) * dt
 
     result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
@@ -91,9 +84,8 @@ class EvolutionRecorder:
         self.lifetime_params = showcase_params(self.params, record_epochs)
         self.clock = 0.0
         self.best_so_far = -np.inf
-        for topic, kind in ((RUN, "std_msgs/msg/String"), (SUMMARY, "gacc_msgs/msg/GenerationSummary"),
-                            (TEAM, "gacc_msgs/msg/ControllerWeights")):
-            self.bag.add_topic(topic, kind)
+        for topic in (RUN, SUMMARY, TEAM):
+            self.bag.add_topic(topic, topics.TYPES[topic])
         info = {"method": method, "env": self.env, "team_size": int(team_size), "seed": self.seed,
                 "params": self.params, "lifetime_params": self.lifetime_params, "world": "batch",
                 "gacc_ros": __version__}

@@ -1,6 +1,6 @@
 """`gacc replay --verify`: re-simulate every lifetime recorded in a bag and compare (issue 7).
 
-A bag from gacc_ros.io.recording holds the run settings (/gacc/run), each recorded lifetime's
+A bag from gacc_ros.recording.recorder holds the run settings (/gacc/run), each recorded lifetime's
 team (/evolution/team, by generation) and result (/evolution/lifetime: seed, generation), and
 its trajectory (/world/state, /robot_<i>/motor_cmd). We run the same team from the same seed
 in the world named in the settings and require every pose, action and output to match exactly.
@@ -16,7 +16,7 @@ import numpy as np
 from gacc_ros.errors import BagError
 from gacc_ros.evaluation import BatchEvaluator
 from gacc_ros.io.bag_reader import read_messages
-from gacc_ros.io.recording import LIFETIME, RUN, STATE, TEAM
+from gacc_ros.interface.topics import LIFETIME, RUN, STATE, TEAM
 
 
 def _load(path):

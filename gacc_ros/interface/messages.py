@@ -1,0 +1,205 @@
+"""Core arrays <-> gacc_msgs messages (SI units, REP 103): the one place each message is built.
+
+Message classes come from the generated interface package (msg_defs/gacc_msgs, built by
+`make setup`); nothing here starts ROS.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from gacc_ros.world import layout
+
+
+def _msgs():
+    import gacc_msgs.msg as m
+
+    return m
+
+
+def time(seconds: float):
+    """builtin_interfaces/Time of a simulated time [s], rounded to the nanosecond."""
+    from builtin_interfaces.msg import Time
+
+    ns = int(round(seconds * 1e9))
+    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+
+
+def sensors(step: int, robot: int, inputs_row, light_setting: int, gripper_setting: int, carried_block: int,
+            carried_type: int):
+    """RobotSensors: the 16 network inputs (8 IR, 8 light) and the robot's settings.
+    carried_type: 0 none, 1 A, 2 B."""
+    m = _msgs().RobotSensors()
+    m.step, m.robot_id = int(step), int(robot)
+    m.ir = [float(v) for v in inputs_row[:8]]
+    m.light = [float(v) for v in inputs_row[8:16]]
+    m.light_setting = int(light_setting)
+    m.gripper_setting = int(gripper_setting)
+    m.carried_block = int(carried_block)
+    m.carried_type = int(carried_type)
+    return m
+
+
+def carried_type(block: int, btype) -> int:
+    """RobotSensors.carried_type of a carried block index (-1: none)."""
+    return 0 if block < 0 else int(btype[block]) + 1
+
+
+def sensor_inputs(msg) -> np.ndarray:
+    """The 16 network inputs of a RobotSensors message, in the core's order (8 IR, 8 light)."""
+    out = np.empty(16)
+    out[:8] = msg.ir
+    out[8:] = msg.light
+    return out
+
+
+def command(step: int, robot: int, outputs_row, action: int):
+    m = _msgs().MotorCommand()
+    m.step, m.robot_id = int(step), int(robot)
+    m.outputs = [float(v) for v in outputs_row]
+    m.action = int(action)
+    return m
+
+
+def check_command(msg, robot: int) -> str | None:
+    """None for a usable MotorCommand for `robot`, else why it is refused."""
+    outputs = np.asarray(msg.outputs, dtype=np.float64)
+    if outputs.shape != (4,):
+        return f"outputs has {outputs.size} values, expected 4"
+    if not np.isfinite(outputs).all():
+        return f"outputs {outputs.tolist()} contain NaN or infinity"
+    if int(msg.action) > 3:
+        return f"action {int(msg.action)} is not 0..3"
+    if int(msg.robot_id) != robot:
+        return f"robot_id {int(msg.robot_id)} on robot {robot}'s topic"
+    return None
+
+
+def structure(structure_id: int, block_ids, block_types, correct: int | None = None, required: int | None = None):
+    """Structure: its blocks in placement order; block_types 1 A, 2 B; correct defaults to the
+    number of blocks; required None = not known (a recording)."""
+    m = _msgs().Structure()
+    m.structure_id = int(structure_id)
+    m.block_ids = [int(k) for k in block_ids]
+    m.block_types = [int(c) for c in block_types]
+    m.correct = len(m.block_ids) if correct is None else int(correct)
+    if required is not None:
+        m.required, m.complete = int(required), m.correct >= required
+    return m
+
+
+def world_state(seconds: float, env: str, seed: int, epoch: int, step: int, iterations: int, done: bool,
+                pose, light, carried, blocks, btype, structures, fitness: float, actions=None, outputs=None,
+                gripper=None, speeds=None, faults_now=None, counts: dict | None = None):
+    """WorldState of one world.
+
+    pose (n, 3) x, y, heading; light, carried (n,) setting and carried block (-1 none);
+    blocks (Q, 4) x, y, state, structure; btype (Q,) 0 A, 1 B; structures: Structure messages.
+    Optional: actions (n,), outputs (n, 4) of the last step; gripper (n,); speeds ((n,), (n,))
+    linear and angular; faults_now (n,) bool; counts: stats, behaviour, switches, robot_placed,
+    faults (flat arrays of the epoch so far).
+    """
+    m = _msgs()
+    ws = m.WorldState()
+    ws.stamp = time(seconds)
+    ws.env, ws.seed, ws.epoch = str(env), int(seed), int(epoch)
+    ws.step, ws.iterations, ws.done = int(step), int(iterations), bool(done)
+    for i in range(len(pose)):
+        r = m.RobotState()
+        r.robot_id = i
+        r.pose.x, r.pose.y, r.pose.theta = (float(v) for v in pose[i])
+        r.light_setting = int(light[i])
+        r.carried_block = int(carried[i])
+        if gripper is not None:
+            r.gripper_setting = int(gripper[i])
+        if actions is not None:
+            r.last_action = int(actions[i])
+            r.outputs = [float(v) for v in outputs[i]]
+        if speeds is not None:
+            r.linear_speed, r.angular_speed = float(speeds[0][i]), float(speeds[1][i])
+        if faults_now is not None:
+            r.fault = bool(faults_now[i])
+        ws.robots.append(r)
+    carrier = {int(k): i for i, k in enumerate(carried) if k >= 0}
+    for k in range(len(btype)):
+        s = m.BlockState()
+        s.block_id, s.type = k, int(btype[k]) + 1
+        s.pose.x, s.pose.y = float(blocks[k, 0]), float(blocks[k, 1])
+        s.carried_by = carrier.get(k, -1)
+        s.placed = int(blocks[k, 2]) == layout.PLACED
+        s.structure_id = int(blocks[k, 3])
+        ws.blocks.append(s)
+    ws.structures = list(structures)
+    ws.fitness = float(fitness)
+    for key, value in (counts or {}).items():
+        setattr(ws, key, [v for v in np.asarray(value).reshape(-1).tolist()])
+    return ws
+
+
+def recorded_world_state(rec, b: int, t: int, btype, env: str, seed: int, epoch: int, dt: float, iterations: int):
+    """WorldState after t iterations of world b of a Recording (gacc_ros.world.batch)."""
+    last = {} if t == 0 else {"actions": rec.actions[b, t - 1], "outputs": rec.outputs[b, t - 1]}
+    return world_state(t * dt, env, seed, epoch, t, iterations, t >= iterations, rec.pose[b, t], rec.setting[b, t],
+                       rec.carrying[b, t], rec.blocks[b, t], btype, recorded_structures(rec, b, t, btype),
+                       rec.placed[b, t], **last)
+
+
+def recorded_structures(rec, b: int, t: int, btype):
+    """Structures so far, blocks in placement order (the step each first showed as placed)."""
+    placed = rec.blocks[b, : t + 1, :, 2] == layout.PLACED  # (t+1, Q)
+    first = np.where(placed.any(axis=0), placed.argmax(axis=0), -1)
+    struct = rec.blocks[b, t, :, 3].astype(int)
+    out = []
+    for s in sorted(set(struct[first >= 0].tolist())):
+        ids = [k for k in np.argsort(first, kind="stable") if first[k] >= 0 and struct[k] == s]
+        out.append(structure(s, ids, [int(btype[k]) + 1 for k in ids]))
+    return out
+
+
+def weights(method: str, robot: int, generation: int, controller: np.ndarray):
+    m = _msgs().ControllerWeights()
+    m.method, m.robot_id, m.generation = str(method), int(robot), int(generation)
+    m.shape = list(controller.shape)
+    m.data = [float(v) for v in np.asarray(controller, dtype=np.float64).ravel()]
+    return m
+
+
+def generation_summary(method: str, env: str, summary: dict, best_so_far: float, evaluations: int, seconds: float):
+    """GenerationSummary of an algorithm's generation metrics (gacc_ros.evolution.base)."""
+    m = _msgs().GenerationSummary()
+    m.method, m.env = str(method), str(env)
+    m.generation = int(summary["generation"])
+    m.best_fitness, m.mean_fitness = float(summary["best"]), float(summary["mean"])
+    m.best_fitness_so_far = float(best_so_far)
+    m.gst = float(summary.get("gst") or 0.0)
+    m.sst = float(summary.get("sst") or 0.0)
+    m.recombinations_between = int(summary.get("inter") or 0)
+    m.recombinations_within = int(summary.get("intra") or 0)
+    m.evaluations = int(evaluations)
+    m.elapsed = float(seconds)
+    return m
+
+
+def lifetime_result(env: str, seed: int, generation: int, result, b: int = 0, faults=None):
+    """LifetimeResult of lifetime b of an EvalResult; faults (n,) steps without a valid command."""
+    m = _msgs().LifetimeResult()
+    m.env, m.seed, m.generation, m.team_index = str(env), int(seed), int(generation), int(b)
+    n = result.switches.shape[1]
+    m.robots = n
+    m.fitness = float(result.fitness[b])
+    m.placed = [int(v) for v in result.placed[b]]
+    m.behaviour = [int(v) for v in result.behaviour[b].ravel()]
+    m.switches = [int(v) for v in result.switches[b]]
+    m.possible_switches = [int(result.possible_switches)] * n
+    m.specialization = [float(v) for v in result.specialization()[b]]
+    if faults is not None:
+        m.faults = [int(v) for v in faults]
+    return m
+
+
+def json_string(data: dict):
+    from std_msgs.msg import String
+
+    return String(data=json.dumps(data, sort_keys=True))

@@ -1,0 +1,179 @@
+"""Node parameters: every node's table of params.Spec, declared as ROS parameters with their
+descriptions and ranges, and the check of a ROS 2 params file.
+
+A value from a params file or `-p` is checked before it is declared, so a wrong one is one
+plain ConfigError line naming the parameter (the node's main prints it and exits 2).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Mapping
+
+import yaml
+
+from gacc_ros import params as P
+from gacc_ros.errors import ConfigError
+from gacc_ros.params import Spec
+
+# Table 1 parameters the world and the manager both read: one place, so the params file's
+# shared section (`/**:`) gives both the same values.
+TABLE1 = P.SPECS
+
+SHARED = {
+    "env": Spec("1", str, None, None, "environment name, 1-10 (Table 3) or a shaping task (gacc_ros.task registry)"),
+    "robots": Spec(3, int, 1, 1000, "robots in the team (a shaping task fixes its own)"),
+    "seed": Spec(0, int, 0, 2**62, "lifetime seed: epoch e starts from SeedSequence([seed, e])"),
+}
+
+WORLD = {
+    "mode": Spec("lockstep", str, None, None, "lockstep: step t waits for every robot's command (or "
+                 "command_timeout); free: step at rate_hz with whatever commands arrived"),
+    "rate_hz": Spec(10.0, float, 0.01, 100000.0, "steps per second in free-running mode (10 = real time at iteration_dt 0.1 s)"),
+    "command_timeout": Spec(1.0, float, 0.001, 600.0, "lockstep: seconds to wait for the commands of a step; a robot without one is a fault"),
+    "start_timeout": Spec(10.0, float, 0.0, 600.0, "seconds to wait at an epoch's start for every robot's controller to connect"),
+    "autostart": Spec(False, bool, None, None, "start epoch `epoch` of `seed` at startup (without a manager)"),
+    "epoch": Spec(0, int, 0, 100000, "epoch autostart begins with"),
+    "loop": Spec(False, bool, None, None, "after an epoch, start the next one by itself (up to `epochs`, then seed + 1)"),
+    "state_every": Spec(1, int, 0, 1000000, "publish /world/state every k steps (0: only at an epoch's start and end)"),
+    "markers_every": Spec(10, int, 0, 1000000, "publish /world/markers every k steps (0: never)"),
+    "exit_when_done": Spec(False, bool, None, None, "exit when an autostarted run (epoch, or loop) is done"),
+}
+
+CONTROLLER = {
+    "robot_ids": Spec([0], list, None, None, "robots this controller runs (one process may run many)"),
+    "weights_file": Spec("", str, None, None, "team or controller weights file (gacc_ros.io.weights); empty: wait for the manager"),
+}
+
+MANAGER = {
+    "method": Spec("cone", str, None, None, "neuro-evolution method (gacc_ros.evolution.registry)"),
+    "generations": Spec(1, int, 1, 100000, "generations to run"),
+    "run_seed": Spec(0, int, 0, 2**62, "seed of the evolution run"),
+    "evaluator": Spec("graph", str, None, None, "graph: each lifetime through world_node + controller_node(s); embedded: in-process pymunk"),
+    "out_dir": Spec("", str, None, None, "run directory (generations.jsonl, best_team.json, checkpoint.npz); empty: none"),
+    "bag": Spec("", str, None, None, "MCAP bag directory to record to (must not exist); empty: no bag"),
+    "record_steps": Spec(True, bool, None, None, "record /world/state of every step in the bag (graph evaluator)"),
+    "lifetime_timeout": Spec(600.0, float, 1.0, 1e6, "seconds a lifetime through the graph may take before the run fails"),
+    "connect_timeout": Spec(30.0, float, 1.0, 600.0, "seconds to wait for the world and the controllers to appear"),
+    "max_teams": Spec(0, int, 0, 1000000, "evaluate at most this many teams per ask (0: all; for tests and demos)"),
+}
+
+# every parameter a graph params file (config/graph.yaml) may set, in any section
+GRAPH = {**TABLE1, **SHARED, **WORLD, **CONTROLLER, **MANAGER}
+ALWAYS = {"use_sim_time"}  # rclpy declares it on every node
+
+
+def _type_name(spec: Spec) -> str:
+    return {bool: "bool", int: "integer", float: "double", str: "string"}.get(spec.kind, "array")
+
+
+def _element_kind(spec: Spec) -> type:
+    return type(spec.default[0]) if spec.default else float
+
+
+def _fits(v: Any, kind: type) -> bool:
+    if isinstance(v, bool):
+        return kind is bool
+    return isinstance(v, kind) or (kind is float and isinstance(v, int))
+
+
+def coerce(name: str, spec: Spec, value: Any) -> Any:
+    """The value as the spec's type (an integer is a valid double); ConfigError if it is not
+    that type, is NaN or is outside [low, high]."""
+    if spec.kind is bool:
+        ok = isinstance(value, bool)
+    elif spec.kind is int:
+        ok = isinstance(value, int) and not isinstance(value, bool)
+    elif spec.kind is float:
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+        value = float(value) if ok else value
+    elif spec.kind is str:
+        ok = isinstance(value, str)
+    else:
+        value = list(value) if isinstance(value, (list, tuple)) or hasattr(value, "tolist") else value
+        kind = _element_kind(spec)
+        ok = isinstance(value, list) and all(_fits(v, kind) for v in value)
+        value = [float(v) for v in value] if ok and kind is float else value
+    if not ok:
+        raise ConfigError(f"parameter '{name}' must be {_type_name(spec)}, got {value!r} ({spec.doc})")
+    if isinstance(value, float) and math.isnan(value):
+        raise ConfigError(f"parameter '{name}' is NaN ({spec.doc})")
+    if spec.low is not None and not (spec.low <= value <= spec.high):
+        raise ConfigError(f"parameter '{name}' = {value!r} is outside [{spec.low}, {spec.high}] ({spec.doc})")
+    return value
+
+
+def _descriptor(name: str, spec: Spec):
+    from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+
+    d = ParameterDescriptor(name=name, description=spec.doc)
+    if spec.low is not None and spec.kind is float:
+        d.floating_point_range = [FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
+    elif spec.low is not None and spec.kind is int and spec.high < 2**63:
+        d.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)]
+    return d
+
+
+def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, str] | None = None) -> dict[str, Any]:
+    """Declare each parameter with its description and range; check the given value first.
+    known: the names a params file may set for this node (default: specs); removed: names of
+    earlier versions -> what replaced them. Returns name -> value."""
+    from rclpy.parameter import Parameter
+
+    overrides = node._parameter_overrides
+    allowed = set(specs if known is None else known) | ALWAYS
+    unknown = sorted(k for k in overrides if k not in allowed)
+    gone = [k for k in unknown if k in (removed or {})]
+    if gone:
+        raise ConfigError(f"parameter '{gone[0]}' is no longer used: {removed[gone[0]]}")
+    if unknown:
+        raise ConfigError(f"unknown parameter '{unknown[0]}' for {node.get_name()}")
+    out = {}
+    for name, spec in specs.items():
+        given = overrides.get(name)
+        if given is not None:
+            value = coerce(name, spec, given.value)
+            typed = spec.default if spec.kind is list and spec.default else value  # the ROS type to declare
+            overrides[name] = Parameter(name, Parameter.Type.from_parameter_value(typed), value)
+        value = node.declare_parameter(name, spec.default, _descriptor(name, spec)).value
+        out[name] = list(value) if spec.kind is list else value
+    return out
+
+
+def table1(values: Mapping[str, Any]) -> dict[str, Any]:
+    """The gacc_ros.params dict out of declared values (checked again by params.merge)."""
+    return P.merge(P.defaults(), {k: values[k] for k in TABLE1 if k in values}, "parameters")
+
+
+def check_params_file(path: str | Path, specs: Mapping[str, Spec] = GRAPH) -> dict:
+    """A ROS 2 params file: a mapping of node names (or /**) to {ros__parameters: {...}}, each
+    key one of `specs`. Any problem is one ConfigError line naming the file."""
+    path = Path(path)
+    try:
+        data = yaml.safe_load(path.read_text())
+    except OSError as exc:
+        raise ConfigError(f"{path}: cannot read params file ({exc.strerror})") from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        raise ConfigError(f"{path}: malformed YAML{f' at line {mark.line + 1}' if mark else ''}") from None
+    if not isinstance(data, dict) or not data:
+        raise ConfigError(f"{path}: expected a mapping of node names to 'ros__parameters' sections")
+    for node, section in data.items():
+        if not isinstance(section, dict) or not isinstance(section.get("ros__parameters"), dict):
+            raise ConfigError(f"{path}: section '{node}' has no 'ros__parameters' mapping")
+        for key, value in section["ros__parameters"].items():
+            if key in ALWAYS:
+                continue
+            if key not in specs:
+                raise ConfigError(f"{path}: unknown parameter '{key}' in section '{node}'")
+            try:
+                coerce(key, specs[key], value)
+            except ConfigError as exc:
+                raise ConfigError(f"{path}: section '{node}': {exc}") from None
+    return data
+
+
+def params_files(argv: list[str]) -> list[str]:
+    """The --params-file arguments of a ROS command line."""
+    return [argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--params-file"]

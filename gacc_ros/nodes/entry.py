@@ -1,0 +1,86 @@
+"""The one process entry point of every gacc_ros node (the only place that starts ROS).
+
+    main = lambda argv=None: run_node("world_node", WorldNode, argv)
+
+rclpy.init, make the node, spin it until it is finished, Ctrl-C or SIGTERM (or run `work`),
+then close and destroy it. A bad params file or parameter prints one line `prog: error: ...`
+and returns 2.
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+from typing import Callable, Mapping
+
+from gacc_ros.errors import GaccError
+from gacc_ros.interface import parameters
+from gacc_ros.params import Spec
+
+
+def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, executor: str = "single",
+             file_specs: Mapping[str, Spec] | None = parameters.GRAPH, work: Callable | None = None) -> int:
+    """Run one node process; returns its exit code.
+
+    executor: "single" or "events" (rclpy's EventsExecutor); file_specs: what each
+    --params-file may hold, checked before ROS starts (None: the node checks its own);
+    work(node, executor, stopped): the node's job instead of spinning (the evolution manager),
+    where stopped() says a signal came; raising KeyboardInterrupt there exits 130.
+    The node may set `finished` and `exit_code`, and may define close().
+    """
+    import rclpy
+    import rclpy.exceptions
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+    argv = list(sys.argv if argv is None else argv)
+    try:
+        for path in parameters.params_files(argv) if file_specs is not None else ():
+            parameters.check_params_file(path, file_specs)
+    except GaccError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        return 2
+    rclpy.init(args=argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    stop = {"flag": False}
+
+    def on_signal(signum, frame):
+        stop["flag"] = True
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    node = None
+    code = 0
+    try:
+        node = make_node()
+        if executor == "events":
+            from rclpy.experimental.events_executor import EventsExecutor
+
+            ex = EventsExecutor()
+        else:
+            ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        if work is not None:
+            work(node, ex, lambda: stop["flag"])
+        else:
+            while not stop["flag"] and not getattr(node, "finished", False) and rclpy.ok():
+                ex.spin_once(timeout_sec=0.1)
+        code = int(getattr(node, "exit_code", 0))
+    except (GaccError, rclpy.exceptions.ParameterException) as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        code = 2
+    except KeyboardInterrupt:
+        code = 130
+    except ExternalShutdownException:
+        pass
+    finally:
+        if node is not None:
+            close = getattr(node, "close", None)
+            if callable(close):
+                try:
+                    close()
+                except Exception as exc:  # noqa: BLE001 - report, still shut down
+                    print(f"{prog}: error while closing: {exc}", file=sys.stderr)
+                    code = code or 1
+            node.destroy_node()
+        if rclpy.ok():
+            rclpy.shutdown()
+    return code
