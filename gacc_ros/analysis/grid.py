@@ -54,6 +54,7 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
+from gacc_ros.seeds import sub_seed
 
 MARKER = "done.json"
 ROWS = "rows.csv"
@@ -124,7 +125,7 @@ def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
     """A run's seed: a pure function of the grid seed and (method, env, team, run), in [0, 2^62)."""
     digest = hashlib.sha256(f"{method}|{env}|{int(team)}|{int(run)}".encode()).digest()
     words = [int(grid_seed)] + [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
-    return int(np.random.SeedSequence(words).generate_state(1, np.uint64)[0] >> np.uint64(2))
+    return sub_seed(*words)
 
 
 def _list(raw: dict, key: str, where: str, kind=str) -> tuple:

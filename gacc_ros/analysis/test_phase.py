@@ -31,6 +31,7 @@ import time
 import numpy as np
 
 from gacc_ros.analysis import specialization as spec
+from gacc_ros.seeds import sub_seeds
 from gacc_ros.world.actions import Behaviour
 
 TEST_STREAM = 0x7E57  # second word of the test seeds' SeedSequence
@@ -63,8 +64,7 @@ GROUPS: dict[str, tuple[str, ...]] = {
 
 def test_seeds(run_seed: int, lifetimes: int) -> np.ndarray:
     """(L,) int64 seeds of the test lifetimes of a run; a pure function of the run seed."""
-    ss = np.random.SeedSequence([int(run_seed), TEST_STREAM])
-    return (ss.generate_state(int(lifetimes), np.uint64) >> np.uint64(2)).astype(np.int64)
+    return sub_seeds([run_seed, TEST_STREAM], lifetimes)
 
 
 test_seeds.__test__ = False  # not a pytest test, whatever imports it

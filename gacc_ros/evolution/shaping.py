@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros.evolution.run import CHECKPOINT, run_evolution
+from gacc_ros.seeds import sub_seed
 
 SHAPED_FILENAME = "shaped_controller.json"
 TASKS = tuple(f"shape-{k}" for k in range(1, 8))
@@ -45,7 +46,7 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
     tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t) for t in (tasks or TASKS)]
     controller, fitness, last = None, float("nan"), None
     for k, (task, robots) in enumerate(tasks):
-        task_seed = int(np.random.SeedSequence([int(seed), k]).generate_state(1, np.uint64)[0] >> 2)
+        task_seed = sub_seed(seed, k)
         sub = out / f"task{k + 1}-{task}"
         res = run_evolution(method, task, robots, p, task_seed, sub, int(p["shaping_generations"]), workers=workers,
                             resume=resume and (sub / CHECKPOINT).exists(), progress=progress,

@@ -19,12 +19,16 @@ from gacc_ros.interface import messages, topics
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
+from gacc_ros.seeds import sub_seed
 
 __all__ = ["CLOCK", "LIFETIME", "MARKERS", "RUN", "STATE", "SUMMARY", "TEAM", "EvolutionRecorder", "record_lifetime"]
 
 
+SHOWCASE_STREAM = 0x5EED  # last word of a showcase lifetime's sub-seed
+
+
 def showcase_seed(run_seed: int, generation: int) -> int:
-    return int(np.random.SeedSequence([int(run_seed), int(generation), 0x5EED]).generate_state(1)[0])
+    return sub_seed(run_seed, generation, SHOWCASE_STREAM)
 
 
 def showcase_params(params: dict, record_epochs: int) -> dict:
