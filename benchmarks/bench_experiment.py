@@ -12,7 +12,7 @@ per generation as CONE, so they take CONE's time. Environments 1-9 are scaled by
 measured cost of a lifetime in each environment relative to environment 10 (random teams of
 100, 1 epoch of 1000 iterations).
 
-Projection (gacc_ros.analysis.grid.project_paper_grid): the paper's grid, 3 methods + 3
+Projection (gacc_ros.experiment.grid.project_paper_grid): the paper's grid, 3 methods + 3
 ablations x 10 environments x teams 50, 100 x 20 runs x 100 generations, each run followed by
 its 100-lifetime test phase (and the lesion's for CONE), one run per CPU, longest runs first.
 Behaviour of evolved teams changes the cost of a lifetime somewhat (contacts, carrying);
@@ -33,7 +33,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from gacc_ros import params as P  # noqa: E402
-from gacc_ros.analysis.grid import project_paper_grid  # noqa: E402
+from gacc_ros.experiment.grid import project_paper_grid  # noqa: E402
 
 CLUSTERS = (2, 16, 64, 500)  # this machine ... the paper's 250 nodes x 2 CPUs
 

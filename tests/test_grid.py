@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from gacc_ros.analysis import grid
+from gacc_ros.experiment import grid
 from gacc_ros.cli import main
 from gacc_ros.task.capacity import max_placeable
 

@@ -10,7 +10,7 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.analysis import specialization as spec
-from gacc_ros.analysis import test_phase as tp
+from gacc_ros.analysis import testing as tp
 from gacc_ros.analysis.lesion import lesion_kinds, run_lesion
 from gacc_ros.cli import main
 from gacc_ros.evaluation import make_evaluator
@@ -32,16 +32,16 @@ def team():
 
 
 def test_test_seeds_are_fixed_by_the_run_seed():
-    a = tp.test_seeds(7, 10)
+    a = tp.testing_seeds(7, 10)
     assert a.dtype == np.int64 and len(set(a.tolist())) == 10 and (a >= 0).all()
-    np.testing.assert_array_equal(a, tp.test_seeds(7, 10))
-    np.testing.assert_array_equal(a[:4], tp.test_seeds(7, 4))
-    assert not np.array_equal(a, tp.test_seeds(8, 10))
+    np.testing.assert_array_equal(a, tp.testing_seeds(7, 10))
+    np.testing.assert_array_equal(a[:4], tp.testing_seeds(7, 4))
+    assert not np.array_equal(a, tp.testing_seeds(8, 10))
 
 
 def test_test_phase_is_the_evaluator_on_the_test_seeds(evaluator, team):
     res = tp.run_test_phase(evaluator, team, run_seed=3, lifetimes=6, chunk=4)
-    ref = evaluator.evaluate(np.broadcast_to(team, (6,) + team.shape), tp.test_seeds(3, 6))
+    ref = evaluator.evaluate(np.broadcast_to(team, (6,) + team.shape), tp.testing_seeds(3, 6))
     np.testing.assert_array_equal(res.fitness, ref.fitness)
     np.testing.assert_array_equal(res.placed, ref.placed)
     s = spec.degree(ref.switches, ref.possible_switches)
@@ -58,11 +58,11 @@ def test_test_phase_is_the_evaluator_on_the_test_seeds(evaluator, team):
     np.testing.assert_array_equal(again.behaviour, res.behaviour)
 
 
-def _fake(labels, cidle=None, kinds=None) -> tp.TestPhaseResult:
+def _fake(labels, cidle=None, kinds=None) -> tp.PhaseResult:
     labels = np.asarray(labels)
     n = len(labels)
     z = np.zeros((1, n))
-    return tp.TestPhaseResult(
+    return tp.PhaseResult(
         fitness=np.zeros(1), placed=np.zeros((1, 1)), drops=np.zeros(1), behaviour=np.zeros((1, n, 8)),
         S=z, labels=labels[None], cidle=np.zeros((1, n), bool), robot_S=np.zeros(n), robot_labels=labels,
         robot_cidle=np.zeros(n, bool) if cidle is None else np.asarray(cidle),

@@ -15,19 +15,19 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.analysis.test_phase import TestPhaseResult, run_test_phase
+from gacc_ros.analysis.testing import PhaseResult, run_test_phase
 from gacc_ros.world import layout
 
 
-def lesion_kinds(base: TestPhaseResult) -> np.ndarray:
+def lesion_kinds(base: PhaseResult) -> np.ndarray:
     """(n,) controller kinds: KIND_HEURISTIC for the constructors of `base`, else the robot's kind."""
     kinds = np.array(base.kinds, dtype=np.int64, copy=True)
     kinds[base.constructors()] = layout.KIND_HEURISTIC
     return kinds
 
 
-def run_lesion(evaluator, team: np.ndarray, run_seed: int, base: TestPhaseResult, lifetimes: int | None = None,
-               progress: bool = False) -> tuple[np.ndarray, TestPhaseResult]:
+def run_lesion(evaluator, team: np.ndarray, run_seed: int, base: PhaseResult, lifetimes: int | None = None,
+               progress: bool = False) -> tuple[np.ndarray, PhaseResult]:
     """(lesioned mask (n,), the lesioned team's test phase); `base` is the unlesioned test phase."""
     kinds = lesion_kinds(base)
     mask = kinds != base.kinds

@@ -4,7 +4,7 @@ checked one by one.
 
     gacc report runs/local/results.csv --out docs/results
 
-Reads the tidy results.csv of gacc_ros.analysis.grid (and grid.json beside it, for the scale).
+Reads the tidy results.csv of gacc_ros.experiment.grid (and grid.json beside it, for the scale).
 Writes, in OUT: report.md, table6.md/.csv, significance.md/.csv, normality.csv,
 specialization.md/.csv, figure6-7_methods_team<N>.png, figure8-9_ablations_team<N>.png,
 figure_specialization.png, and (with a benchmark file) the projection of the paper's grid.
@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros.analysis import stats
-from gacc_ros.analysis.test_phase import GROUPS
+from gacc_ros.analysis.testing import GROUPS
 from gacc_ros.errors import ConfigError
 from gacc_ros.params import load_yaml
 
@@ -472,7 +472,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
               "normality per data set in `normality.csv`.\n")
     md.append("\n## Specializations (5.2)\n")
     md.append("Fraction of the fittest teams with at least one robot of each specialization over the test phase "
-              "(label rules: gacc_ros/analysis/specialization.py, test_phase.py).\n")
+              "(label rules: gacc_ros/analysis/specialization.py, testing.py).\n")
     md.append(sp_md)
     per_method = defaultdict(list)
     for r in runs:

@@ -6,7 +6,7 @@ runs) as Ray tasks, each run evolved, tested (4.5) and lesioned (6.2); one tidy 
     gacc experiment --config grid.yaml --address ray://head:10001 --out /shared/runs/grid
 
 Rerunning the same command resumes: finished runs are skipped, a killed run continues from its
-checkpoint. The config format is in gacc_ros/analysis/grid.py and docs/experiments.md.
+checkpoint. The config format is in gacc_ros/experiment/grid.py and docs/experiments.md.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gacc_ros.analysis.grid import load_config, run_grid
+    from gacc_ros.experiment.grid import load_config, run_grid
 
     if args.num_cpus is not None and args.num_cpus < 1:
         raise ConfigError(f"--num-cpus must be at least 1, got {args.num_cpus}")

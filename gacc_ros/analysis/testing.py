@@ -62,12 +62,10 @@ GROUPS: dict[str, tuple[str, ...]] = {
 }
 
 
-def test_seeds(run_seed: int, lifetimes: int) -> np.ndarray:
+def testing_seeds(run_seed: int, lifetimes: int) -> np.ndarray:
     """(L,) int64 seeds of the test lifetimes of a run; a pure function of the run seed."""
     return sub_seeds([run_seed, TEST_STREAM], lifetimes)
 
-
-test_seeds.__test__ = False  # not a pytest test, whatever imports it
 
 
 def constructor_idle(behaviour: np.ndarray, s: np.ndarray, threshold: float = 0.5,
@@ -88,7 +86,7 @@ def label_counts(labels: np.ndarray, cidle: np.ndarray) -> dict[str, np.ndarray]
 
 
 @dataclasses.dataclass
-class TestPhaseResult:
+class PhaseResult:
     """A team's test phase: L lifetimes of n robots.
 
     fitness (L,)   task performance per lifetime (mean blocks placed per epoch)
@@ -139,7 +137,7 @@ class TestPhaseResult:
 
 def run_test_phase(evaluator, team: np.ndarray, run_seed: int, lifetimes: int = 100, kinds=None,
                    threshold: float | None = None, chunk: int = 25, progress: bool = False,
-                   label: str = "test phase") -> TestPhaseResult:
+                   label: str = "test phase") -> PhaseResult:
     """Execute `team` (n, 4, 24) for `lifetimes` lifetimes on `evaluator` (no evolution).
 
     kinds (n,) optional controller kinds (layout.KIND_*), e.g. from the lesion study.
@@ -152,7 +150,7 @@ def run_test_phase(evaluator, team: np.ndarray, run_seed: int, lifetimes: int = 
     n = team.shape[0]
     thr = float(threshold if threshold is not None else evaluator.params.get("specialization_threshold", 0.5))
     kinds = np.zeros(n, dtype=np.int64) if kinds is None else np.asarray(kinds, dtype=np.int64).reshape(n)
-    seeds = test_seeds(run_seed, lifetimes)
+    seeds = testing_seeds(run_seed, lifetimes)
     parts, t0 = [], time.monotonic()
     for lo in range(0, lifetimes, chunk):
         idx = slice(lo, min(lifetimes, lo + chunk))
@@ -171,14 +169,14 @@ def run_test_phase(evaluator, team: np.ndarray, run_seed: int, lifetimes: int = 
     total_b = res.behaviour.sum(axis=0)
     robot_s = spec.degree(res.switches.sum(axis=0), res.possible_switches * len(res.fitness))
     drops = res.stats["drops"].sum(axis=1) if "drops" in res.stats else np.zeros(len(res.fitness))
-    return TestPhaseResult(
+    return PhaseResult(
         fitness=np.asarray(res.fitness, dtype=np.float64), placed=res.placed, drops=np.asarray(drops),
         behaviour=res.behaviour, S=s, labels=labels, cidle=cidle, robot_S=robot_s,
         robot_labels=spec.labels(total_b, robot_s, thr), robot_cidle=constructor_idle(total_b, robot_s, thr),
         kinds=kinds, seeds=seeds, seconds=time.monotonic() - t0)
 
 
-def emergence(results: list[TestPhaseResult]) -> dict[str, float]:
+def emergence(results: list[PhaseResult]) -> dict[str, float]:
     """Paper specialization -> fraction of the teams (one test phase each) in which it emerged (5.2)."""
     if not results:
         return {g: float("nan") for g in GROUPS}
@@ -186,7 +184,7 @@ def emergence(results: list[TestPhaseResult]) -> dict[str, float]:
     return {g: float(np.mean([f[g] for f in flags])) for g in GROUPS}
 
 
-def robot_rows(result: TestPhaseResult) -> list[dict]:
+def robot_rows(result: PhaseResult) -> list[dict]:
     """One dict per robot: S, label, share of each behaviour category over the test phase."""
     total = result.behaviour.sum(axis=0).astype(np.float64)
     share = total / np.maximum(total.sum(axis=1, keepdims=True), 1)
@@ -200,7 +198,7 @@ def robot_rows(result: TestPhaseResult) -> list[dict]:
     return rows
 
 
-def lifetime_rows(result: TestPhaseResult, common: dict, lesioned: bool = False, n_lesioned: int = 0,
+def lifetime_rows(result: PhaseResult, common: dict, lesioned: bool = False, n_lesioned: int = 0,
                   threshold: float = 0.5) -> list[dict]:
     """One tidy row per test lifetime: `common` (run columns) + performance + specialization."""
     counts = result.lifetime_counts()

@@ -31,7 +31,7 @@ Layout of OUT::
 
 Determinism: a run's seed is a pure function of (grid seed, method, env, team, run)
 (`run_seed`), evolution depends only on its seed, and test lifetimes on the run seed
-(test_phase.test_seeds), so a task gives the same rows on any worker, in any order.
+(analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
 Resuming: a run with done.json is skipped (its files are not touched); one with a checkpoint
 continues from it (run_evolution(resume=True)); the rest start fresh.
 """
@@ -72,7 +72,7 @@ RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "populatio
 
 
 def columns() -> list[str]:
-    from gacc_ros.analysis.test_phase import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
+    from gacc_ros.analysis.testing import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
 
     return (RUN_COLUMNS + ["lifetime", "test_seed", "lesioned", "n_lesioned", "placed", "placed_total", "drops",
                            "mean_S", "n_specialised"]
@@ -239,7 +239,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     """
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from gacc_ros.analysis.lesion import run_lesion
-    from gacc_ros.analysis.test_phase import lifetime_rows, robot_rows, run_test_phase
+    from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution.run import CHECKPOINT, LOG, run_evolution
     from gacc_ros.task.capacity import max_placeable

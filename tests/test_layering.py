@@ -1,0 +1,117 @@
+"""Imports run one way, down the layers that docs/architecture.md states (a layering contract).
+
+The checker reads every import statement in gacc_ros/ (function-level ones included) and
+reports each that reaches a package of its own layer or of a layer above. It is shown to
+fail on a deliberately added upward import in a copy of the tree.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+PACKAGE = ROOT / "gacc_ros"
+DOC = ROOT / "docs" / "architecture.md"
+
+# Upward imports that wait for a move in files under rewrite elsewhere (issue 13); each entry
+# must still occur (test_pending_upward_imports_still_exist), so the list only shrinks.
+PENDING = {
+    ("control/policies.py", "world"): "world.layout moves to core/",
+    ("task/fitness.py", "world"): "world.layout moves to core/",
+    ("evolution/cone.py", "analysis"): "the specialization metric moves to core/",
+    ("evolution/selection.py", "analysis"): "the specialization metric moves to core/",
+}
+
+
+def layers(doc: Path = DOC) -> dict[str, int]:
+    """package -> layer number, from the rows of the layer table in docs/architecture.md."""
+    text = doc.read_text()
+    table = text[text.index("<!-- layers:"):]
+    out = {}
+    for line in table.splitlines()[1:]:
+        if not line.startswith("|"):
+            if out:
+                break
+            continue
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if cells[0].isdigit():
+            for name in re.findall(r"`([\w.]+)`", cells[1]):
+                out[name] = int(cells[0])
+    return out
+
+
+def package_of(path: Path, root: Path) -> str | None:
+    """The top-level package (or module) of gacc_ros a file belongs to; None for __init__.py."""
+    rel = path.relative_to(root)
+    if len(rel.parts) == 1:
+        return None if rel.stem == "__init__" else rel.stem
+    return rel.parts[0]
+
+
+def imported_packages(tree: ast.AST):
+    """(line, top-level gacc_ros package) of every import in a module."""
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module] if node.module != "gacc_ros" else [f"gacc_ros.{a.name}" for a in node.names]
+        else:
+            continue
+        for name in names:
+            parts = name.split(".")
+            if parts[0] == "gacc_ros" and len(parts) > 1:
+                yield node.lineno, parts[1]
+
+
+def upward_imports(root: Path, order: dict[str, int]) -> list[tuple[str, int, str]]:
+    """(file relative to root, line, imported package) of every import that does not run down."""
+    bad = []
+    for path in sorted(root.rglob("*.py")):
+        own = package_of(path, root)
+        if own is None:
+            continue
+        for line, target in imported_packages(ast.parse(path.read_text(), str(path))):
+            if target == own or target not in order:
+                continue  # its own package; a name that is no package (__version__)
+            if order[target] >= order[own]:
+                bad.append((path.relative_to(root).as_posix(), line, target))
+    return bad
+
+
+def test_every_package_has_a_layer():
+    order = layers()
+    found = {package_of(p, PACKAGE) for p in PACKAGE.rglob("*.py")} - {None}
+    assert sorted(found - set(order)) == []
+
+
+def test_imports_run_down():
+    bad = [b for b in upward_imports(PACKAGE, layers()) if (b[0], b[2]) not in PENDING]
+    assert bad == [], "imports that run up the layers of docs/architecture.md"
+
+
+def test_pending_upward_imports_still_exist():
+    found = {(f, target) for f, _, target in upward_imports(PACKAGE, layers())}
+    assert sorted(set(PENDING) - found) == [], "done: remove these from PENDING"
+
+
+@pytest.mark.parametrize("line, where, target", [
+    ("from gacc_ros.evolution import registry", "world/state.py", "evolution"),  # world -> evolution
+    ("    from gacc_ros.nodes.entry import run_node", "evaluation/batch.py", "nodes"),  # inside a function
+    ("import gacc_ros.interface.topics", "io/atomic.py", "interface"),  # same layer
+])
+def test_an_added_upward_import_fails(tmp_path, line, where, target):
+    copy = tmp_path / "gacc_ros"
+    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    before = upward_imports(copy, layers())
+    path = copy / where
+    if line.startswith(" "):
+        path.write_text(path.read_text() + "\n\ndef _added():\n" + line + "\n")
+    else:
+        path.write_text(path.read_text() + "\n" + line + "\n")
+    added = [b for b in upward_imports(copy, layers()) if b not in before]
+    assert [(f, t) for f, _, t in added] == [(where, target)]
