@@ -141,6 +141,17 @@ def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, s
     return out
 
 
+def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None):
+    """A graph node's parameters (Table 1, SHARED and its own section; any name of GRAPH may be
+    in its params file). choices: parameter -> its allowed values. Returns (values, the
+    gacc_ros.params dict)."""
+    values = declare(node, {**TABLE1, **SHARED, **section}, known=GRAPH)
+    for name, allowed in (choices or {}).items():
+        if values[name] not in allowed:
+            raise ConfigError(f"parameter '{name}' must be {' or '.join(repr(a) for a in allowed)}, got {values[name]!r}")
+    return values, table1(values)
+
+
 def table1(values: Mapping[str, Any]) -> dict[str, Any]:
     """The gacc_ros.params dict out of declared values (checked again by params.merge)."""
     return P.merge(P.defaults(), {k: values[k] for k in TABLE1 if k in values}, "parameters")

@@ -22,7 +22,6 @@ import time
 import numpy as np
 from rclpy.node import Node
 
-from gacc_ros.errors import ConfigError
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.interface import messages, parameters, topics
@@ -35,11 +34,7 @@ class EvolutionManager(Node):
         super().__init__(name)
         from gacc_msgs.msg import GenerationSummary, LifetimeResult
 
-        self.v = parameters.declare(self, {**parameters.TABLE1, **parameters.SHARED, **parameters.MANAGER},
-                                    known=parameters.GRAPH)
-        self.params = parameters.table1(self.v)
-        if self.v["evaluator"] not in ("graph", "embedded"):
-            raise ConfigError(f"parameter 'evaluator' must be 'graph' or 'embedded', got {self.v['evaluator']!r}")
+        self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded")})
         self.env, self.method = str(self.v["env"]), str(self.v["method"])
         self.n = environments.get(self.env).robots or int(self.v["robots"])
         self.summary_pub = self.create_publisher(GenerationSummary, topics.SUMMARY, topics.latched_qos())

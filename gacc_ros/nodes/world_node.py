@@ -43,11 +43,7 @@ class WorldNode(Node):
         from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
 
-        self.v = parameters.declare(self, {**parameters.TABLE1, **parameters.SHARED, **parameters.WORLD},
-                                    known=parameters.GRAPH)
-        self.params = parameters.table1(self.v)
-        if self.v["mode"] not in ("lockstep", "free"):
-            raise ConfigError(f"parameter 'mode' must be 'lockstep' or 'free', got {self.v['mode']!r}")
+        self.v, self.params = parameters.declare_graph(self, parameters.WORLD, {"mode": ("lockstep", "free")})
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
         self.n = self.spec.robots or int(self.v["robots"])
