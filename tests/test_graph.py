@@ -26,7 +26,7 @@ from gacc_ros import params as P
 from gacc_ros.control.network import robot_step
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.task import environments
-from gacc_ros.world import layout as F
+from gacc_ros.world import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 
@@ -108,11 +108,11 @@ def test_split_step_equals_step():
     team = np.random.default_rng(5).uniform(-1, 1, (1, n, 4, 24))
     recs = []
     result = make_evaluator("1", n, p, kind="pymunk").evaluate(team, np.array([seed]), on_epoch=lambda e, s, r: recs.append(r))
-    spec, cfg = environments.get("1"), F.make_cfg(p)
+    spec, cfg = environments.get("1"), layout.make_cfg(p)
     st = new_epoch(spec, n, cfg, np.array([seed]), 0, np.zeros((1, n), dtype=np.int64))
     w = PymunkWorld(st, 0, cfg, spec.allowed, p, np.zeros((n, 4, 24)))
-    stats = np.zeros(F.NSTAT)
-    stats[F.ST_MIN_DIST] = np.inf
+    stats = np.zeros(layout.NSTAT)
+    stats[layout.ST_MIN_DIST] = np.inf
     beh, sw, hidden = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros((n, 4))
     for t in range(60):
         inputs = w.sense(t).copy()
@@ -123,7 +123,7 @@ def test_split_step_equals_step():
             hidden[i], act[i] = nh, int(np.argmax(out[i]))
         w.apply(t, out, act, beh, sw, stats)
         assert np.array_equal(out, recs[0].outputs[0, t]) and np.array_equal(act, recs[0].actions[0, t])
-        assert np.array_equal(st.rf[0][:, [F.X, F.Y, F.HEADING]], recs[0].pose[0, t + 1])
+        assert np.array_equal(st.rf[0][:, [layout.X, layout.Y, layout.HEADING]], recs[0].pose[0, t + 1])
     assert np.array_equal(beh, result.behaviour[0]) and np.array_equal(sw, result.switches[0])
 
 
@@ -153,7 +153,7 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
                 assert np.array_equal([r.last_action for r in s.robots], rec.actions[0, s.step - 1])
                 assert np.array_equal(np.array([r.outputs for r in s.robots]), rec.outputs[0, s.step - 1])
         assert life.fitness == res.fitness[0] and list(life.placed) == res.placed[0].tolist()
-        assert list(steps[-1].robot_placed) == rec.final.ri[0, :, F.N_PLACED].tolist()  # individual credit (E-16)
+        assert list(steps[-1].robot_placed) == rec.final.ri[0, :, layout.N_PLACED].tolist()  # individual credit (E-16)
         assert list(life.behaviour) == res.behaviour[0].reshape(-1).tolist()
         assert list(life.switches) == res.switches[0].tolist() and list(life.faults) == [0, 0, 0]
     # the lifetimes really did something: robots moved

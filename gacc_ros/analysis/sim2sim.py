@@ -7,9 +7,9 @@ import numpy as np
 from scipy import stats
 
 from gacc_ros.evaluation import BatchEvaluator, PymunkEvaluator
-from gacc_ros.world import layout as F
+from gacc_ros.world import layout
 
-CONTROLLERS = F.CONTROLLER_KINDS
+CONTROLLERS = layout.CONTROLLER_KINDS
 
 
 def samples(world: str, env: str, controller: str, team: int, seeds, params, metric: str = "fitness") -> np.ndarray:

@@ -12,7 +12,7 @@ import numpy as np
 
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.task import fitness
-from gacc_ros.world import layout as F
+from gacc_ros.world import layout
 from gacc_ros.world.state import new_epoch
 
 # step_epoch(state, weights, behaviour, switches, record) -> (stats (B, NSTAT), recording)
@@ -40,13 +40,13 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
     E, I = int(params["epochs"]), int(params["iterations"])
     behaviour = np.zeros((T, n, 8), dtype=np.int64)
     switches = np.zeros((T, n), dtype=np.int64)
-    stats = np.zeros((T, E, F.NSTAT))
+    stats = np.zeros((T, E, layout.NSTAT))
     robot_placed = np.zeros((T, n))
     for e in range(E):
         state = new_epoch(env, n, cfg, seeds, e, kinds)
         start = state.copy() if on_epoch else None
         stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
-        robot_placed += state.ri[:, :, F.N_PLACED]
+        robot_placed += state.ri[:, :, layout.N_PLACED]
         if on_epoch:
             rec.final = state
             on_epoch(e, start, rec)
@@ -64,10 +64,10 @@ def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, swit
     fit = fitness.lifetime_fitness(env.fitness, stats, n, iterations, cfg)
     return EvalResult(
         fitness=fit,
-        placed=stats[:, :, F.ST_PLACED].astype(np.int64),
+        placed=stats[:, :, layout.ST_PLACED].astype(np.int64),
         behaviour=behaviour,
         switches=switches,
         possible_switches=E * (iterations - 1),
-        stats={name: stats[:, :, k] for k, name in enumerate(F.STAT_NAMES)},
+        stats={name: stats[:, :, k] for k, name in enumerate(layout.STAT_NAMES)},
         robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
     )

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pymunk
 
-from gacc_ros.world import layout as F
+from gacc_ros.world import layout
 from gacc_ros.world.batch import Recording
 from gacc_ros.world.state import WorldState
 from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
@@ -33,7 +33,7 @@ class PymunkWorld:
         self.dt = float(params["iteration_dt"])
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         n, Q = state.rf.shape[1], state.bf.shape[1]
-        g = int(cfg[F.C_GRID])
+        g = int(cfg[layout.C_GRID])
         self.si = np.zeros((4, max(g * g, n, Q, 1)), dtype=np.int64)
         self.sf = np.zeros((n, 16))
         self.outputs = np.zeros((n, 4))
@@ -45,7 +45,7 @@ class PymunkWorld:
         # nearly complete in one extra step (see step()).
         self.space.collision_slop = 1e-4
         self.space.collision_bias = 1e-30
-        L = cfg[F.C_L]
+        L = cfg[layout.C_L]
         walls = [((0, 0), (L, 0)), ((L, 0), (L, L)), ((L, L), (0, L)), ((0, L), (0, 0))]
         for a, c in walls:
             seg = pymunk.Segment(self.space.static_body, a, c, 0.0)
@@ -54,8 +54,8 @@ class PymunkWorld:
         self.robots = []
         for i in range(n):
             body = pymunk.Body(ROBOT_MASS, float("inf"))
-            body.position = (float(state.rf[b, i, F.X]), float(state.rf[b, i, F.Y]))
-            shape = pymunk.Circle(body, cfg[F.C_R])
+            body.position = (float(state.rf[b, i, layout.X]), float(state.rf[b, i, layout.Y]))
+            shape = pymunk.Circle(body, cfg[layout.C_R])
             shape.elasticity, shape.friction = 0.0, 0.0
             self.space.add(body, shape)
             self.robots.append(body)
@@ -67,7 +67,7 @@ class PymunkWorld:
         bf, bi = self.s.bf[self.b], self.s.bi[self.b]
         size = 0.01
         for k in range(bf.shape[0]):
-            free = bi[k, F.BSTATE] == F.FREE
+            free = bi[k, layout.BSTATE] == layout.FREE
             body = self.blocks[k]
             if free and body is None:
                 body = pymunk.Body(BLOCK_MASS, float("inf"))
@@ -90,7 +90,7 @@ class PymunkWorld:
     def step(self, t: int, behaviour, switches, stats):
         s, b = self.s, self.b
         rf = s.rf[b]
-        old = rf[:, [F.X, F.Y]].copy()
+        old = rf[:, [layout.X, layout.Y]].copy()
         before_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.weights, s.keys[b], t, self.si,
                         self.sf, behaviour, switches, stats, self.outputs, self.actions)
         self._contacts_and_settle(old, stats)
@@ -115,7 +115,7 @@ class PymunkWorld:
         rf, ri = s.rf[b], s.ri[b]
         self.outputs[:] = outputs
         self.actions[:] = actions
-        old = rf[:, [F.X, F.Y]].copy()
+        old = rf[:, [layout.X, layout.Y]].copy()
         saved = None
         if skip is not None and skip.any():
             idx = np.flatnonzero(skip)
@@ -134,13 +134,13 @@ class PymunkWorld:
         rf = s.rf[b]
         self._sync_blocks()
         for i, body in enumerate(self.robots):
-            body.velocity = ((rf[i, F.X] - old[i, 0]) / self.dt, (rf[i, F.Y] - old[i, 1]) / self.dt)
+            body.velocity = ((rf[i, layout.X] - old[i, 0]) / self.dt, (rf[i, layout.Y] - old[i, 1]) / self.dt)
         self.space.step(self.dt)  # the move
         self._stop()
         self.space.step(self.dt)  # pushes overlaps apart; moves nothing when there is no contact
         self._stop()
         for i, body in enumerate(self.robots):
-            rf[i, F.X], rf[i, F.Y] = body.position
+            rf[i, layout.X], rf[i, layout.Y] = body.position
         for k, body in enumerate(self.blocks):
             if body is not None:
                 s.bf[b, k] = body.position
@@ -153,8 +153,8 @@ def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int,
               record: bool = False) -> tuple[np.ndarray, Recording]:
     """The pymunk counterpart of world.batch.run_epoch: same arguments, same outputs."""
     B, n, Q = state.shape
-    stats = np.zeros((B, F.NSTAT))
-    stats[:, F.ST_MIN_DIST] = np.inf
+    stats = np.zeros((B, layout.NSTAT))
+    stats[:, layout.ST_MIN_DIST] = np.inf
     rec = Recording.empty(B, iterations, n, Q, record)
     for b in range(B):
         world = PymunkWorld(state, b, cfg, allowed, params, weights[b])
@@ -166,15 +166,15 @@ def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int,
                 rec.actions[b, t] = world.actions
                 rec.outputs[b, t] = world.outputs
                 rec.inputs[b, t] = world.sf
-                _snapshot(rec, b, t + 1, state, int(stats[b, F.ST_PLACED]))
+                _snapshot(rec, b, t + 1, state, int(stats[b, layout.ST_PLACED]))
     return stats, rec
 
 
 def _snapshot(rec: Recording, b: int, t: int, s: WorldState, placed: int):
-    rec.pose[b, t] = s.rf[b][:, [F.X, F.Y, F.HEADING]]
-    rec.setting[b, t] = s.ri[b, :, F.SETTING]
-    rec.carrying[b, t] = s.ri[b, :, F.CARRY]
+    rec.pose[b, t] = s.rf[b][:, [layout.X, layout.Y, layout.HEADING]]
+    rec.setting[b, t] = s.ri[b, :, layout.SETTING]
+    rec.carrying[b, t] = s.ri[b, :, layout.CARRY]
     rec.blocks[b, t, :, :2] = s.bf[b]
-    rec.blocks[b, t, :, 2] = s.bi[b, :, F.BSTATE]
-    rec.blocks[b, t, :, 3] = s.bi[b, :, F.BSTRUCT]
+    rec.blocks[b, t, :, 2] = s.bi[b, :, layout.BSTATE]
+    rec.blocks[b, t, :, 3] = s.bi[b, :, layout.BSTRUCT]
     rec.placed[b, t] = placed
