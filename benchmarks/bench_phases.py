@@ -11,7 +11,7 @@ from common import ENV, setup
 
 from gacc_ros.control.policies import decide
 from gacc_ros.world import actuators
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 from gacc_ros.world.step import sense_only
 
 ROBOTS, ITERATIONS = 100, 2000

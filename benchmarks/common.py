@@ -8,7 +8,7 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.task import environments
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 from gacc_ros.world.state import new_epoch
 
 ENV = "10"

@@ -37,7 +37,7 @@ from gacc_ros.deploy import commands, sensors  # noqa: E402
 from gacc_ros.deploy.config import EPUCK_BEARINGS  # noqa: E402
 from gacc_ros.io import weights as wio  # noqa: E402
 from gacc_ros.nodes.robot_controller import TRACE_LEN, TRACE_QOS, TRACE_SLICES  # noqa: E402
-from gacc_ros.world.actions import Action  # noqa: E402
+from gacc_ros.core.actions import Action  # noqa: E402
 from gacc_ros.world.sensors import quadrant as sim_quadrant  # noqa: E402
 from tests.test_deploy_frames import sim_move  # noqa: E402
 

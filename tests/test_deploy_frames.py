@@ -20,7 +20,7 @@ from gacc_ros import params as P
 from gacc_ros.deploy import commands, frames, sensors
 from gacc_ros.deploy import config as deploy_config
 from gacc_ros.errors import ConfigError
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 from gacc_ros.world.sensors import quadrant as sim_quadrant
 from tests.worlds import Bench
 

@@ -5,7 +5,7 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.task.fitness import lifetime_fitness
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 CFG = F.make_cfg(P.defaults())
 

@@ -26,7 +26,7 @@ from gacc_ros import params as P
 from gacc_ros.control.network import robot_step
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.task import environments
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 

@@ -6,7 +6,8 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.evaluation import BatchEvaluator, PoolEvaluator, PymunkEvaluator
 from gacc_ros.task import environments
-from gacc_ros.world import batch, layout as F, pymunk_world
+from gacc_ros.core import layout as F
+from gacc_ros.world import batch, pymunk_world
 from gacc_ros.world.state import new_epoch
 
 

@@ -5,7 +5,7 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.analysis.sim2sim import compare, samples
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 SEEDS = np.arange(50)
 TEAM = 50

@@ -7,7 +7,7 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.cli import main
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 
 def test_lifetimes_report_the_mean_over_consecutive_seeds(capsys):

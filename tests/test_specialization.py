@@ -3,7 +3,7 @@
 import numpy as np
 
 from gacc_ros.analysis import specialization as sp
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core.actions import Behaviour
 
 
 def counts(**kw):

@@ -14,8 +14,8 @@ from gacc_ros.analysis import testing as tp
 from gacc_ros.analysis.lesion import lesion_kinds, run_lesion
 from gacc_ros.cli import main
 from gacc_ros.evaluation import make_evaluator
-from gacc_ros.world import layout
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core import layout
+from gacc_ros.core.actions import Behaviour
 
 PARAMS = P.load(epochs=2, iterations=60)
 N = 4

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 from tests.worlds import Bench
 
 RANGE, DELTA = 0.5, 0.01  # 0.05 x 10 m; equation 2's bound

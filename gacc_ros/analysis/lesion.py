@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from gacc_ros.analysis.testing import PhaseResult, run_test_phase
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 
 
 def lesion_kinds(base: PhaseResult) -> np.ndarray:

@@ -7,7 +7,7 @@ import numpy as np
 from scipy import stats
 
 from gacc_ros.evaluation import BatchEvaluator, PymunkEvaluator
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 
 CONTROLLERS = layout.CONTROLLER_KINDS
 

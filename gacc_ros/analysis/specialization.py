@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core.actions import Behaviour
 
 NON_SPECIALISED = -1
 

@@ -32,7 +32,7 @@ import numpy as np
 
 from gacc_ros.analysis import specialization as spec
 from gacc_ros.seeds import sub_seeds
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core.actions import Behaviour
 
 TEST_STREAM = 0x7E57  # second word of the test seeds' SeedSequence
 

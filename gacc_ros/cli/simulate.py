@@ -37,7 +37,7 @@ def register(subparsers) -> None:
 
 
 def _team(args) -> tuple[np.ndarray, int]:
-    from gacc_ros.world import layout as F
+    from gacc_ros.core import layout as F
 
     if args.controller in F.CONTROLLER_KINDS:
         if not args.team or args.team < 1:

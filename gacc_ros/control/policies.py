@@ -22,7 +22,7 @@ import numba
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
-from gacc_ros.world.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
+from gacc_ros.core.layout import (BSTATE, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")

@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from gacc_ros.deploy.sensors import LIGHT_A, LIGHT_B
-from gacc_ros.world.actions import Action
+from gacc_ros.core.actions import Action
 
 GRIPPER_HALF, GRIPPER_FULL = 0.5, 1.0  # Table 4: half width grips A, full width grips B
 

@@ -10,7 +10,8 @@ import numpy as np
 from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.evaluation.lifetime import check_teams, run_lifetimes
 from gacc_ros.task import environments
-from gacc_ros.world import batch, layout
+from gacc_ros.core import layout
+from gacc_ros.world import batch
 
 
 class BatchEvaluator(Closing):

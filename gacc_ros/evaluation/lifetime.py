@@ -12,7 +12,7 @@ import numpy as np
 
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.task import fitness
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 from gacc_ros.world.state import new_epoch
 
 # step_epoch(state, weights, behaviour, switches, record) -> (stats (B, NSTAT), recording)

@@ -10,7 +10,7 @@ import json
 
 import numpy as np
 
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 
 
 def _msgs():

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 FRAME = "world"
 COLOR_A = (1.0, 0.55, 0.0, 1.0)

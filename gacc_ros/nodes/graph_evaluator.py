@@ -20,7 +20,7 @@ from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.evaluation.lifetime import collect
 from gacc_ros.interface import messages, topics
 from gacc_ros.task import environments
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 
 
 class GraphTimeout(GaccError):

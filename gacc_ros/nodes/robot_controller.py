@@ -35,7 +35,7 @@ from gacc_ros.deploy import config as deploy_config
 from gacc_ros.interface import parameters
 from gacc_ros.io import weights as weights_io
 from gacc_ros.nodes.entry import run_node
-from gacc_ros.world.actions import Action
+from gacc_ros.core.actions import Action
 
 # pose: odometry x, y, heading used this iteration; carrying: 1.0 / 0.0; move: the (dx, dy)
 # driven in odometry axes after the carry-homing rotation (0, 0 for a non-move action).

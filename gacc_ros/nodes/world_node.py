@@ -30,7 +30,7 @@ from gacc_ros.interface import messages, parameters, topics
 from gacc_ros.io import markers
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.task import environments
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 

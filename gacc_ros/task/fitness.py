@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 
 def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg: np.ndarray) -> np.ndarray:

@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from gacc_ros.world import contacts
-from gacc_ros.world.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_MIN_DIST, X, Y
+from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
 from gacc_ros.world.step import after_contacts, before_contacts
 

@@ -13,7 +13,7 @@ import math
 import numba
 import numpy as np
 
-from gacc_ros.world.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
+from gacc_ros.core.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
 
 
 @numba.njit(cache=True)

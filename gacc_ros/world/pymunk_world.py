@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pymunk
 
-from gacc_ros.world import layout
+from gacc_ros.core import layout
 from gacc_ros.world.batch import Recording
 from gacc_ros.world.state import WorldState
 from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only

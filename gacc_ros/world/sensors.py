@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from gacc_ros.world.grid import cell_of
-from gacc_ros.world.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_WORLD_FRAME, FREE, HEADING,
+from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_WORLD_FRAME, FREE, HEADING,
                                    IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi

@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 
 
 @dataclasses.dataclass

@@ -14,7 +14,7 @@ import numpy as np
 
 from gacc_ros.control.policies import decide
 from gacc_ros.world import actuators, grid, sensors
-from gacc_ros.world.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
+from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
 
 
 @numba.njit(cache=True)
