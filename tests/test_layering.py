@@ -21,8 +21,6 @@ DOC = ROOT / "docs" / "architecture.md"
 # Upward imports that wait for a move in files under rewrite elsewhere (issue 13); each entry
 # must still occur (test_pending_upward_imports_still_exist), so the list only shrinks.
 PENDING = {
-    ("evolution/cone.py", "analysis"): "the specialization metric moves to core/",
-    ("evolution/selection.py", "analysis"): "the specialization metric moves to core/",
 }
 
 

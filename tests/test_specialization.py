@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from gacc_ros.analysis import specialization as sp
+from gacc_ros.core import specialization as sp
 from gacc_ros.core.actions import Behaviour
 
 

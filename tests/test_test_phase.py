@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.analysis import specialization as spec
+from gacc_ros.core import specialization as spec
 from gacc_ros.analysis import testing as tp
 from gacc_ros.analysis.lesion import lesion_kinds, run_lesion
 from gacc_ros.cli import main

@@ -472,7 +472,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
               "normality per data set in `normality.csv`.\n")
     md.append("\n## Specializations (5.2)\n")
     md.append("Fraction of the fittest teams with at least one robot of each specialization over the test phase "
-              "(label rules: gacc_ros/analysis/specialization.py, testing.py).\n")
+              "(label rules: gacc_ros/core/specialization.py, gacc_ros/analysis/testing.py).\n")
     md.append(sp_md)
     per_method = defaultdict(list)
     for r in runs:

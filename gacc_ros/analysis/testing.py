@@ -3,7 +3,7 @@
 
 Per lifetime: the task performance (blocks placed in correct sequence, mean over the
 lifetime's epochs, as the evolution's fitness), each robot's degree of specialization S
-(equation 1) and label (2.2, 3.4; `gacc_ros.analysis.specialization`).
+(equation 1) and label (2.2, 3.4; `gacc_ros.core.specialization`).
 Per robot over the whole test phase: S = sum of switches / sum of possible switches and the
 label of the summed behaviour counts ("applied at the end of each robot's lifetime in the
 test phase", 3.4; we pool the L lifetimes so a team has one label per robot).
@@ -30,7 +30,7 @@ import time
 
 import numpy as np
 
-from gacc_ros.analysis import specialization as spec
+from gacc_ros.core import specialization as spec
 from gacc_ros.seeds import sub_seeds
 from gacc_ros.core.actions import Behaviour
 

@@ -55,7 +55,7 @@ def _team(args) -> tuple[np.ndarray, int]:
 
 
 def run(args) -> int:
-    from gacc_ros.analysis import specialization as spec
+    from gacc_ros.core import specialization as spec
     from gacc_ros.evaluation import make_evaluator
 
     params = P.load(args.params, epochs=args.epochs, iterations=args.iterations)

@@ -7,6 +7,8 @@ from typing import Protocol
 
 import numpy as np
 
+from gacc_ros.core.specialization import degree
+
 
 @dataclasses.dataclass
 class EvalResult:
@@ -38,7 +40,7 @@ class EvalResult:
 
     def specialization(self) -> np.ndarray:
         """S = A / N per robot (equation 1), shape (T, n)."""
-        return self.switches / max(1, self.possible_switches)
+        return degree(self.switches, self.possible_switches)
 
     def __getitem__(self, index) -> "EvalResult":
         """The same result restricted to some lifetimes (an index or slice over T)."""

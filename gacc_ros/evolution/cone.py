@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.analysis.specialization import degree, labels as spec_labels
+from gacc_ros.core.specialization import degree, labels as spec_labels
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.evolution import operators as ops
 from gacc_ros.evolution.adaptation import Adaptation

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.analysis.specialization import NON_SPECIALISED
+from gacc_ros.core.specialization import NON_SPECIALISED
 
 
 def sdm_similar(s: np.ndarray, labels: np.ndarray, sst: float) -> np.ndarray:
