@@ -2,8 +2,9 @@
 
 1. Sensor quadrants (gacc_ros.world.sensors, interpretation I-5). With sensor_world_frame = 0
    (the simulation's default) the quadrants turn with the robot: floor((b mod 2 pi) / 45 deg)
-   for a sensor at bearing b, whatever the heading. With sensor_world_frame = 1 network input q of each sensor group covers the WORLD bearings
-   [q*45, (q+1)*45) deg counter-clockwise from +x, the frame of the network's dx, dy moves. A
+   for a sensor at bearing b, whatever the heading. With sensor_world_frame = 1 network input q
+   of each sensor group covers the WORLD bearings [q*45, (q+1)*45) deg counter-clockwise from
+   +x (odom). A
    physical sensor sits at a fixed bearing b in the robot frame (REP 103: radians, CCW from the
    robot's +x, its heading); with odometry heading theta it looks along world bearing b + theta,
    so its reading feeds quadrant floor(((b + theta) mod 2 pi) / 45 deg), recomputed every

@@ -2,7 +2,7 @@
 
 Input order is the genotype's (docs/architecture.md): 0-7 IR proximity, 8-15 light, input q
 of each group being sensor quadrant q, bearings [q*45, (q+1)*45) deg counter-clockwise from
-the world +x axis (sensor_world_frame = 1, the simulation's default) or from the heading (0).
+the heading (sensor_world_frame = 0, the simulation's default) or from the world +x axis (1).
 A robot's sensors sit at fixed bearings in its own frame, so which quadrant a topic feeds
 depends on the odometry heading: gacc_ros.deploy.frames.sensor_quadrants gives the mapping
 each iteration, `assemble` applies it. A quadrant no topic feeds reads 0, and two topics on
