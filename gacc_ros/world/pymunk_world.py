@@ -151,7 +151,9 @@ class PymunkWorld:
 
 def run_epoch(state: WorldState, cfg, allowed, params, weights, iterations: int, behaviour, switches,
               record: bool = False) -> tuple[np.ndarray, Recording]:
-    """The pymunk counterpart of world.batch.run_epoch: same arguments, same outputs."""
+    """The pymunk counterpart of world.batch.run_epoch, with the same outputs. It takes the
+    parameter dict (pymunk builds bodies from it) where the batch world takes its number of
+    contact passes."""
     B, n, Q = state.shape
     stats = np.zeros((B, layout.NSTAT))
     stats[:, layout.ST_MIN_DIST] = np.inf
