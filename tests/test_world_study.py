@@ -4,7 +4,7 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.analysis import world_study as ws
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core.actions import Behaviour
 
 
 def test_reached_b_needs_one_action_under_one_type_choice_and_two_otherwise():

@@ -19,9 +19,9 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros import params as P
-from gacc_ros.analysis import specialization as spec
-from gacc_ros.world import layout as F
-from gacc_ros.world.actions import Behaviour
+from gacc_ros.core import specialization as spec
+from gacc_ros.core import layout as F
+from gacc_ros.core.actions import Behaviour
 
 # the lesioned CONE teams of Table 6, team 50 / team 100
 TABLE6_LESIONED = {"1": (5, 5), "2": (9, 10), "3": (17, 20), "4": (22, 23), "5": (26, 27), "6": (31, 34),

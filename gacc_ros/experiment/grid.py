@@ -31,7 +31,7 @@ Layout of OUT::
 
 Determinism: a run's seed is a pure function of (grid seed, method, env, team, run)
 (`run_seed`), evolution depends only on its seed, and test lifetimes on the run seed
-(test_phase.test_seeds), so a task gives the same rows on any worker, in any order.
+(analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
 Resuming: a run with done.json is skipped (its files are not touched); one with a checkpoint
 continues from it (run_evolution(resume=True)); the rest start fresh.
 """
@@ -54,6 +54,7 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
+from gacc_ros.seeds import sub_seed
 
 MARKER = "done.json"
 ROWS = "rows.csv"
@@ -71,7 +72,7 @@ RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "populatio
 
 
 def columns() -> list[str]:
-    from gacc_ros.analysis.test_phase import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
+    from gacc_ros.analysis.testing import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
 
     return (RUN_COLUMNS + ["lifetime", "test_seed", "lesioned", "n_lesioned", "placed", "placed_total", "drops",
                            "mean_S", "n_specialised"]
@@ -124,7 +125,7 @@ def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
     """A run's seed: a pure function of the grid seed and (method, env, team, run), in [0, 2^62)."""
     digest = hashlib.sha256(f"{method}|{env}|{int(team)}|{int(run)}".encode()).digest()
     words = [int(grid_seed)] + [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
-    return int(np.random.SeedSequence(words).generate_state(1, np.uint64)[0] >> np.uint64(2))
+    return sub_seed(*words)
 
 
 def _list(raw: dict, key: str, where: str, kind=str) -> tuple:
@@ -238,7 +239,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     """
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     from gacc_ros.analysis.lesion import run_lesion
-    from gacc_ros.analysis.test_phase import lifetime_rows, robot_rows, run_test_phase
+    from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution.run import CHECKPOINT, LOG, run_evolution
     from gacc_ros.task.capacity import max_placeable
@@ -272,9 +273,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
                                   True, int(mask.sum()), thr)
             robots += [{"lesioned": True, **r} for r in robot_rows(les)]
     finally:
-        close = getattr(ev, "close", None)
-        if callable(close):
-            close()
+        ev.close()
     cols = columns()
     write_csv(d / ROWS, rows, cols)
     write_csv(d / ROBOTS, robots)
