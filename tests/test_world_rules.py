@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from gacc_ros.world import layout as F
+from gacc_ros.core import layout as F
 from tests.worlds import Bench
 
 RANGE, DELTA = 0.5, 0.01  # 0.05 x 10 m; equation 2's bound
@@ -285,7 +285,7 @@ def test_a_gripper_action_in_the_iteration_the_open_gripper_grips_keeps_the_bloc
 def test_switches_are_counted_between_the_dominant_categories_of_activity_periods():
     """Periods of 2 iterations: (move, move) (detect, detect) (detect, move) -> move, detect,
     move (a tie goes to the lower category) -> 2 switches of N = 3 - 1 = 2 possible."""
-    from gacc_ros.analysis.specialization import possible_switches
+    from gacc_ros.core.specialization import possible_switches
 
     bench = Bench([(3.0, 3.0)], specialization_period=2, switch_categories=1)
     for out in ([0.9, 0.5, 0, 0], [0.9, 0.5, 0, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9], [0, 0, 0, 0.9], [0.9, 0.5, 0, 0]):

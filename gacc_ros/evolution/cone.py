@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.analysis.specialization import degree, labels as spec_labels
+from gacc_ros.core.specialization import degree, labels as spec_labels
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.evolution import operators as ops
 from gacc_ros.evolution.adaptation import Adaptation
@@ -60,7 +60,7 @@ class Cone(Algorithm):
         self.teams = np.ascontiguousarray(teams.transpose(2, 0, 1, 3))
         return self.teams, self._seeds(self.teams.shape[0])
 
-    def tell(self, result: EvalResult):
+    def _tell(self, result: EvalResult):
         if self.round == 0:
             self.fit = np.empty((self.n, self.u, self.m))
             credit = self._credit(result).T  # (n, T)
