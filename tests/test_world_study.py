@@ -26,7 +26,7 @@ def test_the_sequence_rule_refuses_the_heuristic_more_than_local_pairs():
 
 def test_random_networks_reach_b_far_more_often_with_one_type_choice():
     params = P.merge(P.defaults(), {"epochs": 1, "iterations": 300})
-    rows = {r["type_choice"]: r for r in ws.reachability(params, teams=4, team_size=10)}
+    rows = {r["type_choice"]: r for r in ws.reachability(params, teams=4, team_size=10) if r["initial_light"] == 1}
     assert rows[1]["reached_b"] > 10 * max(rows[0]["reached_b"], 0.005)
 
 

@@ -47,8 +47,9 @@ def reached_b(behaviour: np.ndarray, type_choice: int) -> np.ndarray:
 
 def reachability(params: dict, env: str = "4", team_size: int = 20, teams: int = 50, seed: int = 0,
                  base_team: np.ndarray | None = None) -> list[dict]:
-    """Rows (source, type_choice, reached_b, reached_a_light, carried_b) for random networks
-    and, with base_team (n, 4, 24), for `teams` burst-mutated copies of it (4.4's operator)."""
+    """Rows (source, type_choice, initial_light, reached_b, light_action_a, carried_b, fitness)
+    for random networks and, with base_team (n, 4, 24), for `teams` burst-mutated copies of it
+    (4.4's operator). reached_b counts robots that chose B by their own actions."""
     from gacc_ros.evolution.operators import burst_mutation
 
     rng = np.random.default_rng(seed)
@@ -60,11 +61,13 @@ def reachability(params: dict, env: str = "4", team_size: int = 20, teams: int =
                                                               float(params["cauchy_scale"]), g)
     rows = []
     seeds = np.arange(teams, dtype=np.int64) + seed
+    # the old reading, the one type choice from the old all-A start, and today's defaults
+    readings = ((0, 1), (1, 1), (1, 3))
     for name, pop in sources.items():
-        for tc in (0, 1):
-            r = _evaluate(env, pop, seeds, P.merge(params, {"type_choice": tc}))
+        for tc, start in readings:
+            r = _evaluate(env, pop, seeds, P.merge(params, {"type_choice": tc, "initial_light": start}))
             b = r.behaviour
-            rows.append({"source": name, "type_choice": tc, "robots": int(b[..., 0].size),
+            rows.append({"source": name, "type_choice": tc, "initial_light": start, "robots": int(b[..., 0].size),
                          "reached_b": float(reached_b(b, tc).mean()),
                          "light_action_a": float((b[..., Behaviour.DETECT_A] > 0).mean()),
                          "carried_b": float((b[..., Behaviour.CARRY_B] > 0).mean()),

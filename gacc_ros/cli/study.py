@@ -108,9 +108,12 @@ def run(args) -> int:
     md = [f"# Can specialization emerge? (env {args.env}, {args.robots} robots, 2 x 1000 iterations)", "",
           f"Made by `{command}`; numbers in world_study.json.", "",
           "## Reaching type B (I-9a)", "",
-          "Share of robots that ever reach both B settings of Table 4 (type_choice 1: one B light action; "
-          "0: a B light action and a B gripper action).", "",
-          _table(reach, ["source", "type_choice", "robots", "reached_b", "light_action_a", "carried_b", "fitness"]), "",
+          "reached_b: the share of robots that reach both B settings of Table 4 by their own actions "
+          "(type_choice 1: one B light action; 0: a B light action and a B gripper action); initial_light 1: "
+          "every robot starts on A, 3: on A or B at random (today's default, I-7a); carried_b: robots that "
+          "ever carried a B block.", "",
+          _table(reach, ["source", "type_choice", "initial_light", "robots", "reached_b", "light_action_a", "carried_b",
+                         "fitness"]), "",
           "## Does the assembly rule bind? (I-3b)", "",
           "The heuristic team of 6.2 (it retries a refused block every iteration), blocks placed per epoch and "
           "refused placement attempts per epoch; rule 0 = local pairs (the old reading), 1 = sequence.", "",
