@@ -28,7 +28,7 @@
     ir_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
     light_bearings: [-0.30, -0.80, -1.5707963, -2.64, 2.64, 1.5707963, 0.80, 0.30]
     sensor_world_frame: 0           # keep as the controller was evolved (gacc_ros.params)
-    move_frame: 1                   # dx, dy in the robot's frame, as evolved (gacc_ros.params)
+    move_world_frame: 0             # dx, dy in the robot's frame, as evolved (gacc_ros.params)
     ir_range_from_message: true     # the driver fills Range.min_range / max_range
     ir_min_range: 0.005             # used only if the messages carry no limits [m]
     ir_max_range: 0.07

@@ -45,7 +45,7 @@ SPECS: dict[str, Spec] = {
     "gripper_persistent": Spec(1, int, 0, 1, "1: the gripper keeps its last width and grips a block of that type that comes within reach (I-9); 0: only a gripper action grips"),
     "idle_epsilon": Spec(0.001, float, 0.0, 0.1, "a move shorter than this [m] counts as idle"),
     "sensor_world_frame": Spec(0, int, 0, 1, "1: sensor quadrants are fixed to the world axes; 0: they turn with the robot, quadrant 0 ahead (I-5)"),
-    "move_frame": Spec(1, int, 0, 1, "frame of the dx, dy moves (I-8): 1 the robot's own (+x its heading, so a move with dy != 0 turns it), 0 the world's axes"),
+    "move_world_frame": Spec(0, int, 0, 1, "frame of the dx, dy moves (I-8): 0 the robot's own (+x its heading, so a move with dy != 0 turns it), 1 the world's axes"),
     "carry_homing": Spec(1, int, 0, 1, "1: while carrying, the move frame's +x points at the zone (a priori zone knowledge, I-13)"),
     "initial_light": Spec(3, int, 0, 3, "light setting at the start of an epoch: 0 off, 1 A, 2 B, 3 A or B at random, like the IR sensors' random start (I-7a: robots start out searching with their light sensors, 3.4)"),
     "initial_gripper": Spec(1, int, 0, 3, "gripper width at the start of an epoch: 0 closed, 1 half (A), 2 full (B), 3 A or B at random (I-9, like initial_light)"),
@@ -109,10 +109,16 @@ def _coerce(key: str, value: Any, source: str) -> Any:
     return value
 
 
+# old name -> (new name, value map): files written before a rename still load
+ALIASES = {"move_frame": ("move_world_frame", lambda v: 1 - v)}  # 1 meant the robot's frame
+
+
 def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "parameters") -> dict[str, Any]:
     """Return base updated with validated overrides; unknown keys are refused."""
     out = dict(base)
     for key, value in overrides.items():
+        if key in ALIASES:
+            key, value = ALIASES[key][0], ALIASES[key][1](_coerce(ALIASES[key][0], value, source))
         if key not in SPECS:
             raise ConfigError(f"{source}: unknown parameter '{key}'")
         out[key] = _coerce(key, value, source)

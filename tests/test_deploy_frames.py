@@ -91,7 +91,7 @@ def test_a_reading_reaches_the_input_of_the_world_quadrant_it_faces():
 
 def sim_move(x, y, outputs, carrying, homing=1, arena=10.0, heading=0.0, body=1):
     """The displacement the simulation's actuators give one robot at (x, y, heading) for these outputs."""
-    bench = Bench([(x, y)], blocks=[(x, y)], types=[0], carry_homing=homing, arena_size=arena, move_frame=body,
+    bench = Bench([(x, y)], blocks=[(x, y)], types=[0], carry_homing=homing, arena_size=arena, move_world_frame=1 - body,
                   initial_gripper=0, type_choice=0)  # a closed gripper: the block under it is only gripped when asked
     bench.rf[0, F.HEADING] = heading
     if carrying:
@@ -104,7 +104,7 @@ def sim_move(x, y, outputs, carrying, homing=1, arena=10.0, heading=0.0, body=1)
 def _deploy_move(x, y, heading, outputs, carrying, homing, body, arena):
     d_max = P.defaults()["move_range_frac"] * arena
     d = commands.decide(np.asarray(outputs), d_max, 0.75, 0.55)
-    return frames.world_move(d.dx, d.dy, x, y, heading, carrying, homing, body, arena / 2, arena / 2)
+    return frames.world_move(d.dx, d.dy, x, y, heading, carrying, homing, not body, arena / 2, arena / 2)
 
 
 @pytest.mark.parametrize("body", [1, 0])
@@ -130,10 +130,10 @@ def test_homing_points_the_move_frame_at_the_zone():
     dx, dy = frames.homing_move(0.0, 0.1, 1.0, 1.0, 3.0, 1.0)  # +y stays 90 deg left of the zone
     assert (dx, dy) == (pytest.approx(0.0), pytest.approx(0.1))
     assert frames.homing_move(0.03, -0.02, 2.0, 2.0, 2.0, 2.0) == (0.03, -0.02)  # at the centre: phi = 0
-    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, False, True, False, 5.0, 5.0) == (0.03, -0.02)
-    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, True, False, False, 5.0, 5.0) == (0.03, -0.02)
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, False, True, True, 5.0, 5.0) == (0.03, -0.02)
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, 1.0, True, False, True, 5.0, 5.0) == (0.03, -0.02)
     # the robot's frame: +x is the heading, here +y of the world
-    assert frames.world_move(0.03, -0.02, 0.0, 0.0, math.pi / 2, False, True, True, 5.0, 5.0) == \
+    assert frames.world_move(0.03, -0.02, 0.0, 0.0, math.pi / 2, False, True, False, 5.0, 5.0) == \
         (pytest.approx(0.02), pytest.approx(0.03))
 
 
@@ -149,7 +149,7 @@ def _values(**changes):
 def test_config_defaults_follow_the_simulation():
     cfg = deploy_config.check(_values())
     assert cfg.sensor_world_frame == P.defaults()["sensor_world_frame"] == 0
-    assert cfg.move_frame == P.defaults()["move_frame"] == 1
+    assert cfg.move_world_frame == P.defaults()["move_world_frame"] == 0
     assert cfg.carry_homing == P.defaults()["carry_homing"] == 1
     assert len(cfg.ir_bearings) == len(cfg.light_bearings) == 8
 

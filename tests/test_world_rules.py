@@ -199,7 +199,7 @@ def test_moves_are_in_the_robots_frame_and_turn_it():
     bench.step([[0.9, 0.6, 0.1, 0.1]])  # forward 4 cm, left 1 cm of a robot facing +y (I-8)
     assert bench.rf[0, [F.X, F.Y]] == pytest.approx([3.0 - 0.01, 3.0 + 0.04])
     assert bench.rf[0, F.HEADING] == pytest.approx(math.radians(90) + math.atan2(0.01, 0.04))
-    world = Bench([(3.0, 3.0)], move_frame=0)
+    world = Bench([(3.0, 3.0)], move_world_frame=1)
     world.rf[0, F.HEADING] = math.radians(90)
     world.step([[0.9, 0.6, 0.1, 0.1]])
     assert world.rf[0, [F.X, F.Y]] == pytest.approx([3.04, 3.01])
@@ -316,3 +316,12 @@ def test_placed_blocks_take_their_cells_of_the_structure_face_to_face():
     np.testing.assert_allclose(bench.s.bf[0, 0], [5.0, 5.0])
     np.testing.assert_allclose(bench.s.bf[0, 1], [5.01, 5.0])
     assert bench.s.cells[0, 0, :2].tolist() == [[0, 0, 0, 0], [1, 0, 1, 1]]
+
+
+def test_the_old_move_frame_key_is_read_with_its_old_polarity():
+    """move_frame (1 = the robot's frame, until 2026-12-16) became move_world_frame (1 = world axes)."""
+    from gacc_ros import params as P
+
+    assert P.merge(P.defaults(), {"move_frame": 1})["move_world_frame"] == 0
+    assert P.merge(P.defaults(), {"move_frame": 0})["move_world_frame"] == 1
+    assert "move_frame" not in P.merge(P.defaults(), {"move_frame": 0})

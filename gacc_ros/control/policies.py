@@ -22,7 +22,7 @@ import numba
 
 from gacc_ros.control.network import forward
 from gacc_ros.control.rng import uniform
-from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_BODY_MOVES, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
+from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -52,7 +52,7 @@ def _move_towards(dx, dy, dmax, out):
 @numba.njit(cache=True)
 def _move_world(rf, i, dx, dy, cfg, out):
     """_move_towards for a world-frame (dx, dy), turned into the robot's frame if moves use it (I-8)."""
-    if cfg[C_BODY_MOVES] > 0.0:
+    if cfg[C_MOVE_WORLD_FRAME] == 0.0:
         c, s = math.cos(rf[i, HEADING]), math.sin(rf[i, HEADING])
         dx, dy = c * dx + s * dy, -s * dx + c * dy
     _move_towards(dx, dy, cfg[C_DMAX], out)
@@ -115,7 +115,7 @@ def _sensed(i, rf, ri, inputs, cfg, key, t, out):
             light, ql = inputs[i, 8 + q], q
         if inputs[i, q] > ir:
             ir, qi = inputs[i, q], q
-    frame = 0.0 if cfg[C_WORLD_FRAME] > 0.0 else rf[i, HEADING]  # the quadrants' frame (I-5)
+    frame = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]  # the quadrants' frame (I-5)
     if light > 0.0:
         a = frame + (ql + 0.5) * math.pi / 4
     elif ir > 0.5:

@@ -54,7 +54,7 @@ STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a
 # cfg (float64 array) indices
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
-C_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_BODY_MOVES = 16, 17, 18, 19, 20, 21
+C_SENSOR_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_MOVE_WORLD_FRAME = 16, 17, 18, 19, 20, 21
 C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK = 22, 23, 24, 25, 26
 NCFG = 27
 
@@ -82,12 +82,12 @@ def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     cfg[C_GRID] = grid
     cfg[C_CELL] = L / grid
     cfg[C_SUBST] = 1.0 if substitution else 0.0
-    cfg[C_WORLD_FRAME] = float(params["sensor_world_frame"])
+    cfg[C_SENSOR_WORLD_FRAME] = float(params["sensor_world_frame"])
     cfg[C_HOMING] = float(params["carry_homing"])
     cfg[C_INITIAL_LIGHT] = float(params["initial_light"])
     cfg[C_GRIP_PERSIST] = float(params["gripper_persistent"])
     cfg[C_INITIAL_GRIP] = float(params["initial_gripper"])
-    cfg[C_BODY_MOVES] = float(params["move_frame"])
+    cfg[C_MOVE_WORLD_FRAME] = float(params["move_world_frame"])
     cfg[C_RULE] = float(params["assembly_rule"])
     cfg[C_TYPE_CHOICE] = float(params["type_choice"])
     cfg[C_PERIOD] = float(params["specialization_period"])

@@ -24,6 +24,7 @@ EPUCK_BEARINGS = [-0.30, -0.80, -math.pi / 2, -2.64, 2.64, math.pi / 2, 0.80, 0.
 CARRYING_TYPES = ("bool", "uint8")
 # Parameters of earlier versions, with what replaced them (the node names it instead of 'unknown').
 REMOVED = {
+    "move_frame": "replaced by 'move_world_frame' (1 - the old value)",
     "ir_quadrants": "replaced by 'ir_bearings' (each sensor's bearing in radians, CCW from the heading; "
                     "the quadrant now follows the odometry heading, docs/deploy.md)",
     "light_quadrants": "replaced by 'light_bearings' (each sensor's bearing in radians, CCW from the heading; "
@@ -63,9 +64,9 @@ SPECS: dict[str, Spec] = {
     "sensor_world_frame": Param(int(_SIM["sensor_world_frame"]), 0, 1,
                                 "0: quadrant q = bearings [45q, 45q+45) deg from the robot's heading (the "
                                 "simulation's default); 1: from odom +x"),
-    "move_frame": Param(int(_SIM["move_frame"]), 0, 1,
-                        "1: the network's dx, dy are in the robot's frame, +x its heading (the simulation's "
-                        "default); 0: in odom axes"),
+    "move_world_frame": Param(int(_SIM["move_world_frame"]), 0, 1,
+                              "0: the network's dx, dy are in the robot's frame, +x its heading (the simulation's "
+                              "default); 1: in odom axes"),
     "ir_range_from_message": Param(True, None, None, "use each Range message's min_range/max_range for scaling"),
     "ir_min_range": Param(0.005, 0.0, 10.0, "[m] range at or below which proximity reads 1"),
     "ir_max_range": Param(0.07, 0.0, 10.0, "[m] range at or beyond which proximity reads 0"),

@@ -14,9 +14,9 @@
    construction zone", section 3). With carry_homing = 1, while the robot carries a block the
    move (dx, dy) read from the outputs is expressed in a frame whose +x axis points from the
    robot at the zone centre: it is rotated by phi = atan2(zone_y - y, zone_x - x) before it
-   becomes a Twist. Not carrying, or carry_homing = 0: with move_frame = 1 (the simulation's
+   becomes a Twist. Not carrying, or carry_homing = 0: with move_world_frame = 0 (the simulation's
    default, I-8) the move is in the robot's own frame, +x its heading: it is rotated by the
-   odometry heading; with move_frame = 0 it is already in world (odom) axes.
+   odometry heading; with move_world_frame = 1 it is already in world (odom) axes.
 
 Pure functions of plain floats; the tests compare them with the simulation's own kernels.
 """
@@ -55,12 +55,12 @@ def homing_move(dx: float, dy: float, x: float, y: float, zone_x: float, zone_y:
 
 
 def world_move(dx: float, dy: float, x: float, y: float, heading: float, carrying: bool, carry_homing: bool,
-               body_frame: bool, zone_x: float, zone_y: float) -> tuple[float, float]:
+               move_world_frame: bool, zone_x: float, zone_y: float) -> tuple[float, float]:
     """The move to drive, in odometry axes: homed while carrying (if carry_homing), else turned
-    by the heading (if body_frame), else as given (gacc_ros.world.actuators.act)."""
+    by the heading in the robot's frame (move_world_frame False), else as given (gacc_ros.world.actuators.act)."""
     if carrying and carry_homing:
         return homing_move(dx, dy, x, y, zone_x, zone_y)
-    if body_frame:
+    if not move_world_frame:
         c, s = math.cos(heading), math.sin(heading)
         return c * dx - s * dy, s * dx + c * dy
     return dx, dy

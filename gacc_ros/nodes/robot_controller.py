@@ -143,7 +143,7 @@ class RobotController(Node):
         move = (0.0, 0.0)
         if decision.action in (Action.MOVE_X, Action.MOVE_Y):
             move = frames.world_move(decision.dx, decision.dy, x, y, heading, carrying, bool(self.cfg.carry_homing),
-                                     bool(self.cfg.move_frame), self.cfg.zone_x, self.cfg.zone_y)
+                                     bool(self.cfg.move_world_frame), self.cfg.zone_x, self.cfg.zone_y)
             v, omega = commands.move_twist(move[0], move[1], heading, self.cfg.d_max,
                                            self.cfg.cruise_speed, self.cfg.heading_gain, self.cfg.align_tolerance)
             self._send(v, omega, now)

@@ -1,17 +1,22 @@
 """Actions: moving, the gripper, the light setting, carrying and placing (3.3.3-3.3.5, 3.2).
 
 One action per robot per iteration (3.3.5):
-- MO-0 or MO-1 highest: move by dx = d_max (MO-0 - 0.5), dy = d_max (MO-1 - 0.5) in the world
-  frame, the heading turning to the direction of motion (I-8); while carrying a block, the
-  move's +x axis points at the zone (I-13).
-- MO-2: the gripper at half width (MO-2 below the threshold, type A) or full width (type B)
-  (Table 4, I-9). Not carrying: grip the closest free block of that type within reach.
-  Carrying: the same width keeps the block, the other width releases it where the robot is.
-  With `gripper_persistent` (I-9) the gripper stays at its last width, and at the start of an
-  iteration a free robot grips the closest block of that type within reach, whatever its
-  action: a robot can move and grip at once (5.2.1's constructors; 6.2's heuristic "gripped
-  any block it encountered").
-- MO-3: light sensors set for A (below the threshold; 0.1 in Table 4) or B (1.0).
+- MO-0 or MO-1 highest: move by dx = d_max (MO-0 - 0.5), dy = d_max (MO-1 - 0.5) in the robot's
+  own frame (move_world_frame 0, the default: +x its heading, so a move with dy != 0 turns it)
+  or the world's axes (1) (I-8); while carrying a block, the move's +x axis points at the zone
+  (I-13).
+- MO-3: a light action. With one type choice (type_choice 1, I-9a) it sets the robot's type:
+  light sensors for A (MO-3 below the threshold; 0.1 in Table 4) or B (1.0) and the gripper to
+  the matching width. With type_choice 0 it sets the light sensors only.
+- MO-2: a gripper action. With one type choice it drops the block the robot held (and closes
+  the gripper), else opens at the type's width and grips the closest free block of that type
+  within reach. With type_choice 0 the gripper goes to half width (MO-2 below its threshold,
+  type A) or full width (B): not carrying, it grips; carrying, the same width keeps the block
+  and the other width releases it.
+- The gripper keeps its width (`gripper_persistent`, I-9): at the start of an iteration a free
+  robot with an open gripper grips the closest block of that type within reach, whatever its
+  action, so a robot can move and grip at once (5.2.1's constructors; 6.2's heuristic
+  "gripped any block it encountered").
 A robot carrying a block inside the zone tries to place it every iteration (I-10); the
 assembly rule decides.
 `act` runs before contact resolution, `settle` after it, so the pymunk and batch worlds share
@@ -26,7 +31,7 @@ import numba
 
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_BODY_MOVES, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_GRIP_PERSIST, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
@@ -122,7 +127,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
                 c, s = math.cos(phi), math.sin(phi)
                 dx, dy = c * dx - s * dy, s * dx + c * dy
-            elif cfg[C_BODY_MOVES] > 0.0:  # the robot's own frame: +x is its heading (I-8)
+            elif cfg[C_MOVE_WORLD_FRAME] == 0.0:  # the robot's own frame: +x is its heading (I-8)
                 c, s = math.cos(rf[i, HEADING]), math.sin(rf[i, HEADING])
                 dx, dy = c * dx - s * dy, s * dx + c * dy
             dist = math.sqrt(dx * dx + dy * dy)

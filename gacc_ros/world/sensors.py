@@ -1,8 +1,8 @@
 """IR proximity and light sensors (sections 3.3.1, 3.3.2; interpretations I-4 to I-7).
 
 Each robot has 8 quadrants of 45 degrees, quadrant q covering bearings [q, q+1) * 45 degrees
-counter-clockwise from the world's +x axis (I-5: the frame of the dx, dy moves), or from the
-robot's heading when sensor_world_frame is 0. A sensor reads the closest object in its quadrant within
+counter-clockwise from the robot's heading (sensor_world_frame 0, the default, I-5), or from
+the world's +x axis when it is 1. A sensor reads the closest object in its quadrant within
 range r: value = (r - max(d, delta)) / (r - delta), in [0, 1], where the floor delta is
 equation 2's bound (read as a lower bound on distance, which is what prevents singularities).
 Distances are from the robot's centre: to another robot's rim, to a wall, to a block's centre.
@@ -19,7 +19,7 @@ import numba
 import numpy as np
 
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_WORLD_FRAME, FREE, HEADING,
+from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
@@ -83,7 +83,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     for i in range(n):
         x = rf[i, X]
         y = rf[i, Y]
-        h = 0.0 if cfg[C_WORLD_FRAME] > 0.0 else rf[i, HEADING]
+        h = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]
         hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
         ir[:] = 0.0
         light[:] = 0.0

@@ -11,7 +11,7 @@ from gacc_ros.core import layout as F
 
 @dataclasses.dataclass
 class WorldState:
-    """B worlds, n robots, Q blocks, K structures of at most S blocks (see world/layout.py)."""
+    """B worlds, n robots, Q blocks, K structures of at most S blocks (see core/layout.py)."""
 
     rf: np.ndarray  # (B, n, RF)
     ri: np.ndarray  # (B, n, RI)
