@@ -59,38 +59,32 @@ C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK = 22, 23, 24, 25, 26
 NCFG = 27
 
 
+# cfg entries that are a Table 1 parameter as it is
+_COPIED = ((C_R, "robot_radius"), (C_REACH, "grip_reach"), (C_INT_A, "light_intensity_a"),
+           (C_INT_B, "light_intensity_b"), (C_LIGHT_THR, "light_threshold"), (C_GRIP_THR, "gripper_threshold"),
+           (C_IDLE_EPS, "idle_epsilon"), (C_SENSOR_WORLD_FRAME, "sensor_world_frame"), (C_HOMING, "carry_homing"),
+           (C_INITIAL_LIGHT, "initial_light"), (C_GRIP_PERSIST, "gripper_persistent"),
+           (C_INITIAL_GRIP, "initial_gripper"), (C_MOVE_WORLD_FRAME, "move_world_frame"), (C_RULE, "assembly_rule"),
+           (C_TYPE_CHOICE, "type_choice"), (C_PERIOD, "specialization_period"),
+           (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"))
+
+
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     """Constants of the world, in SI units, derived from the Table 1 parameters."""
     L = float(params["arena_size"])
     rng = float(params["sensor_range_frac"]) * L
     cfg = np.zeros(NCFG)
+    for index, name in _COPIED:
+        cfg[index] = float(params[name])
     cfg[C_L] = L
     cfg[C_ZONE_LO] = (L - float(params["zone_size"])) / 2
     cfg[C_ZONE_HI] = (L + float(params["zone_size"])) / 2
-    cfg[C_R] = float(params["robot_radius"])
     cfg[C_RANGE] = rng
     cfg[C_DMAX] = float(params["move_range_frac"]) * L
     cfg[C_DELTA] = min(float(params["distance_bound"]), 0.5 * rng)
-    cfg[C_REACH] = float(params["grip_reach"])
-    cfg[C_INT_A] = float(params["light_intensity_a"])
-    cfg[C_INT_B] = float(params["light_intensity_b"])
-    cfg[C_LIGHT_THR] = float(params["light_threshold"])
-    cfg[C_GRIP_THR] = float(params["gripper_threshold"])
-    cfg[C_IDLE_EPS] = float(params["idle_epsilon"])
     # grid cells no smaller than the sensor range, so a 3x3 neighbourhood covers it
     grid = max(1, int(math.floor(L / max(rng, 2 * cfg[C_R], cfg[C_REACH]))))
     cfg[C_GRID] = grid
     cfg[C_CELL] = L / grid
     cfg[C_SUBST] = 1.0 if substitution else 0.0
-    cfg[C_SENSOR_WORLD_FRAME] = float(params["sensor_world_frame"])
-    cfg[C_HOMING] = float(params["carry_homing"])
-    cfg[C_INITIAL_LIGHT] = float(params["initial_light"])
-    cfg[C_GRIP_PERSIST] = float(params["gripper_persistent"])
-    cfg[C_INITIAL_GRIP] = float(params["initial_gripper"])
-    cfg[C_MOVE_WORLD_FRAME] = float(params["move_world_frame"])
-    cfg[C_RULE] = float(params["assembly_rule"])
-    cfg[C_TYPE_CHOICE] = float(params["type_choice"])
-    cfg[C_PERIOD] = float(params["specialization_period"])
-    cfg[C_SWITCH_KIND] = float(params["switch_categories"])
-    cfg[C_BLOCK] = float(params["block_size"])
     return cfg

@@ -63,6 +63,19 @@ def quadrant(dx, dy, heading):
     return _rel_octant(dx, dy, math.cos(heading), math.sin(heading))
 
 
+@numba.njit(cache=True, inline="always")
+def _see(ir, d, dx, dy, hc, hs, rng, delta):
+    """An obstacle at distance d in direction (dx, dy): raise its quadrant's IR reading; True
+    if it is in range."""
+    if d > rng:
+        return False
+    q = _rel_octant(dx, dy, hc, hs)
+    v = reading(d, rng, delta)
+    if v > ir[q]:
+        ir[q] = v
+    return True
+
+
 @numba.njit(cache=True)
 def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
@@ -99,12 +112,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                 d, wx, wy = x, -1.0, 0.0
             else:
                 d, wx, wy = y, 0.0, -1.0
-            if d <= rng:
-                seen = True
-                q = _rel_octant(wx, wy, hc, hs)
-                v = reading(d, rng, delta)
-                if v > ir[q]:
-                    ir[q] = v
+            seen |= _see(ir, d, wx, wy, hc, hs, rng, delta)
         setting = ri[i, SETTING]
         intensity = cfg[C_INT_A] if setting == 1 else cfg[C_INT_B]
         cx, cy = cell_of(x, y, cell, grid)
@@ -119,12 +127,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         if d2 < nearest2:
                             nearest2 = d2
                         d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
-                        if d <= rng:
-                            seen = True
-                            q = _rel_octant(dx, dy, hc, hs)
-                            v = reading(d, rng, delta)
-                            if v > ir[q]:
-                                ir[q] = v
+                        seen |= _see(ir, d, dx, dy, hc, hs, rng, delta)
                     j = rnext[j]
                 if setting != SETTING_OFF:
                     k = bhead[gx * grid + gy]
