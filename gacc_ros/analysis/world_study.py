@@ -20,7 +20,7 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.core import specialization as spec
-from gacc_ros.core import layout as F
+from gacc_ros.core import layout
 from gacc_ros.core.actions import Behaviour
 
 # the lesioned CONE teams of Table 6, team 50 / team 100
@@ -85,7 +85,7 @@ def rule_binding(params: dict, envs=None, team_size: int = 20, lifetimes: int = 
     rows = []
     seeds = np.arange(lifetimes, dtype=np.int64) + seed
     for env, rule, controller in ((e, r, c) for e in envs for r in rules for c in controllers):
-        kinds = np.full(team_size, F.CONTROLLER_KINDS[controller])
+        kinds = np.full(team_size, layout.CONTROLLER_KINDS[controller])
         p = P.merge(params, {"assembly_rule": rule})
         r = _evaluate(env, np.zeros((lifetimes, team_size, 4, 24)), seeds, p, kinds)
         placed = r.placed.astype(float)
@@ -113,8 +113,8 @@ def s_distribution(params: dict, env: str = "4", team_size: int = 20, lifetimes:
     g = float(params["gene_range"])
     zeros = np.zeros((lifetimes, team_size, 4, 24))
     cases = {"random [-1, 1] networks": (rng.uniform(-g, g, (lifetimes, team_size, 4, 24)), None),
-             "heuristic (6.2)": (zeros, np.full(team_size, F.KIND_HEURISTIC)),
-             "sensed heuristic (I-18a)": (zeros, np.full(team_size, F.KIND_SENSED))}
+             "heuristic (6.2)": (zeros, np.full(team_size, layout.KIND_HEURISTIC)),
+             "sensed heuristic (I-18a)": (zeros, np.full(team_size, layout.KIND_SENSED))}
     for name, team in (teams or {}).items():
         team = np.asarray(team, dtype=np.float64)
         cases[name] = (np.broadcast_to(team, (lifetimes,) + team.shape), None)

@@ -37,12 +37,12 @@ def register(subparsers) -> None:
 
 
 def _team(args) -> tuple[np.ndarray, int]:
-    from gacc_ros.core import layout as F
+    from gacc_ros.core import layout
 
-    if args.controller in F.CONTROLLER_KINDS:
+    if args.controller in layout.CONTROLLER_KINDS:
         if not args.team or args.team < 1:
             raise ConfigError(f"--team N (at least 1) is needed with the {args.controller} controller")
-        return np.zeros((args.team, 4, 24)), F.CONTROLLER_KINDS[args.controller]
+        return np.zeros((args.team, 4, 24)), layout.CONTROLLER_KINDS[args.controller]
     from gacc_ros.io import weights as wio
 
     team, _ = wio.load(args.controller)
@@ -51,7 +51,7 @@ def _team(args) -> tuple[np.ndarray, int]:
         if len(team) != 1:
             raise ConfigError(f"{args.controller}: holds {len(team)} controllers, not --team {args.team}")
         team = np.repeat(team, args.team, axis=0)  # one controller cloned over the team
-    return team, F.KIND_NETWORK
+    return team, layout.KIND_NETWORK
 
 
 def run(args) -> int:

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 
-from gacc_ros.core import layout as F
+from gacc_ros.core import layout
 
 FRAME = "world"
 COLOR_A = (1.0, 0.55, 0.0, 1.0)
@@ -37,7 +37,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     """MarkerArray of world b of a WorldState at time `stamp` (builtin_interfaces/Time)."""
     from visualization_msgs.msg import Marker, MarkerArray
 
-    L, lo, hi, R = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI], cfg[F.C_R]
+    L, lo, hi, R = cfg[layout.C_L], cfg[layout.C_ZONE_LO], cfg[layout.C_ZONE_HI], cfg[layout.C_R]
     arr = MarkerArray()
 
     def marker(ns, kind, mid=0):
@@ -66,7 +66,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
         m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4  # drawn larger than 1 cm to be seen
         m.color = _color(col)
         m.points = [_point(bf[k, 0], bf[k, 1], block_size * 2) for k in range(len(btype))
-                    if btype[k] == t and bi[k, F.BSTATE] == F.FREE]
+                    if btype[k] == t and bi[k, layout.BSTATE] == layout.FREE]
         arr.markers.append(m)
 
     rf, ri = state.rf[b], state.ri[b]
@@ -74,7 +74,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     m = marker("robots", Marker.SPHERE_LIST)
     m.scale.x = m.scale.y = 2 * float(R)
     m.scale.z = 0.01
-    m.points = [_point(rf[i, F.X], rf[i, F.Y], 0.005) for i in range(n)]
+    m.points = [_point(rf[i, layout.X], rf[i, layout.Y], 0.005) for i in range(n)]
     m.colors = [_color(COLOR_FAULT if faults is not None and faults[i] else COLOR_ROBOT) for i in range(n)]
     arr.markers.append(m)
 
@@ -82,23 +82,23 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     m.scale.x = 0.005
     m.color = _color((0.0, 0.0, 0.0, 1.0))
     for i in range(n):
-        x, y, h = rf[i, F.X], rf[i, F.Y], rf[i, F.HEADING]
+        x, y, h = rf[i, layout.X], rf[i, layout.Y], rf[i, layout.HEADING]
         m.points += [_point(x, y, 0.012), _point(x + 1.5 * R * math.cos(h), y + 1.5 * R * math.sin(h), 0.012)]
     arr.markers.append(m)
 
     m = marker("carried", Marker.CUBE_LIST)
     m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4
     for i in range(n):
-        k = ri[i, F.CARRY]
+        k = ri[i, layout.CARRY]
         if k >= 0:
-            m.points.append(_point(rf[i, F.X], rf[i, F.Y], 0.03))
+            m.points.append(_point(rf[i, layout.X], rf[i, layout.Y], 0.03))
             m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
     arr.markers.append(m)
 
     m = marker("structures", Marker.CUBE_LIST)
     m.scale.x = m.scale.y = m.scale.z = float(block_size)  # to scale: placed blocks sit on their grid, face to face
     for k in range(len(btype)):
-        if bi[k, F.BSTATE] == F.PLACED:
+        if bi[k, layout.BSTATE] == layout.PLACED:
             m.points.append(_point(bf[k, 0], bf[k, 1], block_size * 2))
             m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
     arr.markers.append(m)
@@ -111,10 +111,10 @@ def state_at(rec, b: int, t: int, btype: np.ndarray):
     from types import SimpleNamespace
 
     n, Q = rec.pose.shape[2], rec.blocks.shape[2]
-    rf = np.zeros((1, n, F.RF))
-    rf[0, :, [F.X, F.Y, F.HEADING]] = rec.pose[b, t].T
-    ri = np.zeros((1, n, F.RI), dtype=np.int64)
-    ri[0, :, F.CARRY] = rec.carrying[b, t]
-    bi = np.zeros((1, Q, F.BI), dtype=np.int64)
-    bi[0, :, F.BSTATE] = rec.blocks[b, t, :, 2]
+    rf = np.zeros((1, n, layout.RF))
+    rf[0, :, [layout.X, layout.Y, layout.HEADING]] = rec.pose[b, t].T
+    ri = np.zeros((1, n, layout.RI), dtype=np.int64)
+    ri[0, :, layout.CARRY] = rec.carrying[b, t]
+    bi = np.zeros((1, Q, layout.BI), dtype=np.int64)
+    bi[0, :, layout.BSTATE] = rec.blocks[b, t, :, 2]
     return SimpleNamespace(rf=rf, ri=ri, bf=rec.blocks[b, t, None, :, :2], bi=bi, btype=btype)

@@ -14,16 +14,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.core import layout as F
+from gacc_ros.core import layout
 
 
 def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg: np.ndarray) -> np.ndarray:
     steps = float(n * iterations)
     if kind == "gacc":
-        per_epoch = stats[..., F.ST_PLACED]
+        per_epoch = stats[..., layout.ST_PLACED]
     elif kind == "avoid":
-        reach = steps * 0.5 * cfg[F.C_DMAX]
-        per_epoch = np.minimum(stats[..., F.ST_MOVED] / reach, 1.0) * (1.0 - stats[..., F.ST_NEAR] / steps)
+        reach = steps * 0.5 * cfg[layout.C_DMAX]
+        per_epoch = np.minimum(stats[..., layout.ST_MOVED] / reach, 1.0) * (1.0 - stats[..., layout.ST_NEAR] / steps)
     elif kind.startswith("detect_grip_"):
         per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg)
     elif kind.startswith("detect_"):
@@ -37,13 +37,13 @@ def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg:
 
 def _detect(block: str, stats, steps):
     a = block == "a"
-    reading = stats[..., F.ST_LIGHT_A if a else F.ST_LIGHT_B]
-    return (0.2 * stats[..., F.ST_SET_A if a else F.ST_SET_B] + 0.8 * reading) / steps
+    reading = stats[..., layout.ST_LIGHT_A if a else layout.ST_LIGHT_B]
+    return (0.2 * stats[..., layout.ST_SET_A if a else layout.ST_SET_B] + 0.8 * reading) / steps
 
 
 def _grip(block: str, stats, cfg):
-    grips = stats[..., F.ST_GRIPS_A if block == "a" else F.ST_GRIPS_B]
-    closest = np.minimum(stats[..., F.ST_MIN_DIST], cfg[F.C_RANGE]) / cfg[F.C_RANGE]
+    grips = stats[..., layout.ST_GRIPS_A if block == "a" else layout.ST_GRIPS_B]
+    closest = np.minimum(stats[..., layout.ST_MIN_DIST], cfg[layout.C_RANGE]) / cfg[layout.C_RANGE]
     return (grips > 0).astype(float) + 0.5 * (1.0 - closest)
 
 

@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from gacc_ros.core import layout as F
+from gacc_ros.core import layout
 
 
 @dataclasses.dataclass
@@ -40,13 +40,13 @@ class WorldState:
         else:
             structures = [{"xy": self.structure_xy(b, s, cfg)} for s in range(n_st)]
         return {
-            "robot_xy": self.rf[b, :, [F.X, F.Y]].T.copy(),
-            "robot_heading": self.rf[b, :, F.HEADING].copy(),
-            "carrying": self.ri[b, :, F.CARRY].copy(),
-            "light_setting": self.ri[b, :, F.SETTING].copy(),
+            "robot_xy": self.rf[b, :, [layout.X, layout.Y]].T.copy(),
+            "robot_heading": self.rf[b, :, layout.HEADING].copy(),
+            "carrying": self.ri[b, :, layout.CARRY].copy(),
+            "light_setting": self.ri[b, :, layout.SETTING].copy(),
             "block_xy": self.bf[b].copy(),
             "block_type": self.btype.copy(),
-            "block_state": self.bi[b, :, F.BSTATE].copy(),
+            "block_state": self.bi[b, :, layout.BSTATE].copy(),
             "structures": structures,
         }
 
@@ -57,12 +57,12 @@ class WorldState:
 
         ax, ay = structure_anchor(s, self.cells.shape[1], cfg)
         c = self.cells[b, s, : self.sizes[b, s]]
-        return np.column_stack([ax + c[:, 0] * cfg[F.C_BLOCK], ay + c[:, 1] * cfg[F.C_BLOCK], c[:, 2]]).astype(float)
+        return np.column_stack([ax + c[:, 0] * cfg[layout.C_BLOCK], ay + c[:, 1] * cfg[layout.C_BLOCK], c[:, 2]]).astype(float)
 
 
 def _spawn_box(rng, cfg, box):
     """Lower-left corner of a box of side `box` placed at random clear of the zone and walls."""
-    L, lo, hi, margin = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI], cfg[F.C_R]
+    L, lo, hi, margin = cfg[layout.C_L], cfg[layout.C_ZONE_LO], cfg[layout.C_ZONE_HI], cfg[layout.C_R]
     while True:
         c = rng.uniform(margin, L - margin - box, size=2)
         if c[0] + box < lo - margin or c[0] > hi + margin or c[1] + box < lo - margin or c[1] > hi + margin:
@@ -72,7 +72,7 @@ def _spawn_box(rng, cfg, box):
 def _outside_zone(rng, count, cfg, margin, box):
     """Uniform positions outside the construction zone (3.1), or inside a spawn box
     (corner, side) that robots and blocks share (shaping tasks, I-11)."""
-    L, lo, hi = cfg[F.C_L], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI]
+    L, lo, hi = cfg[layout.C_L], cfg[layout.C_ZONE_LO], cfg[layout.C_ZONE_HI]
     if box is not None:
         corner, side = box
         return corner + rng.uniform(0.0, side, size=(count, 2))
@@ -95,32 +95,32 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
     """
     B = len(seeds)
     Q = env.blocks
-    rf = np.zeros((B, n, F.RF))
-    ri = np.zeros((B, n, F.RI), dtype=np.int64)
+    rf = np.zeros((B, n, layout.RF))
+    ri = np.zeros((B, n, layout.RI), dtype=np.int64)
     bf = np.zeros((B, max(Q, 1), 2))[:, :Q]
-    bi = np.zeros((B, Q, F.BI), dtype=np.int64)
+    bi = np.zeros((B, Q, layout.BI), dtype=np.int64)
     keys = np.zeros(B, dtype=np.uint64)
-    R = cfg[F.C_R]
+    R = cfg[layout.C_R]
     for b, seed in enumerate(seeds):
         rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(epoch)]))
         box = None if env.spawn_box is None else (_spawn_box(rng, cfg, env.spawn_box), env.spawn_box)
-        rf[b, :, [F.X, F.Y]] = _outside_zone(rng, n, cfg, R, box).T
-        rf[b, :, F.HEADING] = rng.uniform(-np.pi, np.pi, n)
-        rf[b, :, F.IR:F.IR + 8] = rng.uniform(0.0, 1.0, (n, 8))  # 3.3.2: IR starts random
-        rf[b, :, F.WANDER] = rng.uniform(-np.pi, np.pi, n)
+        rf[b, :, [layout.X, layout.Y]] = _outside_zone(rng, n, cfg, R, box).T
+        rf[b, :, layout.HEADING] = rng.uniform(-np.pi, np.pi, n)
+        rf[b, :, layout.IR:layout.IR + 8] = rng.uniform(0.0, 1.0, (n, 8))  # 3.3.2: IR starts random
+        rf[b, :, layout.WANDER] = rng.uniform(-np.pi, np.pi, n)
         if Q:
-            bf[b] = _outside_zone(rng, Q, cfg, cfg[F.C_DELTA], box)
+            bf[b] = _outside_zone(rng, Q, cfg, cfg[layout.C_DELTA], box)
         keys[b] = rng.integers(0, 2**63, dtype=np.uint64)
-        light = int(cfg[F.C_INITIAL_LIGHT])
-        ri[b, :, F.SETTING] = rng.integers(F.SETTING_A, F.SETTING_B + 1, n) if light == 3 else light
-        grip = int(cfg[F.C_INITIAL_GRIP])
-        ri[b, :, F.GRIP] = rng.integers(F.GRIP_A, F.GRIP_B + 1, n) if grip == 3 else grip
-    if cfg[F.C_TYPE_CHOICE] > 0:  # one type choice (I-9a): the gripper starts at the light setting's width
-        ri[:, :, F.GRIP] = ri[:, :, F.SETTING]
-    ri[:, :, F.CARRY] = -1
-    ri[:, :, F.PERIOD_LAST] = -1
-    ri[:, :, F.KIND] = kinds
-    bi[:, :, F.BSTRUCT] = -1
+        light = int(cfg[layout.C_INITIAL_LIGHT])
+        ri[b, :, layout.SETTING] = rng.integers(layout.SETTING_A, layout.SETTING_B + 1, n) if light == 3 else light
+        grip = int(cfg[layout.C_INITIAL_GRIP])
+        ri[b, :, layout.GRIP] = rng.integers(layout.GRIP_A, layout.GRIP_B + 1, n) if grip == 3 else grip
+    if cfg[layout.C_TYPE_CHOICE] > 0:  # one type choice (I-9a): the gripper starts at the light setting's width
+        ri[:, :, layout.GRIP] = ri[:, :, layout.SETTING]
+    ri[:, :, layout.CARRY] = -1
+    ri[:, :, layout.PERIOD_LAST] = -1
+    ri[:, :, layout.KIND] = kinds
+    bi[:, :, layout.BSTRUCT] = -1
     K, S = env.structures, env.structure_size
     remaining = np.tile(np.array([env.blocks_a, env.blocks_b], dtype=np.int64), (B, 1))
     return WorldState(rf, ri, np.ascontiguousarray(bf), bi, env.block_types(), np.zeros((B, K, S, 4), dtype=np.int64),
