@@ -9,12 +9,25 @@ seconds, angles radians (REP 103).
 from __future__ import annotations
 
 import dataclasses
+import math
+import os
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
-
 from gacc_ros.errors import ConfigError
+from gacc_ros.validation.yamlfile import load_mapping
+
+# Documented maxima (docs/limits.md): they bound the memory and time one command can take.
+MAX_TEAM = 1000  # robots in a team (the graph nodes' cap too)
+MAX_LIFETIMES = 10000  # test or simulate lifetimes in one command
+MAX_RUNS = 1000  # runs per (method, env, team) of an experiment grid
+MAX_SEED = 2**62 - 1  # run seeds, like the evaluation seeds the algorithms draw
+MAX_GENOTYPES = 500_000  # robots x genotypes per population (Table 1: 10000); 380 MB of genes
+
+
+def max_workers() -> int:
+    """Evaluation processes: at most 4 per CPU core and 64 in all."""
+    return min(64, 4 * (os.cpu_count() or 1))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -79,14 +92,11 @@ def _coerce(key: str, value: Any, source: str) -> Any:
     spec = SPECS[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ConfigError(f"{source}: '{key}' must be a number, got {value!r}")
-    if spec.kind is int:
-        if float(value) != int(value):
-            raise ConfigError(f"{source}: '{key}' must be a whole number, got {value!r}")
-        value = int(value)
-    else:
-        value = float(value)
-        if value != value:
-            raise ConfigError(f"{source}: '{key}' is NaN")
+    if spec.kind is int and not isinstance(value, int):
+        raise ConfigError(f"{source}: '{key}' must be a whole number, got {value!r}")
+    value = spec.kind(value)
+    if not math.isfinite(value):
+        raise ConfigError(f"{source}: '{key}' must be finite, got {value!r}")
     if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
         raise ConfigError(f"{source}: '{key}' = {value} is outside [{spec.low}, {spec.high}] ({spec.doc})")
     return value
@@ -103,22 +113,17 @@ def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "
 
 
 def load_yaml(path: str | Path) -> dict[str, Any]:
-    """Read a YAML mapping, turning every failure into one ConfigError line."""
-    path = Path(path)
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark else ""
-        raise ConfigError(f"{path}: malformed YAML{where}") from None
-    if data is None:
-        return {}
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping of parameter names to values")
+    """Read a YAML mapping (gacc_ros.validation.yamlfile), every failure one ConfigError line."""
+    return load_mapping(path)
+
+
+def load_section(path: str | Path) -> dict[str, Any]:
+    """A parameter file's parameters: its `gacc:` section if present, else the whole mapping."""
+    data = load_yaml(path)
+    if "gacc" in data:
+        data = data["gacc"]
+        if not isinstance(data, dict):
+            raise ConfigError(f"{path}: section 'gacc' must be a mapping of parameters, got {data!r}")
     return data
 
 
@@ -126,10 +131,18 @@ def load(path: str | Path | None = None, **overrides: Any) -> dict[str, Any]:
     """Defaults, then a YAML file (its `gacc:` section if present), then keyword overrides."""
     params = defaults()
     if path is not None:
-        data = load_yaml(path)
-        data = data.get("gacc", data)
-        params = merge(params, data, str(path))
+        params = merge(params, load_section(path), str(path))
     return merge(params, {k: v for k, v in overrides.items() if v is not None}, "command line")
+
+
+def check_size(params: Mapping[str, Any], team_size: int, source: str) -> None:
+    """Refuse a team or a population that would not fit in memory (docs/limits.md)."""
+    if not 1 <= team_size <= MAX_TEAM:
+        raise ConfigError(f"{source}: team size {team_size} is outside [1, {MAX_TEAM}]")
+    total = team_size * population_size(params, team_size)
+    if total > MAX_GENOTYPES:
+        raise ConfigError(f"{source}: {team_size} robots x {total // team_size} genotypes = {total} genotypes, "
+                          f"more than the limit of {MAX_GENOTYPES}")
 
 
 def population_size(params: Mapping[str, Any], team_size: int) -> int:

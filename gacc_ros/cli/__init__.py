@@ -3,21 +3,31 @@
 A module defines ``register(subparsers)``, which adds its parser and sets ``func`` to a
 callable taking the parsed arguments and returning an exit code. Modules are found by name,
 so adding a subcommand never edits this file.
+
+Bad input (a GaccError, or an argument argparse refuses) is one line on stderr and exit
+status 2. Anything else is a bug: its traceback goes to a log file (GACC_LOG_DIR, else the
+temp folder) and stderr gets one line with its path, exit status 1.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime as dt
 import importlib
+import os
 import pkgutil
 import sys
+import tempfile
+import traceback
+from pathlib import Path
 
 from gacc_ros import __version__
 from gacc_ros.errors import GaccError
+from gacc_ros.validation.args import OneLineParser
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="gacc", description="Evolve, run and inspect GACC robot teams.")
+    parser = OneLineParser(prog="gacc", description="Evolve, run and inspect GACC robot teams.")
     parser.add_argument("--version", action="version", version=f"gacc_ros {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
@@ -29,16 +39,34 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def crash_log(command: str) -> Path:
+    """Write the current exception's traceback to a new log file; return its path."""
+    folder = Path(os.environ.get("GACC_LOG_DIR") or tempfile.gettempdir())
+    stamp = dt.datetime.now(dt.timezone.utc).strftime("%Y%m%dT%H%M%SZ")
+    text = f"gacc_ros {__version__}: gacc {' '.join(sys.argv[1:])}\n{traceback.format_exc()}"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, name = tempfile.mkstemp(prefix=f"gacc-{command}-{stamp}-", suffix=".log", dir=folder)
+    except OSError:
+        fd, name = tempfile.mkstemp(prefix=f"gacc-{command}-{stamp}-", suffix=".log")
+    with os.fdopen(fd, "w") as fh:
+        fh.write(text)
+    return Path(name)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version, or an argument refused in one line
+        return int(exc.code or 0)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
     try:
         return int(args.func(args) or 0)
     except GaccError as exc:
-        print(f"gacc {args.command}: error: {exc}", file=sys.stderr)
+        print(f"gacc {args.command}: error: {' '.join(str(exc).split())}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()
@@ -46,6 +74,11 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"gacc {args.command}: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:  # noqa: BLE001 - the last resort: a bug, never a bare traceback
+        log = crash_log(args.command)
+        print(f"gacc {args.command}: internal error: {type(exc).__name__}: {' '.join(str(exc).split())[:200]} "
+              f"(traceback in {log})", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

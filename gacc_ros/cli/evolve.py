@@ -6,17 +6,26 @@
 Every Table 1 parameter has a flag (--mutation-prob 0.05, ...); --params FILE reads YAML
 first, flags override it. --shaped FILE starts every population from burst-mutated copies
 of a shaped controller (4.4; `gacc shape` writes one).
+
+A resumed run keeps the settings stored in its checkpoint and the recording settings of its
+first session: a flag that contradicts them is refused; only --generations may differ (it
+extends or shortens what is left) and --workers (it never changes a result). A directory that
+holds a run is never started afresh without --force, which deletes that run's files first.
 """
 
 from __future__ import annotations
 
 import argparse
+import shutil
 from pathlib import Path
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
+from gacc_ros.validation import args as A
+from gacc_ros.validation.files import check_out_dir
 
 SKIP = {"generations"}  # has its own flag below
+RUN_FILES = ("checkpoint.npz", "generations.jsonl", "best_team.json", "recording.json")
 
 
 def add_param_flags(parser: argparse.ArgumentParser) -> None:
@@ -27,8 +36,17 @@ def add_param_flags(parser: argparse.ArgumentParser) -> None:
             continue
         flag = "--" + key.replace("_", "-")
         names = [flag, "--population"] if key == "genotypes_per_population" else [flag]
-        group.add_argument(*names, dest=f"p_{key}", type=spec.kind, default=None, metavar=spec.kind.__name__.upper(),
+        group.add_argument(*names, dest=f"p_{key}", type=A.param(key), default=None, metavar=spec.kind.__name__.upper(),
                            help=f"{spec.doc} [{spec.default}; {spec.low}..{spec.high}]".replace("%", "%%"))
+
+
+def given_params(args: argparse.Namespace) -> dict:
+    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
+    overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
+    if getattr(args, "generations", None) is not None:
+        overrides["generations"] = args.generations
+    given = dict(P.merge({}, P.load_section(args.params), str(args.params))) if args.params else {}
+    return {**given, **overrides}
 
 
 def params_from_args(args: argparse.Namespace) -> dict:
@@ -45,58 +63,57 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--method", choices=registry.names(), default=None)
     p.add_argument("--env", default=None, help="environment 1-10 (Table 3) or a shaping task shape-1..7")
-    p.add_argument("--team", type=int, default=None, metavar="N", help="team size (robots = populations)")
-    p.add_argument("--generations", type=int, default=None, metavar="G", help="generations [Table 1: 100]")
-    p.add_argument("--seed", type=int, default=0, metavar="S", help="run seed: fixes the whole run")
+    p.add_argument("--team", type=A.team, default=None, metavar="N", help=f"team size (robots = populations; at most {P.MAX_TEAM})")
+    p.add_argument("--generations", type=A.generations, default=None, metavar="G", help="generations [Table 1: 100]")
+    p.add_argument("--seed", type=A.seed, default=None, metavar="S", help="run seed: fixes the whole run [0]")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="run directory")
-    p.add_argument("--workers", type=int, default=1, metavar="W", help="evaluation processes")
+    p.add_argument("--workers", type=A.workers, default=1, metavar="W", help="evaluation processes (at most 4 per core, 64)")
     p.add_argument("--params", default=None, metavar="FILE", help="YAML parameter file")
     p.add_argument("--shaped", default=None, metavar="FILE", help="shaped controller (or team: robot 0) to start from")
     p.add_argument("--resume", type=Path, default=None, metavar="DIR", help="continue the run in DIR")
+    p.add_argument("--force", action="store_true", help="replace the run that --out DIR already holds")
     p.add_argument("--quiet", action="store_true", help="no progress line")
     p.add_argument("--no-bag", action="store_true", help="do not record an MCAP bag into DIR/bag")
-    p.add_argument("--record-every", type=int, default=1, metavar="K",
-                   help="record the fittest team's lifetime at full resolution every K generations (0: never)")
-    p.add_argument("--record-epochs", type=int, default=1, metavar="E", help="epochs of each recorded lifetime")
+    p.add_argument("--record-every", type=A.integer(0, 100000), default=None, metavar="K",
+                   help="record the fittest team's lifetime at full resolution every K generations (0: never) [1]")
+    p.add_argument("--record-epochs", type=A.integer(1, 1000), default=None, metavar="E",
+                   help="epochs of each recorded lifetime [1]")
     add_param_flags(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.evolution.run import best_team_path, run_evolution
+    from gacc_ros.io import bag_resume
 
-    if args.workers < 1:
-        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
     if args.resume is not None:
-        recorder = _recorder(args, args.resume, *_settings(args.resume))
+        run_info, settings = _check_resume(args)
+        out, target = args.resume, args.generations or run_info["generations"]
+        recorder = None
+        if settings["bag"] and not args.no_bag and len(run_info["log"]) < target:
+            recorder = _recorder(out, run_info["method"], run_info["env"], run_info["team_size"],
+                                 run_info["params"], run_info["seed"], settings)
+        hook = None if recorder is None else bag_resume.resumed_hook(recorder, out, run_info["log"])
         try:
-            res = run_evolution(None, None, None, None, None, args.resume, args.generations, workers=args.workers,
-                                resume=True, progress=not args.quiet, on_generation=_hook(recorder))
+            res = run_evolution(None, None, None, None, None, out, args.generations, workers=args.workers,
+                                resume=True, progress=not args.quiet, on_generation=hook)
         finally:
             _close(recorder)
-        out = args.resume
     else:
-        missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
-        if missing:
-            raise ConfigError("missing " + ", ".join("--" + f for f in missing) + " (or give --resume DIR)")
-        if args.team < 1:
-            raise ConfigError(f"--team must be at least 1, got {args.team}")
-        if args.seed < 0:
-            raise ConfigError(f"--seed must be non-negative, got {args.seed}")
-        params = params_from_args(args)
-        init = None
-        if args.shaped:
-            from gacc_ros.io import weights as wio
-
-            init, _ = wio.load(args.shaped, robot=0)
-        recorder = _recorder(args, args.out, args.method, str(args.env), args.team, params, args.seed)
+        params, init, settings = _check_fresh(args)
+        out = args.out
+        if args.force:
+            _remove_run(out)
+        seed = args.seed or 0
+        bag_resume.save_settings(out, settings)
+        recorder = (_recorder(out, args.method, str(args.env), args.team, params, seed, settings)
+                    if settings["bag"] else None)
         try:
-            res = run_evolution(args.method, str(args.env), args.team, params, args.seed, args.out,
+            res = run_evolution(args.method, str(args.env), args.team, params, seed, out,
                                 int(params["generations"]), workers=args.workers, progress=not args.quiet,
-                                init_controller=init, on_generation=_hook(recorder))
+                                init_controller=init, on_generation=None if recorder is None else recorder.on_generation)
         finally:
             _close(recorder)
-        out = args.out
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
     print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
@@ -105,32 +122,93 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def _settings(run_dir: Path):
-    import json
+def _check_fresh(args):
+    """Everything a new run needs, checked before anything is written."""
+    from gacc_ros.task import environments
 
-    from gacc_ros.evolution.run import CHECKPOINT, load_checkpoint
+    missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
+    if missing:
+        raise ConfigError("missing " + ", ".join("--" + f for f in missing) + " (or give --resume DIR)")
+    params = params_from_args(args)
+    spec = environments.get(str(args.env))
+    if spec.robots is not None and spec.robots != args.team:
+        raise ConfigError(f"--env {args.env} is a shaping task for {spec.robots} robot(s), not --team {args.team}")
+    P.check_size(params, args.team, "command line")
+    init = None
+    if args.shaped:
+        from gacc_ros.io import weights as wio
 
-    run = json.loads(str(load_checkpoint(Path(run_dir) / CHECKPOINT)["run"]))
-    return run["method"], run["env"], run["team_size"], run["params"], run["seed"]
+        init, _ = wio.load(args.shaped, robot=0)
+    check_out_dir(args.out)
+    held = [f for f in RUN_FILES if (args.out / f).exists()] + [b.name for b in _bags(args.out)]
+    if held and not args.force:
+        raise ConfigError(f"--out {args.out}: holds a run ({', '.join(held)}); continue it with --resume "
+                          f"{args.out} or replace it with --force")
+    settings = {"bag": not args.no_bag, "record_every": 1 if args.record_every is None else args.record_every,
+                "record_epochs": args.record_epochs or 1}
+    return params, init, settings
 
 
-def _recorder(args, out: Path, method, env, team, params, seed):
-    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions), unless --no-bag."""
-    if args.no_bag:
-        return None
+def _check_resume(args):
+    """The run to resume, and its recording settings; flags that contradict them are refused."""
+    from gacc_ros.io.bag_resume import load_settings
+    from gacc_ros.validation.checkpoint import read
+
+    if args.force:
+        raise ConfigError("--force replaces a run; it cannot be combined with --resume")
+    if args.out is not None and args.out.resolve() != args.resume.resolve():
+        raise ConfigError(f"--out {args.out} contradicts --resume {args.resume}; give only --resume DIR")
+    if not args.resume.is_dir():
+        raise ConfigError(f"--resume {args.resume}: no such run directory")
+    run_info, _ = read(args.resume)
+    where = f"--resume {args.resume}"
+    stored = {"method": run_info["method"], "env": run_info["env"], "team": run_info["team_size"],
+              "seed": run_info["seed"]}
+    for flag, value in stored.items():
+        mine = getattr(args, flag)
+        if mine is not None and str(mine) != str(value):
+            raise ConfigError(f"--{flag} {mine} contradicts the run being resumed ({where} has {flag} {value})")
+    if args.shaped:
+        raise ConfigError(f"--shaped starts a new run; it cannot change the run being resumed ({where})")
+    for key, value in given_params(args).items():
+        if key != "generations" and value != run_info["params"][key]:
+            raise ConfigError(f"parameter '{key}' = {value} contradicts the run being resumed "
+                              f"({where} has {run_info['params'][key]})")
+    if args.generations is not None and args.generations < len(run_info["log"]):
+        raise ConfigError(f"--generations {args.generations}: the run in {args.resume} has already done "
+                          f"{len(run_info['log'])}")
+    settings = load_settings(args.resume) or {"bag": True, "record_every": 1, "record_epochs": 1}
+    for key in ("record_every", "record_epochs"):
+        mine = getattr(args, key)
+        if mine is not None and mine != settings[key]:
+            raise ConfigError(f"--{key.replace('_', '-')} {mine} contradicts the run being resumed "
+                              f"({where} records with {settings[key]})")
+    return run_info, settings
+
+
+def _bags(out: Path) -> list[Path]:
+    from gacc_ros.io.bag_resume import bag_dirs
+
+    return bag_dirs(out) if out.is_dir() else []
+
+
+def _remove_run(out: Path) -> None:
+    """--force: delete the files of the run in `out` (nothing else in the folder)."""
+    for name in RUN_FILES:
+        (out / name).unlink(missing_ok=True)
+    for bag in _bags(out):
+        shutil.rmtree(bag)
+
+
+def _recorder(out: Path, method, env, team, params, seed, settings):
+    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions)."""
     from gacc_ros.io.recording import EvolutionRecorder
 
-    if args.record_every < 0 or args.record_epochs < 1:
-        raise ConfigError("--record-every must be >= 0 and --record-epochs >= 1")
     bag, k = Path(out) / "bag", 1
     while bag.exists():
         k += 1
         bag = Path(out) / f"bag_{k}"
-    return EvolutionRecorder(bag, method, env, team, params, seed, args.record_every, args.record_epochs)
-
-
-def _hook(recorder):
-    return None if recorder is None else recorder.on_generation
+    return EvolutionRecorder(bag, method, env, team, params, seed, settings["record_every"], settings["record_epochs"])
 
 
 def _close(recorder):

@@ -23,8 +23,9 @@ from typing import Callable
 import numpy as np
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.io.atomic import write_atomic
+from gacc_ros.io.atomic import remove_stale_temps, write_atomic
 from gacc_ros.evolution import registry
+from gacc_ros.validation import checkpoint as checkpoint_check
 
 CHECKPOINT = "checkpoint.npz"
 LOG = "generations.jsonl"
@@ -62,29 +63,23 @@ def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
 
 
 def load_checkpoint(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    path = Path(path)
-    if path.is_dir():
-        path = path / CHECKPOINT
-    if not path.exists():
-        raise ConfigError(f"{path}: no checkpoint to resume from")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            return {k: data[k] for k in data.files}
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"{path}: unreadable checkpoint ({exc})") from None
-
-
-def _split(ck: dict[str, np.ndarray]) -> tuple[dict, dict[str, np.ndarray]]:
-    run = json.loads(str(ck["run"]))
-    return run, {k[2:]: v for k, v in ck.items() if k.startswith("a_")}
+    return checkpoint_check.load(path)
 
 
 def _sync_log(out: Path, log: list[dict]) -> None:
     """After a kill: keep the first len(log) lines, fill any the kill cut off from the checkpoint."""
     path = out / LOG
-    lines = path.read_text().splitlines() if path.exists() else []
-    lines = lines[: len(log)] + [json.dumps(s) for s in log[len(lines):]]
-    path.write_text("".join(line + "\n" for line in lines))
+    lines = path.read_text(errors="replace").splitlines() if path.exists() else []
+    keep = [line for line, s in zip(lines, log) if _line_generation(line) == s.get("generation")]
+    keep = keep if len(keep) == min(len(lines), len(log)) else []  # any damaged line: rebuild it all
+    write_atomic(path, "".join(line + "\n" for line in keep + [json.dumps(s) for s in log[len(keep):]]))
+
+
+def _line_generation(line: str):
+    try:
+        return json.loads(line).get("generation")
+    except (ValueError, AttributeError):
+        return None
 
 
 def _progress(summary: dict, total: int, start_gen: int, t0: float) -> None:
@@ -109,8 +104,9 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    remove_stale_temps(out)  # what a kill during an atomic write left
     if resume:
-        run, astate = _split(load_checkpoint(out / CHECKPOINT))
+        run, astate = checkpoint_check.read(out / CHECKPOINT)
         params = run["params"]
         algo = registry.from_state(run["method"], astate, params)
         run["generations"] = int(generations or run["generations"])
@@ -119,7 +115,7 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
         run = {"method": method, "env": str(env), "team_size": int(team_size), "seed": int(seed),
                "generations": int(generations), "params": dict(params), "log": []}
         algo = registry.create(method, team_size, params, seed, init_controller)
-        (out / LOG).write_text("")
+        write_atomic(out / LOG, "")
     evaluator = make_evaluator(run["env"], run["team_size"], params, workers)
     start, t0 = algo.generation, time.monotonic()
     try:
@@ -133,14 +129,14 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                     break
             summary = dict(algo.summary)
             run["log"].append(summary)
+            if on_generation is not None:  # before the checkpoint: a kill between them leaves the bag ahead,
+                on_generation(summary["generation"], summary, algo.best_team.copy(), result)  # never behind
             state = {f"a_{k}": v for k, v in algo.state().items()}
             save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
             with open(out / LOG, "a") as fh:
                 fh.write(json.dumps({**summary, "seconds": round(time.monotonic() - t, 3)}) + "\n")
             if progress:
                 _progress(summary, run["generations"], start, t0)
-            if on_generation is not None:
-                on_generation(summary["generation"], summary, algo.best_team.copy(), result)
     finally:
         close = getattr(evaluator, "close", None)
         if callable(close):

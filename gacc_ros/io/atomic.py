@@ -1,11 +1,25 @@
-"""Atomic file writes: a killed process leaves either the old file or the new one, whole."""
+"""Atomic file writes: a killed process leaves either the old file or the new one, whole.
+
+The temp file is `.NAME.<random>.tmp` beside the target; a kill can leave one behind, so
+`remove_stale_temps` clears them when a run (re)starts in that folder. The file gets the mode
+a plain open() would give it (0666 less the umask), not mkstemp's 0600.
+"""
 
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 from pathlib import Path
 from typing import Callable, IO
+
+_TEMP = re.compile(r"^\..+\.[A-Za-z0-9_]{8}\.tmp$")  # mkstemp's 8 random characters
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def write_atomic(path: str | os.PathLike, content: str | bytes | Callable[[IO], None]) -> Path:
@@ -15,6 +29,7 @@ def write_atomic(path: str | os.PathLike, content: str | bytes | Callable[[IO], 
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as fh:
             if callable(content):
                 content(fh)
@@ -27,3 +42,13 @@ def write_atomic(path: str | os.PathLike, content: str | bytes | Callable[[IO], 
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def remove_stale_temps(folder: str | os.PathLike) -> list[Path]:
+    """Delete the temp files killed write_atomic calls left in `folder`; returns them."""
+    removed = []
+    for p in Path(folder).glob(".*.tmp"):
+        if _TEMP.match(p.name) and p.is_file():
+            p.unlink(missing_ok=True)
+            removed.append(p)
+    return removed

@@ -84,7 +84,8 @@ class EvolutionRecorder:
 
     def __init__(self, bag_dir, method: str, env: str, team_size: int, params: dict, seed: int,
                  record_every: int = 1, record_epochs: int = 1):
-        self.bag = BagWriter(bag_dir)
+        # one chunk per generation, flushed whole: a kill keeps a generation or drops it (io/bag_resume.py)
+        self.bag = BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None)
         self.method, self.env, self.seed = method, str(env), int(seed)
         self.params = dict(params)
         self.record_every = max(0, int(record_every))

@@ -1,0 +1,94 @@
+"""Continuing an evolution's recording after a kill, so the bags agree with the checkpoint.
+
+EvolutionRecorder writes each generation as one chunk and flushes it, and the run loop records
+a generation before it checkpoints it: after any kill, the run's bags (DIR/bag, DIR/bag_2, ...)
+hold every checkpointed generation whole, plus at most the one after. On resume, `resumed_hook`
+skips the generations the bags already hold and sets the recorder's sim clock and best-so-far
+to exactly the values the uninterrupted run had there, so the bags together hold each
+generation once, message for message as an uninterrupted run writes them.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+from gacc_ros.errors import GaccError
+from gacc_ros.io.atomic import write_atomic
+from gacc_ros.io.bag_reader import read_messages
+from gacc_ros.io.recording import SUMMARY
+
+SETTINGS = "recording.json"  # what a fresh `gacc evolve` recorded with; resume records the same way
+
+
+def bag_dirs(run_dir) -> list[Path]:
+    """DIR/bag, DIR/bag_2, ... in the order the sessions wrote them."""
+    run_dir = Path(run_dir)
+    found = [(1, run_dir / "bag")] if (run_dir / "bag").is_dir() else []
+    for p in run_dir.glob("bag_*"):
+        if p.is_dir() and p.name[4:].isdigit():
+            found.append((int(p.name[4:]), p))
+    return [p for _, p in sorted(found)]
+
+
+def recorded_generations(run_dir) -> set[int]:
+    """Generations whose summary (the last message of a generation) is in one of the bags."""
+    done: set[int] = set()
+    for bag in bag_dirs(run_dir):
+        try:
+            for _, _, _, msg in read_messages(bag, topics=[SUMMARY], allow_truncated=True):
+                done.add(int(msg.generation))
+        except GaccError:
+            continue  # nothing readable in it: it holds no whole generation
+    return done
+
+
+def save_settings(run_dir, settings: dict) -> None:
+    write_atomic(Path(run_dir) / SETTINGS, json.dumps(settings, sort_keys=True) + "\n")
+
+
+def load_settings(run_dir) -> dict | None:
+    path = Path(run_dir) / SETTINGS
+    if not path.exists():
+        return None
+    try:
+        data = json.loads(path.read_text())
+        ok = isinstance(data, dict) and isinstance(data.get("bag"), bool) and all(
+            isinstance(data.get(k), int) and not isinstance(data.get(k), bool) and data[k] >= 0
+            for k in ("record_every", "record_epochs"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        ok = False
+    if not ok:
+        raise GaccError(f"{path}: damaged recording settings (expected bag, record_every, record_epochs)")
+    return data
+
+
+def clock_after(recorder, generations: int) -> float:
+    """The recorder's sim clock after `generations` generations, by the same float additions."""
+    dt = float(recorder.params["iteration_dt"])
+    life = (int(recorder.lifetime_params["iterations"]) + 1) * float(recorder.lifetime_params["iteration_dt"])
+    clock = 0.0
+    for g in range(generations):
+        if recorder.record_every and g % recorder.record_every == 0:
+            for _ in range(int(recorder.lifetime_params["epochs"])):
+                clock += life
+        clock += dt
+    return clock
+
+
+def resumed_hook(recorder, run_dir, log: list[dict]):
+    """The on_generation hook of a resumed run: skip what the bags hold, record the rest."""
+    done = recorded_generations(run_dir)
+    start = len(log)
+    recorder.best_so_far = max([-math.inf] + [float(s["best"]) for s in log])
+    recorder.clock = clock_after(recorder, start)
+
+    def hook(generation: int, summary: dict, best_team, result) -> None:
+        if generation in done:
+            recorder.best_so_far = max(recorder.best_so_far, float(summary["best"]))
+            recorder.clock = clock_after(recorder, generation + 1)
+            return
+        recorder.on_generation(generation, summary, best_team, result)
+
+    return hook

@@ -1,0 +1,81 @@
+"""Command-line values: argparse types that refuse what is not exactly a number in range.
+
+`integer(low, high)` and `real(low, high)` are argparse `type=` callables: "4.7", "1e3",
+"true", "nan", "inf" and out-of-range values are refused by argparse itself, before any work,
+as `gacc CMD: error: argument --flag: ...`. OneLineParser prints that single line (and a
+pointer to --help) instead of the usage block.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+import sys
+from typing import Callable
+
+from gacc_ros import params as P
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line on stderr and exit status 2."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def _bounds(low, high) -> str:
+    if high is None:
+        return f">= {low:g}"
+    return f"in [{low:g}, {high:g}]"
+
+
+def integer(low: int | None = None, high: int | Callable[[], int] | None = None, name: str = "whole number"):
+    """A base-10 integer (no sign tricks beyond '-', no float spelling) in [low, high]."""
+    def convert(text: str) -> int:
+        if not re.fullmatch(r"-?[0-9]{1,25}", text.strip()):
+            raise argparse.ArgumentTypeError(f"must be a {name}, got {text!r}")
+        value = int(text)
+        hi = high() if callable(high) else high
+        if (low is not None and value < low) or (hi is not None and value > hi):
+            raise argparse.ArgumentTypeError(f"{value} must be {_bounds(low if low is not None else -math.inf, hi)}")
+        return value
+
+    convert.__name__ = "int"
+    return convert
+
+
+def real(low: float | None = None, high: float | None = None, open_low: bool = False):
+    """A finite decimal number in [low, high] ((low, high] with open_low)."""
+    def convert(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be finite, got {text!r}")
+        if low is not None and (value < low or (open_low and value == low)):
+            raise argparse.ArgumentTypeError(f"{value:g} must be {'>' if open_low else '>='} {low:g}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"{value:g} must be <= {high:g}")
+        return value
+
+    convert.__name__ = "float"
+    return convert
+
+
+def param(key: str):
+    """The type of a params.SPECS flag: exact kind, finite, within the spec's range."""
+    spec = P.SPECS[key]
+    if spec.kind is int:
+        return integer(int(spec.low), int(spec.high))
+    return real(spec.low, spec.high)
+
+
+# The flags every subcommand shares, with their documented maxima (docs/limits.md).
+team = integer(1, P.MAX_TEAM)
+workers = integer(1, P.max_workers)
+lifetimes = integer(1, P.MAX_LIFETIMES)
+seed = integer(0, P.MAX_SEED)
+generations = integer(1, int(P.SPECS["generations"].high))
