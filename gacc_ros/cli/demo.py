@@ -20,6 +20,8 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
+from gacc_ros.validation import args as A
+from gacc_ros.validation.files import check_out_dir
 
 DEFAULT = {"method": "cone", "env": "4", "team": 20, "generations": 40, "seed": 1,
            "params": {"epochs": 2, "iterations": 1000}}
@@ -30,9 +32,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("demo", help="run the main job: a recorded CONE evolution", description=__doc__,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, default=Path("runs/demo"), metavar="DIR")
-    p.add_argument("--generations", type=int, default=DEFAULT["generations"], metavar="G")
-    p.add_argument("--seed", type=int, default=DEFAULT["seed"])
-    p.add_argument("--workers", type=int, default=2, metavar="W")
+    p.add_argument("--generations", type=A.generations, default=DEFAULT["generations"], metavar="G")
+    p.add_argument("--seed", type=A.seed, default=DEFAULT["seed"])
+    p.add_argument("--workers", type=A.workers, default=2, metavar="W")
     p.set_defaults(func=run)
 
 
@@ -89,9 +91,7 @@ def run(args) -> int:
     from gacc_ros.io.verify import verify_bag
     from gacc_ros.task import capacity
 
-    if args.generations < 1 or args.workers < 1:
-        raise ConfigError("--generations and --workers must be at least 1")
-    out = args.out
+    out = check_out_dir(args.out)
     _fresh(out)
     params = P.merge(P.defaults(), DEFAULT["params"], "demo defaults")
     m, env, n = DEFAULT["method"], DEFAULT["env"], DEFAULT["team"]

@@ -14,7 +14,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from gacc_ros.errors import ConfigError
+from gacc_ros.validation.args import integer
+from gacc_ros.validation.files import check_out_dir
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -23,7 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--config", required=True, metavar="FILE", help="grid YAML (config/experiment_*.yaml)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder [config 'out', else runs/<name>]")
     p.add_argument("--address", default=None, metavar="ADDR", help="an existing Ray cluster (default: a local instance)")
-    p.add_argument("--num-cpus", type=int, default=None, metavar="N", help="CPUs of the local Ray instance [all]")
+    p.add_argument("--num-cpus", type=integer(1, 4096), default=None, metavar="N", help="CPUs of the local Ray instance [all]")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
     p.set_defaults(func=run)
 
@@ -31,10 +32,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.analysis.grid import load_config, run_grid
 
-    if args.num_cpus is not None and args.num_cpus < 1:
-        raise ConfigError(f"--num-cpus must be at least 1, got {args.num_cpus}")
     cfg = load_config(args.config)
-    out = args.out or Path(cfg.out or f"runs/{cfg.name}")
+    out = check_out_dir(args.out or Path(cfg.out or f"runs/{cfg.name}"))
     res = run_grid(cfg, out, address=args.address, num_cpus=args.num_cpus, quiet=args.quiet)
     print(f"{res['results']}: {res['ran']} runs ran, {res['skipped']} skipped (already done), "
           f"{len(res['failed'])} failed")

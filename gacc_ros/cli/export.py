@@ -12,6 +12,9 @@ from pathlib import Path
 
 from gacc_ros.errors import WeightsError
 from gacc_ros.io import weights as wio
+from gacc_ros.params import MAX_TEAM
+from gacc_ros.validation.args import integer
+from gacc_ros.validation.files import check_out_file
 
 # Fields load() adds from the file header; save_* writes them again itself.
 _HEADER_FIELDS = ("kind", "format_version", "gacc_ros_version", "network")
@@ -21,7 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("export", help="export an evolved team or one robot's controller as a weights file",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("run_dir", metavar="RUN_DIR", help=f"run directory (holding {wio.BEST_TEAM_FILENAME}) or a team weights file")
-    p.add_argument("--robot", type=int, default=None, metavar="I", help="export only robot I's controller (0-based)")
+    p.add_argument("--robot", type=integer(0, MAX_TEAM - 1), default=None, metavar="I", help="export only robot I's controller (0-based)")
     p.add_argument("--out", type=Path, default=None, metavar="FILE",
                    help="output file (default: RUN_DIR/robot_I.json, or RUN_DIR/team.json without --robot)")
     p.set_defaults(func=run)
@@ -36,15 +39,15 @@ def run(args: argparse.Namespace) -> int:
     weights, meta = wio.load(team_file, robot=args.robot)
     if meta["kind"] != "team":
         raise WeightsError(f"{team_file}: is a single controller, not a team; nothing to export")
+    out = args.out or (folder / "team.json" if args.robot is None else folder / f"robot_{args.robot}.json")
+    check_out_file(out, "--out", (".json",))
     for key in _HEADER_FIELDS:
         meta.pop(key, None)
     meta["source"] = str(team_file)
     if args.robot is None:
-        out = args.out or folder / "team.json"
         wio.save_team(out, weights, meta)
         print(f"wrote team of {weights.shape[0]} robots to {out}")
     else:
-        out = args.out or folder / f"robot_{args.robot}.json"
         wio.save_controller(out, weights, meta)
         print(f"wrote robot {args.robot}'s controller to {out}")
     return 0

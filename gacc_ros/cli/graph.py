@@ -20,6 +20,8 @@ import subprocess
 import sys
 import time
 
+from gacc_ros.validation.args import integer, real
+
 EXECUTABLES = (("world", "gacc_ros.nodes.world_node"), ("controller", "gacc_ros.nodes.controller_node"),
                ("evolution_manager", "gacc_ros.nodes.evolution_manager"))
 
@@ -53,9 +55,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("graph", help="start the ROS 2 graph (world, controllers, manager) from a params file",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--params", required=True, metavar="FILE", help="ROS 2 params file (config/graph.yaml)")
-    p.add_argument("--domain", type=int, default=None, metavar="ID", help="ROS_DOMAIN_ID for every process")
+    p.add_argument("--domain", type=integer(0, 232), default=None, metavar="ID",
+                   help="ROS_DOMAIN_ID for every process, 0..232")
     p.add_argument("--only", nargs="+", default=None, metavar="SECTION", help="start only these sections")
-    p.add_argument("--grace", type=float, default=5.0, metavar="S", help="seconds to wait after SIGINT")
+    p.add_argument("--grace", type=real(0.0, 600.0), default=5.0, metavar="S", help="seconds to wait after SIGINT")
     p.set_defaults(func=run)
 
 

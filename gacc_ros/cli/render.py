@@ -11,6 +11,8 @@ from pathlib import Path
 
 from gacc_ros.errors import BagError, GaccError
 from gacc_ros.io.bag_reader import bag_info, read_messages
+from gacc_ros.validation.args import integer, real
+from gacc_ros.validation.files import check_out_file
 
 
 def register(subparsers) -> None:
@@ -19,14 +21,15 @@ def register(subparsers) -> None:
     p.add_argument("bag", help="bag directory (with metadata.yaml) or .mcap file")
     p.add_argument("--out", required=True, type=Path, help="output .png (or .gif with --gif)")
     mode = p.add_mutually_exclusive_group()
-    mode.add_argument("--step", type=int, default=None, metavar="K", help="step to draw (default: last)")
+    mode.add_argument("--step", type=integer(0), default=None, metavar="K", help="step to draw (default: last)")
     mode.add_argument("--gif", action="store_true", help="animate the whole lifetime")
-    p.add_argument("--lifetime", type=int, default=0, metavar="N",
+    p.add_argument("--lifetime", type=integer(0), default=0, metavar="N",
                    help="which recorded lifetime (0-based, in recording order; default 0)")
     p.add_argument("--topic", default=None, help="WorldState topic (default: the only one)")
-    p.add_argument("--every", type=int, default=0, metavar="E",
+    p.add_argument("--every", type=integer(0), default=0, metavar="E",
                    help="GIF: draw every E-th step (default: at most 200 frames)")
-    p.add_argument("--fps", type=float, default=10.0, help="GIF frames per second (default 10)")
+    p.add_argument("--fps", type=real(0.0, 100.0, open_low=True), default=10.0,
+                   help="GIF frames per second, in (0, 100] (default 10)")
     p.set_defaults(func=run)
 
 
@@ -66,6 +69,7 @@ def lifetime_states(bag, topic: str, index: int) -> list[dict]:
 def run(args) -> int:
     from gacc_ros.analysis.render import render_gif, render_png
 
+    check_out_file(args.out, "--out", (".gif",) if args.gif else (".png",))
     topic = world_topic(args.bag, args.topic)
     states = lifetime_states(args.bag, topic, args.lifetime)
     args.out.parent.mkdir(parents=True, exist_ok=True)

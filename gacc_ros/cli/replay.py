@@ -14,20 +14,26 @@ import yaml
 
 from gacc_ros.errors import BagError, GaccError
 from gacc_ros.io.bag_reader import bag_info, iter_raw, message_class
+from gacc_ros.validation.args import real
+
+MAX_START_S = 1e9  # bag times are int64 nanoseconds: about 292 years
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("replay", help="re-publish a recorded bag (or --verify it)",
                               description=__doc__)
     p.add_argument("bag", help="bag directory (with metadata.yaml) or .mcap file")
-    p.add_argument("--rate", type=float, default=1.0, help="playback speed factor (default 1)")
-    p.add_argument("--start", type=float, default=0.0, metavar="S",
+    p.add_argument("--rate", type=real(0.0, 1e6, open_low=True), default=1.0,
+                   help="playback speed factor, in (0, 1e6] (default 1)")
+    p.add_argument("--start", type=real(0.0, MAX_START_S), default=0.0, metavar="S",
                    help="skip the first S seconds of the bag")
     p.add_argument("--topics", nargs="+", default=None, metavar="T", help="replay only these topics")
-    p.add_argument("--delay", type=float, default=0.5, metavar="D",
+    p.add_argument("--delay", type=real(0.0, 60.0), default=0.5, metavar="D",
                    help="seconds to wait after creating publishers, for discovery (default 0.5)")
     p.add_argument("--verify", action="store_true",
                    help="re-simulate every recorded lifetime and check the trajectories match")
+    p.add_argument("--partial", action="store_true",
+                   help="with --verify: accept a truncated bag (killed recorder) and verify its complete chunks")
     p.set_defaults(func=run)
 
 
@@ -35,14 +41,12 @@ def run(args) -> int:
     if args.verify:
         from gacc_ros.io.verify import verify_bag
 
-        ok, message = verify_bag(args.bag)
+        ok, message = verify_bag(args.bag, allow_truncated=args.partial)
         print(f"gacc replay --verify: {'OK' if ok else 'MISMATCH'}: {message}",
               file=sys.stdout if ok else sys.stderr)
         return 0 if ok else 1
-    if args.rate <= 0:
-        raise GaccError(f"--rate must be > 0, got {args.rate}")
-    if args.start < 0:
-        raise GaccError(f"--start must be >= 0, got {args.start}")
+    if args.partial:
+        raise GaccError("--partial applies to --verify only; a replay needs a complete bag")
     count, n_topics, wall = replay(args.bag, rate=args.rate, start_s=args.start,
                                    topics=args.topics, delay_s=args.delay)
     print(f"gacc replay: published {count} messages on {n_topics} topics in {wall:.2f} s")

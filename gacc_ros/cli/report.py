@@ -30,8 +30,11 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.analysis.report import make_report
     from gacc_ros.errors import ConfigError
 
+    from gacc_ros.validation.files import check_out_dir
+
     if args.bench is not None and not args.bench.exists():
         raise ConfigError(f"{args.bench}: no such benchmark file")
+    check_out_dir(args.out)
     command = "gacc " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if Path(sys.argv[0]).name == "gacc" else None
     path = make_report(args.results, args.out, args.paper, args.bench, command=command)
     print(f"report: {path}")

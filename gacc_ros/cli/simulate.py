@@ -17,18 +17,20 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
+from gacc_ros.validation import args as A
+from gacc_ros.validation.files import check_out_file
 
 
 def register(subparsers) -> None:
     p = subparsers.add_parser("simulate", help="run one team lifetime", description=__doc__,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--env", required=True, help="environment 1-10 or shape-1..7")
-    p.add_argument("--team", type=int, default=None, metavar="N", help="robots (default: the weights file's team)")
+    p.add_argument("--team", type=A.team, default=None, metavar="N", help="robots (default: the weights file's team)")
     p.add_argument("--controller", default="heuristic", help="heuristic, sensed (the heuristic with the robot's own sensors), random, or a weights file")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--lifetimes", type=int, default=1, metavar="L", help="lifetimes, seeds S..S+L-1 [1]")
-    p.add_argument("--epochs", type=int, default=None)
-    p.add_argument("--iterations", type=int, default=None)
+    p.add_argument("--seed", type=A.seed, default=0)
+    p.add_argument("--lifetimes", type=A.lifetimes, default=1, metavar="L", help="lifetimes, seeds S..S+L-1 [1]")
+    p.add_argument("--epochs", type=A.param("epochs"), default=None)
+    p.add_argument("--iterations", type=A.param("iterations"), default=None)
     p.add_argument("--world", choices=("batch", "pymunk"), default="pymunk",
                    help="pymunk: the reference physics; batch: the fast world")
     p.add_argument("--params", default=None, metavar="FILE", help="YAML parameter file")
@@ -58,10 +60,14 @@ def run(args) -> int:
     from gacc_ros.analysis import specialization as spec
     from gacc_ros.evaluation import make_evaluator
 
+    from gacc_ros.task import environments
+
     params = P.load(args.params, epochs=args.epochs, iterations=args.iterations)
-    if args.lifetimes < 1:
-        raise ConfigError(f"--lifetimes must be at least 1, got {args.lifetimes}")
+    environments.get(args.env)
+    if args.png is not None:
+        check_out_file(args.png, "--png", (".png",))
     team, kind = _team(args)
+    A.check_batch(len(team), args.lifetimes, "--lifetimes")
     ev = make_evaluator(args.env, len(team), params, kind=args.world)
     if ev.team_size != len(team):
         raise ConfigError(f"environment {args.env} is a shaping task for {ev.team_size} robot(s)")

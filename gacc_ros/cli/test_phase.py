@@ -13,20 +13,21 @@ results.csv) and OUT/test_robots.csv (one row per robot); OUT defaults to RUN_DI
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 from gacc_ros.errors import ConfigError
+from gacc_ros.validation import args as A
+from gacc_ros.validation.files import check_out_dir
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("test-phase", help="test a run's fittest team for L lifetimes (4.5), optionally lesioned (6.2)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a gacc evolve run directory")
-    p.add_argument("--lifetimes", type=int, default=100, metavar="L", help="test lifetimes [100, section 4.5]")
+    p.add_argument("--lifetimes", type=A.lifetimes, default=100, metavar="L", help="test lifetimes [100, section 4.5]")
     p.add_argument("--lesion", action="store_true", help="also replace the constructors by the heuristic (6.2)")
-    p.add_argument("--seed", type=int, default=None, metavar="S", help="test seed [the run's seed]")
-    p.add_argument("--workers", type=int, default=1, metavar="W", help="evaluation processes")
+    p.add_argument("--seed", type=A.seed, default=None, metavar="S", help="test seed [the run's seed]")
+    p.add_argument("--workers", type=A.workers, default=1, metavar="W", help="evaluation processes")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder [RUN_DIR]")
     p.set_defaults(func=run)
 
@@ -37,20 +38,21 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.analysis.lesion import run_lesion
     from gacc_ros.analysis.test_phase import LABEL_KEYS, lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
-    from gacc_ros.evolution.run import best_team_path, load_checkpoint
+    from gacc_ros.evolution.run import best_team_path
+    from gacc_ros.validation.checkpoint import read as read_checkpoint
     from gacc_ros.io import weights as wio
     from gacc_ros.task.capacity import max_placeable
 
-    if args.lifetimes < 1:
-        raise ConfigError(f"--lifetimes must be at least 1, got {args.lifetimes}")
-    if args.workers < 1:
-        raise ConfigError(f"--workers must be at least 1, got {args.workers}")
     if not args.run_dir.is_dir():
         raise ConfigError(f"{args.run_dir}: no such run directory")
     team, meta = wio.load(best_team_path(args.run_dir))
-    run_info = json.loads(str(load_checkpoint(args.run_dir)["run"]))
-    params = P.merge(P.defaults(), run_info["params"], f"{args.run_dir}: stored parameters")
+    run_info, _ = read_checkpoint(args.run_dir)
+    params = run_info["params"]
     env, n = str(run_info["env"]), int(team.shape[0])
+    if n != run_info["team_size"]:
+        raise ConfigError(f"{best_team_path(args.run_dir)}: holds {n} robots, the run's checkpoint {run_info['team_size']}")
+    A.check_batch(n, args.lifetimes, "--lifetimes")
+    out = check_out_dir(args.out or args.run_dir)
     seed = int(run_info["seed"] if args.seed is None else args.seed)
     thr = float(params["specialization_threshold"])
     mp, exact = max_placeable(env)
@@ -73,7 +75,6 @@ def run(args: argparse.Namespace) -> int:
         close = getattr(ev, "close", None)
         if callable(close):
             close()
-    out = args.out or args.run_dir
     write_csv(out / "test_rows.csv", rows, columns())
     write_csv(out / "test_robots.csv", robots)
     print(f"{common['method']} on env {env}, {n} robots, {args.lifetimes} test lifetimes "

@@ -16,7 +16,7 @@ from typing import Iterable, Iterator
 
 import yaml
 from mcap.reader import SeekingReader
-from mcap.records import Channel, Message, Schema
+from mcap.records import Channel, Header, Message, Schema
 from mcap.stream_reader import StreamReader
 
 from gacc_ros.errors import BagError
@@ -44,18 +44,33 @@ def bag_files(bag_path) -> list[Path]:
         return [path]
     files: list[Path] = []
     meta = path / "metadata.yaml"
-    if meta.is_file():
-        try:
-            info = yaml.safe_load(meta.read_text(encoding="utf-8"))["rosbag2_bagfile_information"]
-            files = [path / p for p in info.get("relative_file_paths", [])]
-        except (yaml.YAMLError, TypeError, KeyError, OSError):
-            files = []  # a broken metadata.yaml: fall back to the files that are there
-        files = [f for f in files if f.is_file()]
+    if meta.exists():
+        files = _listed_files(path, meta)
     if not files:
         files = sorted(path.glob("*.mcap"))
     if not files:
         raise BagError(f"{path}: empty bag directory (no .mcap file)")
     return files
+
+
+def _listed_files(path: Path, meta: Path) -> list[Path]:
+    """The files metadata.yaml names; each must be there (never another .mcap in its place)."""
+    from gacc_ros.validation.files import read_text
+
+    try:
+        info = yaml.safe_load(read_text(meta, "rosbag2 metadata file", error=BagError))
+        names = info["rosbag2_bagfile_information"].get("relative_file_paths") or []
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise TypeError
+    except (yaml.YAMLError, TypeError, KeyError, AttributeError, RecursionError):
+        raise BagError(f"{meta}: not a rosbag2 metadata file (no rosbag2_bagfile_information."
+                       "relative_file_paths list)") from None
+    for name in names:
+        if Path(name).is_absolute() or ".." in Path(name).parts:
+            raise BagError(f"{meta}: lists {name!r}, which is outside the bag directory")
+        if not (path / name).is_file():
+            raise BagError(f"{meta}: lists {name}, which is missing from {path}")
+    return [path / name for name in names]
 
 
 def _check_magic(path: Path) -> None:
@@ -106,13 +121,19 @@ def _stream_file(path: Path, f, topics: set[str] | None) -> Iterator[RawMessage]
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     records = StreamReader(f).records
+    first = True
     while True:
         try:
             record = next(records)
         except StopIteration:
             return
         except Exception:  # noqa: BLE001 - the cut-off tail: stop at the last complete chunk
+            if first:
+                raise BagError(f"{path}: corrupt MCAP file (no readable header record after the magic bytes)") from None
             return
+        if first and not isinstance(record, Header):
+            raise BagError(f"{path}: corrupt MCAP file (the first record is not a header)")
+        first = False
         if isinstance(record, Schema):
             schemas[record.id] = record
         elif isinstance(record, Channel):

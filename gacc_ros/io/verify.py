@@ -19,10 +19,10 @@ from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.io.recording import LIFETIME, RUN, STATE, TEAM
 
 
-def _load(path):
+def _load(path, allow_truncated: bool = False):
     run, teams, lifetimes = None, defaultdict(dict), []
     states = defaultdict(list)  # seed -> WorldState messages in order
-    for topic, _, _, msg in read_messages(path):
+    for topic, _, _, msg in read_messages(path, allow_truncated=allow_truncated):
         if topic == RUN:
             run = json.loads(msg.data)
         elif topic == TEAM:
@@ -36,9 +36,10 @@ def _load(path):
     return run, teams, lifetimes, states
 
 
-def verify_bag(path) -> tuple[bool, str]:
-    """(ok, message): whether every recorded lifetime re-simulates to the same trajectory."""
-    run, teams, lifetimes, states = _load(path)
+def verify_bag(path, allow_truncated: bool = False) -> tuple[bool, str]:
+    """(ok, message): whether every recorded lifetime re-simulates to the same trajectory
+    (allow_truncated: of a killed recorder's bag, those in its complete chunks)."""
+    run, teams, lifetimes, states = _load(path, allow_truncated)
     if not lifetimes:
         return False, f"{path}: no recorded lifetimes to verify"
     params = run["lifetime_params"]

@@ -79,3 +79,12 @@ workers = integer(1, P.max_workers)
 lifetimes = integer(1, P.MAX_LIFETIMES)
 seed = integer(0, P.MAX_SEED)
 generations = integer(1, int(P.SPECS["generations"].high))
+
+
+def check_batch(team_size: int, lifetimes: int, flag: str) -> None:
+    """One command evaluates at most params.MAX_GENOTYPES robot-lifetimes at once (its memory)."""
+    from gacc_ros.errors import ConfigError
+
+    if team_size * lifetimes > P.MAX_GENOTYPES:
+        raise ConfigError(f"{flag} {lifetimes}: {lifetimes} lifetimes x {team_size} robots = "
+                          f"{lifetimes * team_size} robot-lifetimes, more than the limit of {P.MAX_GENOTYPES}")
