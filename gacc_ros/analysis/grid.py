@@ -153,9 +153,11 @@ def parse_config(raw: Any, where: str = "config") -> GridConfig:
     """Validate a grid config mapping; every problem raises one ConfigError line."""
     from gacc_ros.evolution import registry
     from gacc_ros.task import environments
+    from gacc_ros.validation.grid import check_grid_sizes
 
     if not isinstance(raw, dict):
         raise ConfigError(f"{where}: expected a mapping")
+    check_grid_sizes(raw, where)  # exact types and documented maxima before planning anything
     unknown = sorted(set(raw) - KEYS)
     if unknown:
         raise ConfigError(f"{where}: unknown key(s) {unknown} (known: {', '.join(sorted(KEYS))})")

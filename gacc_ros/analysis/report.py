@@ -53,22 +53,12 @@ def _bool(v: str) -> bool:
 
 
 def load_results(path: str | Path) -> list[dict]:
+    """A grid's results.csv (or its folder), every cell checked (gacc_ros.validation.tables)."""
+    from gacc_ros.validation.tables import read_results
+
     path = Path(path)
-    if path.is_dir():
-        path = path / "results.csv"
-    try:
-        with open(path, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read ({exc.strerror})") from None
-    need = {"method", "env", "team", "run", "lifetime", "lesioned", "placed"}
-    if not rows or need - set(rows[0]):
-        raise ConfigError(f"{path}: not a results table (needs columns {', '.join(sorted(need))})")
+    rows = read_results(path / "results.csv" if path.is_dir() else path)
     for r in rows:
-        r["team"], r["lifetime"] = int(r["team"]), int(r["lifetime"])
-        r["run"] = int(r["run"]) if str(r["run"]).strip() != "" else 0
-        r["lesioned"] = _bool(r["lesioned"])
-        r["placed"] = float(r["placed"])
         r["dataset"] = LESIONED if (r["lesioned"] and r["method"] == "cone") else (
             f"{r['method']}_lesioned" if r["lesioned"] else r["method"])
     return rows
@@ -403,18 +393,42 @@ def projection_md(bench: list[dict]) -> str:
 
 # ---------------------------------------------------------------- the report
 
+def _json_input(path, what: str, kind: type):
+    from gacc_ros.validation.files import read_text
+
+    try:
+        data = json.loads(read_text(path, what))
+    except (ValueError, RecursionError):
+        raise ConfigError(f"{path}: {what} is not valid JSON") from None
+    if not isinstance(data, kind) or (kind is list and not all(isinstance(r, dict) and isinstance(r.get("name"), str)
+                                                              for r in data)):
+        raise ConfigError(f"{path}: {what} is not a JSON {'list of named records' if kind is list else 'mapping'}")
+    return data
+
+
 def make_report(results: str | Path, out: str | Path, paper_path: str | Path | None = None,
                 bench_path: str | Path | None = None, command: str | None = None) -> Path:
     results = Path(results)
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
-    rows = load_results(results)
+    rows = load_results(results)  # every input is read and checked before anything is written
     paper = load_yaml(paper_path or PAPER)
+    grid_file = results.parent / "grid.json" if results.is_file() else results / "grid.json"
+    grid_cfg = _json_input(grid_file, "grid file", dict) if grid_file.exists() else None
+    bench = _json_input(bench_path, "benchmark file", list) if bench_path else None
     runs = run_table(rows)
     sig = significance(rows, runs)
     norm = normality(rows, runs)
-    t6, t6_md = table6(runs, paper)
+    try:
+        t6, t6_md = table6(runs, paper)
+        found = findings(runs, sig, norm, paper)
+        bench_md = projection_md(bench) if bench else None
+    except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
+        if paper_path is None and bench_path is None:
+            raise
+        raise ConfigError(f"{paper_path or bench_path}: not in the format gacc report reads "
+                          f"({type(exc).__name__}: {exc})") from None
     sp, sp_md = spec_table(runs)
+    out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "table6.csv", t6)
     (out / "table6.md").write_text(t6_md)
     write_csv(out / "significance.csv", sig)
@@ -430,11 +444,6 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                        for r in sig_run])
     (out / "significance.md").write_text(sig_md)
     figs = figures(runs, out, paper)
-    found = findings(runs, sig, norm, paper)
-
-    grid_file = results.parent / "grid.json" if results.is_file() else results / "grid.json"
-    grid_cfg = json.loads(grid_file.read_text()) if grid_file.exists() else None
-    bench = json.loads(Path(bench_path).read_text()) if bench_path else None
     if bench is not None:
         (out / "bench_experiment.json").write_text(json.dumps(bench, indent=1) + "\n")
 
@@ -485,6 +494,6 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                          float(np.mean([r["best_fitness"] for r in v]))] for m, v in sorted(per_method.items())]))
     if bench is not None:
         md.append("\n## Projected wall time of the paper's full grid\n")
-        md.append(projection_md(bench))
+        md.append(bench_md)
     (out / "report.md").write_text("\n".join(md))
     return out / "report.md"

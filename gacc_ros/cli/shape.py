@@ -8,7 +8,6 @@ import argparse
 from pathlib import Path
 
 from gacc_ros.cli.evolve import add_param_flags, params_from_args
-from gacc_ros.errors import ConfigError
 from gacc_ros.validation import args as A
 from gacc_ros.validation.files import check_out_dir
 

@@ -30,6 +30,7 @@ import numpy as np
 from gacc_ros import __version__
 from gacc_ros.errors import WeightsError
 from gacc_ros.io.atomic import write_atomic
+from gacc_ros.validation.files import read_bytes
 
 FORMAT = "gacc_ros.weights"
 FORMAT_VERSION = 1
@@ -51,11 +52,25 @@ def _gene_range(meta: Mapping[str, Any], where: str) -> float:
     return float(value)
 
 
+def _plain_numbers(weights: Any, where: str, depth: int) -> None:
+    """Nested lists `depth` deep of real numbers: a string ("0.5") or a bool (true) is refused."""
+    level = [weights]
+    for d in range(depth):
+        if not all(isinstance(x, list) for x in level):
+            raise WeightsError(f"{where}: weights are not nested lists {depth} deep")
+        level = [y for x in level for y in x]
+    bad = next((x for x in level if isinstance(x, bool) or not isinstance(x, (int, float))), None)
+    if bad is not None or any(isinstance(x, int) and abs(x) > 2**53 for x in level):
+        raise WeightsError(f"{where}: weight {bad!r} is not a number")
+
+
 def _check_array(weights: Any, where: str, team: bool, gene_range: float = GENE_RANGE) -> np.ndarray:
     """Shape, finiteness and gene range; `where` names the file (or 'weights') in the message."""
+    if isinstance(weights, list):  # from JSON: exact types before numpy converts strings and bools
+        _plain_numbers(weights, where, 3 if team else 2)
     try:
         arr = np.asarray(weights, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise WeightsError(f"{where}: weights are not a rectangular array of numbers") from None
     want = "(n, 4, 24)" if team else "(4, 24)"
     if arr.ndim != (3 if team else 2) or arr.shape[-2:] != _SHAPE or (team and arr.shape[0] < 1):
@@ -77,6 +92,10 @@ def _check_meta(meta: Any, where: str) -> dict[str, Any]:
     fitness = meta["fitness"]
     if isinstance(fitness, bool) or not isinstance(fitness, (int, float, np.number)) or not math.isfinite(fitness):
         raise WeightsError(f"{where}: 'meta.fitness' must be a finite number, got {fitness!r}")
+    for key in ("generation", "seed", "team_size", "robot"):
+        value = meta.get(key, 0)
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+            raise WeightsError(f"{where}: 'meta.{key}' must be a whole number >= 0, got {value!r}")
     return dict(meta)
 
 
@@ -132,20 +151,15 @@ def save_controller(path: str | os.PathLike, weights: np.ndarray, meta: Mapping[
 
 
 def _read_document(path: Path) -> dict[str, Any]:
-    try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise WeightsError(f"{path}: no such weights file") from None
-    except IsADirectoryError:
-        raise WeightsError(f"{path}: is a directory, not a weights file") from None
-    except OSError as exc:
-        raise WeightsError(f"{path}: cannot read ({exc.strerror})") from None
+    raw = read_bytes(path, "weights file", error=WeightsError)
     if raw[:6] == b"\x93NUMPY" or raw[:2] == b"PK" or raw[:1] == b"\x80":
         raise WeightsError(f"{path}: not a gacc_ros weights file (binary numpy/pickle data; expected JSON)")
     try:
         doc = json.loads(raw.decode("utf-8"))
     except (UnicodeDecodeError, ValueError):
         raise WeightsError(f"{path}: not a gacc_ros weights file (not valid JSON)") from None
+    except RecursionError:
+        raise WeightsError(f"{path}: not a gacc_ros weights file (JSON nested too deeply)") from None
     if not isinstance(doc, dict) or doc.get("format") != FORMAT:
         raise WeightsError(f"{path}: not a gacc_ros weights file (no \"format\": \"{FORMAT}\")")
     return doc
@@ -175,6 +189,8 @@ def load(path: str | os.PathLike, robot: int | None = None) -> tuple[np.ndarray,
     if doc["network"] != NETWORK:
         raise WeightsError(f"{path}: network {doc['network']!r} is not the supported {NETWORK!r}")
     meta = _check_meta(doc["meta"], str(path))
+    if not isinstance(meta["method"], str) or isinstance(meta["env"], bool) or not isinstance(meta["env"], (str, int)):
+        raise WeightsError(f"{path}: 'meta.method' and 'meta.env' must name a method and an environment")
     arr = _check_array(doc["weights"], str(path), team=(kind == "team"), gene_range=_gene_range(meta, str(path)))
     if kind == "team" and meta.get("team_size", arr.shape[0]) != arr.shape[0]:
         raise WeightsError(f"{path}: 'meta.team_size' is {meta['team_size']!r} but the file holds {arr.shape[0]} robots")

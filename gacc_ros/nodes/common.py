@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
-import yaml
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
@@ -191,14 +190,10 @@ def table1(values: dict[str, Any]) -> dict[str, Any]:
 def check_params_file(path: str | Path) -> dict:
     """A ROS 2 params file: a mapping of node names (or /**) to {ros__parameters: {...}}.
     Any problem is one ConfigError line naming the file."""
+    from gacc_ros.validation.yamlfile import load_mapping
+
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read params file ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise ConfigError(f"{path}: malformed YAML{f' at line {mark.line + 1}' if mark else ''}") from None
+    data = load_mapping(path, "params file")
     if not isinstance(data, dict) or not data:
         raise ConfigError(f"{path}: expected a mapping of node names to 'ros__parameters' sections")
     for node, section in data.items():

@@ -1,0 +1,52 @@
+"""An experiment grid config's sizes, before any run is planned: exact types, documented maxima.
+
+`teams: [4.7]` must not run a team of 4, and `runs: 10**12` must not plan a trillion runs;
+both are refused in one line naming the config file and the key (docs/limits.md).
+"""
+
+from __future__ import annotations
+
+from gacc_ros import params as P
+from gacc_ros.errors import ConfigError
+
+MAX_GRID_RUNS = 100_000  # methods x envs x team sizes x runs
+
+
+def _whole(value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _int(raw: dict, key: str, where: str, low: int, high: int) -> None:
+    if key in raw and not (_whole(raw[key]) and low <= raw[key] <= high):
+        raise ConfigError(f"{where}: '{key}' must be a whole number in [{low}, {high}], got {raw[key]!r}")
+
+
+def check_grid_sizes(raw, where: str) -> None:
+    if not isinstance(raw, dict):
+        return  # parse_config names that
+    teams = raw.get("teams")
+    teams = [teams] if not isinstance(teams, list) else teams
+    for n in teams:
+        if not (_whole(n) and 1 <= n <= P.MAX_TEAM):
+            raise ConfigError(f"{where}: 'teams' holds {n!r}; team sizes are whole numbers in [1, {P.MAX_TEAM}]")
+    for key in ("methods", "envs"):
+        values = raw.get(key)
+        for v in values if isinstance(values, list) else [values]:
+            if isinstance(v, (bool, float)) or not isinstance(v, (str, int)):
+                raise ConfigError(f"{where}: '{key}' holds {v!r}, not a name")
+    _int(raw, "runs", where, 1, P.MAX_RUNS)
+    _int(raw, "test_lifetimes", where, 1, P.MAX_LIFETIMES)
+    _int(raw, "seed", where, 0, P.MAX_SEED)
+    _int(raw, "cpus_per_run", where, 1, P.max_workers())
+    size = 1
+    for key in ("methods", "envs", "teams"):
+        size *= len(raw[key]) if isinstance(raw.get(key), list) else 1
+    size *= raw.get("runs", 1)
+    if size > MAX_GRID_RUNS:
+        raise ConfigError(f"{where}: the grid has {size} runs, more than the limit of {MAX_GRID_RUNS}")
+    gp = (raw.get("params") or {}).get("genotypes_per_population") if isinstance(raw.get("params"), dict) else None
+    if _whole(gp) and gp > 0:
+        for n in teams:
+            if n * gp > P.MAX_GENOTYPES:
+                raise ConfigError(f"{where}: team {n} x {gp} genotypes per population is more than the "
+                                  f"limit of {P.MAX_GENOTYPES} genotypes")
