@@ -68,7 +68,10 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)
-    procs = processes(data)
+    try:
+        procs = processes(data)
+    except ConfigError as exc:
+        raise ConfigError(f"{args.params}: {exc}") from None
     if args.only:
         unknown = [s for s in args.only if s not in dict(procs)]
         if unknown:

@@ -29,11 +29,15 @@ def check_grid_sizes(raw, where: str) -> None:
     for n in teams:
         if not (_whole(n) and 1 <= n <= P.MAX_TEAM):
             raise ConfigError(f"{where}: 'teams' holds {n!r}; team sizes are whole numbers in [1, {P.MAX_TEAM}]")
+    from gacc_ros.evolution import registry
+
     for key in ("methods", "envs"):
         values = raw.get(key)
         for v in values if isinstance(values, list) else [values]:
             if isinstance(v, (bool, float)) or not isinstance(v, (str, int)):
                 raise ConfigError(f"{where}: '{key}' holds {v!r}, not a name")
+            if key == "methods" and v not in registry.names():
+                raise ConfigError(f"{where}: unknown method {v!r} (one of {', '.join(registry.names())})")
     _int(raw, "runs", where, 1, P.MAX_RUNS)
     _int(raw, "test_lifetimes", where, 1, P.MAX_LIFETIMES)
     _int(raw, "seed", where, 0, P.MAX_SEED)
