@@ -99,8 +99,8 @@ def _iter_file(path: Path, topics: set[str] | None, allow_truncated: bool) -> It
     with open(path, "rb") as f:
         summary, complete = _summary(path, f)
         if not complete and not allow_truncated:
-            raise BagError(f"{path}: truncated MCAP file (no valid footer; the recording was cut "
-                           "off); read it with --partial to get the messages of complete chunks")
+            raise BagError(f"{path}: truncated MCAP file (no valid footer; the recording was cut off); "
+                           "`gacc info --partial` and `gacc replay --verify --partial` read its complete chunks")
         f.seek(0)
         if summary is not None and summary.chunk_indexes:
             try:

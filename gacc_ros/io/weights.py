@@ -59,9 +59,10 @@ def _plain_numbers(weights: Any, where: str, depth: int) -> None:
         if not all(isinstance(x, list) for x in level):
             raise WeightsError(f"{where}: weights are not nested lists {depth} deep")
         level = [y for x in level for y in x]
-    bad = next((x for x in level if isinstance(x, bool) or not isinstance(x, (int, float))), None)
-    if bad is not None or any(isinstance(x, int) and abs(x) > 2**53 for x in level):
-        raise WeightsError(f"{where}: weight {bad!r} is not a number")
+    for x in level:
+        if isinstance(x, bool) or not isinstance(x, (int, float)) or (isinstance(x, int) and abs(x) > 2**53):
+            shown = repr(x) if len(repr(x)) < 40 else repr(x)[:20] + "..."
+            raise WeightsError(f"{where}: weight {shown} is not a number in the gene range")
 
 
 def _check_array(weights: Any, where: str, team: bool, gene_range: float = GENE_RANGE) -> np.ndarray:

@@ -27,8 +27,8 @@ class OneLineParser(argparse.ArgumentParser):
 
 def _bounds(low, high) -> str:
     if high is None:
-        return f">= {low:g}"
-    return f"in [{low:g}, {high:g}]"
+        return f">= {low}"
+    return f"in [{low}, {high}]"
 
 
 def integer(low: int | None = None, high: int | Callable[[], int] | None = None, name: str = "whole number"):

@@ -22,6 +22,7 @@ from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
 
 MAX_CHECKPOINT_BYTES = 4 << 30
+KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
 RUN_KEYS = {"method": str, "env": str, "team_size": int, "seed": int, "generations": int, "params": dict, "log": list}
 
 
@@ -43,7 +44,11 @@ def load(path) -> dict[str, np.ndarray]:
     try:
         with np.load(path, allow_pickle=False) as data:
             return {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zipfile.LargeZipFile,
+    except ValueError as exc:
+        if "pickle" in str(exc):  # numpy's guess for bytes that are no .npy/.npz at all
+            raise ConfigError(f"{path}: unreadable checkpoint (not a .npz archive of plain arrays)") from None
+        raise ConfigError(f"{path}: unreadable checkpoint (ValueError: {' '.join(str(exc).split())[:120]})") from None
+    except (OSError, EOFError, KeyError, zipfile.BadZipFile, zipfile.LargeZipFile,
             NotImplementedError, RuntimeError, MemoryError) as exc:
         raise ConfigError(f"{path}: unreadable checkpoint ({type(exc).__name__}: "
                           f"{' '.join(str(exc).split())[:120]})") from None
@@ -77,7 +82,7 @@ def check_run(run, where: str) -> dict:
         if key not in run:
             raise ConfigError(f"{where}: run record lacks '{key}'")
         if not _exact(run[key], kind):
-            raise ConfigError(f"{where}: run record '{key}' is {run[key]!r}, not a {kind.__name__}")
+            raise ConfigError(f"{where}: run record '{key}' is {run[key]!r}, not {KIND_NAMES[kind]}")
     if run["method"] not in registry.names():
         raise ConfigError(f"{where}: unknown method {run['method']!r} (one of {', '.join(registry.names())})")
     if run["env"] != "synthetic":

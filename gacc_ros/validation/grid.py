@@ -25,7 +25,7 @@ def check_grid_sizes(raw, where: str) -> None:
     if not isinstance(raw, dict):
         return  # parse_config names that
     teams = raw.get("teams")
-    teams = [teams] if not isinstance(teams, list) else teams
+    teams = [] if teams is None else [teams] if not isinstance(teams, list) else teams
     for n in teams:
         if not (_whole(n) and 1 <= n <= P.MAX_TEAM):
             raise ConfigError(f"{where}: 'teams' holds {n!r}; team sizes are whole numbers in [1, {P.MAX_TEAM}]")
@@ -33,7 +33,7 @@ def check_grid_sizes(raw, where: str) -> None:
 
     for key in ("methods", "envs"):
         values = raw.get(key)
-        for v in values if isinstance(values, list) else [values]:
+        for v in values if isinstance(values, list) else ([] if values is None else [values]):
             if isinstance(v, (bool, float)) or not isinstance(v, (str, int)):
                 raise ConfigError(f"{where}: '{key}' holds {v!r}, not a name")
             if key == "methods" and v not in registry.names():
