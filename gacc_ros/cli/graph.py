@@ -47,6 +47,15 @@ def command(module: str, name: str, params_file: str) -> list[str]:
     return [sys.executable, "-m", module, "--ros-args", "--params-file", params_file, "-r", f"__node:={name}"]
 
 
+def _ended(returncode: int) -> str:
+    if returncode < 0:
+        try:
+            return f"was killed by {signal.Signals(-returncode).name}"
+        except ValueError:
+            return f"was killed by signal {-returncode}"
+    return f"exited with status {returncode}"
+
+
 def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
@@ -87,14 +96,13 @@ def run(args: argparse.Namespace) -> int:
     code = 0
     try:
         while True:
-            if managers and all(p.poll() is not None for p in managers):
-                code = max(p.returncode for p in managers)
-                break
             dead = [(n, p.returncode) for n, p in children if p.poll() is not None and p.returncode != 0]
-            if dead:
-                print(f"gacc graph: {dead[0][0]} exited with {dead[0][1]}", file=sys.stderr)
+            if dead:  # whichever node it is, the manager included: name it and how it ended
+                print(f"gacc graph: {dead[0][0]} {_ended(dead[0][1])}; stopping the others", file=sys.stderr)
                 code = dead[0][1] if dead[0][1] > 0 else 1
                 break
+            if managers and all(p.poll() is not None for p in managers):
+                break  # every manager finished its run
             if not managers and all(p.poll() is not None for _, p in children):
                 break
             time.sleep(0.1)

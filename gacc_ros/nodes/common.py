@@ -122,6 +122,8 @@ MANAGER = {
     "record_steps": (True, "record /world/state of every step in the bag (graph evaluator)", None, None),
     "lifetime_timeout": (600.0, "seconds a lifetime through the graph may take before the run fails", 1.0, 1e6),
     "connect_timeout": (30.0, "seconds to wait for the world and the controllers to appear", 1.0, 600.0),
+    "world_timeout": (5.0, "seconds without a /clock tick from the world during an epoch before the run fails "
+                      "(keep it above the world's command_timeout)", 0.5, 600.0),
     "max_teams": (0, "evaluate at most this many teams per ask (0: all; for tests and demos)", 0, 1000000),
 }
 

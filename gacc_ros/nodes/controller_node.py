@@ -25,6 +25,7 @@ from gacc_ros.control.network import robot_step
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.io import weights as weights_io
 from gacc_ros.nodes import common as C
+from gacc_ros.validation.sensors import sensors_problem
 
 
 def _argmax4(o: np.ndarray) -> int:
@@ -48,6 +49,7 @@ class ControllerNode(Node):
         self.ids = ids
         self.weights: dict[int, np.ndarray] = {}
         self.hidden = {i: np.zeros(4) for i in ids}
+        self.last_step: dict[int, int | None] = {i: None for i in ids}
         self.meta = {}
         if self.v["weights_file"]:
             arr, self.meta = weights_io.load(self.v["weights_file"])
@@ -109,6 +111,11 @@ class ControllerNode(Node):
         if weights is None:
             self.get_logger().warning(f"robot {robot}: no weights yet; no command sent", throttle_duration_sec=5.0)
             return
+        why = sensors_problem(msg, self.last_step[robot])
+        if why:  # refused before it touches the hidden state; the world counts the missing command
+            self.get_logger().error(f"robot {robot}: refused sensors: {why}")
+            return
+        self.last_step[robot] = int(msg.step)
         if msg.step == 0:
             self.hidden[robot] = np.zeros(4)  # a new epoch: the recurrent inputs start at zero
         inputs = C.command_inputs(msg)

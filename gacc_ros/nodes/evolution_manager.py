@@ -74,7 +74,11 @@ class EvolutionManager(Node):
         if self.v["evaluator"] == "graph":
             from gacc_msgs.srv import LoadController
 
+            from rosgraph_msgs.msg import Clock
+
             self.create_subscription(WorldState, C.STATE_TOPIC, self._on_state, C.state_qos())
+            self.create_subscription(Clock, "/clock", self._on_clock, C.clock_qos())
+            self.world_seen = time.monotonic()
             self.reset_client = self.create_client(ResetEpoch, C.RESET_SERVICE)
             self.load_clients = [self.create_client(LoadController, C.load_service(i)) for i in range(self.n)]
         else:
@@ -95,14 +99,28 @@ class EvolutionManager(Node):
             if self.stop_flag():
                 raise KeyboardInterrupt
 
-    def call(self, client, request, what: str, timeout: float | None = None):
+    def call(self, client, request, what: str, timeout: float | None = None, answer_timeout: float | None = None):
         timeout = timeout or self.v["connect_timeout"]
         self.spin_until(client.service_is_ready, timeout, f"service {client.srv_name}")
         future = client.call_async(request)
-        self.spin_until(future.done, timeout, what)
+        self.spin_until(future.done, answer_timeout or timeout, what)
         return future.result()
 
+    def _on_clock(self, msg) -> None:
+        self.world_seen = time.monotonic()
+
+    def _epoch_over(self) -> bool:
+        """The epoch's final state came; a world gone silent (killed, say) fails the run at once."""
+        if self.final is not None:
+            return True
+        silent = time.monotonic() - self.world_seen
+        if silent > self.v["world_timeout"]:
+            raise TimeoutError_(f"the world went silent: no /clock tick for {silent:.1f} s during an epoch "
+                                "(is world_node still running?)")
+        return False
+
     def _on_state(self, msg) -> None:
+        self.world_seen = time.monotonic()
         if self.bag is not None and self.v["record_steps"]:
             self.bag.write(C.STATE_TOPIC, msg, time.time_ns())  # log time = receipt, as rosbag2
         if self.expect is not None and msg.done and (msg.seed, msg.epoch) == self.expect and msg.step == msg.iterations:
@@ -139,10 +157,11 @@ class EvolutionManager(Node):
             for e in range(E):
                 self.final, self.expect = None, (int(seeds[k]), e)
                 res = self.call(self.reset_client, ResetEpoch.Request(env=self.v["env"], seed=int(seeds[k]), epoch=e),
-                                "the world's reset")
+                                "the world's reset (is world_node still running?)", answer_timeout=self.v["world_timeout"])
                 if not res.success:
                     raise GaccError(f"the world refused the reset: {res.message}")
-                self.spin_until(lambda: self.final is not None, self.v["lifetime_timeout"],
+                self.world_seen = time.monotonic()
+                self.spin_until(self._epoch_over, self.v["lifetime_timeout"],
                                 f"epoch {e} of seed {int(seeds[k])}")
                 m, self.expect = self.final, None
                 stats[k, e] = np.asarray(m.stats, dtype=np.float64)

@@ -43,8 +43,9 @@ def parse(text: str, where: str) -> object:
         return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
-        problem = getattr(exc, "problem", None) or "malformed YAML"
-        raise ConfigError(f"{where}: {problem}{f' at line {mark.line + 1}' if mark else ''}") from None
+        problem = getattr(exc, "problem", None)
+        raise ConfigError(f"{where}: malformed YAML{f' ({problem})' if problem else ''}"
+                          f"{f' at line {mark.line + 1}' if mark else ''}") from None
     except RecursionError:
         raise ConfigError(f"{where}: YAML nested too deeply") from None
 
