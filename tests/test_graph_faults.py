@@ -130,7 +130,7 @@ def test_manager_says_so_when_its_world_is_killed(tmp_path, ros_workspace, ros_s
     text = manager.text()
     assert manager.p.returncode == 2, text[-2000:]
     assert "evolution_manager: error:" in text and "world" in text.split("evolution_manager: error:")[1], text[-2000:]
-    assert waited < 30, f"the manager took {waited:.0f} s to notice"
+    assert waited < 15, f"the manager took {waited:.0f} s to notice"
 
 
 @pytest.mark.parametrize("victim", ["evolution_manager", "world_node"])
