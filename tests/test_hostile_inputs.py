@@ -594,3 +594,19 @@ def test_bad_input_is_refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path
     assert needle in lines[0], f"{needle!r} not named in: {lines[0]}"
     assert not (tmp_path / "crash-logs").exists()
     assert snapshot(sandbox) == before, "a refused command changed the sandbox"
+
+
+def test_an_unexpected_error_is_one_line_and_a_log_file(sandbox, capsys, monkeypatch, tmp_path):
+    import gacc_ros.cli.info as info
+
+    def broken(*a, **k):
+        return 1 / 0
+
+    monkeypatch.setattr(info, "bag_info", broken)
+    monkeypatch.setenv("GACC_LOG_DIR", str(tmp_path / "logs"))
+    rc = main(["info", str(sandbox / "run" / "bag")])
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert rc == 1 and len(lines) == 1, lines
+    assert lines[0].startswith("gacc info: internal error: ZeroDivisionError: division by zero (traceback in ")
+    log = Path(lines[0].rsplit("traceback in ", 1)[1].rstrip(")"))
+    assert log.parent == tmp_path / "logs" and "Traceback" in log.read_text() and "1 / 0" in log.read_text()

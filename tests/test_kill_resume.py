@@ -205,6 +205,10 @@ def test_twenty_kills_resume_bit_identical_bags_included(reference, tmp_path):
         assert want[topic] == have[topic], topic
     assert not list(out.glob(".*.tmp")), "stale temp files were not removed on resume"
     assert len(bag_dirs(out)) > 1
+    # a killed session's bag has no footer: refused as it is, verified up to its last complete chunk
+    first = bag_dirs(out)[0]
+    assert main(["replay", "--verify", str(first)]) == 2
+    assert main(["replay", "--verify", "--partial", str(first)]) == 0
 
 
 def test_files_get_the_umask_mode(reference):

@@ -40,20 +40,21 @@ def add_param_flags(parser: argparse.ArgumentParser) -> None:
                            help=f"{spec.doc} [{spec.default}; {spec.low}..{spec.high}]".replace("%", "%%"))
 
 
-def given_params(args: argparse.Namespace) -> dict:
-    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
+def _flag_params(args: argparse.Namespace) -> dict:
     overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
     if getattr(args, "generations", None) is not None:
         overrides["generations"] = args.generations
-    given = dict(P.merge({}, P.load_section(args.params), str(args.params))) if args.params else {}
-    return {**given, **overrides}
+    return overrides
+
+
+def given_params(args: argparse.Namespace) -> dict:
+    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
+    given = P.merge({}, P.load_section(args.params), str(args.params)) if args.params else {}
+    return {**given, **_flag_params(args)}
 
 
 def params_from_args(args: argparse.Namespace) -> dict:
-    overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
-    if getattr(args, "generations", None) is not None:
-        overrides["generations"] = args.generations
-    return P.load(args.params, **overrides)
+    return P.load(args.params, **_flag_params(args))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
