@@ -68,9 +68,16 @@ def real(low: float | None = None, high: float | None = None, open_low: bool = F
 def param(key: str):
     """The type of a params.SPECS flag: exact kind, finite, within the spec's range."""
     spec = P.SPECS[key]
-    if spec.kind is int:
-        return integer(int(spec.low), int(spec.high))
-    return real(spec.low, spec.high)
+    check = integer(int(spec.low), int(spec.high)) if spec.kind is int else real(spec.low, spec.high)
+
+    def convert(text: str):
+        try:
+            return check(text)
+        except argparse.ArgumentTypeError as exc:
+            raise argparse.ArgumentTypeError(f"{exc} ({key}: {spec.doc})") from None
+
+    convert.__name__ = check.__name__
+    return convert
 
 
 # The flags every subcommand shares, with their documented maxima (docs/limits.md).

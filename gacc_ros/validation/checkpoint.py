@@ -95,9 +95,6 @@ def check_run(run, where: str) -> dict:
     for key, (low, high) in limits.items():
         if not low <= run[key] <= high:
             raise ConfigError(f"{where}: run record '{key}' = {run[key]} is outside [{low}, {high}]")
-    missing = sorted(set(P.SPECS) - set(run["params"]))
-    if missing:
-        raise ConfigError(f"{where}: stored parameters lack '{missing[0]}'")
     run["params"] = P.merge(P.defaults(), run["params"], f"{where}: stored parameters")
     if not all(isinstance(s, dict) for s in run["log"]):
         raise ConfigError(f"{where}: run record 'log' holds an entry that is not a mapping")

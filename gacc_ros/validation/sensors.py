@@ -2,7 +2,8 @@
 
 A NaN reading fed to the recurrent network would poison its hidden state for the rest of the
 epoch; a message for a step already answered (a duplicate, or one delivered late and out of
-order) would advance the hidden state twice. Step 0 starts an epoch and is always taken.
+order) would advance the hidden state twice. Step 0 starts an epoch and is always taken (so a
+lost step 0 costs the rest of that epoch's commands: the world counts them as faults).
 """
 
 from __future__ import annotations
