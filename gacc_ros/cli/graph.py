@@ -20,6 +20,8 @@ import subprocess
 import sys
 import time
 
+from gacc_ros.cli._args import integer, real
+
 EXECUTABLES = (("world", "gacc_ros.nodes.world_node"), ("controller", "gacc_ros.nodes.controller_node"),
                ("evolution_manager", "gacc_ros.nodes.evolution_manager"))
 
@@ -45,6 +47,15 @@ def command(module: str, name: str, params_file: str) -> list[str]:
     return [sys.executable, "-m", module, "--ros-args", "--params-file", params_file, "-r", f"__node:={name}"]
 
 
+def _ended(returncode: int) -> str:
+    if returncode < 0:
+        try:
+            return f"was killed by {signal.Signals(-returncode).name}"
+        except ValueError:
+            return f"was killed by signal {-returncode}"
+    return f"exited with status {returncode}"
+
+
 def _interrupt(signum, frame):
     raise KeyboardInterrupt
 
@@ -53,9 +64,10 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("graph", help="start the ROS 2 graph (world, controllers, manager) from a params file",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--params", required=True, metavar="FILE", help="ROS 2 params file (config/graph.yaml)")
-    p.add_argument("--domain", type=int, default=None, metavar="ID", help="ROS_DOMAIN_ID for every process")
+    p.add_argument("--domain", type=integer(0, 232), default=None, metavar="ID",
+                   help="ROS_DOMAIN_ID for every process, 0..232")
     p.add_argument("--only", nargs="+", default=None, metavar="SECTION", help="start only these sections")
-    p.add_argument("--grace", type=float, default=5.0, metavar="S", help="seconds to wait after SIGINT")
+    p.add_argument("--grace", type=real(0.0, 600.0), default=5.0, metavar="S", help="seconds to wait after SIGINT")
     p.set_defaults(func=run)
 
 
@@ -65,7 +77,10 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)
-    procs = processes(data)
+    try:
+        procs = processes(data)
+    except ConfigError as exc:
+        raise ConfigError(f"{args.params}: {exc}") from None
     if args.only:
         unknown = [s for s in args.only if s not in dict(procs)]
         if unknown:
@@ -81,14 +96,13 @@ def run(args: argparse.Namespace) -> int:
     code = 0
     try:
         while True:
-            if managers and all(p.poll() is not None for p in managers):
-                code = max(p.returncode for p in managers)
-                break
             dead = [(n, p.returncode) for n, p in children if p.poll() is not None and p.returncode != 0]
-            if dead:
-                print(f"gacc graph: {dead[0][0]} exited with {dead[0][1]}", file=sys.stderr)
+            if dead:  # whichever node it is, the manager included: name it and how it ended
+                print(f"gacc graph: {dead[0][0]} {_ended(dead[0][1])}; stopping the others", file=sys.stderr)
                 code = dead[0][1] if dead[0][1] > 0 else 1
                 break
+            if managers and all(p.poll() is not None for p in managers):
+                break  # every manager finished its run
             if not managers and all(p.poll() is not None for _, p in children):
                 break
             time.sleep(0.1)

@@ -25,7 +25,8 @@ import numpy as np
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.evaluation import SYNTHETIC, Evaluator, make_evaluator
-from gacc_ros.io.atomic import write_atomic
+from gacc_ros.io.atomic import remove_stale_temps, write_atomic
+from gacc_ros.evolution import checkpoint as checkpoint_check
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
 
@@ -61,29 +62,23 @@ def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
 
 
 def load_checkpoint(path: str | os.PathLike) -> dict[str, np.ndarray]:
-    path = Path(path)
-    if path.is_dir():
-        path = path / CHECKPOINT
-    if not path.exists():
-        raise ConfigError(f"{path}: no checkpoint to resume from")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            return {k: data[k] for k in data.files}
-    except (OSError, ValueError) as exc:
-        raise ConfigError(f"{path}: unreadable checkpoint ({exc})") from None
-
-
-def _split(ck: dict[str, np.ndarray]) -> tuple[dict, dict[str, np.ndarray]]:
-    run = json.loads(str(ck["run"]))
-    return run, {k[2:]: v for k, v in ck.items() if k.startswith("a_")}
+    return checkpoint_check.load(path)
 
 
 def _sync_log(out: Path, log: list[dict]) -> None:
     """After a kill: keep the first len(log) lines, fill any the kill cut off from the checkpoint."""
     path = out / LOG
-    lines = path.read_text().splitlines() if path.exists() else []
-    lines = lines[: len(log)] + [json.dumps(s) for s in log[len(lines):]]
-    path.write_text("".join(line + "\n" for line in lines))
+    lines = path.read_text(errors="replace").splitlines() if path.exists() else []
+    keep = [line for line, s in zip(lines, log) if _line_generation(line) == s.get("generation")]
+    keep = keep if len(keep) == min(len(lines), len(log)) else []  # any damaged line: rebuild it all
+    write_atomic(path, "".join(line + "\n" for line in keep + [json.dumps(s) for s in log[len(keep):]]))
+
+
+def _line_generation(line: str):
+    try:
+        return json.loads(line).get("generation")
+    except (ValueError, AttributeError):
+        return None
 
 
 def _progress(summary: dict, total: int, start_gen: int, t0: float) -> None:
@@ -106,16 +101,18 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
 
     The one run loop, whatever evaluates: `evaluator` (the caller's, which the caller closes;
     default: gacc_ros.evaluation.make_evaluator's, closed here). on_generation(generation,
-    metrics, best_team, last round's result) runs after each generation's checkpoint and log
-    line; log_extra() adds fields to that line. out_dir None: no files.
+    metrics, best_team, last round's result) runs before each generation's checkpoint and log
+    line (a kill between them leaves a bag ahead of the checkpoint, never behind); log_extra()
+    adds fields to that line. out_dir None: no files.
     On resume, method/env/team_size/params/seed come from the checkpoint; `generations`
     (if not None) may extend the run.
     """
     out = Path(out_dir) if out_dir else None
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
+        remove_stale_temps(out)  # what a kill during an atomic write left
     if resume:
-        run, astate = _split(load_checkpoint(out / CHECKPOINT))
+        run, astate = checkpoint_check.read(out / CHECKPOINT)
         params = run["params"]
         algo = registry.from_state(run["method"], astate, params)
         run["generations"] = int(generations or run["generations"])
@@ -125,7 +122,7 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                "generations": int(generations), "params": dict(params), "log": []}
         algo = registry.create(method, team_size, params, seed, init_controller)
         if out is not None:
-            (out / LOG).write_text("")
+            write_atomic(out / LOG, "")
     check_team_size(run["env"], run["team_size"])
     start, t0 = algo.generation, time.monotonic()
     with contextlib.ExitStack() as owned:
@@ -135,6 +132,8 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
             t = time.monotonic()
             summary, result, _ = run_generation(algo, evaluator.evaluate)
             run["log"].append(summary)
+            if on_generation is not None:  # before the checkpoint: a kill between them leaves the bag ahead,
+                on_generation(summary["generation"], summary, algo.best_team.copy(), result)  # never behind
             if out is not None:
                 state = {f"a_{k}": v for k, v in algo.state().items()}
                 save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
@@ -143,8 +142,6 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                     fh.write(json.dumps(line) + "\n")
             if progress:
                 _progress(summary, run["generations"], start, t0)
-            if on_generation is not None:
-                on_generation(summary["generation"], summary, algo.best_team.copy(), result)
     if out is not None:
         meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
                 "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}

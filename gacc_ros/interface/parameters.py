@@ -11,11 +11,10 @@ import math
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
-
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.params import Spec
+from gacc_ros.validation.yamlfile import load_mapping
 
 # Table 1 parameters the world and the manager both read: one place, so the params file's
 # shared section (`/**:`) gives both the same values.
@@ -56,6 +55,8 @@ MANAGER = {
     "record_steps": Spec(True, bool, None, None, "record /world/state of every step in the bag (graph evaluator)"),
     "lifetime_timeout": Spec(600.0, float, 1.0, 1e6, "seconds a lifetime through the graph may take before the run fails"),
     "connect_timeout": Spec(30.0, float, 1.0, 600.0, "seconds to wait for the world and the controllers to appear"),
+    "world_timeout": Spec(5.0, float, 0.5, 600.0, "seconds without a /clock tick from the world during an epoch "
+                          "before the run fails (keep it above the world's command_timeout)"),
     "max_teams": Spec(0, int, 0, 1000000, "evaluate at most this many teams per ask (0: all; for tests and demos)"),
 }
 
@@ -161,13 +162,7 @@ def check_params_file(path: str | Path, specs: Mapping[str, Spec] = GRAPH) -> di
     """A ROS 2 params file: a mapping of node names (or /**) to {ros__parameters: {...}}, each
     key one of `specs`. Any problem is one ConfigError line naming the file."""
     path = Path(path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except OSError as exc:
-        raise ConfigError(f"{path}: cannot read params file ({exc.strerror})") from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise ConfigError(f"{path}: malformed YAML{f' at line {mark.line + 1}' if mark else ''}") from None
+    data = load_mapping(path, "params file")
     if not isinstance(data, dict) or not data:
         raise ConfigError(f"{path}: expected a mapping of node names to 'ros__parameters' sections")
     for node, section in data.items():

@@ -66,7 +66,7 @@ class EvolutionManager(Node):
 
         ev = GraphEvaluator(self, self.env, self.n, self.params, self.method,
                             lambda timeout: executor.spin_once(timeout_sec=timeout), stopped, lambda: self.generation,
-                            self.v["connect_timeout"], self.v["lifetime_timeout"],
+                            self.v["connect_timeout"], self.v["lifetime_timeout"], self.v["world_timeout"],
                             on_weights=lambda w: self._record(topics.TEAM_WEIGHTS, w))
         if self.v["record_steps"]:
             ev.on_state = lambda m: self._record(topics.STATE, m)

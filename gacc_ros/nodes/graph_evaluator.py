@@ -5,7 +5,8 @@ Per lifetime it loads each robot's genotype into the controller nodes
 seed, epoch) and waits for the world's final /world/state of that epoch, whose stats,
 behaviour and switch counts make the lifetime's EvalResult exactly as the embedded
 evaluators' run_lifetimes does. Faults (steps a robot had no valid command) are kept per
-lifetime in `faults` (T, n) of the last call.
+lifetime in `faults` (T, n) of the last call. A world that sends no /clock tick for
+world_timeout seconds during an epoch (killed, say) fails the run at once.
 """
 
 from __future__ import annotations
@@ -36,9 +37,10 @@ class GraphEvaluator(Closing):
 
     def __init__(self, node, env: str, team_size: int, params: dict, method: str, spin_once: Callable,
                  stopped: Callable[[], bool], generation: Callable[[], int], connect_timeout: float,
-                 lifetime_timeout: float, on_weights: Callable | None = None):
+                 lifetime_timeout: float, world_timeout: float, on_weights: Callable | None = None):
         from gacc_msgs.msg import WorldState
         from gacc_msgs.srv import LoadController, ResetEpoch
+        from rosgraph_msgs.msg import Clock
 
         self.node, self.env, self.params, self.method = node, str(env), dict(params), str(method)
         self.spec = environments.get(env)
@@ -46,12 +48,15 @@ class GraphEvaluator(Closing):
         self.cfg = layout.make_cfg(self.params)
         self.spin_once, self.stopped, self.generation = spin_once, stopped, generation
         self.connect_timeout, self.lifetime_timeout = float(connect_timeout), float(lifetime_timeout)
+        self.world_timeout = float(world_timeout)
+        self.world_seen = time.monotonic()
         self.on_weights = on_weights
         self.on_state: Callable | None = None  # sees every /world/state (for a bag)
         self.final, self.expect = None, None
         self.faults = np.zeros((0, self.n), dtype=np.int64)
         self.loaded_once: set[int] = set()
         self._sub = node.create_subscription(WorldState, topics.STATE, self._on_state, topics.state_qos())
+        self._clock = node.create_subscription(Clock, topics.CLOCK, self._on_clock, topics.clock_qos())
         self._reset = node.create_client(ResetEpoch, topics.RESET_SERVICE)
         self._load = [node.create_client(LoadController, topics.load_service(i)) for i in range(self.n)]
 
@@ -65,14 +70,28 @@ class GraphEvaluator(Closing):
             if self.stopped():
                 raise KeyboardInterrupt
 
-    def call(self, client, request, what: str, timeout: float | None = None):
+    def call(self, client, request, what: str, timeout: float | None = None, answer_timeout: float | None = None):
         timeout = timeout or self.connect_timeout
         self.spin_until(client.service_is_ready, timeout, f"service {client.srv_name}")
         future = client.call_async(request)
-        self.spin_until(future.done, timeout, what)
+        self.spin_until(future.done, answer_timeout or timeout, what)
         return future.result()
 
+    def _on_clock(self, msg) -> None:
+        self.world_seen = time.monotonic()
+
+    def _epoch_over(self) -> bool:
+        """The epoch's final state came; a world gone silent fails the run at once."""
+        if self.final is not None:
+            return True
+        silent = time.monotonic() - self.world_seen
+        if silent > self.world_timeout:
+            raise GraphTimeout(f"the world went silent: no /clock tick for {silent:.1f} s during an epoch "
+                               "(is world_node still running?)")
+        return False
+
     def _on_state(self, msg) -> None:
+        self.world_seen = time.monotonic()
         if self.on_state is not None:
             self.on_state(msg)
         if self.expect is not None and msg.done and (msg.seed, msg.epoch) == self.expect and msg.step == msg.iterations:
@@ -102,10 +121,12 @@ class GraphEvaluator(Closing):
         from gacc_msgs.srv import ResetEpoch
 
         self.final, self.expect = None, (seed, e)
-        res = self.call(self._reset, ResetEpoch.Request(env=self.env, seed=seed, epoch=e), "the world's reset")
+        res = self.call(self._reset, ResetEpoch.Request(env=self.env, seed=seed, epoch=e),
+                        "the world's reset (is world_node still running?)", answer_timeout=self.world_timeout)
         if not res.success:
             raise GaccError(f"the world refused the reset: {res.message}")
-        self.spin_until(lambda: self.final is not None, self.lifetime_timeout, f"epoch {e} of seed {seed}")
+        self.world_seen = time.monotonic()
+        self.spin_until(self._epoch_over, self.lifetime_timeout, f"epoch {e} of seed {seed}")
         m, self.expect = self.final, None
         return m
 
@@ -136,3 +157,4 @@ class GraphEvaluator(Closing):
         for client in [self._reset, *self._load]:
             self.node.destroy_client(client)
         self.node.destroy_subscription(self._sub)
+        self.node.destroy_subscription(self._clock)
