@@ -216,3 +216,26 @@ def test_files_get_the_umask_mode(reference):
     os.umask(mask)
     for name in (CHECKPOINT, "best_team.json", LOG, "recording.json"):
         assert (reference / name).stat().st_mode & 0o777 == 0o666 & ~mask, name
+
+
+def test_older_checkpoint_resumes_under_the_readings_of_its_day(reference, tmp_path):
+    """A checkpoint written before a parameter existed takes params.RECORDED_BEFORE, not
+    today's default; every stored value is still validated."""
+    from gacc_ros import params as P
+    from gacc_ros.errors import ConfigError
+    from gacc_ros.evolution import checkpoint
+
+    arrays = load_checkpoint(reference / CHECKPOINT)
+    run = json.loads(str(arrays["run"]))
+
+    def write(params: dict) -> Path:
+        path = tmp_path / f"checkpoint_{len(params)}.npz"
+        np.savez(path, **{**arrays, "run": np.array(json.dumps({**run, "params": params}))})
+        return path
+
+    old = {k: v for k, v in run["params"].items() if k not in P.RECORDED_BEFORE}
+    got, _ = checkpoint.read(write(old))
+    assert {k: got["params"][k] for k in P.RECORDED_BEFORE} == P.RECORDED_BEFORE
+    assert got["params"] == P.recorded(old)
+    with pytest.raises(ConfigError, match="mutation_prob"):
+        checkpoint.read(write({**old, "mutation_prob": 7.0}))
