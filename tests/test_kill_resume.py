@@ -233,9 +233,11 @@ def test_older_checkpoint_resumes_under_the_readings_of_its_day(reference, tmp_p
         np.savez(path, **{**arrays, "run": np.array(json.dumps({**run, "params": params}))})
         return path
 
-    old = {k: v for k, v in run["params"].items() if k not in P.RECORDED_BEFORE}
+    # stagnation_signal stays: it sets the shape of CONE's adaptation state, which the check compares
+    missing = [k for k in P.RECORDED_BEFORE if k != "stagnation_signal"]
+    old = {k: v for k, v in run["params"].items() if k not in missing}
     got, _ = checkpoint.read(write(old))
-    assert {k: got["params"][k] for k in P.RECORDED_BEFORE} == P.RECORDED_BEFORE
+    assert {k: got["params"][k] for k in missing} == {k: P.RECORDED_BEFORE[k] for k in missing}
     assert got["params"] == P.recorded(old)
     with pytest.raises(ConfigError, match="mutation_prob"):
         checkpoint.read(write({**old, "mutation_prob": 7.0}))
