@@ -1,0 +1,206 @@
+"""Batches of ROS 2 messages <-> CDR bytes with numpy (issue 17), byte-identical to
+`rclpy.serialization.serialize_message` on every byte CDR defines.
+
+The wire format is plain CDR, little endian (encapsulation header 00 01 00 00): each primitive
+aligned to its own size (at most 8) counted from the end of the header, strings as a uint32
+length (bytes + 1) then the bytes and a NUL, sequences as a uint32 count then their elements,
+fixed arrays and nested messages inline. No trailing padding.
+
+A message's byte layout is fixed once its *shape* is: the length of each sequence and string.
+Some types have one shape only (gacc_msgs Pose2D, RobotSensors, RobotState, BlockState; Clock);
+every other type (sequences, strings: MotorCommand, WorldState, Structure, ControllerWeights,
+GenerationSummary, LifetimeResult, MarkerArray, String) has one layout per shape, so a batch is
+encoded in one go per shape (`Layout(type, shape)`), and callers group their samples by shape.
+The services' request/response types and anything with wide strings are not handled: use rclpy.
+
+Padding: the codec writes zeros; rclpy (Fast CDR) may leave padding bytes as it found them, so
+comparisons use `Layout.defined`, the mask of bytes the format fixes (header, lengths, values).
+
+A shape mirrors the message: {field: shape} with, per field, an int for a sequence of
+primitives or a string (its element / UTF-8 byte count), a list of element shapes (or an int
+count of elements without variable parts) for a sequence of messages, a dict for a nested
+message. Fields left out are empty. Leaves are named by their dotted path ("robots.pose.x");
+a leaf's values are (N, k): k counts that field over every element of the enclosing sequences,
+in message order.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+import numpy as np
+
+HEADER = bytes((0, 1, 0, 0))  # CDR_LE, no options
+_BASIC = {
+    "boolean": "u1", "octet": "u1", "char": "u1", "uint8": "u1", "int8": "i1", "uint16": "<u2", "int16": "<i2",
+    "uint32": "<u4", "int32": "<i4", "uint64": "<u8", "int64": "<i8", "float": "<f4", "double": "<f8",
+}
+
+
+def message_class(type_name: str):
+    """The rclpy class of 'pkg/msg/Type' (or 'pkg/Type')."""
+    parts = type_name.split("/")
+    return getattr(importlib.import_module(f"{parts[0]}.msg"), parts[-1])
+
+
+def _class_of(namespaced):
+    return getattr(importlib.import_module(".".join(namespaced.namespaces)), namespaced.name)
+
+
+def _fields(cls):
+    return list(zip(cls.get_fields_and_field_types(), cls.SLOT_TYPES))
+
+
+class Layout:
+    """The byte layout of one message type at one shape.
+
+    size: bytes per message (header included); leaves: path -> (offsets (k,) from the message
+    start, numpy dtype); template (size,) uint8 with the header and every length written;
+    defined (size,) bool: the bytes CDR fixes (all but padding).
+    """
+
+    def __init__(self, msg_type, shape: dict | None = None):
+        self.cls = message_class(msg_type) if isinstance(msg_type, str) else msg_type
+        self.leaves: dict[str, tuple[list, np.dtype]] = {}
+        self._const: list[tuple[int, bytes]] = [(0, HEADER)]
+        self._pos = 0
+        self._struct(self.cls, shape or {}, "")
+        self.size = 4 + self._pos
+        self.template = np.zeros(self.size, np.uint8)
+        self.defined = np.zeros(self.size, bool)
+        for at, data in self._const:
+            self.template[at:at + len(data)] = np.frombuffer(data, np.uint8)
+            self.defined[at:at + len(data)] = True
+        for path, (offs, dt) in list(self.leaves.items()):
+            offs = np.asarray(offs, np.int64)
+            self.leaves[path] = (offs, dt)
+            for o in offs:
+                self.defined[o:o + dt.itemsize] = True
+        self.const_mask = self.defined.copy()
+        for offs, dt in self.leaves.values():
+            for o in offs:
+                self.const_mask[o:o + dt.itemsize] = False
+
+    # -- building ------------------------------------------------------------------------------
+    def _align(self, n: int) -> None:
+        self._pos += -self._pos % n
+
+    def _leaf(self, path: str, dt: np.dtype, count: int) -> None:
+        self._align(dt.itemsize)
+        offs = self.leaves.setdefault(path, ([], dt))[0]
+        offs.extend(4 + self._pos + dt.itemsize * np.arange(count))
+        self._pos += dt.itemsize * count
+
+    def _length(self, n: int) -> None:
+        self._align(4)
+        self._const.append((4 + self._pos, int(n).to_bytes(4, "little")))
+        self._pos += 4
+
+    def _struct(self, cls, shape: dict, prefix: str) -> None:
+        for name, slot in _fields(cls):
+            self._field(slot, shape.get(name), prefix + name)
+
+    def _field(self, slot, shape, path: str) -> None:
+        kind = type(slot).__name__
+        if kind == "BasicType":
+            self._leaf(path, np.dtype(_BASIC[slot.typename]), 1)
+        elif kind in ("UnboundedString", "BoundedString"):
+            n = int(shape or 0)
+            self._length(n + 1)
+            self._leaf(path, np.dtype("u1"), n)
+            self._const.append((4 + self._pos, b"\0"))
+            self._pos += 1
+        elif kind == "NamespacedType":
+            self._struct(_class_of(slot), shape or {}, path + ".")
+        elif kind in ("Array", "UnboundedSequence", "BoundedSequence"):
+            if kind == "Array":
+                elements = [{}] * slot.size if not isinstance(shape, list) else shape
+            else:
+                elements = shape if isinstance(shape, list) else int(shape or 0)
+                self._length(len(elements) if isinstance(elements, list) else elements)
+            inner = slot.value_type
+            if type(inner).__name__ == "BasicType":
+                self._leaf(path, np.dtype(_BASIC[inner.typename]), len(elements) if isinstance(elements, list)
+                           else elements)
+            else:
+                if not isinstance(elements, list):
+                    elements = [{}] * elements
+                for element in elements:
+                    self._field(inner, element, path)
+        else:
+            raise TypeError(f"{self.cls.__name__}: field {path} of kind {kind} has no CDR layout here (use rclpy)")
+
+    # -- encoding ------------------------------------------------------------------------------
+    def encode(self, values: dict, n: int) -> np.ndarray:
+        """(n, size) uint8: n messages of this shape. values: path -> array broadcastable to
+        (n, k) (k values of the leaf per message); missing leaves are zero; strings as bytes."""
+        buf = np.tile(self.template, (n, 1))
+        for path, value in values.items():
+            offs, dt = self.leaves[path]
+            if isinstance(value, (bytes, str)):
+                value = np.frombuffer(value.encode() if isinstance(value, str) else value, np.uint8)
+            arr = np.ascontiguousarray(np.broadcast_to(np.asarray(value).astype(dt, copy=False), (n, len(offs))))
+            raw = arr.view(np.uint8).reshape(n, -1)
+            w = dt.itemsize
+            if len(offs) and offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
+                buf[:, offs[0]:offs[0] + raw.shape[1]] = raw
+            elif len(offs):
+                buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw
+        return buf
+
+    def decode(self, buf) -> dict:
+        """path -> (N, k) values of N encoded messages of this shape ((N, size) uint8 or a list of
+        bytes). Raises ValueError when a message is not of this shape."""
+        if not isinstance(buf, np.ndarray):
+            buf = np.frombuffer(b"".join(buf), np.uint8)
+        buf = buf.reshape(-1, self.size)
+        if not (buf[:, self.const_mask] == self.template[self.const_mask]).all():
+            raise ValueError(f"{self.cls.__name__}: a message is not of this shape (lengths or header differ)")
+        out = {}
+        for path, (offs, dt) in self.leaves.items():
+            w = dt.itemsize
+            raw = np.ascontiguousarray(buf[:, (offs[:, None] + np.arange(w)).ravel()])
+            out[path] = raw.view(dt).reshape(buf.shape[0], len(offs))
+        return out
+
+
+def split(buf: np.ndarray) -> list[bytes]:
+    """The messages of an (N, size) encoded batch, one bytes object each."""
+    data, size = buf.tobytes(), buf.shape[1]
+    return [data[i:i + size] for i in range(0, len(data), size)]
+
+
+def shape_of(msg) -> dict:
+    """The shape of an rclpy message (for checks and rclpy-built messages)."""
+    out = {}
+    for name, slot in _fields(type(msg)):
+        value, kind = getattr(msg, name), type(slot).__name__
+        if kind in ("UnboundedString", "BoundedString"):
+            out[name] = len(value.encode())
+        elif kind == "NamespacedType":
+            out[name] = shape_of(value)
+        elif kind in ("UnboundedSequence", "BoundedSequence", "Array"):
+            if type(slot.value_type).__name__ == "BasicType":
+                out[name] = len(value)
+            else:
+                out[name] = [shape_of(v) for v in value]
+    return out
+
+
+def values_of(msg, prefix: str = "", out: dict | None = None) -> dict:
+    """path -> list of leaf values of an rclpy message, in the order `Layout` lays them out."""
+    out = {} if out is None else out
+    for name, slot in _fields(type(msg)):
+        value, kind, path = getattr(msg, name), type(slot).__name__, prefix + name
+        if kind == "BasicType":
+            out.setdefault(path, []).append(value)
+        elif kind in ("UnboundedString", "BoundedString"):
+            out.setdefault(path, []).extend(value.encode())
+        elif kind == "NamespacedType":
+            values_of(value, path + ".", out)
+        elif type(slot.value_type).__name__ == "BasicType":
+            out.setdefault(path, []).extend(bytes(value) if isinstance(value, bytes) else list(value))
+        else:
+            for v in value:
+                values_of(v, path + ".", out)
+    return out
