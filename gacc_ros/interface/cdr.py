@@ -4,7 +4,11 @@
 The wire format is plain CDR, little endian (encapsulation header 00 01 00 00): each primitive
 aligned to its own size (at most 8) counted from the end of the header, strings as a uint32
 length (bytes + 1) then the bytes and a NUL, sequences as a uint32 count then their elements,
-fixed arrays and nested messages inline. No trailing padding.
+fixed arrays and nested messages inline. No trailing padding, except that rclpy's serializer
+(Fast CDR) does not align the (absent) elements of an empty sequence yet counts that alignment
+in the message's size: such a message ends in up to 4 undefined bytes, and the fields after the
+empty sequence sit where a strict CDR reader does not look for them (so gacc_msgs avoids empty
+float64 sequences before other fields; WorldState.stats is a fixed array).
 
 A message's byte layout is fixed once its *shape* is: the length of each sequence and string.
 Some types have one shape only (gacc_msgs Pose2D, RobotSensors, RobotState, BlockState; Clock);
@@ -63,9 +67,10 @@ class Layout:
         self.cls = message_class(msg_type) if isinstance(msg_type, str) else msg_type
         self.leaves: dict[str, tuple[list, np.dtype]] = {}
         self._const: list[tuple[int, bytes]] = [(0, HEADER)]
-        self._pos = 0
+        self._pos = 0  # where the next byte goes
+        self._end = 0  # where Fast CDR's size computation has got to (see _leaf)
         self._struct(self.cls, shape or {}, "")
-        self.size = 4 + self._pos
+        self.size = 4 + self._end
         self.template = np.zeros(self.size, np.uint8)
         self.defined = np.zeros(self.size, bool)
         for at, data in self._const:
@@ -84,17 +89,27 @@ class Layout:
     # -- building ------------------------------------------------------------------------------
     def _align(self, n: int) -> None:
         self._pos += -self._pos % n
+        self._end += -self._end % n
 
-    def _leaf(self, path: str, dt: np.dtype, count: int) -> None:
-        self._align(dt.itemsize)
+    def _advance(self, n: int) -> None:
+        self._pos += n
+        self._end += n
+
+    def _leaf(self, path: str, dt: np.dtype, count: int, sequence: bool = False) -> None:
         offs = self.leaves.setdefault(path, ([], dt))[0]
+        if sequence and count == 0:
+            # Fast CDR writes no padding for the elements of an empty sequence, but its size
+            # computation counts it: the message ends with that many undefined bytes.
+            self._end += -self._end % dt.itemsize
+            return
+        self._align(dt.itemsize)
         offs.extend(4 + self._pos + dt.itemsize * np.arange(count))
-        self._pos += dt.itemsize * count
+        self._advance(dt.itemsize * count)
 
     def _length(self, n: int) -> None:
         self._align(4)
         self._const.append((4 + self._pos, int(n).to_bytes(4, "little")))
-        self._pos += 4
+        self._advance(4)
 
     def _struct(self, cls, shape: dict, prefix: str) -> None:
         for name, slot in _fields(cls):
@@ -109,7 +124,7 @@ class Layout:
             self._length(n + 1)
             self._leaf(path, np.dtype("u1"), n)
             self._const.append((4 + self._pos, b"\0"))
-            self._pos += 1
+            self._advance(1)
         elif kind == "NamespacedType":
             self._struct(_class_of(slot), shape or {}, path + ".")
         elif kind in ("Array", "UnboundedSequence", "BoundedSequence"):
@@ -121,7 +136,7 @@ class Layout:
             inner = slot.value_type
             if type(inner).__name__ == "BasicType":
                 self._leaf(path, np.dtype(_BASIC[inner.typename]), len(elements) if isinstance(elements, list)
-                           else elements)
+                           else elements, sequence=kind != "Array")
             else:
                 if not isinstance(elements, list):
                     elements = [{}] * elements
@@ -139,7 +154,7 @@ class Layout:
             offs, dt = self.leaves[path]
             if isinstance(value, (bytes, str)):
                 value = np.frombuffer(value.encode() if isinstance(value, str) else value, np.uint8)
-            arr = np.ascontiguousarray(np.broadcast_to(np.asarray(value).astype(dt, copy=False), (n, len(offs))))
+            arr = np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=dt), (n, len(offs))))
             raw = arr.view(np.uint8).reshape(n, -1)
             w = dt.itemsize
             if len(offs) and offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
@@ -150,8 +165,14 @@ class Layout:
 
     def decode(self, buf) -> dict:
         """path -> (N, k) values of N encoded messages of this shape ((N, size) uint8 or a list of
-        bytes). Raises ValueError when a message is not of this shape."""
+        bytes, or one bytes). Raises ValueError when a message is not of this shape."""
+        if isinstance(buf, (bytes, bytearray, memoryview)):
+            buf = [buf]
         if not isinstance(buf, np.ndarray):
+            sizes = {len(b) for b in buf}
+            if sizes - {self.size}:
+                raise ValueError(f"{self.cls.__name__}: a message of {sorted(sizes - {self.size})[0]} bytes is not "
+                                 f"of this shape ({self.size} bytes)")
             buf = np.frombuffer(b"".join(buf), np.uint8)
         buf = buf.reshape(-1, self.size)
         if not (buf[:, self.const_mask] == self.template[self.const_mask]).all():

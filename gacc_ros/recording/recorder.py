@@ -19,6 +19,7 @@ from gacc_ros.interface import messages, topics
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
+from gacc_ros.recording import batch_encode
 from gacc_ros.seeds import sub_seed
 
 __all__ = ["CLOCK", "LIFETIME", "MARKERS", "RUN", "STATE", "SUMMARY", "TEAM", "EvolutionRecorder", "record_lifetime"]
@@ -36,10 +37,12 @@ def showcase_params(params: dict, record_epochs: int) -> dict:
 
 
 def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
-                    t0: float) -> float:
+                    t0: float, per_message: bool = False) -> float:
     """Run `team` for one showcase lifetime and write it at full resolution from sim time t0.
 
     Returns the sim time after it. World: the batch world (the same as `verify` re-runs).
+    Messages are encoded in batches (recording.batch_encode); per_message=True builds and
+    serializes each one instead (the path before issue 17, kept for the benchmark and tests).
     """
     n = team.shape[0]
     for i in range(n):
@@ -47,33 +50,62 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
         bag.add_topic(topics.command_topic(i), topics.COMMAND_TYPE)
     for topic in (STATE, CLOCK, MARKERS, LIFETIME):
         bag.add_topic(topic, topics.TYPES[topic])
-    from rosgraph_msgs.msg import Clock
-
     ev = BatchEvaluator(env, n, params)
     btype = ev.spec.block_types()
     dt, I = float(params["iteration_dt"]), int(params["iterations"])
     clock = [t0]
 
     def on_epoch(e, start, rec):
-        for t in range(I + 1):
-            now = clock[0] + t * dt
-            ns = int(round(now * 1e9))
-            bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
-            bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
-            bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, ev.cfg, messages.time(now)), ns)
-            if t == I:
-                break
-            for i in range(n):
-                k = int(rec.carrying[0, t, i])
-                sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                          messages.carried_type(k, btype))  # a Recording keeps no gripper width
-                bag.write(topics.sensors_topic(i), sensed, ns)
-                bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
+        seconds = clock[0] + np.arange(I + 1) * dt
+        if per_message:
+            _write_epoch_per_message(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
+        else:
+            _write_epoch(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
         clock[0] += (I + 1) * dt
 
     result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
     bag.write(LIFETIME, messages.lifetime_result(env, seed, generation, result), int(round(clock[0] * 1e9)))
     return clock[0]
+
+
+def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
+    """One recorded epoch, every topic encoded in batches, written in the per-message order."""
+    ns = np.round(seconds * 1e9).astype(np.int64).tolist()
+    clocks = batch_encode.clock(seconds)
+    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, seconds)
+    drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
+    sensed, commanded = batch_encode.sensors(rec, 0, btype).tolist(), batch_encode.commands(rec, 0).tolist()
+    sensor_topics = [topics.sensors_topic(i) for i in range(n)]
+    command_topics = [topics.command_topic(i) for i in range(n)]
+    for t in range(I + 1):
+        bag.write(CLOCK, clocks[t], ns[t])
+        bag.write(STATE, states[t], ns[t])
+        bag.write(MARKERS, drawn[t], ns[t])
+        if t == I:
+            break
+        for i in range(n):
+            bag.write(sensor_topics[i], sensed[t][i], ns[t])
+            bag.write(command_topics[i], commanded[t][i], ns[t])
+
+
+def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
+    """One recorded epoch, one rclpy message built and serialized per sample."""
+    from rosgraph_msgs.msg import Clock
+
+    for t in range(I + 1):
+        now = float(seconds[t])
+        ns = int(round(now * 1e9))
+        bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
+        bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
+        bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
+        if t == I:
+            break
+        for i in range(n):
+            k = int(rec.carrying[0, t, i])
+            sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                      messages.carried_type(k, btype))  # a Recording keeps no gripper width
+            bag.write(topics.sensors_topic(i), sensed, ns)
+            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
 
 
 class EvolutionRecorder:

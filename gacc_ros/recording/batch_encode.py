@@ -1,0 +1,171 @@
+"""One recorded epoch (a `Recording` of the batch world) -> CDR bytes per topic, in batches (issue 17).
+
+The same messages, byte for byte, as building each with gacc_ros.interface.messages and
+io.markers and serializing it with rclpy (tests/test_cdr.py checks this), without a Python
+message per sample: every topic is encoded with interface.cdr from the recording's arrays.
+World states and markers change shape when blocks are picked up or placed; their steps are
+grouped by shape, and the parts that stay the same within a group (structures, marker
+namespaces, ...) come from the one builder of one sample of the group.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from gacc_ros.core import layout as F
+from gacc_ros.interface import cdr, messages
+from gacc_ros.io import markers
+
+
+def _stamps(seconds: np.ndarray):
+    ns = np.round(seconds * 1e9).astype(np.int64)  # as messages.time: rounded to the nanosecond
+    return ns, ns // 1_000_000_000, ns % 1_000_000_000
+
+
+def clock(seconds: np.ndarray) -> list[bytes]:
+    """rosgraph_msgs/Clock at each time (T,) [s]."""
+    _, sec, nsec = _stamps(seconds)
+    return cdr.split(cdr.Layout("rosgraph_msgs/msg/Clock").encode({"clock.sec": sec[:, None],
+                                                                   "clock.nanosec": nsec[:, None]}, len(seconds)))
+
+
+def sensors(rec, b: int, btype: np.ndarray) -> np.ndarray:
+    """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0."""
+    I, n = rec.actions.shape[1:3]
+    carry = rec.carrying[b, :I]
+    ctype = np.where(carry < 0, 0, btype[np.maximum(carry, 0)] + 1)
+    steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
+    vals = {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
+            "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
+            "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
+            "carried_type": ctype.reshape(-1, 1)}
+    out = cdr.split(cdr.Layout("gacc_msgs/msg/RobotSensors").encode(vals, I * n))
+    return np.array(out, dtype=object).reshape(I, n)
+
+
+def commands(rec, b: int) -> np.ndarray:
+    """MotorCommand of every (step, robot), (I, n) -> bytes."""
+    I, n = rec.actions.shape[1:3]
+    vals = {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
+            "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
+    out = cdr.split(cdr.Layout("gacc_msgs/msg/MotorCommand", {"outputs": 4}).encode(vals, I * n))
+    return np.array(out, dtype=object).reshape(I, n)
+
+
+def _groups(keys: np.ndarray):
+    """Steps grouped by equal rows of keys (T, m): (representative step, steps) per group."""
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    for g, t in enumerate(first):
+        yield int(t), np.flatnonzero(inverse.reshape(-1) == g)
+
+
+def _merge(values: dict, extra: dict, prefix: str) -> None:
+    for path, v in extra.items():
+        values.setdefault(prefix + path, []).extend(v)
+
+
+def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int, dt: float,
+                 iterations: int, seconds: np.ndarray) -> list[bytes]:
+    """WorldState after each of the I+1 steps, as messages.recorded_world_state."""
+    T, n, Q = rec.pose.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
+    blocks = rec.blocks[b]
+    placed_at = blocks[:, :, 2] == F.PLACED  # (T, Q)
+    first = np.where(placed_at.any(axis=0), placed_at.argmax(axis=0), T)
+    shown = first[None, :] <= np.arange(T)[:, None]  # placed by step t: in a structure
+    keys = np.concatenate([shown, np.where(shown, blocks[:, :, 3].astype(int), 0)], axis=1)
+    _, sec, nsec = _stamps(seconds)
+    carried_by = np.full((T, Q), -1, np.int64)
+    for i in range(n):  # later robots win, as in messages.world_state
+        rows = np.flatnonzero(rec.carrying[b, :, i] >= 0)
+        carried_by[rows, rec.carrying[b, rows, i]] = i
+    actions = np.zeros((T, n), np.int64)
+    outputs = np.zeros((T, n, 4))
+    actions[1:], outputs[1:] = rec.actions[b], rec.outputs[b]
+    t_all = np.arange(T)
+    per_step = {
+        "stamp.sec": sec[:, None], "stamp.nanosec": nsec[:, None], "step": t_all[:, None],
+        "robots.pose.x": rec.pose[b, :, :, 0], "robots.pose.y": rec.pose[b, :, :, 1],
+        "robots.pose.theta": rec.pose[b, :, :, 2], "robots.light_setting": rec.setting[b],
+        "robots.carried_block": rec.carrying[b], "robots.last_action": actions,
+        "robots.outputs": outputs.reshape(T, -1), "blocks.pose.x": blocks[:, :, 0], "blocks.pose.y": blocks[:, :, 1],
+        "blocks.carried_by": carried_by, "blocks.placed": blocks[:, :, 2].astype(int) == F.PLACED,
+        "blocks.structure_id": blocks[:, :, 3].astype(np.int64), "fitness": rec.placed[b][:, None].astype(float),
+        "done": (t_all >= iterations)[:, None]}
+    fixed = {"env": str(env), "seed": int(seed), "epoch": int(epoch), "iterations": int(iterations),
+             "robots.robot_id": np.arange(n), "blocks.block_id": np.arange(Q), "blocks.type": btype + 1}
+    out: list = [None] * T
+    for t, steps in _groups(keys):
+        structures = messages.recorded_structures(rec, b, t, btype)
+        values = dict(fixed)
+        for s in structures:
+            _merge(values, cdr.values_of(s), "structures.")
+        layout = cdr.Layout("gacc_msgs/msg/WorldState", {"env": len(str(env).encode()), "robots": n, "blocks": Q,
+                                                         "structures": [cdr.shape_of(s) for s in structures]})
+        values.update({k: v[steps] for k, v in per_step.items()})
+        for t_, data in zip(steps, cdr.split(layout.encode(values, len(steps)))):
+            out[t_] = data
+    return out
+
+
+def _first(mask: np.ndarray, count: int) -> np.ndarray:
+    """Per row of mask (G, m), the indices of its first `count` True entries, in order."""
+    return np.argsort(~mask, axis=1, kind="stable")[:, :count]
+
+
+def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.ndarray,
+                  block_size: float = 0.01) -> list[bytes]:
+    """MarkerArray after each of the I+1 steps, as markers.build(markers.state_at(...)) draws it."""
+    T, n = rec.pose.shape[1], rec.pose.shape[2]
+    blocks, pose, carry = rec.blocks[b], rec.pose[b], rec.carrying[b]
+    state = blocks[:, :, 2].astype(np.int64)
+    free_a = (state == F.FREE) & (btype == 0)
+    free_b = (state == F.FREE) & (btype == 1)
+    placed = state == F.PLACED
+    holding = carry >= 0
+    keys = np.stack([free_a.sum(1), free_b.sum(1), holding.sum(1), placed.sum(1)], axis=1)
+    _, sec, nsec = _stamps(seconds)
+    R = cfg[F.C_R]
+    cos = np.fromiter(map(math.cos, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)  # math, as build
+    sin = np.fromiter(map(math.sin, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)
+    rgba = np.array([markers.COLOR_A, markers.COLOR_B])
+    out: list = [None] * T
+    for t, steps in _groups(keys):
+        ref = markers.build(markers.state_at(rec, b, t, btype), 0, cfg, messages.time(0.0), block_size=block_size)
+        layout = cdr.Layout("visualization_msgs/msg/MarkerArray", cdr.shape_of(ref))
+        values = {k: np.asarray(v) for k, v in cdr.values_of(ref).items()}
+        G = len(steps)
+        n_markers = len(ref.markers)
+        values["markers.header.stamp.sec"] = np.repeat(sec[steps, None], n_markers, 1)
+        values["markers.header.stamp.nanosec"] = np.repeat(nsec[steps, None], n_markers, 1)
+        x, y, h_cos, h_sin = pose[steps, :, 0], pose[steps, :, 1], cos[steps], sin[steps]
+        z = lambda v, like: np.full(like.shape, float(v))  # noqa: E731
+        ia, ib = (_first(m[steps], int(keys[t, j])) for j, m in enumerate((free_a, free_b)))
+        ic = _first(holding[steps], int(keys[t, 2]))
+        ip = _first(placed[steps], int(keys[t, 3]))
+        rows = np.arange(G)[:, None]
+        bx, by = blocks[steps, :, 0], blocks[steps, :, 1]
+        hx = x + 1.5 * R * h_cos
+        hy = y + 1.5 * R * h_sin
+        head = [np.stack(pair, axis=2).reshape(G, -1) for pair in ((x, hx), (y, hy))]
+        cx, cy = x[rows, ic], y[rows, ic]
+        points = [  # (x, y, z) per marker, in build's order: arena, zone, blocks_a, blocks_b, robots, ...
+            None, (bx[rows, ia], by[rows, ia], block_size * 2), (bx[rows, ib], by[rows, ib], block_size * 2),
+            (x, y, 0.005), (head[0], head[1], 0.012), (cx, cy, 0.03), (bx[rows, ip], by[rows, ip], block_size * 2)]
+        arena = values["markers.points.x"][:5]
+        for axis, k in (("x", 0), ("y", 1), ("z", 2)):
+            parts = [np.broadcast_to(values[f"markers.points.{axis}"][:5], (G, len(arena)))]
+            for p in points[1:]:
+                parts.append(p[k] if k < 2 else z(p[2], p[0]))
+            values[f"markers.points.{axis}"] = np.concatenate(parts, axis=1)
+        carried_type = btype[np.maximum(carry[steps][rows, ic], 0)]
+        placed_type = btype[ip]
+        kind = np.concatenate([carried_type, placed_type], axis=1)
+        robot_colors = values["markers.colors.r"][:n]
+        for c, name in enumerate("rgba"):
+            values[f"markers.colors.{name}"] = np.concatenate(
+                [np.broadcast_to(values[f"markers.colors.{name}"][:n], (G, len(robot_colors))), rgba[kind, c]], axis=1)
+        for t_, data in zip(steps, cdr.split(layout.encode(values, G))):
+            out[t_] = data
+    return out

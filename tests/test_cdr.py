@@ -1,0 +1,193 @@
+"""The numpy CDR codec (issue 17) against rclpy's serializer, and the recorder's batch encoders
+against the per-message builders they replace.
+
+rclpy (Fast CDR) leaves alignment padding as it found the buffer, so bytes are compared where
+CDR defines them (`Layout.defined`); the codec's own padding is zero, and rclpy reads the
+codec's bytes back as the same message.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tests.generated_msgs import ROOT, gm  # noqa: F401
+
+MSG_TYPES = sorted(p.stem for p in (ROOT / "msg_defs" / "gacc_msgs" / "msg").glob("*.msg"))
+OTHER_TYPES = ["rosgraph_msgs/msg/Clock", "std_msgs/msg/String", "visualization_msgs/msg/MarkerArray"]
+EDGE_FLOATS = [math.nan, math.inf, -math.inf, -0.0, 0.0, 5e-324, 1.7976931348623157e308]
+LONG = 4096  # characters of the longest strings tried
+
+
+def _random_value(slot, rng, full: bool):
+    """A random value for a field of rosidl type `slot`; full: long sequences and strings."""
+    from gacc_ros.interface.cdr import _BASIC, _class_of
+
+    kind = type(slot).__name__
+    if kind == "BasicType":
+        dt = np.dtype(_BASIC[slot.typename])
+        if slot.typename == "boolean":
+            return bool(rng.integers(2))
+        if dt.kind == "f":
+            if rng.random() < 0.5:
+                return float(rng.choice(EDGE_FLOATS)) if dt.itemsize == 8 else float(rng.choice(EDGE_FLOATS[:5]))
+            return float(np.float32(rng.normal() * 1e3)) if dt.itemsize == 4 else float(rng.normal() * 1e3)
+        info = np.iinfo(dt)
+        picks = [int(info.min), int(info.max), 0, int(rng.integers(max(int(info.min), -2**62), min(int(info.max), 2**62)))]
+        return picks[int(rng.integers(len(picks)))]
+    if kind in ("UnboundedString", "BoundedString"):
+        n = LONG if full else int(rng.integers(0, 12))
+        return "".join(rng.choice(list("abc xyz_é✓")) for _ in range(n))
+    if kind == "NamespacedType":
+        return random_message(_class_of(slot), rng, full)
+    count = slot.size if kind == "Array" else (int(rng.integers(20, 60)) if full else int(rng.integers(0, 3)))
+    values = [_random_value(slot.value_type, rng, full) for _ in range(count)]
+    return values
+
+
+def random_message(cls, rng, full: bool = False):
+    msg = cls()
+    for (name, _), slot in zip(cls.get_fields_and_field_types().items(), cls.SLOT_TYPES):
+        setattr(msg, name, _random_value(slot, rng, full))
+    return msg
+
+
+def _check(msg):
+    from rclpy.serialization import deserialize_message, serialize_message
+
+    from gacc_ros.interface import cdr
+
+    layout = cdr.Layout(type(msg), cdr.shape_of(msg))
+    ours = layout.encode(cdr.values_of(msg), 1)[0]
+    ref = np.frombuffer(serialize_message(msg), np.uint8)
+    assert ref.size == layout.size
+    assert np.array_equal(ours[layout.defined], ref[layout.defined])
+    assert not ours[~layout.defined].any()  # padding: zeros
+    back = deserialize_message(ours.tobytes(), type(msg))
+    assert serialize_message(back)[:4] == ref[:4].tobytes()
+    decoded = layout.decode(ours[None])
+    for path, values in cdr.values_of(msg).items():
+        want = np.asarray(values, dtype=decoded[path].dtype)
+        assert np.array_equal(decoded[path][0], want, equal_nan=True), path
+
+
+@pytest.mark.parametrize("type_name", [f"gacc_msgs/msg/{t}" for t in MSG_TYPES] + OTHER_TYPES)
+def test_codec_matches_rclpy_on_random_messages(ros_workspace, type_name):
+    from gacc_ros.interface import cdr
+
+    cls = cdr.message_class(type_name)
+    rng = np.random.default_rng(abs(hash(type_name)) % 2**32)
+    _check(cls())  # defaults: empty sequences and strings
+    for k in range(6 if type_name != "visualization_msgs/msg/MarkerArray" else 2):
+        _check(random_message(cls, rng, full=k == 0))
+
+
+def test_a_batch_is_encoded_at_once_and_decoded_back(ros_workspace):
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import cdr
+
+    rng = np.random.default_rng(3)
+    msgs = [random_message(gm.RobotSensors, rng) for _ in range(40)]
+    layout = cdr.Layout(gm.RobotSensors)
+    paths = cdr.values_of(msgs[0]).keys()
+    values = {p: np.array([cdr.values_of(m)[p] for m in msgs]) for p in paths}
+    buf = layout.encode(values, len(msgs))
+    for m, row in zip(msgs, buf):
+        assert np.array_equal(row[layout.defined], np.frombuffer(serialize_message(m), np.uint8)[layout.defined])
+    decoded = layout.decode(cdr.split(buf))
+    assert np.array_equal(decoded["ir"], values["ir"], equal_nan=True)
+    with pytest.raises(ValueError, match="not of this shape"):
+        cdr.Layout(gm.MotorCommand, {"outputs": 4}).decode(serialize_message(gm.MotorCommand(outputs=[1.0] * 3)))
+
+
+def test_a_type_without_a_layout_is_refused(ros_workspace):
+    from gacc_ros.interface import cdr
+
+    class Wide:  # a wide string: no layout here, rclpy serializes it
+        from rosidl_parser.definition import UnboundedWString
+
+        SLOT_TYPES = (UnboundedWString(),)
+
+        @staticmethod
+        def get_fields_and_field_types():
+            return {"text": "wstring"}
+
+    with pytest.raises(TypeError, match="use rclpy"):
+        cdr.Layout(Wide)
+
+
+def _synthetic_recording(rng, I=25, n=4, Q=9):
+    """A Recording with blocks picked up, carried and placed at random: many message shapes."""
+    from gacc_ros.core import layout as F
+    from gacc_ros.world.batch import Recording
+
+    rec = Recording.empty(1, I, n, Q, True)
+    rec.pose[:] = rng.uniform(-1, 10, rec.pose.shape)
+    rec.pose[0, 3, 1, 2] = math.nan
+    rec.actions[:] = rng.integers(0, 4, rec.actions.shape)
+    rec.outputs[:] = rng.random(rec.outputs.shape)
+    rec.inputs[:] = rng.random(rec.inputs.shape)
+    rec.setting[:] = rng.integers(0, 3, rec.setting.shape)
+    rec.blocks[..., :2] = rng.uniform(0, 10, (1, I + 1, Q, 2))
+    placed_from = rng.integers(1, 2 * I, Q)  # a block, once placed, stays placed
+    state = np.where(np.arange(I + 1)[:, None] >= placed_from[None], F.PLACED,
+                     rng.choice([F.FREE, F.CARRIED], (I + 1, Q)))
+    rec.blocks[0, :, :, 2] = state
+    rec.blocks[0, :, :, 3] = np.where(state == F.PLACED, placed_from % 2, -1)
+    rec.carrying[:] = np.where(rng.random((1, I + 1, n)) < 0.5, rng.integers(0, Q, (1, I + 1, n)), -1)
+    rec.placed[:] = np.cumsum(rng.integers(0, 2, (1, I + 1)), axis=1)
+    return rec
+
+
+def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
+    from rclpy.serialization import serialize_message
+    from rosgraph_msgs.msg import Clock
+
+    from gacc_ros import params as P
+    from gacc_ros.core import layout as F
+    from gacc_ros.interface import cdr, messages
+    from gacc_ros.io import markers
+    from gacc_ros.recording import batch_encode
+
+    rng = np.random.default_rng(11)
+    rec = _synthetic_recording(rng)
+    I, n, Q = rec.actions.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
+    btype = rng.integers(0, 2, Q)
+    cfg = F.make_cfg(P.defaults())
+    dt = 0.1
+    seconds = 12.3 + np.arange(I + 1) * dt
+    env, seed, epoch = "4", 2**63 + 5, 3
+
+    def same(data, msg):
+        ref = np.frombuffer(serialize_message(msg), np.uint8)
+        got = np.frombuffer(data, np.uint8)
+        layout = cdr.Layout(type(msg), cdr.shape_of(msg))
+        assert got.size == ref.size and np.array_equal(got[layout.defined], ref[layout.defined])
+
+    states = batch_encode.world_states(rec, 0, btype, env, seed, epoch, dt, I, seconds)
+    drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
+    clocks = batch_encode.clock(seconds)
+    sensed, commanded = batch_encode.sensors(rec, 0, btype), batch_encode.commands(rec, 0)
+    shapes = set()
+    for t in range(I + 1):
+        now = float(seconds[t])
+        same(clocks[t], Clock(clock=messages.time(now)))
+        ws = messages.world_state(now, env, seed, epoch, t, I, t >= I, rec.pose[0, t], rec.setting[0, t],
+                                  rec.carrying[0, t], rec.blocks[0, t], btype,
+                                  messages.recorded_structures(rec, 0, t, btype), rec.placed[0, t],
+                                  **({} if t == 0 else {"actions": rec.actions[0, t - 1],
+                                                         "outputs": rec.outputs[0, t - 1]}))
+        same(states[t], ws)
+        drawing = markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now))
+        same(drawn[t], drawing)
+        shapes.add(str(cdr.shape_of(ws)) + str(cdr.shape_of(drawing)))
+        if t < I:
+            for i in range(n):
+                k = int(rec.carrying[0, t, i])
+                same(sensed[t, i], messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                                    messages.carried_type(k, btype)))
+                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]))
+    assert len(shapes) > 5  # the groups by shape were exercised
