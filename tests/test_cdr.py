@@ -38,13 +38,14 @@ def _random_value(slot, rng, full: bool):
         picks = [int(info.min), int(info.max), 0, int(rng.integers(max(int(info.min), -2**62), min(int(info.max), 2**62)))]
         return picks[int(rng.integers(len(picks)))]
     if kind in ("UnboundedString", "BoundedString"):
-        n = LONG if full else int(rng.integers(0, 12))
-        return "".join(rng.choice(list("abc xyz_é✓")) for _ in range(n))
+        piece = "".join(rng.choice(list("abc xyz_é✓"), 16))
+        return piece * (LONG // 16) if full else piece[:int(rng.integers(0, 12))]
     if kind == "NamespacedType":
         return random_message(_class_of(slot), rng, full)
-    count = slot.size if kind == "Array" else (int(rng.integers(20, 60)) if full else int(rng.integers(0, 3)))
-    values = [_random_value(slot.value_type, rng, full) for _ in range(count)]
-    return values
+    primitive = type(slot.value_type).__name__ == "BasicType"
+    count = slot.size if kind == "Array" else (int(rng.integers(100, 300)) if full and primitive
+                                               else int(rng.integers(0, 4)))
+    return [_random_value(slot.value_type, rng, full) for _ in range(count)]
 
 
 def random_message(cls, rng, full: bool = False):
@@ -80,7 +81,7 @@ def test_codec_matches_rclpy_on_random_messages(ros_workspace, type_name):
     cls = cdr.message_class(type_name)
     rng = np.random.default_rng(abs(hash(type_name)) % 2**32)
     _check(cls())  # defaults: empty sequences and strings
-    for k in range(6 if type_name != "visualization_msgs/msg/MarkerArray" else 2):
+    for k in range(6):
         _check(random_message(cls, rng, full=k == 0))
 
 
@@ -167,7 +168,7 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
         layout = cdr.Layout(type(msg), cdr.shape_of(msg))
         assert got.size == ref.size and np.array_equal(got[layout.defined], ref[layout.defined])
 
-    states = batch_encode.world_states(rec, 0, btype, env, seed, epoch, dt, I, seconds)
+    states = batch_encode.world_states(rec, 0, btype, env, seed, epoch, dt, I, np.arange(I + 1) * dt)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     clocks = batch_encode.clock(seconds)
     sensed, commanded = batch_encode.sensors(rec, 0, btype), batch_encode.commands(rec, 0)
@@ -175,11 +176,7 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     for t in range(I + 1):
         now = float(seconds[t])
         same(clocks[t], Clock(clock=messages.time(now)))
-        ws = messages.world_state(now, env, seed, epoch, t, I, t >= I, rec.pose[0, t], rec.setting[0, t],
-                                  rec.carrying[0, t], rec.blocks[0, t], btype,
-                                  messages.recorded_structures(rec, 0, t, btype), rec.placed[0, t],
-                                  **({} if t == 0 else {"actions": rec.actions[0, t - 1],
-                                                         "outputs": rec.outputs[0, t - 1]}))
+        ws = messages.recorded_world_state(rec, 0, t, btype, env, seed, epoch, dt, I)
         same(states[t], ws)
         drawing = markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now))
         same(drawn[t], drawing)
@@ -191,3 +188,49 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
                                                     messages.carried_type(k, btype)))
                 same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]))
     assert len(shapes) > 5  # the groups by shape were exercised
+
+
+def test_a_batch_recorded_lifetime_reads_back_like_the_per_message_one(tmp_path, ros_workspace):
+    """Both readers (rosbags with the bag's own types, mcap's ROS 2 decoder) see the lifetime
+    recorded from batches exactly as the one recorded a message at a time: topics, times,
+    sequence numbers and every field. Small chunks: write_batch splits them."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+
+    from gacc_ros import params as P
+    from gacc_ros.io.bag_reader import read_messages
+    from gacc_ros.io.bag_writer import BagWriter
+    from gacc_ros.recording.recorder import record_lifetime
+    from tests.test_bag import assert_same
+
+    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 12})
+    team = np.random.default_rng(4).uniform(-1, 1, (3, 4, 24))
+    for name, per_message in (("old", True), ("new", False)):
+        with BagWriter(tmp_path / name, chunk_size=8192) as bag:
+            end = record_lifetime(bag, "1", team, 9, params, 0, 1.5, per_message=per_message)
+    assert end == pytest.approx(1.5 + 2 * 13 * params["iteration_dt"])
+
+    def rosbags(path):
+        with AnyReader([path], default_typestore=get_typestore(Stores.EMPTY)) as reader:
+            return [(c.topic, t, reader.deserialize(raw, c.msgtype)) for c, t, raw in reader.messages()]
+
+    def mcap(path):
+        with open(path / f"{path.name}_0.mcap", "rb") as f:
+            reader = make_reader(f, decoder_factories=[DecoderFactory()])
+            out = [(ch.topic, (m.log_time, m.sequence), d) for _, ch, m, d in reader.iter_decoded_messages()]
+            return out, reader.get_summary().statistics
+
+    written = list(read_messages(tmp_path / "old"))  # rclpy messages of the per-message path
+    new = rosbags(tmp_path / "new")
+    assert len(new) == len(written) == 2 * (13 * 3 + 12 * 6) + 1
+    for (topic, _, t, msg), (topic_b, t_b, b) in zip(written, new):
+        assert (topic, t) == (topic_b, t_b)
+        assert_same(msg, b, topic)
+    (old, old_stats), (new, new_stats) = mcap(tmp_path / "old"), mcap(tmp_path / "new")
+    assert new_stats.chunk_count > 3 and new_stats.message_count == old_stats.message_count
+    assert new_stats.channel_message_counts == old_stats.channel_message_counts
+    for (_, _, _, msg), (topic, key, _), (topic_b, key_b, b) in zip(written, old, new):
+        assert (topic, key) == (topic_b, key_b)
+        assert_same(msg, b, topic)

@@ -10,6 +10,7 @@ complete chunk; metadata.yaml is written at open and replaced atomically at clos
 from __future__ import annotations
 
 import os
+import struct
 import time
 from pathlib import Path
 
@@ -149,6 +150,54 @@ class BagWriter:
         info["count"] += 1
         self._start = t_ns if self._start is None else min(self._start, t_ns)
         self._end = t_ns if self._end is None else max(self._end, t_ns)
+        if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
+            self.flush()
+
+    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
+        """``write(topics[k], datas[k], t_ns[k])`` for every k, CDR bytes only, in one pass (issue 17).
+
+        Builds the MCAP message records itself and hands them to the writer's chunk builder a
+        chunk at a time, doing the bookkeeping mcap's add_message does per message (message
+        indexes, statistics). It relies on the internals of the mcap version requirements.lock
+        pins (1.6); tests/test_bag.py reads its bags back with two independent readers.
+        """
+        from mcap.records import MessageIndex
+
+        writer = self._mcap
+        stats, limit = writer._Writer__statistics, writer._Writer__chunk_size
+        header = struct.Struct("<BQHIQQ").pack  # opcode, record length, channel, sequence, log/publish time
+        infos = [self._topics.get(t) for t in topics]
+        if None in infos:
+            raise BagError(f"{self.dir}: topic {topics[infos.index(None)]} was not added (call add_topic first)")
+        k, n = 0, len(datas)
+        while k < n:
+            chunk = writer._Writer__chunk_builder
+            pos, start, parts, indices = chunk.count, k, [], chunk.message_indices
+            while k < n and (pos <= limit or k == start):  # at least one: a chunk may hold only channels
+                info, data, t = infos[k], datas[k], int(t_ns[k])
+                ch = info["channel"]
+                index = indices.get(ch)
+                if index is None:
+                    index = indices[ch] = MessageIndex(channel_id=ch, records=[])
+                index.records.append((t, pos))
+                parts.append(header(0x05, 22 + len(data), ch, info["count"], t, t))
+                parts.append(data)
+                info["count"] += 1
+                stats.channel_message_counts[ch] += 1
+                pos += 31 + len(data)
+                k += 1
+            chunk.record_writer.write(b"".join(parts))
+            times = [int(t) for t in t_ns[start:k]]
+            lo, hi = min(times), max(times)
+            chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
+            chunk.message_end_time = max(chunk.message_end_time, hi)
+            chunk.num_messages += k - start
+            stats.message_start_time = lo if stats.message_count == 0 else min(stats.message_start_time, lo)
+            stats.message_end_time = max(stats.message_end_time, hi)
+            stats.message_count += k - start
+            self._start = lo if self._start is None else min(self._start, lo)
+            self._end = hi if self._end is None else max(self._end, hi)
+            writer._Writer__maybe_finalize_chunk()
         if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
             self.flush()
 

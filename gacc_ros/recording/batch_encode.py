@@ -68,7 +68,7 @@ def _merge(values: dict, extra: dict, prefix: str) -> None:
 
 def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int, dt: float,
                  iterations: int, seconds: np.ndarray) -> list[bytes]:
-    """WorldState after each of the I+1 steps, as messages.recorded_world_state."""
+    """WorldState after each of the I+1 steps, as messages.recorded_world_state; seconds (I+1,) the stamps."""
     T, n, Q = rec.pose.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
     blocks = rec.blocks[b]
     placed_at = blocks[:, :, 2] == F.PLACED  # (T, Q)

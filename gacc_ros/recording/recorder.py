@@ -36,6 +36,15 @@ def showcase_params(params: dict, record_epochs: int) -> dict:
     return {**params, "epochs": min(int(record_epochs), int(params["epochs"]))}
 
 
+def add_lifetime_topics(bag: BagWriter, n: int) -> None:
+    """The topics of a recorded lifetime of n robots (once per bag; later calls do nothing)."""
+    for i in range(n):
+        bag.add_topic(topics.sensors_topic(i), topics.SENSORS_TYPE)
+        bag.add_topic(topics.command_topic(i), topics.COMMAND_TYPE)
+    for topic in (STATE, CLOCK, MARKERS, LIFETIME):
+        bag.add_topic(topic, topics.TYPES[topic])
+
+
 def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
                     t0: float, per_message: bool = False) -> float:
     """Run `team` for one showcase lifetime and write it at full resolution from sim time t0.
@@ -45,11 +54,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
     serializes each one instead (the path before issue 17, kept for the benchmark and tests).
     """
     n = team.shape[0]
-    for i in range(n):
-        bag.add_topic(topics.sensors_topic(i), topics.SENSORS_TYPE)
-        bag.add_topic(topics.command_topic(i), topics.COMMAND_TYPE)
-    for topic in (STATE, CLOCK, MARKERS, LIFETIME):
-        bag.add_topic(topic, topics.TYPES[topic])
+    add_lifetime_topics(bag, n)
     ev = BatchEvaluator(env, n, params)
     btype = ev.spec.block_types()
     dt, I = float(params["iteration_dt"]), int(params["iterations"])
@@ -72,20 +77,22 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     """One recorded epoch, every topic encoded in batches, written in the per-message order."""
     ns = np.round(seconds * 1e9).astype(np.int64).tolist()
     clocks = batch_encode.clock(seconds)
-    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, seconds)
+    # world states are stamped from the epoch's start, as messages.recorded_world_state does
+    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, np.arange(I + 1) * dt)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     sensed, commanded = batch_encode.sensors(rec, 0, btype).tolist(), batch_encode.commands(rec, 0).tolist()
-    sensor_topics = [topics.sensors_topic(i) for i in range(n)]
-    command_topics = [topics.command_topic(i) for i in range(n)]
+    pairs = [(topics.sensors_topic(i), topics.command_topic(i)) for i in range(n)]
+    names, datas, times = [], [], []
     for t in range(I + 1):
-        bag.write(CLOCK, clocks[t], ns[t])
-        bag.write(STATE, states[t], ns[t])
-        bag.write(MARKERS, drawn[t], ns[t])
-        if t == I:
-            break
-        for i in range(n):
-            bag.write(sensor_topics[i], sensed[t][i], ns[t])
-            bag.write(command_topics[i], commanded[t][i], ns[t])
+        names += (CLOCK, STATE, MARKERS)
+        datas += (clocks[t], states[t], drawn[t])
+        times += (ns[t],) * 3
+        if t < I:
+            for i in range(n):
+                names += pairs[i]
+                datas += (sensed[t][i], commanded[t][i])
+            times += (ns[t],) * (2 * n)
+    bag.write_batch(names, datas, times)
 
 
 def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
