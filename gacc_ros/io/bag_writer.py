@@ -15,6 +15,8 @@ import time
 from pathlib import Path
 
 import yaml
+from mcap.opcode import Opcode
+from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
 
 from gacc_ros.errors import BagError
@@ -85,6 +87,17 @@ def qos_yaml(profiles) -> str:
         for p in profiles
     ]
     return yaml.safe_dump(out, sort_keys=False, default_flow_style=False)
+
+
+class _PackedMessageIndex(MessageIndex):
+    """A message index written in one piece (mcap writes it two integers at a time)."""
+
+    def write(self, stream) -> None:
+        stream.start_record(Opcode.MESSAGE_INDEX)
+        stream.write2(self.channel_id)
+        stream.write4(len(self.records) * 16)
+        stream.write(struct.pack(f"<{2 * len(self.records)}Q", *(v for pair in self.records for v in pair)))
+        stream.finish_record()
 
 
 class BagWriter:
@@ -161,8 +174,6 @@ class BagWriter:
         indexes, statistics). It relies on the internals of the mcap version requirements.lock
         pins (1.6); tests/test_bag.py reads its bags back with two independent readers.
         """
-        from mcap.records import MessageIndex
-
         writer = self._mcap
         stats, limit = writer._Writer__statistics, writer._Writer__chunk_size
         header = struct.Struct("<BQHIQQ").pack  # opcode, record length, channel, sequence, log/publish time
@@ -178,7 +189,7 @@ class BagWriter:
                 ch = info["channel"]
                 index = indices.get(ch)
                 if index is None:
-                    index = indices[ch] = MessageIndex(channel_id=ch, records=[])
+                    index = indices[ch] = _PackedMessageIndex(channel_id=ch, records=[])
                 index.records.append((t, pos))
                 parts.append(header(0x05, 22 + len(data), ch, info["count"], t, t))
                 parts.append(data)
