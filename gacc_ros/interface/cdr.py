@@ -148,9 +148,14 @@ class Layout:
     # -- encoding ------------------------------------------------------------------------------
     def encode(self, values: dict, n: int) -> np.ndarray:
         """(n, size) uint8: n messages of this shape. values: path -> array broadcastable to
-        (n, k) (k values of the leaf per message); missing leaves are zero; strings as bytes."""
+        (n, k) (k values of the leaf per message); missing leaves are zero; strings as bytes.
+        A path inside a sequence this shape has empty (no leaf) must hold no values."""
         buf = np.tile(self.template, (n, 1))
         for path, value in values.items():
+            if path not in self.leaves:
+                if np.size(value) and not isinstance(value, (bytes, str)):
+                    raise KeyError(f"{self.cls.__name__}: no field {path} in this shape")
+                continue
             offs, dt = self.leaves[path]
             if isinstance(value, (bytes, str)):
                 value = np.frombuffer(value.encode() if isinstance(value, str) else value, np.uint8)

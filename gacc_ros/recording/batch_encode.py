@@ -35,7 +35,8 @@ def sensors(rec, b: int, btype: np.ndarray) -> np.ndarray:
     """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0."""
     I, n = rec.actions.shape[1:3]
     carry = rec.carrying[b, :I]
-    ctype = np.where(carry < 0, 0, btype[np.maximum(carry, 0)] + 1)
+    padded = np.append(np.asarray(btype, dtype=np.int64), 0)  # carry -1 reads the pad (worlds without blocks too)
+    ctype = np.where(carry < 0, 0, padded[carry] + 1)
     steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
     vals = {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
             "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
