@@ -197,13 +197,58 @@ def test_schema_holds_nested_definitions_and_metadata_is_v9(tmp_path):
     counts = {t["topic_metadata"]["name"]: t["message_count"] for t in meta["topics_with_message_count"]}
     assert set(counts.values()) == {3}
     for t in meta["topics_with_message_count"]:
-        assert isinstance(t["topic_metadata"]["offered_qos_profiles"], str)  # rosbag2 reads a string
+        qos = t["topic_metadata"]["offered_qos_profiles"]
+        assert isinstance(qos, list) and qos[0]["reliability"] == "reliable"  # v9: a sequence
         assert t["topic_metadata"]["type_description_hash"].startswith("RIHS01_")
     if gm is not None:
         ws = msgdef.full_definition("gacc_msgs/msg/WorldState")
         for nested in ("gacc_msgs/RobotState", "gacc_msgs/BlockState", "gacc_msgs/Pose2D",
                        "gacc_msgs/Structure", "builtin_interfaces/Time"):
             assert f"MSG: {nested}\n" in ws
+
+
+
+def shape(node):
+    """A YAML tree's layout: mappings by key, sequences by their first item, scalars by type."""
+    if isinstance(node, dict):
+        return {k: shape(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [shape(node[0])] if node else []
+    return type(node).__name__
+
+
+def test_metadata_matches_rosbags_own_v9_writer(tmp_path):
+    """rosbags parses our metadata.yaml as v9, and its own Writer, given the same connections
+    and messages, writes a metadata.yaml of the same layout and values."""
+    from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+
+    ours = tmp_path / "ours"
+    write_bag(ours, n=3)
+    ref = tmp_path / "ref"
+    with Reader(ours) as reader, Writer(ref, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        assert reader.message_count == 3 * len(reader.connections)
+        conns = {}
+        for c in reader.connections:
+            assert c.ext.offered_qos_profiles[0].reliability.name == "RELIABLE"
+            conns[c.id] = writer.add_connection(
+                c.topic, c.msgtype, msgdef=c.msgdef.data, rihs01=c.digest,
+                offered_qos_profiles=c.ext.offered_qos_profiles)
+        for c, t, raw in reader.messages():
+            writer.write(conns[c.id], t, raw)
+        writer.set_custom_data("writer", "gacc_ros")
+
+    def load(bag):
+        meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        meta.pop("ros_distro")  # "rosbags" there
+        # files are named after the bag directory, rosbag2-style DIR_0.mcap by us, DIR.mcap there
+        name = lambda f: f.replace(f"{bag.name}_0.", "BAG.").replace(f"{bag.name}.", "BAG.")  # noqa: E731
+        meta["relative_file_paths"] = [name(f) for f in meta["relative_file_paths"]]
+        meta["files"] = [{**f, "path": name(f["path"])} for f in meta["files"]]
+        return meta
+
+    got, want = load(ours), load(ref)
+    assert shape(got) == shape(want)
+    assert got == want
 
 
 RECORDER = textwrap.dedent("""

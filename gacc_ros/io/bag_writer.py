@@ -53,8 +53,10 @@ class _UnbufferedFile:
             self._fd = -1
 
 
-def qos_yaml(profiles) -> str:
-    """offered_qos_profiles as rosbag2 (bag version 9) writes it: a YAML list in a string.
+def qos_profiles(profiles) -> list[dict]:
+    """offered_qos_profiles as rosbag2 bag version 9 holds them: a list of mappings with
+    lower-case policy names (metadata.yaml keeps the list itself; the MCAP channel, whose
+    metadata values are strings, keeps it as YAML text).
 
     ``profiles`` is an rclpy QoSProfile, a list of them, or None (the default: reliable,
     volatile, keep_last 10)."""
@@ -69,7 +71,7 @@ def qos_yaml(profiles) -> str:
         ns = int(d.nanoseconds)
         return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
-    out = [
+    return [
         {
             "history": p.history.name.lower(),
             "depth": int(p.depth),
@@ -83,7 +85,6 @@ def qos_yaml(profiles) -> str:
         }
         for p in profiles
     ]
-    return yaml.safe_dump(out, sort_keys=False, default_flow_style=False)
 
 
 class BagWriter:
@@ -121,14 +122,14 @@ class BagWriter:
             text = msgdef.full_definition(msg_type_name)
             self._schemas[msg_type_name] = self._mcap.register_schema(
                 name=msg_type_name, encoding="ros2msg", data=text.encode("utf-8"))
-        qos_text = qos_yaml(qos)
-        meta = {"offered_qos_profiles": qos_text}
+        qos_list = qos_profiles(qos)
+        meta = {"offered_qos_profiles": yaml.safe_dump(qos_list, sort_keys=False, default_flow_style=False)}
         type_hash = msgdef.type_hash(msg_type_name)
         if type_hash:
             meta["topic_type_hash"] = type_hash
         channel = self._mcap.register_channel(topic=topic, message_encoding="cdr",
                                               schema_id=self._schemas[msg_type_name], metadata=meta)
-        self._topics[topic] = {"channel": channel, "type": msg_type_name, "qos": qos_text,
+        self._topics[topic] = {"channel": channel, "type": msg_type_name, "qos": qos_list,
                                "hash": type_hash or "", "count": 0}
         self._write_metadata()
 
