@@ -14,18 +14,24 @@
   <depend>rosgraph_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
+  <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <depend>rcl_interfaces</depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
 
-  <!-- Python packages (rosdep keys; *-pip keys install from the package registry).
-       setup.py's install_requires lists the same ones by their pip names. -->
+  <!-- Python packages, by rosdep key; setup.py's install_requires lists them by pip name.
+       pymunk, mcap, mcap-ros2-support and ray have no rosdep key: install them with pip,
+       pinned as in requirements.lock (README.md, "On a regular ROS 2 machine"):
+       pip install pymunk==7.4.0 mcap==1.6.0 mcap-ros2-support==0.6.0 ray==2.61.0 -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-pymunk-pip</exec_depend>
-  <exec_depend>python3-mcap-pip</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-pil</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-catkin-pkg-modules</test_depend>

@@ -23,9 +23,10 @@ setup(
         (f"share/{PACKAGE}/launch", sorted(glob("launch/*.py") + glob("launch/*.xml") + glob("launch/*.yaml"))),
     ],
     package_data={PACKAGE: ["py.typed"]},
-    # The Python packages of package.xml's python3-* keys, by pip name (ROS packages such as
-    # rclpy come from the ROS installation, not from pip, so they are not listed here).
-    install_requires=["setuptools", "numpy", "numba", "scipy", "PyYAML", "pymunk", "mcap"],
+    # The Python packages of package.xml's python3-* keys by pip name, then those with no
+    # rosdep key (ROS packages such as rclpy come from the ROS installation, not from pip).
+    install_requires=["setuptools", "numpy", "numba", "scipy", "PyYAML", "matplotlib", "pillow",
+                      "pymunk", "mcap", "mcap-ros2-support", "ray"],
     zip_safe=True,
     maintainer="gacc_ros developers",
     maintainer_email="gacc-ros@example.org",

@@ -20,9 +20,15 @@ from gacc_ros.rosenv import ros_env
 ROOT = Path(__file__).resolve().parent.parent
 PY = f"python{sys.version_info.major}.{sys.version_info.minor}"
 EXECUTABLES = {"gacc", "world_node", "controller_node", "evolution_manager", "robot_controller", "standin_robot"}
-ROS_DEPENDS = {"rclpy", "gacc_msgs", "std_msgs", "rosgraph_msgs", "geometry_msgs", "sensor_msgs",
-               "visualization_msgs"}
-PIP_NAME = {"yaml": "pyyaml"}  # rosdep key stem -> pip distribution, where they differ
+ROS_DEPENDS = {"rclpy", "gacc_msgs", "std_msgs", "builtin_interfaces", "rosgraph_msgs", "geometry_msgs",
+               "sensor_msgs", "nav_msgs", "visualization_msgs", "rcl_interfaces", "ament_index_python",
+               "launch", "launch_ros"}
+LAUNCH_ONLY = {"launch", "launch_ros"}  # used by launch/ only, not installed in this workspace
+PIP_NAME = {"yaml": "pyyaml", "pil": "pillow"}  # rosdep key stem -> pip distribution, where they differ
+# Python modules with a rosdep key (rosdistro's rosdep/python.yaml), and those without one
+ROSDEP_KEY = {"numpy": "python3-numpy", "numba": "python3-numba", "scipy": "python3-scipy",
+              "yaml": "python3-yaml", "matplotlib": "python3-matplotlib", "PIL": "python3-pil"}
+PIP_ONLY = {"pymunk": "pymunk", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support", "ray": "ray"}
 
 
 def canonical(name: str) -> str:
@@ -58,7 +64,42 @@ def test_package_xml_is_valid_format_3_ament_python(package):
     assert package.name == "gacc_ros"
     depends = {d.name for d in package.exec_depends}
     assert ROS_DEPENDS <= depends
-    assert {"python3-numpy", "python3-pymunk-pip", "python3-mcap-pip"} <= depends
+    assert set(ROSDEP_KEY.values()) <= depends
+    assert not [d for d in depends if d.endswith("-pip")]  # no such keys in rosdistro
+
+
+def imported_modules() -> dict[str, str]:
+    """Top-level module -> one file importing it, over gacc_ros/ and launch/ (stdlib left out)."""
+    import ast
+
+    found: dict[str, str] = {}
+    for path in sorted((ROOT / "gacc_ros").rglob("*.py")) + sorted((ROOT / "launch").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import) else
+                     [node.module] if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module
+                     else [])
+            for name in names:
+                top = name.split(".")[0]
+                if top not in sys.stdlib_module_names and top != "gacc_ros":
+                    found.setdefault(top, str(path.relative_to(ROOT)))
+    return found
+
+
+def test_every_import_is_a_declared_dependency(package, setup_kwargs):
+    depends = {d.name for d in package.exec_depends}
+    pins = dict(line.split("==") for line in (ROOT / "requirements.lock").read_text().splitlines()
+                if "==" in line and not line.startswith("#"))
+    pip_line = next(line.strip().removesuffix("-->").strip() for line in (ROOT / "package.xml").read_text().splitlines()
+                    if line.strip().startswith("pip install "))
+    imports = imported_modules()
+    assert {"numpy", "rclpy", "nav_msgs", "rcl_interfaces", "launch_ros", "pymunk"} <= set(imports)
+    for module, where in sorted(imports.items()):
+        if module in PIP_ONLY:  # no rosdep key: the documented pip line installs the locked pin
+            assert f"{PIP_ONLY[module]}=={pins[PIP_ONLY[module]]}" in pip_line.split(), (module, where)
+        else:
+            assert ROSDEP_KEY.get(module, module) in depends, (module, where)
+    readme = (ROOT / "README.md").read_text()
+    assert pip_line in readme
 
 
 def test_interface_package_xml_is_valid_format_3():
@@ -84,11 +125,11 @@ def test_setup_py_agrees_with_package_xml(package, setup_kwargs):
             stem = dep.name.removeprefix("python3-").removesuffix("-pip")
             xml_py.add(canonical(PIP_NAME.get(stem, stem)))
     setup_py = {canonical(re.split(r"[<>=!~ ;\[]", r, maxsplit=1)[0]) for r in d.install_requires} - {"setuptools"}
-    assert xml_py == setup_py
+    assert xml_py | {canonical(n) for n in PIP_ONLY.values()} == setup_py
     # the ROS side: every ROS dependency is installed in this workspace (ament index)
     from ament_index_python.packages import get_package_prefix
 
-    ros = {dep.name for dep in package.exec_depends if not dep.name.startswith("python3-")}
+    ros = {dep.name for dep in package.exec_depends if not dep.name.startswith("python3-")} - LAUNCH_ONLY
     for name in sorted(ros):
         assert Path(get_package_prefix(name)).is_dir(), name
     for name in sorted(setup_py):
@@ -99,6 +140,31 @@ def test_setup_py_agrees_with_package_xml(package, setup_kwargs):
     assert "package.xml" in data["share/gacc_ros"]
     scripts = {ep.split("=")[0].strip() for ep in d.entry_points["console_scripts"]}
     assert EXECUTABLES <= scripts
+
+
+
+def test_colcon_list_finds_both_packages_in_a_workspace(tmp_path):
+    """This repository as ws/src/gacc_ros, crawled by real colcon (colcon-core from PyPI)."""
+    src = tmp_path / "ws" / "src" / "gacc_ros"
+    files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
+                           stdout=subprocess.PIPE, text=True, check=True).stdout.split()
+    for name in files:
+        if (ROOT / name).is_file():
+            (src / name).parent.mkdir(parents=True, exist_ok=True)
+            (src / name).write_bytes((ROOT / name).read_bytes())
+    colcon = Path(sys.prefix) / "bin" / "colcon"
+
+    def listed(*args):
+        out = subprocess.run([str(colcon), "list", *args], cwd=tmp_path / "ws", stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True, timeout=120)
+        assert out.returncode == 0, out.stdout[-2000:]
+        return {tuple(line.split("\t")[::2]) for line in out.stdout.splitlines()}
+
+    # colcon stops descending at the repository's own package.xml, so the interface package
+    # under msg_defs/ is one more base path (README.md, "On a regular ROS 2 machine")
+    assert listed() == {("gacc_ros", "(ros.ament_python)")}
+    assert listed("--base-paths", "src", "src/gacc_ros/msg_defs") == {
+        ("gacc_ros", "(ros.ament_python)"), ("gacc_msgs", "(ros.ament_cmake)")}
 
 
 def colcon_style_install(prefix: Path, work: Path) -> subprocess.CompletedProcess:
