@@ -453,6 +453,31 @@ def test_command_timeout_stops_the_wheels_between_iterations(world, tmp_path):
         assert 0.2 < stop[0] - t0 < 0.85  # zero after command_timeout (0.3 s), before the next 1 s iteration
 
 
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_signal_sends_a_zero_twist_before_exit(world, tmp_path, signum):
+    """Ctrl-C or SIGTERM of a driving controller: its last cmd_vel is a zero Twist (the
+    command timeout is long here, so only the exit path can send it)."""
+    w, direction = move_weights()
+    wfile = export_controller(tmp_path, w[None], robot=0)
+    world.procs.start("gacc_ros.nodes.robot_controller",
+                      controller_params(wfile, control_rate_hz=5.0, command_timeout=30.0), PROFILE)
+    play = lambda: world.play([math.inf] * 8, [0.0] * 8, yaw=direction)  # noqa: E731
+    world.wait_for_trace(play)
+    world.spin(1.0, play)
+    assert world.cmds and world.cmds[-1][1] > 0.0  # driving
+    proc = world.procs.procs[-1][0]
+    sent = world.now()
+    proc.send_signal(signum)
+    end = sent + 10
+    while proc.poll() is None and world.now() < end:
+        world.spin(0.05, play)
+    assert proc.returncode == 0
+    world.spin(0.5)
+    after = [c for c in world.cmds if c[0] > sent]
+    assert after and after[-1][1:] == (0.0, 0.0)
+
+
 def test_standin_stops_when_cmd_vel_stops(world):
     world.procs.start("gacc_ros.nodes.standin_robot", {"cmd_timeout": 0.4})
     pub = world.node.create_publisher(Twist, "cmd_vel", 10)
