@@ -61,7 +61,13 @@ MANAGER = {
 
 # every parameter a graph params file (config/graph.yaml) may set, in any section
 GRAPH = {**TABLE1, **SHARED, **WORLD, **CONTROLLER, **MANAGER}
-ALWAYS = {"use_sim_time"}  # rclpy declares it on every node
+
+# parameters of rclpy itself, which any node accepts (`-p use_sim_time:=true`, QoS overrides)
+STANDARD = ("use_sim_time", "start_type_description_service", "start_parameter_event_publisher")
+
+
+def standard(name: str) -> bool:
+    return name in STANDARD or name.startswith("qos_overrides.")
 
 
 def _type_name(spec: Spec) -> str:
@@ -104,10 +110,10 @@ def coerce(name: str, spec: Spec, value: Any) -> Any:
     return value
 
 
-def _descriptor(name: str, spec: Spec):
+def _descriptor(name: str, spec: Spec, read_only: bool):
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
-    d = ParameterDescriptor(name=name, description=spec.doc)
+    d = ParameterDescriptor(name=name, description=spec.doc, read_only=read_only)
     if spec.low is not None and spec.kind is float:
         d.floating_point_range = [FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
     elif spec.low is not None and spec.kind is int and spec.high < 2**63:
@@ -115,15 +121,26 @@ def _descriptor(name: str, spec: Spec):
     return d
 
 
-def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, str] | None = None) -> dict[str, Any]:
+def _check_choice(name: str, value: Any, choices: Mapping[str, tuple]) -> None:
+    allowed = choices.get(name)
+    if allowed is not None and value not in allowed:
+        raise ConfigError(f"parameter '{name}' must be {' or '.join(repr(a) for a in allowed)}, got {value!r}")
+
+
+def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, str] | None = None,
+            live=(), choices: Mapping[str, tuple] | None = None) -> dict[str, Any]:
     """Declare each parameter with its description and range; check the given value first.
     known: the names a params file may set for this node (default: specs); removed: names of
-    earlier versions -> what replaced them. Returns name -> value."""
+    earlier versions -> what replaced them; live: the names that may change while the node
+    runs (the others, the structure, are read-only); choices: parameter -> its allowed values.
+    Returns name -> value; a live change that passes the same checks updates it, a bad one is
+    refused with the reason."""
+    from rcl_interfaces.msg import SetParametersResult
     from rclpy.parameter import Parameter
 
     overrides = node._parameter_overrides
-    allowed = set(specs if known is None else known) | ALWAYS
-    unknown = sorted(k for k in overrides if k not in allowed)
+    allowed = set(specs if known is None else known)
+    unknown = sorted(k for k in overrides if k not in allowed and not standard(k))
     gone = [k for k in unknown if k in (removed or {})]
     if gone:
         raise ConfigError(f"parameter '{gone[0]}' is no longer used: {removed[gone[0]]}")
@@ -136,19 +153,31 @@ def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, s
             value = coerce(name, spec, given.value)
             typed = spec.default if spec.kind is list and spec.default else value  # the ROS type to declare
             overrides[name] = Parameter(name, Parameter.Type.from_parameter_value(typed), value)
-        value = node.declare_parameter(name, spec.default, _descriptor(name, spec)).value
+        value = node.declare_parameter(name, spec.default, _descriptor(name, spec, name not in live)).value
         out[name] = list(value) if spec.kind is list else value
+        _check_choice(name, out[name], choices or {})
+
+    def on_set(changes):
+        checked = {}
+        for p in changes:
+            if p.name in specs:
+                try:
+                    checked[p.name] = coerce(p.name, specs[p.name], p.value)
+                    _check_choice(p.name, checked[p.name], choices or {})
+                except ConfigError as exc:
+                    return SetParametersResult(successful=False, reason=str(exc))
+        out.update(checked)
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)
     return out
 
 
-def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None):
+def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None, live=()):
     """A graph node's parameters (Table 1, SHARED and its own section; any name of GRAPH may be
-    in its params file). choices: parameter -> its allowed values. Returns (values, the
-    gacc_ros.params dict)."""
-    values = declare(node, {**TABLE1, **SHARED, **section}, known=GRAPH)
-    for name, allowed in (choices or {}).items():
-        if values[name] not in allowed:
-            raise ConfigError(f"parameter '{name}' must be {' or '.join(repr(a) for a in allowed)}, got {values[name]!r}")
+    in its params file). choices: parameter -> its allowed values; live: see declare. Returns
+    (values, the gacc_ros.params dict)."""
+    values = declare(node, {**TABLE1, **SHARED, **section}, known=GRAPH, live=live, choices=choices)
     return values, table1(values)
 
 
@@ -174,7 +203,7 @@ def check_params_file(path: str | Path, specs: Mapping[str, Spec] = GRAPH) -> di
         if not isinstance(section, dict) or not isinstance(section.get("ros__parameters"), dict):
             raise ConfigError(f"{path}: section '{node}' has no 'ros__parameters' mapping")
         for key, value in section["ros__parameters"].items():
-            if key in ALWAYS:
+            if standard(key):
                 continue
             if key not in specs:
                 raise ConfigError(f"{path}: unknown parameter '{key}' in section '{node}'")

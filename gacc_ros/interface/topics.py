@@ -53,6 +53,14 @@ def load_service(i: int) -> str:
     return f"/robot_{i}/load_controller"
 
 
+def node_relative(name: str) -> str:
+    """The name as a node creates it: relative, so the node's namespace prefixes it and
+    `-r __ns:=/teamA` moves a whole graph (/clock included: remap `/clock:=/teamA/clock` for
+    use_sim_time nodes there). The absolute names above are those of the default namespace,
+    which bags record."""
+    return name.lstrip("/")
+
+
 def _qos(depth: int, transient: bool = False):
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 

@@ -54,12 +54,12 @@ class ControllerNode(Node):
         self._out = np.zeros(4)
         self._new_hidden = np.zeros(4)
         robot_step(np.zeros((4, 24)), np.zeros(16), np.zeros(4), self._out, self._new_hidden)  # compile now
-        self.pubs = {i: self.create_publisher(MotorCommand, topics.command_topic(i), topics.commands_qos()) for i in ids}
-        self.subs = [self.create_subscription(RobotSensors, topics.sensors_topic(i), lambda m, i=i: self._on_sensors(i, m),
+        self.pubs = {i: self.create_publisher(MotorCommand, topics.node_relative(topics.command_topic(i)), topics.commands_qos()) for i in ids}
+        self.subs = [self.create_subscription(RobotSensors, topics.node_relative(topics.sensors_topic(i)), lambda m, i=i: self._on_sensors(i, m),
                                               topics.sensors_qos()) for i in ids]
-        self.srvs = [self.create_service(LoadController, topics.load_service(i), lambda q, r, i=i: self._on_load(i, q, r))
+        self.srvs = [self.create_service(LoadController, topics.node_relative(topics.load_service(i)), lambda q, r, i=i: self._on_load(i, q, r))
                      for i in ids]
-        self.create_subscription(ControllerWeights, topics.WEIGHTS, self._on_weights_topic, topics.latched_qos())
+        self.create_subscription(ControllerWeights, topics.node_relative(topics.WEIGHTS), self._on_weights_topic, topics.latched_qos())
         self.steps = 0
         self.get_logger().info(f"controllers for robots {ids}; weights for {sorted(self.weights)}"
                                + (f" from {self.v['weights_file']}" if self.v["weights_file"] else ""))

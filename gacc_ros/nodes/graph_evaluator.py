@@ -51,9 +51,9 @@ class GraphEvaluator(Closing):
         self.final, self.expect = None, None
         self.faults = np.zeros((0, self.n), dtype=np.int64)
         self.loaded_once: set[int] = set()
-        self._sub = node.create_subscription(WorldState, topics.STATE, self._on_state, topics.state_qos())
-        self._reset = node.create_client(ResetEpoch, topics.RESET_SERVICE)
-        self._load = [node.create_client(LoadController, topics.load_service(i)) for i in range(self.n)]
+        self._sub = node.create_subscription(WorldState, topics.node_relative(topics.STATE), self._on_state, topics.state_qos())
+        self._reset = node.create_client(ResetEpoch, topics.node_relative(topics.RESET_SERVICE))
+        self._load = [node.create_client(LoadController, topics.node_relative(topics.load_service(i))) for i in range(self.n)]
 
     # -- waiting, spinning the node ------------------------------------------------------------
     def spin_until(self, done, timeout: float, what: str) -> None:

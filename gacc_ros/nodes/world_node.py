@@ -23,6 +23,8 @@ import sys
 import time
 
 import numpy as np
+from rclpy.clock import Clock as RosClock
+from rclpy.clock import ClockType
 from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError
@@ -34,6 +36,9 @@ from gacc_ros.core import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 
+# read at each step or epoch, so they may change while the world runs; the rest is read-only
+WORLD_LIVE = ("command_timeout", "start_timeout", "state_every", "markers_every", "loop", "exit_when_done")
+
 
 class WorldNode(Node):
     def __init__(self, name: str = "world_node"):
@@ -43,7 +48,8 @@ class WorldNode(Node):
         from rosgraph_msgs.msg import Clock
         from visualization_msgs.msg import MarkerArray
 
-        self.v, self.params = parameters.declare_graph(self, parameters.WORLD, {"mode": ("lockstep", "free")})
+        self.v, self.params = parameters.declare_graph(self, parameters.WORLD, {"mode": ("lockstep", "free")},
+                                                       live=WORLD_LIVE)
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
         self.n = self.spec.robots or int(self.v["robots"])
@@ -52,16 +58,16 @@ class WorldNode(Node):
         self.iterations = int(self.params["iterations"])
         self._WorldState, self._Clock = WorldState, Clock
 
-        self.sensor_pubs = [self.create_publisher(RobotSensors, topics.sensors_topic(i), topics.sensors_qos())
+        self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
                             for i in range(self.n)]
-        self.cmd_subs = [self.create_subscription(MotorCommand, topics.command_topic(i),
+        self.cmd_subs = [self.create_subscription(MotorCommand, topics.node_relative(topics.command_topic(i)),
                                                   lambda m, i=i: self._on_command(i, m), topics.commands_qos())
                          for i in range(self.n)]
-        self.state_pub = self.create_publisher(WorldState, topics.STATE, topics.state_qos())
-        self.marker_pub = self.create_publisher(MarkerArray, topics.MARKERS, topics.markers_qos())
-        self.clock_pub = self.create_publisher(Clock, topics.CLOCK, topics.clock_qos())
-        self.create_service(ResetEpoch, topics.RESET_SERVICE, self._on_reset)
-        self.create_service(GetWorldState, topics.GET_STATE_SERVICE, self._on_get_state)
+        self.state_pub = self.create_publisher(WorldState, topics.node_relative(topics.STATE), topics.state_qos())
+        self.marker_pub = self.create_publisher(MarkerArray, topics.node_relative(topics.MARKERS), topics.markers_qos())
+        self.clock_pub = self.create_publisher(Clock, topics.node_relative(topics.CLOCK), topics.clock_qos())
+        self.create_service(ResetEpoch, topics.node_relative(topics.RESET_SERVICE), self._on_reset)
+        self.create_service(GetWorldState, topics.node_relative(topics.GET_STATE_SERVICE), self._on_get_state)
 
         self.phase = "idle"  # idle -> connecting -> waiting (for step t's commands) -> ... -> done
         self.t = 0
@@ -76,7 +82,8 @@ class WorldNode(Node):
         self.seed, self.epoch, self.env_name = int(self.v["seed"]), int(self.v["epoch"]), str(self.v["env"])
         self.state = None
         period = 1.0 / self.v["rate_hz"] if not self.lockstep else min(max(self.v["command_timeout"] / 5, 0.001), 0.02)
-        self.create_timer(period, self._tick)
+        # on the steady clock: with use_sim_time the node's clock is the /clock it publishes itself
+        self.create_timer(period, self._tick, clock=RosClock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"world: env {self.env_name}, {self.n} robots, {self.iterations} iterations, "
                                f"{self.v['mode']} mode")
         if self.v["autostart"]:
