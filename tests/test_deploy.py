@@ -437,13 +437,18 @@ def test_carrying_robot_drives_towards_the_zone(world, tmp_path):
 
 # ---------------------------------------------------------------- safety rules
 
-def test_command_timeout_stops_the_wheels_between_iterations(world, tmp_path):
+def start_driving(world, tmp_path, **params):
+    """A robot_controller that always moves straight ahead, running; returns the sensor play."""
     w, direction = move_weights()
     wfile = export_controller(tmp_path, w[None], robot=0)
-    world.procs.start("gacc_ros.nodes.robot_controller",
-                      controller_params(wfile, control_rate_hz=1.0, command_timeout=0.3), PROFILE)
+    world.procs.start("gacc_ros.nodes.robot_controller", controller_params(wfile, **params), PROFILE)
     play = lambda: world.play([math.inf] * 8, [0.0] * 8, yaw=direction)  # noqa: E731
     world.wait_for_trace(play)
+    return play
+
+
+def test_command_timeout_stops_the_wheels_between_iterations(world, tmp_path):
+    play = start_driving(world, tmp_path, control_rate_hz=1.0, command_timeout=0.3)
     world.cmds.clear()
     world.spin(3.5, play)
     moves = [c for c in world.cmds if c[1] > 0.0]
@@ -458,12 +463,7 @@ def test_command_timeout_stops_the_wheels_between_iterations(world, tmp_path):
 def test_signal_sends_a_zero_twist_before_exit(world, tmp_path, signum):
     """Ctrl-C or SIGTERM of a driving controller: its last cmd_vel is a zero Twist (the
     command timeout is long here, so only the exit path can send it)."""
-    w, direction = move_weights()
-    wfile = export_controller(tmp_path, w[None], robot=0)
-    world.procs.start("gacc_ros.nodes.robot_controller",
-                      controller_params(wfile, control_rate_hz=5.0, command_timeout=30.0), PROFILE)
-    play = lambda: world.play([math.inf] * 8, [0.0] * 8, yaw=direction)  # noqa: E731
-    world.wait_for_trace(play)
+    play = start_driving(world, tmp_path, control_rate_hz=5.0, command_timeout=30.0)
     world.spin(1.0, play)
     assert world.cmds and world.cmds[-1][1] > 0.0  # driving
     proc = world.procs.procs[-1][0]

@@ -7,7 +7,6 @@ Two free-running worlds, /teamA (use_sim_time, its /clock remapped into the name
 
 from __future__ import annotations
 
-import subprocess
 import sys
 import time
 
@@ -16,6 +15,8 @@ import rclpy
 import yaml
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter, parameter_value_to_python
+
+from tests.test_graph import Proc
 
 SEEDS = {"teamA": 11, "teamB": 22}
 EXTRA = {"teamA": ["-p", "use_sim_time:=true", "-r", "/clock:=/teamA/clock"],
@@ -32,10 +33,9 @@ def worlds(tmp_path_factory, ros_workspace, ros_subprocess_env):
         params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {
             "env": "1", "robots": 3, "iterations": 100000, "seed": seed, "mode": "free", "rate_hz": 50.0,
             "autostart": True, "start_timeout": 0.0, "state_every": 1, "markers_every": 0}}}))
-        log = open(tmp / f"{ns}.log", "w")
         cmd = [sys.executable, "-m", "gacc_ros.nodes.world_node", "--ros-args", "--params-file", str(params),
                "-r", f"__ns:=/{ns}", *EXTRA[ns]]
-        procs[ns] = (subprocess.Popen(cmd, env=ros_subprocess_env, stdout=log, stderr=subprocess.STDOUT), log, tmp)
+        procs[ns] = Proc(cmd, ros_subprocess_env)
     ctx = rclpy.Context()
     rclpy.init(context=ctx)
     node = rclpy.create_node("package_probe", context=ctx)
@@ -45,14 +45,8 @@ def worlds(tmp_path_factory, ros_workspace, ros_subprocess_env):
     ex.shutdown()
     node.destroy_node()
     rclpy.shutdown(context=ctx)
-    for proc, log, _ in procs.values():
-        proc.terminate()
-        try:
-            proc.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-        log.close()
+    for proc in procs.values():
+        proc.stop()
 
 
 def spin(ex, seconds):
@@ -62,7 +56,7 @@ def spin(ex, seconds):
 
 
 def logs(procs):
-    return "".join((tmp / f"{ns}.log").read_text()[-1500:] for ns, (_, _, tmp) in procs.items())
+    return "".join(proc.text()[-1500:] for proc in procs.values())
 
 
 def test_two_namespaced_worlds_step_apart_and_sim_time_world_steps(worlds):
@@ -82,7 +76,7 @@ def test_two_namespaced_worlds_step_apart_and_sim_time_world_steps(worlds):
     for name in got:
         got[name].clear()
     spin(ex, 3.0)
-    assert all(proc.poll() is None for proc, _, _ in procs.values()), logs(procs)
+    assert all(proc.p.poll() is None for proc in procs.values()), logs(procs)
     for ns, seed in SEEDS.items():
         states = got[f"/{ns}/world/state"]
         assert len(states) >= 20, logs(procs)  # ~50 steps/s each
