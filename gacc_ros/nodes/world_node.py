@@ -13,6 +13,7 @@ passed; a robot without a valid command does nothing that step and counts as a f
 Free mode: a step every 1/rate_hz s with the commands that arrived.
 Also: /clock (sim time, iteration_dt per step), /world/state (gacc_msgs/WorldState), /world/markers
 (visualization_msgs/MarkerArray), services /world/reset_epoch (ResetEpoch) and /world/get_state.
+These are the names in the default namespace: the node creates them relative, so `__ns` moves them.
 """
 
 from __future__ import annotations
