@@ -24,6 +24,7 @@ import sys
 import numpy as np
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
@@ -170,6 +171,9 @@ class RobotController(Node):
     def close(self) -> None:
         try:
             self._send(0.0, 0.0, self._now())  # leave the wheels stopped
+            # a process that exits right after publishing can lose the message: wait until every
+            # matched (reliable) subscriber has it, or a second at most
+            self.cmd_pub.wait_for_all_acked(Duration(seconds=1.0))
         except Exception:  # noqa: BLE001 - the context may already be shut down
             pass
 
