@@ -1,5 +1,5 @@
 # The paper's results as data, for gacc report (gacc_ros/analysis/report.py).
-# Source: shared/seed/000_c27d97150ce4624a.txt.
+# Source: the paper, Table 6 (Nitschke, Schut, Eiben).
 table6:
   source: "Table 6 (section 6.3): average number of blocks placed; A / B = team sizes 50 / 100"
   team_sizes: [50, 100]
