@@ -76,6 +76,7 @@ SPECS: dict[str, Spec] = {
     "elite_fraction": Spec(0.2, float, 0.01, 1.0, "population elite portion (Table 1: 20%)"),
     "mutation_prob": Spec(0.05, float, 0.0, 1.0, "per-gene burst-mutation probability (Table 1)"),
     "cauchy_scale": Spec(0.3, float, 1e-6, 10.0, "scale of the Cauchy burst-mutation distribution"),
+    "budget": Spec(0, int, 0, 1, "evaluation budget per generation (E-12a): 0 'genotypes', 4.4's count, every genotype once plus the elite round, Table 1's population for every method; 1 'lifetimes', every method the same team lifetimes (CCGA's population shrinks to P / hidden)"),
     "individual_credit": Spec(1, int, 0, 1, "1: each genotype receives its robot's own blocks placed per epoch (E-16); 0: its team's fitness"),
     "gene_range": Spec(1.0, float, 0.01, 100.0, "genes are clipped to [-gene_range, gene_range] (Table 1)"),
     "stagnation_v": Spec(5, int, 1, 1000, "V: generations without progress before GST adapts (2.3.1)"),
@@ -105,10 +106,22 @@ def defaults() -> dict[str, Any]:
     return {k: s.default for k, s in SPECS.items()}
 
 
+# Integer parameters that also take a name (YAML and flags): `budget: lifetimes`, `--budget lifetimes`.
+NAMES = {"budget": {"genotypes": 0, "lifetimes": 1},
+         "individual_credit": {"team": 0, "individual": 1}}
+
+
+def named(key: str, value: Any) -> Any:
+    """A parameter's value with its name (NAMES) replaced by the number; anything else unchanged."""
+    return NAMES.get(key, {}).get(value, value) if isinstance(value, str) else value
+
+
 def _coerce(key: str, value: Any, source: str) -> Any:
     spec = SPECS[key]
+    value = named(key, value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(f"{source}: '{key}' must be a number, got {value!r}")
+        names = f" or one of {', '.join(NAMES[key])}" if key in NAMES else ""
+        raise ConfigError(f"{source}: '{key}' must be a number{names}, got {value!r}")
     if spec.kind is int and not isinstance(value, int):
         raise ConfigError(f"{source}: '{key}' must be a whole number, got {value!r}")
     value = spec.kind(value)

@@ -258,3 +258,32 @@ def test_projection_of_the_paper_grid():
     per_env = [0.5] * 9 + [1.0]
     cone = sum(100 * 10.0 * f + 100 * 10.0 / lt * f * 2 for f in per_env for lt in (60, 30)) * 20
     assert one["core_hours"] > cone / 3600  # cone alone is a part of it
+
+
+def test_cells_make_a_grid_of_blocks():
+    raw = {"name": "cells", "methods": ["cone", "ccga"], "envs": ["1", "4"], "teams": [4], "runs": 2,
+           "cells": [{}, {"envs": ["4"], "teams": [6]}, {"methods": ["cone-1"], "envs": ["4"], "runs": 1},
+                     {"envs": ["1"]}]}  # the last repeats runs of the first: listed once
+    cfg = grid.parse_config(raw)
+    got = [(s.method, s.env, s.team, s.run) for s in cfg.specs()]
+    want = ([(m, e, 4, r) for m in ("cone", "ccga") for e in ("1", "4") for r in range(2)]
+            + [(m, "4", 6, r) for m in ("cone", "ccga") for r in range(2)] + [("cone-1", "4", 4, 0)])
+    assert got == want
+    assert cfg.methods == ("cone", "ccga", "cone-1")
+    assert all(s.seed == grid.run_seed(0, s.method, s.env, s.team, s.run) for s in cfg.specs())
+    plain = grid.parse_config({k: v for k, v in raw.items() if k != "cells"})
+    assert "cells" not in plain.as_dict() and "cells" in cfg.as_dict()  # old grids keep their fingerprint
+
+
+@pytest.mark.parametrize("cells, needle", [
+    ([{"seed": 3}], "cells[0]: unknown key(s) ['seed']"),
+    ([{"methods": ["cone-9"]}], "unknown method 'cone-9'"),
+    ([{}, {"envs": ["shape-1"]}], "cells[1]: 'shape-1' is a shaping task"),
+    ([{"runs": 0}], "cells[0]: 'runs' must be a whole number"),
+    ([], "'cells' must be a non-empty list"),
+])
+def test_bad_cells_are_refused(cells, needle):
+    raw = {"methods": ["cone"], "envs": ["1"], "teams": [4], "cells": cells}
+    with pytest.raises(grid.ConfigError) as err:
+        grid.parse_config(raw)
+    assert needle in str(err.value)

@@ -72,7 +72,7 @@ def param(key: str):
 
     def convert(text: str):
         try:
-            return check(text)
+            return check(str(P.named(key, text)))
         except argparse.ArgumentTypeError as exc:
             raise argparse.ArgumentTypeError(f"{exc} ({key}: {spec.doc})") from None
 

@@ -49,7 +49,7 @@ class Algorithm(abc.ABC):
         self.n = int(team_size)
         self.params = dict(params)
         self.rng = np.random.Generator(np.random.PCG64(int(seed)))
-        self.P = population_size(params, self.n)
+        self.P = self.population(params, self.n)
         self.generation = 0
         self.round = 0  # 0: evaluate all genotypes next; 1: evaluate the elite next
         self.best_fitness = -np.inf
@@ -57,6 +57,12 @@ class Algorithm(abc.ABC):
         self.history: dict[str, list] = {"fitness": [], "inter": [], "intra": []}
         self.summary: dict = {}
         self.generation_seed = 0
+
+    @classmethod
+    def population(cls, params: dict, team_size: int) -> int:
+        """Genotypes per population under the run's budget (E-12a); CONE-type methods always
+        keep Table 1's (or the explicit) size."""
+        return population_size(params, team_size)
 
     @property
     def done_generation(self) -> bool:

@@ -23,10 +23,22 @@ from gacc_ros.control.network import from_ccga
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.evolution import operators as ops
 from gacc_ros.evolution.base import Algorithm
+from gacc_ros.params import population_size
+
+LIFETIMES_BUDGET = 1  # params["budget"]: 0 genotypes (4.4), 1 lifetimes
 
 
 class Ccga(Algorithm):
     name = "ccga"
+
+    @classmethod
+    def population(cls, params, team_size):
+        """E-12a: under the lifetimes budget CCGA gets the lifetimes CONE spends, P / hidden
+        genotypes of whole networks per population (CONE's sub-population size m)."""
+        full = population_size(params, team_size)
+        if int(params["budget"]) == LIFETIMES_BUDGET:
+            return max(2, full // int(params["hidden"]))
+        return full
 
     def __init__(self, team_size, params, seed, init_controller=None):
         super().__init__(team_size, params, seed)
@@ -78,7 +90,8 @@ class Ccga(Algorithm):
         self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": None, "sst": None, "inter": 0,
                         "intra": self.n * kids, "utility": self.utility, "specialised": None,
-                        "lifetimes": self.P + self.e}
+                        "lifetimes": self.P + self.e, "genotype_evaluations": self.n * (self.P + self.e),
+                        "population": self.P}
         self.round = 0
         self.generation += 1
 

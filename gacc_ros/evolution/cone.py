@@ -116,7 +116,8 @@ class Cone(Algorithm):
                         "best_ever": self.best_fitness, "gst": gst, "sst": sst, "inter": inter, "intra": intra,
                         "utility": float(self.utility[:, 0].mean()), "specialised": int(np.sum(lab >= 0)),
                         "mean_S": float(np.mean(s)), "labels": int(len(np.unique(lab))), **judged,
-                        "lifetimes": self.m + self.e}
+                        "lifetimes": self.m + self.e,
+                        "genotype_evaluations": self.n * self.u * (self.m + self.e), "population": self.u * self.m}
 
     # --- state ---------------------------------------------------------------------------
     def state(self):

@@ -64,11 +64,12 @@ GRID_FILE = "grid.json"
 SHAPING_DIR = "shaping"
 
 KEYS = {"name", "methods", "envs", "teams", "runs", "seed", "test_lifetimes", "lesion_methods", "cpus_per_run",
-        "shaping", "params", "out"}
+        "shaping", "params", "out", "cells"}
+CELL_KEYS = ("methods", "envs", "teams", "runs")  # what one entry of `cells` may set
 
 RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "population", "epochs", "iterations",
-               "best_fitness", "evolve_seconds", "seconds_per_generation", "test_seconds", "max_placeable",
-               "max_placeable_exact"]
+               "budget", "individual_credit", "lifetimes", "genotype_evaluations", "best_fitness", "evolve_seconds",
+               "seconds_per_generation", "test_seconds", "max_placeable", "max_placeable_exact"]
 
 
 def columns() -> list[str]:
@@ -94,15 +95,31 @@ class GridConfig:
     shaping: dict | None
     params: dict  # the full, validated parameter set
     out: str | None = None
+    # blocks of the grid: (methods, envs, teams, runs) each; by default the one full cross product
+    cells: tuple = ()
+
+    def blocks(self) -> tuple:
+        return self.cells or ((self.methods, self.envs, self.teams, self.runs),)
 
     def as_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d.pop("out")
+        if not d["cells"]:
+            d.pop("cells")  # grids written before cells existed keep their fingerprint
         return json.loads(json.dumps(d))
 
     def specs(self) -> list["RunSpec"]:
-        return [RunSpec(m, e, n, r, run_seed(self.seed, m, e, n, r))
-                for m in self.methods for e in self.envs for n in self.teams for r in range(self.runs)]
+        """Every run, block by block in config order; a run two blocks share is listed once."""
+        seen, out = set(), []
+        for methods, envs, teams, runs in self.blocks():
+            for m in methods:
+                for e in envs:
+                    for n in teams:
+                        for r in range(runs):
+                            if (m, e, n, r) not in seen:
+                                seen.add((m, e, n, r))
+                                out.append(RunSpec(m, e, n, r, run_seed(self.seed, m, e, n, r)))
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -162,17 +179,14 @@ def parse_config(raw: Any, where: str = "config") -> GridConfig:
     unknown = sorted(set(raw) - KEYS)
     if unknown:
         raise ConfigError(f"{where}: unknown key(s) {unknown} (known: {', '.join(sorted(KEYS))})")
-    methods = _list(raw, "methods", where)
-    for m in methods:
-        registry._get(m)
-    envs = _list(raw, "envs", where, str)
-    for e in envs:
-        spec = environments.get(e)
-        if spec.robots is not None:
-            raise ConfigError(f"{where}: '{e}' is a shaping task, not a GACC environment")
-    teams = _list(raw, "teams", where, int)
-    if min(teams) < 1:
-        raise ConfigError(f"{where}: team sizes must be at least 1")
+    methods, envs, teams, runs = _block(raw, where, None)
+    cells = raw.get("cells")
+    if cells is not None:
+        if not isinstance(cells, list) or not cells:
+            raise ConfigError(f"{where}: 'cells' must be a non-empty list of mappings of {', '.join(CELL_KEYS)}")
+        base = {"methods": methods, "envs": envs, "teams": teams, "runs": runs}
+        cells = tuple(_block(c, f"{where}: cells[{i}]", base) for i, c in enumerate(cells))
+        methods = tuple(dict.fromkeys(m for c in cells for m in c[0]))
     lesion = tuple(raw.get("lesion_methods", ["cone"]) or ())
     bad = [m for m in lesion if m not in methods]
     if bad:
@@ -192,10 +206,38 @@ def parse_config(raw: Any, where: str = "config") -> GridConfig:
         shaping = {"generations": params["shaping_generations"], "population": params["shaping_population"],
                    "seed": _int(shaping, "seed", f"{where}: shaping", 0, 0)}
     name = str(raw.get("name", Path(where).stem))
-    return GridConfig(name=name, methods=methods, envs=envs, teams=teams, runs=_int(raw, "runs", where, 1, 1),
+    return GridConfig(name=name, methods=methods, envs=envs, teams=teams, runs=runs, cells=cells or (),
                       seed=_int(raw, "seed", where, 0, 0), test_lifetimes=_int(raw, "test_lifetimes", where, 100, 1),
                       lesion_methods=lesion, cpus_per_run=_int(raw, "cpus_per_run", where, 1, 1), shaping=shaping,
                       params=params, out=str(raw["out"]) if raw.get("out") else None)
+
+
+def _block(raw: Any, where: str, base: dict | None) -> tuple:
+    """(methods, envs, teams, runs) of the top level (base None) or of one entry of `cells`,
+    which inherits what it does not set from base."""
+    from gacc_ros.evolution import registry
+    from gacc_ros.experiment.sizes import check_grid_sizes
+    from gacc_ros.task import environments
+
+    if not isinstance(raw, dict):
+        raise ConfigError(f"{where}: expected a mapping")
+    if base is not None:
+        unknown = sorted(set(raw) - set(CELL_KEYS))
+        if unknown:
+            raise ConfigError(f"{where}: unknown key(s) {unknown} (a cell sets {', '.join(CELL_KEYS)})")
+        check_grid_sizes(raw, where)
+        raw = {**base, **raw}
+    methods = raw["methods"] if base is not None and raw["methods"] is base["methods"] else _list(raw, "methods", where)
+    for m in methods:
+        registry._get(m)
+    envs = raw["envs"] if base is not None and raw["envs"] is base["envs"] else _list(raw, "envs", where, str)
+    for e in envs:
+        if environments.get(e).robots is not None:
+            raise ConfigError(f"{where}: '{e}' is a shaping task, not a GACC environment")
+    teams = raw["teams"] if base is not None and raw["teams"] is base["teams"] else _list(raw, "teams", where, int)
+    if min(teams) < 1:
+        raise ConfigError(f"{where}: team sizes must be at least 1")
+    return tuple(methods), tuple(envs), tuple(teams), _int(raw, "runs", where, 1, 1)
 
 
 def load_config(path: str | os.PathLike) -> GridConfig:
@@ -257,8 +299,11 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)
     common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
-              "generations": len(log), "population": P.population_size(params, s.team),
+              "generations": len(log), "population": int(res["algorithm"].P),
               "epochs": int(params["epochs"]), "iterations": int(params["iterations"]),
+              "budget": int(params["budget"]), "individual_credit": int(params["individual_credit"]),
+              "lifetimes": int(sum(g["lifetimes"] for g in log)),
+              "genotype_evaluations": int(sum(g["genotype_evaluations"] for g in log)),
               "best_fitness": round(float(res["best_fitness"]), 6), "evolve_seconds": round(evolve_s, 3),
               "seconds_per_generation": round(evolve_s / max(1, len(log)), 4), "max_placeable": mp,
               "max_placeable_exact": bool(exact)}
@@ -279,11 +324,21 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     cols = columns()
     write_csv(d / ROWS, rows, cols)
     write_csv(d / ROBOTS, robots)
-    summary = {"spec": spec, "best_fitness": common["best_fitness"], "evolve_seconds": evolve_s,
+    summary = {"spec": spec, "node": _ray_node(), "best_fitness": common["best_fitness"], "evolve_seconds": evolve_s,
                "generations": len(log), "test_mean": float(np.mean([r["placed"] for r in rows if not r["lesioned"]])),
                "resumed": resume}
     _write_text_atomic(d / MARKER, json.dumps(summary, indent=1) + "\n")
     return {**summary, "rows_csv": csv_text(rows, cols), "robots_csv": csv_text(robots)}
+
+
+def _ray_node() -> str | None:
+    """The Ray node this run ran on (None outside Ray): done.json records where each run went."""
+    try:
+        import ray
+
+        return ray.get_runtime_context().get_node_id() if ray.is_initialized() else None
+    except Exception:  # noqa: BLE001 - where a run ran is a note, never a reason to fail it
+        return None
 
 
 # ---------------------------------------------------------------- the grid

@@ -1,0 +1,86 @@
+"""A real two-node Ray cluster on this machine runs a tiny grid through `gacc experiment
+--address`, and its table equals the local run's, bit for bit (timings aside).
+
+Both nodes are `ray start --block` processes in sessions of their own, so the test stops
+exactly them (never `ray stop`, which would stop every Ray instance of the machine)."""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from gacc_ros.experiment import grid
+from test_grid import TIMING, TINY, finish, gacc, kill_session, read
+
+RAY = Path(sys.executable).with_name("ray")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def ray_node(*args) -> subprocess.Popen:
+    env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
+    return subprocess.Popen([str(RAY), "start", "--block", "--num-cpus", "1", "--disable-usage-stats", *args],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True, env=env)
+
+
+def nodes_alive(address: str) -> int:
+    code = ("import ray; ray.init(address=%r, include_dashboard=False, log_to_driver=False); "
+            "print(sum(n['Alive'] for n in ray.nodes()))" % address)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    return int(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 and out.stdout.strip() else 0
+
+
+@pytest.fixture
+def cluster():
+    port = free_port()
+    address = f"127.0.0.1:{port}"
+    temp = tempfile.mkdtemp(prefix="ray", dir="/tmp")  # short: Ray's socket paths must fit 107 bytes
+    # Ray takes the machine's own address for its nodes (a --node-ip-address of 127.0.0.1
+    # leaves drivers waiting for a raylet on the other address); both nodes are this machine.
+    head = ray_node("--head", "--port", str(port), "--temp-dir", temp,
+                    "--include-dashboard", "false")
+    procs = [head]
+    try:
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and nodes_alive(address) < 1:
+            time.sleep(1)
+        procs.append(ray_node("--address", address))
+        while time.monotonic() < deadline and nodes_alive(address) < 2:
+            time.sleep(1)
+        assert nodes_alive(address) == 2, "the two-node cluster did not come up"
+        yield address
+    finally:
+        for p in reversed(procs):
+            kill_session(p.pid)
+            p.wait(timeout=30)
+    assert all(p.poll() is not None for p in procs)
+
+
+def test_grid_on_a_two_node_cluster_equals_the_local_run(tmp_path, cluster):
+    rc, log = finish(gacc("experiment", "--config", TINY, "--out", tmp_path / "cluster", "--address", cluster),
+                     timeout=300)
+    assert rc == 0, log
+    rc, log = finish(gacc("experiment", "--config", TINY, "--out", tmp_path / "local", "--num-cpus", 2), timeout=300)
+    assert rc == 0, log
+    a, b = read(tmp_path / "cluster" / grid.RESULTS), read(tmp_path / "local" / grid.RESULTS)
+    assert len(a) == len(b) > 0
+    strip = lambda rows: [{k: v for k, v in r.items() if k not in TIMING} for r in rows]  # noqa: E731
+    assert strip(a) == strip(b)
+    nodes = set()
+    for s in grid.load_config(TINY).specs():  # the fittest teams, byte for byte
+        name = "best_team.json"
+        assert (s.directory(tmp_path / "cluster") / name).read_bytes() == (s.directory(tmp_path / "local") / name).read_bytes()
+        nodes.add(json.loads((s.directory(tmp_path / "cluster") / grid.MARKER).read_text())["node"])
+    assert len(nodes) == 2  # both nodes ran runs
