@@ -197,15 +197,16 @@ def test_makespan_longest_first():
     assert grid.makespan([10, 10], 4, cpus_per_run=2) == 10
 
 
-def _synthetic_results(path: Path) -> None:
+def _synthetic_results(path: Path, env4: dict | None = None) -> None:
     """A results table in which CONE clearly beats CCGA/MESP and the ablations in env 4, and
-    its lesioned teams (with constructors) fall back; env 1: all alike."""
+    its lesioned teams (with constructors) fall back; env 1: all alike. env4 overrides levels."""
     import numpy as np
 
     rng = np.random.default_rng(0)
     rows = []
     level = {"1": {**{m: 5.0 for m in ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3")}, "les": 2.0},
-             "4": {"cone": 30.0, "mesp": 20.0, "ccga": 20.0, "cone-1": 20.0, "cone-2": 20.0, "cone-3": 20.0, "les": 12.0}}
+             "4": {"cone": 30.0, "mesp": 20.0, "ccga": 20.0, "cone-1": 20.0, "cone-2": 20.0, "cone-3": 20.0, "les": 12.0,
+                   **(env4 or {})}}
     for env, lv in level.items():
         for method in ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"):
             for run in range(6):
@@ -216,7 +217,8 @@ def _synthetic_results(path: Path) -> None:
                         rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 1, "lifetime": k,
                                      "lesioned": lesioned, "n_lesioned": 3 if method == "cone" else 0,
                                      "placed": round(base + rng.normal(0, 0.5), 3), "max_placeable": 40,
-                                     "team_constructor": method == "cone" and env == "4", "team_any_specialised": True})
+                                     "team_constructor": method == "cone" and env == "4", "team_any_specialised": True,
+                                     "n_mover": 15 if method == "cone" else 20, "n_constructor_a": 5 if method == "cone" else 0})
     grid.write_csv(path, rows, list(rows[0]))
 
 
@@ -287,3 +289,26 @@ def test_bad_cells_are_refused(cells, needle):
     with pytest.raises(grid.ConfigError) as err:
         grid.parse_config(raw)
     assert needle in str(err.value)
+
+
+def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
+    from gacc_ros.analysis import report
+
+    _synthetic_results(tmp_path / "results.csv", env4={"ccga": 40.0, "mesp": 40.0, "cone-1": 40.0, "cone-2": 40.0,
+                                                       "cone-3": 40.0})
+    rows = report.load_results(tmp_path / "results.csv")
+    runs = report.run_table(rows)
+    found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),
+                                              report.load_yaml(report.PAPER))}
+    name, _, ours, verdict = found["CONE vs CCGA/MESP, environments 4-10"]
+    assert verdict == "reversed"
+    assert "CONE 30." in ours and "vs CCGA" in ours and ", p " in ours and "significant" in ours
+    assert found["Ablation collapse (CONE-1/2/3)"][3] == "reversed"
+    labels, md = report.label_table(rows)
+    cone4 = next(r for r in labels if r["dataset"] == "cone" and r["envs"] == "4-10")
+    ccga4 = next(r for r in labels if r["dataset"] == "ccga" and r["envs"] == "4-10")
+    assert cone4["mover"] == 0.75 and cone4["constructor_a"] == 0.25 and ccga4["mover"] == 1.0
+    spec, spec_md = report.spec_table(runs, report.load_yaml(report.PAPER))
+    cone_spec = next(r for r in spec if r["dataset"] == "cone" and r["envs"] == "4-10")
+    assert cone_spec["constructor"] == 1.0 and cone_spec["paper_constructor"] == 0.4
+    assert "paper constructor" in spec_md

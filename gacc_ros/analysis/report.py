@@ -181,19 +181,100 @@ def table6(runs: list[dict], paper: dict) -> tuple[list[dict], str]:
     return recs, md_table(heads, body)
 
 
-def spec_table(runs: list[dict]) -> tuple[list[dict], str]:
+ENV_GROUPS = (("1-3", {"1", "2", "3"}), ("4-10", {str(k) for k in range(4, 11)}))
+PAPER_GROUPS = ("constructor", "constructor_idle")  # the 5.2 percentages the paper gives per method
+
+
+def spec_table(runs: list[dict], paper: dict | None = None) -> tuple[list[dict], str]:
+    """Fraction of fittest teams with each specialization (5.2), per data set and environment
+    group, beside the paper's percentages (environments 4-10; none emerged in 1-3)."""
+    given = (paper or {}).get("specializations", {})
     recs = []
     for ds in sorted({r["dataset"] for r in runs}):
-        for label, envs in (("1-3", {"1", "2", "3"}), ("4-10", {str(k) for k in range(4, 11)})):
+        for label, envs in ENV_GROUPS:
             rs = [r for r in runs if r["dataset"] == ds and r["env"] in envs]
             if not rs:
                 continue
             rec = {"dataset": ds, "envs": label, "teams": len(rs)}
             for g in SHOWN_GROUPS:
                 rec[g] = round(float(np.mean([r[f"team_{g}"] for r in rs])), 3)
+            for g in PAPER_GROUPS:
+                pv = given.get(ds, {}).get(g) if label == "4-10" else (0.0 if ds in given else None)
+                rec[f"paper_{g}"] = pv
             recs.append(rec)
-    body = [[r["dataset"], r["envs"], r["teams"]] + [r[g] for g in SHOWN_GROUPS] for r in recs]
-    return recs, md_table(["data set", "envs", "teams"] + list(SHOWN_GROUPS), body)
+    body = [[r["dataset"], r["envs"], r["teams"]] + [r[g] for g in SHOWN_GROUPS] + [r[f"paper_{g}"] for g in PAPER_GROUPS]
+            for r in recs]
+    return recs, md_table(["data set", "envs", "teams"] + list(SHOWN_GROUPS) + [f"paper {g}" for g in PAPER_GROUPS],
+                          body)
+
+
+def label_table(rows: list[dict]) -> tuple[list[dict], str]:
+    """The label distribution (5.2): share of a fittest team's robots with each label, mean
+    over its test lifetimes and the runs, per data set and environment group."""
+    from gacc_ros.analysis.testing import CONSTRUCTOR_IDLE, LABEL_KEYS
+
+    names = [k for k in list(LABEL_KEYS.values()) + [CONSTRUCTOR_IDLE] if rows and f"n_{k}" in rows[0]]
+    recs = []
+    for ds in sorted({r["dataset"] for r in rows}):
+        for label, envs in ENV_GROUPS:
+            rs = [r for r in rows if r["dataset"] == ds and r["env"] in envs]
+            if not rs:
+                continue
+            rec = {"dataset": ds, "envs": label, "lifetimes": len(rs)}
+            for k in names:
+                rec[k] = round(float(np.mean([float(r[f"n_{k}"]) / max(1, int(r["team"])) for r in rs])), 4)
+            recs.append(rec)
+    body = [[r["dataset"], r["envs"], r["lifetimes"]] + [r[k] for k in names] for r in recs]
+    return recs, md_table(["data set", "envs", "lifetimes"] + names, body)
+
+
+def _jsonl(path: Path) -> list[dict]:
+    out = []
+    for line in path.read_text(errors="replace").splitlines():
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue  # a line a kill cut short says nothing
+        if isinstance(rec, dict):
+            out.append(rec)
+    return out
+
+
+def _moves(values: list) -> int:
+    v = [x for x in values if x is not None]
+    return int(sum(a != b for a, b in zip(v, v[1:])))
+
+
+def dynamics_table(grid_dir: Path) -> tuple[list[dict], str]:
+    """How each cell's evolutions went, from the runs' generations.jsonl (2.3, 2.4): training
+    fitness at the first and last generation and its climb over the last 5, the share of
+    inter-population children, what the SDM and GDM judged similar, mean S, and how often GST
+    and SST moved. Empty when the run folders are not beside results.csv."""
+    per = defaultdict(list)
+    for path in sorted(Path(grid_dir).glob("runs/*/env*/team*/run*/generations.jsonl")):
+        log = _jsonl(path)
+        if log:
+            method, env, team = path.parts[-5], path.parts[-4][3:], int(path.parts[-3][4:])
+            per[(method, env, team)].append(log)
+    recs = []
+    for (method, env, team), logs in sorted(per.items(), key=lambda kv: (kv[0][0], env_key(kv[0][1]), kv[0][2])):
+        def mean(f):
+            vals = [v for log in logs for v in map(f, log) if v is not None]
+            return round(float(np.mean(vals)), 4) if vals else None
+        last = [log[-1]["best"] for log in logs]
+        climb = [(log[-1]["best"] - log[max(0, len(log) - 6)]["best"]) / max(1, min(5, len(log) - 1)) for log in logs]
+        recs.append({"method": method, "env": env, "team": team, "runs": len(logs),
+                     "generations": int(np.mean([len(log) for log in logs])),
+                     "best_first": round(float(np.mean([log[0]["best"] for log in logs])), 3),
+                     "best_last": round(float(np.mean(last)), 3), "climb_last5": round(float(np.mean(climb)), 3),
+                     "inter_share": mean(lambda g: g["inter"] / max(1, g["inter"] + g["intra"])),
+                     "sdm_similar": mean(lambda g: g.get("sdm_similar")), "gdm_similar": mean(lambda g: g.get("gdm_similar")),
+                     "mean_S": mean(lambda g: g.get("mean_S")),
+                     "gst_moves": round(float(np.mean([_moves([g.get("gst") for g in log]) for log in logs])), 2),
+                     "sst_moves": round(float(np.mean([_moves([g.get("sst") for g in log]) for log in logs])), 2)})
+    heads = ["method", "env", "team", "runs", "generations", "best_first", "best_last", "climb_last5", "inter_share",
+             "sdm_similar", "gdm_similar", "mean_S", "gst_moves", "sst_moves"]
+    return recs, md_table(heads, [[r[h] for h in heads] for r in recs]) if recs else ""
 
 
 # ---------------------------------------------------------------- figures
@@ -274,14 +355,25 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
 
 # ---------------------------------------------------------------- findings
 
-def _verdict(k: int, total: int, flat: bool = False) -> str:
+def _verdict(k: int, total: int, flat: bool = False, against: int = 0) -> str:
+    """k of total cells agree with the paper; `against` cells significantly contradict it."""
     if total == 0:
         return "not tested (no such cells in this grid)"
     if flat:
         return "not testable (floor: every team compared placed under 1% of the placeable blocks)"
     if k == total:
         return "reproduced"
+    if against and not k:
+        return "reversed" if against == total else f"reversed in {against} of {total} cells"
     return "partly reproduced" if k else "not reproduced"
+
+
+def _pair(r: dict | None) -> str:
+    """'CONE 14.2 vs CCGA 9.1, p 0.003 (Bonferroni 0.009)' for one comparison."""
+    if r is None:
+        return "-"
+    return (f"{r['b'].upper()} {r['mean_b']:.2f} vs {r['a'].upper()} {r['mean_a']:.2f}, p {_fmt(r['p'], 3)}"
+            f" (Bonferroni {_fmt(r['p_bonferroni'], 3)}{', significant' if r['significant'] else ''})")
 
 
 def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -> list[tuple[str, str, str, str]]:
@@ -311,25 +403,32 @@ def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -
     # 1. CONE vs CCGA/MESP, envs 4-10
     cs = [c for c in cells("methods", hard) if get("methods", *c, "ccga", "cone") and get("methods", *c, "mesp", "cone")]
     win = [c for c in cs if all(get("methods", *c, o, "cone")["higher"] == "cone" for o in ("ccga", "mesp"))]
+    lose = [c for c in cs if any(get("methods", *c, o, "cone")["higher"] == o for o in ("ccga", "mesp"))]
     higher = [c for c in cs if all(get("methods", *c, o, "cone")["mean_b"] > get("methods", *c, o, "cone")["mean_a"]
                                    for o in ("ccga", "mesp"))]
+    detail = "; ".join(f"env {e} team {n}: " + ", ".join(_pair(get("methods", e, n, o, "cone")) for o in ("ccga", "mesp"))
+                       for e, n in cs)
     out.append(("CONE vs CCGA/MESP, environments 4-10", claims.get("methods_4_10", ""),
-                f"CONE significantly above both in {len(win)} of {len(cs)} (env, team) cells; its mean is above both "
-                f"in {len(higher)} of {len(cs)}.{zero_note}", _verdict(len(win), len(cs), flat(MAIN, hard))))
+                f"CONE significantly above both in {len(win)} of {len(cs)} (env, team) cells, significantly below "
+                f"one of them in {len(lose)}; its mean is above both in {len(higher)} of {len(cs)}. {detail}.{zero_note}",
+                _verdict(len(win), len(cs), flat(MAIN, hard), len(lose))))
     # 2. envs 1-3
     cs = [c for c in cells("methods", lambda e: not hard(e))]
     quiet = [c for c in cs if not any(r["significant"] and r["higher"] == "cone" for r in s
                                       if r["family"] == "methods" and (r["env"], r["team"]) == c)]
+    detail = "; ".join(f"env {e} team {n}: " + ", ".join(_pair(get("methods", e, n, o, "cone")) for o in ("ccga", "mesp"))
+                       for e, n in cs)
     out.append(("CONE vs CCGA/MESP, environments 1-3", claims.get("methods_1_3", ""),
-                f"no significant CONE advantage in {len(quiet)} of {len(cs)} cells.{zero_note}",
+                f"no significant CONE advantage in {len(quiet)} of {len(cs)} cells. {detail}.{zero_note}",
                 _verdict(len(quiet), len(cs), flat(MAIN, lambda e: not hard(e)))))
     # 3. lesion
     cs = [c for c in cells("lesion", lambda e: True) if get("lesion", *c, "cone", LESIONED)]
     drop = [c for c in cs if get("lesion", *c, "cone", LESIONED)["higher"] == "cone"]
     cone_runs = [r for r in runs if r["dataset"] == LESIONED]
     with_c = sum(r["n_lesioned"] > 0 for r in cone_runs)
+    detail = "; ".join(f"env {e} team {n}: {_pair(get('lesion', e, n, 'cone', LESIONED))}" for e, n in cs)
     out.append(("Lesion drop", claims.get("lesion", ""),
-                f"lesioned teams significantly below unlesioned in {len(drop)} of {len(cs)} cells; constructors "
+                f"lesioned teams significantly below unlesioned in {len(drop)} of {len(cs)} cells ({detail}); constructors "
                 f"emerged (and were replaced) in {with_c} of {len(cone_runs)} CONE teams"
                 + (" - with no constructor the lesioned team is the unlesioned one." if with_c == 0 else ".")
                 + zero_note, _verdict(len(drop), len(cs), flat(("cone", LESIONED), lambda e: True))
@@ -344,12 +443,16 @@ def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -
             ok.append(c)
     same = [r for r in s if r["family"] == "ablation" and r["a"] in ABLATIONS]
     comparable = sum(not r["significant"] for r in same)
+    above = [c for c in cs if any((p := get("ablation", *c, "cone", a)) and p["higher"] == a for a in ABLATIONS)]
+    detail = "; ".join(f"env {e} team {n}: " + ", ".join(_pair(get("ablation", e, n, "cone", a)) for a in ABLATIONS)
+                       for e, n in cs)
     out.append(("Ablation collapse (CONE-1/2/3)", claims.get("ablation", ""),
-                f"CONE significantly above every ablation in {len(ok)} of {len(cs)} cells of environments 4-10; "
-                f"ablations comparable to CCGA/MESP in {comparable} of {len(same)} comparisons.{zero_note}",
-                _verdict(len(ok), len(cs), flat(("cone",) + ABLATIONS, hard))))
+                f"CONE significantly above every ablation in {len(ok)} of {len(cs)} cells of environments 4-10, "
+                f"an ablation significantly above CONE in {len(above)}; "
+                f"ablations comparable to CCGA/MESP in {comparable} of {len(same)} comparisons. {detail}.{zero_note}",
+                _verdict(len(ok), len(cs), flat(("cone",) + ABLATIONS, hard), len(above))))
     # 5. specializations
-    recs, _ = spec_table(runs)
+    recs, _ = spec_table(runs, paper)
     desc = "; ".join(f"{r['dataset']} envs {r['envs']}: constructor {r['constructor']:.2f}, constructor/idle "
                      f"{r['constructor_idle']:.2f}, idle {r['idle']:.2f}, any {r['any_specialised']:.2f}"
                      for r in recs if r["dataset"] in MAIN)
@@ -427,8 +530,10 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
             raise
         raise ConfigError(f"{paper_path or bench_path}: not in the format gacc report reads "
                           f"({type(exc).__name__}: {exc})") from None
-    sp, sp_md = spec_table(runs)
+    sp, sp_md = spec_table(runs, paper)
+    lab, lab_md = label_table(rows)
     out.mkdir(parents=True, exist_ok=True)
+    write_csv(out / "labels.csv", lab)
     write_csv(out / "table6.csv", t6)
     (out / "table6.md").write_text(t6_md)
     write_csv(out / "significance.csv", sig)
@@ -455,9 +560,13 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     if grid_cfg:
         p = grid_cfg["params"]
         md.append("## Scale\n")
-        md.append(f"Grid `{grid_cfg['name']}`: methods {', '.join(grid_cfg['methods'])}; environments "
-                  f"{', '.join(grid_cfg['envs'])}; team sizes {', '.join(map(str, grid_cfg['teams']))}; "
-                  f"{grid_cfg['runs']} runs each; {p['generations']} generations; "
+        blocks = grid_cfg.get("cells") or [[grid_cfg["methods"], grid_cfg["envs"], grid_cfg["teams"], grid_cfg["runs"]]]
+        shape = " + ".join(f"{', '.join(m)} x environments {', '.join(e)} x teams {', '.join(map(str, n))} x {r} runs"
+                           for m, e, n, r in blocks)
+        md.append(f"Grid `{grid_cfg['name']}`: {shape}; budget "
+                  f"{('genotypes', 'lifetimes')[int(p.get('budget', 0))]} (E-12a); "
+                  f"{('team', 'individual')[int(p.get('individual_credit', 1))]} credit (E-16); "
+                  f"{p['generations']} generations; "
                   f"{p['genotypes_per_population'] or '10000 / team'} genotypes per population; lifetimes of "
                   f"{p['epochs']} epochs x {p['iterations']} iterations; {grid_cfg['test_lifetimes']} test lifetimes; "
                   f"lesion on {', '.join(grid_cfg['lesion_methods']) or 'none'}; shaping "
@@ -483,6 +592,19 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     md.append("Fraction of the fittest teams with at least one robot of each specialization over the test phase "
               "(label rules: gacc_ros/core/specialization.py, gacc_ros/analysis/testing.py).\n")
     md.append(sp_md)
+    md.append("\nThe label distribution: share of a fittest team's robots with each label in a test lifetime "
+              "(mean over lifetimes and runs; `labels.csv`).\n")
+    md.append(lab_md)
+    dyn, dyn_md = dynamics_table(results.parent if results.is_file() else results)
+    if dyn:
+        write_csv(out / "dynamics.csv", dyn)
+        md.append("\n## Evolution dynamics (2.3, 2.4)\n")
+        md.append("Training fitness of the fittest team at the first and last generation, its climb per generation "
+                  "over the last 5 (still rising means the runs stopped early), the share of children made by "
+                  "inter-population recombination, the fraction of population pairs the SDM judged similar, of "
+                  "candidate sub-population pairs the GDM judged similar, the mean S of the fittest controllers, "
+                  "and how often GST and SST moved per run (means over runs; `dynamics.csv`).\n")
+        md.append(dyn_md)
     per_method = defaultdict(list)
     for r in runs:
         if r["dataset"] in MAIN + ABLATIONS:

@@ -403,8 +403,9 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     _fingerprint_check(out, cfg)
     specs = cfg.specs()
     todo = [s for s in specs if not is_done(s.directory(out))]
-    _log(f"grid '{cfg.name}': {len(specs)} runs ({len(cfg.methods)} methods x {len(cfg.envs)} envs x "
-         f"{len(cfg.teams)} team sizes x {cfg.runs} runs), {len(specs) - len(todo)} already done, {len(todo)} to run",
+    shape = " + ".join(f"{len(m)} methods x {len(e)} envs x {len(n)} team sizes x {r} runs"
+                       for m, e, n, r in cfg.blocks())
+    _log(f"grid '{cfg.name}': {len(specs)} runs ({shape}), {len(specs) - len(todo)} already done, {len(todo)} to run",
          quiet)
     failed: list[tuple[RunSpec, str]] = []
     if todo:
