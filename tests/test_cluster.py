@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from gacc_ros.experiment import grid
 from test_grid import TIMING, TINY, finish, gacc, kill_session, read
@@ -69,17 +70,21 @@ def cluster():
 
 
 def test_grid_on_a_two_node_cluster_equals_the_local_run(tmp_path, cluster):
-    rc, log = finish(gacc("experiment", "--config", TINY, "--out", tmp_path / "cluster", "--address", cluster),
+    config = tmp_path / "pair.yaml"  # the tiny grid, smaller: the cluster is what is tested
+    raw = yaml.safe_load(TINY.read_text())
+    raw.update(methods=["cone", "ccga"], test_lifetimes=2, params={**raw["params"], "iterations": 20})
+    config.write_text(yaml.safe_dump(raw))
+    rc, log = finish(gacc("experiment", "--config", config, "--out", tmp_path / "cluster", "--address", cluster),
                      timeout=300)
     assert rc == 0, log
-    rc, log = finish(gacc("experiment", "--config", TINY, "--out", tmp_path / "local", "--num-cpus", 2), timeout=300)
+    rc, log = finish(gacc("experiment", "--config", config, "--out", tmp_path / "local", "--num-cpus", 2), timeout=300)
     assert rc == 0, log
     a, b = read(tmp_path / "cluster" / grid.RESULTS), read(tmp_path / "local" / grid.RESULTS)
     assert len(a) == len(b) > 0
     strip = lambda rows: [{k: v for k, v in r.items() if k not in TIMING} for r in rows]  # noqa: E731
     assert strip(a) == strip(b)
     nodes = set()
-    for s in grid.load_config(TINY).specs():  # the fittest teams, byte for byte
+    for s in grid.load_config(config).specs():  # the fittest teams, byte for byte
         name = "best_team.json"
         assert (s.directory(tmp_path / "cluster") / name).read_bytes() == (s.directory(tmp_path / "local") / name).read_bytes()
         nodes.add(json.loads((s.directory(tmp_path / "cluster") / grid.MARKER).read_text())["node"])
