@@ -23,9 +23,9 @@
   <exec_depend>launch_ros</exec_depend>
 
   <!-- Python packages, by rosdep key; setup.py's install_requires lists them by pip name.
-       pymunk, mcap, mcap-ros2-support and ray have no rosdep key: install them with pip,
-       pinned as in requirements.lock (README.md, "On a regular ROS 2 machine"):
-       pip install pymunk==7.4.0 mcap==1.6.0 mcap-ros2-support==0.6.0 ray==2.61.0 -->
+       pymunk, mcap, mcap-ros2-support, ray and foxglove-sdk (the live view) have no rosdep key:
+       install them with pip, pinned as in requirements.lock (README.md, "On a regular ROS 2 machine"):
+       pip install pymunk==7.4.0 mcap==1.6.0 mcap-ros2-support==0.6.0 ray==2.61.0 foxglove-sdk==0.30.3 -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-numba</exec_depend>
   <exec_depend>python3-scipy</exec_depend>

@@ -26,7 +26,7 @@ setup(
     # The Python packages of package.xml's python3-* keys by pip name, then those with no
     # rosdep key (ROS packages such as rclpy come from the ROS installation, not from pip).
     install_requires=["setuptools", "numpy", "numba", "scipy", "PyYAML", "matplotlib", "pillow",
-                      "pymunk", "mcap", "mcap-ros2-support", "ray"],
+                      "pymunk", "mcap", "mcap-ros2-support", "ray", "foxglove-sdk"],
     zip_safe=True,
     maintainer="gacc_ros developers",
     maintainer_email="gacc-ros@example.org",

@@ -28,7 +28,8 @@ PIP_NAME = {"yaml": "pyyaml", "pil": "pillow"}  # rosdep key stem -> pip distrib
 # Python modules with a rosdep key (rosdistro's rosdep/python.yaml), and those without one
 ROSDEP_KEY = {"numpy": "python3-numpy", "numba": "python3-numba", "scipy": "python3-scipy",
               "yaml": "python3-yaml", "matplotlib": "python3-matplotlib", "PIL": "python3-pil"}
-PIP_ONLY = {"pymunk": "pymunk", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support", "ray": "ray"}
+PIP_ONLY = {"pymunk": "pymunk", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support", "ray": "ray",
+            "foxglove": "foxglove-sdk"}
 
 
 def canonical(name: str) -> str:

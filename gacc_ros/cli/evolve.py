@@ -7,6 +7,10 @@ Every Table 1 parameter has a flag (--mutation-prob 0.05, ...); --params FILE re
 first, flags override it. --shaped FILE starts every population from burst-mutated copies
 of a shaped controller (4.4; `gacc shape` writes one).
 
+--live streams the run to Foxglove over WebSocket (docs/view.md): each generation's summary and
+fittest team at once, and each recorded lifetime (--record-every) played at --live-rate times
+simulated time; with --no-bag the lifetimes are still recorded, for the view only.
+
 A resumed run keeps the settings stored in its checkpoint and the recording settings of its
 first session: a flag that contradicts them is refused; only --generations may differ (it
 extends or shortens what is left) and --workers (it never changes a result). A directory that
@@ -22,9 +26,11 @@ from pathlib import Path
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.cli import _args as A
+from gacc_ros.cli import _live
 from gacc_ros.validation.files import check_out_dir
 
 SKIP = {"generations"}  # has its own flag below
+LIVE_RATE = 10.0  # a 100 s lifetime (1000 iterations of 0.1 s) in 10 s
 RUN_FILES = ("checkpoint.npz", "generations.jsonl", "best_team.json", "recording.json")
 
 
@@ -79,6 +85,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help="record the fittest team's lifetime at full resolution every K generations (0: never) [1]")
     p.add_argument("--record-epochs", type=A.integer(1, 1000), default=None, metavar="E",
                    help="epochs of each recorded lifetime [1]")
+    p.add_argument("--live", action="store_true", help="stream the run to Foxglove over WebSocket (docs/view.md)")
+    p.add_argument("--live-rate", type=A.real(0.0, 1e6, open_low=True), default=None, metavar="R",
+                   help=f"with --live: play recorded lifetimes at R x simulated time [{LIVE_RATE:g}]")
+    _live.add_flags(p)
     add_param_flags(p)
     p.set_defaults(func=run)
 
@@ -90,36 +100,43 @@ def run(args: argparse.Namespace) -> int:
     if args.resume is not None:
         run_info, settings = _check_resume(args)
         out, target = args.resume, args.generations or run_info["generations"]
-        recorder = None
-        if settings["bag"] and not args.no_bag and len(run_info["log"]) < target:
+        recorder = live = None
+        bag = settings["bag"] and not args.no_bag
+        if (bag or args.live) and len(run_info["log"]) < target:
+            live = _live_feed(args, run_info["params"])
             recorder = _recorder(out, run_info["method"], run_info["env"], run_info["team_size"],
-                                 run_info["params"], run_info["seed"], settings)
+                                 run_info["params"], run_info["seed"], settings, bag, live)
         hook = None if recorder is None else bag_resume.resumed_hook(recorder, out, run_info["log"])
         try:
             res = run_evolution(None, None, None, None, None, out, args.generations, workers=args.workers,
                                 resume=True, progress=not args.quiet, on_generation=hook)
-        finally:
-            _close(recorder)
+        except BaseException:
+            _close(recorder, live, finish=False)
+            raise
+        _close(recorder, live)
     else:
         params, init, settings = _check_fresh(args)
         out = args.out
+        live = _live_feed(args, params)
         if args.force:
             _remove_run(out)
         seed = args.seed or 0
         bag_resume.save_settings(out, settings)
-        recorder = (_recorder(out, args.method, str(args.env), args.team, params, seed, settings)
-                    if settings["bag"] else None)
+        recorder = (_recorder(out, args.method, str(args.env), args.team, params, seed, settings, settings["bag"], live)
+                    if settings["bag"] or live else None)
         try:
             res = run_evolution(args.method, str(args.env), args.team, params, seed, out,
                                 int(params["generations"]), workers=args.workers, progress=not args.quiet,
                                 init_controller=init, on_generation=None if recorder is None else recorder.on_generation)
-        finally:
-            _close(recorder)
+        except BaseException:
+            _close(recorder, live, finish=False)
+            raise
+        _close(recorder, live)
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
     print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
-    if recorder is not None:
-        print(f"bag: {recorder.bag.dir}")
+    if recorder is not None and recorder.bag_dir is not None:
+        print(f"bag: {recorder.bag_dir}")
     return 0
 
 
@@ -201,17 +218,37 @@ def _remove_run(out: Path) -> None:
         shutil.rmtree(bag)
 
 
-def _recorder(out: Path, method, env, team, params, seed, settings):
-    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions)."""
+def _recorder(out: Path, method, env, team, params, seed, settings, bag: bool = True, live=None):
+    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions) unless not `bag`; `live` also gets it all."""
     from gacc_ros.recording.recorder import EvolutionRecorder
 
-    bag, k = Path(out) / "bag", 1
-    while bag.exists():
+    path, k = Path(out) / "bag", 1
+    while path.exists():
         k += 1
-        bag = Path(out) / f"bag_{k}"
-    return EvolutionRecorder(bag, method, env, team, params, seed, settings["record_every"], settings["record_epochs"])
+        path = Path(out) / f"bag_{k}"
+    return EvolutionRecorder(path if bag else None, method, env, team, params, seed, settings["record_every"],
+                             settings["record_epochs"], live=live)
 
 
-def _close(recorder):
-    if recorder is not None:
-        recorder.close()
+def _live_feed(args, params: dict):
+    """--live: the view started (its port taken, its address printed) before the run begins."""
+    if not args.live:
+        if args.live_rate is not None:
+            raise ConfigError("--live-rate applies to --live only")
+        return None
+    from gacc_ros.view.player import LiveFeed
+
+    return LiveFeed(_live.start(args, "evolve", params), args.live_rate or LIVE_RATE)
+
+
+def _close(recorder, live=None, finish: bool = True):
+    """Close the bag; a live view first plays what is left (finish) or stops at once (an error)."""
+    try:
+        if live is not None:
+            if finish:
+                print("gacc evolve: the live view plays the last recorded lifetime to its end (Ctrl-C stops it)",
+                      flush=True)
+            live.close(finish=finish)
+    finally:
+        if recorder is not None:
+            recorder.close()

@@ -1,5 +1,7 @@
 """`gacc replay BAG [--rate R] [--start S] [--topics T ...]`: re-publish a bag with its
-recorded timing, like `ros2 bag play`; `gacc replay --verify BAG` re-simulates its lifetimes.
+recorded timing, like `ros2 bag play`; `gacc replay --verify BAG` re-simulates its lifetimes;
+`gacc replay --live BAG [--port P]` plays it to Foxglove over WebSocket instead, without ROS
+(the same as `gacc view BAG`, docs/view.md).
 
 Messages are published as the recorded CDR bytes (no decode/encode round trip), each topic
 with the QoS its original publisher offered.
@@ -9,6 +11,7 @@ from __future__ import annotations
 
 import sys
 
+from gacc_ros.cli import _live, view
 from gacc_ros.cli._args import real
 from gacc_ros.errors import GaccError
 
@@ -30,10 +33,16 @@ def register(subparsers) -> None:
                    help="re-simulate every recorded lifetime and check the trajectories match")
     p.add_argument("--partial", action="store_true",
                    help="with --verify: accept a truncated bag (killed recorder) and verify its complete chunks")
+    p.add_argument("--live", action="store_true",
+                   help="play to the live view (Foxglove WebSocket) instead of ROS topics, as `gacc view`")
+    view.add_playback_flags(p, timing=False)
+    _live.add_flags(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
+    if args.verify and args.live:
+        raise GaccError("--verify re-simulates a bag; it cannot be combined with --live")
     if args.verify:
         from gacc_ros.recording.verify import verify_bag
 
@@ -43,6 +52,10 @@ def run(args) -> int:
         return 0 if ok else 1
     if args.partial:
         raise GaccError("--partial applies to --verify only; a replay needs a complete bag")
+    if args.live:
+        return view.play(args, "replay")
+    if args.loop or args.no_wait:
+        raise GaccError("--loop and --no-wait apply to --live only")
     from gacc_ros.nodes.bag_player import replay
 
     count, n_topics, wall = replay(args.bag, rate=args.rate, start_s=args.start,

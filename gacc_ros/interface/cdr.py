@@ -230,3 +230,9 @@ def values_of(msg, prefix: str = "", out: dict | None = None) -> dict:
             for v in value:
                 values_of(v, path + ".", out)
     return out
+
+
+def serialize(msg) -> bytes:
+    """One rclpy message -> its CDR bytes, without rclpy (for writers that must not need it:
+    the live view). The same bytes as rclpy's serializer on every byte CDR defines."""
+    return Layout(type(msg), shape_of(msg)).encode(values_of(msg), 1).tobytes()

@@ -115,13 +115,48 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
             bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
 
 
+class Fanout:
+    """The BagWriter calls a recorder makes, sent to several writers (a bag and the live view)."""
+
+    def __init__(self, writers: list):
+        self.writers = writers
+
+    def add_topic(self, topic: str, type_name: str, qos=None) -> None:
+        for w in self.writers:
+            w.add_topic(topic, type_name, qos)
+
+    def write(self, topic: str, msg, t_ns: int) -> None:
+        for w in self.writers:
+            w.write(topic, msg, t_ns)
+
+    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
+        for w in self.writers:
+            w.write_batch(topics, datas, t_ns)
+
+    def flush(self) -> None:
+        for w in self.writers:
+            w.flush()
+
+    def close(self) -> None:
+        for w in self.writers:
+            w.close()
+
+
 class EvolutionRecorder:
-    """`on_generation` hook for gacc_ros.evolution.run.run_evolution."""
+    """`on_generation` hook for gacc_ros.evolution.run.run_evolution.
+
+    bag_dir None records no bag; `live` is another writer with BagWriter's methods (the live
+    view's view.player.LiveFeed, which the cli hands in) that gets every message too."""
 
     def __init__(self, bag_dir, method: str, env: str, team_size: int, params: dict, seed: int,
-                 record_every: int = 1, record_epochs: int = 1):
+                 record_every: int = 1, record_epochs: int = 1, live=None):
         # one chunk per generation, flushed whole: a kill keeps a generation or drops it (recording/bag_resume.py)
-        self.bag = BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None)
+        writers = [] if bag_dir is None else [BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None)]
+        writers += [] if live is None else [live]
+        if not writers:
+            raise ValueError("EvolutionRecorder: neither a bag nor a live view to record to")
+        self.bag_dir = None if bag_dir is None else writers[0].dir
+        self.bag = writers[0] if len(writers) == 1 else Fanout(writers)
         self.method, self.env, self.seed = method, str(env), int(seed)
         self.params = dict(params)
         self.record_every = max(0, int(record_every))

@@ -1,0 +1,170 @@
+"""What feeds the live view: a recorded bag, or a running evolution's recorder.
+
+Both hand the view CDR bytes, never rclpy messages, and pace them by their simulated time:
+a message at bag time t goes out (t - t0) / rate wall seconds after the first one.
+
+- `play_bag`: a bag's messages with the schemas it carries (`gacc view`, `gacc replay --live`).
+- `LiveFeed`: the writer interface of io.bag_writer.BagWriter (add_topic, write, write_batch,
+  flush, close), so recording.recorder.EvolutionRecorder writes to it as to a bag. Single
+  messages (run settings, generation summaries, teams, lifetime results) go out at once; a
+  recorded lifetime (the fittest team of a generation, written with write_batch) is played by a
+  thread at `rate`. When the evolution records lifetimes faster than they can be watched, the
+  player finishes the lifetime it shows and then jumps to the newest, skipping those between.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from pathlib import Path
+from typing import Iterable, Iterator
+
+from gacc_ros.errors import BagError
+from gacc_ros.interface import cdr
+from gacc_ros.io import bag_reader
+
+
+def pace(view, messages: Iterable[tuple], rate: float, stop: threading.Event) -> int:
+    """Publish (topic, type, t_ns, data, schema_text) tuples at their recorded spacing / rate."""
+    count, t0, wall0 = 0, None, 0.0
+    for topic, type_name, t_ns, data, schema_text in messages:
+        if t0 is None:
+            t0, wall0 = t_ns, time.monotonic()
+        delay = wall0 + (t_ns - t0) / 1e9 / rate - time.monotonic()
+        if delay > 0 and stop.wait(delay):
+            break
+        if stop.is_set():
+            break
+        view.publish(topic, type_name, data, t_ns, schema_text)
+        count += 1
+    view.flush_scene()
+    return count
+
+
+# -- bags ---------------------------------------------------------------------------------------
+def bag_topics(bag) -> list[tuple[str, str, str]]:
+    """(topic, type, schema text) of every channel of a complete bag, from its summaries."""
+    from mcap.reader import SeekingReader
+
+    out = {}
+    for path in bag_reader.bag_files(bag):
+        bag_reader._check_magic(path)
+        with open(path, "rb") as f:
+            try:
+                summary = SeekingReader(f).get_summary()
+            except Exception:  # noqa: BLE001 - mcap raises many kinds on a broken tail
+                summary = None
+        if summary is None:
+            raise BagError(f"{path}: truncated MCAP file (no valid footer); the live view plays complete bags")
+        for channel in summary.channels.values():
+            schema = summary.schemas.get(channel.schema_id)
+            if schema is None or schema.encoding != "ros2msg":
+                raise BagError(f"{path}: topic {channel.topic} has no ros2msg schema")
+            out.setdefault(channel.topic, (channel.topic, schema.name, schema.data.decode("utf-8")))
+    return sorted(out.values())
+
+
+def bag_messages(bag, topics: list[str] | None, start_s: float) -> Iterator[tuple]:
+    first = None
+    for raw in bag_reader.iter_raw(bag, topics):
+        first = raw.t_ns if first is None else first
+        if raw.t_ns - first >= start_s * 1e9:
+            yield raw.topic, raw.type_name, raw.t_ns, raw.data, raw.schema.data.decode("utf-8")
+
+
+def play_bag(view, bag, rate: float = 1.0, start_s: float = 0.0, topics: list[str] | None = None,
+             loop: bool = False, wait_for_viewer: bool = True, stop: threading.Event | None = None,
+             on_start=None) -> int:
+    """Advertise a bag's topics, wait for a viewer (unless told not to), then play it (again and
+    again with loop, until `stop`). Returns the messages published."""
+    stop = stop or threading.Event()
+    channels = bag_topics(bag)
+    known = {t for t, _, _ in channels}
+    missing = sorted(set(topics or ()) - known)
+    if missing:
+        raise BagError(f"{Path(bag)}: no topic {missing[0]} (it has {', '.join(sorted(known))})")
+    for topic, type_name, text in channels:
+        if topics is None or topic in topics:
+            view.add_topic(topic, type_name, text)
+    if on_start is not None:
+        on_start()
+    if wait_for_viewer:
+        while not view.subscriptions.any.wait(0.2):
+            if stop.is_set():
+                return 0
+    total = 0
+    while not stop.is_set():
+        total += pace(view, bag_messages(bag, topics, start_s), rate, stop)
+        if not loop:
+            break
+    return total
+
+
+# -- a running evolution -----------------------------------------------------------------------
+class LiveFeed:
+    """A BagWriter look-alike that sends a recorder's messages to a LiveView (module docstring)."""
+
+    def __init__(self, view, rate: float):
+        self.view, self.rate = view, float(rate)
+        self._types: dict[str, str] = {}
+        self._lifetime: list[tuple] = []  # write_batch messages since the last flush
+        self._next = None  # the newest complete lifetime waiting for the player
+        self._wake = threading.Condition()
+        self._closing = False
+        self._stop = threading.Event()
+        self.played = self.skipped = 0
+        self._thread = threading.Thread(target=self._play, name="gacc-live-view", daemon=True)
+        self._thread.start()
+
+    def add_topic(self, topic: str, type_name: str, qos=None) -> None:
+        self._types[topic] = type_name
+        self.view.add_topic(topic, type_name)
+
+    def write(self, topic: str, msg, t_ns: int) -> None:
+        data = bytes(msg) if isinstance(msg, (bytes, bytearray, memoryview)) else cdr.serialize(msg)
+        self.view.publish(topic, self._types[topic], data, int(t_ns))
+
+    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
+        self._lifetime.extend((t, self._types[t], int(ns), d, None) for t, d, ns in zip(topics, datas, t_ns))
+
+    def flush(self) -> None:
+        """The end of a generation: its recorded lifetime (if any) is ready to be watched."""
+        if not self._lifetime:
+            return
+        with self._wake:
+            if self._next is not None:
+                self.skipped += 1
+            self._next, self._lifetime = self._lifetime, []
+            self._wake.notify()
+
+    def _play(self) -> None:
+        while True:
+            with self._wake:
+                while self._next is None and not self._closing:
+                    self._wake.wait()
+                lifetime, self._next = self._next, None
+            if lifetime is None:
+                return
+            pace(self.view, lifetime, self.rate, self._stop)
+            self.played += 1
+
+    def close(self, finish: bool = True) -> None:
+        """Stop: with finish, after the lifetimes still waiting have played (Ctrl-C cuts it short).
+        A second call does nothing (the recorder closes its writers after the cli closed this)."""
+        if self._closing:
+            return
+        self.flush()
+        with self._wake:
+            self._closing = True
+            if not finish:
+                self._next = None
+                self._stop.set()
+            self._wake.notify()
+        try:
+            self._thread.join()
+        except KeyboardInterrupt:
+            self._stop.set()
+            self._thread.join()
+            raise
+        finally:
+            self.view.close()
