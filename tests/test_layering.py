@@ -111,3 +111,22 @@ def test_an_added_upward_import_fails(tmp_path, line, where, target):
         path.write_text(path.read_text() + "\n" + line + "\n")
     added = [b for b in upward_imports(copy, layers()) if b not in before]
     assert [(f, t) for f, _, t in added] == [(where, target)]
+
+
+
+def top_level_imports(path: Path) -> set[str]:
+    """Top-level modules a file imports (function-level imports included)."""
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            out |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            out.add(node.module.split(".")[0])
+    return out
+
+
+def test_only_the_live_view_imports_the_foxglove_sdk():
+    # the core (task, world, control, evaluation, evolution) loads without it; the view needs no ROS
+    users = {package_of(p, PACKAGE) for p in PACKAGE.rglob("*.py") if "foxglove" in top_level_imports(p)}
+    assert users == {"view"}
+    assert not [p.name for p in (PACKAGE / "view").glob("*.py") if "rclpy" in top_level_imports(p)]
