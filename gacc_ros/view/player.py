@@ -65,11 +65,12 @@ def bag_topics(bag) -> list[tuple[str, str, str]]:
 
 
 def bag_messages(bag, topics: list[str] | None, start_s: float) -> Iterator[tuple]:
+    """The bag's messages from start_s on; no schema text (play_bag advertised every topic with it)."""
     first = None
     for raw in bag_reader.iter_raw(bag, topics):
         first = raw.t_ns if first is None else first
         if raw.t_ns - first >= start_s * 1e9:
-            yield raw.topic, raw.type_name, raw.t_ns, raw.data, raw.schema.data.decode("utf-8")
+            yield raw.topic, raw.type_name, raw.t_ns, raw.data, None
 
 
 def play_bag(view, bag, rate: float = 1.0, start_s: float = 0.0, topics: list[str] | None = None,
