@@ -109,20 +109,37 @@ def _protobuf_class(name: str, schema_b64: str):
 
 
 def read_url(proc, timeout: float = 300.0) -> str:
-    """The ws:// address a `gacc ... --live`/`gacc view` child prints (its first such line)."""
-    end = time.monotonic() + timeout
-    lines = []
-    while time.monotonic() < end:
-        line = proc.stdout.readline()
-        if not line:
-            if proc.poll() is not None:
-                break
-            continue
-        lines.append(line)
+    """The ws:// address a `gacc ... --live`/`gacc view` child prints (its first such line).
+    Lines are read by a thread, so a child that prints nothing cannot block the test past timeout."""
+    import queue
+    import threading
+
+    lines: queue.Queue = queue.Queue()
+    proc.lines = lines  # the rest of the child's stdout arrives here (rest_of_output)
+    threading.Thread(target=lambda: [lines.put(line) for line in iter(proc.stdout.readline, "")] + [lines.put(None)],
+                     daemon=True).start()
+    seen, end = [], time.monotonic() + timeout
+    while (left := end - time.monotonic()) > 0:
+        try:
+            line = lines.get(timeout=left)
+        except queue.Empty:
+            break
+        if line is None:
+            break
+        seen.append(line)
         for word in line.split():
             if word.startswith("ws://"):
                 return word
-    raise AssertionError(f"no live view address printed: {''.join(lines)}{proc.stderr.read() if proc.poll() is not None else ''}")
+    raise AssertionError(f"no live view address printed within {timeout} s: {''.join(seen)}")
+
+
+def rest_of_output(proc, timeout: float = 300.0) -> tuple[str, str]:
+    """(stdout after the address line, stderr) of a child read_url has started reading, once it ends."""
+    proc.wait(timeout=timeout)
+    out = []
+    while (line := proc.lines.get(timeout=timeout)) is not None:
+        out.append(line)
+    return "".join(out), proc.stderr.read()
 
 
 def addresses(url: str) -> str:

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from gacc_ros.cli import main
-from tests.foxglove_client import Client, addresses, read_url
+from tests.foxglove_client import Client, addresses, read_url, rest_of_output
 from tests.generated_msgs import GACC_CLI, ROOT
 
 SAMPLE = ROOT / "bags" / "sample"  # 10 robots, 2 recorded lifetimes of 300 steps
@@ -90,7 +90,7 @@ def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
         got = client.collect(lambda g: len(g["/world/scene"]) >= 20 and len(g["/robot_2/sensors"]) >= 5
                              and len(g["/evolution/generation_summary"]) >= 1, timeout=300)
         client.close()
-        out, err = proc.communicate(timeout=300)
+        out, err = rest_of_output(proc)
     finally:
         _stop(proc)
     assert proc.returncode == 0, err
