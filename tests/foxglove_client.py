@@ -69,9 +69,10 @@ class Client:
             if isinstance(frame, str):
                 self._control(frame)
                 continue
-            op, sid, log_time = struct.unpack_from("<BIQ", frame, 0)
-            if op == 1:
-                got[self._subs[sid]].append((log_time, bytes(frame[13:])))
+            if frame[0] != 1:  # 2: the server's time (op + 8 bytes), not a message
+                continue
+            _, sid, log_time = struct.unpack_from("<BIQ", frame, 0)
+            got[self._subs[sid]].append((log_time, bytes(frame[13:])))
         return got
 
     def decode(self, topic: str, payload: bytes):

@@ -48,7 +48,7 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
         client = Client(addresses(read_url(proc)))
         wanted = ["/world/scene", "/robot_0/sensors", "/robot_0/motor_cmd", "/evolution/generation_summary"]
         client.wait_for_topics(wanted)
-        assert "Time" in client.server_info["capabilities"]  # serverInfo came first
+        assert "time" in client.server_info["capabilities"]  # serverInfo came first
         sensors = client.channels["/robot_0/sensors"]
         assert (sensors["encoding"], sensors["schemaEncoding"], sensors["schemaName"]) == \
             ("cdr", "ros2msg", "gacc_msgs/msg/RobotSensors")
