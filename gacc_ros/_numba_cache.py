@@ -13,7 +13,7 @@ import os
 from pathlib import Path
 
 _PACKAGE = Path(__file__).resolve().parent
-_COMPILED = ("world", "control", "task")
+_COMPILED = ("core", "world", "control", "task")  # core: the layout constants compiled in
 
 
 def configure() -> None:

@@ -56,6 +56,47 @@ def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
 
 
 @numba.njit(cache=True)
+def forward_robot_minor(Wt, xin, hid, out):
+    """The same network for all n robots of a world at once, the robot index innermost so that
+    the multiply-adds run across robots in SIMD lanes (issue 17): weights Wt (24, 4, n) with
+    Wt[g, k, r] = robot r's gene g of neuron k, inputs xin (20, n) (16 sensors, then the 4
+    previous hidden activations) -> new hidden hid (4, n), outputs out (4, n).
+
+    Each robot still gets exactly forward's operations in forward's order: neuron k's sum
+    starts at 0.0 and adds input 0, 1, ..., 19; output k's starts with hidden neuron 0's term.
+    Only the exponentials stay scalar (libm's exp, as in forward), so the results are bit for
+    bit forward's.
+    """
+    n = xin.shape[1]
+    for k in range(4):
+        for r in range(n):
+            hid[k, r] = 0.0
+    for i in range(N_SENSORS + 4):
+        for k in range(4):
+            for r in range(n):
+                hid[k, r] += Wt[i, k, r] * xin[i, r]
+    for k in range(4):
+        for r in range(n):
+            hid[k, r] = _sigmoid(hid[k, r])
+    for k in range(N_OUTPUTS):
+        for r in range(n):
+            acc = Wt[20 + k, 0, r] * hid[0, r]
+            acc += Wt[20 + k, 1, r] * hid[1, r]
+            acc += Wt[20 + k, 2, r] * hid[2, r]
+            acc += Wt[20 + k, 3, r] * hid[3, r]
+            out[k, r] = acc
+    for k in range(N_OUTPUTS):
+        for r in range(n):
+            out[k, r] = _sigmoid(out[k, r])
+
+
+def robot_minor(weights: np.ndarray) -> np.ndarray:
+    """Team weights (..., n, 4, 24) in forward_robot_minor's layout (..., 24, 4, n)."""
+    weights = np.asarray(weights, dtype=np.float64)
+    return np.ascontiguousarray(np.swapaxes(weights, -1, -3))
+
+
+@numba.njit(cache=True)
 def robot_step(weights, sensors, hidden, out_outputs, out_hidden):
     """One robot: weights (4, 24), sensors (16,), hidden (4,) -> writes outputs (4,), hidden (4,)."""
     forward(weights.reshape((1, 4, 24)), 0, sensors.reshape((1, N_SENSORS)), 0, hidden.reshape((1, 4)), 0, 0,

@@ -20,7 +20,7 @@ import math
 
 import numba
 
-from gacc_ros.control.network import forward
+from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
@@ -144,3 +144,34 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
             for k in range(4):
                 outputs[i, k] = uniform(key, (t * n + i) * 4 + k)
             actions[i] = _argmax4(outputs, i)
+
+
+@numba.njit(cache=True)
+def all_networks(ri):
+    """True if every robot of one world runs the evolved network (decide_networks applies)."""
+    for i in range(ri.shape[0]):
+        if ri[i, KIND] != KIND_NETWORK:
+            return False
+    return True
+
+
+@numba.njit(cache=True)
+def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
+    """decide() for a world whose robots are all networks, with the network run across robots
+    (network.forward_robot_minor): the same outputs, actions and hidden state, bit for bit.
+
+    weights_t (24, 4, n) robot-minor (network.robot_minor); xin (20, n), hid (4, n), out (4, n)
+    are scratch arrays.
+    """
+    n = rf.shape[0]
+    for r in range(n):
+        for q in range(16):
+            xin[q, r] = inputs[r, q]
+        for k in range(4):
+            xin[16 + k, r] = rf[r, HIDDEN + k]
+    forward_robot_minor(weights_t, xin[:, :n], hid[:, :n], out[:, :n])
+    for r in range(n):
+        for k in range(4):
+            rf[r, HIDDEN + k] = hid[k, r]
+            outputs[r, k] = out[k, r]
+        actions[r] = _argmax4(outputs, r)

@@ -23,7 +23,10 @@ LIGHT = 15  # 8 values
 IR_SEEN = 23  # 1.0 once an obstacle has been in IR range (3.3.2)
 WANDER = 24  # heuristic controller's wander direction [rad]
 NEAREST2 = 25  # squared centre distance to the closest robot in sensor range (contacts skip the rest)
-RF = 26
+# cos and sin of the heading HEADING_TRIG held when the sensing computed them, so that the
+# actions reuse them instead of calling cos and sin again (the same values, bit for bit)
+HEADING_TRIG, HEADING_COS, HEADING_SIN = 26, 27, 28
+RF = 29
 
 # robot int fields
 SETTING, CARRY, LAST_ACTION, KIND, GRIP, N_PLACED = 0, 1, 2, 3, 4, 5  # N_PLACED: blocks this robot placed this epoch

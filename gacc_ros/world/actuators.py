@@ -32,7 +32,7 @@ import numba
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
-                                   C_GRIP_PERSIST, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
+                                   C_GRIP_PERSIST, HEADING_COS, HEADING_SIN, HEADING_TRIG, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
 # Behaviour categories (gacc_ros.core.actions.Behaviour)
@@ -75,13 +75,24 @@ def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
 
 
 @numba.njit(cache=True, inline="always")
-def _count_period(i, ri, cfg, behaviour_index, cls, switches, t):
+def heading_cos_sin(rf, i):
+    """cos and sin of robot i's heading: the sensing's (rf HEADING_COS, HEADING_SIN) if they
+    are of this heading, else computed. A zero heading is always computed, so that -0.0 and
+    0.0, which compare equal, keep the signs of their sines."""
+    h = rf[i, HEADING]
+    if h != 0.0 and rf[i, HEADING_TRIG] == h:
+        return rf[i, HEADING_COS], rf[i, HEADING_SIN]
+    return math.cos(h), math.sin(h)
+
+
+@numba.njit(cache=True, inline="always")
+def _count_period(i, ri, cfg, behaviour_index, cls, switches, period_end):
     """Equation 1's switches over activity periods (I-17): every `specialization_period`
-    iterations the period's dominant category (lowest index on ties) is compared with the
-    previous period's; a different one is a switch."""
+    iterations (period_end: this iteration ends one) the period's dominant category (lowest
+    index on ties) is compared with the previous period's; a different one is a switch."""
     cat = cls if cfg[C_SWITCH_KIND] == 0.0 else _SWITCH_GROUP[behaviour_index]
     ri[i, PERIOD_COUNTS + cat] += 1
-    if (t + 1) % int(cfg[C_PERIOD]) != 0:
+    if not period_end:
         return
     dom = 0
     for c in range(1, N_SWITCH_CATEGORIES):
@@ -113,6 +124,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
     n = rf.shape[0]
     dmax = cfg[C_DMAX]
     one_type = cfg[C_TYPE_CHOICE] > 0.0
+    period_end = (t + 1) % int(cfg[C_PERIOD]) == 0  # once per iteration, not per robot
     for i in range(n):
         a = actions[i]
         cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions of equation 1 (switch_categories 0)
@@ -128,7 +140,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 c, s = math.cos(phi), math.sin(phi)
                 dx, dy = c * dx - s * dy, s * dx + c * dy
             elif cfg[C_MOVE_WORLD_FRAME] == 0.0:  # the robot's own frame: +x is its heading (I-8)
-                c, s = math.cos(rf[i, HEADING]), math.sin(rf[i, HEADING])
+                c, s = heading_cos_sin(rf, i)
                 dx, dy = c * dx - s * dy, s * dx + c * dy
             dist = math.sqrt(dx * dx + dy * dy)
             if dist < cfg[C_IDLE_EPS]:
@@ -171,7 +183,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
             beh = B_DETECT_A if setting == SETTING_A else B_DETECT_B
         behaviour[i, beh] += 1
         ri[i, LAST_ACTION] = cls
-        _count_period(i, ri, cfg, beh, cls, switches, t)
+        _count_period(i, ri, cfg, beh, cls, switches, period_end)
 
 
 @numba.njit(cache=True)

@@ -11,10 +11,12 @@ import dataclasses
 import numba
 import numpy as np
 
+from gacc_ros.control.network import robot_minor
+from gacc_ros.control.policies import all_networks, decide_networks
 from gacc_ros.world import contacts
 from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
-from gacc_ros.world.step import after_contacts, before_contacts
+from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
 
 
 @dataclasses.dataclass
@@ -66,7 +68,7 @@ def _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t, rf
 
 
 @numba.njit(cache=True)
-def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, rule, weights,
+def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, rule, weights, weights_t,
                iterations, passes, behaviour, switches, stats, rec_pose, rec_actions, rec_outputs, rec_inputs,
                rec_setting, rec_carry, rec_blocks, rec_placed):
     B, n = rf.shape[0], rf.shape[1]
@@ -75,12 +77,20 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
     sf = np.zeros((n, 16))
     outputs = np.zeros((n, 4))
     actions = np.zeros(n, dtype=np.int64)
+    xin, hid, out = np.zeros((20, n)), np.zeros((4, n)), np.zeros((4, n))
     for b in range(B):
         if record:
             _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, rf[b], ri[b], bf[b], bi[b], 0)
+        networks = all_networks(ri[b])  # kinds are fixed for the epoch
         for t in range(iterations):
-            before_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, weights[b], keys[b], t, si, sf,
-                            behaviour[b], switches[b], stats[b], outputs, actions)
+            if networks:  # before_contacts with the network run across robots: the same bits, faster
+                sense_only(rf[b], ri[b], bf[b], bi[b], btype, cfg, si, sf)
+                decide_networks(rf[b], weights_t[b], sf, outputs, actions, xin, hid, out)
+                act_only(rf[b], ri[b], bf[b], bi[b], btype, cfg, si, outputs, actions, behaviour[b], switches[b],
+                         stats[b], t)
+            else:
+                before_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, weights[b], keys[b], t, si, sf,
+                                behaviour[b], switches[b], stats[b], outputs, actions)
             contacts.resolve(rf[b], cfg, passes, si[0, : int(cfg[C_GRID]) ** 2], si[1, :n])
             after_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, cells[b], sizes[b], n_structures[b],
                            remaining[b], rule, stats[b])
@@ -103,8 +113,9 @@ def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: in
     stats = np.zeros((B, NSTAT))
     stats[:, ST_MIN_DIST] = np.inf
     rec = Recording.empty(B, iterations, n, Q, record)
+    weights = np.ascontiguousarray(weights, dtype=np.float64)
     _run_epoch(state.rf, state.ri, state.bf, state.bi, state.btype, state.cells, state.sizes, state.n_structures,
-               state.remaining, state.keys, cfg, rule, np.ascontiguousarray(weights, dtype=np.float64),
+               state.remaining, state.keys, cfg, rule, weights, robot_minor(weights),
                iterations, passes, behaviour, switches, stats, rec.pose, rec.actions, rec.outputs, rec.inputs,
                rec.setting, rec.carrying, rec.blocks, rec.placed)
     return stats, rec

@@ -20,7 +20,7 @@ import numpy as np
 
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
-                                   IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
+                                   HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
 QUADRANT = math.pi / 4.0
@@ -98,6 +98,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         y = rf[i, Y]
         h = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]
         hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
+        if h != 0.0:  # the robot's own heading: keep its cos and sin for the move (actuators.act)
+            rf[i, HEADING_TRIG], rf[i, HEADING_COS], rf[i, HEADING_SIN] = h, hc, hs
         ir[:] = 0.0
         light[:] = 0.0
         seen = False

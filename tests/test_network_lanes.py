@@ -1,0 +1,100 @@
+"""The batch world's fast paths give the same bits as the shared per-robot kernels (issue 17).
+
+The network run across robots (network.forward_robot_minor) against forward, robot by robot;
+a whole batch-world epoch against the halves the pymunk world and the world node call
+(step.before_contacts, contacts, after_contacts); the heading's cos and sin kept from the
+sensing against cos and sin computed in the actions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gacc_ros import params as P
+from gacc_ros.control import network
+from gacc_ros.control.policies import decide
+from gacc_ros.core import layout as F
+from gacc_ros.task import environments
+from gacc_ros.world import batch, contacts
+from gacc_ros.world.state import new_epoch
+from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
+
+
+@pytest.mark.parametrize("n", [1, 7, 20, 100])
+def test_network_across_robots_is_forward_bit_for_bit(n):
+    rng = np.random.default_rng(n)
+    weights = rng.uniform(-1, 1, (n, 4, 24))
+    weights[0, 0, :] = 1.0  # the largest sums the genes allow
+    sensors = rng.uniform(0, 1, (n, 16))
+    sensors[0] = 1.0
+    hidden = rng.uniform(0, 1, (n, 4))
+    outputs, new_hidden = network.step(weights, sensors, hidden)
+    xin = np.vstack([sensors.T, hidden.T])
+    hid, out = np.empty((4, n)), np.empty((4, n))
+    network.forward_robot_minor(network.robot_minor(weights), xin, hid, out)
+    np.testing.assert_array_equal(out.T, outputs)
+    np.testing.assert_array_equal(hid.T, new_hidden)
+
+
+def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=False):
+    """The batch world's epoch as the shared halves step it, world 0 only; forget_trig makes
+    the actions compute the heading's cos and sin themselves."""
+    rf, ri, bf, bi = state.rf[0], state.ri[0], state.bf[0], state.bi[0]
+    n, g = rf.shape[0], int(cfg[F.C_GRID])
+    si = np.zeros((4, max(g * g, n, bf.shape[0], 1)), dtype=np.int64)
+    sf, outputs, actions = np.zeros((n, 16)), np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
+    behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
+    stats[F.ST_MIN_DIST] = np.inf
+    trace = []
+    for t in range(iterations):
+        if forget_trig:
+            # before_contacts' three steps, with a NaN in HEADING_TRIG, which never matches a heading
+            sense_only(rf, ri, bf, bi, state.btype, cfg, si, sf)
+            decide(rf, ri, bf, bi, state.btype, cfg, weights[0], sf[:n, :16], state.keys[0], t, outputs, actions)
+            rf[:, F.HEADING_TRIG] = np.nan
+            act_only(rf, ri, bf, bi, state.btype, cfg, si, outputs, actions, behaviour, switches, stats, t)
+        else:
+            before_contacts(rf, ri, bf, bi, state.btype, cfg, weights[0], state.keys[0], t, si, sf, behaviour,
+                            switches, stats, outputs, actions)
+        contacts.resolve(rf, cfg, passes, si[0, : g * g], si[1, :n])
+        after_contacts(rf, ri, bf, bi, state.btype, cfg, state.cells[0], state.sizes[0], state.n_structures[0],
+                       state.remaining[0], rule, stats)
+        trace.append(actions.copy())
+    return np.array(trace), behaviour, switches, stats
+
+
+def _start(n, seed):
+    params = P.defaults()
+    env = environments.get("10")
+    cfg = F.make_cfg(params)
+    state = new_epoch(env, n, cfg, [seed], 0, np.zeros((1, n), dtype=np.int64))
+    weights = np.random.default_rng(seed).uniform(-1, 1, (1, n, 4, 24))
+    return env, cfg, state, weights
+
+
+def test_batch_epoch_is_the_shared_halves_bit_for_bit():
+    env, cfg, state, weights = _start(20, 3)
+    ref_state = state.copy()
+    ref = _epoch_by_halves(ref_state, cfg, env.rule, weights, 150, 2)
+    behaviour, switches = np.zeros((1, 20, 8), dtype=np.int64), np.zeros((1, 20), dtype=np.int64)
+    stats, _ = batch.run_epoch(state, cfg, env.rule, weights, 150, 2, behaviour, switches)
+    assert len(np.unique(ref[0])) > 1  # the robots really chose among actions
+    np.testing.assert_array_equal(state.rf, ref_state.rf)
+    np.testing.assert_array_equal(state.ri, ref_state.ri)
+    np.testing.assert_array_equal(state.bf, ref_state.bf)
+    np.testing.assert_array_equal(behaviour[0], ref[1])
+    np.testing.assert_array_equal(switches[0], ref[2])
+    np.testing.assert_array_equal(stats[0], ref[3])
+
+
+def test_kept_heading_trig_is_the_computed_one():
+    env, cfg, state, weights = _start(20, 5)
+    kept, computed = state.copy(), state.copy()
+    a = _epoch_by_halves(kept, cfg, env.rule, weights, 150, 2)
+    b = _epoch_by_halves(computed, cfg, env.rule, weights, 150, 2, forget_trig=True)
+    assert (a[0] <= 1).mean() > 0.2  # moves happened, so the kept values were used
+    kept.rf[..., F.HEADING_TRIG] = computed.rf[..., F.HEADING_TRIG] = 0.0  # only this field differs by design
+    np.testing.assert_array_equal(kept.rf, computed.rf)
+    np.testing.assert_array_equal(a[0], b[0])
+    np.testing.assert_array_equal(a[3], b[3])
