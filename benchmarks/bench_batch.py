@@ -1,6 +1,8 @@
 """The batch evaluator's speed against the pymunk world, measured in the same run (issue 4).
 
-Environment 10, random-weight network teams, one epoch of ITERATIONS iterations per world.
+Environment 10, random-weight network teams, one epoch of ITERATIONS iterations per world;
+20 robots (the evolution runs' team), 50 and 100 (the paper's). Each record carries the
+machine's load when it was taken.
 """
 
 from __future__ import annotations
@@ -9,7 +11,7 @@ import os
 import time
 
 import numpy as np
-from common import ENV, peak_rss_mb, setup
+from common import ENV, conditions, peak_rss_mb, setup
 
 from gacc_ros import params as P
 from gacc_ros.evaluation import PoolEvaluator
@@ -46,8 +48,8 @@ def pymunk_rate(robots: int) -> float:
 
 def run() -> list[dict]:
     out = []
-    cond = {"env": ENV, "iterations": ITERATIONS, "controllers": "random-weight networks"}
-    for robots in (50, 100):
+    for robots in (20, 50, 100):
+        cond = {"env": ENV, "iterations": ITERATIONS, "controllers": "random-weight networks", **conditions()}
         reference = pymunk_rate(robots)
         out.append({"name": "pymunk world", "value": round(reference), "unit": "robot-steps/s", "robots": robots,
                     "processes": 1, **cond})
@@ -62,5 +64,5 @@ def run() -> list[dict]:
         out.append({"name": "pool speed-up over pymunk", "value": round(r / reference, 1), "unit": "x",
                     "robots": robots, "batch": 64, "processes": workers, **cond})
     out.append({"name": "peak memory (this process, all of the above)", "value": round(peak_rss_mb(), 1),
-                "unit": "MB", "batch": 64, "robots": 100, **cond})
+                "unit": "MB", "batch": 64, "robots": 100, **cond, **conditions()})
     return out

@@ -1,5 +1,7 @@
-"""Where a batch-world robot-step goes: each compiled phase timed alone (one world, 100
-robots, environment 10, random-weight networks), in nanoseconds per robot-step."""
+"""Where a batch-world robot-step goes: each compiled phase timed alone (one world of 20 or
+100 robots, environment 10, random-weight networks), in nanoseconds per robot-step. The
+network is timed both ways the worlds run it: per robot (decide, as the pymunk world and the
+nodes do) and across robots (decide_networks, the batch world's path)."""
 
 from __future__ import annotations
 
@@ -7,14 +9,15 @@ import time
 
 import numba
 import numpy as np
-from common import ENV, setup
+from common import ENV, conditions, setup
 
-from gacc_ros.control.policies import decide
-from gacc_ros.world import actuators
+from gacc_ros.control.network import robot_minor
+from gacc_ros.control.policies import decide, decide_networks
+from gacc_ros.world import actuators, contacts
 from gacc_ros.core import layout as F
-from gacc_ros.world.step import sense_only
+from gacc_ros.world.step import act_only, sense_only
 
-ROBOTS, ITERATIONS = 100, 2000
+ITERATIONS = 2000
 
 
 @numba.njit
@@ -30,20 +33,41 @@ def _decide(rf, ri, bf, bi, btype, cfg, w, sf, key, outputs, actions, its):
 
 
 @numba.njit
+def _decide_lanes(rf, wt, sf, outputs, actions, xin, hid, out, its):
+    for _ in range(its):
+        decide_networks(rf, wt, sf, outputs, actions, xin, hid, out)
+
+
+@numba.njit
+def _act(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, its):
+    g2, n = int(cfg[F.C_GRID]) ** 2, rf.shape[0]
+    for t in range(its):  # the same outputs every iteration; the contacts keep robots in the arena
+        act_only(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, t)
+        contacts.resolve(rf, cfg, 2, si[0, :g2], si[1, :n])
+
+
+@numba.njit
 def _settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats, its):
     for _ in range(its):
         actuators.settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats)
 
 
 def run() -> list[dict]:
-    params, env, cfg, w, st, _ = setup(ROBOTS, 1)
+    return _phases(20) + _phases(100)
+
+
+def _phases(robots: int) -> list[dict]:
+    params, env, cfg, w, st, (beh, sw) = setup(robots, 1)
     rf, ri, bf, bi = st.rf[0], st.ri[0], st.bf[0], st.bi[0]
     g = int(cfg[F.C_GRID])
-    si, sf = np.zeros((4, max(g * g, ROBOTS, bf.shape[0])), dtype=np.int64), np.zeros((ROBOTS, 16))
-    out, act, stats = np.zeros((ROBOTS, 4)), np.zeros(ROBOTS, dtype=np.int64), np.zeros(F.NSTAT)
+    si, sf = np.zeros((4, max(g * g, robots, bf.shape[0])), dtype=np.int64), np.zeros((robots, 16))
+    out, act, stats = np.zeros((robots, 4)), np.zeros(robots, dtype=np.int64), np.zeros(F.NSTAT)
+    wt, lanes = robot_minor(w[0]), (np.zeros((20, robots)), np.zeros((4, robots)), np.zeros((4, robots)))
     phases = {
         "sensing (grids + IR + light)": lambda k: _sense(rf, ri, bf, bi, st.btype, cfg, si, sf, k),
-        "controllers (the network)": lambda k: _decide(rf, ri, bf, bi, st.btype, cfg, w[0], sf, st.keys[0], out, act, k),
+        "controllers (the network, per robot)": lambda k: _decide(rf, ri, bf, bi, st.btype, cfg, w[0], sf, st.keys[0], out, act, k),
+        "controllers (the network, across robots)": lambda k: _decide_lanes(rf, wt, sf, out, act, *lanes, k),
+        "actions and contacts": lambda k: _act(rf, ri, bf, bi, st.btype, cfg, si, out, act, beh[0], sw[0], stats, k),
         "carrying and placement": lambda k: _settle(rf, ri, bf, bi, st.btype, cfg, st.cells[0], st.sizes[0],
                                                     st.n_structures[0], st.remaining[0], env.rule, stats, k),
     }
@@ -52,6 +76,7 @@ def run() -> list[dict]:
         fn(2)  # compile
         t = time.perf_counter()
         fn(ITERATIONS)
-        ns = (time.perf_counter() - t) / (ITERATIONS * ROBOTS) * 1e9
-        records.append({"name": name, "value": round(ns, 1), "unit": "ns/robot-step", "robots": ROBOTS, "env": ENV})
+        ns = (time.perf_counter() - t) / (ITERATIONS * robots) * 1e9
+        records.append({"name": name, "value": round(ns, 1), "unit": "ns/robot-step", "robots": robots, "env": ENV,
+                        **conditions()})
     return records

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import resource
 
 import numpy as np
@@ -26,3 +27,8 @@ def setup(robots: int, worlds: int, seed: int = 0):
 
 def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def conditions() -> dict:
+    """What a figure was taken under: the machine is shared, so its load goes with every record."""
+    return {"cpus": os.cpu_count() or 1, "load_1min": round(os.getloadavg()[0], 2)}

@@ -169,7 +169,7 @@ def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
             xin[q, r] = inputs[r, q]
         for k in range(4):
             xin[16 + k, r] = rf[r, HIDDEN + k]
-    forward_robot_minor(weights_t, xin[:, :n], hid[:, :n], out[:, :n])
+    forward_robot_minor(weights_t, xin, hid, out)
     for r in range(n):
         for k in range(4):
             rf[r, HIDDEN + k] = hid[k, r]
