@@ -29,6 +29,21 @@ def resolve(rf, cfg, passes, head, nxt):
     two_r = 2.0 * R
     reach = 2.0 * two_r + 2.0 * math.sqrt(2.0) * 0.5 * cfg[C_DMAX]
     reach2 = reach * reach
+    anyone = False  # most iterations of a sparse team have no robot near another: skip the grid scan
+    for i in range(n):
+        if not rf[i, NEAREST2] > reach2:  # the same test as the pass below (a NaN counts as near)
+            anyone = True
+            break
+    if anyone:
+        _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt)
+    for i in range(n):
+        rf[i, X] = min(max(rf[i, X], R), L - R)
+        rf[i, Y] = min(max(rf[i, Y], R), L - R)
+
+
+@numba.njit(cache=True)
+def _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt):
+    """The relaxation passes over the pairs of robots that may touch."""
     cells = np.empty((n, 2), dtype=np.int64)
     for c in range(grid * grid):  # each robot's cell, from the lists themselves
         j = head[c]
@@ -63,6 +78,3 @@ def resolve(rf, cfg, passes, head, nxt):
                         j = nxt[j]
         if not moved:
             break
-    for i in range(n):
-        rf[i, X] = min(max(rf[i, X], R), L - R)
-        rf[i, Y] = min(max(rf[i, Y], R), L - R)
