@@ -15,6 +15,7 @@ from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import decide, decide_networks
 from gacc_ros.world import actuators, contacts
 from gacc_ros.core import layout as F
+from gacc_ros.core.layout import C_GRID
 from gacc_ros.world.step import act_only, sense_only
 
 ITERATIONS = 2000
@@ -40,7 +41,7 @@ def _decide_lanes(rf, wt, sf, outputs, actions, xin, hid, out, its):
 
 @numba.njit
 def _act(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, its):
-    g2, n = int(cfg[F.C_GRID]) ** 2, rf.shape[0]
+    g2, n = int(cfg[C_GRID]) ** 2, rf.shape[0]
     for t in range(its):  # the same outputs every iteration; the contacts keep robots in the arena
         act_only(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, t)
         contacts.resolve(rf, cfg, 2, si[0, :g2], si[1, :n])
