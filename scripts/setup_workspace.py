@@ -3,7 +3,8 @@
 Run with the machine's Python 3.11 (stdlib only):  python3.11 scripts/setup_workspace.py
 
 1. .venv with exactly requirements.lock (pip --no-deps, from a local wheel cache);
-2. msg_defs/gacc_msgs built with plain CMake and installed into install/;
+2. msg_defs/gacc_msgs built with plain CMake and installed into install/, and before it
+   msg_defs/fallback/tf2_msgs where .venv has no tf2_msgs (no wheel of it exists);
 3. gacc_ros installed editable into .venv;
 4. install/setup.sh, which puts all of it in place when sourced, like colcon's, plus the
    colcon-like layout of gacc_ros in install/ (ament index marker, share/gacc_ros, the
@@ -37,6 +38,7 @@ ROOT = Path(__file__).resolve().parent.parent
 VENV = ROOT / ".venv"
 LOCK = ROOT / "requirements.lock"
 MSG_SRC = ROOT / "msg_defs" / "gacc_msgs"
+FALLBACK_SRC = ROOT / "msg_defs" / "fallback"  # interface packages the ROS wheels lack
 BUILD = ROOT / "build"
 INSTALL = ROOT / "install"
 PY = f"python{sys.version_info.major}.{sys.version_info.minor}"
@@ -246,51 +248,29 @@ def venv_extras(pins: list[tuple[str, str]]) -> list[str]:
 
 # -- 2. the interface package -------------------------------------------------------------
 
+def interface_sources() -> list[Path]:
+    """The interface packages to build, in dependency order: the fallbacks .venv lacks, then gacc_msgs."""
+    missing = [src for src in sorted(FALLBACK_SRC.iterdir()) if (src / "package.xml").is_file()
+               and not (VENV / "share" / src.name / "package.xml").exists()] if FALLBACK_SRC.is_dir() else []
+    return [*missing, MSG_SRC]
+
+
 def msgs_key() -> str:
-    return sha256(SCHEME, tree_hash(MSG_SRC), read(STAMP_VENV), PY)
+    shared = tree_hash(MSG_SRC / "cmake") if (MSG_SRC / "cmake").is_dir() else ""
+    return sha256(SCHEME, *[src.name + tree_hash(src) for src in interface_sources()], shared, read(STAMP_VENV), PY)
 
 
 def build_msgs(key: str) -> Path:
-    """Return a directory holding the installed gacc_msgs tree for key (built or cached)."""
+    """Return a directory holding the installed interface trees for key (built or cached)."""
     cache = cache_dir()
     cached = cache / "gacc_msgs" / key if cache is not None else None
     if cached is not None and (cached / "share" / "gacc_msgs" / "package.xml").exists():
         log(f"gacc_msgs: using the cached build {cached}")
         return cached
-    t0 = time.monotonic()
-    build = BUILD / "gacc_msgs"
     stage = BUILD / "gacc_msgs-install"
-    if read(build / ".source") != str(MSG_SRC):
-        shutil.rmtree(build, ignore_errors=True)
-    build.mkdir(parents=True, exist_ok=True)
-    (build / ".source").write_text(str(MSG_SRC) + "\n")
     shutil.rmtree(stage, ignore_errors=True)
-    env = dict(os.environ)
-    env["AMENT_PREFIX_PATH"] = str(VENV)
-    env["PATH"] = f"{VENV / 'bin'}{os.pathsep}{env.get('PATH', '')}"
-    for var in ("PYTHONPATH", "CMAKE_PREFIX_PATH", "COLCON_PREFIX_PATH"):
-        env.pop(var, None)
-    log("gacc_msgs: building with cmake (first time on a machine: about a minute)")
-    jobs = str(os.cpu_count() or 2)
-
-    def configure_and_build(unity: str) -> None:
-        run(["cmake", "-S", str(MSG_SRC), "-B", str(build),
-             f"-DCMAKE_PREFIX_PATH={VENV}", f"-DCMAKE_INSTALL_PREFIX={stage}",
-             f"-DPython3_EXECUTABLE={VENV / 'bin' / 'python'}",
-             "-DBUILD_TESTING=OFF", f"-DGACC_MSGS_UNITY_BUILD={unity}"],
-            "configuring gacc_msgs (cmake)", logfile=BUILD / "logs" / "gacc_msgs-cmake.log", env=env)
-        run(["cmake", "--build", str(build), "--parallel", jobs],
-            "building gacc_msgs", logfile=BUILD / "logs" / "gacc_msgs-build.log", env=env)
-
-    try:
-        configure_and_build("ON")
-    except SetupError:
-        # The unity build only saves time; if some generated code does not combine, build plainly.
-        log("gacc_msgs: the unity build failed; building file by file instead")
-        configure_and_build("OFF")
-    run(["cmake", "--install", str(build)],
-        "installing gacc_msgs", logfile=BUILD / "logs" / "gacc_msgs-install.log", env=env)
-    log(f"gacc_msgs: built ({time.monotonic() - t0:.0f} s)")
+    for src in interface_sources():
+        build_interface(src, stage)
     if cached is None:
         return stage
     try:
@@ -302,6 +282,43 @@ def build_msgs(key: str) -> Path:
     except OSError as exc:
         log(f"note: could not cache the gacc_msgs build ({exc}); continuing")
         return stage
+
+
+def build_interface(src: Path, stage: Path) -> None:
+    """Configure, build and install one interface package into stage (plain CMake)."""
+    name = src.name
+    t0 = time.monotonic()
+    build = BUILD / name
+    if read(build / ".source") != str(src):
+        shutil.rmtree(build, ignore_errors=True)
+    build.mkdir(parents=True, exist_ok=True)
+    (build / ".source").write_text(str(src) + "\n")
+    env = dict(os.environ)
+    env["AMENT_PREFIX_PATH"] = f"{stage}{os.pathsep}{VENV}"  # a fallback built first is found there
+    env["PATH"] = f"{VENV / 'bin'}{os.pathsep}{env.get('PATH', '')}"
+    for var in ("PYTHONPATH", "CMAKE_PREFIX_PATH", "COLCON_PREFIX_PATH"):
+        env.pop(var, None)
+    log(f"{name}: building with cmake (first time on a machine: about a minute)")
+    jobs = str(os.cpu_count() or 2)
+
+    def configure_and_build(unity: str) -> None:
+        run(["cmake", "-S", str(src), "-B", str(build),
+             f"-DCMAKE_PREFIX_PATH={stage};{VENV}", f"-DCMAKE_INSTALL_PREFIX={stage}",
+             f"-DPython3_EXECUTABLE={VENV / 'bin' / 'python'}",
+             "-DBUILD_TESTING=OFF", f"-DGACC_MSGS_UNITY_BUILD={unity}"],
+            f"configuring {name} (cmake)", logfile=BUILD / "logs" / f"{name}-cmake.log", env=env)
+        run(["cmake", "--build", str(build), "--parallel", jobs],
+            f"building {name}", logfile=BUILD / "logs" / f"{name}-build.log", env=env)
+
+    try:
+        configure_and_build("ON")
+    except SetupError:
+        # The unity build only saves time; if some generated code does not combine, build plainly.
+        log(f"{name}: the unity build failed; building file by file instead")
+        configure_and_build("OFF")
+    run(["cmake", "--install", str(build)],
+        f"installing {name}", logfile=BUILD / "logs" / f"{name}-install.log", env=env)
+    log(f"{name}: built ({time.monotonic() - t0:.0f} s)")
 
 
 def prune(folder: Path, keep: int) -> None:

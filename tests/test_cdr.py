@@ -154,7 +154,7 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     from gacc_ros.recording import batch_encode
 
     rng = np.random.default_rng(11)
-    rec = _synthetic_recording(rng)
+    rec = _synthetic_recording(rng, n=12)  # robot_9 and robot_10: two frame_id lengths
     I, n, Q = rec.actions.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
     btype = rng.integers(0, 2, Q)
     cfg = F.make_cfg(P.defaults())
@@ -171,7 +171,8 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     states = batch_encode.world_states(rec, 0, btype, env, seed, epoch, dt, I, np.arange(I + 1) * dt)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     clocks = batch_encode.clock(seconds)
-    sensed, commanded = batch_encode.sensors(rec, 0, btype), batch_encode.commands(rec, 0)
+    step_s = np.arange(I + 1) * dt
+    sensed, commanded = batch_encode.sensors(rec, 0, btype, step_s), batch_encode.commands(rec, 0, step_s)
     shapes = set()
     for t in range(I + 1):
         now = float(seconds[t])
@@ -184,9 +185,10 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
         if t < I:
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                same(sensed[t, i], messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                                    messages.carried_type(k, btype)))
-                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]))
+                want = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                        messages.carried_type(k, btype), float(step_s[t]))
+                same(sensed[t, i], want)
+                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
     assert len(shapes) > 5  # the groups by shape were exercised
 
 

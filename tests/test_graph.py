@@ -134,7 +134,7 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
                          env=ros_subprocess_env, capture_output=True, text=True, timeout=90)
     assert run.returncode == 0, run.stderr[-3000:]
     msgs = read_bag(bag)
-    weights, states, lifetimes = msgs["/evolution/team_weights"], msgs["/world/state"], msgs["/evolution/lifetime"]
+    weights, states, lifetimes = msgs["/evolution/team"], msgs["/world/state"], msgs["/evolution/lifetime"]
     assert len(lifetimes) >= 2 and len(weights) == 3 * len(lifetimes)
     p = P.load(epochs=1, iterations=30, genotypes_per_population=2)
     ev = make_evaluator("1", 3, p, kind="pymunk")
@@ -158,6 +158,18 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
         assert list(life.switches) == res.switches[0].tolist() and list(life.faults) == [0, 0, 0]
     # the lifetimes really did something: robots moved
     assert any(np.any(np.asarray(life.behaviour).reshape(3, 8)[:, 0] > 0) for life in lifetimes)
+    # one naming (issue 16): the graph's bag has a `gacc evolve` bag's topics, and the same
+    # verify re-simulates it (in the pymunk world its settings name)
+    from gacc_ros.interface import topics
+    from gacc_ros.recording.verify import verify_bag
+
+    assert {topics.RUN, topics.SUMMARY, topics.TEAM, topics.LIFETIME, topics.STATE} <= set(msgs)
+    assert [life.team_index for life in lifetimes] == list(range(len(lifetimes)))  # one generation
+    ok, message = verify_bag(bag)
+    assert ok and message.startswith(f"{len(lifetimes)} recorded lifetime(s)"), message
+    from gacc_ros.cli.render import lifetime_states
+
+    assert [s["step"] for s in lifetime_states(bag, topics.STATE, 1)] == list(range(31))  # lifetimes share a seed
 
 
 def test_killed_controller_world_keeps_stepping(tmp_path, ros_workspace, ros_subprocess_env):

@@ -1,7 +1,7 @@
 """`gacc render BAG --out FILE [--step K | --gif]`: draw a recorded lifetime.
 
-Reads the WorldState messages of one recorded lifetime (one env/seed/epoch; --lifetime picks
-which, in recording order) and writes a PNG of one step (default: the last) or, with --gif,
+Reads the WorldState messages of one recorded epoch (--lifetime picks which, in recording
+order), from a `gacc evolve` bag or a graph manager's and writes a PNG of one step (default: the last) or, with --gif,
 an animated GIF of the whole lifetime.
 """
 
@@ -48,21 +48,24 @@ def world_topic(bag, topic: str | None) -> str:
 
 
 def lifetime_states(bag, topic: str, index: int) -> list[dict]:
-    """World states of the ``index``-th distinct (env, seed, epoch) on ``topic``, as dicts."""
+    """World states of the ``index``-th recorded epoch on ``topic``, as dicts. An epoch ends
+    where (env, seed, epoch) changes or the step goes back: the graph's lifetimes of one
+    generation share their seed (common random numbers), so the key alone cannot tell them apart."""
     from gacc_ros.analysis.render import world_state_from_msg
 
-    keys: list[tuple] = []
+    count, last = 0, None
     states: list[dict] = []
     for _, _, _, msg in read_messages(bag, topics=[topic]):
-        key = (str(msg.env), int(msg.seed), int(msg.epoch))
-        if key not in keys:
-            keys.append(key)
-        if keys.index(key) == index:
+        key = (str(msg.env), int(msg.seed), int(msg.epoch), int(msg.step))
+        if last is not None and (key[:3] != last[:3] or key[3] <= last[3]):
+            count += 1
+        last = key
+        if count == index:
             states.append(world_state_from_msg(msg))
-        elif len(keys) > index + 1:
+        elif count > index:
             break  # past the wanted lifetime
     if not states:
-        raise BagError(f"{bag}: no lifetime {index} on {topic} (it records {len(keys)})")
+        raise BagError(f"{bag}: no lifetime {index} on {topic} (it records {count + (last is not None)})")
     return states
 
 

@@ -11,6 +11,7 @@ import json
 import numpy as np
 
 from gacc_ros.core import layout
+from gacc_ros.interface import tf
 
 
 def _msgs():
@@ -27,11 +28,19 @@ def time(seconds: float):
     return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
 
 
+def header(seconds: float, frame_id: str):
+    """std_msgs/Header at a simulated time [s] in a frame (gacc_ros.interface.tf names them)."""
+    from std_msgs.msg import Header
+
+    return Header(stamp=time(seconds), frame_id=str(frame_id))
+
+
 def sensors(step: int, robot: int, inputs_row, light_setting: int, gripper_setting: int, carried_block: int,
-            carried_type: int):
-    """RobotSensors: the 16 network inputs (8 IR, 8 light) and the robot's settings.
-    carried_type: 0 none, 1 A, 2 B."""
+            carried_type: int, seconds: float = 0.0):
+    """RobotSensors: the 16 network inputs (8 IR, 8 light) and the robot's settings, stamped
+    with the step's simulated time [s] in the robot's frame. carried_type: 0 none, 1 A, 2 B."""
     m = _msgs().RobotSensors()
+    m.header = header(seconds, tf.robot_frame(robot))
     m.step, m.robot_id = int(step), int(robot)
     m.ir = [float(v) for v in inputs_row[:8]]
     m.light = [float(v) for v in inputs_row[8:16]]
@@ -55,8 +64,11 @@ def sensor_inputs(msg) -> np.ndarray:
     return out
 
 
-def command(step: int, robot: int, outputs_row, action: int):
+def command(step: int, robot: int, outputs_row, action: int, answers=None, seconds: float = 0.0):
+    """MotorCommand for a step; its header is that of the RobotSensors it answers (`answers`),
+    else robot's frame at `seconds`."""
     m = _msgs().MotorCommand()
+    m.header = header(seconds, tf.robot_frame(robot)) if answers is None else answers.header
     m.step, m.robot_id = int(step), int(robot)
     m.outputs = [float(v) for v in outputs_row]
     m.action = int(action)
@@ -103,7 +115,7 @@ def world_state(seconds: float, env: str, seed: int, epoch: int, step: int, iter
     """
     m = _msgs()
     ws = m.WorldState()
-    ws.stamp = time(seconds)
+    ws.header = header(seconds, tf.WORLD)
     ws.env, ws.seed, ws.epoch = str(env), int(seed), int(epoch)
     ws.step, ws.iterations, ws.done = int(step), int(iterations), bool(done)
     for i in range(len(pose)):
@@ -182,10 +194,12 @@ def generation_summary(method: str, env: str, summary: dict, best_so_far: float,
     return m
 
 
-def lifetime_result(env: str, seed: int, generation: int, result, b: int = 0, faults=None):
-    """LifetimeResult of lifetime b of an EvalResult; faults (n,) steps without a valid command."""
+def lifetime_result(env: str, seed: int, generation: int, result, b: int = 0, faults=None, team_index=None):
+    """LifetimeResult of lifetime b of an EvalResult; faults (n,) steps without a valid command;
+    team_index (default b): the lifetime's index among its generation's."""
     m = _msgs().LifetimeResult()
-    m.env, m.seed, m.generation, m.team_index = str(env), int(seed), int(generation), int(b)
+    m.env, m.seed, m.generation = str(env), int(seed), int(generation)
+    m.team_index = int(b if team_index is None else team_index)
     n = result.switches.shape[1]
     m.robots = n
     m.fitness = float(result.fitness[b])

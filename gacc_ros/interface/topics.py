@@ -22,8 +22,10 @@ WEIGHTS = "/controllers/weights"  # weights for any controller_node (latched)
 RUN = "/gacc/run"  # a recorded run's settings, JSON (std_msgs/String)
 SUMMARY = "/evolution/generation_summary"  # one GenerationSummary per generation
 LIFETIME = "/evolution/lifetime"  # one LifetimeResult per evaluated (or recorded) lifetime
-TEAM = "/evolution/team"  # each generation's fittest team, one ControllerWeights per robot
-TEAM_WEIGHTS = "/evolution/team_weights"  # the team of every lifetime the graph evaluates
+# the team of each recorded lifetime, one ControllerWeights per robot (robot 0 first): `gacc
+# evolve` records each selected generation's fittest team, the graph's manager every team it
+# evaluates. One name for both paths, so one verify/replay/render reads either bag.
+TEAM = "/evolution/team"
 
 # message type of each fixed topic (what a bag declares)
 TYPES = {
@@ -35,7 +37,6 @@ TYPES = {
     SUMMARY: "gacc_msgs/msg/GenerationSummary",
     LIFETIME: "gacc_msgs/msg/LifetimeResult",
     TEAM: "gacc_msgs/msg/ControllerWeights",
-    TEAM_WEIGHTS: "gacc_msgs/msg/ControllerWeights",
 }
 SENSORS_TYPE = "gacc_msgs/msg/RobotSensors"
 COMMAND_TYPE = "gacc_msgs/msg/MotorCommand"

@@ -175,23 +175,46 @@ def message_class(type_name: str):
     return _CLASSES[type_name]
 
 
+def _installed_matches(schema: Schema | None, type_name: str) -> bool:
+    """Whether the bag's definition of type_name is the installed one. A bag recorded before a
+    definition changed (e.g. WorldState's stamp became a std_msgs/Header, issue 16) must be
+    decoded from its own schema: the installed class would misread its bytes."""
+    if schema is None or schema.encoding != "ros2msg":
+        return True  # nothing to compare with: trust the installed type
+    from gacc_ros.io.msgdef import full_definition
+
+    try:
+        return schema.data.decode() == full_definition(type_name)
+    except Exception:  # noqa: BLE001 - an installed type without its .msg files: use the bag's
+        return False
+
+
 class _Decoder:
-    """rclpy deserialization when the type is installed; otherwise mcap_ros2's decoder built
-    from the definition in the bag (objects with the same field names), so a bag can be read
-    on a machine without our interface packages."""
+    """rclpy deserialization when the type is installed with the bag's definition; otherwise
+    mcap_ros2's decoder built from the definition in the bag (objects with the same field
+    names), so a bag can be read on a machine without our interface packages, and a bag
+    written with older definitions still reads as it was written."""
 
     def __init__(self):
-        self._dynamic: dict[int, object] = {}
+        # keyed by the schema's name and text (bytes cache their hash): files of one bag may
+        # number their schemas differently
+        self._dynamic: dict[tuple[str, bytes], object] = {}
+        self._same: dict[tuple[str, bytes, str], bool] = {}
 
     def __call__(self, raw: RawMessage):
         cls = message_class(raw.type_name) if raw.type_name else None
+        if cls is not None and raw.schema is not None:
+            key = (raw.schema.name, raw.schema.data, raw.type_name)
+            if key not in self._same:
+                self._same[key] = _installed_matches(raw.schema, raw.type_name)
+            cls = cls if self._same[key] else None
         if cls is not None:
             from rclpy.serialization import deserialize_message
 
             return deserialize_message(raw.data, cls)
         if raw.schema is None:
             raise BagError(f"topic {raw.topic} has no schema; cannot decode it")
-        key = raw.schema.id
+        key = (raw.schema.name, raw.schema.data)
         if key not in self._dynamic:
             from mcap_ros2.decoder import DecoderFactory
 

@@ -114,7 +114,7 @@ class ControllerNode(Node):
         out, new_hidden = np.empty(4), np.empty(4)
         robot_step(weights, inputs, self.hidden[robot], out, new_hidden)
         self.hidden[robot] = new_hidden
-        self.pubs[robot].publish(messages.command(msg.step, robot, out, int(np.argmax(out))))  # first of equal maxima
+        self.pubs[robot].publish(messages.command(msg.step, robot, out, int(np.argmax(out)), answers=msg))  # first of equal maxima
         self.steps += 1
 
 

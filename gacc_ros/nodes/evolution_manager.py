@@ -6,9 +6,11 @@ loop) and evaluates each lifetime through the ROS graph or in-process.
 evaluator 'graph': gacc_ros.nodes.graph_evaluator.GraphEvaluator (world_node and
 controller_node(s) run each lifetime); 'embedded': the in-process pymunk evaluator
 (gacc_ros.evaluation REGISTRY 'pymunk'). Publishes /evolution/generation_summary
-(GenerationSummary) and /evolution/lifetime (LifetimeResult); with `bag` set it records those,
-the team weights of every lifetime (/evolution/team_weights) and, with record_steps, every
-/world/state to an MCAP bag (gacc_ros.io.bag_writer). With out_dir set the run directory is
+(GenerationSummary), /evolution/lifetime (LifetimeResult) and the team of every lifetime
+(/evolution/team, ControllerWeights per robot); with `bag` set it records those, the run's
+settings (/gacc/run) and, with record_steps, every /world/state to an MCAP bag
+(gacc_ros.io.bag_writer): the topics and types of a `gacc evolve` bag, so `gacc replay
+--verify` re-simulates it (in the pymunk world, the graph's). With out_dir set the run directory is
 run_evolution's (generations.jsonl, with the faults so far on each line, best_team.json,
 checkpoint.npz). Faults (steps a robot had no valid command) are logged and carried in
 LifetimeResult.faults.
@@ -39,21 +41,38 @@ class EvolutionManager(Node):
         self.n = environments.get(self.env).robots or int(self.v["robots"])
         self.summary_pub = self.create_publisher(GenerationSummary, topics.node_relative(topics.SUMMARY), topics.latched_qos())
         self.lifetime_pub = self.create_publisher(LifetimeResult, topics.node_relative(topics.LIFETIME), topics.latched_qos())
+        from gacc_msgs.msg import ControllerWeights
+
+        self.team_pub = self.create_publisher(ControllerWeights, topics.node_relative(topics.TEAM), topics.latched_qos())
         self.bag = None
         if self.v["bag"]:
             from gacc_ros.io.bag_writer import BagWriter
 
             self.bag = BagWriter(self.v["bag"])
-            for topic in (topics.SUMMARY, topics.LIFETIME, topics.TEAM_WEIGHTS):
+            for topic in (topics.RUN, topics.SUMMARY, topics.TEAM, topics.LIFETIME):
                 self.bag.add_topic(topic, topics.TYPES[topic], topics.latched_qos())
             if self.v["record_steps"] and self.v["evaluator"] == "graph":
                 self.bag.add_topic(topics.STATE, topics.TYPES[topics.STATE], topics.state_qos())
+            self._record(topics.RUN, self._run_settings())
         self.evaluator = None
         self.generation = 0
         self.evaluations = 0
         self.faults_total = 0
         self.finished = False
         self.exit_code = 0
+
+    def _run_settings(self):
+        """/gacc/run as `gacc evolve` writes it; both evaluators run the pymunk world."""
+        from gacc_ros import __version__
+
+        return messages.json_string({"method": self.method, "env": self.env, "team_size": self.n,
+                                     "seed": int(self.v["run_seed"]), "params": self.params,
+                                     "lifetime_params": self.params, "world": "pymunk",
+                                     "evaluator": str(self.v["evaluator"]), "gacc_ros": __version__})
+
+    def _team(self, w) -> None:
+        self.team_pub.publish(w)
+        self._record(topics.TEAM, w)
 
     def _record(self, topic: str, msg) -> None:
         if self.bag is not None:
@@ -67,18 +86,24 @@ class EvolutionManager(Node):
         ev = GraphEvaluator(self, self.env, self.n, self.params, self.method,
                             lambda timeout: executor.spin_once(timeout_sec=timeout), stopped, lambda: self.generation,
                             self.v["connect_timeout"], self.v["lifetime_timeout"], self.v["world_timeout"],
-                            on_weights=lambda w: self._record(topics.TEAM_WEIGHTS, w))
+                            on_weights=self._team)
         if self.v["record_steps"]:
             ev.on_state = lambda m: self._record(topics.STATE, m)
         return ev
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
-        """The evaluator's result, each lifetime published (and recorded) as it comes."""
+        """The evaluator's result, each lifetime published (and recorded) as it comes.
+        team_index counts the generation's lifetimes (a generation may have several rounds)."""
+        if self.v["evaluator"] == "embedded":  # the graph evaluator announces each team as it loads it
+            for team in teams:
+                for i, controller in enumerate(team):
+                    self._team(messages.weights(self.method, i, self.generation, controller))
         result = self.evaluator.evaluate(teams, seeds)
         faults = self.evaluator.faults if self.v["evaluator"] == "graph" else None  # only there can robots fail
         for k in range(len(result.fitness)):
             f = np.zeros(self.n, dtype=np.int64) if faults is None else faults[k]
-            m = messages.lifetime_result(self.env, int(seeds[k]), self.generation, result, k, faults=f)
+            m = messages.lifetime_result(self.env, int(seeds[k]), self.generation, result, k, faults=f,
+                                         team_index=self.evaluations + k)
             self.lifetime_pub.publish(m)
             self.faults_total += int(f.sum())
             self._record(topics.LIFETIME, m)

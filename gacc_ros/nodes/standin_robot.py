@@ -21,6 +21,12 @@ robot's centre. With gripper_persistent the width stays set and a matching lamp 
 within reach is gripped on the next physics step; the width starts as initial_gripper. A held
 lamp moves with the robot and lights no sensor (the simulation's sensors see free blocks only).
 `carrying` (std_msgs/Bool) says whether a lamp is held, at the sensor rate and on every change.
+
+Frames (REP 105, gacc_ros.interface.tf), prefixed with the node's namespace (`/epuck1` ->
+`epuck1/`, none in the root namespace) so that several robots' trees do not collide:
+`odom -> base_link` on /tf with every odometry message, `base_link -> ps<k>` and
+`base_link -> ls<k>` (each sensor on the body's rim at its bearing, facing out) once on
+/tf_static. The Range, Illuminance and Odometry headers name the same frames.
 """
 
 from __future__ import annotations
@@ -35,10 +41,11 @@ from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import Illuminance, Range
 from std_msgs.msg import Bool, Float64, UInt8
+from tf2_msgs.msg import TFMessage
 
 from gacc_ros import params as sim_params
 from gacc_ros.deploy.config import EPUCK_BEARINGS
-from gacc_ros.interface import parameters
+from gacc_ros.interface import parameters, tf, topics
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.params import Spec
 
@@ -115,6 +122,10 @@ class StandinRobot(Node):
         self.ls = [self.create_publisher(Illuminance, f"ls{i}", qos_profile_sensor_data) for i in range(8)]
         self.odom = self.create_publisher(Odometry, "odom", qos_profile_sensor_data)
         self.carrying_pub = self.create_publisher(Bool, "carrying", 10)
+        self.prefix = tf.prefix_of(self.get_namespace())
+        self.tf_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF), tf.qos())
+        self.tf_static_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF_STATIC), tf.static_qos())
+        self._publish_sensor_frames()
         self.dt = 1.0 / p["physics_rate_hz"]
         self.create_timer(self.dt, self._physics)
         self.create_timer(1.0 / p["sensor_rate_hz"], self._publish)
@@ -201,25 +212,38 @@ class StandinRobot(Node):
                 best = max(best, intensity * max(0.0, 1.0 - d / self.p["light_range"]))
         return self.p["light_lux_ambient"] + (self.p["light_lux_full"] - self.p["light_lux_ambient"]) * best
 
+    def frame(self, name: str) -> str:
+        return self.prefix + name
+
+    def _publish_sensor_frames(self) -> None:
+        """base_link -> ps<k>, ls<k>: fixed, so once, latched (transient-local)."""
+        stamp, radius = self.get_clock().now().to_msg(), self.p["robot_radius"]
+        base = self.frame("base_link")
+        self.tf_static_pub.publish(tf.message(
+            tf.transform(stamp, base, self.frame(f"{kind}{i}"), radius * math.cos(b), radius * math.sin(b), b)
+            for kind in ("ps", "ls") for i, b in enumerate(self.p["sensor_bearings"])))
+
     def _publish(self) -> None:
         stamp = self.get_clock().now().to_msg()
         for i, bearing in enumerate(self.p["sensor_bearings"]):
             r = Range(radiation_type=Range.INFRARED, field_of_view=self.p["ir_field_of_view"],
                       min_range=self.p["ir_min_range"], max_range=self.p["ir_max_range"],
                       range=float(self._ir_range(bearing)))
-            r.header.stamp, r.header.frame_id = stamp, f"ps{i}"
+            r.header.stamp, r.header.frame_id = stamp, self.frame(f"ps{i}")
             self.ps[i].publish(r)
             lum = Illuminance(illuminance=float(self._lux(bearing)), variance=0.0)
-            lum.header.stamp, lum.header.frame_id = stamp, f"ls{i}"
+            lum.header.stamp, lum.header.frame_id = stamp, self.frame(f"ls{i}")
             self.ls[i].publish(lum)
         odom = Odometry()
-        odom.header.stamp, odom.header.frame_id, odom.child_frame_id = stamp, "odom", "base_link"
+        odom.header.stamp, odom.header.frame_id = stamp, self.frame("odom")
+        odom.child_frame_id = self.frame("base_link")
         (x, y), yaw = self.body.position, self.body.angle
         odom.pose.pose.position.x, odom.pose.pose.position.y = float(x), float(y)
         odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
         v, omega = self.velocity
         odom.twist.twist.linear.x, odom.twist.twist.angular.z = float(v), float(omega)
         self.odom.publish(odom)
+        self.tf_pub.publish(tf.message([tf.transform(stamp, odom.header.frame_id, odom.child_frame_id, x, y, yaw)]))
         self.carrying_pub.publish(Bool(data=self.held is not None))
 
 

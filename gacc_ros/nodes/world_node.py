@@ -12,7 +12,8 @@ Lockstep mode: step t is applied when every robot's command for t arrived, or co
 passed; a robot without a valid command does nothing that step and counts as a fault.
 Free mode: a step every 1/rate_hz s with the commands that arrived.
 Also: /clock (sim time, iteration_dt per step), /world/state (gacc_msgs/WorldState), /world/markers
-(visualization_msgs/MarkerArray), services /world/reset_epoch (ResetEpoch) and /world/get_state.
+(visualization_msgs/MarkerArray), /tf (world -> robot_<i>/base_link at every step,
+gacc_ros.interface.tf), services /world/reset_epoch (ResetEpoch) and /world/get_state.
 These are the names in the default namespace: the node creates them relative, so `__ns` moves them.
 """
 
@@ -29,7 +30,7 @@ from rclpy.clock import ClockType
 from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.interface import messages, parameters, topics
+from gacc_ros.interface import messages, parameters, tf, topics
 from gacc_ros.io import markers
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.task import environments
@@ -47,6 +48,7 @@ class WorldNode(Node):
         from gacc_msgs.msg import MotorCommand, RobotSensors, WorldState
         from gacc_msgs.srv import GetWorldState, ResetEpoch
         from rosgraph_msgs.msg import Clock
+        from tf2_msgs.msg import TFMessage
         from visualization_msgs.msg import MarkerArray
 
         self.v, self.params = parameters.declare_graph(self, parameters.WORLD, {"mode": ("lockstep", "free")},
@@ -67,6 +69,7 @@ class WorldNode(Node):
         self.state_pub = self.create_publisher(WorldState, topics.node_relative(topics.STATE), topics.state_qos())
         self.marker_pub = self.create_publisher(MarkerArray, topics.node_relative(topics.MARKERS), topics.markers_qos())
         self.clock_pub = self.create_publisher(Clock, topics.node_relative(topics.CLOCK), topics.clock_qos())
+        self.tf_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF), tf.qos())
         self.create_service(ResetEpoch, topics.node_relative(topics.RESET_SERVICE), self._on_reset)
         self.create_service(GetWorldState, topics.node_relative(topics.GET_STATE_SERVICE), self._on_get_state)
 
@@ -125,10 +128,11 @@ class WorldNode(Node):
         self.received[:] = False
         self.phase = "waiting"
         self.deadline = time.monotonic() + self.v["command_timeout"]
+        seconds = self.total_steps * self.dt  # the stamp of this step's world state
         for i, pub in enumerate(self.sensor_pubs):
             carried = int(ri[i, layout.CARRY])
             pub.publish(messages.sensors(self.t, i, inputs[i], ri[i, layout.SETTING], ri[i, layout.GRIP], carried,
-                                         messages.carried_type(carried, self.state.btype)))
+                                         messages.carried_type(carried, self.state.btype), seconds))
 
     def _advance(self) -> None:
         skip = ~self.received
@@ -194,7 +198,7 @@ class WorldNode(Node):
         seconds = self.total_steps * self.dt
         if self.state is None:
             m = self._WorldState(env=self.env_name, step=self.t, iterations=self.iterations, done=self.phase == "done")
-            m.stamp = messages.time(seconds)
+            m.header = messages.header(seconds, tf.WORLD)
             return m
         s = self.state
         rf, ri, bf, bi, btype = s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype
@@ -221,6 +225,8 @@ class WorldNode(Node):
                                     counts=counts)
 
     def _publish_state(self, force: bool = False) -> None:
+        pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]]
+        self.tf_pub.publish(tf.robots(messages.time(self.total_steps * self.dt), pose))  # every step: TF never goes stale
         k = self.v["state_every"]
         if force or (k and self.t % k == 0):
             self.state_pub.publish(self.state_msg())

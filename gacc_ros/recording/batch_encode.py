@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from gacc_ros.core import layout as F
-from gacc_ros.interface import cdr, messages
+from gacc_ros.interface import cdr, messages, tf
 from gacc_ros.io import markers
 
 
@@ -31,8 +31,27 @@ def clock(seconds: np.ndarray) -> list[bytes]:
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
 
-def sensors(rec, b: int, btype: np.ndarray) -> np.ndarray:
-    """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0."""
+def _per_robot(type_name: str, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> np.ndarray:
+    """(I, n) -> bytes of a per-robot message stamped seconds[t] in robot i's frame: robots are
+    encoded in groups of equal frame_id length (robot_9 and robot_10 differ in shape)."""
+    _, sec, nsec = _stamps(np.asarray(seconds)[:I])
+    out = np.empty((I, n), dtype=object)
+    frames = [tf.robot_frame(i).encode() for i in range(n)]
+    for size in sorted({len(f) for f in frames}):
+        robots = [i for i in range(n) if len(frames[i]) == size]
+        layout = cdr.Layout(type_name, {**shape, "header": {"frame_id": size}})
+        values = {k: v.reshape(I, n, -1)[:, robots].reshape(I * len(robots), -1) for k, v in vals.items()}
+        values["header.stamp.sec"] = np.repeat(sec, len(robots))[:, None]
+        values["header.stamp.nanosec"] = np.repeat(nsec, len(robots))[:, None]
+        values["header.frame_id"] = np.tile(np.frombuffer(b"".join(frames[i] for i in robots), np.uint8)
+                                            .reshape(len(robots), size), (I, 1))
+        out[:, robots] = np.array(cdr.split(layout.encode(values, I * len(robots))), dtype=object).reshape(I, len(robots))
+    return out
+
+
+def sensors(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> np.ndarray:
+    """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0,
+    step t stamped seconds[t]."""
     I, n = rec.actions.shape[1:3]
     carry = rec.carrying[b, :I]
     padded = np.append(np.asarray(btype, dtype=np.int64), 0)  # carry -1 reads the pad (worlds without blocks too)
@@ -42,17 +61,15 @@ def sensors(rec, b: int, btype: np.ndarray) -> np.ndarray:
             "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
             "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
             "carried_type": ctype.reshape(-1, 1)}
-    out = cdr.split(cdr.Layout("gacc_msgs/msg/RobotSensors").encode(vals, I * n))
-    return np.array(out, dtype=object).reshape(I, n)
+    return _per_robot("gacc_msgs/msg/RobotSensors", {}, vals, I, n, seconds)
 
 
-def commands(rec, b: int) -> np.ndarray:
-    """MotorCommand of every (step, robot), (I, n) -> bytes."""
+def commands(rec, b: int, seconds: np.ndarray) -> np.ndarray:
+    """MotorCommand of every (step, robot), (I, n) -> bytes, with the header of the sensors it answers."""
     I, n = rec.actions.shape[1:3]
     vals = {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
             "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
-    out = cdr.split(cdr.Layout("gacc_msgs/msg/MotorCommand", {"outputs": 4}).encode(vals, I * n))
-    return np.array(out, dtype=object).reshape(I, n)
+    return _per_robot("gacc_msgs/msg/MotorCommand", {"outputs": 4}, vals, I, n, seconds)
 
 
 def _groups(keys: np.ndarray):
@@ -86,7 +103,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
     actions[1:], outputs[1:] = rec.actions[b], rec.outputs[b]
     t_all = np.arange(T)
     per_step = {
-        "stamp.sec": sec[:, None], "stamp.nanosec": nsec[:, None], "step": t_all[:, None],
+        "header.stamp.sec": sec[:, None], "header.stamp.nanosec": nsec[:, None], "step": t_all[:, None],
         "robots.pose.x": rec.pose[b, :, :, 0], "robots.pose.y": rec.pose[b, :, :, 1],
         "robots.pose.theta": rec.pose[b, :, :, 2], "robots.light_setting": rec.setting[b],
         "robots.carried_block": rec.carrying[b], "robots.last_action": actions,
@@ -94,7 +111,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
         "blocks.carried_by": carried_by, "blocks.placed": blocks[:, :, 2].astype(int) == F.PLACED,
         "blocks.structure_id": blocks[:, :, 3].astype(np.int64), "fitness": rec.placed[b][:, None].astype(float),
         "done": (t_all >= iterations)[:, None]}
-    fixed = {"env": str(env), "seed": int(seed), "epoch": int(epoch), "iterations": int(iterations),
+    fixed = {"header.frame_id": tf.WORLD, "env": str(env), "seed": int(seed), "epoch": int(epoch), "iterations": int(iterations),
              "robots.robot_id": np.arange(n), "blocks.block_id": np.arange(Q), "blocks.type": btype + 1}
     out: list = [None] * T
     for t, steps in _groups(keys):
@@ -102,7 +119,8 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
         values = dict(fixed)
         for s in structures:
             _merge(values, cdr.values_of(s), "structures.")
-        layout = cdr.Layout("gacc_msgs/msg/WorldState", {"env": len(str(env).encode()), "robots": n, "blocks": Q,
+        layout = cdr.Layout("gacc_msgs/msg/WorldState", {"header": {"frame_id": len(tf.WORLD)},
+                                                         "env": len(str(env).encode()), "robots": n, "blocks": Q,
                                                          "structures": [cdr.shape_of(s) for s in structures]})
         values.update({k: v[steps] for k, v in per_step.items()})
         for t_, data in zip(steps, cdr.split(layout.encode(values, len(steps)))):

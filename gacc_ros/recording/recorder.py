@@ -77,10 +77,11 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     """One recorded epoch, every topic encoded in batches, written in the per-message order."""
     ns = np.round(seconds * 1e9).astype(np.int64).tolist()
     clocks = batch_encode.clock(seconds)
-    # world states are stamped from the epoch's start, as messages.recorded_world_state does
-    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, np.arange(I + 1) * dt)
+    step_s = np.arange(I + 1) * dt  # world states, sensors and commands: stamped from the epoch's start
+    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, step_s)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
-    sensed, commanded = batch_encode.sensors(rec, 0, btype).tolist(), batch_encode.commands(rec, 0).tolist()
+    sensed = batch_encode.sensors(rec, 0, btype, step_s).tolist()
+    commanded = batch_encode.commands(rec, 0, step_s).tolist()
     pairs = [(topics.sensors_topic(i), topics.command_topic(i)) for i in range(n)]
     names, datas, times = [], [], []
     for t in range(I + 1):
@@ -102,6 +103,7 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
     for t in range(I + 1):
         now = float(seconds[t])
         ns = int(round(now * 1e9))
+        stamp = t * dt  # sensors and commands are stamped as the step's world state
         bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
         bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
         bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
@@ -110,9 +112,10 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
         for i in range(n):
             k = int(rec.carrying[0, t, i])
             sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                      messages.carried_type(k, btype))  # a Recording keeps no gripper width
+                                      messages.carried_type(k, btype), stamp)  # a Recording keeps no gripper width
             bag.write(topics.sensors_topic(i), sensed, ns)
-            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]), ns)
+            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
+                                                                answers=sensed), ns)
 
 
 class EvolutionRecorder:

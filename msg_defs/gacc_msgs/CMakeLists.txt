@@ -4,6 +4,7 @@ project(gacc_msgs)
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
+find_package(std_msgs REQUIRED)
 
 # Every .msg and .srv file here is an interface; docs/messages.md documents each field.
 file(GLOB _msg_files RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" CONFIGURE_DEPENDS "msg/*.msg")
@@ -14,7 +15,7 @@ list(SORT _srv_files)
 rosidl_generate_interfaces(${PROJECT_NAME}
   ${_msg_files}
   ${_srv_files}
-  DEPENDENCIES builtin_interfaces
+  DEPENDENCIES builtin_interfaces std_msgs
 )
 
 # Optional, for quicker builds (make setup turns it on): compile each typesupport library as
@@ -33,21 +34,5 @@ endif()
 ament_export_dependencies(rosidl_default_runtime)
 ament_package()
 
-# The pip wheels of ROS 2 export their Python targets with the include directories of the
-# machine that built them (/opt/python/cp311-cp311/...), which do not exist here, and CMake
-# refuses to generate. Drop include directories that do not exist; this package's own
-# Python extension gets the right Python and NumPy headers from rosidl_generator_py.
-get_property(_imported DIRECTORY PROPERTY IMPORTED_TARGETS)
-foreach(_target IN LISTS _imported)
-  get_target_property(_dirs ${_target} INTERFACE_INCLUDE_DIRECTORIES)
-  if(NOT _dirs)
-    continue()
-  endif()
-  set(_kept "")
-  foreach(_dir IN LISTS _dirs)
-    if(EXISTS "${_dir}" OR _dir MATCHES "^\\$<")
-      list(APPEND _kept "${_dir}")
-    endif()
-  endforeach()
-  set_target_properties(${_target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_kept}")
-endforeach()
+# The pip wheels' exported include directories (see the file); a no-op on a regular install.
+include("${CMAKE_CURRENT_LIST_DIR}/cmake/drop_missing_include_dirs.cmake")

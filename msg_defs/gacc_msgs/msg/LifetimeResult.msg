@@ -3,7 +3,7 @@
 string env                 # environment name
 uint64 seed                # lifetime seed (epoch e starts from SeedSequence([seed, e]))
 uint32 generation          # generation the team was evaluated in
-uint32 team_index          # index of the team within that generation's batch
+uint32 team_index          # index of the lifetime among its generation's, in evaluation order
 uint32 robots              # n, robots in the team
 float64 fitness            # mean over epochs of blocks placed in correct sequence
 uint32[] placed            # blocks placed per epoch, length E

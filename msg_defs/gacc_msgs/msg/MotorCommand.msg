@@ -7,6 +7,7 @@ uint8 ACTION_MOVE_Y=1      # MO-1, right/y wheel motor (a move, with MO-0)
 uint8 ACTION_GRIPPER=2     # MO-2, gripper motor
 uint8 ACTION_LIGHT=3       # MO-3, light detection sensor setting
 
+std_msgs/Header header     # the header of the RobotSensors it answers (same stamp and frame: the move is in the robot's frame)
 uint32 step                # simulation iteration the command is for (the sensors' step)
 uint32 robot_id            # robot index in the team, 0..n-1
 uint8 action               # ACTION_*: argmax(outputs)

@@ -16,6 +16,7 @@ uint8 CARRY_NONE=0
 uint8 CARRY_A=1
 uint8 CARRY_B=2
 
+std_msgs/Header header     # stamp: simulated time of the step; frame_id: "robot_<i>/base_link", the frame whose +x the quadrants are counted from
 uint32 step                # simulation iteration the readings belong to (0 = first)
 uint32 robot_id            # robot index in the team, 0..n-1
 float64[8] ir              # IR proximity per sensor quadrant, normalised to [0, 1] (1 = touching)

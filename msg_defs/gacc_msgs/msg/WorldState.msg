@@ -1,5 +1,5 @@
 # Snapshot of the whole world at one simulation step.
-builtin_interfaces/Time stamp  # simulated time of the snapshot (step x step duration)
+std_msgs/Header header     # stamp: simulated time of the snapshot (step x step duration); frame_id: "world", the frame of every pose below
 uint32 step                # simulation iteration (0 = first)
 string env                 # environment name (e.g. "env1"; gacc_ros.task registry)
 uint64 seed                # lifetime seed the epoch was started from
