@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 PY = f"python{sys.version_info.major}.{sys.version_info.minor}"
 EXECUTABLES = {"gacc", "world_node", "controller_node", "evolution_manager", "robot_controller", "standin_robot"}
 ROS_DEPENDS = {"rclpy", "gacc_msgs", "std_msgs", "builtin_interfaces", "rosgraph_msgs", "geometry_msgs",
-               "sensor_msgs", "nav_msgs", "visualization_msgs", "rcl_interfaces", "ament_index_python",
+               "sensor_msgs", "nav_msgs", "visualization_msgs", "tf2_msgs", "rcl_interfaces", "ament_index_python",
                "launch", "launch_ros"}
 LAUNCH_ONLY = {"launch", "launch_ros"}  # used by launch/ only, not installed in this workspace
 PIP_NAME = {"yaml": "pyyaml", "pil": "pillow"}  # rosdep key stem -> pip distribution, where they differ
@@ -92,7 +92,7 @@ def test_every_import_is_a_declared_dependency(package, setup_kwargs):
     pip_line = next(line.strip().removesuffix("-->").strip() for line in (ROOT / "package.xml").read_text().splitlines()
                     if line.strip().startswith("pip install "))
     imports = imported_modules()
-    assert {"numpy", "rclpy", "nav_msgs", "rcl_interfaces", "launch_ros", "pymunk"} <= set(imports)
+    assert {"numpy", "rclpy", "nav_msgs", "tf2_msgs", "rcl_interfaces", "launch_ros", "pymunk"} <= set(imports)
     for module, where in sorted(imports.items()):
         if module in PIP_ONLY:  # no rosdep key: the documented pip line installs the locked pin
             assert f"{PIP_ONLY[module]}=={pins[PIP_ONLY[module]]}" in pip_line.split(), (module, where)
@@ -143,8 +143,9 @@ def test_setup_py_agrees_with_package_xml(package, setup_kwargs):
 
 
 
-def test_colcon_list_finds_both_packages_in_a_workspace(tmp_path):
-    """This repository as ws/src/gacc_ros, crawled by real colcon (colcon-core from PyPI)."""
+def _workspace(tmp_path) -> Path:
+    """This repository as ws/src/gacc_ros (its tracked and unignored files), and the workspace
+    defaults file linked into ws/ as docs/graph.md says."""
     src = tmp_path / "ws" / "src" / "gacc_ros"
     files = subprocess.run(["git", "ls-files", "--cached", "--others", "--exclude-standard"], cwd=ROOT,
                            stdout=subprocess.PIPE, text=True, check=True).stdout.split()
@@ -152,19 +153,79 @@ def test_colcon_list_finds_both_packages_in_a_workspace(tmp_path):
         if (ROOT / name).is_file():
             (src / name).parent.mkdir(parents=True, exist_ok=True)
             (src / name).write_bytes((ROOT / name).read_bytes())
+    return tmp_path / "ws"
+
+
+def _colcon(ws: Path, *args, env=None, timeout=120) -> subprocess.CompletedProcess:
     colcon = Path(sys.prefix) / "bin" / "colcon"
+    env = dict(os.environ if env is None else env, COLCON_HOME=str(ws / ".colcon_home"))  # no user defaults
+    return subprocess.run([str(colcon), *args], cwd=ws, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True, timeout=timeout, env=env)
 
-    def listed(*args):
-        out = subprocess.run([str(colcon), "list", *args], cwd=tmp_path / "ws", stdout=subprocess.PIPE,
-                             stderr=subprocess.STDOUT, text=True, timeout=120)
-        assert out.returncode == 0, out.stdout[-2000:]
-        return {tuple(line.split("\t")[::2]) for line in out.stdout.splitlines()}
 
-    # colcon stops descending at the repository's own package.xml, so the interface package
-    # under msg_defs/ is one more base path (README.md, "On a regular ROS 2 machine")
-    assert listed() == {("gacc_ros", "(ros.ament_python)")}
-    assert listed("--base-paths", "src", "src/gacc_ros/msg_defs") == {
-        ("gacc_ros", "(ros.ament_python)"), ("gacc_msgs", "(ros.ament_cmake)")}
+def _listed(ws: Path, *args) -> set:
+    out = _colcon(ws, "list", *args)
+    assert out.returncode == 0, out.stdout[-2000:]
+    return {tuple(line.split("\t")[::2]) for line in out.stdout.splitlines()}
+
+
+BOTH = {("gacc_ros", "(ros.ament_python)"), ("gacc_msgs", "(ros.ament_cmake)")}
+
+
+def test_colcon_list_finds_both_packages_in_a_workspace(tmp_path):
+    """Real colcon (colcon-common-extensions from PyPI) crawling ws/src."""
+    ws = _workspace(tmp_path)
+    # colcon stops descending at the repository's own package.xml: without the defaults file
+    # only gacc_ros is found (the reason the file exists)
+    assert _listed(ws) == {("gacc_ros", "(ros.ament_python)")}
+    (ws / "colcon_defaults.yaml").symlink_to("src/gacc_ros/workspace/colcon_defaults.yaml")
+    assert _listed(ws) == BOTH  # a plain `colcon list`, as a user runs it
+    assert _listed(ws, "--base-paths", "src", "src/gacc_ros/msg_defs") == BOTH  # the same by hand
+    assert "tf2_msgs" not in {name for name, _ in _listed(ws)}  # the fallback stays out (COLCON_IGNORE)
+
+
+def test_colcon_build_builds_both_and_world_node_runs(tmp_path, ros_workspace):
+    """A plain `colcon build` in the workspace: gacc_msgs (ament_cmake, rosidl) and gacc_ros
+    (ament_python); then the built lib/gacc_ros/world_node, with gacc_msgs from the colcon
+    install, runs one free-running epoch and exits 0."""
+    ws = _workspace(tmp_path)
+    (ws / "colcon_defaults.yaml").symlink_to("src/gacc_ros/workspace/colcon_defaults.yaml")
+    venv = Path(sys.prefix)
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "CMAKE_PREFIX_PATH", "COLCON_PREFIX_PATH")}
+    # what the ROS wheels need in place of /opt/ros/<distro>/setup.sh: the underlay is .venv,
+    # plus make setup's install/ for tf2_msgs (no wheel; msg_defs/fallback)
+    env["AMENT_PREFIX_PATH"] = f"{ros_workspace}:{venv}"
+    env["CMAKE_PREFIX_PATH"] = f"{ros_workspace}:{venv}"
+    env["PATH"] = f"{venv / 'bin'}:{env.get('PATH', '')}"
+    out = _colcon(ws, "build", "--cmake-args", f"-DPython3_EXECUTABLE={venv / 'bin' / 'python'}",
+                  "-DBUILD_TESTING=OFF", env=env, timeout=1800)
+    assert out.returncode == 0, out.stdout[-4000:]
+    assert "Summary: 2 packages finished" in out.stdout, out.stdout[-2000:]
+    install = ws / "install"
+    assert (install / "gacc_msgs" / "share" / "gacc_msgs" / "msg" / "WorldState.msg").is_file()
+    site = install / "gacc_msgs" / "lib" / PY / "site-packages"
+    assert (site / "gacc_msgs" / "msg" / "_world_state.py").is_file()
+    exe = install / "gacc_ros" / "lib" / "gacc_ros" / "world_node"
+    assert exe.is_file() and os.access(exe, os.X_OK)
+    # run the built executable against the built interfaces (install/gacc_msgs first in every path)
+    run_env = dict(env, AMENT_PREFIX_PATH=f"{install / 'gacc_ros'}:{install / 'gacc_msgs'}:{env['AMENT_PREFIX_PATH']}",
+                   LD_LIBRARY_PATH=f"{install / 'gacc_msgs' / 'lib'}:{ros_workspace / 'lib'}",
+                   PYTHONPATH=f"{install / 'gacc_ros' / 'lib' / PY / 'site-packages'}:{site}:"
+                              f"{ros_workspace / 'lib' / PY / 'site-packages'}")
+    code = ("import gacc_msgs.msg, gacc_ros, sys; print(gacc_msgs.msg.__file__); print(gacc_ros.__file__)")
+    where = subprocess.run([sys.executable, "-c", code], env=run_env, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, timeout=120)
+    assert where.returncode == 0, where.stdout[-2000:]
+    msgs_file, gacc_file = where.stdout.split()[-2:]
+    assert msgs_file.startswith(str(install / "gacc_msgs")), msgs_file
+    params = tmp_path / "world.yaml"
+    params.write_text("world_node:\n  ros__parameters:\n    env: '1'\n    robots: 3\n    iterations: 5\n"
+                      "    autostart: true\n    exit_when_done: true\n    mode: free\n    rate_hz: 100.0\n"
+                      "    start_timeout: 0.0\n")
+    run = subprocess.run([str(exe), "--ros-args", "--params-file", str(params)], env=ros_env(base=run_env),
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=300)
+    assert run.returncode == 0, run.stdout[-3000:]
+    assert "epoch 0 of seed 0 done" in run.stdout, run.stdout[-3000:]
 
 
 def colcon_style_install(prefix: Path, work: Path) -> subprocess.CompletedProcess:
@@ -276,3 +337,52 @@ def test_setup_stops_with_one_line_when_the_registry_is_unreachable(tmp_path, mo
     with pytest.raises(setup.SetupError, match="cannot download ros-kilted-std-msgs==5.5.1 from the package registry"):
         setup.fill_wheelhouse(tmp_path, [("ros-kilted-std-msgs", "5.5.1")], Path(sys.prefix) / "bin" / "pip")
     assert list(tmp_path.iterdir()) == []
+
+
+def _viewer_topics() -> dict[str, set[str]]:
+    """The topics the shipped RViz config and Foxglove layout name."""
+    import json
+
+    import yaml
+
+    rviz, found = yaml.safe_load((ROOT / "config" / "gacc_ros.rviz").read_text()), set()
+
+    def walk(node):
+        if isinstance(node, dict):
+            if isinstance(node.get("Topic"), dict):
+                found.add(node["Topic"]["Value"])
+            for value in node.values():
+                walk(value)
+        elif isinstance(node, list):
+            for value in node:
+                walk(value)
+
+    walk(rviz)
+    layout = json.loads((ROOT / "config" / "foxglove_layout.json").read_text())
+    fox = set()
+    for panel in layout["configById"].values():
+        fox |= set(panel.get("topics", {}))
+        fox |= {p["value"].split(".")[0] for p in panel.get("paths", [])}
+        if "topicPath" in panel:
+            fox.add(panel["topicPath"].split(".")[0])
+    assert rviz["Visualization Manager"]["Global Options"]["Fixed Frame"] == "world"
+    assert layout["configById"]["3D!arena"]["followTf"] == "world"
+    return {"rviz": found, "foxglove": fox}
+
+
+def test_rviz_config_and_foxglove_layout_name_topics_that_exist(tmp_path):
+    """Each topic they show is one the nodes publish (gacc_ros.interface.topics / tf), and both
+    files are installed into share/gacc_ros/config."""
+    from gacc_ros.interface import tf, topics
+
+    published = set(topics.TYPES) | {tf.TF} | {topics.sensors_topic(0)}
+    shown = _viewer_topics()
+    assert shown["rviz"] == {topics.MARKERS}
+    assert {topics.MARKERS, tf.TF, topics.STATE, topics.SUMMARY, topics.LIFETIME} <= shown["foxglove"]
+    assert shown["foxglove"] <= published, shown["foxglove"] - published
+    prefix = tmp_path / "install" / "gacc_ros"
+    out = colcon_style_install(prefix, tmp_path / "build")
+    assert out.returncode == 0, out.stdout[-3000:]
+    for name in ("gacc_ros.rviz", "foxglove_layout.json"):
+        installed = prefix / "share" / "gacc_ros" / "config" / name
+        assert installed.read_bytes() == (ROOT / "config" / name).read_bytes()
