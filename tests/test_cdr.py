@@ -92,7 +92,9 @@ def test_a_batch_is_encoded_at_once_and_decoded_back(ros_workspace):
 
     rng = np.random.default_rng(3)
     msgs = [random_message(gm.RobotSensors, rng) for _ in range(40)]
-    layout = cdr.Layout(gm.RobotSensors)
+    for i, m in enumerate(msgs):  # the header's frame_id is a string: one batch is one shape
+        m.header.frame_id = f"robot_{i % 10}/base_link"
+    layout = cdr.Layout(gm.RobotSensors, cdr.shape_of(msgs[0]))
     paths = cdr.values_of(msgs[0]).keys()
     values = {p: np.array([cdr.values_of(m)[p] for m in msgs]) for p in paths}
     buf = layout.encode(values, len(msgs))

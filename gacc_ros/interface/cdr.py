@@ -11,9 +11,10 @@ empty sequence sit where a strict CDR reader does not look for them (so gacc_msg
 float64 sequences before other fields; WorldState.stats is a fixed array).
 
 A message's byte layout is fixed once its *shape* is: the length of each sequence and string.
-Some types have one shape only (gacc_msgs Pose2D, RobotSensors, RobotState, BlockState; Clock);
-every other type (sequences, strings: MotorCommand, WorldState, Structure, ControllerWeights,
-GenerationSummary, LifetimeResult, MarkerArray, String) has one layout per shape, so a batch is
+Some types have one shape only (gacc_msgs Pose2D, RobotState, BlockState; Clock);
+every other type (sequences, strings, a std_msgs/Header's frame_id: RobotSensors, MotorCommand,
+WorldState, Structure, ControllerWeights, GenerationSummary, LifetimeResult, MarkerArray, String)
+has one layout per shape, so a batch is
 encoded in one go per shape (`Layout(type, shape)`), and callers group their samples by shape.
 The services' request/response types and anything with wide strings are not handled: use rclpy.
 
