@@ -84,7 +84,8 @@ def gacc_messages(i: int) -> list[tuple[str, str, object]]:
     if gm is None:
         return []
     ws = gm.WorldState(step=i, env="env1", seed=7, epoch=0, fitness=0.5 * i)
-    ws.stamp.sec = i
+    ws.header.stamp.sec = i
+    ws.header.frame_id = "world"
     ws.robots = [gm.RobotState(robot_id=r, pose=gm.Pose2D(x=1.0 + r, y=2.0, theta=0.1 * i),
                                carried_block=r - 1, light_setting=1) for r in range(3)]
     ws.blocks = [gm.BlockState(block_id=b, type=1 + b % 2, pose=gm.Pose2D(x=5.0, y=5.0 + 0.01 * b),
