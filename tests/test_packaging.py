@@ -200,7 +200,11 @@ def test_colcon_build_builds_both_and_world_node_runs(tmp_path, ros_workspace):
     out = _colcon(ws, "build", "--cmake-args", f"-DPython3_EXECUTABLE={venv / 'bin' / 'python'}",
                   "-DBUILD_TESTING=OFF", env=env, timeout=1800)
     assert out.returncode == 0, out.stdout[-4000:]
-    assert "Summary: 2 packages finished" in out.stdout, out.stdout[-2000:]
+    # colcon-core's console_start_end handler prints one "Finished <<< pkg" per package built
+    # (the "Summary:" line needs colcon-output, which the pinned colcon set leaves out)
+    for pkg in ("gacc_msgs", "gacc_ros"):
+        assert f"Finished <<< {pkg}" in out.stdout, out.stdout[-2000:]
+    assert "Failed <<<" not in out.stdout and "Aborted" not in out.stdout, out.stdout[-2000:]
     install = ws / "install"
     assert (install / "gacc_msgs" / "share" / "gacc_msgs" / "msg" / "WorldState.msg").is_file()
     site = install / "gacc_msgs" / "lib" / PY / "site-packages"
@@ -209,7 +213,12 @@ def test_colcon_build_builds_both_and_world_node_runs(tmp_path, ros_workspace):
     assert exe.is_file() and os.access(exe, os.X_OK)
     # run the built executable against the built interfaces (install/gacc_msgs first in every path)
     run_env = dict(env, AMENT_PREFIX_PATH=f"{install / 'gacc_ros'}:{install / 'gacc_msgs'}:{env['AMENT_PREFIX_PATH']}",
-                   LD_LIBRARY_PATH=f"{install / 'gacc_msgs' / 'lib'}:{ros_workspace / 'lib'}",
+                   # the underlay's libraries after the built ones, as a ROS setup.sh keeps
+                   # /opt/ros/<distro>/lib: the ROS wheels' bootstrapper adds .venv/lib and the
+                   # wheels' *.libs folders once per process tree (it marks the environment
+                   # done), so the child keeps this process's LD_LIBRARY_PATH behind them
+                   LD_LIBRARY_PATH=f"{install / 'gacc_msgs' / 'lib'}:{ros_workspace / 'lib'}:"
+                                   f"{os.environ.get('LD_LIBRARY_PATH', '')}",
                    PYTHONPATH=f"{install / 'gacc_ros' / 'lib' / PY / 'site-packages'}:{site}:"
                               f"{ros_workspace / 'lib' / PY / 'site-packages'}")
     code = ("import gacc_msgs.msg, gacc_ros, sys; print(gacc_msgs.msg.__file__); print(gacc_ros.__file__)")
