@@ -196,7 +196,8 @@ def test_every_field_is_documented():
     root = Path(__file__).resolve().parent.parent
     docs = (root / "docs" / "messages.md").read_text()
     sections = {m.group(1): m.group(2) for m in re.finditer(r"^### (\w+)\n(.*?)(?=^##|\Z)", docs, re.M | re.S)}
-    sources = sorted((root / "msg_defs" / "gacc_msgs").glob("*/*.*"))
+    pkg = root / "msg_defs" / "gacc_msgs"  # interface files only (cmake/ holds build helpers)
+    sources = sorted([*pkg.glob("msg/*.msg"), *pkg.glob("srv/*.srv")])
     assert {p.stem for p in sources} >= REQUIRED_MSGS | REQUIRED_SRVS
     for path in sources:
         assert path.stem in sections, f"docs/messages.md has no section for {path.stem}"
