@@ -92,7 +92,9 @@ def test_a_batch_is_encoded_at_once_and_decoded_back(ros_workspace):
 
     rng = np.random.default_rng(3)
     msgs = [random_message(gm.RobotSensors, rng) for _ in range(40)]
-    layout = cdr.Layout(gm.RobotSensors)
+    for i, m in enumerate(msgs):  # the header's frame_id is a string: one batch is one shape
+        m.header.frame_id = f"robot_{i % 10}/base_link"
+    layout = cdr.Layout(gm.RobotSensors, cdr.shape_of(msgs[0]))
     paths = cdr.values_of(msgs[0]).keys()
     values = {p: np.array([cdr.values_of(m)[p] for m in msgs]) for p in paths}
     buf = layout.encode(values, len(msgs))
@@ -154,7 +156,7 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     from gacc_ros.recording import batch_encode
 
     rng = np.random.default_rng(11)
-    rec = _synthetic_recording(rng)
+    rec = _synthetic_recording(rng, n=12)  # robot_9 and robot_10: two frame_id lengths
     I, n, Q = rec.actions.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
     btype = rng.integers(0, 2, Q)
     cfg = F.make_cfg(P.defaults())
@@ -171,7 +173,8 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     states = batch_encode.world_states(rec, 0, btype, env, seed, epoch, dt, I, np.arange(I + 1) * dt)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     clocks = batch_encode.clock(seconds)
-    sensed, commanded = batch_encode.sensors(rec, 0, btype), batch_encode.commands(rec, 0)
+    step_s = np.arange(I + 1) * dt
+    sensed, commanded = batch_encode.sensors(rec, 0, btype, step_s), batch_encode.commands(rec, 0, step_s)
     shapes = set()
     for t in range(I + 1):
         now = float(seconds[t])
@@ -184,9 +187,10 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
         if t < I:
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                same(sensed[t, i], messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                                    messages.carried_type(k, btype)))
-                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i]))
+                want = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                        messages.carried_type(k, btype), float(step_s[t]))
+                same(sensed[t, i], want)
+                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
     assert len(shapes) > 5  # the groups by shape were exercised
 
 
