@@ -318,8 +318,8 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
     envs = sorted({r["env"] for r in runs}, key=env_key)
     teams = sorted({r["team"] for r in runs})
     prow = (paper or {}).get("table6", {}).get("rows", {})
-    present = {r["dataset"] for r in runs}
     for n in teams:
+        present = {r["dataset"] for r in runs if r["team"] == n}  # a figure draws only what ran at this size
         idx = 0 if n <= 75 else 1  # the paper's nearest team size: 50 (Figure 6) or 100 (Figure 7)
         names = [m for m in ("ccga", "mesp", "cone") if m in present]
         if names:
