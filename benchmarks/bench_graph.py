@@ -16,7 +16,7 @@ from pathlib import Path
 
 import yaml
 
-ITERATIONS = 300
+ITERATIONS = int(__import__("os").environ.get("BENCH_GRAPH_ITER", 300))
 
 
 def _one(n: int, domain: int) -> dict:

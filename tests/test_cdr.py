@@ -69,9 +69,14 @@ def _check(msg):
     back = deserialize_message(ours.tobytes(), type(msg))
     assert serialize_message(back)[:4] == ref[:4].tobytes()
     decoded = layout.decode(ours[None])
+    record = cdr.Record(layout)  # the one-message-at-a-time codec of the same layout
+    fields = record.unpack(serialize_message(msg))
     for path, values in cdr.values_of(msg).items():
         want = np.asarray(values, dtype=decoded[path].dtype)
         assert np.array_equal(decoded[path][0], want, equal_nan=True), path
+        got = np.frombuffer(fields[path], np.uint8) if path in layout.strings else np.asarray(fields[path], want.dtype)
+        assert np.array_equal(got.reshape(want.shape), want, equal_nan=True), path
+    assert record.pack(fields) == ours.tobytes()
 
 
 @pytest.mark.parametrize("type_name", [f"gacc_msgs/msg/{t}" for t in MSG_TYPES] + OTHER_TYPES)

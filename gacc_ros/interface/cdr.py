@@ -32,6 +32,7 @@ in message order.
 from __future__ import annotations
 
 import importlib
+import struct
 
 import numpy as np
 
@@ -40,6 +41,10 @@ _BASIC = {
     "boolean": "u1", "octet": "u1", "char": "u1", "uint8": "u1", "int8": "i1", "uint16": "<u2", "int16": "<i2",
     "uint32": "<u4", "int32": "<i4", "uint64": "<u8", "int64": "<i8", "float": "<f4", "double": "<f8",
 }
+
+
+# struct's standard-size codes of the numpy dtypes above
+_STRUCT = {"u1": "B", "i1": "b", "u2": "H", "i2": "h", "u4": "I", "i4": "i", "u8": "Q", "i8": "q", "f4": "f", "f8": "d"}
 
 
 def message_class(type_name: str):
@@ -67,6 +72,7 @@ class Layout:
     def __init__(self, msg_type, shape: dict | None = None):
         self.cls = message_class(msg_type) if isinstance(msg_type, str) else msg_type
         self.leaves: dict[str, tuple[list, np.dtype]] = {}
+        self.strings: set[str] = set()  # leaves that are strings (their values are UTF-8 bytes)
         self._const: list[tuple[int, bytes]] = [(0, HEADER)]
         self._pos = 0  # where the next byte goes
         self._end = 0  # where Fast CDR's size computation has got to (see _leaf)
@@ -122,6 +128,7 @@ class Layout:
             self._leaf(path, np.dtype(_BASIC[slot.typename]), 1)
         elif kind in ("UnboundedString", "BoundedString"):
             n = int(shape or 0)
+            self.strings.add(path)
             self._length(n + 1)
             self._leaf(path, np.dtype("u1"), n)
             self._const.append((4 + self._pos, b"\0"))
@@ -189,6 +196,93 @@ class Layout:
             raw = np.ascontiguousarray(buf[:, (offs[:, None] + np.arange(w)).ravel()])
             out[path] = raw.view(dt).reshape(buf.shape[0], len(offs))
         return out
+
+
+class Record:
+    """One message of a fixed layout <-> bytes with one `struct` call: the graph's per-robot
+    messages, one at a time, where a numpy batch would cost more than it saves.
+
+    unpack(data) -> {path: value}: a tuple of the leaf's k values, bytes for a string; raises
+    ValueError when data is not of this layout (size, header or lengths differ). Padding is
+    not read. pack(values) -> bytes: values as unpack returns them (a scalar for a one-value
+    leaf too); leaves left out are zero or empty. Byte-identical to `Layout.encode`.
+    """
+
+    def __init__(self, layout: Layout):
+        self.layout = layout
+        items = []  # (offset, size, struct code, what): a leaf value, a constant run
+        for path, (offs, dt) in layout.leaves.items():
+            if path in layout.strings:  # one run of bytes per string (several inside a sequence)
+                for run in _runs(offs):
+                    items.append((int(run[0]), len(run), f"{len(run)}s", path))
+                continue
+            code = _STRUCT[dt.kind + str(dt.itemsize)]
+            for o in offs:
+                items.append((int(o), dt.itemsize, code, path))
+        for run in _runs(np.flatnonzero(layout.const_mask)):
+            items.append((int(run[0]), len(run), f"{len(run)}s", None))
+        items.sort()
+        fmt, at, self._consts, self._slots = "<", 0, [], {}
+        for k, (offset, size, code, path) in enumerate(items):
+            fmt += "x" * (offset - at) + code
+            at = offset + size
+            if path is None:
+                self._consts.append((k, layout.template[offset:offset + size].tobytes()))
+            else:
+                self._slots.setdefault(path, []).append(k)
+        fmt += "x" * (layout.size - at)
+        self._struct = struct.Struct(fmt)
+        self._defaults = [b"" if path is None or path in layout.strings else 0 for _, _, _, path in items]
+        for k, data in self._consts:
+            self._defaults[k] = data
+        # a leaf's slots are consecutive unless it sits in a sequence of messages
+        self._paths = [(path, slice(ks[0], ks[-1] + 1) if ks[-1] - ks[0] == len(ks) - 1 else ks)
+                       for path, ks in self._slots.items()]
+        self._slot_of = dict(self._paths)
+        self._empty = {path: b"" if path in layout.strings else () for path in layout.leaves if path not in self._slots}
+        self._string_runs = {path: np.cumsum([items[k][1] for k in self._slots[path]])[:-1].tolist()
+                             for path in layout.strings if path in self._slots}
+        self.size = layout.size
+
+    def unpack(self, data) -> dict:
+        if len(data) != self.size:
+            raise ValueError(f"{self.layout.cls.__name__}: {len(data)} bytes, this layout has {self.size}")
+        flat = self._struct.unpack(data)
+        for k, expected in self._consts:
+            if flat[k] != expected:
+                raise ValueError(f"{self.layout.cls.__name__}: not of this layout (lengths or header differ)")
+        out = dict(self._empty)
+        for path, at in self._paths:
+            value = flat[at] if isinstance(at, slice) else tuple(flat[k] for k in at)
+            out[path] = b"".join(value) if path in self._string_runs else value
+        return out
+
+    def pack(self, values: dict) -> bytes:
+        flat = list(self._defaults)
+        for path, value in values.items():
+            at = self._slot_of.get(path)
+            if at is None and path in self._empty and not len(value):
+                continue
+            if at is None:
+                raise KeyError(f"{self.layout.cls.__name__}: no field {path} in this layout")
+            if path in self._string_runs:
+                value = value.encode() if isinstance(value, str) else bytes(value)
+                cuts = self._string_runs[path]
+                value = [value[a:b] for a, b in zip([0, *cuts], [*cuts, len(value)])]
+            elif not isinstance(value, (tuple, list, np.ndarray)):
+                value = (value,)
+            if isinstance(at, slice):
+                flat[at] = value
+            else:
+                for k, v in zip(at, value, strict=True):
+                    flat[k] = v
+        return self._struct.pack(*flat)
+
+
+def _runs(offsets) -> list:
+    """Sorted offsets split into runs of consecutive ones."""
+    offsets = np.asarray(offsets, np.int64)
+    return np.split(offsets, np.flatnonzero(np.diff(offsets) != 1) + 1) if len(offsets) else []
 
 
 def split(buf: np.ndarray) -> list[bytes]:

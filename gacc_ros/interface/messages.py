@@ -20,12 +20,18 @@ def _msgs():
     return m
 
 
+def stamp(seconds: float) -> tuple[int, int]:
+    """(sec, nanosec) of a simulated time [s], rounded to the nanosecond."""
+    ns = int(round(seconds * 1e9))
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def time(seconds: float):
-    """builtin_interfaces/Time of a simulated time [s], rounded to the nanosecond."""
+    """builtin_interfaces/Time of a simulated time [s] (`stamp`)."""
     from builtin_interfaces.msg import Time
 
-    ns = int(round(seconds * 1e9))
-    return Time(sec=ns // 1_000_000_000, nanosec=ns % 1_000_000_000)
+    sec, nanosec = stamp(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def header(seconds: float, frame_id: str):
@@ -54,6 +60,13 @@ def sensors(step: int, robot: int, inputs_row, light_setting: int, gripper_setti
 def carried_type(block: int, btype) -> int:
     """RobotSensors.carried_type of a carried block index (-1: none)."""
     return 0 if block < 0 else int(btype[block]) + 1
+
+
+def carried_types(carried_block, btype) -> np.ndarray:
+    """carried_type of each carried block index (any shape; -1: none), as `carried_type`."""
+    padded = np.append(np.asarray(btype, dtype=np.int64), 0)  # -1 reads the pad (worlds without blocks too)
+    carried_block = np.asarray(carried_block)
+    return np.where(carried_block < 0, 0, padded[carried_block] + 1)
 
 
 def sensor_inputs(msg) -> np.ndarray:

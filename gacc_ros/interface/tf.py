@@ -41,8 +41,13 @@ def transform(stamp, parent: str, child: str, x: float, y: float, yaw: float, z:
     t = TransformStamped()
     t.header.stamp, t.header.frame_id, t.child_frame_id = stamp, parent, child
     t.transform.translation.x, t.transform.translation.y, t.transform.translation.z = float(x), float(y), float(z)
-    t.transform.rotation.z, t.transform.rotation.w = math.sin(yaw / 2.0), math.cos(yaw / 2.0)
+    (t.transform.rotation.z,), (t.transform.rotation.w,) = quaternions([yaw])
     return t
+
+
+def quaternions(yaws) -> tuple[list, list]:
+    """The z and w of the unit quaternions of rotations by yaws [rad] about +z."""
+    return [math.sin(float(y) / 2.0) for y in yaws], [math.cos(float(y) / 2.0) for y in yaws]
 
 
 def message(transforms):

@@ -23,7 +23,7 @@ from rclpy.node import Node
 
 from gacc_ros.control.network import robot_step
 from gacc_ros.errors import ConfigError, GaccError
-from gacc_ros.interface import messages, parameters, topics
+from gacc_ros.interface import messages, parameters, topics, wire
 from gacc_ros.io import weights as weights_io
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.validation.sensors import sensors_problem
@@ -57,8 +57,11 @@ class ControllerNode(Node):
         self._new_hidden = np.zeros(4)
         robot_step(np.zeros((4, 24)), np.zeros(16), np.zeros(4), self._out, self._new_hidden)  # compile now
         self.pubs = {i: self.create_publisher(MotorCommand, topics.node_relative(topics.command_topic(i)), topics.commands_qos()) for i in ids}
-        self.subs = [self.create_subscription(RobotSensors, topics.node_relative(topics.sensors_topic(i)), lambda m, i=i: self._on_sensors(i, m),
-                                              topics.sensors_qos()) for i in ids]
+        # sensors in and commands out as CDR bytes (interface/wire.py): no Python message per robot and step
+        self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
+        self.subs = [self.create_subscription(RobotSensors, topics.node_relative(topics.sensors_topic(i)),
+                                              lambda data, i=i: self._on_sensors(i, self.sensors_wire.decode(data)),
+                                              topics.sensors_qos(), raw=True) for i in ids]
         self.srvs = [self.create_service(LoadController, topics.node_relative(topics.load_service(i)), lambda q, r, i=i: self._on_load(i, q, r))
                      for i in ids]
         self.create_subscription(ControllerWeights, topics.node_relative(topics.WEIGHTS), self._on_weights_topic, topics.latched_qos())
@@ -114,7 +117,7 @@ class ControllerNode(Node):
         out, new_hidden = np.empty(4), np.empty(4)
         robot_step(weights, inputs, self.hidden[robot], out, new_hidden)
         self.hidden[robot] = new_hidden
-        self.pubs[robot].publish(messages.command(msg.step, robot, out, int(np.argmax(out)), answers=msg))  # first of equal maxima
+        self.pubs[robot].publish(self.command_wire.encode(msg.step, robot, out, int(np.argmax(out)), answers=msg))  # first of equal maxima
         self.steps += 1
 
 

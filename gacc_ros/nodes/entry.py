@@ -31,6 +31,7 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     import rclpy
     import rclpy.exceptions
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.task import Future
 
     argv = list(sys.argv if argv is None else argv)
     try:
@@ -61,8 +62,11 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
         if work is not None:
             work(node, ex, lambda: stop["flag"])
         else:
+            # a future that never completes: each call runs the callbacks of 0.1 s inside the
+            # executor (the EventsExecutor's C++ loop), not one callback per Python round trip
+            idle = Future()
             while not stop["flag"] and not getattr(node, "finished", False) and rclpy.ok():
-                ex.spin_once(timeout_sec=0.1)
+                ex.spin_until_future_complete(idle, timeout_sec=0.1)
         code = int(getattr(node, "exit_code", 0))
     except (GaccError, rclpy.exceptions.ParameterException) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)

@@ -19,7 +19,7 @@ import numpy as np
 from gacc_ros.errors import GaccError
 from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.evaluation.lifetime import collect
-from gacc_ros.interface import messages, topics
+from gacc_ros.interface import messages, topics, wire
 from gacc_ros.task import environments
 from gacc_ros.core import layout
 
@@ -30,6 +30,8 @@ class GraphTimeout(GaccError):
 
 class GraphEvaluator(Closing):
     """Lifetimes through the graph, driven from `node` (spun by `spin_once`).
+
+    on_state(data), when set, sees every /world/state as its CDR bytes (for a bag).
 
     generation() names the generation the weights messages carry; on_weights(msg) sees each
     ControllerWeights sent (for a bag); stopped() True makes a wait raise KeyboardInterrupt.
@@ -51,12 +53,16 @@ class GraphEvaluator(Closing):
         self.world_timeout = float(world_timeout)
         self.world_seen = time.monotonic()
         self.on_weights = on_weights
-        self.on_state: Callable | None = None  # sees every /world/state (for a bag)
+        self.on_state: Callable | None = None
         self.final, self.expect = None, None
         self.faults = np.zeros((0, self.n), dtype=np.int64)
         self.loaded_once: set[int] = set()
-        self._sub = node.create_subscription(WorldState, topics.node_relative(topics.STATE), self._on_state, topics.state_qos())
-        self._clock = node.create_subscription(Clock, topics.node_relative(topics.CLOCK), self._on_clock, topics.clock_qos())
+        self._WorldState = WorldState
+        # raw: a state of every step (state_every 1) is read only as far as its step and epoch
+        self._sub = node.create_subscription(WorldState, topics.node_relative(topics.STATE), self._on_state,
+                                             topics.state_qos(), raw=True)
+        self._clock = node.create_subscription(Clock, topics.node_relative(topics.CLOCK), self._on_clock, topics.clock_qos(),
+                                               raw=True)  # only its arrival counts
         self._reset = node.create_client(ResetEpoch, topics.node_relative(topics.RESET_SERVICE))
         self._load = [node.create_client(LoadController, topics.node_relative(topics.load_service(i))) for i in range(self.n)]
 
@@ -77,7 +83,7 @@ class GraphEvaluator(Closing):
         self.spin_until(future.done, answer_timeout or timeout, what)
         return future.result()
 
-    def _on_clock(self, msg) -> None:
+    def _on_clock(self, data: bytes) -> None:
         self.world_seen = time.monotonic()
 
     def _epoch_over(self) -> bool:
@@ -90,12 +96,20 @@ class GraphEvaluator(Closing):
                                "(is world_node still running?)")
         return False
 
-    def _on_state(self, msg) -> None:
+    def _on_state(self, data: bytes) -> None:
+        """A /world/state as CDR bytes; the expected epoch's final one is decoded."""
+        from rclpy.serialization import deserialize_message
+
         self.world_seen = time.monotonic()
         if self.on_state is not None:
-            self.on_state(msg)
-        if self.expect is not None and msg.done and (msg.seed, msg.epoch) == self.expect and msg.step == msg.iterations:
-            self.final = msg
+            self.on_state(data)
+        if self.expect is None:
+            return
+        step, _, seed, epoch = wire.world_state_head(data)
+        if (seed, epoch) == self.expect and step == int(self.params["iterations"]):
+            msg = deserialize_message(data, self._WorldState)
+            if msg.done and msg.step == msg.iterations:
+                self.final = msg
 
     # -- the protocol --------------------------------------------------------------------------
     def _load_team(self, team: np.ndarray) -> None:

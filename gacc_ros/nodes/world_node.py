@@ -30,7 +30,7 @@ from rclpy.clock import ClockType
 from rclpy.node import Node
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.interface import messages, parameters, tf, topics
+from gacc_ros.interface import messages, parameters, tf, topics, wire
 from gacc_ros.io import markers
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.task import environments
@@ -63,8 +63,12 @@ class WorldNode(Node):
 
         self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
                             for i in range(self.n)]
+        # the per-step topics go as CDR bytes (interface/wire.py): no Python message per robot and step
+        self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
+        self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n)
         self.cmd_subs = [self.create_subscription(MotorCommand, topics.node_relative(topics.command_topic(i)),
-                                                  lambda m, i=i: self._on_command(i, m), topics.commands_qos())
+                                                  lambda data, i=i: self._on_command(i, self.command_wire.decode(data)),
+                                                  topics.commands_qos(), raw=True)
                          for i in range(self.n)]
         self.state_pub = self.create_publisher(WorldState, topics.node_relative(topics.STATE), topics.state_qos())
         self.marker_pub = self.create_publisher(MarkerArray, topics.node_relative(topics.MARKERS), topics.markers_qos())
@@ -90,8 +94,20 @@ class WorldNode(Node):
         self.create_timer(period, self._tick, clock=RosClock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"world: env {self.env_name}, {self.n} robots, {self.iterations} iterations, "
                                f"{self.v['mode']} mode")
+        self._warm_up()
         if self.v["autostart"]:
             self.reset(self.env_name, self.seed, self.epoch)
+
+    def _warm_up(self) -> None:
+        """Load the compiled kernels and build the encoders now, on a throwaway world: on a cold
+        cache that takes seconds, which must not fall into the first epoch's steps."""
+        zeros = np.zeros(self.n, dtype=np.int64)
+        state = new_epoch(self.spec, self.n, self.cfg, np.array([self.seed]), self.epoch, zeros[None])
+        world = PymunkWorld(state, 0, self.cfg, self.spec.rule, self.params, np.zeros((self.n, 4, 24)))
+        inputs = world.sense(0)
+        self.sensors_wire.encode(0, inputs, zeros, zeros, zeros - 1, state.btype, 0.0)
+        world.apply(0, np.full((self.n, 4), 0.5), zeros, np.zeros((self.n, 8), dtype=np.int64), zeros.copy(),
+                    np.zeros(layout.NSTAT))
 
     # -- epochs ------------------------------------------------------------------------------
     def reset(self, env: str, seed: int, epoch: int) -> None:
@@ -129,10 +145,10 @@ class WorldNode(Node):
         self.phase = "waiting"
         self.deadline = time.monotonic() + self.v["command_timeout"]
         seconds = self.total_steps * self.dt  # the stamp of this step's world state
-        for i, pub in enumerate(self.sensor_pubs):
-            carried = int(ri[i, layout.CARRY])
-            pub.publish(messages.sensors(self.t, i, inputs[i], ri[i, layout.SETTING], ri[i, layout.GRIP], carried,
-                                         messages.carried_type(carried, self.state.btype), seconds))
+        datas = self.sensors_wire.encode(self.t, inputs, ri[:, layout.SETTING], ri[:, layout.GRIP], ri[:, layout.CARRY],
+                                         self.state.btype, seconds)
+        for pub, data in zip(self.sensor_pubs, datas):
+            pub.publish(data)
 
     def _advance(self) -> None:
         skip = ~self.received
@@ -146,7 +162,7 @@ class WorldNode(Node):
         self.world.apply(self.t, self.outputs, self.actions, self.behaviour, self.switches, self.stats, skip)
         self.t += 1
         self.total_steps += 1
-        self.clock_pub.publish(self._Clock(clock=messages.time(self.total_steps * self.dt)))
+        self.clock_pub.publish(self.clock_wire.encode(self.total_steps * self.dt))
         done = self.t >= self.iterations
         if done:
             self.phase = "done"
@@ -226,7 +242,7 @@ class WorldNode(Node):
 
     def _publish_state(self, force: bool = False) -> None:
         pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]]
-        self.tf_pub.publish(tf.robots(messages.time(self.total_steps * self.dt), pose))  # every step: TF never goes stale
+        self.tf_pub.publish(self.tf_wire.encode(self.total_steps * self.dt, pose))  # every step: TF never goes stale
         k = self.v["state_every"]
         if force or (k and self.t % k == 0):
             self.state_pub.publish(self.state_msg())

@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from gacc_ros.core import layout as F
-from gacc_ros.interface import cdr, messages, tf
+from gacc_ros.interface import cdr, messages, tf, wire
 from gacc_ros.io import markers
 
 
@@ -31,37 +31,18 @@ def clock(seconds: np.ndarray) -> list[bytes]:
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
 
-def _per_robot(type_name: str, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> np.ndarray:
-    """(I, n) -> bytes of a per-robot message stamped seconds[t] in robot i's frame: robots are
-    encoded in groups of equal frame_id length (robot_9 and robot_10 differ in shape)."""
-    _, sec, nsec = _stamps(np.asarray(seconds)[:I])
-    out = np.empty((I, n), dtype=object)
-    frames = [tf.robot_frame(i).encode() for i in range(n)]
-    for size in sorted({len(f) for f in frames}):
-        robots = [i for i in range(n) if len(frames[i]) == size]
-        layout = cdr.Layout(type_name, {**shape, "header": {"frame_id": size}})
-        values = {k: v.reshape(I, n, -1)[:, robots].reshape(I * len(robots), -1) for k, v in vals.items()}
-        values["header.stamp.sec"] = np.repeat(sec, len(robots))[:, None]
-        values["header.stamp.nanosec"] = np.repeat(nsec, len(robots))[:, None]
-        values["header.frame_id"] = np.tile(np.frombuffer(b"".join(frames[i] for i in robots), np.uint8)
-                                            .reshape(len(robots), size), (I, 1))
-        out[:, robots] = np.array(cdr.split(layout.encode(values, I * len(robots))), dtype=object).reshape(I, len(robots))
-    return out
-
-
 def sensors(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> np.ndarray:
     """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0,
     step t stamped seconds[t]."""
     I, n = rec.actions.shape[1:3]
     carry = rec.carrying[b, :I]
-    padded = np.append(np.asarray(btype, dtype=np.int64), 0)  # carry -1 reads the pad (worlds without blocks too)
-    ctype = np.where(carry < 0, 0, padded[carry] + 1)
+    ctype = messages.carried_types(carry, btype)
     steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
     vals = {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
             "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
             "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
             "carried_type": ctype.reshape(-1, 1)}
-    return _per_robot("gacc_msgs/msg/RobotSensors", {}, vals, I, n, seconds)
+    return wire.per_robot("gacc_msgs/msg/RobotSensors", {}, vals, I, n, seconds)
 
 
 def commands(rec, b: int, seconds: np.ndarray) -> np.ndarray:
@@ -69,7 +50,7 @@ def commands(rec, b: int, seconds: np.ndarray) -> np.ndarray:
     I, n = rec.actions.shape[1:3]
     vals = {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
             "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
-    return _per_robot("gacc_msgs/msg/MotorCommand", {"outputs": 4}, vals, I, n, seconds)
+    return wire.per_robot("gacc_msgs/msg/MotorCommand", {"outputs": 4}, vals, I, n, seconds)
 
 
 def _groups(keys: np.ndarray):

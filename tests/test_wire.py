@@ -1,0 +1,134 @@
+"""The graph's per-step messages as bytes (interface/wire.py) against the message builders and
+rclpy's serializer: what world_node and controller_node publish raw is what they published as
+messages, and what they take raw decodes to the fields rclpy would give."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from tests.generated_msgs import gm  # noqa: F401
+
+
+def _same(data: bytes, msg) -> bool:
+    """data equals rclpy's bytes of msg wherever CDR defines them (rclpy leaves padding as found)."""
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import cdr
+
+    ref = np.frombuffer(serialize_message(msg), np.uint8)
+    got = np.frombuffer(data, np.uint8)
+    layout = cdr.Layout(type(msg), cdr.shape_of(msg))
+    return got.size == ref.size and np.array_equal(got[layout.defined], ref[layout.defined])
+
+
+def test_sensors_of_a_step_are_the_messages_the_builder_makes(ros_workspace):
+    from gacc_ros.interface import messages, wire
+
+    rng = np.random.default_rng(5)
+    n = 12  # robot_9 and robot_10: two frame_id lengths
+    inputs = rng.random((n, 16))
+    inputs[3, 2], inputs[4, 9], inputs[5, 0] = math.nan, math.inf, -0.0
+    light, grip = rng.integers(0, 3, n), rng.integers(0, 3, n)
+    carried, btype = rng.integers(-1, 6, n), rng.integers(0, 2, 6)
+    datas = wire.SensorsWire().encode(17, inputs, light, grip, carried, btype, 2**31 + 0.3)
+    assert len(datas) == n
+    for i, data in enumerate(datas):
+        want = messages.sensors(17, i, inputs[i], light[i], grip[i], carried[i], messages.carried_type(carried[i], btype),
+                                2**31 + 0.3)
+        assert _same(data, want), i
+
+
+def test_sensors_decode_to_rclpys_fields_from_any_sender(ros_workspace):
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import messages, wire
+
+    codec = wire.SensorsWire()
+    for frame in ("robot_3/base_link", "", "epuck1/base_link"):  # another sender's frame: another layout
+        m = messages.sensors(4, 3, np.linspace(0, 1, 16), 2, 1, 7, 1, 0.5)
+        m.header.frame_id = frame
+        v = codec.decode(serialize_message(m))
+        assert (v.step, v.robot_id, v.light_setting, v.gripper_setting, v.carried_type, v.carried_block) == (4, 3, 2, 1, 1, 7)
+        assert v.ir == tuple(m.ir) and v.light == tuple(m.light)
+        assert v.frame_id == frame and v.stamp == (0, 500_000_000)
+
+
+def test_a_command_answers_the_sensors_it_decoded(ros_workspace):
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import messages, wire
+
+    sensors = messages.sensors(9, 11, np.zeros(16), 1, 1, -1, 0, 12.25)
+    answers = wire.SensorsWire().decode(serialize_message(sensors))
+    outputs = [0.1, math.nan, 1.0, 5e-324]
+    data = wire.CommandWire().encode(9, 11, outputs, 2, answers)
+    assert _same(data, messages.command(9, 11, outputs, 2, answers=sensors))
+    back = wire.CommandWire().decode(data)
+    assert (back.step, back.robot_id, back.action) == (9, 11, 2)
+    assert np.array_equal(back.outputs, outputs, equal_nan=True)
+
+
+def test_a_command_of_another_layout_falls_back_to_rclpy_and_is_refused(ros_workspace):
+    """A wrong number of outputs is another CDR layout: it decodes through rclpy, and the world's
+    check refuses it with the reason."""
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import messages, wire
+
+    for outputs, why in (([0.2, 0.3, 0.4], "outputs has 3 values"), ([0.1] * 5, "outputs has 5 values"),
+                         ([0.1, 0.2, math.inf, 0.0], "NaN or infinity")):
+        v = wire.CommandWire().decode(serialize_message(messages.command(2, 0, outputs, 1)))
+        assert list(v.outputs) == outputs
+        assert why in messages.check_command(v, 0)
+    good = wire.CommandWire().decode(serialize_message(messages.command(2, 0, [0.1, 0.2, 0.3, 0.4], 3)))
+    assert messages.check_command(good, 0) is None
+    assert "robot_id 0 on robot 1's topic" in messages.check_command(good, 1)
+
+
+def test_clock_and_tf_are_the_builders_messages(ros_workspace):
+    from rosgraph_msgs.msg import Clock
+
+    from gacc_ros.interface import messages, tf, wire
+
+    for seconds in (0.0, 0.1 * 7, 123456.789):
+        assert _same(wire.ClockWire().encode(seconds), Clock(clock=messages.time(seconds)))
+    pose = np.random.default_rng(2).uniform(-4, 4, (12, 3))
+    pose[0, 2] = -0.0
+    assert _same(wire.RobotsTFWire(12).encode(3.3, pose), tf.robots(messages.time(3.3), pose))
+
+
+def test_a_record_refuses_bytes_of_another_layout(ros_workspace):
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import cdr, messages
+
+    record = cdr.Record(cdr.Layout(gm.MotorCommand, {"header": {"frame_id": 17}, "outputs": 4}))
+    ok = serialize_message(messages.command(1, 0, [0.1] * 4, 0))
+    assert record.unpack(ok)["outputs"] == (0.1,) * 4
+    with pytest.raises(ValueError, match="bytes, this layout has"):
+        record.unpack(ok[:-8])
+    # same size, other lengths: a frame_id 8 bytes longer and 1 output fewer
+    other = messages.command(1, 0, [0.1] * 3, 0)
+    other.header.frame_id = "robot_0/base_link_extra_"
+    data = serialize_message(other)
+    assert len(data) == record.size
+    with pytest.raises(ValueError, match="not of this layout"):
+        record.unpack(data)
+
+
+def test_the_head_of_a_world_state_is_read_without_decoding_it(ros_workspace):
+    from rclpy.serialization import serialize_message
+
+    from tests.test_cdr import random_message
+
+    rng = np.random.default_rng(8)
+    from gacc_ros.interface import wire
+
+    for k in range(8):
+        m = random_message(gm.WorldState, rng, full=k == 0)
+        m.env = ["4", "", "env10", "é✓" * k][k % 4]
+        m.header.frame_id = "world"[: k % 6]
+        assert wire.world_state_head(serialize_message(m)) == (m.step, m.env, m.seed, m.epoch)
