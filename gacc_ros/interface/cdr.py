@@ -278,6 +278,45 @@ class Record:
                     flat[k] = v
         return self._struct.pack(*flat)
 
+    def _spans(self, paths) -> list:
+        spans = []
+        for path in paths:
+            at = self._slot_of.get(path)
+            if not isinstance(at, slice) or self._string_runs.get(path):
+                raise ValueError(f"{self.layout.cls.__name__}: {path} is not one run of values in this layout")
+            one = at.stop - at.start == 1 and (path in self._string_runs or len(self.layout.leaves[path][0]) == 1)
+            spans.append(at.start if one else at)
+        return spans
+
+    def packer(self, *paths: str):
+        """`pack` of these leaves only, values given in this order: f(v1, v2, ...) -> bytes, a
+        one-value leaf as a scalar (a string as bytes), longer ones as a list of k values; the
+        rest zero or empty. No dict per message: for the per-step topics."""
+        spans, defaults, pack = self._spans(paths), self._defaults, self._struct.pack
+
+        def packed(*values) -> bytes:
+            flat = defaults.copy()
+            for at, value in zip(spans, values):
+                flat[at] = value
+            return pack(*flat)
+        return packed
+
+    def unpacker(self, *paths: str):
+        """`unpack` of these leaves only: f(data) -> their values in this order (a one-value leaf
+        as a scalar, a string as bytes, longer ones as tuples); ValueError as unpack."""
+        spans, consts, unpack, size, name = self._spans(paths), self._consts, self._struct.unpack, self.size, \
+            self.layout.cls.__name__
+
+        def unpacked(data) -> tuple:
+            if len(data) != size:
+                raise ValueError(f"{name}: {len(data)} bytes, this layout has {size}")
+            flat = unpack(data)
+            for k, expected in consts:
+                if flat[k] != expected:
+                    raise ValueError(f"{name}: not of this layout (lengths or header differ)")
+            return tuple(flat[at] for at in spans)
+        return unpacked
+
 
 def _runs(offsets) -> list:
     """Sorted offsets split into runs of consecutive ones."""

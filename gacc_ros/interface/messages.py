@@ -7,6 +7,7 @@ Message classes come from the generated interface package (msg_defs/gacc_msgs, b
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 
@@ -90,11 +91,11 @@ def command(step: int, robot: int, outputs_row, action: int, answers=None, secon
 
 def check_command(msg, robot: int) -> str | None:
     """None for a usable MotorCommand for `robot`, else why it is refused."""
-    outputs = np.asarray(msg.outputs, dtype=np.float64)
-    if outputs.shape != (4,):
-        return f"outputs has {outputs.size} values, expected 4"
-    if not np.isfinite(outputs).all():
-        return f"outputs {outputs.tolist()} contain NaN or infinity"
+    outputs = [float(v) for v in msg.outputs]  # plain floats: this runs per robot and step
+    if len(outputs) != 4:
+        return f"outputs has {len(outputs)} values, expected 4"
+    if not all(map(math.isfinite, outputs)):
+        return f"outputs {outputs} contain NaN or infinity"
     if int(msg.action) > 3:
         return f"action {int(msg.action)} is not 0..3"
     if int(msg.robot_id) != robot:

@@ -27,14 +27,17 @@ _FRAME_LEN = slice(12, 16)  # CDR header (4), stamp (8), then frame_id's length 
 
 
 _LAYOUTS: dict[tuple, cdr.Layout] = {}
+_KEEP = 256  # layouts kept (a MarkerArray's shape changes with every pick-up; a run sees many)
 
 
-def layout(cls, shape: dict) -> cdr.Layout:
-    """The Layout of a message class at a shape, built once per process."""
-    key = (cls, repr(shape))
-    if key not in _LAYOUTS:
-        _LAYOUTS[key] = cdr.Layout(cls, shape)
-    return _LAYOUTS[key]
+def layout(msg_type, shape: dict | None = None) -> cdr.Layout:
+    """cdr.Layout(msg_type, shape), built once per process and kept (the most recent _KEEP)."""
+    key = (msg_type, repr(shape or {}))
+    lay = _LAYOUTS.pop(key, None) or cdr.Layout(msg_type, shape)
+    _LAYOUTS[key] = lay  # now the most recent
+    if len(_LAYOUTS) > _KEEP:
+        del _LAYOUTS[next(iter(_LAYOUTS))]
+    return lay
 
 
 def per_robot(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> np.ndarray:
@@ -67,25 +70,28 @@ def _frame_groups(n: int) -> list:
 
 
 class _Codec:
-    """Records of one message type, one per frame_id length (and fixed sequence lengths)."""
+    """One message type's per-step codec: a packer and an unpacker of the fields it carries per
+    frame_id length (and fixed sequence lengths), built on first use."""
+
+    FIELDS: tuple[str, ...] = ()  # the leaves encode and decode carry, in their order
 
     def __init__(self, type_name: str, sequences: dict | None = None):
         self.cls = cdr.message_class(type_name)
         self.sequences = dict(sequences or {})
-        self._records: dict[int, cdr.Record] = {}
+        self._codecs: dict[int, tuple] = {}
 
-    def record(self, frame_len: int) -> cdr.Record:
-        rec = self._records.get(frame_len)
-        if rec is None:
+    def codec(self, frame_len: int) -> tuple:
+        """(pack, unpack) of FIELDS for a frame_id of frame_len bytes."""
+        pair = self._codecs.get(frame_len)
+        if pair is None:
             rec = cdr.Record(layout(self.cls, {"header": {"frame_id": frame_len}, **self.sequences}))
-            self._records[frame_len] = rec
-        return rec
+            pair = self._codecs[frame_len] = (rec.packer(*self.FIELDS), rec.unpacker(*self.FIELDS))
+        return pair
 
-    def fields(self, data: bytes) -> dict | None:
-        """path -> value of a message of this codec's layout, or None (another layout)."""
-        frame_len = int.from_bytes(data[_FRAME_LEN], "little") - 1
+    def values(self, data: bytes) -> tuple | None:
+        """FIELDS of a message of this codec's layout, or None (another layout: use rclpy)."""
         try:
-            return self.record(frame_len).unpack(data)
+            return self.codec(int.from_bytes(data[_FRAME_LEN], "little") - 1)[1](data)
         except ValueError:
             return None
 
@@ -98,6 +104,9 @@ class _Codec:
 class SensorsWire(_Codec):
     """gacc_msgs/RobotSensors."""
 
+    FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "step", "robot_id", "ir", "light",
+              "light_setting", "gripper_setting", "carried_type", "carried_block")
+
     def __init__(self):
         super().__init__("gacc_msgs/msg/RobotSensors")
 
@@ -105,7 +114,7 @@ class SensorsWire(_Codec):
                seconds: float) -> list[bytes]:
         """Every robot's message of one step, robot i's as messages.sensors(step, i, inputs[i],
         light_setting[i], ...) gives it: inputs (n, 16), the settings and carried blocks (n,),
-        btype (Q,) the block types."""
+        btype (Q,) the block types. One numpy encode per frame_id length."""
         n = len(inputs)
         vals = {"step": np.full((n, 1), step), "robot_id": np.arange(n)[:, None], "ir": inputs[:, :8],
                 "light": inputs[:, 8:16], "light_setting": light_setting[:, None],
@@ -114,23 +123,20 @@ class SensorsWire(_Codec):
         return list(per_robot(self.cls, {}, vals, 1, n, np.array([seconds]))[0])
 
     def decode(self, data: bytes):
-        """A view with RobotSensors' fields (header as stamp (sec, nanosec) and frame_id)."""
-        f = self.fields(data)
-        if f is None:
+        """A view with RobotSensors' fields (the header as stamp (sec, nanosec) and frame_id)."""
+        v = self.values(data)
+        if v is None:
             m = self.rclpy_message(data)
-            return SimpleNamespace(stamp=(m.header.stamp.sec, m.header.stamp.nanosec), frame_id=m.header.frame_id,
-                                   step=m.step, robot_id=m.robot_id, ir=tuple(m.ir), light=tuple(m.light),
-                                   light_setting=m.light_setting, gripper_setting=m.gripper_setting,
-                                   carried_type=m.carried_type, carried_block=m.carried_block)
-        return SimpleNamespace(stamp=(f["header.stamp.sec"][0], f["header.stamp.nanosec"][0]),
-                               frame_id=f["header.frame_id"].decode(), step=f["step"][0], robot_id=f["robot_id"][0],
-                               ir=f["ir"], light=f["light"], light_setting=f["light_setting"][0],
-                               gripper_setting=f["gripper_setting"][0], carried_type=f["carried_type"][0],
-                               carried_block=f["carried_block"][0])
+            v = (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id.encode(), m.step, m.robot_id,
+                 tuple(m.ir), tuple(m.light), m.light_setting, m.gripper_setting, m.carried_type, m.carried_block)
+        return SimpleNamespace(stamp=v[0:2], frame_id=v[2].decode(), step=v[3], robot_id=v[4], ir=v[5], light=v[6],
+                               light_setting=v[7], gripper_setting=v[8], carried_type=v[9], carried_block=v[10])
 
 
 class CommandWire(_Codec):
     """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode through rclpy)."""
+
+    FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "step", "robot_id", "action", "outputs")
 
     def __init__(self):
         super().__init__("gacc_msgs/msg/MotorCommand", {"outputs": 4})
@@ -138,19 +144,17 @@ class CommandWire(_Codec):
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
         """The bytes of messages.command(...) answering the decoded sensors `answers`."""
         frame = answers.frame_id.encode()
-        return self.record(len(frame)).pack({
-            "header.stamp.sec": answers.stamp[0], "header.stamp.nanosec": answers.stamp[1], "header.frame_id": frame,
-            "step": int(step), "robot_id": int(robot), "action": int(action),
-            "outputs": [float(v) for v in outputs_row]})
+        return self.codec(len(frame))[0](answers.stamp[0], answers.stamp[1], frame, int(step), int(robot), int(action),
+                                         outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
+                                         else [float(v) for v in outputs_row])
 
     def decode(self, data: bytes):
         """A view with MotorCommand's step, robot_id, action and outputs."""
-        f = self.fields(data)
-        if f is None:
+        v = self.values(data)
+        if v is None:
             m = self.rclpy_message(data)
             return SimpleNamespace(step=m.step, robot_id=m.robot_id, action=m.action, outputs=tuple(m.outputs))
-        return SimpleNamespace(step=f["step"][0], robot_id=f["robot_id"][0], action=f["action"][0],
-                               outputs=f["outputs"])
+        return SimpleNamespace(step=v[3], robot_id=v[4], action=v[5], outputs=v[6])
 
 
 class ClockWire:

@@ -10,10 +10,10 @@ complete chunk; metadata.yaml is written at open and replaced atomically at clos
 from __future__ import annotations
 
 import os
-import struct
 import time
 from pathlib import Path
 
+import numpy as np
 import yaml
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
@@ -90,6 +90,11 @@ def qos_profiles(profiles) -> list[dict]:
     ]
 
 
+# an MCAP message record's header (opcode, record length, then the Message record's fields)
+_RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2"), ("sequence", "<u4"),
+                           ("log_time", "<u8"), ("publish_time", "<u8")])
+
+
 class _PackedMessageIndex(MessageIndex):
     """A message index written in one piece (mcap writes it two integers at a time)."""
 
@@ -97,7 +102,7 @@ class _PackedMessageIndex(MessageIndex):
         stream.start_record(Opcode.MESSAGE_INDEX)
         stream.write2(self.channel_id)
         stream.write4(len(self.records) * 16)
-        stream.write(struct.pack(f"<{2 * len(self.records)}Q", *(v for pair in self.records for v in pair)))
+        stream.write(np.asarray(self.records, dtype="<u8").tobytes())
         stream.finish_record()
 
 
@@ -177,39 +182,61 @@ class BagWriter:
         """
         writer = self._mcap
         stats, limit = writer._Writer__statistics, writer._Writer__chunk_size
-        header = struct.Struct("<BQHIQQ").pack  # opcode, record length, channel, sequence, log/publish time
-        infos = [self._topics.get(t) for t in topics]
-        if None in infos:
-            raise BagError(f"{self.dir}: topic {topics[infos.index(None)]} was not added (call add_topic first)")
-        k, n = 0, len(datas)
+        named = list(dict.fromkeys(topics))
+        missing = [t for t in named if t not in self._topics]
+        if missing:
+            raise BagError(f"{self.dir}: topic {missing[0]} was not added (call add_topic first)")
+        n = len(datas)
+        if n == 0:
+            return
+        # every message's record header at once: opcode, record length, channel, sequence, log/publish time
+        sizes = np.fromiter(map(len, datas), np.int64, n)
+        channel_of = {t: self._topics[t]["channel"] for t in named}
+        channels = np.fromiter(map(channel_of.__getitem__, topics), np.int64, n)
+        times = np.asarray(t_ns, dtype=np.uint64)
+        sequence = np.zeros(n, np.int64)
+        by_channel = {}
+        for info in (self._topics[t] for t in named):
+            at = np.flatnonzero(channels == info["channel"])
+            sequence[at] = info["count"] + np.arange(len(at))
+            info["count"] += len(at)
+            stats.channel_message_counts[info["channel"]] += len(at)
+            by_channel[info["channel"]] = at
+        headers = np.zeros(n, _RECORD_HEADER)
+        headers["opcode"], headers["length"], headers["channel"] = 0x05, 22 + sizes, channels
+        headers["sequence"], headers["log_time"], headers["publish_time"] = sequence, times, times
+        records = 31 + sizes
+        k = 0
         while k < n:
             chunk = writer._Writer__chunk_builder
-            pos, start, parts, indices = chunk.count, k, [], chunk.message_indices
-            while k < n and (pos <= limit or k == start):  # at least one: a chunk may hold only channels
-                info, data, t = infos[k], datas[k], int(t_ns[k])
-                ch = info["channel"]
-                index = indices.get(ch)
-                if index is None:
-                    index = indices[ch] = _PackedMessageIndex(channel_id=ch, records=[])
-                index.records.append((t, pos))
-                parts.append(header(0x05, 22 + len(data), ch, info["count"], t, t))
-                parts.append(data)
-                info["count"] += 1
-                stats.channel_message_counts[ch] += 1
-                pos += 31 + len(data)
-                k += 1
-            chunk.record_writer.write(b"".join(parts))
-            times = [int(t) for t in t_ns[start:k]]
-            lo, hi = min(times), max(times)
+            ends = chunk.count + np.cumsum(records[k:])
+            starts = ends - records[k:]
+            j = k + max(1, int(np.searchsorted(starts, limit, side="right")))  # at least one: a chunk may hold only channels
+            starts = starts[: j - k]
+            for ch, at in by_channel.items():
+                mine = at[(at >= k) & (at < j)]
+                if len(mine):
+                    index = chunk.message_indices.get(ch)
+                    if index is None:
+                        index = chunk.message_indices[ch] = _PackedMessageIndex(channel_id=ch, records=[])
+                    index.records.extend(zip(times[mine].tolist(), starts[mine - k].tolist()))
+            buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
+            is_header = np.zeros(len(buf), bool)
+            is_header[((starts - starts[0])[:, None] + np.arange(31)).ravel()] = True
+            buf[is_header] = headers[k:j].view(np.uint8)
+            buf[~is_header] = np.frombuffer(b"".join(datas[k:j]), np.uint8)
+            chunk.record_writer.write(buf.tobytes())
+            lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
             chunk.message_end_time = max(chunk.message_end_time, hi)
-            chunk.num_messages += k - start
+            chunk.num_messages += j - k
             stats.message_start_time = lo if stats.message_count == 0 else min(stats.message_start_time, lo)
             stats.message_end_time = max(stats.message_end_time, hi)
-            stats.message_count += k - start
+            stats.message_count += j - k
             self._start = lo if self._start is None else min(self._start, lo)
             self._end = hi if self._end is None else max(self._end, hi)
             writer._Writer__maybe_finalize_chunk()
+            k = j
         if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
             self.flush()
 

@@ -27,7 +27,7 @@ def _stamps(seconds: np.ndarray):
 def clock(seconds: np.ndarray) -> list[bytes]:
     """rosgraph_msgs/Clock at each time (T,) [s]."""
     _, sec, nsec = _stamps(seconds)
-    return cdr.split(cdr.Layout("rosgraph_msgs/msg/Clock").encode({"clock.sec": sec[:, None],
+    return cdr.split(wire.layout("rosgraph_msgs/msg/Clock").encode({"clock.sec": sec[:, None],
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
 
@@ -100,7 +100,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
         values = dict(fixed)
         for s in structures:
             _merge(values, cdr.values_of(s), "structures.")
-        layout = cdr.Layout("gacc_msgs/msg/WorldState", {"header": {"frame_id": len(tf.WORLD)},
+        layout = wire.layout("gacc_msgs/msg/WorldState", {"header": {"frame_id": len(tf.WORLD)},
                                                          "env": len(str(env).encode()), "robots": n, "blocks": Q,
                                                          "structures": [cdr.shape_of(s) for s in structures]})
         values.update({k: v[steps] for k, v in per_step.items()})
@@ -133,7 +133,7 @@ def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
     out: list = [None] * T
     for t, steps in _groups(keys):
         ref = markers.build(markers.state_at(rec, b, t, btype), 0, cfg, messages.time(0.0), block_size=block_size)
-        layout = cdr.Layout("visualization_msgs/msg/MarkerArray", cdr.shape_of(ref))
+        layout = wire.layout("visualization_msgs/msg/MarkerArray", cdr.shape_of(ref))
         values = {k: np.asarray(v) for k, v in cdr.values_of(ref).items()}
         G = len(steps)
         n_markers = len(ref.markers)

@@ -8,15 +8,15 @@ lost step 0 costs the rest of that epoch's commands: the world counts them as fa
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
 
 def sensors_problem(msg, last_step: int | None) -> str | None:
     """Why `msg` must not reach the network, or None. last_step: the step last answered."""
-    readings = np.concatenate([np.asarray(msg.ir, dtype=np.float64), np.asarray(msg.light, dtype=np.float64)])
-    if not np.isfinite(readings).all():
-        bad = int(np.flatnonzero(~np.isfinite(readings))[0])
-        return f"step {msg.step}: input SI-{bad} is {readings[bad]} (NaN or infinite)"
+    readings = [*msg.ir, *msg.light]  # plain floats: this runs per robot and step
+    if not all(map(math.isfinite, readings)):
+        bad = next(k for k, v in enumerate(readings) if not math.isfinite(v))
+        return f"step {msg.step}: input SI-{bad} is {float(readings[bad])} (NaN or infinite)"
     if last_step is not None and msg.step != 0 and msg.step <= last_step:
         return f"step {msg.step} is stale or out of order (step {last_step} was answered already)"
     return None
