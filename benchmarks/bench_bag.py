@@ -17,6 +17,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from common import conditions
+
 
 def _messages(kind: str, n: int):
     if kind == "string_64B":
@@ -56,7 +58,7 @@ def _one(kind: str, compression: str, n: int) -> list[dict]:
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     cond = {"message": kind, "compression": compression, "messages": n,
-            "payload_bytes_per_message": round(payload / n, 1), "file_bytes": size}
+            "payload_bytes_per_message": round(payload / n, 1), "file_bytes": size, **conditions()}
     return [
         {"name": f"bag_write_{kind}_{compression}", "value": round(n / elapsed, 1), "unit": "messages/s", **cond},
         {"name": f"bag_write_{kind}_{compression}_mb", "value": round(payload / elapsed / 1e6, 3),
@@ -84,7 +86,7 @@ def _recording_overhead() -> list[dict]:
     tmp = Path(tempfile.mkdtemp())
     cost, sizes = {}, {}
     try:
-        for k, per_message in enumerate((True, False, True, False)):  # each twice; the faster counts
+        for k, per_message in enumerate((True, False) * 3):  # alternating, three times each; the fastest counts
             with BagWriter(tmp / f"bag{k}") as bag:
                 add_lifetime_topics(bag, 20)  # a run adds them once, at its first recorded lifetime
                 t = time.perf_counter()
@@ -96,7 +98,7 @@ def _recording_overhead() -> list[dict]:
         shutil.rmtree(tmp)
     lifetimes_per_generation = 40 // 4 + 2  # CONE: m + e lifetimes (docs/interpretations.md, I-20)
     cond = {"env": "4", "robots": 20, "iterations": 400, "epochs": 1, "messages": 401 * 3 + 400 * 40,
-            "simulation_s": round(bare, 4)}
+            "simulation_s": round(bare, 4), **conditions()}
     records = []
     for per_message, path in ((True, "old (per message)"), (False, "new (batches)")):
         c = cost[per_message]
