@@ -66,6 +66,9 @@ def test_a_command_answers_the_sensors_it_decoded(ros_workspace):
     outputs = [0.1, math.nan, 1.0, 5e-324]
     data = wire.CommandWire().encode(9, 11, outputs, 2, answers)
     assert _same(data, messages.command(9, 11, outputs, 2, answers=sensors))
+    sensors.header.frame_id = ""  # a sender without frames: an empty string has no bytes to write
+    unframed = wire.CommandWire().encode(9, 11, outputs, 2, wire.SensorsWire().decode(serialize_message(sensors)))
+    assert _same(unframed, messages.command(9, 11, outputs, 2, answers=sensors))
     back = wire.CommandWire().decode(data)
     assert (back.step, back.robot_id, back.action) == (9, 11, 2)
     assert np.array_equal(back.outputs, outputs, equal_nan=True)

@@ -281,6 +281,9 @@ class Record:
     def _spans(self, paths) -> list:
         spans = []
         for path in paths:
+            if path in self._empty:  # an empty string or sequence: nothing to read or write
+                spans.append(None)
+                continue
             at = self._slot_of.get(path)
             if not isinstance(at, slice) or self._string_runs.get(path):
                 raise ValueError(f"{self.layout.cls.__name__}: {path} is not one run of values in this layout")
@@ -297,7 +300,8 @@ class Record:
         def packed(*values) -> bytes:
             flat = defaults.copy()
             for at, value in zip(spans, values):
-                flat[at] = value
+                if at is not None:
+                    flat[at] = value
             return pack(*flat)
         return packed
 
@@ -306,6 +310,7 @@ class Record:
         as a scalar, a string as bytes, longer ones as tuples); ValueError as unpack."""
         spans, consts, unpack, size, name = self._spans(paths), self._consts, self._struct.unpack, self.size, \
             self.layout.cls.__name__
+        empties = [self._empty.get(path) for path in paths]
 
         def unpacked(data) -> tuple:
             if len(data) != size:
@@ -314,7 +319,7 @@ class Record:
             for k, expected in consts:
                 if flat[k] != expected:
                     raise ValueError(f"{name}: not of this layout (lengths or header differ)")
-            return tuple(flat[at] for at in spans)
+            return tuple(empty if at is None else flat[at] for at, empty in zip(spans, empties))
         return unpacked
 
 

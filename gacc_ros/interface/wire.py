@@ -50,11 +50,12 @@ def per_robot(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.nda
     out = np.empty((I, n), dtype=object)
     for size, robots, frames in _frame_groups(n):
         lay = layout(cls, {**shape, "header": {"frame_id": size}})
-        values = {k: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * len(robots), -1) for k, v in vals.items()}
-        values["header.stamp.sec"] = np.repeat(sec, len(robots))[:, None]
-        values["header.stamp.nanosec"] = np.repeat(nsec, len(robots))[:, None]
+        k = len(frames)
+        values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
+        values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
+        values["header.stamp.nanosec"] = np.repeat(nsec, k)[:, None]
         values["header.frame_id"] = np.tile(frames, (I, 1))
-        out[:, robots] = np.array(cdr.split(lay.encode(values, I * len(robots))), dtype=object).reshape(I, len(robots))
+        out[:, robots] = np.array(cdr.split(lay.encode(values, I * k)), dtype=object).reshape(I, k)
     return out
 
 
@@ -64,8 +65,10 @@ def _frame_groups(n: int) -> list:
     frames = [tf.robot_frame(i).encode() for i in range(n)]
     out = []
     for size in sorted({len(f) for f in frames}):
-        robots = [i for i in range(n) if len(frames[i]) == size]
-        out.append((size, robots, np.frombuffer(b"".join(frames[i] for i in robots), np.uint8).reshape(len(robots), size)))
+        ids = [i for i in range(n) if len(frames[i]) == size]
+        robots = slice(ids[0], ids[-1] + 1)  # frame names grow with the index: a range of robots
+        assert ids == list(range(n))[robots]
+        out.append((size, robots, np.frombuffer(b"".join(frames[i] for i in ids), np.uint8).reshape(len(ids), size)))
     return out
 
 

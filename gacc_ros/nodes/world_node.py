@@ -83,6 +83,9 @@ class WorldNode(Node):
         self.outputs = np.zeros((self.n, 4))
         self.actions = np.zeros(self.n, dtype=np.int64)
         self.received = np.zeros(self.n, dtype=bool)
+        # this step's commands as they arrive, robot -> (outputs, action): plain Python per
+        # command, the arrays are filled once per step (_advance)
+        self.commands: dict[int, tuple] = {}
         self.fault_now = np.zeros(self.n, dtype=bool)
         self.refused = 0
         self.finished = False
@@ -141,7 +144,7 @@ class WorldNode(Node):
     def _begin_step(self) -> None:
         inputs = self.world.sense(self.t)
         ri = self.state.ri[0]
-        self.received[:] = False
+        self.commands.clear()
         self.phase = "waiting"
         self.deadline = time.monotonic() + self.v["command_timeout"]
         seconds = self.total_steps * self.dt  # the stamp of this step's world state
@@ -151,6 +154,12 @@ class WorldNode(Node):
             pub.publish(data)
 
     def _advance(self) -> None:
+        self.received[:] = False
+        if self.commands:
+            got = np.fromiter(self.commands, np.int64, len(self.commands))
+            self.received[got] = True
+            self.outputs[got] = [c[0] for c in self.commands.values()]
+            self.actions[got] = [c[1] for c in self.commands.values()]
         skip = ~self.received
         self.fault_now[:] = skip
         if skip.any():
@@ -203,10 +212,8 @@ class WorldNode(Node):
             return
         if self.phase != "waiting" or msg.step != self.t:
             return  # a command for a step that is over (after a timeout or a reset)
-        self.outputs[i] = msg.outputs
-        self.actions[i] = msg.action
-        self.received[i] = True
-        if self.lockstep and self.received.all():
+        self.commands[i] = (msg.outputs, msg.action)
+        if self.lockstep and len(self.commands) == self.n:
             self._advance()
 
     # -- state -----------------------------------------------------------------------------------
