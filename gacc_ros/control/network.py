@@ -13,6 +13,8 @@ import math
 import numba
 import numpy as np
 
+from gacc_ros.core.kernel import kernel
+
 N_SENSORS = 16
 N_OUTPUTS = 4
 GENES_PER_NEURON = 24  # 20 input + 4 output weights
@@ -55,7 +57,7 @@ def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
         O[o, k] = _sigmoid(acc)
 
 
-@numba.njit(cache=True)
+@kernel
 def forward_robot_minor(Wt, xin, hid, out):
     """The same network for all n robots of a world at once, the robot index innermost so that
     the multiply-adds run across robots in SIMD lanes (issue 17): weights Wt (24, 4, n) with

@@ -78,28 +78,32 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
     outputs = np.zeros((n, 4))
     actions = np.zeros(n, dtype=np.int64)
     xin, hid, out = np.zeros((20, n)), np.zeros((4, n)), np.zeros((4, n))
+    rhead, rnext = si[0, : int(cfg[C_GRID]) ** 2], si[1, :n]  # the robots' grid, for the contacts
     for b in range(B):
+        # each world's views once, not every iteration: a view costs an atomic reference count
+        w_rf, w_ri, w_bf, w_bi, w_stats = rf[b], ri[b], bf[b], bi[b], stats[b]
+        w_behaviour, w_switches, w_weights, w_weights_t = behaviour[b], switches[b], weights[b], weights_t[b]
+        w_cells, w_sizes, w_n_structures, w_remaining = cells[b], sizes[b], n_structures[b], remaining[b]
         if record:
-            _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, rf[b], ri[b], bf[b], bi[b], 0)
-        networks = all_networks(ri[b])  # kinds are fixed for the epoch
+            _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, w_rf, w_ri, w_bf, w_bi, 0)
+        networks = all_networks(w_ri)  # kinds are fixed for the epoch
         for t in range(iterations):
             if networks:  # before_contacts with the network run across robots: the same bits, faster
-                sense_only(rf[b], ri[b], bf[b], bi[b], btype, cfg, si, sf)
-                decide_networks(rf[b], weights_t[b], sf, outputs, actions, xin, hid, out)
-                act_only(rf[b], ri[b], bf[b], bi[b], btype, cfg, si, outputs, actions, behaviour[b], switches[b],
-                         stats[b], t)
+                sense_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, sf)
+                decide_networks(w_rf, w_weights_t, sf, outputs, actions, xin, hid, out)
+                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, outputs, actions, w_behaviour, w_switches, w_stats, t)
             else:
-                before_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, weights[b], keys[b], t, si, sf,
-                                behaviour[b], switches[b], stats[b], outputs, actions)
-            contacts.resolve(rf[b], cfg, passes, si[0, : int(cfg[C_GRID]) ** 2], si[1, :n])
-            after_contacts(rf[b], ri[b], bf[b], bi[b], btype, cfg, cells[b], sizes[b], n_structures[b],
-                           remaining[b], rule, stats[b])
+                before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
+                                w_switches, w_stats, outputs, actions)
+            contacts.resolve(w_rf, cfg, passes, rhead, rnext)
+            after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_cells, w_sizes, w_n_structures, w_remaining, rule,
+                           w_stats)
             if record:
                 rec_actions[b, t] = actions
                 rec_outputs[b, t] = outputs
                 rec_inputs[b, t] = sf
-                _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, rf[b], ri[b], bf[b],
-                          bi[b], int(stats[b, 0]))
+                _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, w_rf, w_ri, w_bf, w_bi,
+                          int(w_stats[0]))
 
 
 def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: int,

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import numba
 
+from gacc_ros.core.kernel import kernel
+
 
 @numba.njit(cache=True, inline="always")
 def cell_of(x, y, cell, grid):
@@ -15,18 +17,33 @@ def cell_of(x, y, cell, grid):
     return cx, cy
 
 
-@numba.njit(cache=True)
-def build(xs, ys, include, cell, grid, head, nxt):
-    """Linked lists per cell: head (grid*grid,) first index or -1, nxt (N,) next index or -1.
+@numba.njit(cache=True, inline="always")
+def _link(i, x, y, cell, grid, head, nxt):
+    """Put item i at the front of its cell's list."""
+    cx, cy = cell_of(x, y, cell, grid)
+    c = cx * grid + cy
+    nxt[i] = head[c]
+    head[c] = i
+
+
+@kernel
+def build(xs, ys, cell, grid, head, nxt):
+    """Linked lists per cell of every item: head (grid*grid,) first index or -1, nxt (N,) next
+    index or -1.
 
     Indices are pushed in reverse so each list runs in increasing index order (deterministic).
     """
     head[:] = -1
     for i in range(xs.shape[0] - 1, -1, -1):
-        if not include[i]:
+        _link(i, xs[i], ys[i], cell, grid, head, nxt)
+
+
+@kernel
+def build_where(xs, ys, states, wanted, cell, grid, head, nxt):
+    """build() of only the items whose state is `wanted` (the others get nxt -1)."""
+    head[:] = -1
+    for i in range(xs.shape[0] - 1, -1, -1):
+        if states[i] == wanted:
+            _link(i, xs[i], ys[i], cell, grid, head, nxt)
+        else:
             nxt[i] = -1
-            continue
-        cx, cy = cell_of(xs[i], ys[i], cell, grid)
-        c = cx * grid + cy
-        nxt[i] = head[c]
-        head[c] = i

@@ -18,6 +18,7 @@ import math
 import numba
 import numpy as np
 
+from gacc_ros.core.kernel import kernel
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
@@ -76,7 +77,7 @@ def _see(ir, d, dx, dy, hc, hs, rng, delta):
     return True
 
 
-@numba.njit(cache=True)
+@kernel
 def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
 
@@ -89,8 +90,6 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     R = cfg[C_R]
     cell = cfg[C_CELL]
     grid = int(cfg[C_GRID])
-    ir = np.zeros(8)
-    light = np.zeros(8)
     reach_r2 = (rng + R) * (rng + R)
     rng2 = rng * rng
     for i in range(n):
@@ -100,6 +99,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
         if h != 0.0:  # the robot's own heading: keep its cos and sin for the move (actuators.act)
             rf[i, HEADING_TRIG], rf[i, HEADING_COS], rf[i, HEADING_SIN] = h, hc, hs
+        ir = inputs[i, :8]  # the readings are gathered in the robot's input row (SI-0..7, SI-8..15)
+        light = inputs[i, 8:16]
         ir[:] = 0.0
         light[:] = 0.0
         seen = False
@@ -149,9 +150,10 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         if seen or rf[i, IR_SEEN] > 0.0:
             for q in range(8):
                 rf[i, IR + q] = ir[q]
+        else:  # SI-0..7 are the IR readings the robot holds (3.3.5; interpretation I-2)
+            for q in range(8):
+                ir[q] = rf[i, IR + q]
         if seen:
             rf[i, IR_SEEN] = 1.0
         for q in range(8):
             rf[i, LIGHT + q] = light[q]
-            inputs[i, q] = rf[i, IR + q]  # SI-0..7: IR (3.3.5; interpretation I-2)
-            inputs[i, 8 + q] = light[q]  # SI-8..15: light

@@ -10,14 +10,14 @@ commands arriving over ROS in between.
 from __future__ import annotations
 
 import numba
-import numpy as np
 
 from gacc_ros.control.policies import decide
+from gacc_ros.core.kernel import kernel
 from gacc_ros.world import actuators, grid, sensors
 from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
 
 
-@numba.njit(cache=True)
+@kernel
 def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
     """Build the robot and free-block grids in scratch_i and write the network inputs to
     scratch_f[:n, :16]."""
@@ -29,15 +29,12 @@ def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
     rnext = scratch_i[1, :n]
     bhead = scratch_i[2, : g * g]
     bnext = scratch_i[3, :Q]
-    grid.build(rf[:, X], rf[:, Y], np.ones(n, dtype=np.bool_), cell, g, rhead, rnext)
-    include_b = np.empty(Q, dtype=np.bool_)
-    for k in range(Q):
-        include_b[k] = bi[k, BSTATE] == FREE
-    grid.build(bf[:, 0], bf[:, 1], include_b, cell, g, bhead, bnext)
+    grid.build(rf[:, X], rf[:, Y], cell, g, rhead, rnext)
+    grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], FREE, cell, g, bhead, bnext)
     sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_f[:n, :16])
 
 
-@numba.njit(cache=True)
+@kernel
 def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t):
     """The actions, after sense_only (whose block grid scratch_i still holds)."""
     g = int(cfg[C_GRID])
