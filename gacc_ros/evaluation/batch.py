@@ -43,6 +43,12 @@ def _kinds(kinds, shape) -> np.ndarray:
     return np.broadcast_to(np.asarray(kinds, dtype=np.int64), shape).copy()
 
 
+# Several chunks a worker, taken as workers come free: on a shared machine one worker's core
+# may be slower, and one chunk each would make every call wait for it. A chunk costs one
+# round trip and one run_lifetimes call (a few milliseconds), and a team's result does not
+# depend on the split.
+_CHUNKS_PER_WORKER = 4
+
 _WORKER: BatchEvaluator | None = None
 
 
@@ -70,7 +76,7 @@ class PoolEvaluator(Closing):
     def evaluate(self, teams, seeds, kinds=None) -> EvalResult:
         teams, seeds = check_teams(teams, seeds, self.team_size)
         kinds = _kinds(kinds, teams.shape[:2])
-        chunks = np.array_split(np.arange(len(teams)), min(self.workers, len(teams)))
+        chunks = np.array_split(np.arange(len(teams)), min(self.workers * _CHUNKS_PER_WORKER, len(teams)))
         futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
         return EvalResult.concatenate([f.result() for f in futures])
 
