@@ -1,0 +1,105 @@
+"""The kernels compiled without reference counting (core.kernel, issue 17) give the same bits
+as the same source compiled with it, and the grid lists are the ones a plain Python loop builds.
+
+Each kernel's reference is numba.njit of its own Python function: reference counting on, the
+inlined helpers inlined the same way. Both advance copies of a real environment-10 world for
+many iterations, and every array they write is compared by equality, not a tolerance.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+import pytest
+
+from gacc_ros import params as P
+from gacc_ros.control import network
+from gacc_ros.core import layout as F
+from gacc_ros.task import environments
+from gacc_ros.world import actuators, contacts, grid, sensors
+from gacc_ros.world.state import new_epoch
+
+
+def _reference(kernel):
+    return numba.njit(kernel.py_func)
+
+
+def _grid_lists(xs, ys, keep, cell, g):
+    """head/nxt as grid.build documents them, by a Python loop: each cell's items in
+    increasing index order, -1 ends a list and marks a left-out item."""
+    head, nxt = np.full(g * g, -1), np.full(len(xs), -1)
+    last = {}
+    for i in range(len(xs)):
+        if not keep[i]:
+            continue
+        cx = min(max(int(xs[i] / cell), 0), g - 1)
+        cy = min(max(int(ys[i] / cell), 0), g - 1)
+        c = cx * g + cy
+        if c in last:
+            nxt[last[c]] = i
+        else:
+            head[c] = i
+        last[c] = i
+    return head, nxt
+
+
+def test_grid_lists_are_the_python_loops_lists():
+    rng = np.random.default_rng(5)
+    g, cell = 7, 0.5
+    xs, ys = rng.uniform(-0.3, g * cell + 0.3, 300), rng.uniform(-0.3, g * cell + 0.3, 300)  # some outside: clamped
+    states = rng.integers(0, 3, 300)
+    head, nxt = np.zeros(g * g, dtype=np.int64), np.zeros(300, dtype=np.int64)
+    grid.build(xs, ys, cell, g, head, nxt)
+    ref_head, ref_nxt = _grid_lists(xs, ys, np.ones(300, dtype=bool), cell, g)
+    np.testing.assert_array_equal(head, ref_head)
+    np.testing.assert_array_equal(nxt, ref_nxt)
+    grid.build_where(xs, ys, states, 1, cell, g, head, nxt)
+    ref_head, ref_nxt = _grid_lists(xs, ys, states == 1, cell, g)
+    np.testing.assert_array_equal(head, ref_head)
+    np.testing.assert_array_equal(nxt, ref_nxt)
+
+
+def _world(n, seed):
+    params = P.defaults()
+    env = environments.get("10")
+    cfg = F.make_cfg(params)
+    state = new_epoch(env, n, cfg, [seed], 0, np.zeros((1, n), dtype=np.int64))
+    weights = np.random.default_rng(seed).uniform(-1, 1, (n, 4, 24))
+    return env, cfg, state, weights
+
+
+def _iterate(sense, act, forward, state, cfg, weights, iterations):
+    """The batch world's iteration with the given sensing, actions and network (all robots
+    networks); returns every array they wrote, per iteration."""
+    rf, ri, bf, bi, btype = state.rf[0], state.ri[0], state.bf[0], state.bi[0], state.btype
+    n, Q, g = rf.shape[0], bf.shape[0], int(cfg[F.C_GRID])
+    head = [np.zeros(g * g, dtype=np.int64) for _ in range(2)]
+    nxt = [np.zeros(n, dtype=np.int64), np.zeros(Q, dtype=np.int64)]
+    inputs, hid, out = np.zeros((n, 16)), np.zeros((4, n)), np.zeros((4, n))
+    behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
+    wt = network.robot_minor(weights)
+    trace = []
+    for t in range(iterations):
+        grid.build(rf[:, F.X], rf[:, F.Y], cfg[F.C_CELL], g, head[0], nxt[0])
+        grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.FREE, cfg[F.C_CELL], g, head[1], nxt[1])
+        sense(rf, ri, bf, bi, btype, cfg, head[0], nxt[0], head[1], nxt[1], inputs)
+        forward(wt, np.vstack([inputs.T, rf[:, F.HIDDEN:F.HIDDEN + 4].T]), hid, out)
+        rf[:, F.HIDDEN:F.HIDDEN + 4] = hid.T
+        actions = np.argmax(out, axis=0)  # the first of the highest, as policies._argmax4
+        act(rf, ri, bf, bi, btype, cfg, out.T.copy(), actions, behaviour, switches, stats, t, head[1], nxt[1])
+        contacts.resolve(rf, cfg, 2, head[0], nxt[0])
+        trace.append([a.copy() for a in (rf, ri, bf, bi, inputs, hid, out, behaviour, switches, stats)])
+    return trace
+
+
+@pytest.mark.parametrize("n", [20, 100])
+def test_kernels_are_their_reference_counted_compilation_bit_for_bit(n):
+    env, cfg, state, weights = _world(n, 11)
+    fast = _iterate(sensors.sense, actuators.act, network.forward_robot_minor, state.copy(), cfg, weights, 300)
+    ref = _iterate(_reference(sensors.sense), _reference(actuators.act), _reference(network.forward_robot_minor),
+                   state.copy(), cfg, weights, 300)
+    rf, stats = fast[-1][0], fast[-1][9]
+    assert stats[F.ST_MOVED] > 0.0 and (rf[:, F.IR_SEEN] > 0.0).any()  # robots moved and met obstacles
+    for t, (a, b) in enumerate(zip(fast, ref)):
+        for x, y in zip(a, b):
+            np.testing.assert_array_equal(x, y, err_msg=f"iteration {t}")
