@@ -18,3 +18,9 @@ import numba
 def kernel(fn):
     """numba.njit(cache=True) without reference counting (see the module docstring)."""
     return numba.njit(cache=True, _nrt=False)(fn)
+
+
+def counted(fn):
+    """numba.njit(cache=True) with reference counting even when a kernel calls it (numba
+    otherwise compiles a callee as its caller is compiled): for a function that allocates."""
+    return numba.njit(cache=True, _nrt=True)(fn)

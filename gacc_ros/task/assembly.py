@@ -29,6 +29,8 @@ from __future__ import annotations
 import numba
 import numpy as np
 
+from gacc_ros.core.kernel import counted
+
 LOCAL, SEQUENCE, EITHER_END = 0, 1, 2
 RULE_NAMES = {LOCAL: "local pairs", SEQUENCE: "sequence", EITHER_END: "sequence, either end"}
 
@@ -123,7 +125,7 @@ def _extend_local(cells, sizes, s, allowed, block_type, remaining, substitution)
     return False
 
 
-@numba.njit(cache=True)
+@counted  # it allocates; the batch world's settle (a kernel) calls it
 def try_place(cells, sizes, n_structures, rule, block_type, remaining, substitution, mode):
     """Place one block of `block_type` if the rule allows; return its structure index or -1.
 

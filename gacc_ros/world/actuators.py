@@ -199,7 +199,7 @@ def structure_anchor(s, n_slots, cfg):
     return lo + (s % cols + 0.5) * (hi - lo) / cols, lo + (s // cols + 0.5) * (hi - lo) / rows
 
 
-@numba.njit(cache=True)
+@kernel
 def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, rule, stats):
     """After contacts: carried blocks follow their robots, and carriers in the zone place."""
     n = rf.shape[0]

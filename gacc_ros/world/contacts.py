@@ -13,10 +13,11 @@ import math
 import numba
 import numpy as np
 
+from gacc_ros.core.kernel import counted, kernel
 from gacc_ros.core.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
 
 
-@numba.njit(cache=True)
+@kernel
 def resolve(rf, cfg, passes, head, nxt):
     """head/nxt: the robots' grid from before the moves. Moves and pushes are far shorter than
     a cell, so every overlapping pair is still within each other's 3x3 cells. A robot whose
@@ -41,7 +42,7 @@ def resolve(rf, cfg, passes, head, nxt):
         rf[i, Y] = min(max(rf[i, Y], R), L - R)
 
 
-@numba.njit(cache=True)
+@counted  # it allocates each robot's cell
 def _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt):
     """The relaxation passes over the pairs of robots that may touch."""
     cells = np.empty((n, 2), dtype=np.int64)
