@@ -1,7 +1,7 @@
 """Lockstep steps/s of the ROS 2 graph: world_node + one controller_node process running every
 robot's network, per-robot /robot_<i>/sensors and /robot_<i>/motor_cmd topics (Fast DDS on
 loopback), no /world/state or markers during the epoch. A driver node resets the world and
-times the epoch until its final /world/state; the CPU time each node process spent in it is
+times the second epoch (the first warms up) until its final /world/state; the CPU time each node process spent in it is
 read from /proc. Beside it, at each team size, the floor DDS itself sets: round trips/s of the
 same topic pairs between two rclpy processes that do nothing but echo raw bytes.
 `run()` returns records for 10, 50, 100 robots.
@@ -81,15 +81,17 @@ def _one(n: int, domain: int, iterations: int = ITERATIONS) -> dict:
         while not client.service_is_ready() and time.monotonic() < deadline:
             ex.spin_once(timeout_sec=0.1)
         time.sleep(2.0)  # let the controller's topics match the world's
-        cpu0 = [_cpu_s(p.pid) for p in procs]
-        t0 = time.perf_counter()
-        fut = client.call_async(ResetEpoch.Request(env="4", seed=1, epoch=0))
-        while "m" not in final and time.monotonic() < deadline + 120:
-            ex.spin_once(timeout_sec=0.05)
-        dt = time.perf_counter() - t0
-        cpu = [(_cpu_s(p.pid) - c) / iterations * 1e3 for p, c in zip(procs, cpu0)]
-        m = final["m"]
-        assert fut.done() and m.step == iterations
+        for epoch in (0, 1):  # epoch 0 warms up (first matches, caches); epoch 1 is timed
+            final.clear()
+            cpu0 = [_cpu_s(p.pid) for p in procs]
+            t0 = time.perf_counter()
+            fut = client.call_async(ResetEpoch.Request(env="4", seed=1, epoch=epoch))
+            while "m" not in final and time.monotonic() < deadline + 120:
+                ex.spin_once(timeout_sec=0.05)
+            dt = time.perf_counter() - t0
+            cpu = [(_cpu_s(p.pid) - c) / iterations * 1e3 for p, c in zip(procs, cpu0)]
+            m = final["m"]
+            assert fut.done() and m.step == iterations and m.epoch == epoch
         faults = int(sum(m.faults))
     finally:
         rclpy.shutdown(context=ctx)
@@ -164,6 +166,7 @@ def _floor(n: int, domain: int) -> dict:
             ex.spin_once(timeout_sec=0.1)
         time.sleep(1.0)
         data = serialize_message(UInt8MultiArray(data=bytes(150)))  # about a RobotSensors' size
+        cpu0 = [time.process_time(), _cpu_s(far.pid)]
         t0 = time.perf_counter()
         for _ in range(ROUNDS):
             state["got"], state["done"] = 0, Future()
@@ -172,11 +175,13 @@ def _floor(n: int, domain: int) -> dict:
             ex.spin_until_future_complete(state["done"], timeout_sec=5.0)
             assert state["done"].done(), "the echo did not answer"
         dt = time.perf_counter() - t0
+        cpu = [(now - c) / ROUNDS * 1e3 for now, c in zip([time.process_time(), _cpu_s(far.pid)], cpu0)]
     finally:
         rclpy.shutdown(context=ctx)
         _stop([far])
     return {"name": f"DDS floor: round trips/s of {n} topic pairs, no work", "value": round(ROUNDS / dt, 1),
-            "unit": "round trips/s", "robots": n, "rounds": ROUNDS, "transport": TRANSPORT, **conditions()}
+            "unit": "round trips/s", "robots": n, "rounds": ROUNDS, "transport": TRANSPORT,
+            "sender_cpu_ms_per_round": round(cpu[0], 2), "echo_cpu_ms_per_round": round(cpu[1], 2), **conditions()}
 
 
 def run() -> list[dict]:

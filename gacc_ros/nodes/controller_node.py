@@ -117,7 +117,9 @@ class ControllerNode(Node):
         out, new_hidden = np.empty(4), np.empty(4)
         robot_step(weights, inputs, self.hidden[robot], out, new_hidden)
         self.hidden[robot] = new_hidden
-        self.pubs[robot].publish(self.command_wire.encode(msg.step, robot, out, int(np.argmax(out)), answers=msg))  # first of equal maxima
+        outputs = out.tolist()  # sigmoids of finite sums: never NaN, so index(max) is argmax, first of equal maxima
+        self.pubs[robot].publish(self.command_wire.encode(msg.step, robot, outputs, outputs.index(max(outputs)),
+                                                          answers=msg))
         self.steps += 1
 
 

@@ -60,12 +60,13 @@ class WorldNode(Node):
         self.dt = float(self.params["iteration_dt"])
         self.iterations = int(self.params["iterations"])
         self._WorldState, self._Clock = WorldState, Clock
-
-        self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
-                            for i in range(self.n)]
         # the per-step topics go as CDR bytes (interface/wire.py): no Python message per robot and step
         self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
         self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n)
+        self._warm_up()  # before any topic or service shows: a client that sees them finds the node ready
+
+        self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
+                            for i in range(self.n)]
         self.cmd_subs = [self.create_subscription(MotorCommand, topics.node_relative(topics.command_topic(i)),
                                                   lambda data, i=i: self._on_command(i, self.command_wire.decode(data)),
                                                   topics.commands_qos(), raw=True)
@@ -97,7 +98,6 @@ class WorldNode(Node):
         self.create_timer(period, self._tick, clock=RosClock(clock_type=ClockType.STEADY_TIME))
         self.get_logger().info(f"world: env {self.env_name}, {self.n} robots, {self.iterations} iterations, "
                                f"{self.v['mode']} mode")
-        self._warm_up()
         if self.v["autostart"]:
             self.reset(self.env_name, self.seed, self.epoch)
 
@@ -105,7 +105,7 @@ class WorldNode(Node):
         """Load the compiled kernels and build the encoders now, on a throwaway world: on a cold
         cache that takes seconds, which must not fall into the first epoch's steps."""
         zeros = np.zeros(self.n, dtype=np.int64)
-        state = new_epoch(self.spec, self.n, self.cfg, np.array([self.seed]), self.epoch, zeros[None])
+        state = new_epoch(self.spec, self.n, self.cfg, np.array([int(self.v["seed"])]), int(self.v["epoch"]), zeros[None])
         world = PymunkWorld(state, 0, self.cfg, self.spec.rule, self.params, np.zeros((self.n, 4, 24)))
         inputs = world.sense(0)
         self.sensors_wire.encode(0, inputs, zeros, zeros, zeros - 1, state.btype, 0.0)
