@@ -9,6 +9,7 @@ same topic pairs between two rclpy processes that do nothing but echo raw bytes.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import subprocess
@@ -40,12 +41,30 @@ def _stop(procs) -> None:
             p.kill()
 
 
+@contextlib.contextmanager
+def _driver(name: str, executor: str, procs: list):
+    """(node, executor) of a node of this process in its own rclpy context; on leaving, the
+    context is shut down and the child processes procs are stopped."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.experimental.events_executor import EventsExecutor
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx)
+    try:
+        node = rclpy.create_node(name, context=ctx)
+        ex = (EventsExecutor if executor == "events" else SingleThreadedExecutor)(context=ctx)
+        ex.add_node(node)
+        yield node, ex
+    finally:
+        rclpy.shutdown(context=ctx)
+        _stop(procs)
+
+
 def _one(n: int, domain: int, iterations: int = ITERATIONS) -> dict:
     import numpy as np
-    import rclpy
     from gacc_msgs.msg import WorldState
     from gacc_msgs.srv import ResetEpoch
-    from rclpy.executors import SingleThreadedExecutor
 
     from gacc_ros.interface import topics
     from gacc_ros.io import weights as wio
@@ -67,12 +86,7 @@ def _one(n: int, domain: int, iterations: int = ITERATIONS) -> dict:
              subprocess.Popen(cmd("controller_node", "controller_0", ["-p", f"weights_file:={tmp / 'team.json'}"]),
                               env=env, stderr=subprocess.DEVNULL)]
     os.environ["ROS_DOMAIN_ID"] = str(domain)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    try:
-        node = rclpy.create_node("bench_driver", context=ctx)
-        ex = SingleThreadedExecutor(context=ctx)
-        ex.add_node(node)
+    with _driver("bench_driver", "single", procs) as (node, ex):
         final = {}
         node.create_subscription(WorldState, topics.STATE, lambda m: final.setdefault("m", m) if m.done else None,
                                  topics.state_qos())
@@ -93,9 +107,6 @@ def _one(n: int, domain: int, iterations: int = ITERATIONS) -> dict:
             m = final["m"]
             assert fut.done() and m.step == iterations and m.epoch == epoch
         faults = int(sum(m.faults))
-    finally:
-        rclpy.shutdown(context=ctx)
-        _stop(procs)
     return {"name": f"lockstep steps/s, {n} robots", "value": round(iterations / dt, 1), "unit": "steps/s",
             "robots": n, "iterations": iterations, "faults": faults, "env": "4", "transport": TRANSPORT,
             "controller_processes": 1, "world_cpu_ms_per_step": round(cpu[0], 2),
@@ -135,8 +146,6 @@ def _echo(n: int) -> None:
 
 
 def _floor(n: int, domain: int) -> dict:
-    import rclpy
-    from rclpy.experimental.events_executor import EventsExecutor
     from rclpy.serialization import serialize_message
     from rclpy.task import Future
     from std_msgs.msg import UInt8MultiArray
@@ -145,12 +154,7 @@ def _floor(n: int, domain: int) -> dict:
 
     far = subprocess.Popen([sys.executable, __file__, "--echo", str(n)], env=ros_env(domain_id=domain),
                            stderr=subprocess.DEVNULL)
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    try:
-        node = rclpy.create_node("bench_floor", context=ctx)
-        ex = EventsExecutor(context=ctx)
-        ex.add_node(node)
+    with _driver("bench_floor", "events", [far]) as (node, ex):
         pubs = [node.create_publisher(UInt8MultiArray, f"/bench_fwd{i}", _echo_qos()) for i in range(n)]
         state = {"got": 0, "done": Future()}
 
@@ -176,9 +180,6 @@ def _floor(n: int, domain: int) -> dict:
             assert state["done"].done(), "the echo did not answer"
         dt = time.perf_counter() - t0
         cpu = [(now - c) / ROUNDS * 1e3 for now, c in zip([time.process_time(), _cpu_s(far.pid)], cpu0)]
-    finally:
-        rclpy.shutdown(context=ctx)
-        _stop([far])
     return {"name": f"DDS floor: round trips/s of {n} topic pairs, no work", "value": round(ROUNDS / dt, 1),
             "unit": "round trips/s", "robots": n, "rounds": ROUNDS, "transport": TRANSPORT,
             "sender_cpu_ms_per_round": round(cpu[0], 2), "echo_cpu_ms_per_round": round(cpu[1], 2), **conditions()}
