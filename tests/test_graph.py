@@ -220,6 +220,9 @@ def test_bad_motor_commands_are_refused(tmp_path, ros_workspace, ros_subprocess_
         assert world.wait_for("robot 0: refused", 15), world.text()[-2000:]
         assert world.wait_for("robot 1: refused", 5), world.text()[-2000:]
         assert world.wait_for("robot 2: refused", 5), world.text()[-2000:]
+        pubs[2].publish(b"\x00\x01\x00\x00" + bytes(8))  # raw bytes that are no MotorCommand
+        assert world.wait_for("robot 2: refused motor command: 12 bytes that are no MotorCommand", 15), \
+            world.text()[-2000:]
     finally:
         rclpy.shutdown(context=ctx)
         code = world.stop()

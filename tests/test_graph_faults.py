@@ -90,6 +90,8 @@ def test_controller_refuses_nan_and_stale_sensors(tmp_path, ros_workspace, ros_s
         infinite[9] = np.inf
         send(1, infinite)
         assert ctrl.wait_for("input SI-9 is inf", 15), ctrl.text()[-2000:]
+        pub.publish(b"\x00\x01\x00\x00" + bytes(7))  # raw bytes that are no RobotSensors: refused, node lives on
+        assert ctrl.wait_for("bytes that are no RobotSensors", 15), ctrl.text()[-2000:]
         send(1, r1)
         assert spin(lambda: len(got) == 2, 15), ctrl.text()[-2000:]
         send(1, r0)  # the same step again: stale

@@ -135,3 +135,19 @@ def test_the_head_of_a_world_state_is_read_without_decoding_it(ros_workspace):
         m.env = ["4", "", "env10", "é✓" * k][k % 4]
         m.header.frame_id = "world"[: k % 6]
         assert wire.world_state_head(serialize_message(m)) == (m.step, m.env, m.seed, m.epoch)
+
+
+def test_a_frame_length_the_message_cannot_hold_goes_to_rclpy(ros_workspace):
+    """A sender's declared frame_id length is read from its bytes: one larger than the message
+    builds no layout (rclpy's deserializer gets it and refuses it)."""
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros.interface import messages, wire
+
+    data = bytearray(serialize_message(messages.sensors(1, 0, np.zeros(16), 0, 0, -1, 0)))
+    data[12:16] = (2**31).to_bytes(4, "little")
+    codec = wire.SensorsWire()
+    assert codec.values(bytes(data)) is None
+    with pytest.raises(ValueError, match="bytes that are no RobotSensors"):
+        codec.decode(bytes(data))
+    assert not codec._codecs  # no layout was built for it

@@ -2,8 +2,9 @@
 the graph evaluator publish and take with rclpy's raw publish/subscribe, so that no Python
 message is built or converted per robot and step.
 
-Each codec gives exactly the bytes `rclpy.serialization.serialize_message` gives for the message
-`gacc_ros.interface.messages` builds from the same values (tests/test_wire.py), and decodes to
+Each codec gives the bytes `rclpy.serialization.serialize_message` gives for the message
+`gacc_ros.interface.messages` builds from the same values, on every byte CDR defines (padding is
+zero; tests/test_wire.py), and decodes to
 a view with the message's field names (`msg.step`, `msg.ir`, ...), so the validators
 (`messages.check_command`, `validation.sensors`) read either. A message of another layout (a
 MotorCommand with a wrong number of outputs, say) falls back to rclpy's deserializer.
@@ -93,15 +94,22 @@ class _Codec:
 
     def values(self, data: bytes) -> tuple | None:
         """FIELDS of a message of this codec's layout, or None (another layout: use rclpy)."""
+        frame_len = int.from_bytes(data[_FRAME_LEN], "little") - 1
+        if not 0 <= frame_len <= len(data) - 16:  # a length the data cannot hold: not ours to build a layout for
+            return None
         try:
-            return self.codec(int.from_bytes(data[_FRAME_LEN], "little") - 1)[1](data)
+            return self.codec(frame_len)[1](data)
         except ValueError:
             return None
 
     def rclpy_message(self, data: bytes):
+        """rclpy's decoding of data; ValueError for bytes that are no such message."""
         from rclpy.serialization import deserialize_message
 
-        return deserialize_message(bytes(data), self.cls)
+        try:
+            return deserialize_message(bytes(data), self.cls)
+        except Exception as exc:  # noqa: BLE001 - rclpy raises its own error types
+            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({exc})") from None
 
 
 class SensorsWire(_Codec):

@@ -60,7 +60,7 @@ class ControllerNode(Node):
         # sensors in and commands out as CDR bytes (interface/wire.py): no Python message per robot and step
         self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
         self.subs = [self.create_subscription(RobotSensors, topics.node_relative(topics.sensors_topic(i)),
-                                              lambda data, i=i: self._on_sensors(i, self.sensors_wire.decode(data)),
+                                              lambda data, i=i: self._on_sensors_bytes(i, data),
                                               topics.sensors_qos(), raw=True) for i in ids]
         self.srvs = [self.create_service(LoadController, topics.node_relative(topics.load_service(i)), lambda q, r, i=i: self._on_load(i, q, r))
                      for i in ids]
@@ -100,6 +100,14 @@ class ControllerNode(Node):
             why = self.set_weights(robot, w.shape, w.data)
             if why:
                 self.get_logger().error(f"robot {robot}: refused weights: {why}")
+
+    def _on_sensors_bytes(self, robot: int, data: bytes) -> None:
+        try:
+            msg = self.sensors_wire.decode(data)
+        except ValueError as exc:  # the world counts the missing command
+            self.get_logger().error(f"robot {robot}: refused sensors: {exc}")
+            return
+        self._on_sensors(robot, msg)
 
     def _on_sensors(self, robot: int, msg) -> None:
         weights = self.weights.get(robot)

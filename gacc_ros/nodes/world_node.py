@@ -68,7 +68,7 @@ class WorldNode(Node):
         self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
                             for i in range(self.n)]
         self.cmd_subs = [self.create_subscription(MotorCommand, topics.node_relative(topics.command_topic(i)),
-                                                  lambda data, i=i: self._on_command(i, self.command_wire.decode(data)),
+                                                  lambda data, i=i: self._on_command_bytes(i, data),
                                                   topics.commands_qos(), raw=True)
                          for i in range(self.n)]
         self.state_pub = self.create_publisher(WorldState, topics.node_relative(topics.STATE), topics.state_qos())
@@ -203,6 +203,15 @@ class WorldNode(Node):
         elif self.phase == "waiting":
             if not self.lockstep or time.monotonic() > self.deadline:
                 self._advance()
+
+    def _on_command_bytes(self, i: int, data: bytes) -> None:
+        try:
+            msg = self.command_wire.decode(data)
+        except ValueError as exc:
+            self.refused += 1
+            self.get_logger().error(f"robot {i}: refused motor command: {exc}")
+            return
+        self._on_command(i, msg)
 
     def _on_command(self, i: int, msg) -> None:
         why = messages.check_command(msg, i)
