@@ -96,13 +96,24 @@ _RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2
 
 
 class _PackedMessageIndex(MessageIndex):
-    """A message index written in one piece (mcap writes it two integers at a time)."""
+    """A message index written in one piece (mcap writes it two integers at a time). Its
+    records are (log time, offset) tuples, as mcap appends them, or (m, 2) arrays of them, as
+    write_batch appends them, in chunk order."""
 
     def write(self, stream) -> None:
+        parts, run = [], []
+        for r in self.records:
+            if isinstance(r, np.ndarray):
+                parts += [np.asarray(run, "<u8").reshape(-1, 2), r] if run else [r]
+                run = []
+            else:
+                run.append(r)
+        parts.append(np.asarray(run, "<u8").reshape(-1, 2))
+        data = np.concatenate(parts).astype("<u8").tobytes()
         stream.start_record(Opcode.MESSAGE_INDEX)
         stream.write2(self.channel_id)
-        stream.write4(len(self.records) * 16)
-        stream.write(np.asarray(self.records, dtype="<u8").tobytes())
+        stream.write4(len(data))
+        stream.write(data)
         stream.finish_record()
 
 
@@ -217,9 +228,10 @@ class BagWriter:
                 mine = at[(at >= k) & (at < j)]
                 if len(mine):
                     index = chunk.message_indices.get(ch)
-                    if index is None:
-                        index = chunk.message_indices[ch] = _PackedMessageIndex(channel_id=ch, records=[])
-                    index.records.extend(zip(times[mine].tolist(), starts[mine - k].tolist()))
+                    if not isinstance(index, _PackedMessageIndex):  # none yet, or mcap's own (from write)
+                        index = chunk.message_indices[ch] = _PackedMessageIndex(
+                            channel_id=ch, records=[] if index is None else list(index.records))
+                    index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
             buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
             is_header = np.zeros(len(buf), bool)
             is_header[((starts - starts[0])[:, None] + np.arange(31)).ravel()] = True
