@@ -135,6 +135,8 @@ def test_the_head_of_a_world_state_is_read_without_decoding_it(ros_workspace):
         m.env = ["4", "", "env10", "é✓" * k][k % 4]
         m.header.frame_id = "world"[: k % 6]
         assert wire.world_state_head(serialize_message(m)) == (m.step, m.env, m.seed, m.epoch)
+    with pytest.raises(ValueError, match="12 bytes that are no WorldState"):
+        wire.world_state_head(b"\x00\x01\x00\x00" + bytes(8))
 
 
 def test_a_frame_length_the_message_cannot_hold_goes_to_rclpy(ros_workspace):

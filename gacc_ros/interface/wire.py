@@ -208,11 +208,15 @@ def _aligned(pos: int, size: int) -> int:
 def world_state_head(data: bytes) -> tuple[int, str, int, int]:
     """(step, env, seed, epoch) of gacc_msgs/WorldState bytes: the fields before its first
     sequence, read without decoding the robots and blocks (a recorder that waits for the final
-    state of an epoch reads only these of every other one)."""
-    pos = 16 + int.from_bytes(data[_FRAME_LEN], "little")  # after the header's frame_id
-    pos = _aligned(pos, 4)
-    (step, env_len), pos = struct.unpack_from("<II", data, pos), pos + 8
-    env = bytes(data[pos:pos + env_len - 1]).decode()
-    pos = _aligned(pos + env_len, 8)
-    seed, epoch = struct.unpack_from("<QI", data, pos)
+    state of an epoch reads only these of every other one). ValueError: bytes too short or
+    not UTF-8 where env is."""
+    try:
+        pos = 16 + int.from_bytes(data[_FRAME_LEN], "little")  # after the header's frame_id
+        pos = _aligned(pos, 4)
+        (step, env_len), pos = struct.unpack_from("<II", data, pos), pos + 8
+        env = bytes(data[pos:pos + env_len - 1]).decode()
+        pos = _aligned(pos + env_len, 8)
+        seed, epoch = struct.unpack_from("<QI", data, pos)
+    except (struct.error, UnicodeDecodeError) as exc:
+        raise ValueError(f"{len(data)} bytes that are no WorldState ({exc})") from None
     return step, env, seed, epoch

@@ -105,7 +105,11 @@ class GraphEvaluator(Closing):
             self.on_state(data)
         if self.expect is None:
             return
-        step, _, seed, epoch = wire.world_state_head(data)
+        try:
+            step, _, seed, epoch = wire.world_state_head(data)
+        except ValueError as exc:
+            self.node.get_logger().error(f"ignored a /world/state: {exc}", throttle_duration_sec=5.0)
+            return
         if (seed, epoch) == self.expect and step == int(self.params["iterations"]):
             msg = deserialize_message(data, self._WorldState)
             if msg.done and msg.step == msg.iterations:
