@@ -27,6 +27,12 @@ def stamp(seconds: float) -> tuple[int, int]:
     return ns // 1_000_000_000, ns % 1_000_000_000
 
 
+def stamps(seconds) -> tuple[np.ndarray, np.ndarray]:
+    """`stamp` of each time of an array [s]: (sec, nanosec) int64 arrays of its shape."""
+    ns = np.round(np.asarray(seconds, dtype=np.float64) * 1e9).astype(np.int64)
+    return ns // 1_000_000_000, ns % 1_000_000_000
+
+
 def time(seconds: float):
     """builtin_interfaces/Time of a simulated time [s] (`stamp`)."""
     from builtin_interfaces.msg import Time

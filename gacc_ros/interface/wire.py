@@ -46,8 +46,7 @@ def per_robot(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.nda
     in robot i's frame. vals: path -> (I * n, k) values, step-major. Robots are encoded in groups
     of equal frame_id length (robot_9 and robot_10 differ in shape)."""
     cls = cdr.message_class(msg_type) if isinstance(msg_type, str) else msg_type
-    ns = np.round(np.asarray(seconds)[:I] * 1e9).astype(np.int64)  # as messages.stamp
-    sec, nsec = ns // 1_000_000_000, ns % 1_000_000_000
+    sec, nsec = messages.stamps(np.asarray(seconds)[:I])
     out = np.empty((I, n), dtype=object)
     for size, robots, frames in _frame_groups(n):
         lay = layout(cls, {**shape, "header": {"frame_id": size}})

@@ -19,14 +19,9 @@ from gacc_ros.interface import cdr, messages, tf, wire
 from gacc_ros.io import markers
 
 
-def _stamps(seconds: np.ndarray):
-    ns = np.round(seconds * 1e9).astype(np.int64)  # as messages.time: rounded to the nanosecond
-    return ns, ns // 1_000_000_000, ns % 1_000_000_000
-
-
 def clock(seconds: np.ndarray) -> list[bytes]:
     """rosgraph_msgs/Clock at each time (T,) [s]."""
-    _, sec, nsec = _stamps(seconds)
+    sec, nsec = messages.stamps(seconds)
     return cdr.split(wire.layout("rosgraph_msgs/msg/Clock").encode({"clock.sec": sec[:, None],
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
@@ -74,7 +69,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
     first = np.where(placed_at.any(axis=0), placed_at.argmax(axis=0), T)
     shown = first[None, :] <= np.arange(T)[:, None]  # placed by step t: in a structure
     keys = np.concatenate([shown, np.where(shown, blocks[:, :, 3].astype(int), 0)], axis=1)
-    _, sec, nsec = _stamps(seconds)
+    sec, nsec = messages.stamps(seconds)
     carried_by = np.full((T, Q), -1, np.int64)
     for i in range(n):  # later robots win, as in messages.world_state
         rows = np.flatnonzero(rec.carrying[b, :, i] >= 0)
@@ -125,7 +120,7 @@ def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
     placed = state == F.PLACED
     holding = carry >= 0
     keys = np.stack([free_a.sum(1), free_b.sum(1), holding.sum(1), placed.sum(1)], axis=1)
-    _, sec, nsec = _stamps(seconds)
+    sec, nsec = messages.stamps(seconds)
     R = cfg[F.C_R]
     cos = np.fromiter(map(math.cos, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)  # math, as build
     sin = np.fromiter(map(math.sin, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)
