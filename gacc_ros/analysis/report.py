@@ -185,23 +185,28 @@ ENV_GROUPS = (("1-3", {"1", "2", "3"}), ("4-10", {str(k) for k in range(4, 11)})
 PAPER_GROUPS = ("constructor", "constructor_idle")  # the 5.2 percentages the paper gives per method
 
 
+def _by_group(rows: list[dict]):
+    """(data set, environment group, its rows) for every pair that has rows."""
+    for ds in sorted({r["dataset"] for r in rows}):
+        for label, envs in ENV_GROUPS:
+            rs = [r for r in rows if r["dataset"] == ds and r["env"] in envs]
+            if rs:
+                yield ds, label, rs
+
+
 def spec_table(runs: list[dict], paper: dict | None = None) -> tuple[list[dict], str]:
     """Fraction of fittest teams with each specialization (5.2), per data set and environment
     group, beside the paper's percentages (environments 4-10; none emerged in 1-3)."""
     given = (paper or {}).get("specializations", {})
     recs = []
-    for ds in sorted({r["dataset"] for r in runs}):
-        for label, envs in ENV_GROUPS:
-            rs = [r for r in runs if r["dataset"] == ds and r["env"] in envs]
-            if not rs:
-                continue
-            rec = {"dataset": ds, "envs": label, "teams": len(rs)}
-            for g in SHOWN_GROUPS:
-                rec[g] = round(float(np.mean([r[f"team_{g}"] for r in rs])), 3)
-            for g in PAPER_GROUPS:
-                pv = given.get(ds, {}).get(g) if label == "4-10" else (0.0 if ds in given else None)
-                rec[f"paper_{g}"] = pv
-            recs.append(rec)
+    for ds, label, rs in _by_group(runs):
+        rec = {"dataset": ds, "envs": label, "teams": len(rs)}
+        for g in SHOWN_GROUPS:
+            rec[g] = round(float(np.mean([r[f"team_{g}"] for r in rs])), 3)
+        for g in PAPER_GROUPS:
+            pv = given.get(ds, {}).get(g) if label == "4-10" else (0.0 if ds in given else None)
+            rec[f"paper_{g}"] = pv
+        recs.append(rec)
     body = [[r["dataset"], r["envs"], r["teams"]] + [r[g] for g in SHOWN_GROUPS] + [r[f"paper_{g}"] for g in PAPER_GROUPS]
             for r in recs]
     return recs, md_table(["data set", "envs", "teams"] + list(SHOWN_GROUPS) + [f"paper {g}" for g in PAPER_GROUPS],
@@ -215,15 +220,11 @@ def label_table(rows: list[dict]) -> tuple[list[dict], str]:
 
     names = [k for k in list(LABEL_KEYS.values()) + [CONSTRUCTOR_IDLE] if rows and f"n_{k}" in rows[0]]
     recs = []
-    for ds in sorted({r["dataset"] for r in rows}):
-        for label, envs in ENV_GROUPS:
-            rs = [r for r in rows if r["dataset"] == ds and r["env"] in envs]
-            if not rs:
-                continue
-            rec = {"dataset": ds, "envs": label, "lifetimes": len(rs)}
-            for k in names:
-                rec[k] = round(float(np.mean([float(r[f"n_{k}"]) / max(1, int(r["team"])) for r in rs])), 4)
-            recs.append(rec)
+    for ds, label, rs in _by_group(rows):
+        rec = {"dataset": ds, "envs": label, "lifetimes": len(rs)}
+        for k in names:
+            rec[k] = round(float(np.mean([float(r[f"n_{k}"]) / max(1, int(r["team"])) for r in rs])), 4)
+        recs.append(rec)
     body = [[r["dataset"], r["envs"], r["lifetimes"]] + [r[k] for k in names] for r in recs]
     return recs, md_table(["data set", "envs", "lifetimes"] + names, body)
 
