@@ -19,8 +19,10 @@ from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
 
+from gacc_ros.core.kernel import counted
 from gacc_ros.errors import BagError
 from gacc_ros.io import msgdef
+from gacc_ros.io.message_batch import MessageBatch
 
 BAG_VERSION = 9
 ROS_DISTRO = "kilted"
@@ -93,6 +95,17 @@ def qos_profiles(profiles) -> list[dict]:
 # an MCAP message record's header (opcode, record length, then the Message record's fields)
 _RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2"), ("sequence", "<u4"),
                            ("log_time", "<u8"), ("publish_time", "<u8")])
+
+
+@counted  # one call a chunk: reference counting costs nothing here, slice copies need it
+def _lay_records(buf, headers, payload, record_at, payload_at):
+    """Message m's record into buf at record_at[m]: its header headers[m] (31 bytes), then its
+    payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
+    about 3 ms a megabyte)."""
+    for m in range(len(record_at)):
+        r, a, b = record_at[m], payload_at[m], payload_at[m + 1]
+        buf[r:r + 31] = headers[m]
+        buf[r + 31:r + 31 + b - a] = payload[a:b]
 
 
 class _PackedMessageIndex(MessageIndex):
@@ -183,8 +196,8 @@ class BagWriter:
         if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
             self.flush()
 
-    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
-        """``write(topics[k], datas[k], t_ns[k])`` for every k, CDR bytes only, in one pass (issue 17).
+    def write_batch(self, batch: MessageBatch) -> None:
+        """``write`` for every message of the batch, in one pass (issue 17).
 
         Builds the MCAP message records itself and hands them to the writer's chunk builder a
         chunk at a time, doing the bookkeeping mcap's add_message does per message (message
@@ -193,22 +206,20 @@ class BagWriter:
         """
         writer = self._mcap
         stats, limit = writer._Writer__statistics, writer._Writer__chunk_size
-        named = list(dict.fromkeys(topics))
-        missing = [t for t in named if t not in self._topics]
+        missing = [t for t in batch.topics if t not in self._topics]
         if missing:
             raise BagError(f"{self.dir}: topic {missing[0]} was not added (call add_topic first)")
-        n = len(datas)
+        n = len(batch)
         if n == 0:
             return
         # every message's record header at once: opcode, record length, channel, sequence, log/publish time
-        sizes = np.fromiter(map(len, datas), np.int64, n)
-        channel_of = {t: self._topics[t]["channel"] for t in named}
-        channels = np.fromiter(map(channel_of.__getitem__, topics), np.int64, n)
-        times = np.asarray(t_ns, dtype=np.uint64)
+        sizes, times = batch.sizes, batch.t_ns.astype(np.uint64)
+        infos = [self._topics[t] for t in batch.topics]
+        channels = np.array([info["channel"] for info in infos], np.int64)[batch.topic]
         sequence = np.zeros(n, np.int64)
         by_channel = {}
-        for info in (self._topics[t] for t in named):
-            at = np.flatnonzero(channels == info["channel"])
+        for k, info in enumerate(infos):
+            at = np.flatnonzero(batch.topic == k)
             sequence[at] = info["count"] + np.arange(len(at))
             info["count"] += len(at)
             stats.channel_message_counts[info["channel"]] += len(at)
@@ -217,6 +228,8 @@ class BagWriter:
         headers["opcode"], headers["length"], headers["channel"] = 0x05, 22 + sizes, channels
         headers["sequence"], headers["log_time"], headers["publish_time"] = sequence, times, times
         records = 31 + sizes
+        payload = np.frombuffer(batch.payload, np.uint8)
+        payload_at = np.concatenate([[0], np.cumsum(sizes)])
         k = 0
         while k < n:
             chunk = writer._Writer__chunk_builder
@@ -233,10 +246,8 @@ class BagWriter:
                             channel_id=ch, records=[] if index is None else list(index.records))
                     index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
             buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
-            is_header = np.zeros(len(buf), bool)
-            is_header[((starts - starts[0])[:, None] + np.arange(31)).ravel()] = True
-            buf[is_header] = headers[k:j].view(np.uint8)
-            buf[~is_header] = np.frombuffer(b"".join(datas[k:j]), np.uint8)
+            _lay_records(buf, headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
+                         payload_at[k:j + 1])
             chunk.record_writer.write(buf.tobytes())
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)

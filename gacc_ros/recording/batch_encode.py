@@ -26,26 +26,50 @@ def clock(seconds: np.ndarray) -> list[bytes]:
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
 
+def _sensor_values(rec, b: int, btype: np.ndarray) -> dict:
+    I, n = rec.actions.shape[1:3]
+    carry = rec.carrying[b, :I]
+    steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
+    return {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
+            "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
+            "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
+            "carried_type": messages.carried_types(carry, btype).reshape(-1, 1)}
+
+
+def _command_values(rec, b: int) -> dict:
+    I, n = rec.actions.shape[1:3]
+    return {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
+            "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
+
+
+_SENSORS, _COMMAND = ("gacc_msgs/msg/RobotSensors", {}), ("gacc_msgs/msg/MotorCommand", {"outputs": 4})
+
+
 def sensors(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> np.ndarray:
     """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0,
     step t stamped seconds[t]."""
     I, n = rec.actions.shape[1:3]
-    carry = rec.carrying[b, :I]
-    ctype = messages.carried_types(carry, btype)
-    steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
-    vals = {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
-            "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
-            "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
-            "carried_type": ctype.reshape(-1, 1)}
-    return wire.per_robot("gacc_msgs/msg/RobotSensors", {}, vals, I, n, seconds)
+    return wire.per_robot(*_SENSORS, _sensor_values(rec, b, btype), I, n, seconds)
 
 
 def commands(rec, b: int, seconds: np.ndarray) -> np.ndarray:
     """MotorCommand of every (step, robot), (I, n) -> bytes, with the header of the sensors it answers."""
     I, n = rec.actions.shape[1:3]
-    vals = {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
-            "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
-    return wire.per_robot("gacc_msgs/msg/MotorCommand", {"outputs": 4}, vals, I, n, seconds)
+    return wire.per_robot(*_COMMAND, _command_values(rec, b), I, n, seconds)
+
+
+def robot_steps(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each step's sensors and commands of robots 0..n-1 in bag order (robot 0's RobotSensors,
+    its MotorCommand, robot 1's, ...): ((I, m) uint8, the (2n,) message sizes of a row)."""
+    I, n = rec.actions.shape[1:3]
+    sensed = wire.per_robot_groups(*_SENSORS, _sensor_values(rec, b, btype), I, n, seconds)
+    commanded = wire.per_robot_groups(*_COMMAND, _command_values(rec, b), I, n, seconds)
+    rows, sizes = [], []
+    for (robots, s), (_, c) in zip(sensed, commanded):
+        k = s.shape[1]
+        rows.append(np.concatenate([s, c], axis=2).reshape(I, -1))
+        sizes += [s.shape[2], c.shape[2]] * k
+    return np.concatenate(rows, axis=1), np.array(sizes, np.int64)
 
 
 def _groups(keys: np.ndarray):

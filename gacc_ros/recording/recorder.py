@@ -15,10 +15,11 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.interface import messages, topics
+from gacc_ros.interface import cdr, messages, topics
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
+from gacc_ros.io.message_batch import MessageBatch
 from gacc_ros.recording import batch_encode
 from gacc_ros.seeds import sub_seed
 
@@ -74,26 +75,26 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
 
 def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
-    """One recorded epoch, every topic encoded in batches, written in the per-message order."""
-    ns = np.round(seconds * 1e9).astype(np.int64).tolist()
+    """One recorded epoch, every topic encoded in batches, written in the per-message order:
+    per step /clock, /world/state, /world/markers, then each robot's sensors and command."""
+    ns = np.round(seconds * 1e9).astype(np.int64)
     clocks = batch_encode.clock(seconds)
     step_s = np.arange(I + 1) * dt  # world states, sensors and commands: stamped from the epoch's start
     states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, step_s)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
-    sensed = batch_encode.sensors(rec, 0, btype, step_s).tolist()
-    commanded = batch_encode.commands(rec, 0, step_s).tolist()
-    pairs = [(topics.sensors_topic(i), topics.command_topic(i)) for i in range(n)]
-    names, datas, times = [], [], []
-    for t in range(I + 1):
-        names += (CLOCK, STATE, MARKERS)
-        datas += (clocks[t], states[t], drawn[t])
-        times += (ns[t],) * 3
-        if t < I:
-            for i in range(n):
-                names += pairs[i]
-                datas += (sensed[t][i], commanded[t][i])
-            times += (ns[t],) * (2 * n)
-    bag.write_batch(names, datas, times)
+    robots, robot_sizes = batch_encode.robot_steps(rec, 0, btype, step_s)
+    robot_rows = cdr.split(robots)
+    names = [CLOCK, STATE, MARKERS] + [name for i in range(n) for name in (topics.sensors_topic(i), topics.command_topic(i))]
+    per_step = 3 + 2 * n  # messages of a step but the last (which has no sensors or commands)
+    sizes = np.empty((I + 1, per_step), np.int64)
+    sizes[:, 0] = [len(c) for c in clocks]
+    sizes[:, 1] = [len(s) for s in states]
+    sizes[:, 2] = [len(d) for d in drawn]
+    sizes[:, 3:] = robot_sizes
+    full = np.arange((I + 1) * per_step) < I * per_step + 3
+    parts = [part for t in range(I + 1) for part in (clocks[t], states[t], drawn[t], *robot_rows[t:t + 1])]
+    bag.write_batch(MessageBatch(names, np.tile(np.arange(per_step), I + 1)[full], np.repeat(ns, per_step)[full],
+                                 sizes.reshape(-1)[full], b"".join(parts)))
 
 
 def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
@@ -132,9 +133,9 @@ class Fanout:
         for w in self.writers:
             w.write(topic, msg, t_ns)
 
-    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
+    def write_batch(self, batch: MessageBatch) -> None:
         for w in self.writers:
-            w.write_batch(topics, datas, t_ns)
+            w.write_batch(batch)
 
     def flush(self) -> None:
         for w in self.writers:

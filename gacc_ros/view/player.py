@@ -125,8 +125,8 @@ class LiveFeed:
         data = bytes(msg) if isinstance(msg, (bytes, bytearray, memoryview)) else cdr.serialize(msg)
         self.view.publish(topic, self._types[topic], data, int(t_ns))
 
-    def write_batch(self, topics: list, datas: list, t_ns: list) -> None:
-        self._lifetime.extend((t, self._types[t], int(ns), d, None) for t, d, ns in zip(topics, datas, t_ns))
+    def write_batch(self, batch) -> None:
+        self._lifetime.extend((t, self._types[t], ns, d, None) for t, d, ns in batch.messages())
 
     def flush(self) -> None:
         """The end of a generation: its recorded lifetime (if any) is ready to be watched."""
