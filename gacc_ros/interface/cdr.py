@@ -32,6 +32,7 @@ in message order.
 from __future__ import annotations
 
 import importlib
+import operator
 import struct
 
 import numpy as np
@@ -311,15 +312,27 @@ class Record:
         spans, consts, unpack, size, name = self._spans(paths), self._consts, self._struct.unpack, self.size, \
             self.layout.cls.__name__
         empties = [self._empty.get(path) for path in paths]
+        # one C call each to pick the values and the constants (this runs per robot and step)
+        picks = [at for at in spans if at is not None]
+        pick = operator.itemgetter(*picks) if len(picks) > 1 else (lambda flat: (flat[picks[0]],)) if picks \
+            else (lambda flat: ())
+        check = operator.itemgetter(*(k for k, _ in consts)) if consts else None
+        expected = tuple(v for _, v in consts) if len(consts) > 1 else consts[0][1] if consts else None
+        filled = [k for k, at in enumerate(spans) if at is None]
 
         def unpacked(data) -> tuple:
             if len(data) != size:
                 raise ValueError(f"{name}: {len(data)} bytes, this layout has {size}")
             flat = unpack(data)
-            for k, expected in consts:
-                if flat[k] != expected:
-                    raise ValueError(f"{name}: not of this layout (lengths or header differ)")
-            return tuple(empty if at is None else flat[at] for at, empty in zip(spans, empties))
+            if check is not None and check(flat) != expected:
+                raise ValueError(f"{name}: not of this layout (lengths or header differ)")
+            out = pick(flat)
+            if filled:
+                out = list(out)
+                for k in filled:
+                    out.insert(k, empties[k])
+                out = tuple(out)
+            return out
         return unpacked
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import functools
 import struct
-from types import SimpleNamespace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -120,6 +120,39 @@ class _Codec:
             raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({exc})") from None
 
 
+class SensorsView(NamedTuple):
+    """A decoded RobotSensors (a tuple: built in one call per robot and step)."""
+
+    sec: int
+    nanosec: int
+    frame: bytes
+    step: int
+    robot_id: int
+    ir: tuple
+    light: tuple
+    light_setting: int
+    gripper_setting: int
+    carried_type: int
+    carried_block: int
+
+    @property
+    def stamp(self) -> tuple[int, int]:
+        return self.sec, self.nanosec
+
+    @property
+    def frame_id(self) -> str:
+        return self.frame.decode()
+
+
+class CommandView(NamedTuple):
+    """A decoded MotorCommand: the fields the world reads."""
+
+    step: int
+    robot_id: int
+    action: int
+    outputs: tuple
+
+
 class SensorsWire(_Codec):
     """gacc_msgs/RobotSensors."""
 
@@ -141,15 +174,14 @@ class SensorsWire(_Codec):
                 "carried_type": messages.carried_types(carried_block, btype)[:, None]}
         return list(per_robot(self.cls, {}, vals, 1, n, np.array([seconds]))[0])
 
-    def decode(self, data: bytes):
+    def decode(self, data: bytes) -> "SensorsView":
         """A view with RobotSensors' fields (the header as stamp (sec, nanosec) and frame_id)."""
         v = self.values(data)
         if v is None:
             m = self.rclpy_message(data)
             v = (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id.encode(), m.step, m.robot_id,
                  tuple(m.ir), tuple(m.light), m.light_setting, m.gripper_setting, m.carried_type, m.carried_block)
-        return SimpleNamespace(stamp=v[0:2], frame_id=v[2].decode(), step=v[3], robot_id=v[4], ir=v[5], light=v[6],
-                               light_setting=v[7], gripper_setting=v[8], carried_type=v[9], carried_block=v[10])
+        return SensorsView._make(v)
 
 
 class CommandWire(_Codec):
@@ -162,18 +194,18 @@ class CommandWire(_Codec):
 
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
         """The bytes of messages.command(...) answering the decoded sensors `answers`."""
-        frame = answers.frame_id.encode()
-        return self.codec(len(frame))[0](answers.stamp[0], answers.stamp[1], frame, int(step), int(robot), int(action),
+        frame = answers.frame
+        return self.codec(len(frame))[0](answers.sec, answers.nanosec, frame, int(step), int(robot), int(action),
                                          outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
                                          else [float(v) for v in outputs_row])
 
-    def decode(self, data: bytes):
+    def decode(self, data: bytes) -> "CommandView":
         """A view with MotorCommand's step, robot_id, action and outputs."""
         v = self.values(data)
         if v is None:
             m = self.rclpy_message(data)
-            return SimpleNamespace(step=m.step, robot_id=m.robot_id, action=m.action, outputs=tuple(m.outputs))
-        return SimpleNamespace(step=v[3], robot_id=v[4], action=v[5], outputs=v[6])
+            return CommandView(m.step, m.robot_id, m.action, tuple(m.outputs))
+        return CommandView._make(v[3:])
 
 
 class ClockWire:
