@@ -69,9 +69,14 @@ def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds:
 
 
 @functools.lru_cache(maxsize=16)
+def _robot_frames(n: int) -> list[bytes]:
+    return [tf.robot_frame(i).encode() for i in range(n)]
+
+
+@functools.lru_cache(maxsize=16)
 def _frame_groups(n: int) -> list:
     """(frame_id length, its robots, their frame_ids (k, length) uint8) per length, n robots."""
-    frames = [tf.robot_frame(i).encode() for i in range(n)]
+    frames = _robot_frames(n)
     out = []
     for size in sorted({len(f) for f in frames}):
         ids = [i for i in range(n) if len(frames[i]) == size]
@@ -166,13 +171,15 @@ class SensorsWire(_Codec):
                seconds: float) -> list[bytes]:
         """Every robot's message of one step, robot i's as messages.sensors(step, i, inputs[i],
         light_setting[i], ...) gives it: inputs (n, 16), the settings and carried blocks (n,),
-        btype (Q,) the block types. One numpy encode per frame_id length."""
-        n = len(inputs)
-        vals = {"step": np.full((n, 1), step), "robot_id": np.arange(n)[:, None], "ir": inputs[:, :8],
-                "light": inputs[:, 8:16], "light_setting": light_setting[:, None],
-                "gripper_setting": gripper_setting[:, None], "carried_block": carried_block[:, None],
-                "carried_type": messages.carried_types(carried_block, btype)[:, None]}
-        return list(per_robot(self.cls, {}, vals, 1, n, np.array([seconds]))[0])
+        btype (Q,) the block types. One struct call per robot (for one step that beats numpy's
+        per-call overhead)."""
+        sec, nanosec = _stamp(seconds)
+        rows = zip(_robot_frames(len(inputs)), inputs[:, :8].tolist(), inputs[:, 8:16].tolist(),
+                   np.asarray(light_setting).tolist(), np.asarray(gripper_setting).tolist(),
+                   messages.carried_types(carried_block, btype).tolist(), np.asarray(carried_block).tolist())
+        step = int(step)
+        return [self.codec(len(frame))[0](sec, nanosec, frame, step, i, ir, light, setting, grip, ctype, block)
+                for i, (frame, ir, light, setting, grip, ctype, block) in enumerate(rows)]
 
     def decode(self, data: bytes) -> "SensorsView":
         """A view with RobotSensors' fields (the header as stamp (sec, nanosec) and frame_id)."""
@@ -215,7 +222,7 @@ class ClockWire:
         self._record = cdr.Record(cdr.Layout("rosgraph_msgs/msg/Clock"))
 
     def encode(self, seconds: float) -> bytes:
-        sec, nanosec = messages.stamp(seconds)
+        sec, nanosec = _stamp(seconds)
         return self._record.pack({"clock.sec": sec, "clock.nanosec": nanosec})
 
 
@@ -231,13 +238,20 @@ class RobotsTFWire:
 
     def encode(self, seconds: float, pose) -> bytes:
         """pose (n, 3) x, y, heading; the bytes of tf.robots(messages.time(seconds), pose)."""
-        sec, nanosec = messages.stamp(seconds)
+        sec, nanosec = _stamp(seconds)
         z, w = tf.quaternions(pose[:, 2])
         return self._record.pack({**self._frames, "transforms.header.stamp.sec": [sec] * self.n,
                                   "transforms.header.stamp.nanosec": [nanosec] * self.n,
                                   "transforms.transform.translation.x": [float(v) for v in pose[:, 0]],
                                   "transforms.transform.translation.y": [float(v) for v in pose[:, 1]],
                                   "transforms.transform.rotation.z": z, "transforms.transform.rotation.w": w})
+
+
+def _stamp(seconds: float) -> tuple[int, int]:
+    """messages.stamp with sec as the int32 CDR writes: rclpy wraps a sec past 2**31 (68 years
+    of simulated time), struct would refuse it."""
+    sec, nanosec = messages.stamp(seconds)
+    return (sec + 2**31) % 2**32 - 2**31, nanosec
 
 
 def _aligned(pos: int, size: int) -> int:
