@@ -173,6 +173,10 @@ class Layout:
             w = dt.itemsize
             if len(offs) and offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
                 buf[:, offs[0]:offs[0] + raw.shape[1]] = raw
+            elif len(offs) > 1 and (np.diff(offs) == offs[1] - offs[0]).all():  # evenly spaced: a strided view
+                step = int(offs[1] - offs[0])
+                view = np.lib.stride_tricks.as_strided(buf[:, offs[0]:], (n, len(offs), w), (buf.strides[0], step, 1))
+                view[...] = raw.reshape(n, len(offs), w)
             elif len(offs):
                 buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw
         return buf
