@@ -16,7 +16,7 @@ from gacc_ros.control.policies import decide, decide_networks
 from gacc_ros.world import actuators, contacts
 from gacc_ros.core import layout as F
 from gacc_ros.core.layout import C_GRID
-from gacc_ros.world.step import act_only, sense_only
+from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, scratch_shape, sense_only
 
 ITERATIONS = 2000
 
@@ -44,7 +44,7 @@ def _act(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, its):
     g2, n = int(cfg[C_GRID]) ** 2, rf.shape[0]
     for t in range(its):  # the same outputs every iteration; the contacts keep robots in the arena
         act_only(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, t)
-        contacts.resolve(rf, cfg, 2, si[0, :g2], si[1, :n])
+        contacts.resolve(rf, cfg, 2, si[R_HEAD, :g2], si[R_NEXT, :n], si[R_CELL, :n])
 
 
 @numba.njit
@@ -61,7 +61,7 @@ def _phases(robots: int) -> list[dict]:
     params, env, cfg, w, st, (beh, sw) = setup(robots, 1)
     rf, ri, bf, bi = st.rf[0], st.ri[0], st.bf[0], st.bi[0]
     g = int(cfg[F.C_GRID])
-    si, sf = np.zeros((4, max(g * g, robots, bf.shape[0])), dtype=np.int64), np.zeros((robots, 16))
+    si, sf = np.zeros(scratch_shape(cfg, robots, bf.shape[0]), dtype=np.int64), np.zeros((robots, 16))
     out, act, stats = np.zeros((robots, 4)), np.zeros(robots, dtype=np.int64), np.zeros(F.NSTAT)
     wt, lanes = robot_minor(w[0]), (np.zeros((20, robots)), np.zeros((4, robots)), np.zeros((4, robots)))
     phases = {

@@ -48,11 +48,13 @@ def test_grid_lists_are_the_python_loops_lists():
     g, cell = 7, 0.5
     xs, ys = rng.uniform(-0.3, g * cell + 0.3, 300), rng.uniform(-0.3, g * cell + 0.3, 300)  # some outside: clamped
     states = rng.integers(0, 3, 300)
-    head, nxt = np.zeros(g * g, dtype=np.int64), np.zeros(300, dtype=np.int64)
-    grid.build(xs, ys, cell, g, head, nxt)
+    head, nxt, cells = np.zeros(g * g, dtype=np.int64), np.zeros(300, dtype=np.int64), np.zeros(300, dtype=np.int64)
+    grid.build(xs, ys, cell, g, head, nxt, cells)
     ref_head, ref_nxt = _grid_lists(xs, ys, np.ones(300, dtype=bool), cell, g)
     np.testing.assert_array_equal(head, ref_head)
     np.testing.assert_array_equal(nxt, ref_nxt)
+    ref_cells = np.clip((xs / cell).astype(int), 0, g - 1) * g + np.clip((ys / cell).astype(int), 0, g - 1)
+    np.testing.assert_array_equal(cells, ref_cells)
     grid.build_where(xs, ys, states, 1, cell, g, head, nxt)
     ref_head, ref_nxt = _grid_lists(xs, ys, states == 1, cell, g)
     np.testing.assert_array_equal(head, ref_head)
@@ -75,19 +77,20 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     n, Q, g = rf.shape[0], bf.shape[0], int(cfg[F.C_GRID])
     head = [np.zeros(g * g, dtype=np.int64) for _ in range(2)]
     nxt = [np.zeros(n, dtype=np.int64), np.zeros(Q, dtype=np.int64)]
+    cells = np.zeros(n, dtype=np.int64)
     inputs, hid, out = np.zeros((n, 16)), np.zeros((4, n)), np.zeros((4, n))
     behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
     wt = network.robot_minor(weights)
     trace = []
     for t in range(iterations):
-        grid.build(rf[:, F.X], rf[:, F.Y], cfg[F.C_CELL], g, head[0], nxt[0])
+        grid.build(rf[:, F.X], rf[:, F.Y], cfg[F.C_CELL], g, head[0], nxt[0], cells)
         grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.FREE, cfg[F.C_CELL], g, head[1], nxt[1])
         sense(rf, ri, bf, bi, btype, cfg, head[0], nxt[0], head[1], nxt[1], inputs)
         forward(wt, np.vstack([inputs.T, rf[:, F.HIDDEN:F.HIDDEN + 4].T]), hid, out)
         rf[:, F.HIDDEN:F.HIDDEN + 4] = hid.T
         actions = np.argmax(out, axis=0)  # the first of the highest, as policies._argmax4
         act(rf, ri, bf, bi, btype, cfg, out.T.copy(), actions, behaviour, switches, stats, t, head[1], nxt[1])
-        contacts.resolve(rf, cfg, 2, head[0], nxt[0])
+        contacts.resolve(rf, cfg, 2, head[0], nxt[0], cells)
         trace.append([a.copy() for a in (rf, ri, bf, bi, inputs, hid, out, behaviour, switches, stats)])
     return trace
 

@@ -18,7 +18,7 @@ from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import batch, contacts
 from gacc_ros.world.state import new_epoch
-from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
+from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, scratch_shape, sense_only
 
 
 @pytest.mark.parametrize("n", [1, 7, 20, 100])
@@ -42,7 +42,7 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
     the actions compute the heading's cos and sin themselves."""
     rf, ri, bf, bi = state.rf[0], state.ri[0], state.bf[0], state.bi[0]
     n, g = rf.shape[0], int(cfg[F.C_GRID])
-    si = np.zeros((4, max(g * g, n, bf.shape[0], 1)), dtype=np.int64)
+    si = np.zeros(scratch_shape(cfg, n, bf.shape[0]), dtype=np.int64)
     sf, outputs, actions = np.zeros((n, 16)), np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
     behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
     stats[F.ST_MIN_DIST] = np.inf
@@ -57,7 +57,7 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
         else:
             before_contacts(rf, ri, bf, bi, state.btype, cfg, weights[0], state.keys[0], t, si, sf, behaviour,
                             switches, stats, outputs, actions)
-        contacts.resolve(rf, cfg, passes, si[0, : g * g], si[1, :n])
+        contacts.resolve(rf, cfg, passes, si[R_HEAD, : g * g], si[R_NEXT, :n], si[R_CELL, :n])
         after_contacts(rf, ri, bf, bi, state.btype, cfg, state.cells[0], state.sizes[0], state.n_structures[0],
                        state.remaining[0], rule, stats)
         trace.append(actions.copy())
@@ -73,13 +73,17 @@ def _start(n, seed):
     return env, cfg, state, weights
 
 
-def test_batch_epoch_is_the_shared_halves_bit_for_bit():
-    env, cfg, state, weights = _start(20, 3)
+@pytest.mark.parametrize("seed", [3, 12, 23])
+def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed):
+    """Seeds 12 and 23 drop blocks: the batch world rebuilds its free-block grid only after a
+    drop (step.sense_kept_blocks), the halves every iteration."""
+    env, cfg, state, weights = _start(20, seed)
     ref_state = state.copy()
     ref = _epoch_by_halves(ref_state, cfg, env.rule, weights, 150, 2)
     behaviour, switches = np.zeros((1, 20, 8), dtype=np.int64), np.zeros((1, 20), dtype=np.int64)
     stats, _ = batch.run_epoch(state, cfg, env.rule, weights, 150, 2, behaviour, switches)
     assert len(np.unique(ref[0])) > 1  # the robots really chose among actions
+    assert (stats[0, F.ST_DROPS] > 0) == (seed != 3)  # the drops the docstring counts on happened
     np.testing.assert_array_equal(state.rf, ref_state.rf)
     np.testing.assert_array_equal(state.ri, ref_state.ri)
     np.testing.assert_array_equal(state.bf, ref_state.bf)

@@ -45,7 +45,8 @@ _SWITCH_GROUP = (0, 1, 1, 2, 2, 3, 3, 4)
 
 @numba.njit(cache=True, inline="always")
 def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext):
-    """Index of the closest free block of a type (-1: any type) within reach, or -1."""
+    """Index of the closest free block of a type (-1: any type) within reach, or -1 (the lowest
+    index among the closest, so the grid may list blocks that are no longer free)."""
     grid = int(cfg[C_GRID])
     # only the cells the reach overlaps (usually one: the grip reach is far below a cell)
     x0, y0 = cell_of(x - reach, y - reach, cfg[C_CELL], grid)

@@ -14,9 +14,10 @@ import numpy as np
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import all_networks, decide_networks
 from gacc_ros.world import contacts
-from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_MIN_DIST, X, Y
+from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_DROPS, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
-from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
+from gacc_ros.world.step import (R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, block_grid,
+                                 scratch_shape, sense_kept_blocks)
 
 
 @dataclasses.dataclass
@@ -73,12 +74,13 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                rec_setting, rec_carry, rec_blocks, rec_placed):
     B, n = rf.shape[0], rf.shape[1]
     record = rec_pose.shape[0] > 0
-    si = np.zeros((4, max(int(cfg[C_GRID]) ** 2, n, bf.shape[1], 1)), dtype=np.int64)
+    si = np.zeros(scratch_shape(cfg, n, bf.shape[1]), dtype=np.int64)
     sf = np.zeros((n, 16))
     outputs = np.zeros((n, 4))
     actions = np.zeros(n, dtype=np.int64)
     xin, hid, out = np.zeros((20, n)), np.zeros((4, n)), np.zeros((4, n))
-    rhead, rnext = si[0, : int(cfg[C_GRID]) ** 2], si[1, :n]  # the robots' grid, for the contacts
+    # the robots' grid, for the contacts
+    rhead, rnext, rcell = si[R_HEAD, : int(cfg[C_GRID]) ** 2], si[R_NEXT, :n], si[R_CELL, :n]
     for b in range(B):
         # each world's views once, not every iteration: a view costs an atomic reference count
         w_rf, w_ri, w_bf, w_bi, w_stats = rf[b], ri[b], bf[b], bi[b], stats[b]
@@ -87,15 +89,19 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
         if record:
             _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, w_rf, w_ri, w_bf, w_bi, 0)
         networks = all_networks(w_ri)  # kinds are fixed for the epoch
+        drops = -1.0  # the drop count when the free blocks' grid was built (-1: not yet)
         for t in range(iterations):
             if networks:  # before_contacts with the network run across robots: the same bits, faster
-                sense_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, sf)
+                if w_stats[ST_DROPS] != drops:  # only a drop frees a block (step.sense_kept_blocks)
+                    block_grid(w_bf, w_bi, cfg, si)
+                    drops = w_stats[ST_DROPS]
+                sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, sf)
                 decide_networks(w_rf, w_weights_t, sf, outputs, actions, xin, hid, out)
                 act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, outputs, actions, w_behaviour, w_switches, w_stats, t)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
                                 w_switches, w_stats, outputs, actions)
-            contacts.resolve(w_rf, cfg, passes, rhead, rnext)
+            contacts.resolve(w_rf, cfg, passes, rhead, rnext, rcell)
             after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_cells, w_sizes, w_n_structures, w_remaining, rule,
                            w_stats)
             if record:

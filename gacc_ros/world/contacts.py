@@ -11,18 +11,17 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 
-from gacc_ros.core.kernel import counted, kernel
+from gacc_ros.core.kernel import kernel
 from gacc_ros.core.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
 
 
 @kernel
-def resolve(rf, cfg, passes, head, nxt):
-    """head/nxt: the robots' grid from before the moves. Moves and pushes are far shorter than
-    a cell, so every overlapping pair is still within each other's 3x3 cells. A robot whose
-    closest neighbour (rf NEAREST2, from the sensing) was farther than two moves and two radii
-    of pushing cannot touch anyone this iteration and is skipped."""
+def resolve(rf, cfg, passes, head, nxt, cells):
+    """head/nxt/cells: the robots' grid from before the moves (grid.build). Moves and pushes
+    are far shorter than a cell, so every overlapping pair is still within each other's 3x3
+    cells. A robot whose closest neighbour (rf NEAREST2, from the sensing) was farther than two
+    moves and two radii of pushing cannot touch anyone this iteration and is skipped."""
     n = rf.shape[0]
     R = cfg[C_R]
     L = cfg[C_L]
@@ -30,34 +29,29 @@ def resolve(rf, cfg, passes, head, nxt):
     two_r = 2.0 * R
     reach = 2.0 * two_r + 2.0 * math.sqrt(2.0) * 0.5 * cfg[C_DMAX]
     reach2 = reach * reach
-    anyone = False  # most iterations of a sparse team have no robot near another: skip the grid scan
+    anyone = False  # most iterations of a sparse team have no robot near another: skip the passes
     for i in range(n):
         if not rf[i, NEAREST2] > reach2:  # the same test as the pass below (a NaN counts as near)
             anyone = True
             break
     if anyone:
-        _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt)
+        _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt, cells)
     for i in range(n):
         rf[i, X] = min(max(rf[i, X], R), L - R)
         rf[i, Y] = min(max(rf[i, Y], R), L - R)
 
 
-@counted  # it allocates each robot's cell
-def _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt):
-    """The relaxation passes over the pairs of robots that may touch."""
-    cells = np.empty((n, 2), dtype=np.int64)
-    for c in range(grid * grid):  # each robot's cell, from the lists themselves
-        j = head[c]
-        while j >= 0:
-            cells[j, 0] = c // grid
-            cells[j, 1] = c % grid
-            j = nxt[j]
+@numba.njit(cache=True, inline="always")
+def _push_apart(rf, n, grid, two_r, reach2, passes, head, nxt, cells):
+    """The relaxation passes over the pairs of robots that may touch. Each push moves the pair
+    it is made for, so the pairs are visited in a fixed order: robot i, then its cells (cx-1..cx+1,
+    and in each row cy-1..cy+1), each cell's robots in index order (the grid's lists)."""
     for _ in range(passes):
         moved = False
         for i in range(n):
             if rf[i, NEAREST2] > reach2:
                 continue
-            cx, cy = cells[i]
+            cx, cy = cells[i] // grid, cells[i] % grid
             for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
                 for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
                     j = head[gx * grid + gy]

@@ -19,23 +19,24 @@ def cell_of(x, y, cell, grid):
 
 @numba.njit(cache=True, inline="always")
 def _link(i, x, y, cell, grid, head, nxt):
-    """Put item i at the front of its cell's list."""
+    """Put item i at the front of its cell's list; its cell."""
     cx, cy = cell_of(x, y, cell, grid)
     c = cx * grid + cy
     nxt[i] = head[c]
     head[c] = i
+    return c
 
 
 @kernel
-def build(xs, ys, cell, grid, head, nxt):
+def build(xs, ys, cell, grid, head, nxt, cells):
     """Linked lists per cell of every item: head (grid*grid,) first index or -1, nxt (N,) next
-    index or -1.
+    index or -1; cells (N,) each item's cell cx * grid + cy (the contacts start from it).
 
     Indices are pushed in reverse so each list runs in increasing index order (deterministic).
     """
     head[:] = -1
     for i in range(xs.shape[0] - 1, -1, -1):
-        _link(i, xs[i], ys[i], cell, grid, head, nxt)
+        cells[i] = _link(i, xs[i], ys[i], cell, grid, head, nxt)
 
 
 @kernel

@@ -15,7 +15,7 @@ import pymunk
 from gacc_ros.core import layout
 from gacc_ros.world.batch import Recording
 from gacc_ros.world.state import WorldState
-from gacc_ros.world.step import act_only, after_contacts, before_contacts, sense_only
+from gacc_ros.world.step import act_only, after_contacts, before_contacts, scratch_shape, sense_only
 
 BLOCK_MASS = 0.01  # kg; a Khepera is about 0.08 kg, a 1 cm block much lighter
 ROBOT_MASS = 0.08
@@ -33,8 +33,7 @@ class PymunkWorld:
         self.dt = float(params["iteration_dt"])
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         n, Q = state.rf.shape[1], state.bf.shape[1]
-        g = int(cfg[layout.C_GRID])
-        self.si = np.zeros((4, max(g * g, n, Q, 1)), dtype=np.int64)
+        self.si = np.zeros(scratch_shape(cfg, n, Q), dtype=np.int64)
         self.sf = np.zeros((n, 16))
         self.outputs = np.zeros((n, 4))
         self.actions = np.zeros(n, dtype=np.int64)

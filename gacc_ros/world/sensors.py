@@ -81,7 +81,9 @@ def _see(ir, d, dx, dy, hc, hs, rng, delta):
 def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
 
-    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build).
+    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build); the
+    readings are maxima and NEAREST2 a minimum, so the order of a list does not matter, and a
+    listed block that is no longer free is skipped.
     """
     n = rf.shape[0]
     rng = cfg[C_RANGE]

@@ -17,29 +17,56 @@ from gacc_ros.world import actuators, grid, sensors
 from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
 
 
+# scratch_i's rows (scratch_shape): the robots' grid lists (grid.build) and each robot's cell,
+# kept for the contacts (contacts.resolve), and the free blocks' grid lists
+R_HEAD, R_NEXT, B_HEAD, B_NEXT, R_CELL = range(5)
+
+
+@numba.njit(cache=True)
+def scratch_shape(cfg, n, Q):
+    """The shape of sense_only's integer scratch for n robots and Q blocks."""
+    g = int(cfg[C_GRID])
+    return 5, max(g * g, n, Q, 1)
+
+
+@kernel
+def block_grid(bf, bi, cfg, scratch_i):
+    """The free blocks' grid lists in scratch_i."""
+    g = int(cfg[C_GRID])
+    bhead = scratch_i[B_HEAD, : g * g]
+    bnext = scratch_i[B_NEXT, : bf.shape[0]]
+    grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], FREE, cfg[C_CELL], g, bhead, bnext)
+
+
+@kernel
+def sense_kept_blocks(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
+    """sense_only with the block grid scratch_i already holds (block_grid): that grid may list
+    blocks gripped since, which the sensing and the actions skip, but must list every free
+    block where it lies. In the batch world only a drop frees a block, so the batch world
+    rebuilds it only after a drop."""
+    n = rf.shape[0]
+    g = int(cfg[C_GRID])
+    rhead, rnext, rcell = scratch_i[R_HEAD, : g * g], scratch_i[R_NEXT, :n], scratch_i[R_CELL, :n]
+    bhead = scratch_i[B_HEAD, : g * g]
+    bnext = scratch_i[B_NEXT, : bf.shape[0]]
+    grid.build(rf[:, X], rf[:, Y], cfg[C_CELL], g, rhead, rnext, rcell)
+    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_f[:n, :16])
+
+
 @kernel
 def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
-    """Build the robot and free-block grids in scratch_i and write the network inputs to
-    scratch_f[:n, :16]."""
-    n = rf.shape[0]
-    Q = bf.shape[0]
-    g = int(cfg[C_GRID])
-    cell = cfg[C_CELL]
-    rhead = scratch_i[0, : g * g]
-    rnext = scratch_i[1, :n]
-    bhead = scratch_i[2, : g * g]
-    bnext = scratch_i[3, :Q]
-    grid.build(rf[:, X], rf[:, Y], cell, g, rhead, rnext)
-    grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], FREE, cell, g, bhead, bnext)
-    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_f[:n, :16])
+    """Build the robot and free-block grids in scratch_i (scratch_shape) and write the network
+    inputs to scratch_f[:n, :16]."""
+    block_grid(bf, bi, cfg, scratch_i)
+    sense_kept_blocks(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f)
 
 
 @kernel
 def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t):
     """The actions, after sense_only (whose block grid scratch_i still holds)."""
     g = int(cfg[C_GRID])
-    bhead = scratch_i[2, : g * g]
-    bnext = scratch_i[3, : bf.shape[0]]
+    bhead = scratch_i[B_HEAD, : g * g]
+    bnext = scratch_i[B_NEXT, : bf.shape[0]]
     actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext)
 
 
