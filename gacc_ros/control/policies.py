@@ -157,22 +157,36 @@ def all_networks(ri):
 
 
 @kernel
-def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
+def decide_lanes(rf, weights_t, xin, hid, out, actions):
     """decide() for a world whose robots are all networks, with the network run across robots
-    (network.forward_robot_minor): the same outputs, actions and hidden state, bit for bit.
+    (network.forward_robot_minor), in its layout: xin (20, n) holds the sensor inputs in rows
+    0..15 (the sensing writes them there through xin.T); the outputs are left in out (4, n).
+    The same outputs, actions and hidden state as decide, bit for bit.
 
-    weights_t (24, 4, n) robot-minor (network.robot_minor); xin (20, n), hid (4, n), out (4, n)
-    are scratch arrays.
+    weights_t (24, 4, n) robot-minor (network.robot_minor); hid (4, n) is scratch.
     """
     n = rf.shape[0]
-    for r in range(n):
-        for q in range(16):
-            xin[q, r] = inputs[r, q]
-        for k in range(4):
+    for k in range(4):
+        for r in range(n):
             xin[16 + k, r] = rf[r, HIDDEN + k]
     forward_robot_minor(weights_t, xin, hid, out)
     for r in range(n):
         for k in range(4):
             rf[r, HIDDEN + k] = hid[k, r]
-            outputs[r, k] = out[k, r]
+    outputs = out.T
+    for r in range(n):
         actions[r] = _argmax4(outputs, r)
+
+
+@kernel
+def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
+    """decide_lanes with inputs (n, 16) and outputs (n, 4) in decide's layout; xin (20, n),
+    hid (4, n), out (4, n) are scratch arrays."""
+    n = rf.shape[0]
+    for r in range(n):
+        for q in range(16):
+            xin[q, r] = inputs[r, q]
+    decide_lanes(rf, weights_t, xin, hid, out, actions)
+    for r in range(n):
+        for k in range(4):
+            outputs[r, k] = out[k, r]

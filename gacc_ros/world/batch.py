@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from gacc_ros.control.network import robot_minor
-from gacc_ros.control.policies import all_networks, decide_networks
+from gacc_ros.control.policies import all_networks, decide_lanes
 from gacc_ros.world import contacts
 from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_DROPS, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
@@ -79,6 +79,7 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
     outputs = np.zeros((n, 4))
     actions = np.zeros(n, dtype=np.int64)
     xin, hid, out = np.zeros((20, n)), np.zeros((4, n)), np.zeros((4, n))
+    xin_t, out_t = xin.T, out.T  # (n, 20) and (n, 4) views: the inputs and outputs robot by robot
     # the robots' grid, for the contacts
     rhead, rnext, rcell = si[R_HEAD, : int(cfg[C_GRID]) ** 2], si[R_NEXT, :n], si[R_CELL, :n]
     for b in range(B):
@@ -95,9 +96,10 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                 if w_stats[ST_DROPS] != drops:  # only a drop frees a block (step.sense_kept_blocks)
                     block_grid(w_bf, w_bi, cfg, si)
                     drops = w_stats[ST_DROPS]
-                sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, sf)
-                decide_networks(w_rf, w_weights_t, sf, outputs, actions, xin, hid, out)
-                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, outputs, actions, w_behaviour, w_switches, w_stats, t)
+                # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
+                sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
+                decide_lanes(w_rf, w_weights_t, xin, hid, out, actions)
+                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_behaviour, w_switches, w_stats, t)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
                                 w_switches, w_stats, outputs, actions)
@@ -106,8 +108,8 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                            w_stats)
             if record:
                 rec_actions[b, t] = actions
-                rec_outputs[b, t] = outputs
-                rec_inputs[b, t] = sf
+                rec_outputs[b, t] = out_t if networks else outputs
+                rec_inputs[b, t] = xin_t[:, :16] if networks else sf
                 _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, w_rf, w_ri, w_bf, w_bi,
                           int(w_stats[0]))
 
