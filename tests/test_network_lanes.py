@@ -8,17 +8,41 @@ sensing against cos and sin computed in the actions.
 
 from __future__ import annotations
 
+import math
+
+import numba
 import numpy as np
 import pytest
 
 from gacc_ros import params as P
 from gacc_ros.control import network
 from gacc_ros.control.policies import decide
+from gacc_ros.core import kernel
 from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import batch, contacts
 from gacc_ros.world.state import new_epoch
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, scratch_shape, sense_only
+
+
+@numba.njit
+def _exps(x, numba_exp, libm_exp):
+    for i in range(x.shape[0]):
+        numba_exp[i] = math.exp(x[i])
+        libm_exp[i] = kernel.exp(x[i])
+
+
+def test_libm_exp_is_math_exp_bit_for_bit():
+    """The network's exp (core.kernel.exp, libm's called directly) against numba's math.exp,
+    over the sigmoid's working range, past overflow and underflow, and the special values."""
+    rng = np.random.default_rng(0)
+    special = [0.0, -0.0, np.inf, -np.inf, np.nan, 709.78, 709.79, -708.4, -745.13, -745.14, 1e-300, 5e-324]
+    x = np.concatenate([rng.uniform(-50.0, 50.0, 500_000), rng.normal(0.0, 3.0, 500_000),
+                        rng.uniform(-800.0, 800.0, 100_000), special])
+    a, b = np.empty_like(x), np.empty_like(x)
+    _exps(x, a, b)
+    assert np.isinf(a).any() and (a == 0.0).any() and (a > 0.0).sum() > 1_000_000  # the ranges were reached
+    np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
 
 
 @pytest.mark.parametrize("n", [1, 7, 20, 100])

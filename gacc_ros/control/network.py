@@ -8,12 +8,11 @@ once and shared by the batch world, the pymunk world and the ROS nodes.
 
 from __future__ import annotations
 
-import math
 
 import numba
 import numpy as np
 
-from gacc_ros.core.kernel import kernel
+from gacc_ros.core.kernel import exp, kernel
 
 N_SENSORS = 16
 N_OUTPUTS = 4
@@ -22,7 +21,7 @@ GENES_PER_NEURON = 24  # 20 input + 4 output weights
 
 @numba.njit(cache=True, inline="always")
 def _sigmoid(x):
-    return 1.0 / (1.0 + math.exp(-x))
+    return 1.0 / (1.0 + exp(-x))  # libm's exp, as math.exp, without numba's wrappers
 
 
 @numba.njit(cache=True, inline="always")
