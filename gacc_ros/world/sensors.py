@@ -131,8 +131,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         d2 = dx * dx + dy * dy
                         if d2 < nearest2:
                             nearest2 = d2
-                        d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
-                        seen |= _see(ir, d, dx, dy, hc, hs, rng, delta)
+                        if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
+                            seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
                     j = rnext[j]
                 if setting != SETTING_OFF:
                     k = bhead[gx * grid + gy]
