@@ -157,25 +157,35 @@ def all_networks(ri):
 
 
 @kernel
-def decide_lanes(rf, weights_t, xin, hid, out, actions):
+def decide_lanes(weights_t, xin, hid, out, actions):
     """decide() for a world whose robots are all networks, with the network run across robots
     (network.forward_robot_minor), in its layout: xin (20, n) holds the sensor inputs in rows
-    0..15 (the sensing writes them there through xin.T); the outputs are left in out (4, n).
-    The same outputs, actions and hidden state as decide, bit for bit.
+    0..15 (the sensing writes them there through xin.T) and the hidden state in rows 16..19,
+    which it updates (the caller keeps rf HIDDEN, see hidden_lanes); the outputs are left in
+    out (4, n). The same outputs, actions and hidden state as decide, bit for bit.
 
     weights_t (24, 4, n) robot-minor (network.robot_minor); hid (4, n) is scratch.
     """
-    n = rf.shape[0]
+    n = xin.shape[1]
+    forward_robot_minor(weights_t, xin, hid, out)
     for k in range(4):
         for r in range(n):
-            xin[16 + k, r] = rf[r, HIDDEN + k]
-    forward_robot_minor(weights_t, xin, hid, out)
-    for r in range(n):
-        for k in range(4):
-            rf[r, HIDDEN + k] = hid[k, r]
+            xin[16 + k, r] = hid[k, r]
     outputs = out.T
     for r in range(n):
         actions[r] = _argmax4(outputs, r)
+
+
+@kernel
+def hidden_lanes(rf, xin, to_lanes):
+    """The hidden state between rf HIDDEN (decide's place for it) and xin's rows 16..19
+    (decide_lanes'): into the lanes if to_lanes, else back into rf."""
+    for k in range(4):
+        for r in range(rf.shape[0]):
+            if to_lanes:
+                xin[16 + k, r] = rf[r, HIDDEN + k]
+            else:
+                rf[r, HIDDEN + k] = xin[16 + k, r]
 
 
 @kernel
@@ -186,7 +196,9 @@ def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
     for r in range(n):
         for q in range(16):
             xin[q, r] = inputs[r, q]
-    decide_lanes(rf, weights_t, xin, hid, out, actions)
+    hidden_lanes(rf, xin, True)
+    decide_lanes(weights_t, xin, hid, out, actions)
+    hidden_lanes(rf, xin, False)
     for r in range(n):
         for k in range(4):
             outputs[r, k] = out[k, r]

@@ -12,7 +12,7 @@ import numba
 import numpy as np
 
 from gacc_ros.control.network import robot_minor
-from gacc_ros.control.policies import all_networks, decide_lanes
+from gacc_ros.control.policies import all_networks, decide_lanes, hidden_lanes
 from gacc_ros.world import contacts
 from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_DROPS, ST_MIN_DIST, X, Y
 from gacc_ros.world.state import WorldState
@@ -90,6 +90,8 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
         if record:
             _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, w_rf, w_ri, w_bf, w_bi, 0)
         networks = all_networks(w_ri)  # kinds are fixed for the epoch
+        if networks:  # the hidden state lives in xin's rows for the epoch, and goes back to rf after it
+            hidden_lanes(w_rf, xin, True)
         drops = -1.0  # the drop count when the free blocks' grid was built (-1: not yet)
         for t in range(iterations):
             if networks:  # before_contacts with the network run across robots: the same bits, faster
@@ -98,7 +100,7 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                     drops = w_stats[ST_DROPS]
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
-                decide_lanes(w_rf, w_weights_t, xin, hid, out, actions)
+                decide_lanes(w_weights_t, xin, hid, out, actions)
                 act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_behaviour, w_switches, w_stats, t)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
@@ -112,6 +114,8 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                 rec_inputs[b, t] = xin_t[:, :16] if networks else sf
                 _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, w_rf, w_ri, w_bf, w_bi,
                           int(w_stats[0]))
+        if networks:
+            hidden_lanes(w_rf, xin, False)
 
 
 def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: int,
