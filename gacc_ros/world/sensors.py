@@ -81,7 +81,9 @@ def _see(ir, d, dx, dy, hc, hs, rng, delta):
 def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
 
-    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build).
+    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build); the
+    readings are maxima and NEAREST2 a minimum, so the order of a list does not matter, and a
+    listed block that is no longer free is skipped.
     """
     n = rf.shape[0]
     rng = cfg[C_RANGE]
@@ -129,8 +131,8 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                         d2 = dx * dx + dy * dy
                         if d2 < nearest2:
                             nearest2 = d2
-                        d = math.sqrt(d2) - R if d2 <= reach_r2 else rng + 1.0
-                        seen |= _see(ir, d, dx, dy, hc, hs, rng, delta)
+                        if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
+                            seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
                     j = rnext[j]
                 if setting != SETTING_OFF:
                     k = bhead[gx * grid + gy]
