@@ -174,7 +174,9 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
 
 def test_killed_controller_world_keeps_stepping(tmp_path, ros_workspace, ros_subprocess_env):
     bag = tmp_path / "bag"
-    params = write_params(tmp_path / "graph.yaml", iterations=60, timeout=0.05, manager={"bag": str(bag)})
+    # 0.1 s: every step of a lifetime without robot 2 waits this long; with 0.05 s the live
+    # robots once missed a step on the loaded 2-core machine (faults [1, 1, 60])
+    params = write_params(tmp_path / "graph.yaml", iterations=60, timeout=0.1, manager={"bag": str(bag)})
     env = ros_subprocess_env
     world = Proc(node_cmd("world_node", "world_node", params), env)
     c0 = Proc(node_cmd("controller_node", "controller_0", params), env)
