@@ -179,7 +179,11 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     clocks = batch_encode.clock(seconds)
     step_s = np.arange(I + 1) * dt
-    sensed, commanded = batch_encode.sensors(rec, 0, btype, step_s), batch_encode.commands(rec, 0, step_s)
+    robots, sizes = batch_encode.robot_steps(rec, 0, btype, step_s)
+    ends = np.cumsum(sizes)
+
+    def robot_message(t, k):  # message k of step t's row: robot k // 2's sensors (k even) or command (k odd)
+        return robots[t, ends[k] - sizes[k]:ends[k]].tobytes()
     shapes = set()
     for t in range(I + 1):
         now = float(seconds[t])
@@ -194,8 +198,8 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
                 k = int(rec.carrying[0, t, i])
                 want = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
                                         messages.carried_type(k, btype), float(step_s[t]))
-                same(sensed[t, i], want)
-                same(commanded[t, i], messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
+                same(robot_message(t, 2 * i), want)
+                same(robot_message(t, 2 * i + 1), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
     assert len(shapes) > 5  # the groups by shape were exercised
 
 

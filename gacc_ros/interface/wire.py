@@ -41,19 +41,11 @@ def layout(msg_type, shape: dict | None = None) -> cdr.Layout:
     return lay
 
 
-def per_robot(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> np.ndarray:
-    """(I, n) -> bytes of a per-robot message (RobotSensors, MotorCommand) stamped seconds[t]
-    in robot i's frame. vals: path -> (I * n, k) values, step-major."""
-    out = np.empty((I, n), dtype=object)
-    for robots, encoded in per_robot_groups(msg_type, shape, vals, I, n, seconds):
-        k = encoded.shape[1]
-        out[:, robots] = np.array(cdr.split(encoded.reshape(I * k, -1)), dtype=object).reshape(I, k)
-    return out
-
-
 def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
-    """per_robot's messages as (robots, (I, k, size) uint8) per group of robots whose frame_ids
-    have one length (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1."""
+    """A per-robot message (RobotSensors, MotorCommand) of every (step, robot), stamped seconds[t]
+    in robot i's frame, as (robots, (I, k, size) uint8) per group of robots whose frame_ids
+    have one length (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1.
+    vals: path -> (I * n, k) values, step-major."""
     cls = cdr.message_class(msg_type) if isinstance(msg_type, str) else msg_type
     sec, nsec = messages.stamps(np.asarray(seconds)[:I])
     out = []

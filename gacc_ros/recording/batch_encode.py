@@ -42,33 +42,19 @@ def _command_values(rec, b: int) -> dict:
             "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
 
 
-_SENSORS, _COMMAND = ("gacc_msgs/msg/RobotSensors", {}), ("gacc_msgs/msg/MotorCommand", {"outputs": 4})
-
-
-def sensors(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> np.ndarray:
-    """RobotSensors of every (step, robot), (I, n) -> bytes; as messages.sensors with gripper 0,
-    step t stamped seconds[t]."""
-    I, n = rec.actions.shape[1:3]
-    return wire.per_robot(*_SENSORS, _sensor_values(rec, b, btype), I, n, seconds)
-
-
-def commands(rec, b: int, seconds: np.ndarray) -> np.ndarray:
-    """MotorCommand of every (step, robot), (I, n) -> bytes, with the header of the sensors it answers."""
-    I, n = rec.actions.shape[1:3]
-    return wire.per_robot(*_COMMAND, _command_values(rec, b), I, n, seconds)
-
-
 def robot_steps(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each step's sensors and commands of robots 0..n-1 in bag order (robot 0's RobotSensors,
-    its MotorCommand, robot 1's, ...): ((I, m) uint8, the (2n,) message sizes of a row)."""
+    its MotorCommand, robot 1's, ...): ((I, m) uint8, the (2n,) message sizes of a row). The
+    sensors as messages.sensors with gripper 0 (a Recording keeps no gripper width), step t
+    stamped seconds[t]; each command with the header of the sensors it answers."""
     I, n = rec.actions.shape[1:3]
-    sensed = wire.per_robot_groups(*_SENSORS, _sensor_values(rec, b, btype), I, n, seconds)
-    commanded = wire.per_robot_groups(*_COMMAND, _command_values(rec, b), I, n, seconds)
+    sensed = wire.per_robot_groups("gacc_msgs/msg/RobotSensors", {}, _sensor_values(rec, b, btype), I, n, seconds)
+    commanded = wire.per_robot_groups("gacc_msgs/msg/MotorCommand", {"outputs": 4}, _command_values(rec, b), I, n,
+                                      seconds)
     rows, sizes = [], []
-    for (robots, s), (_, c) in zip(sensed, commanded):
-        k = s.shape[1]
+    for (_, s), (_, c) in zip(sensed, commanded):
         rows.append(np.concatenate([s, c], axis=2).reshape(I, -1))
-        sizes += [s.shape[2], c.shape[2]] * k
+        sizes += [s.shape[2], c.shape[2]] * s.shape[1]
     return np.concatenate(rows, axis=1), np.array(sizes, np.int64)
 
 
