@@ -28,5 +28,8 @@ shaping:
   shape-3: {robots: 1, blocks_a: 0, blocks_b: 1, fitness: detect_b,     spawn_box: 0.6}
   shape-4: {robots: 1, blocks_a: 1, blocks_b: 0, fitness: grip_a,       spawn_box: 0.3}
   shape-5: {robots: 1, blocks_a: 0, blocks_b: 1, fitness: grip_b,       spawn_box: 0.3}
-  shape-6: {robots: 1, blocks_a: 1, blocks_b: 0, fitness: detect_grip_a, spawn_box: 0.6}
-  shape-7: {robots: 1, blocks_a: 0, blocks_b: 1, fitness: detect_grip_b, spawn_box: 0.6}
+  # 6 and 7 end in a placed block, over the whole arena, with the robot's light set for the
+  # task's type from the start, so that the shaped controller forages for whatever type it is
+  # set for (I-11)
+  shape-6: {robots: 1, blocks_a: 20, blocks_b: 0, fitness: transport_a, light: a}
+  shape-7: {robots: 1, blocks_a: 0, blocks_b: 20, fitness: transport_b, light: b}

@@ -56,7 +56,9 @@ SPECS: dict[str, Spec] = {
     "light_threshold": Spec(0.55, float, 0.0, 1.0, "MO-3 value below which the light setting is A (0.1), else B (1.0) (Table 4)"),
     "gripper_threshold": Spec(0.75, float, 0.0, 1.0, "MO-2 value below which the gripper is at half width (A), else full (B) (Table 4)"),
     "gripper_persistent": Spec(1, int, 0, 1, "1: the gripper keeps its last width and grips a block of that type that comes within reach (I-9); 0: only a gripper action grips"),
-    "idle_epsilon": Spec(0.001, float, 0.0, 0.1, "a move shorter than this [m] counts as idle"),
+    "idle_epsilon": Spec(0.005, float, 0.0, 0.1, "a move shorter than this [m] changes nothing and counts as idle (I-8: a twentieth of d_max, so that a network can stand still)"),
+    "carry_light": Spec(1, int, 0, 2, "what the light sensors make of the block a robot holds, if the setting selects its type (I-7b): 1 a block at contact in the front quadrant, where the gripper holds it; 2 in all eight quadrants; 0 nothing"),
+    "placed_light": Spec(1, int, 0, 1, "1: placed blocks keep their lights, so robots at the zone see the structures' blocks of their light setting's type (I-7b); 0: only free blocks are seen"),
     "sensor_world_frame": Spec(0, int, 0, 1, "1: sensor quadrants are fixed to the world axes; 0: they turn with the robot, quadrant 0 ahead (I-5)"),
     "move_world_frame": Spec(0, int, 0, 1, "frame of the dx, dy moves (I-8): 0 the robot's own (+x its heading, so a move with dy != 0 turns it), 1 the world's axes"),
     "carry_homing": Spec(1, int, 0, 1, "1: while carrying, the move frame's +x points at the zone (a priori zone knowledge, I-13)"),
@@ -82,10 +84,12 @@ SPECS: dict[str, Spec] = {
     "stagnation_v": Spec(5, int, 1, 1000, "V: generations without progress before GST adapts (2.3.1)"),
     "stagnation_w": Spec(10, int, 1, 1000, "W: generations without progress before SST adapts (2.3.2)"),
     "stagnation_signal": Spec(1, int, 0, 1, "what 'not progressed in V/W generations' watches (E-10a): 1 each population's fittest controller (2.4 step 7: 'one of the fittest controllers'); 0 the fittest team's fitness"),
+    "threshold_scale": Spec(1, int, 0, 1, "what GST and SST measure (E-10b): 1 quantiles of each generation's GDM distances and S differences, in [0.1, 0.9]; 0 absolute distances (GST in [0, 2 gene_range], SST in [0, 1])"),
     "delta_gst": Spec(0.05, float, 0.0, 1.0, "fixed GST step (2.3)"),
     "delta_sst": Spec(0.05, float, 0.0, 1.0, "fixed SST step (2.3)"),
     "specialization_threshold": Spec(0.5, float, 0.0, 1.0, "S below this is specialised (2.2, 3.4)"),
     "shaping_generations": Spec(20, int, 1, 100000, "CONE generations per shaping task (4.2 gives none; our choice)"),
+    "shaping_epochs": Spec(4, int, 0, 1000, "epochs per lifetime in the shaping tasks (4.2 gives none); 0 = epochs. A lone robot's fitness over 2 epochs is too noisy to select on, and its lifetimes are cheap"),
     "shaping_population": Spec(200, int, 2, 100000, "genotypes per population in a shaping task unless genotypes_per_population is set (4.2 gives none; Table 1's size for 50 robots)"),
 }
 
@@ -93,7 +97,7 @@ SPECS: dict[str, Spec] = {
 # Parameters added after files were first written, with the value that reproduces what such a
 # file's run did: a bag or checkpoint without them is read with these, not today's defaults.
 RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0,
-                   "stagnation_signal": 0}
+                   "stagnation_signal": 0, "carry_light": 0, "placed_light": 0, "threshold_scale": 0}
 
 
 def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> dict[str, Any]:

@@ -101,7 +101,7 @@ def test_adaptation_on_synthetic_fitness_history():
 
 
 def test_adaptation_clips_thresholds():
-    params = P.load(stagnation_v=1, stagnation_w=1, delta_gst=0.3, delta_sst=0.3)
+    params = P.load(stagnation_v=1, stagnation_w=1, delta_gst=0.3, delta_sst=0.3, threshold_scale=0)
     ad = Adaptation(0.1, 0.9, params, gdm=True, sdm=True)
     ad.update(1.0, np.array([5]), np.array([[0.5]]))
     ad.update(1.0, np.array([5, 9]), np.array([[0.5], [0.2]]))  # GST -0.3, SST +0.3

@@ -34,7 +34,7 @@ class Bench:
         self.s.rf[0, :, F.HEADING] = 0.0
         self.behaviour = np.zeros((n, 8), dtype=np.int64)
         self.switches = np.zeros(n, dtype=np.int64)
-        self.stats = np.zeros(F.NSTAT)
+        self.stats = F.empty_stats()
         self.t = 0
 
     @property

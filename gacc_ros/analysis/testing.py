@@ -16,10 +16,10 @@ Decisions (docs/experiments.md):
   on the same seeds (a paired comparison);
 - a lifetime has the run's epochs x iterations (4.5 says "each lifetime was 1000 simulation
   iterations"; we keep the evolution's lifetime so test and training fitness are comparable);
-- "constructor/idle" (5.2.3): a specialised robot whose CARRY_A + CARRY_B + IDLE iterations
-  exceed 50% while carrying and idling each take at least 10% (our reading; the paper gives
-  no numbers). "constructor/block dropping" (5.2.2) needs per-robot drop counts, which the
-  evaluator does not return; only the team's drops per lifetime are reported.
+- labels are the roles of `core.specialization.roles` (I-21) where the evaluator reports
+  per-robot counts (placements, drops in the zone, refused attempts), else the Behaviour labels:
+  constructor, constructor/block dropping (5.2.2), constructor/idle (5.2.3), stuck carrier,
+  carrier, and the behaviour labels (mover, gripper, detector, idle).
 """
 
 from __future__ import annotations
@@ -46,19 +46,26 @@ LABEL_KEYS: dict[int, str] = {
     int(Behaviour.DETECT_A): "detector_a",
     int(Behaviour.DETECT_B): "detector_b",
     int(Behaviour.IDLE): "idle",
+    spec.CONSTRUCTOR_DROPPING_A: "constructor_dropping_a",
+    spec.CONSTRUCTOR_DROPPING_B: "constructor_dropping_b",
+    spec.CONSTRUCTOR_IDLE_A: "constructor_idle_a",
+    spec.CONSTRUCTOR_IDLE_B: "constructor_idle_b",
+    spec.STUCK_CARRIER: "stuck_carrier",
+    spec.CARRIER: "carrier",
     spec.NON_SPECIALISED: "non_specialised",
 }
-CONSTRUCTOR_IDLE = "constructor_idle"
+CONSTRUCTOR_IDLE = "constructor_idle"  # either type (the count of cidle)
 # the paper's specialization names (5.2) -> our labels that make them
 GROUPS: dict[str, tuple[str, ...]] = {
     "constructor": ("constructor_a", "constructor_b"),
+    "constructor_block_dropping": ("constructor_dropping_a", "constructor_dropping_b"),
     "constructor_idle": (CONSTRUCTOR_IDLE,),
+    "stuck_carrier": ("stuck_carrier",),
     "idle": ("idle",),
     "mover": ("mover",),
     "gripper": ("gripper_a", "gripper_b"),
     "detector": ("detector_a", "detector_b"),
-    "any_specialised": ("mover", "constructor_a", "constructor_b", "gripper_a", "gripper_b", "detector_a",
-                        "detector_b", "idle"),
+    "any_specialised": tuple(v for k, v in LABEL_KEYS.items() if k != spec.NON_SPECIALISED),
 }
 
 
@@ -69,13 +76,23 @@ def testing_seeds(run_seed: int, lifetimes: int) -> np.ndarray:
 
 
 def constructor_idle(behaviour: np.ndarray, s: np.ndarray, threshold: float = 0.5,
-                     share: float = 0.1) -> np.ndarray:
-    """(..., 8) counts, (...) S -> (...) bool: specialised, carry + idle > 50%, each >= `share`."""
+                     share: float = spec.IDLE_SHARE) -> np.ndarray:
+    """(..., 8) counts, (...) S -> (...) bool: specialised, carry + idle > 50%, each >= `share`
+    (5.2.3 from the behaviour counts alone, where no per-robot counts are reported)."""
     b = np.asarray(behaviour, dtype=np.float64)
     total = np.maximum(b.sum(axis=-1), 1.0)
     carry = (b[..., Behaviour.CARRY_A] + b[..., Behaviour.CARRY_B]) / total
     idle = b[..., Behaviour.IDLE] / total
     return (np.asarray(s) < threshold) & (carry + idle > 0.5) & (carry >= share) & (idle >= share)
+
+
+def team_labels(behaviour: np.ndarray, counts: dict, s: np.ndarray, threshold: float) -> tuple[np.ndarray, np.ndarray]:
+    """(labels, cidle) of (..., n) robots: the roles (I-21) if per-robot counts are given, else
+    the Behaviour labels and constructor_idle."""
+    if counts:
+        lab = spec.roles(behaviour, counts, s, threshold)
+        return lab, np.isin(lab, (spec.CONSTRUCTOR_IDLE_A, spec.CONSTRUCTOR_IDLE_B))
+    return spec.labels(behaviour, s, threshold), constructor_idle(behaviour, s, threshold)
 
 
 def label_counts(labels: np.ndarray, cidle: np.ndarray) -> dict[str, np.ndarray]:
@@ -94,6 +111,8 @@ class PhaseResult:
     drops (L,)     blocks dropped by the team per lifetime (summed over epochs)
     S (L, n), labels (L, n), cidle (L, n)  per lifetime and robot
     robot_S (n,), robot_labels (n,), robot_cidle (n,)  per robot over the whole test phase
+    robot_counts   name -> (L, n) per-robot counts per lifetime (placed, drops, zone_drops,
+                   zone_grips, refused; empty if the evaluator does not report them)
     kinds (n,)     controller kind per robot (layout.KIND_*), seeds (L,), seconds
     """
 
@@ -112,6 +131,7 @@ class PhaseResult:
     kinds: np.ndarray
     seeds: np.ndarray
     seconds: float
+    robot_counts: dict = dataclasses.field(default_factory=dict)
 
     @property
     def lifetimes(self) -> int:
@@ -131,8 +151,9 @@ class PhaseResult:
         return {g: any(counts[k] > 0 for k in keys) for g, keys in GROUPS.items()}
 
     def constructors(self) -> np.ndarray:
-        """(n,) bool: robots specialised as type A or B constructors (the lesion's targets, 6.2)."""
-        return np.isin(self.robot_labels, (int(Behaviour.CARRY_A), int(Behaviour.CARRY_B)))
+        """(n,) bool: robots specialised as constructors of either type, with or without block
+        dropping or idling (the lesion's targets, 6.2)."""
+        return np.isin(self.robot_labels, spec.CONSTRUCTOR_ROLES)
 
 
 def run_test_phase(evaluator, team: np.ndarray, run_seed: int, lifetimes: int = 100, kinds=None,
@@ -164,16 +185,17 @@ def run_test_phase(evaluator, team: np.ndarray, run_seed: int, lifetimes: int = 
 
     res = EvalResult.concatenate(parts)
     s = spec.degree(res.switches, res.possible_switches)
-    labels = spec.labels(res.behaviour, s, thr)
-    cidle = constructor_idle(res.behaviour, s, thr)
+    counts = res.robot_counts
+    labels, cidle = team_labels(res.behaviour, counts, s, thr)
     total_b = res.behaviour.sum(axis=0)
     robot_s = spec.degree(res.switches.sum(axis=0), res.possible_switches * len(res.fitness))
+    robot_labels, robot_cidle = team_labels(total_b, {k: v.sum(axis=0) for k, v in counts.items()}, robot_s, thr)
     drops = res.stats["drops"].sum(axis=1) if "drops" in res.stats else np.zeros(len(res.fitness))
     return PhaseResult(
         fitness=np.asarray(res.fitness, dtype=np.float64), placed=res.placed, drops=np.asarray(drops),
         behaviour=res.behaviour, S=s, labels=labels, cidle=cidle, robot_S=robot_s,
-        robot_labels=spec.labels(total_b, robot_s, thr), robot_cidle=constructor_idle(total_b, robot_s, thr),
-        kinds=kinds, seeds=seeds, seconds=time.monotonic() - t0)
+        robot_labels=robot_labels, robot_cidle=robot_cidle,
+        kinds=kinds, seeds=seeds, seconds=time.monotonic() - t0, robot_counts=dict(counts))
 
 
 def emergence(results: list[PhaseResult]) -> dict[str, float]:
@@ -185,7 +207,9 @@ def emergence(results: list[PhaseResult]) -> dict[str, float]:
 
 
 def robot_rows(result: PhaseResult) -> list[dict]:
-    """One dict per robot: S, label, share of each behaviour category over the test phase."""
+    """One dict per robot: S, label, share of each behaviour category over the test phase, and
+    its blocks placed, drops (anywhere, in the zone), grips in the zone and refused attempts
+    per lifetime (means over the test lifetimes)."""
     total = result.behaviour.sum(axis=0).astype(np.float64)
     share = total / np.maximum(total.sum(axis=1, keepdims=True), 1)
     rows = []
@@ -194,6 +218,7 @@ def robot_rows(result: PhaseResult) -> list[dict]:
                "label": LABEL_KEYS[int(result.robot_labels[i])], "constructor_idle": bool(result.robot_cidle[i]),
                "S_mean_lifetime": round(float(result.S[:, i].mean()), 6)}
         row.update({f"share_{b.name.lower()}": round(float(share[i, b]), 6) for b in Behaviour})
+        row.update({f"{name}_per_lifetime": round(float(v[:, i].mean()), 6) for name, v in result.robot_counts.items()})
         rows.append(row)
     return rows
 
@@ -210,7 +235,9 @@ def lifetime_rows(result: PhaseResult, common: dict, lesioned: bool = False, n_l
         row.update({
             "lifetime": k, "test_seed": int(result.seeds[k]), "lesioned": bool(lesioned), "n_lesioned": int(n_lesioned),
             "placed": round(float(result.fitness[k]), 6), "placed_total": int(result.placed[k].sum()),
-            "drops": int(result.drops[k]), "mean_S": round(float(result.S[k].mean()), 6),
+            "drops": int(result.drops[k]), **{name: int(result.robot_counts[name][k].sum()) if result.robot_counts else 0
+                                              for name in ("zone_drops", "zone_grips")},
+            "mean_S": round(float(result.S[k].mean()), 6),
             "n_specialised": int(specialised[k].sum()),
         })
         row.update({f"n_{name}": int(v[k]) for name, v in counts.items()})

@@ -30,10 +30,17 @@ RF = 29
 
 # robot int fields
 SETTING, CARRY, LAST_ACTION, KIND, GRIP, N_PLACED = 0, 1, 2, 3, 4, 5  # N_PLACED: blocks this robot placed this epoch
+# this epoch's blocks the robot dropped (anywhere, and in the zone), blocks it gripped in the
+# zone, and its refused placement attempts (iterations it ended in the zone still holding its
+# block): the per-robot counts the labels of 5.2 need (I-21)
+N_DROPS, N_ZONE_DROPS, N_ZONE_GRIPS, N_REFUSED = 6, 7, 8, 9
 # equation 1's activity periods (I-17): the last period's dominant category (-1: none yet), then
 # this period's count of each switch category
-PERIOD_LAST = 6
-PERIOD_COUNTS = 7  # N_SWITCH_CATEGORIES values
+PERIOD_LAST = 10
+PERIOD_COUNTS = 11  # N_SWITCH_CATEGORIES values
+# the per-robot counts a lifetime returns (EvalResult.robot_counts), by name
+ROBOT_COUNTS = {"placed": N_PLACED, "drops": N_DROPS, "zone_drops": N_ZONE_DROPS, "zone_grips": N_ZONE_GRIPS,
+                "refused": N_REFUSED}
 N_SWITCH_CATEGORIES = 5
 RI = PERIOD_COUNTS + N_SWITCH_CATEGORIES
 GRIP_CLOSED, GRIP_A, GRIP_B = 0, 1, 2  # gripper width: closed, half (type A), full (type B)
@@ -50,16 +57,29 @@ FREE, CARRIED, PLACED = 0, 1, 2
 # per-epoch statistics (stats (B, NSTAT) float64)
 ST_PLACED, ST_MOVED, ST_NEAR, ST_LIGHT_A, ST_LIGHT_B, ST_GRIPS_A, ST_GRIPS_B, ST_DROPS, ST_MIN_DIST, ST_ATTEMPTS = range(10)
 ST_SET_A, ST_SET_B = 10, 11  # robot-iterations with the light sensors set for A / for B
-NSTAT = 12
+# drops inside the zone, and grips there (a block picked up in the zone was dropped there: 5.1, 6.1);
+# the closest a carried block came to the zone centre [m] (the shaping tasks' transport, I-11)
+ST_ZONE_DROPS, ST_ZONE_GRIPS, ST_HOME_DIST = 12, 13, 14
+NSTAT = 15
 STAT_NAMES = ("placed", "moved", "near_obstacle", "light_a", "light_b", "grips_a", "grips_b", "drops", "min_block_dist",
-              "place_attempts", "set_a", "set_b")
+              "place_attempts", "set_a", "set_b", "zone_drops", "zone_grips", "home_dist")
+
+
+
+def empty_stats(*shape: int) -> np.ndarray:
+    """Per-epoch statistics (*shape, NSTAT) before the first iteration: sums at 0, minima at inf."""
+    stats = np.zeros(shape + (NSTAT,))
+    stats[..., ST_MIN_DIST] = np.inf
+    stats[..., ST_HOME_DIST] = np.inf
+    return stats
+
 
 # cfg (float64 array) indices
 C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
 C_SENSOR_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_MOVE_WORLD_FRAME = 16, 17, 18, 19, 20, 21
-C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK = 22, 23, 24, 25, 26
-NCFG = 27
+C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK, C_CARRY_LIGHT, C_PLACED_LIGHT = 22, 23, 24, 25, 26, 27, 28
+NCFG = 29
 
 
 # cfg entries that are a Table 1 parameter as it is
@@ -69,7 +89,7 @@ _COPIED = ((C_R, "robot_radius"), (C_REACH, "grip_reach"), (C_INT_A, "light_inte
            (C_INITIAL_LIGHT, "initial_light"), (C_GRIP_PERSIST, "gripper_persistent"),
            (C_INITIAL_GRIP, "initial_gripper"), (C_MOVE_WORLD_FRAME, "move_world_frame"), (C_RULE, "assembly_rule"),
            (C_TYPE_CHOICE, "type_choice"), (C_PERIOD, "specialization_period"),
-           (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"))
+           (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"), (C_CARRY_LIGHT, "carry_light"), (C_PLACED_LIGHT, "placed_light"))
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:

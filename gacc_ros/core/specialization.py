@@ -10,6 +10,9 @@ Labelling rule (our reading of 2.2 and 3.4, docs/evolution.md):
 Category -> label name (3.4): CARRY_A/CARRY_B = type A/B constructor (moving with a gripped
 block), MOVE = mover, GRIP_A/B = type A/B gripper, DETECT_A/B = type A/B detector, IDLE = idle
 (the 'idle' part of 5.2.3's Constructor/Idle).
+
+`roles` adds what the behaviour counts alone cannot tell (I-21): whether a carrier places,
+drops refused blocks, idles or is stuck in the zone, from the per-robot counts of a lifetime.
 """
 
 from __future__ import annotations
@@ -31,6 +34,52 @@ LABEL_NAMES: dict[int, str] = {
     Behaviour.IDLE: "idle",
     NON_SPECIALISED: "non-specialised",
 }
+
+
+# the roles of 5.2 beyond the behaviour categories (codes 0-7 are the Behaviour labels)
+CONSTRUCTOR_DROPPING_A, CONSTRUCTOR_DROPPING_B = 8, 9  # 5.2.2
+CONSTRUCTOR_IDLE_A, CONSTRUCTOR_IDLE_B = 10, 11  # 5.2.3
+STUCK_CARRIER = 12  # 6.1: holds a block the zone refuses, retrying, most of its lifetime
+CARRIER = 13  # carries most of its lifetime but places nothing
+LABEL_NAMES.update({CONSTRUCTOR_DROPPING_A: "type A constructor/block dropping",
+                    CONSTRUCTOR_DROPPING_B: "type B constructor/block dropping",
+                    CONSTRUCTOR_IDLE_A: "type A constructor/idle", CONSTRUCTOR_IDLE_B: "type B constructor/idle",
+                    STUCK_CARRIER: "stuck carrier", CARRIER: "carrier"})
+CONSTRUCTOR_ROLES = (int(Behaviour.CARRY_A), int(Behaviour.CARRY_B), CONSTRUCTOR_DROPPING_A, CONSTRUCTOR_DROPPING_B,
+                     CONSTRUCTOR_IDLE_A, CONSTRUCTOR_IDLE_B)
+IDLE_SHARE = 0.1  # the least share of idling (and of carrying) that makes a constructor/idle
+
+
+def roles(behaviour: np.ndarray, counts: dict, s: np.ndarray, threshold: float = 0.5) -> np.ndarray:
+    """The paper's role per controller (3.4, 5.2; I-21), (...) int64.
+
+    behaviour (..., 8) Behaviour counts (one per iteration); counts: name -> (...) per-robot
+    counts over the same iterations ("placed", "zone_drops", "refused"; layout.ROBOT_COUNTS);
+    s (...) degrees of specialization. In order:
+    - S >= threshold: NON_SPECIALISED;
+    - refused placement attempts in more than half of its iterations: STUCK_CARRIER (the
+      carriers "concurrently attempting to place blocks" of 6.1);
+    - carrying more than half its iterations, or carrying and idling together more than half
+      with each at least IDLE_SHARE ("constructor or idle for more than 50%", 5.2.3):
+      a constructor if it placed at least one block, typed by the type it carried most; with a
+      drop in the zone, constructor/block dropping (5.2.2); else, with IDLE_SHARE idling,
+      constructor/idle (5.2.3); else constructor (5.2.1). Placing nothing: CARRIER;
+    - otherwise the Behaviour label (labels).
+    """
+    b = np.asarray(behaviour, dtype=np.float64)
+    total = np.maximum(b.sum(axis=-1), 1.0)
+    carry = (b[..., Behaviour.CARRY_A] + b[..., Behaviour.CARRY_B]) / total
+    idle = b[..., Behaviour.IDLE] / total
+    placed = np.asarray(counts["placed"]) > 0
+    dropping = np.asarray(counts["zone_drops"]) > 0
+    stuck = np.asarray(counts["refused"]) / total > 0.5
+    b_type = b[..., Behaviour.CARRY_B] > b[..., Behaviour.CARRY_A]  # carried B more than A
+    carrying = (carry > 0.5) | ((carry + idle > 0.5) & (carry >= IDLE_SHARE) & (idle >= IDLE_SHARE))
+    role = np.where(dropping, CONSTRUCTOR_DROPPING_A,
+                    np.where(idle >= IDLE_SHARE, CONSTRUCTOR_IDLE_A, int(Behaviour.CARRY_A))) + b_type
+    role = np.where(carrying, np.where(placed, role, CARRIER), labels(behaviour, s, threshold))
+    role = np.where(stuck, STUCK_CARRIER, role)
+    return np.where(np.asarray(s) < threshold, role, NON_SPECIALISED).astype(np.int64)
 
 
 def possible_switches(epochs: int, iterations: int, period: int) -> int:

@@ -22,6 +22,9 @@ class EvalResult:
     stats               name -> (T, E) array, read by the shaping fitness functions
     robot_fitness (T, n) each robot's own share: GACC, the blocks it placed per epoch; other
                         environments, the team's fitness (E-16: individual credit)
+    robot_counts        name -> (T, n) per-robot counts summed over the lifetime's epochs
+                        (layout.ROBOT_COUNTS: placed, drops, refused placement attempts; I-21);
+                        empty where the evaluator does not report them
     """
 
     fitness: np.ndarray
@@ -31,6 +34,7 @@ class EvalResult:
     possible_switches: int
     stats: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     robot_fitness: np.ndarray | None = None
+    robot_counts: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
 
     def credit(self, individual: bool) -> np.ndarray:
         """The fitness each robot's genotypes receive, (T, n): the team's, or the robot's own."""
@@ -49,6 +53,7 @@ class EvalResult:
             self.fitness[idx], self.placed[idx], self.behaviour[idx], self.switches[idx],
             self.possible_switches, {k: v[idx] for k, v in self.stats.items()},
             None if self.robot_fitness is None else self.robot_fitness[idx],
+            {k: v[idx] for k, v in self.robot_counts.items()},
         )
 
     @staticmethod
@@ -61,6 +66,8 @@ class EvalResult:
             parts[0].possible_switches,
             {k: np.concatenate([p.stats[k] for p in parts]) for k in parts[0].stats},
             None if any(p.robot_fitness is None for p in parts) else np.concatenate([p.robot_fitness for p in parts]),
+            {k: np.concatenate([p.robot_counts[k] for p in parts]) for k in parts[0].robot_counts
+             if all(k in p.robot_counts for p in parts)},
         )
 
 

@@ -42,24 +42,26 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
     behaviour = np.zeros((T, n, 8), dtype=np.int64)
     switches = np.zeros((T, n), dtype=np.int64)
     stats = np.zeros((T, E, layout.NSTAT))
-    robot_placed = np.zeros((T, n))
+    counts = {name: np.zeros((T, n), dtype=np.int64) for name in layout.ROBOT_COUNTS}
     for e in range(E):
         state = new_epoch(env, n, cfg, seeds, e, kinds)
         start = state.copy() if on_epoch else None
         stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
-        robot_placed += state.ri[:, :, layout.N_PLACED]
+        for name, field in layout.ROBOT_COUNTS.items():
+            counts[name] += state.ri[:, :, field]
         if on_epoch:
             rec.final = state
             on_epoch(e, start, rec)
-    return collect(env, cfg, stats, behaviour, switches, robot_placed, I)
+    return collect(env, cfg, stats, behaviour, switches, counts["placed"], I, counts)
 
 
 def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, switches: np.ndarray,
-            robot_placed: np.ndarray, iterations: int) -> EvalResult:
+            robot_placed: np.ndarray, iterations: int, robot_counts: dict | None = None) -> EvalResult:
     """The EvalResult of T lifetimes out of their epochs' counts, whatever world ran them.
 
     stats (T, E, NSTAT) per epoch; behaviour (T, n, 8), switches (T, n), robot_placed (T, n)
-    summed over the epochs; env: the task.environments entry.
+    summed over the epochs; env: the task.environments entry; robot_counts: name -> (T, n)
+    (layout.ROBOT_COUNTS), where the world reports them.
     """
     n, E = behaviour.shape[1], stats.shape[1]
     fit = fitness.lifetime_fitness(env.fitness, stats, n, iterations, cfg)
@@ -71,4 +73,5 @@ def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, swit
         possible_switches=possible_switches(E, iterations, int(cfg[layout.C_PERIOD])),
         stats={name: stats[:, :, k] for k, name in enumerate(layout.STAT_NAMES)},
         robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
+        robot_counts=dict(robot_counts or {}),
     )

@@ -19,7 +19,13 @@ Bookkeeping (a paper gap, docs/evolution.md):
   increases -> decrement SST (rule 1); only decreases -> increment (rule 2); both -> the sign
   of the mean change decides (2.3.2 explains the rules by the *average* S); no change -> none.
 - GST stays in [0, 2 * gene_range] (the largest possible average weight difference), SST in
-  [0, 1] (S lies in [0, 1]).
+  [0, 1] (S lies in [0, 1]);
+- with `threshold_scale: 1` (default, E-10b) GST and SST are quantiles of each generation's
+  distances (selection.quantile_thresholds): they start uniformly in [0, 1] mapped onto
+  [0.1, 0.9] and stay there, so the metrics always pass some pairs and refuse others;
+- R(g) at its ceiling (every sub-population already recombined with another population) counts
+  as an increase for rule 1: a larger GST cannot add recombinations, so the GST is decremented.
+  Without this, R(g) = R(g - V) at the ceiling made rule 2 raise the GST for ever.
 """
 
 from __future__ import annotations
@@ -27,10 +33,20 @@ from __future__ import annotations
 import numpy as np
 
 
-def gst_direction(inter_history: np.ndarray, v: int) -> int:
-    """-1 (restrict) if R(g) > R(g - V), else +1 (allow more): rules 1 and 2 of 2.3.1."""
+QUANTILE_RANGE = (0.1, 0.9)  # GST and SST as quantiles (threshold_scale 1)
+
+
+def gst_direction(inter_history: np.ndarray, v: int, ceiling: float = np.inf) -> int:
+    """-1 (restrict) if R(g) > R(g - V) or R(g) is at its ceiling, else +1 (allow more): rules
+    1 and 2 of 2.3.1."""
     r = np.asarray(inter_history)
-    return -1 if r[-1] > r[-1 - v] else 1
+    return -1 if r[-1] > r[-1 - v] or r[-1] >= ceiling else 1
+
+
+def initial_threshold(u: float, quantiles: bool) -> float:
+    """GST or SST from a uniform draw u in [0, 1] (2.3): u itself, or as a quantile in QUANTILE_RANGE."""
+    lo, hi = QUANTILE_RANGE
+    return lo + (hi - lo) * u if quantiles else u
 
 
 def sst_direction(s_history: np.ndarray, w: int) -> int:
@@ -51,12 +67,18 @@ def sst_direction(s_history: np.ndarray, w: int) -> int:
 class Adaptation:
     """GST/SST and their stagnation counters; `update` runs once per generation, after recombination."""
 
-    def __init__(self, gst: float, sst: float, params: dict, gdm: bool, sdm: bool, n: int = 1):
+    def __init__(self, gst: float, sst: float, params: dict, gdm: bool, sdm: bool, n: int = 1,
+                 inter_ceiling: float = np.inf):
         self.gst, self.sst = float(gst), float(sst)
         self.gdm, self.sdm = gdm, sdm
         self.v, self.w = int(params["stagnation_v"]), int(params["stagnation_w"])
         self.delta_gst, self.delta_sst = float(params["delta_gst"]), float(params["delta_sst"])
-        self.gst_max = 2.0 * float(params["gene_range"])
+        self.quantiles = int(params.get("threshold_scale", 0)) == 1
+        self.inter_ceiling = float(inter_ceiling)
+        if self.quantiles:
+            self.gst_range = self.sst_range = QUANTILE_RANGE
+        else:
+            self.gst_range, self.sst_range = (0.0, 2.0 * float(params["gene_range"])), (0.0, 1.0)
         self.per_controller = int(params.get("stagnation_signal", 1)) == 1
         k = n if self.per_controller else 1
         self.stagnant_v = np.zeros(k, dtype=np.int64)
@@ -78,13 +100,13 @@ class Adaptation:
         if (self.stagnant_v >= self.v).any():
             self.stagnant_v[:] = 0
             if self.gdm:
-                step = gst_direction(inter_history, self.v) * self.delta_gst
-                self.gst = float(np.clip(self.gst + step, 0.0, self.gst_max))
+                step = gst_direction(inter_history, self.v, self.inter_ceiling) * self.delta_gst
+                self.gst = float(np.clip(self.gst + step, *self.gst_range))
         if (self.stagnant_w >= self.w).any():
             self.stagnant_w[:] = 0
             if self.sdm:
                 step = sst_direction(s_history, self.w) * self.delta_sst
-                self.sst = float(np.clip(self.sst + step, 0.0, 1.0))
+                self.sst = float(np.clip(self.sst + step, *self.sst_range))
 
     def state(self) -> dict[str, np.ndarray]:
         return {"gst": np.float64(self.gst), "sst": np.float64(self.sst), "best_f": self.best.copy(),

@@ -21,7 +21,7 @@ import numpy as np
 from gacc_ros.core.specialization import degree, labels as spec_labels
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.evolution import operators as ops
-from gacc_ros.evolution.adaptation import Adaptation
+from gacc_ros.evolution.adaptation import Adaptation, initial_threshold
 from gacc_ros.evolution.base import Algorithm
 from gacc_ros.evolution.selection import select_partners
 
@@ -44,8 +44,12 @@ class Cone(Algorithm):
         else:  # 4.4: burst-mutated copies of the shaped controller, neuron j -> sub-population j
             seedc = np.asarray(init_controller, dtype=np.float64).reshape(self.u, 24)
             self.pop = self._mutate(np.broadcast_to(seedc[None, :, None, :], shape))
-        # 2.3: GST and SST start uniformly in [0, 1]
-        self.adapt = Adaptation(self.rng.uniform(), self.rng.uniform(), params, self.gdm, self.sdm, self.n)
+        # 2.3: GST and SST start uniformly in [0, 1] (as quantiles: mapped onto [0.1, 0.9], E-10b)
+        self.quantiles = int(params.get("threshold_scale", 0)) == 1
+        gst, sst = (initial_threshold(self.rng.uniform(), self.quantiles) for _ in range(2))
+        # the most inter-population recombinations a generation can have: every sub-population paired
+        ceiling = 2 * (self.n // 2) * self.u * (self.m - self.e)
+        self.adapt = Adaptation(gst, sst, params, self.gdm, self.sdm, self.n, ceiling)
         self.s_history: list[np.ndarray] = []
 
     # --- ask / tell ----------------------------------------------------------------------
@@ -88,10 +92,10 @@ class Cone(Algorithm):
         if self.inter:
             # genes in gene-range units, so that GST means the same whatever the range (E-6)
             scaled = elites / float(self.params["gene_range"])
-            partner, judged = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng)
+            partner, judged = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng, self.quantiles)
         else:
             partner = np.full((self.n, self.u), -1, dtype=np.int64)
-            judged = {"sdm_similar": None, "gdm_similar": None}
+            judged = {"sdm_similar": None, "gdm_similar": None, "gst_distance": None, "sst_distance": None}
         kids = self.m - self.e
         new = np.empty_like(self.pop)
         new[:, :, : self.e] = elites

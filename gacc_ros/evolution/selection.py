@@ -22,11 +22,12 @@ import numpy as np
 from gacc_ros.core.specialization import NON_SPECIALISED
 
 
-def sdm_similar(s: np.ndarray, labels: np.ndarray, sst: float) -> np.ndarray:
-    """(n, n) bool: behaviourally similar pairs (2.3.2 conditions 1 and 2); diagonal False."""
+def sdm_similar(s: np.ndarray, labels: np.ndarray, sst: float, below=np.less) -> np.ndarray:
+    """(n, n) bool: behaviourally similar pairs (2.3.2 conditions 1 and 2); diagonal False.
+    below(difference, sst): the comparison (np.less, the paper's "< SST", unless quantiles)."""
     s = np.asarray(s, dtype=np.float64)
     labels = np.asarray(labels)
-    close = np.abs(s[:, None] - s[None, :]) < sst
+    close = below(np.abs(s[:, None] - s[None, :]), sst)
     same = (labels[:, None] == labels[None, :]) & (labels[:, None] != NON_SPECIALISED)
     out = close & same
     np.fill_diagonal(out, False)
@@ -43,18 +44,52 @@ def gdm_differences(elites: np.ndarray, i: int, others: np.ndarray) -> np.ndarra
     return np.abs(a - b).mean(axis=(2, 3, 4))
 
 
+def all_gdm_differences(elites: np.ndarray) -> np.ndarray:
+    """(n, n, u) average weight differences of every pair's same-position sub-populations
+    (symmetric; the diagonal is 0)."""
+    n, u = elites.shape[:2]
+    out = np.zeros((n, n, u))
+    for i in range(n - 1):
+        others = np.arange(i + 1, n)
+        out[i, i + 1:] = gdm_differences(elites, i, others)
+        out[i + 1:, i] = out[i, i + 1:]
+    return out
+
+
+def quantile_thresholds(diffs: np.ndarray, s: np.ndarray, gst: float, sst: float) -> tuple[float, float]:
+    """GST and SST read as quantiles (threshold_scale 1, E-10b): the GST-quantile of this
+    generation's GDM distances over all population pairs and positions, and the SST-quantile of
+    its |S_i - S_l| over all population pairs. A pair at or below them is similar, so about a
+    GST (SST) share of the pairs pass, whatever the distances' scale."""
+    n = len(s)
+    iu = np.triu_indices(n, 1)
+    if len(iu[0]) == 0:
+        return 0.0, 0.0
+    ds = np.abs(np.asarray(s, dtype=np.float64)[:, None] - np.asarray(s, dtype=np.float64)[None, :])[iu]
+    return float(np.quantile(diffs[iu].reshape(-1), gst)), float(np.quantile(ds, sst))
+
+
 def select_partners(elites: np.ndarray, s: np.ndarray, labels: np.ndarray, gst: float, sst: float,
-                    gdm: bool, sdm: bool, rng: np.random.Generator) -> tuple[np.ndarray, dict[str, float | None]]:
+                    gdm: bool, sdm: bool, rng: np.random.Generator,
+                    quantiles: bool = False) -> tuple[np.ndarray, dict[str, float | None]]:
     """Partner population of each sub-population for recombination, and what the metrics judged.
 
     Returns partner (n, u) int (-1 = recombine within) and metrics: `sdm_similar`, the fraction
     of population pairs that the SDM judges similar; `gdm_similar`, the fraction of candidate
     same-position sub-population pairs (of SDM-similar populations, or of all populations
     without the SDM) that the GDM judges similar (None when there is no candidate). Both are
-    measured for every variant, whether or not it acts on them.
+    measured for every variant, whether or not it acts on them. With `quantiles`, GST and SST
+    are quantiles of this generation's distances (quantile_thresholds), else distances.
     """
     n, u = elites.shape[:2]
-    sdm_pairs = sdm_similar(s, labels, sst)
+    diffs = all_gdm_differences(elites)
+    if quantiles:
+        gst, sst = quantile_thresholds(diffs, s, gst, sst)
+
+    def below(d, threshold):  # "less than GST" (2.3.1); a quantile includes the pairs at it
+        return d <= threshold if quantiles else d < threshold
+
+    sdm_pairs = sdm_similar(s, labels, sst, below)
     similar = sdm_pairs if sdm else ~np.eye(n, dtype=bool)
     # CONE-1 breaks ties of |S_i - S_l| with it, CONE-3 orders by it (E-7)
     random_key = None if gdm else rng.random((n, n))
@@ -64,11 +99,11 @@ def select_partners(elites: np.ndarray, s: np.ndarray, labels: np.ndarray, gst: 
         others = np.nonzero(similar[i, i + 1:])[0] + i + 1
         if len(others) == 0:
             continue
-        diff = gdm_differences(elites, i, others)
+        diff = diffs[i, others]
         judged += diff.size
-        close += int(np.count_nonzero(diff < gst))
+        close += int(np.count_nonzero(below(diff, gst)))
         if gdm:
-            for k, j in zip(*np.nonzero(diff < gst)):
+            for k, j in zip(*np.nonzero(below(diff, gst))):
                 cands.append((float(diff[k, j]), 0.0, i, int(others[k]), int(j)))
         else:
             for l in others:
@@ -83,5 +118,6 @@ def select_partners(elites: np.ndarray, s: np.ndarray, labels: np.ndarray, gst: 
             partner[i, j], partner[l, j] = l, i
     pairs = n * (n - 1) // 2
     metrics = {"sdm_similar": float(np.triu(sdm_pairs, 1).sum()) / pairs if pairs else None,
-               "gdm_similar": close / judged if judged else None}
+               "gdm_similar": close / judged if judged else None,
+               "gst_distance": float(gst), "sst_distance": float(sst)}  # the thresholds as distances
     return partner, metrics

@@ -29,10 +29,20 @@ def task_robots(task: str) -> int:
     return int(environments.get(task).robots)
 
 
-def shaping_params(params: dict) -> dict:
+def shaping_params(params: dict, task: str | None = None) -> dict:
+    """The parameters of a shaping task: shaping_population genotypes, and the task's own light
+    setting at the start of an epoch where it fixes one (I-11)."""
     p = dict(params)
     if int(p["genotypes_per_population"]) == 0:
         p["genotypes_per_population"] = int(p["shaping_population"])
+    if int(p.get("shaping_epochs", 0)) > 0:
+        p["epochs"] = int(p["shaping_epochs"])
+    if task is not None:
+        from gacc_ros.task import environments
+
+        light = environments.get(task).light
+        if light is not None:
+            p["initial_light"] = light
     return p
 
 
@@ -48,7 +58,8 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
     for k, (task, robots) in enumerate(tasks):
         task_seed = sub_seed(seed, k)
         sub = out / f"task{k + 1}-{task}"
-        res = run_evolution(method, task, robots, p, task_seed, sub, int(p["shaping_generations"]), workers=workers,
+        res = run_evolution(method, task, robots, shaping_params(params, task), task_seed, sub,
+                            int(p["shaping_generations"]), workers=workers,
                             resume=resume and (sub / CHECKPOINT).exists(), progress=progress,
                             init_controller=controller)
         controller, fitness, last = res["best_team"][0].copy(), res["best_fitness"], task

@@ -76,7 +76,7 @@ def columns() -> list[str]:
     from gacc_ros.analysis.testing import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
 
     return (RUN_COLUMNS + ["lifetime", "test_seed", "lesioned", "n_lesioned", "placed", "placed_total", "drops",
-                           "mean_S", "n_specialised"]
+                           "zone_drops", "zone_grips", "mean_S", "n_specialised"]
             + [f"n_{k}" for k in list(LABEL_KEYS.values()) + [CONSTRUCTOR_IDLE]]
             + [f"team_{g}" for g in GROUPS])
 

@@ -122,8 +122,7 @@ class WorldNode(Node):
         kinds = np.zeros((1, self.n), dtype=np.int64)
         self.state = new_epoch(spec, self.n, self.cfg, np.array([self.seed]), self.epoch, kinds)
         self.world = PymunkWorld(self.state, 0, self.cfg, spec.rule, self.params, np.zeros((self.n, 4, 24)))
-        self.stats = np.zeros(layout.NSTAT)
-        self.stats[layout.ST_MIN_DIST] = np.inf
+        self.stats = layout.empty_stats()
         self.behaviour = np.zeros((self.n, 8), dtype=np.int64)
         self.switches = np.zeros(self.n, dtype=np.int64)
         self.faults = np.zeros(self.n, dtype=np.int64)

@@ -16,7 +16,8 @@ from gacc_ros.params import load_yaml
 from gacc_ros.task import schema as schema_mod
 
 CONFIG = Path(__file__).resolve().parents[2] / "config" / "environments.yaml"
-FITNESS_KINDS = ("gacc", "avoid", "detect_a", "detect_b", "grip_a", "grip_b", "detect_grip_a", "detect_grip_b")
+FITNESS_KINDS = ("gacc", "avoid", "detect_a", "detect_b", "grip_a", "grip_b", "detect_grip_a", "detect_grip_b",
+                 "transport_a", "transport_b")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -29,6 +30,7 @@ class Environment:
     robots: int | None  # fixed robot count (shaping tasks); None: the team size decides
     fitness: str
     spawn_box: float | None  # side [m] of the box robots and blocks start in; None: whole arena
+    light: int | None = None  # a shaping task's initial light setting (1 A, 2 B); None: initial_light decides
 
     @property
     def blocks(self) -> int:
@@ -64,7 +66,7 @@ def _entry(name: str, raw: dict, schemas: dict, shaping: bool) -> Environment:
     where = f"environment {name!r}"
     if not isinstance(raw, dict):
         raise ConfigError(f"{where}: expected a mapping")
-    known = {"blocks_a", "blocks_b", "structures", "schema", "robots", "fitness", "spawn_box"}
+    known = {"blocks_a", "blocks_b", "structures", "schema", "robots", "fitness", "spawn_box", "light"}
     unknown = set(raw) - known
     if unknown:
         raise ConfigError(f"{where}: unknown key(s) {sorted(unknown)}")
@@ -78,8 +80,11 @@ def _entry(name: str, raw: dict, schemas: dict, shaping: bool) -> Environment:
             robots=int(raw["robots"]) if "robots" in raw else None,
             fitness=str(raw.get("fitness", "gacc")),
             spawn_box=float(raw["spawn_box"]) if "spawn_box" in raw else None,
+            light={"a": 1, "b": 2}[raw["light"]] if "light" in raw else None,
         )
     except KeyError as exc:
+        if exc.args[0] == raw.get("light"):
+            raise ConfigError(f"{where}: light must be a or b, got {raw['light']!r}") from None
         raise ConfigError(f"{where}: unknown schema {exc.args[0]!r}") from None
     except (TypeError, ValueError):
         raise ConfigError(f"{where}: counts must be whole numbers") from None

@@ -8,6 +8,10 @@ epochs. GACC: blocks placed in correct sequence. The paper gives no shaping fitn
                  block is in range)
   grip_x         1 if a type x block was gripped, plus up to 0.5 for the closest approach
   detect_grip_x  half of detect_x plus grip_x
+  transport_x    detect_grip_x, plus up to 1 for bringing a gripped block towards the zone
+                 centre (1 - its closest distance there / the arena's half diagonal) and 2 for
+                 each block placed: 4.2's "gripping, transportation" behaviours in tasks 6 and 7, so
+                 the shaped controller forages (I-11)
 """
 
 from __future__ import annotations
@@ -24,6 +28,8 @@ def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg:
     elif kind == "avoid":
         reach = steps * 0.5 * cfg[layout.C_DMAX]
         per_epoch = np.minimum(stats[..., layout.ST_MOVED] / reach, 1.0) * (1.0 - stats[..., layout.ST_NEAR] / steps)
+    elif kind.startswith("transport_"):
+        per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg) + _transport(stats, cfg)
     elif kind.startswith("detect_grip_"):
         per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg)
     elif kind.startswith("detect_"):
@@ -45,6 +51,12 @@ def _grip(block: str, stats, cfg):
     grips = stats[..., layout.ST_GRIPS_A if block == "a" else layout.ST_GRIPS_B]
     closest = np.minimum(stats[..., layout.ST_MIN_DIST], cfg[layout.C_RANGE]) / cfg[layout.C_RANGE]
     return (grips > 0).astype(float) + 0.5 * (1.0 - closest)
+
+
+def _transport(stats, cfg):
+    half_diagonal = 0.5 * np.sqrt(2.0) * cfg[layout.C_L]
+    home = 1.0 - np.minimum(stats[..., layout.ST_HOME_DIST], half_diagonal) / half_diagonal
+    return home + 2.0 * stats[..., layout.ST_PLACED]
 
 
 def robot_fitness(kind: str, robot_placed: np.ndarray, team_fitness: np.ndarray, epochs: int) -> np.ndarray:

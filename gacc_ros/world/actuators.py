@@ -34,13 +34,20 @@ from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_GRIP_PERSIST, HEADING_COS, HEADING_SIN, HEADING_TRIG, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
-                                   SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
+                                   N_DROPS, N_REFUSED, N_ZONE_DROPS, N_ZONE_GRIPS, ST_HOME_DIST, ST_ZONE_DROPS, ST_ZONE_GRIPS, SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
 # Behaviour categories (gacc_ros.core.actions.Behaviour)
 B_MOVE, B_CARRY_A, B_CARRY_B, B_GRIP_A, B_GRIP_B, B_DETECT_A, B_DETECT_B, B_IDLE = range(8)
 # behaviour category -> what S switches between with switch_categories 1 (I-17):
 # move, carry, grip, detect, idle (the two types of each count as one)
 _SWITCH_GROUP = (0, 1, 1, 2, 2, 3, 3, 4)
+
+
+@numba.njit(cache=True, inline="always")
+def in_zone(x, y, cfg):
+    """Whether the point (x, y) [m] lies in the construction zone (3.1)."""
+    lo, hi = cfg[C_ZONE_LO], cfg[C_ZONE_HI]
+    return lo <= x <= hi and lo <= y <= hi
 
 
 @numba.njit(cache=True, inline="always")
@@ -73,6 +80,9 @@ def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
         bi[best, BSTATE] = CARRIED
         ri[i, CARRY] = best
         stats[ST_GRIPS_A + width] += 1
+        if in_zone(rf[i, X], rf[i, Y], cfg):
+            ri[i, N_ZONE_GRIPS] += 1
+            stats[ST_ZONE_GRIPS] += 1
     return best
 
 
@@ -108,13 +118,17 @@ def _count_period(i, ri, cfg, behaviour_index, cls, switches, period_end):
 
 
 @numba.njit(cache=True, inline="always")
-def _release(i, carried, rf, ri, bf, bi, stats):
+def _release(i, carried, rf, ri, bf, bi, cfg, stats):
     """Drop the carried block where the robot stands."""
     bi[carried, BSTATE] = FREE
     bf[carried, 0] = rf[i, X]
     bf[carried, 1] = rf[i, Y]
     ri[i, CARRY] = -1
+    ri[i, N_DROPS] += 1
     stats[ST_DROPS] += 1
+    if in_zone(rf[i, X], rf[i, Y], cfg):
+        ri[i, N_ZONE_DROPS] += 1
+        stats[ST_ZONE_DROPS] += 1
 
 
 @kernel
@@ -161,7 +175,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
             width = GRIP_A - 1 if ri[i, SETTING] != SETTING_B else GRIP_B - 1
             beh = B_GRIP_A + width
             if held >= 0:
-                _release(i, held, rf, ri, bf, bi, stats)
+                _release(i, held, rf, ri, bf, bi, cfg, stats)
                 ri[i, GRIP] = GRIP_CLOSED  # so that it leaves the block instead of re-gripping it
             elif carried < 0:  # (a block the open gripper took this iteration stays held)
                 ri[i, GRIP] = width + 1
@@ -174,7 +188,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
                 pass  # the gripper already holds this block at this width
             elif carried >= 0:
                 # the other width releases the block (Table 4: each type needs its own setting)
-                _release(i, carried, rf, ri, bf, bi, stats)
+                _release(i, carried, rf, ri, bf, bi, cfg, stats)
             else:
                 _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         else:
@@ -237,6 +251,9 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, ru
         y = rf[i, Y]
         bf[k, 0] = x
         bf[k, 1] = y
+        home = math.hypot(x - 0.5 * cfg[C_L], y - 0.5 * cfg[C_L])
+        if home < stats[ST_HOME_DIST]:
+            stats[ST_HOME_DIST] = home
         if lo <= x <= hi and lo <= y <= hi:
             stats[ST_ATTEMPTS] += 1
             s = try_place(cells, sizes, n_structures, rule, btype[k], remaining, cfg[C_SUBST] > 0.0, int(cfg[C_RULE]))
@@ -252,3 +269,5 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, ru
                 ri[i, CARRY] = -1
                 ri[i, N_PLACED] += 1
                 stats[ST_PLACED] += 1
+            else:
+                ri[i, N_REFUSED] += 1

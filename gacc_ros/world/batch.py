@@ -14,7 +14,7 @@ import numpy as np
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import all_networks, decide_lanes, hidden_lanes
 from gacc_ros.world import contacts
-from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, NSTAT, ST_DROPS, ST_MIN_DIST, X, Y
+from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, ST_DROPS, X, Y, empty_stats
 from gacc_ros.world.state import WorldState
 from gacc_ros.world.step import (R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, block_grid,
                                  scratch_shape, sense_kept_blocks)
@@ -126,8 +126,7 @@ def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: in
     Returns the epoch's statistics (B, NSTAT) and, if asked, the trajectory.
     """
     B, n, Q = state.shape
-    stats = np.zeros((B, NSTAT))
-    stats[:, ST_MIN_DIST] = np.inf
+    stats = empty_stats(B)
     rec = Recording.empty(B, iterations, n, Q, record)
     weights = np.ascontiguousarray(weights, dtype=np.float64)
     _run_epoch(state.rf, state.ri, state.bf, state.bi, state.btype, state.cells, state.sizes, state.n_structures,

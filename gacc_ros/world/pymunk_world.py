@@ -154,8 +154,7 @@ def run_epoch(state: WorldState, cfg, rule, params, weights, iterations: int, be
     parameter dict (pymunk builds bodies from it) where the batch world takes its number of
     contact passes."""
     B, n, Q = state.shape
-    stats = np.zeros((B, layout.NSTAT))
-    stats[:, layout.ST_MIN_DIST] = np.inf
+    stats = layout.empty_stats(B)
     rec = Recording.empty(B, iterations, n, Q, record)
     for b in range(B):
         world = PymunkWorld(state, b, cfg, rule, params, weights[b])

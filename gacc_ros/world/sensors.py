@@ -6,8 +6,10 @@ the world's +x axis when it is 1. A sensor reads the closest object in its quadr
 range r: value = (r - max(d, delta)) / (r - delta), in [0, 1], where the floor delta is
 equation 2's bound (read as a lower bound on distance, which is what prevents singularities).
 Distances are from the robot's centre: to another robot's rim, to a wall, to a block's centre.
-Light quadrants see only free blocks of the type the light setting selects, times that type's
-intensity. IR readings start random and are recomputed whenever an obstacle is in range; once
+Light quadrants see the free and placed blocks of the type the light setting selects, times
+that type's intensity (placed_light 1; 0: free blocks only); the block a robot holds reads as
+at contact in the front quadrant (carry_light 1; 2: in all eight; 0: not seen), so that a robot
+can sense what it holds and, by the structures' lights, that it is at the zone (I-7b). IR readings start random and are recomputed whenever an obstacle is in range; once
 a robot has met an obstacle, a reading with nothing in range is 0.
 """
 
@@ -20,7 +22,7 @@ import numpy as np
 
 from gacc_ros.core.kernel import kernel
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
+from gacc_ros.core.layout import (C_CARRY_LIGHT, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, PLACED, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
@@ -75,6 +77,13 @@ def _see(ir, d, dx, dy, hc, hs, rng, delta):
     if v > ir[q]:
         ir[q] = v
     return True
+
+
+@numba.njit(cache=True, inline="always")
+def near_zone(x, y, rng, cfg):
+    """Whether (x, y) lies within sensor range of the construction zone (where placed blocks are)."""
+    lo, hi = cfg[C_ZONE_LO] - rng, cfg[C_ZONE_HI] + rng
+    return lo <= x <= hi and lo <= y <= hi
 
 
 @kernel
@@ -148,6 +157,24 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
                                 if v > light[q]:
                                     light[q] = v
                         k = bnext[k]
+        if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
+            # placed blocks keep their lights: a robot in or near the zone sees the structures (I-7b)
+            for k in range(bf.shape[0]):
+                if bi[k, BSTATE] == PLACED and btype[k] == setting - 1:
+                    dx = bf[k, 0] - x
+                    dy = bf[k, 1] - y
+                    d2 = dx * dx + dy * dy
+                    if d2 <= rng2:
+                        q = _rel_octant(dx, dy, hc, hs)
+                        v = reading(math.sqrt(d2), rng, delta) * intensity
+                        if v > light[q]:
+                            light[q] = v
+        carried = ri[i, CARRY]
+        if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
+            # the held block's light, at contact: in the front quadrant, where the gripper holds
+            # it (carry_light 1), or over every sensor (2): a robot senses what it holds (I-7b)
+            for q in range(8 if cfg[C_CARRY_LIGHT] > 1.0 else 1):
+                light[q] = intensity
         rf[i, NEAREST2] = nearest2
         if seen or rf[i, IR_SEEN] > 0.0:
             for q in range(8):
