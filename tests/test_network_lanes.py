@@ -68,8 +68,7 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
     n, g = rf.shape[0], int(cfg[F.C_GRID])
     si = np.zeros(scratch_shape(cfg, n, bf.shape[0]), dtype=np.int64)
     sf, outputs, actions = np.zeros((n, 16)), np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
-    behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
-    stats[F.ST_MIN_DIST] = np.inf
+    behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), F.empty_stats()
     trace = []
     for t in range(iterations):
         if forget_trig:

@@ -152,3 +152,15 @@ def test_transport_fitness_rewards_bringing_the_block_home_and_placing_it():
     expected = np.mean([detect_grip + 0.5, detect_grip + (1 - 0.3 / half_diagonal) + 2.0])
     assert lifetime_fitness("transport_a", s, 1, 10, cfg)[0] == pytest.approx(expected)
     assert lifetime_fitness("transport_a", F.empty_stats(1, 1), 1, 10, cfg)[0] == pytest.approx(0.0)
+
+
+def test_shaping_tasks_6_and_7_forage_for_the_type_their_robot_is_set_for():
+    from gacc_ros.evolution.shaping import shaping_params
+    from gacc_ros.task import environments
+
+    for task, light, fitness in (("shape-6", F.SETTING_A, "transport_a"), ("shape-7", F.SETTING_B, "transport_b")):
+        env = environments.get(task)
+        assert (env.robots, env.blocks, env.spawn_box, env.fitness) == (1, 20, None, fitness)
+        p = shaping_params(P.defaults(), task)
+        assert p["initial_light"] == light and p["epochs"] == 4
+    assert shaping_params(P.defaults(), "shape-1")["initial_light"] == P.defaults()["initial_light"]

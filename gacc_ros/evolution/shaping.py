@@ -40,9 +40,9 @@ def shaping_params(params: dict, task: str | None = None) -> dict:
     if task is not None:
         from gacc_ros.task import environments
 
-        light = environments.get(task).light
-        if light is not None:
-            p["initial_light"] = light
+        env = environments.registry().get(task)  # tests chain other evaluators' tasks too
+        if env is not None and env.light is not None:
+            p["initial_light"] = env.light
     return p
 
 
