@@ -19,8 +19,10 @@ def read_log(path: str | Path) -> list[dict]:
         return [json.loads(line) for line in f if line.strip()]
 
 
-def _moves(values: list[float]) -> tuple[int, int]:
-    steps = np.diff(np.asarray(values, dtype=np.float64))
+def _moves(values: list) -> tuple[int, int]:
+    """Moves up and down of a threshold (CCGA logs none: None values count no move)."""
+    steps = np.diff(np.asarray([np.nan if v is None else v for v in values], dtype=np.float64))
+    steps = steps[np.isfinite(steps)]
     return int(np.sum(steps > 1e-12)), int(np.sum(steps < -1e-12))
 
 
@@ -50,5 +52,5 @@ def summarise(rows: list[dict], last: int = 10) -> dict:
     return {"generations": len(rows), "gdm_in_band": _in_band(gdm), "sdm_in_band": _in_band(sdm),
             "gdm_similar_mean": mean(gdm), "sdm_similar_mean": mean(sdm),
             "gst_up": gst_up, "gst_down": gst_down, "sst_up": sst_up, "sst_down": sst_down,
-            "gst_first": float(rows[0]["gst"]), "gst_last": float(rows[-1]["gst"]),
+            "gst_first": rows[0]["gst"], "gst_last": rows[-1]["gst"],
             "best_ever": float(np.max([r["best_ever"] for r in rows])), f"climb_last_{last}": slope}
