@@ -86,8 +86,8 @@ def _best_recorded_state(bag: Path) -> tuple[dict, int]:
 
 def run(args) -> int:
     from gacc_ros.analysis.render import render_png
-    from gacc_ros.evolution.run import run_evolution
-    from gacc_ros.recording.recorder import EvolutionRecorder
+    from gacc_ros.evolution.start import RunSpec
+    from gacc_ros.recording import session
     from gacc_ros.recording.verify import verify_bag
     from gacc_ros.task import capacity
 
@@ -99,12 +99,8 @@ def run(args) -> int:
     print(f"gacc demo: {m.upper()} on environment {env}, {n} robots, {args.generations} generations, "
           f"{P.population_size(params, n)} genotypes per population, {params['epochs']} epochs x "
           f"{params['iterations']} iterations, seed {args.seed}")
-    recorder = EvolutionRecorder(out / "bag", m, env, n, params, args.seed, record_every=every, record_epochs=1)
-    try:
-        res = run_evolution(m, env, n, params, args.seed, out, args.generations, workers=args.workers,
-                            on_generation=recorder.on_generation)
-    finally:
-        recorder.close()
+    spec = RunSpec(m, env, n, params, args.seed, args.generations, source="demo")
+    res = session.start(spec, out, session.Recording(True, every, 1), workers=args.workers)
     ok, message = verify_bag(out / "bag")
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
     state, generation = _best_recorded_state(out / "bag")

@@ -20,7 +20,6 @@ holds a run is never started afresh without --force, which deletes that run's fi
 from __future__ import annotations
 
 import argparse
-import shutil
 from pathlib import Path
 
 from gacc_ros import params as P
@@ -31,7 +30,6 @@ from gacc_ros.validation.files import check_out_dir
 
 SKIP = {"generations"}  # has its own flag below
 LIVE_RATE = 10.0  # a 100 s lifetime (1000 iterations of 0.1 s) in 10 s
-RUN_FILES = ("checkpoint.npz", "generations.jsonl", "best_team.json", "recording.json")
 
 
 def add_param_flags(parser: argparse.ArgumentParser) -> None:
@@ -94,83 +92,64 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gacc_ros.evolution.run import best_team_path, run_evolution
-    from gacc_ros.recording import bag_resume
+    from gacc_ros.evolution.run import best_team_path
+    from gacc_ros.recording import session
 
     if args.resume is not None:
-        run_info, settings = _check_resume(args)
-        out, target = args.resume, args.generations or run_info["generations"]
-        recorder = live = None
-        bag = settings["bag"] and not args.no_bag
-        if (bag or args.live) and len(run_info["log"]) < target:
-            live = _live_feed(args, run_info["params"])
-            recorder = _recorder(out, run_info["method"], run_info["env"], run_info["team_size"],
-                                 run_info["params"], run_info["seed"], settings, bag, live)
-        hook = None if recorder is None else bag_resume.resumed_hook(recorder, out, run_info["log"])
-        try:
-            res = run_evolution(None, None, None, None, None, out, args.generations, workers=args.workers,
-                                resume=True, progress=not args.quiet, on_generation=hook)
-        except BaseException:
-            _close(recorder, live, finish=False)
-            raise
-        _close(recorder, live)
+        resumable = _check_resume(args)
+        live = None
+        if args.live and not resumable.opened.complete(args.generations):
+            live = _live_feed(args, resumable.run["params"])
+        res = session.resume(resumable, args.generations, bag=not args.no_bag, workers=args.workers,
+                             progress=not args.quiet, live=live)
+        out = args.resume
+        if res["already_complete"]:
+            print(f"the run in {out} was already complete ({len(res['log'])} of {res['generations']} generations); "
+                  f"nothing was run (--generations G continues it to G)")
     else:
-        params, init, settings = _check_fresh(args)
+        spec, recording = _check_fresh(args)
         out = args.out
-        live = _live_feed(args, params)
+        live = _live_feed(args, spec.params)
         if args.force:
-            _remove_run(out)
-        seed = args.seed or 0
-        bag_resume.save_settings(out, settings)
-        recorder = (_recorder(out, args.method, str(args.env), args.team, params, seed, settings, settings["bag"], live)
-                    if settings["bag"] or live else None)
-        try:
-            res = run_evolution(args.method, str(args.env), args.team, params, seed, out,
-                                int(params["generations"]), workers=args.workers, progress=not args.quiet,
-                                init_controller=init, on_generation=None if recorder is None else recorder.on_generation)
-        except BaseException:
-            _close(recorder, live, finish=False)
-            raise
-        _close(recorder, live)
+            session.remove_run(out)
+        res = session.start(spec, out, recording, workers=args.workers, progress=not args.quiet, live=live)
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
     print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
-    if recorder is not None and recorder.bag_dir is not None:
-        print(f"bag: {recorder.bag_dir}")
+    if res["bag_dir"] is not None:
+        print(f"bag: {res['bag_dir']}")
     return 0
 
 
 def _check_fresh(args):
     """Everything a new run needs, checked before anything is written."""
-    from gacc_ros.task import environments
+    from gacc_ros.evolution.start import RunSpec
+    from gacc_ros.recording import session
 
     missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
     if missing:
         raise ConfigError("missing " + ", ".join("--" + f for f in missing) + " (or give --resume DIR)")
     params = params_from_args(args)
-    spec = environments.get(str(args.env))
-    if spec.robots is not None and spec.robots != args.team:
-        raise ConfigError(f"--env {args.env} is a shaping task for {spec.robots} robot(s), not --team {args.team}")
-    P.check_size(params, args.team, "command line")
     init = None
     if args.shaped:
         from gacc_ros.io import weights as wio
 
         init, _ = wio.load(args.shaped, robot=0)
+    spec = RunSpec(args.method, str(args.env), args.team, params, args.seed or 0, init_controller=init,
+                   source="command line")
     check_out_dir(args.out)
-    held = [f for f in RUN_FILES if (args.out / f).exists()] + [b.name for b in _bags(args.out)]
+    held = session.held(args.out)
     if held and not args.force:
         raise ConfigError(f"--out {args.out}: holds a run ({', '.join(held)}); continue it with --resume "
                           f"{args.out} or replace it with --force")
-    settings = {"bag": not args.no_bag, "record_every": 1 if args.record_every is None else args.record_every,
-                "record_epochs": args.record_epochs or 1}
-    return params, init, settings
+    recording = session.Recording(not args.no_bag, 1 if args.record_every is None else args.record_every,
+                                  args.record_epochs or 1)
+    return spec, recording
 
 
 def _check_resume(args):
-    """The run to resume, and its recording settings; flags that contradict them are refused."""
-    from gacc_ros.recording.bag_resume import load_settings
-    from gacc_ros.evolution.checkpoint import read
+    """The run to resume (read and checked once); flags that contradict it are refused."""
+    from gacc_ros.recording import session
 
     if args.force:
         raise ConfigError("--force replaces a run; it cannot be combined with --resume")
@@ -178,56 +157,15 @@ def _check_resume(args):
         raise ConfigError(f"--out {args.out} contradicts --resume {args.resume}; give only --resume DIR")
     if not args.resume.is_dir():
         raise ConfigError(f"--resume {args.resume}: no such run directory")
-    run_info, _ = read(args.resume)
     where = f"--resume {args.resume}"
-    stored = {"method": run_info["method"], "env": run_info["env"], "team": run_info["team_size"],
-              "seed": run_info["seed"]}
-    for flag, value in stored.items():
-        mine = getattr(args, flag)
-        if mine is not None and str(mine) != str(value):
-            raise ConfigError(f"--{flag} {mine} contradicts the run being resumed ({where} has {flag} {value})")
     if args.shaped:
         raise ConfigError(f"--shaped starts a new run; it cannot change the run being resumed ({where})")
-    for key, value in given_params(args).items():
-        if key != "generations" and value != run_info["params"][key]:
-            raise ConfigError(f"parameter '{key}' = {value} contradicts the run being resumed "
-                              f"({where} has {run_info['params'][key]})")
-    if args.generations is not None and args.generations < len(run_info["log"]):
-        raise ConfigError(f"--generations {args.generations}: the run in {args.resume} has already done "
-                          f"{len(run_info['log'])}")
-    settings = load_settings(args.resume) or {"bag": True, "record_every": 1, "record_epochs": 1}
-    for key in ("record_every", "record_epochs"):
-        mine = getattr(args, key)
-        if mine is not None and mine != settings[key]:
-            raise ConfigError(f"--{key.replace('_', '-')} {mine} contradicts the run being resumed "
-                              f"({where} records with {settings[key]})")
-    return run_info, settings
-
-
-def _bags(out: Path) -> list[Path]:
-    from gacc_ros.recording.bag_resume import bag_dirs
-
-    return bag_dirs(out) if out.is_dir() else []
-
-
-def _remove_run(out: Path) -> None:
-    """--force: delete the files of the run in `out` (nothing else in the folder)."""
-    for name in RUN_FILES:
-        (out / name).unlink(missing_ok=True)
-    for bag in _bags(out):
-        shutil.rmtree(bag)
-
-
-def _recorder(out: Path, method, env, team, params, seed, settings, bag: bool = True, live=None):
-    """A bag in DIR/bag (DIR/bag_2, ... for resumed sessions) unless not `bag`; `live` also gets it all."""
-    from gacc_ros.recording.recorder import EvolutionRecorder
-
-    path, k = Path(out) / "bag", 1
-    while path.exists():
-        k += 1
-        path = Path(out) / f"bag_{k}"
-    return EvolutionRecorder(path if bag else None, method, env, team, params, seed, settings["record_every"],
-                             settings["record_epochs"], live=live)
+    resumable = session.open_resume(args.resume)
+    given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
+             "record_every": args.record_every, "record_epochs": args.record_epochs,
+             "generations": args.generations, "params": given_params(args)}
+    session.check_given(resumable, given, where)
+    return resumable
 
 
 def _live_feed(args, params: dict):
@@ -239,16 +177,3 @@ def _live_feed(args, params: dict):
     from gacc_ros.view.player import LiveFeed
 
     return LiveFeed(_live.start(args, "evolve", params), args.live_rate or LIVE_RATE)
-
-
-def _close(recorder, live=None, finish: bool = True):
-    """Close the bag; a live view first plays what is left (finish) or stops at once (an error)."""
-    try:
-        if live is not None:
-            if finish:
-                print("gacc evolve: the live view plays the last recorded lifetime to its end (Ctrl-C stops it)",
-                      flush=True)
-            live.close(finish=finish)
-    finally:
-        if recorder is not None:
-            recorder.close()

@@ -24,6 +24,7 @@ from gacc_ros.errors import ConfigError, GaccError
 MAX_CHECKPOINT_BYTES = 4 << 30
 KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
 RUN_KEYS = {"method": str, "env": str, "team_size": int, "seed": int, "generations": int, "params": dict, "log": list}
+FORMAT_VERSION = 1  # of the run record; a record without the field was written before it, as version 1
 
 
 def load(path) -> dict[str, np.ndarray]:
@@ -78,6 +79,12 @@ def check_run(run, where: str) -> dict:
 
     if not isinstance(run, dict):
         raise ConfigError(f"{where}: entry 'run' is not a mapping")
+    version = run.get("format_version", FORMAT_VERSION)
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        raise ConfigError(f"{where}: run record has format_version {version!r}; this gacc_ros reads {FORMAT_VERSION}")
+    extra = sorted(set(run) - set(RUN_KEYS) - {"format_version"})
+    if extra:
+        raise ConfigError(f"{where}: run record has unexpected field '{extra[0]}'")
     for key, kind in RUN_KEYS.items():
         if key not in run:
             raise ConfigError(f"{where}: run record lacks '{key}'")

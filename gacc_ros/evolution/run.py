@@ -23,26 +23,13 @@ from typing import Callable
 
 import numpy as np
 
-from gacc_ros.errors import ConfigError
-from gacc_ros.evaluation import SYNTHETIC, Evaluator, make_evaluator
+from gacc_ros.evaluation import Evaluator, make_evaluator
 from gacc_ros.io.atomic import remove_stale_temps, write_atomic
 from gacc_ros.evolution import checkpoint as checkpoint_check
-from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
+from gacc_ros.evolution.rundir import LOG
 
 CHECKPOINT = "checkpoint.npz"
-LOG = "generations.jsonl"
-
-
-def check_team_size(env: str, team_size: int) -> None:
-    """A shaping task fixes its team size; refuse another one (ConfigError)."""
-    if env == SYNTHETIC:
-        return
-    from gacc_ros.task import environments
-
-    robots = environments.get(env).robots
-    if robots is not None and robots != team_size:
-        raise ConfigError(f"environment '{env}' is a shaping task for {robots} robot(s), not {team_size}")
 
 
 def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
@@ -65,66 +52,51 @@ def load_checkpoint(path: str | os.PathLike) -> dict[str, np.ndarray]:
     return checkpoint_check.load(path)
 
 
-def _sync_log(out: Path, log: list[dict]) -> None:
-    """After a kill: keep the first len(log) lines, fill any the kill cut off from the checkpoint."""
-    path = out / LOG
-    lines = path.read_text(errors="replace").splitlines() if path.exists() else []
-    keep = [line for line, s in zip(lines, log) if _line_generation(line) == s.get("generation")]
-    keep = keep if len(keep) == min(len(lines), len(log)) else []  # any damaged line: rebuild it all
-    write_atomic(path, "".join(line + "\n" for line in keep + [json.dumps(s) for s in log[len(keep):]]))
+def new_record(method: str, env: str, team_size: int, seed: int, generations: int, params: dict) -> dict:
+    """The run record a checkpoint stores (evolution/checkpoint.py checks it)."""
+    return {"format_version": checkpoint_check.FORMAT_VERSION, "method": method, "env": str(env),
+            "team_size": int(team_size), "seed": int(seed), "generations": int(generations),
+            "params": dict(params), "log": []}
 
 
-def _line_generation(line: str):
-    try:
-        return json.loads(line).get("generation")
-    except (ValueError, AttributeError):
-        return None
-
-
-def _progress(summary: dict, total: int, start_gen: int, t0: float) -> None:
+def _progress(summary: dict, total: int, start_gen: int, timing: list) -> None:
+    """The console line; the ETA leaves out the session's first generation, which also
+    compiles the kernels (numba), so it is given from the second generation on."""
     g = summary["generation"] + 1
-    rate = (time.monotonic() - t0) / max(1, g - start_gen)
-    eta = int(rate * (total - g))
+    now = time.monotonic()
+    if g == start_gen + 1:
+        timing.append(now)
+        rate, eta = now - timing[0], f"ETA from gen {g + 1} on (gen {g} includes compiling)"
+    else:
+        rate = (now - timing[1]) / (g - start_gen - 1)
+        left = int(rate * (total - g))
+        eta = f"ETA {left // 3600}:{left % 3600 // 60:02d}:{left % 60:02d}"
     fmt = lambda x: "-" if x is None else f"{x:.3f}"  # noqa: E731
     line = (f"gen {g}/{total}  best {summary['best']:.3f}  mean {summary['mean']:.3f}  "
             f"GST {fmt(summary['gst'])}  SST {fmt(summary['sst'])}  inter {summary['inter']}  "
-            f"intra {summary['intra']}  {rate:.1f} s/gen  ETA {eta // 3600}:{eta % 3600 // 60:02d}:{eta % 60:02d}")
+            f"intra {summary['intra']}  {rate:.1f} s/gen  {eta}")
     end = "\n" if g == total or not sys.stderr.isatty() else "\r"
     print(line, file=sys.stderr, end=end, flush=True)
 
 
-def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int, out_dir, generations: int,
-                  workers: int = 1, on_generation: Callable | None = None, resume: bool = False,
-                  progress: bool = True, init_controller: np.ndarray | None = None,
-                  evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
-    """Run (or, with resume=True, continue) an evolution; returns the final run record.
+def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_generation: Callable | None = None,
+         progress: bool = True, evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
+    """The one run loop, whatever evaluates (evolution/start.py starts and resumes it).
 
-    The one run loop, whatever evaluates: `evaluator` (the caller's, which the caller closes;
-    default: gacc_ros.evaluation.make_evaluator's, closed here). on_generation(generation,
+    `run` is the run record, `algo` its algorithm, `log_text` what generations.jsonl holds so
+    far (checked by evolution/rundir.py). `evaluator`: the caller's, which the caller closes;
+    default: gacc_ros.evaluation.make_evaluator's, closed here. on_generation(generation,
     metrics, best_team, last round's result) runs before each generation's checkpoint and log
     line (a kill between them leaves a bag ahead of the checkpoint, never behind); log_extra()
     adds fields to that line. out_dir None: no files.
-    On resume, method/env/team_size/params/seed come from the checkpoint; `generations`
-    (if not None) may extend the run.
     """
     out = Path(out_dir) if out_dir else None
+    params = run["params"]
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         remove_stale_temps(out)  # what a kill during an atomic write left
-    if resume:
-        run, astate = checkpoint_check.read(out / CHECKPOINT)
-        params = run["params"]
-        algo = registry.from_state(run["method"], astate, params)
-        run["generations"] = int(generations or run["generations"])
-        _sync_log(out, run["log"])
-    else:
-        run = {"method": method, "env": str(env), "team_size": int(team_size), "seed": int(seed),
-               "generations": int(generations), "params": dict(params), "log": []}
-        algo = registry.create(method, team_size, params, seed, init_controller)
-        if out is not None:
-            write_atomic(out / LOG, "")
-    check_team_size(run["env"], run["team_size"])
-    start, t0 = algo.generation, time.monotonic()
+        write_atomic(out / LOG, log_text)
+    start, timing = algo.generation, [time.monotonic()]
     with contextlib.ExitStack() as owned:
         if evaluator is None:
             evaluator = owned.enter_context(make_evaluator(run["env"], run["team_size"], params, workers))
@@ -141,9 +113,25 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                 with open(out / LOG, "a") as fh:
                     fh.write(json.dumps(line) + "\n")
             if progress:
-                _progress(summary, run["generations"], start, t0)
+                _progress(summary, run["generations"], start, timing)
     if out is not None:
         meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
                 "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
         export_team(best_team_path(out), algo.best_team, meta)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}
+
+
+def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int, out_dir, generations: int,
+                  workers: int = 1, on_generation: Callable | None = None, resume: bool = False,
+                  progress: bool = True, init_controller: np.ndarray | None = None,
+                  evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
+    """evolution.start's start() or, with resume=True, resume() of out_dir, in one call (for the
+    experiment grid and shaping, which do either per run directory)."""
+    from gacc_ros.evolution import start as boundary
+
+    opts = {"workers": workers, "progress": progress, "on_generation": on_generation, "evaluator": evaluator,
+            "log_extra": log_extra}
+    if resume:
+        return boundary.resume(boundary.open_run(out_dir), generations, **opts)
+    spec = boundary.RunSpec(method, env, team_size, params, seed, generations, init_controller)
+    return boundary.start(spec, out_dir, **opts)

@@ -44,21 +44,34 @@ def recorded_generations(run_dir) -> set[int]:
     return done
 
 
+SETTINGS_VERSION = 1  # of recording.json; a file without the field was written before it, as version 1
+SETTINGS_KEYS = ("bag", "record_every", "record_epochs")
+
+
 def save_settings(run_dir, settings: dict) -> None:
-    write_atomic(Path(run_dir) / SETTINGS, json.dumps(settings, sort_keys=True) + "\n")
+    doc = {"format_version": SETTINGS_VERSION, **{k: settings[k] for k in SETTINGS_KEYS}}
+    write_atomic(Path(run_dir) / SETTINGS, json.dumps(doc, sort_keys=True) + "\n")
 
 
 def load_settings(run_dir) -> dict | None:
+    """The recording settings of DIR/recording.json (bag, record_every, record_epochs), None
+    if there is none; a damaged file or another version is refused in one line."""
     path = Path(run_dir) / SETTINGS
     if not path.exists():
         return None
     try:
         data = json.loads(path.read_text())
-        ok = isinstance(data, dict) and isinstance(data.get("bag"), bool) and all(
-            isinstance(data.get(k), int) and not isinstance(data.get(k), bool) and data[k] >= 0
-            for k in ("record_every", "record_epochs"))
-    except (OSError, ValueError, UnicodeDecodeError):
-        ok = False
+    except (OSError, ValueError, UnicodeDecodeError, RecursionError):
+        data = None
+    if not isinstance(data, dict):
+        raise GaccError(f"{path}: damaged recording settings (not a JSON object)")
+    version = data.pop("format_version", SETTINGS_VERSION)
+    if isinstance(version, bool) or version != SETTINGS_VERSION:
+        raise GaccError(f"{path}: recording settings have format_version {version!r}; this gacc_ros reads "
+                        f"{SETTINGS_VERSION}")
+    ok = set(data) == set(SETTINGS_KEYS) and isinstance(data["bag"], bool) and all(
+        isinstance(data[k], int) and not isinstance(data[k], bool) and data[k] >= 0
+        for k in ("record_every", "record_epochs"))
     if not ok:
         raise GaccError(f"{path}: damaged recording settings (expected bag, record_every, record_epochs)")
     return data

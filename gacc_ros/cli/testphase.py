@@ -40,17 +40,15 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution.run import best_team_path
     from gacc_ros.evolution.checkpoint import read as read_checkpoint
-    from gacc_ros.io import weights as wio
+    from gacc_ros.evolution.rundir import check_best_team
     from gacc_ros.task.capacity import max_placeable
 
     if not args.run_dir.is_dir():
         raise ConfigError(f"{args.run_dir}: no such run directory")
-    team, meta = wio.load(best_team_path(args.run_dir))
     run_info, _ = read_checkpoint(args.run_dir)
+    team, meta = check_best_team(best_team_path(args.run_dir), run_info)
     params = run_info["params"]
     env, n = str(run_info["env"]), int(team.shape[0])
-    if n != run_info["team_size"]:
-        raise ConfigError(f"{best_team_path(args.run_dir)}: holds {n} robots, the run's checkpoint {run_info['team_size']}")
     A.check_batch(n, args.lifetimes, "--lifetimes")
     out = check_out_dir(args.out or args.run_dir)
     seed = int(run_info["seed"] if args.seed is None else args.seed)
