@@ -120,20 +120,44 @@ def named(key: str, value: Any) -> Any:
     return NAMES.get(key, {}).get(value, value) if isinstance(value, str) else value
 
 
-def _coerce(key: str, value: Any, source: str) -> Any:
-    spec = SPECS[key]
+KIND_NAMES = {bool: "true or false", int: "a whole number", float: "a number", str: "text"}
+
+
+def coerce(key: str, value: Any, where: str | None = None, spec: Spec | None = None) -> Any:
+    """`value` as parameter `key`'s kind (SPECS[key], or `spec` for a node's own table): a whole
+    number for an int (1.0 is refused), any number for a float, a bool, text, or a list of the
+    default's element kind; finite and within [low, high]. ConfigError naming `where`
+    (default "parameters: 'key'") otherwise. The one check of every parameter table."""
+    spec = spec or SPECS[key]
+    where = where or f"parameters: '{key}'"
     value = named(key, value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        names = f" or one of {', '.join(NAMES[key])}" if key in NAMES else ""
-        raise ConfigError(f"{source}: '{key}' must be a number{names}, got {value!r}")
-    if spec.kind is int and not isinstance(value, int):
-        raise ConfigError(f"{source}: '{key}' must be a whole number, got {value!r}")
-    value = spec.kind(value)
-    if not math.isfinite(value):
-        raise ConfigError(f"{source}: '{key}' must be finite, got {value!r}")
-    if (spec.low is not None and value < spec.low) or (spec.high is not None and value > spec.high):
-        raise ConfigError(f"{source}: '{key}' = {value} is outside [{spec.low}, {spec.high}] ({spec.doc})")
+    kind = spec.kind
+    if kind in (int, float):
+        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not ok or (kind is int and not isinstance(value, int)):
+            names = f" or one of {', '.join(NAMES[key])}" if key in NAMES else ""
+            raise ConfigError(f"{where} must be {KIND_NAMES[kind]}{names}, got {value!r}")
+        value = kind(value)
+        if not math.isfinite(value):
+            raise ConfigError(f"{where} must be finite, got {value!r} ({spec.doc})")
+    elif kind in (bool, str):
+        if not isinstance(value, kind):
+            raise ConfigError(f"{where} must be {KIND_NAMES[kind]}, got {value!r} ({spec.doc})")
+    else:
+        value = list(value) if isinstance(value, (list, tuple)) or hasattr(value, "tolist") else value
+        element = type(spec.default[0]) if spec.default else float
+        if not isinstance(value, list) or not all(_fits(v, element) for v in value):
+            raise ConfigError(f"{where} must be a list of {KIND_NAMES[element]}s, got {value!r} ({spec.doc})")
+        value = [float(v) for v in value] if element is float else value
+    if spec.low is not None and not spec.low <= value <= spec.high:
+        raise ConfigError(f"{where} = {value!r} is outside [{spec.low}, {spec.high}] ({spec.doc})")
     return value
+
+
+def _fits(v: Any, kind: type) -> bool:
+    if isinstance(v, bool):
+        return kind is bool
+    return isinstance(v, kind) or (kind is float and isinstance(v, int))
 
 
 # old name -> (new name, value map): files written before a rename still load
@@ -145,10 +169,10 @@ def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "
     out = dict(base)
     for key, value in overrides.items():
         if key in ALIASES:
-            key, value = ALIASES[key][0], ALIASES[key][1](_coerce(ALIASES[key][0], value, source))
+            key, value = ALIASES[key][0], ALIASES[key][1](coerce(ALIASES[key][0], value, f"{source}: '{key}'"))
         if key not in SPECS:
             raise ConfigError(f"{source}: unknown parameter '{key}'")
-        out[key] = _coerce(key, value, source)
+        out[key] = coerce(key, value, f"{source}: '{key}'")
     return out
 
 

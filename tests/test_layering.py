@@ -18,12 +18,6 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "gacc_ros"
 DOC = ROOT / "docs" / "architecture.md"
 
-# Upward imports that wait for a move in files under rewrite elsewhere (issue 13); each entry
-# must still occur (test_pending_upward_imports_still_exist), so the list only shrinks.
-PENDING = {
-}
-
-
 def layers(doc: Path = DOC) -> dict[str, int]:
     """package -> layer number, from the rows of the layer table in docs/architecture.md."""
     text = doc.read_text()
@@ -86,13 +80,8 @@ def test_every_package_has_a_layer():
 
 
 def test_imports_run_down():
-    bad = [b for b in upward_imports(PACKAGE, layers()) if (b[0], b[2]) not in PENDING]
+    bad = upward_imports(PACKAGE, layers())
     assert bad == [], "imports that run up the layers of docs/architecture.md"
-
-
-def test_pending_upward_imports_still_exist():
-    found = {(f, target) for f, _, target in upward_imports(PACKAGE, layers())}
-    assert sorted(set(PENDING) - found) == [], "done: remove these from PENDING"
 
 
 @pytest.mark.parametrize("line, where, target", [

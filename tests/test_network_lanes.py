@@ -17,7 +17,7 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.control import network
 from gacc_ros.control.policies import decide
-from gacc_ros.core import kernel
+from gacc_ros import jit as kernel
 from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import batch, contacts

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from gacc_ros.core.kernel import exp, kernel
+from gacc_ros.jit import exp, kernel
 
 N_SENSORS = 16
 N_OUTPUTS = 4

@@ -22,7 +22,7 @@ import numba
 
 from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
 
 

@@ -40,7 +40,7 @@ def Param(default: Any, low: float | None, high: float | None, doc: str) -> Spec
 SPECS: dict[str, Spec] = {
     # --- what to run ---
     "weights_file": Param("", None, None, "weights file (gacc export); a team file needs 'robot'"),
-    "robot": Param(0, 0, 1000, "which robot of a team file to run (0-based); 0 for a controller file"),
+    "robot": Param(0, 0, sim_params.MAX_TEAM - 1, "which robot of a team file to run (0-based); 0 for a controller file"),
     "control_rate_hz": Param(1.0 / _SIM["iteration_dt"], 0.1, 200.0,
                              "network iterations per second (paper: one per iteration_dt)"),
     # --- topics ---

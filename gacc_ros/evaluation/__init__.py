@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from gacc_ros.evaluation.base import EvalResult, Evaluator
 from gacc_ros.evaluation.batch import BatchEvaluator, PoolEvaluator
-from gacc_ros.evaluation.reference import PymunkEvaluator
+from gacc_ros.evaluation.pymunk_evaluator import PymunkEvaluator
 from gacc_ros.evaluation.synthetic import NAME as SYNTHETIC, SyntheticEvaluator
 
 # name -> factory(env, team_size, params, workers)

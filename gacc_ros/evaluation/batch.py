@@ -1,4 +1,4 @@
-"""Evaluators over the batch world: in-process, and a process pool over all cores (issue 4)."""
+"""Evaluators over the batch world: in-process, and a process pool over all cores."""
 
 from __future__ import annotations
 
@@ -20,21 +20,21 @@ class BatchEvaluator(Closing):
     kinds (T, n) or (n,), optional: controller kind per robot (layout.KIND_*); default: networks.
     """
 
-    def __init__(self, env: str, team_size: int, params: dict, substitution: bool = True):
-        self.env = str(env)
-        self.spec = environments.get(env)
-        self.team_size = self.spec.robots or int(team_size)
+    def __init__(self, env_name: str, team_size: int, params: dict):
+        self.env = str(env_name)
+        self.environment = environments.get(env_name)
+        self.team_size = environments.team_size(env_name, team_size, "evaluator")
         self.params = dict(params)
-        self.cfg = layout.make_cfg(self.params, substitution)
+        self.cfg = layout.make_cfg(self.params)
 
     def _step(self, state, weights, behaviour, switches, record):
-        return batch.run_epoch(state, self.cfg, self.spec.rule, weights, int(self.params["iterations"]),
+        return batch.run_epoch(state, self.cfg, self.environment.rule, weights, int(self.params["iterations"]),
                                int(self.params["contact_iterations"]), behaviour, switches, record)
 
     def evaluate(self, teams, seeds, kinds=None, on_epoch=None) -> EvalResult:
         teams, seeds = check_teams(teams, seeds, self.team_size)
         kinds = _kinds(kinds, teams.shape[:2])
-        return run_lifetimes(self.spec, self.params, self.cfg, teams, seeds, kinds, self._step, on_epoch)
+        return run_lifetimes(self.environment, self.params, self.cfg, teams, seeds, kinds, self._step, on_epoch)
 
 
 def _kinds(kinds, shape) -> np.ndarray:
@@ -52,10 +52,10 @@ _CHUNKS_PER_WORKER = 4
 _WORKER: BatchEvaluator | None = None
 
 
-def _init_worker(env, team_size, params, substitution):
+def _init_worker(env_name, team_size, params):
     global _WORKER
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    _WORKER = BatchEvaluator(env, team_size, params, substitution)
+    _WORKER = BatchEvaluator(env_name, team_size, params)
 
 
 def _evaluate_chunk(teams, seeds, kinds):
@@ -66,12 +66,12 @@ class PoolEvaluator(Closing):
     """The batch world split over worker processes; each team's result does not depend on the
     split, because a world only reads its own seed (determinism across process counts)."""
 
-    def __init__(self, env: str, team_size: int, params: dict, workers: int | None = None, substitution: bool = True):
-        self.local = BatchEvaluator(env, team_size, params, substitution)
+    def __init__(self, env_name: str, team_size: int, params: dict, workers: int | None = None):
+        self.local = BatchEvaluator(env_name, team_size, params)
         self.env, self.params, self.team_size = self.local.env, self.local.params, self.local.team_size
         self.workers = max(1, workers or os.cpu_count() or 1)
         self._pool = ProcessPoolExecutor(self.workers, initializer=_init_worker,
-                                         initargs=(env, team_size, params, substitution))
+                                         initargs=(env_name, team_size, params))
 
     def evaluate(self, teams, seeds, kinds=None) -> EvalResult:
         teams, seeds = check_teams(teams, seeds, self.team_size)

@@ -34,7 +34,7 @@ def check_teams(teams: np.ndarray, seeds: np.ndarray, n: int | None) -> tuple[np
     return teams, seeds
 
 
-def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: np.ndarray, kinds: np.ndarray,
+def run_lifetimes(environment, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: np.ndarray, kinds: np.ndarray,
                   step_epoch: EpochStepper, on_epoch=None) -> EvalResult:
     """Evaluate T teams; on_epoch(epoch, state, recording) sees each epoch (for bags)."""
     T, n = teams.shape[:2]
@@ -44,7 +44,7 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
     stats = np.zeros((T, E, layout.NSTAT))
     counts = {name: np.zeros((T, n), dtype=np.int64) for name in layout.ROBOT_COUNTS}
     for e in range(E):
-        state = new_epoch(env, n, cfg, seeds, e, kinds)
+        state = new_epoch(environment, n, cfg, seeds, e, kinds)
         start = state.copy() if on_epoch else None
         stats[:, e], rec = step_epoch(state, teams, behaviour, switches, on_epoch is not None)
         for name, field in layout.ROBOT_COUNTS.items():
@@ -52,19 +52,19 @@ def run_lifetimes(env, params: dict, cfg: np.ndarray, teams: np.ndarray, seeds: 
         if on_epoch:
             rec.final = state
             on_epoch(e, start, rec)
-    return collect(env, cfg, stats, behaviour, switches, counts["placed"], I, counts)
+    return collect(environment, cfg, stats, behaviour, switches, counts["placed"], I, counts)
 
 
-def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, switches: np.ndarray,
+def collect(environment, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, switches: np.ndarray,
             robot_placed: np.ndarray, iterations: int, robot_counts: dict | None = None) -> EvalResult:
     """The EvalResult of T lifetimes out of their epochs' counts, whatever world ran them.
 
     stats (T, E, NSTAT) per epoch; behaviour (T, n, 8), switches (T, n), robot_placed (T, n)
-    summed over the epochs; env: the task.environments entry; robot_counts: name -> (T, n)
+    summed over the epochs; environment: the task.environments entry; robot_counts: name -> (T, n)
     (layout.ROBOT_COUNTS), where the world reports them.
     """
     n, E = behaviour.shape[1], stats.shape[1]
-    fit = fitness.lifetime_fitness(env.fitness, stats, n, iterations, cfg)
+    fit = fitness.lifetime_fitness(environment.fitness, stats, n, iterations, cfg)
     return EvalResult(
         fitness=fit,
         placed=stats[:, :, layout.ST_PLACED].astype(np.int64),
@@ -72,6 +72,6 @@ def collect(env, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarray, swit
         switches=switches,
         possible_switches=possible_switches(E, iterations, int(cfg[layout.C_PERIOD])),
         stats={name: stats[:, :, k] for k, name in enumerate(layout.STAT_NAMES)},
-        robot_fitness=fitness.robot_fitness(env.fitness, robot_placed, fit, E),
+        robot_fitness=fitness.robot_fitness(environment.fitness, robot_placed, fit, E),
         robot_counts=dict(robot_counts or {}),
     )

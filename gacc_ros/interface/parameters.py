@@ -7,7 +7,6 @@ plain ConfigError line naming the parameter (the node's main prints it and exits
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -22,8 +21,8 @@ TABLE1 = P.SPECS
 
 SHARED = {
     "env": Spec("1", str, None, None, "environment name, 1-10 (Table 3) or a shaping task (gacc_ros.task registry)"),
-    "robots": Spec(3, int, 1, 1000, "robots in the team (a shaping task fixes its own)"),
-    "seed": Spec(0, int, 0, 2**62, "lifetime seed: epoch e starts from SeedSequence([seed, e])"),
+    "robots": Spec(3, int, 1, P.MAX_TEAM, "robots in the team (a shaping task's own count; another is refused)"),
+    "seed": Spec(0, int, 0, P.MAX_SEED, "lifetime seed: epoch e starts from SeedSequence([seed, e])"),
 }
 
 WORLD = {
@@ -48,7 +47,7 @@ CONTROLLER = {
 MANAGER = {
     "method": Spec("cone", str, None, None, "neuro-evolution method (gacc_ros.evolution.registry)"),
     "generations": Spec(1, int, 1, 100000, "generations to run"),
-    "run_seed": Spec(0, int, 0, 2**62, "seed of the evolution run"),
+    "run_seed": Spec(0, int, 0, P.MAX_SEED, "seed of the evolution run"),
     "evaluator": Spec("graph", str, None, None, "graph: each lifetime through world_node + controller_node(s); embedded: in-process pymunk"),
     "out_dir": Spec("", str, None, None, "run directory (generations.jsonl, best_team.json, checkpoint.npz); empty: none"),
     "bag": Spec("", str, None, None, "MCAP bag directory to record to (must not exist); empty: no bag"),
@@ -57,7 +56,6 @@ MANAGER = {
     "connect_timeout": Spec(30.0, float, 1.0, 600.0, "seconds to wait for the world and the controllers to appear"),
     "world_timeout": Spec(5.0, float, 0.5, 600.0, "seconds without a /clock tick from the world during an epoch "
                           "before the run fails (keep it above the world's command_timeout)"),
-    "max_teams": Spec(0, int, 0, 1000000, "evaluate at most this many teams per ask (0: all; for tests and demos)"),
 }
 
 # every parameter a graph params file (config/graph.yaml) may set, in any section
@@ -71,44 +69,9 @@ def standard(name: str) -> bool:
     return name in STANDARD or name.startswith("qos_overrides.")
 
 
-def _type_name(spec: Spec) -> str:
-    return {bool: "bool", int: "integer", float: "double", str: "string"}.get(spec.kind, "array")
-
-
-def _element_kind(spec: Spec) -> type:
-    return type(spec.default[0]) if spec.default else float
-
-
-def _fits(v: Any, kind: type) -> bool:
-    if isinstance(v, bool):
-        return kind is bool
-    return isinstance(v, kind) or (kind is float and isinstance(v, int))
-
-
 def coerce(name: str, spec: Spec, value: Any) -> Any:
-    """The value as the spec's type (an integer is a valid double); ConfigError if it is not
-    that type, is NaN or is outside [low, high]."""
-    if spec.kind is bool:
-        ok = isinstance(value, bool)
-    elif spec.kind is int:
-        ok = isinstance(value, int) and not isinstance(value, bool)
-    elif spec.kind is float:
-        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-        value = float(value) if ok else value
-    elif spec.kind is str:
-        ok = isinstance(value, str)
-    else:
-        value = list(value) if isinstance(value, (list, tuple)) or hasattr(value, "tolist") else value
-        kind = _element_kind(spec)
-        ok = isinstance(value, list) and all(_fits(v, kind) for v in value)
-        value = [float(v) for v in value] if ok and kind is float else value
-    if not ok:
-        raise ConfigError(f"parameter '{name}' must be {_type_name(spec)}, got {value!r} ({spec.doc})")
-    if isinstance(value, float) and math.isnan(value):
-        raise ConfigError(f"parameter '{name}' is NaN ({spec.doc})")
-    if spec.low is not None and not (spec.low <= value <= spec.high):
-        raise ConfigError(f"parameter '{name}' = {value!r} is outside [{spec.low}, {spec.high}] ({spec.doc})")
-    return value
+    """The value as the spec's type (params.coerce, the one check of every parameter table)."""
+    return P.coerce(name, value, f"parameter '{name}'", spec)
 
 
 def _descriptor(name: str, spec: Spec, read_only: bool):

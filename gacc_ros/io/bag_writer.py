@@ -19,7 +19,7 @@ from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
 
-from gacc_ros.core.kernel import counted
+from gacc_ros.jit import counted
 from gacc_ros.errors import BagError
 from gacc_ros.io import msgdef
 from gacc_ros.io.message_batch import MessageBatch

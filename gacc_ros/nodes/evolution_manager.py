@@ -38,7 +38,7 @@ class EvolutionManager(Node):
 
         self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded")})
         self.env, self.method = str(self.v["env"]), str(self.v["method"])
-        self.n = environments.get(self.env).robots or int(self.v["robots"])
+        self.n = environments.team_size(self.env, int(self.v["robots"]), "parameter 'robots'")
         self.summary_pub = self.create_publisher(GenerationSummary, topics.node_relative(topics.SUMMARY), topics.latched_qos())
         self.lifetime_pub = self.create_publisher(LifetimeResult, topics.node_relative(topics.LIFETIME), topics.latched_qos())
         from gacc_msgs.msg import ControllerWeights

@@ -46,7 +46,7 @@ class GraphEvaluator(Closing):
 
         self.node, self.env, self.params, self.method = node, str(env), dict(params), str(method)
         self.spec = environments.get(env)
-        self.n = self.spec.robots or int(team_size)
+        self.n = environments.team_size(env, team_size, "graph evaluator")
         self.cfg = layout.make_cfg(self.params)
         self.spin_once, self.stopped, self.generation = spin_once, stopped, generation
         self.connect_timeout, self.lifetime_timeout = float(connect_timeout), float(lifetime_timeout)

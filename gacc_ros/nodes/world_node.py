@@ -55,7 +55,7 @@ class WorldNode(Node):
                                                        live=WORLD_LIVE)
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
-        self.n = self.spec.robots or int(self.v["robots"])
+        self.n = environments.team_size(self.v["env"], int(self.v["robots"]), "parameter 'robots'")
         self.cfg = layout.make_cfg(self.params)
         self.dt = float(self.params["iteration_dt"])
         self.iterations = int(self.params["iterations"])
@@ -115,9 +115,7 @@ class WorldNode(Node):
     # -- epochs ------------------------------------------------------------------------------
     def reset(self, env: str, seed: int, epoch: int) -> None:
         spec = environments.get(env)
-        n = spec.robots or int(self.v["robots"])
-        if n != self.n:
-            raise ConfigError(f"environment '{env}' needs {n} robots; this world has {self.n}")
+        environments.team_size(env, self.n, f"this world of {self.n} robots")
         self.spec, self.env_name, self.seed, self.epoch = spec, str(env), int(seed), int(epoch)
         kinds = np.zeros((1, self.n), dtype=np.int64)
         self.state = new_epoch(spec, self.n, self.cfg, np.array([self.seed]), self.epoch, kinds)

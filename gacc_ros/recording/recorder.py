@@ -57,7 +57,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
     n = team.shape[0]
     add_lifetime_topics(bag, n)
     ev = BatchEvaluator(env, n, params)
-    btype = ev.spec.block_types()
+    btype = ev.environment.block_types()
     dt, I = float(params["iteration_dt"]), int(params["iterations"])
     clock = [t0]
 

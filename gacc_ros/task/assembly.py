@@ -29,7 +29,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from gacc_ros.core.kernel import counted
+from gacc_ros.jit import counted
 
 LOCAL, SEQUENCE, EITHER_END = 0, 1, 2
 RULE_NAMES = {LOCAL: "local pairs", SEQUENCE: "sequence", EITHER_END: "sequence, either end"}

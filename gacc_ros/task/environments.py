@@ -124,3 +124,12 @@ def gacc_names() -> list[str]:
 
 def shaping_names() -> list[str]:
     return [n for n, e in registry().items() if e.robots is not None]
+
+
+def team_size(name: str | int, requested: int, source: str = "team size") -> int:
+    """The team size a run of environment `name` has: `requested`, which a shaping task (it
+    fixes its own count) must equal; a mismatch is refused, never overridden."""
+    robots = get(name).robots
+    if robots is not None and robots != int(requested):
+        raise ConfigError(f"{source}: environment '{name}' is a shaping task for {robots} robot(s), not {requested}")
+    return int(requested)

@@ -29,7 +29,7 @@ import math
 
 import numba
 
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,

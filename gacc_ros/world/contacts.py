@@ -12,7 +12,7 @@ import math
 
 import numba
 
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 from gacc_ros.core.layout import C_DMAX, C_GRID, C_L, C_R, NEAREST2, X, Y
 
 

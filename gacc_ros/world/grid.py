@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numba
 
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 
 
 @numba.njit(cache=True, inline="always")

@@ -20,7 +20,7 @@ import math
 import numba
 import numpy as np
 
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (C_CARRY_LIGHT, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, PLACED, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 
 from gacc_ros.control.policies import decide
-from gacc_ros.core.kernel import kernel
+from gacc_ros.jit import kernel
 from gacc_ros.world import actuators, grid, sensors
 from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
 

@@ -10,5 +10,5 @@ class PymunkEvaluator(BatchEvaluator):
     """Same interface and semantics as BatchEvaluator; contacts by pymunk, one world at a time."""
 
     def _step(self, state, weights, behaviour, switches, record):
-        return pymunk_world.run_epoch(state, self.cfg, self.spec.rule, self.params, weights,
+        return pymunk_world.run_epoch(state, self.cfg, self.environment.rule, self.params, weights,
                                       int(self.params["iterations"]), behaviour, switches, record)
