@@ -106,3 +106,45 @@ def test_kernels_are_their_reference_counted_compilation_bit_for_bit(n):
     for t, (a, b) in enumerate(zip(fast, ref)):
         for x, y in zip(a, b):
             np.testing.assert_array_equal(x, y, err_msg=f"iteration {t}")
+
+
+# A lifetime in the batch world and the network on random inputs; a digest of every result.
+_FALLBACK_SCRIPT = """
+import hashlib, json
+import numpy as np
+from gacc_ros import jit, params as P
+from gacc_ros.control import network
+from gacc_ros.evaluation import BatchEvaluator
+params = P.merge(P.defaults(), {"epochs": 1, "iterations": 80})
+rng = np.random.default_rng(4)
+teams = rng.uniform(-1, 1, (3, 6, 4, 24))
+res = BatchEvaluator("4", 6, params).evaluate(teams, np.array([1, 2, 3]))
+out, hid = network.step(rng.uniform(-1, 1, (50, 4, 24)), rng.uniform(0, 1, (50, 16)), rng.uniform(0, 1, (50, 4)))
+h = hashlib.sha256()
+for a in (res.fitness, res.placed, res.behaviour, res.switches, *res.stats.values(), out, hid):
+    h.update(np.ascontiguousarray(a).tobytes())
+print(json.dumps({"nrt_option": jit.NRT_OPTION, "direct_exp": jit.DIRECT_EXP is not None, "digest": h.hexdigest()}))
+"""
+
+
+def _digest(plain: bool) -> dict:
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}  # each variant its own cache
+    env["GACC_PLAIN_NJIT"] = "1" if plain else "0"
+    done = subprocess.run([sys.executable, "-c", _FALLBACK_SCRIPT], env=env, capture_output=True, text=True,
+                          timeout=900)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def test_the_plain_njit_fallback_gives_the_same_bits():
+    """jit.py's tricks (no reference counting, libm's exp called directly) switched off, as
+    where a feature check fails: a batch-world lifetime and the network give the same bits."""
+    tricks, plain = _digest(False), _digest(True)
+    assert tricks["nrt_option"] and tricks["direct_exp"], "this machine has both tricks: the comparison means something"
+    assert not plain["nrt_option"] and not plain["direct_exp"]
+    assert plain["digest"] == tricks["digest"]
