@@ -41,7 +41,7 @@ def generation(method, budget, population=40):
 @pytest.mark.parametrize("method", registry.names())
 def test_genotype_budget_evaluates_every_genotype_once_plus_the_elite(method):
     algo, s = generation(method, "genotypes")
-    assert algo.P == 40 and s["population"] == 40
+    assert algo.pop_size == 40 and s["population"] == 40
     # 20% elite of every population (CONE: of every sub-population) evaluated again
     assert s["genotype_evaluations"] == N * (40 + 8)
     whole = 1 if method == "ccga" else int(P.defaults()["hidden"])  # genotypes per controller
@@ -53,7 +53,7 @@ def test_lifetime_budget_gives_every_method_cones_lifetimes(method):
     _, cone = generation("cone", "lifetimes")
     algo, s = generation(method, "lifetimes")
     assert s["lifetimes"] == cone["lifetimes"] == 10 + 2  # m = 40 / 4 genotypes per sub-population, 2 elite
-    assert algo.P == (10 if method == "ccga" else 40)
+    assert algo.pop_size == (10 if method == "ccga" else 40)
 
 
 def test_budgets_differ_only_for_ccga():

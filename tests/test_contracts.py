@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.evaluation import REGISTRY, SYNTHETIC, EvalResult, make_evaluator
+from gacc_ros.evaluation import REGISTRY, SYNTHETIC, TARGET, EvalResult, make_evaluator
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
 
@@ -25,7 +25,7 @@ EVALUATORS = [(name, 1) for name in REGISTRY] + [("batch", 2)]
 
 
 def _env(name: str) -> str:
-    return SYNTHETIC if name == SYNTHETIC else "1"
+    return SYNTHETIC if name == TARGET else "1"
 
 
 def _teams(T: int, seed: int = 0) -> np.ndarray:

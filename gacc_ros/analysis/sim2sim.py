@@ -1,5 +1,5 @@
 """Sim-to-sim check: do the batch world and the pymunk world give the same fitness
-distributions when contacts matter? (issue 4; the worlds differ only in contact resolution)"""
+distributions when contacts matter? (the worlds differ only in contact resolution)"""
 
 from __future__ import annotations
 

@@ -59,7 +59,7 @@ def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
 @kernel
 def forward_robot_minor(Wt, xin, hid, out):
     """The same network for all n robots of a world at once, the robot index innermost so that
-    the multiply-adds run across robots in SIMD lanes (issue 17): weights Wt (24, 4, n) with
+    the multiply-adds run across robots in SIMD lanes: weights Wt (24, 4, n) with
     Wt[g, k, r] = robot r's gene g of neuron k, inputs xin (20, n) (16 sensors, then the 4
     previous hidden activations) -> new hidden hid (4, n), outputs out (4, n).
 

@@ -1,5 +1,5 @@
-"""A tiny deterministic Evaluator (env name "synthetic") for tests and smoke runs of the
-algorithms without a simulator. Not the GACC task: fitness rewards closeness to a fixed
+"""The environment "synthetic" and its evaluator (REGISTRY kind "target"): a tiny
+deterministic stand-in for tests and smoke runs of the algorithms without a simulator. Not the GACC task: fitness rewards closeness to a fixed
 target team, plus seed-dependent noise; behaviour counts and action switches are smooth
 functions of the weights, so specialization labels vary between controllers.
 A (team, seed) pair always gives the same result, in any batch.
@@ -11,11 +11,12 @@ import numpy as np
 
 from gacc_ros.evaluation.base import Closing, EvalResult
 
-NAME = "synthetic"
+ENV = "synthetic"  # the environment's name (no entry of task.environments: it has no world)
+KIND = "target"  # the evaluator's REGISTRY name: fitness is closeness to a fixed target team
 
 
 class SyntheticEvaluator(Closing):
-    env = NAME
+    env = ENV
 
     def __init__(self, team_size: int, params: dict, noise: float = 0.05):
         self.params = dict(params)

@@ -49,7 +49,7 @@ class Algorithm(abc.ABC):
         self.n = int(team_size)
         self.params = dict(params)
         self.rng = np.random.Generator(np.random.PCG64(int(seed)))
-        self.P = self.population(params, self.n)
+        self.pop_size = self.population(params, self.n)  # P, genotypes per population (Table 1)
         self.generation = 0
         self.round = 0  # 0: evaluate all genotypes next; 1: evaluate the elite next
         self.best_fitness = -np.inf

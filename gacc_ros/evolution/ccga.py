@@ -42,8 +42,8 @@ class Ccga(Algorithm):
 
     def __init__(self, team_size, params, seed, init_controller=None):
         super().__init__(team_size, params, seed)
-        self.e = ops.elite_count(self.P, float(params["elite_fraction"]))
-        shape = (self.n, self.P, 96)
+        self.e = ops.elite_count(self.pop_size, float(params["elite_fraction"]))
+        shape = (self.n, self.pop_size, 96)
         g = float(params["gene_range"])
         if init_controller is None:
             self.pop = self.rng.uniform(-g, g, shape)
@@ -54,7 +54,7 @@ class Ccga(Algorithm):
     def ask(self):
         if self.round == 0:
             self._start_generation()
-            self.order = np.argsort(self.rng.random((self.n, self.P)), axis=-1)
+            self.order = np.argsort(self.rng.random((self.n, self.pop_size)), axis=-1)
             idx = self.order
         else:
             perm = np.argsort(self.rng.random((self.n, self.e)), axis=-1)  # random elite collaborators
@@ -66,7 +66,7 @@ class Ccga(Algorithm):
 
     def _tell(self, result: EvalResult) -> None:
         if self.round == 0:
-            fit = np.empty((self.n, self.P))
+            fit = np.empty((self.n, self.pop_size))
             np.put_along_axis(fit, self.order, self._credit(result).T, axis=1)
             self.mean_fitness = float(np.mean(result.fitness))
             self.elite_idx = np.argsort(-fit, axis=1, kind="stable")[:, : self.e]
@@ -76,7 +76,7 @@ class Ccga(Algorithm):
         k = self._record_best(result, self.teams)
         rank = np.stack([ops.rank_order(c) for c in self._credit(result).T])  # (n, e) per population
         elites = np.take_along_axis(self.pop, np.take_along_axis(self.idx, rank, axis=1)[..., None], axis=1)
-        kids = self.P - self.e
+        kids = self.pop_size - self.e
         new = np.empty_like(self.pop)
         new[:, : self.e] = elites
         for i in range(self.n):
@@ -90,8 +90,8 @@ class Ccga(Algorithm):
         self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": None, "sst": None, "inter": 0,
                         "intra": self.n * kids, "utility": self.utility, "specialised": None,
-                        "lifetimes": self.P + self.e, "genotype_evaluations": self.n * (self.P + self.e),
-                        "population": self.P}
+                        "lifetimes": self.pop_size + self.e, "genotype_evaluations": self.n * (self.pop_size + self.e),
+                        "population": self.pop_size}
         self.round = 0
         self.generation += 1
 

@@ -20,6 +20,7 @@ import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.evaluation import SYNTHETIC
 
 MAX_CHECKPOINT_BYTES = 4 << 30
 KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
@@ -92,7 +93,7 @@ def check_run(run, where: str) -> dict:
             raise ConfigError(f"{where}: run record '{key}' is {run[key]!r}, not {KIND_NAMES[kind]}")
     if run["method"] not in registry.names():
         raise ConfigError(f"{where}: unknown method {run['method']!r} (one of {', '.join(registry.names())})")
-    if run["env"] != "synthetic":
+    if run["env"] != SYNTHETIC:
         try:
             environments.get(run["env"])
         except GaccError as exc:

@@ -35,7 +35,7 @@ class Cone(Algorithm):
     def __init__(self, team_size, params, seed, init_controller=None):
         super().__init__(team_size, params, seed)
         self.u = int(params["hidden"])
-        self.m = max(2, self.P // self.u)
+        self.m = max(2, self.pop_size // self.u)
         self.e = ops.elite_count(self.m, float(params["elite_fraction"]))
         shape = (self.n, self.u, self.m, 24)
         g = float(params["gene_range"])

@@ -299,7 +299,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)
     common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
-              "generations": len(log), "population": int(res["algorithm"].P),
+              "generations": len(log), "population": int(res["algorithm"].pop_size),
               "epochs": int(params["epochs"]), "iterations": int(params["iterations"]),
               "budget": int(params["budget"]), "individual_credit": int(params["individual_credit"]),
               "lifetimes": int(sum(g["lifetimes"] for g in log)),

@@ -1,4 +1,4 @@
-"""Batches of ROS 2 messages <-> CDR bytes with numpy (issue 17), byte-identical to
+"""Batches of ROS 2 messages <-> CDR bytes with numpy, byte-identical to
 `rclpy.serialization.serialize_message` on every byte CDR defines.
 
 The wire format is plain CDR, little endian (encapsulation header 00 01 00 00): each primitive

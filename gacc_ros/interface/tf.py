@@ -1,4 +1,4 @@
-"""Frames (REP 103, REP 105) and TF messages of gacc_ros's nodes (issue 16).
+"""Frames (REP 103, REP 105) and TF messages of gacc_ros's nodes.
 
 - `world`: the arena's fixed frame, +x east along the arena's bottom edge, z up; every pose
   in WorldState is in it.

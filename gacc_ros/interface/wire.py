@@ -1,4 +1,4 @@
-"""The graph's per-step messages as CDR bytes (issue 17): what world_node, controller_node and
+"""The graph's per-step messages as CDR bytes: what world_node, controller_node and
 the graph evaluator publish and take with rclpy's raw publish/subscribe, so that no Python
 message is built or converted per robot and step.
 

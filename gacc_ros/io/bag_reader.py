@@ -177,7 +177,7 @@ def message_class(type_name: str):
 
 def _installed_matches(schema: Schema | None, type_name: str) -> bool:
     """Whether the bag's definition of type_name is the installed one. A bag recorded before a
-    definition changed (e.g. WorldState's stamp became a std_msgs/Header, issue 16) must be
+    definition changed (e.g. WorldState's stamp became a std_msgs/Header) must be
     decoded from its own schema: the installed class would misread its bytes."""
     if schema is None or schema.encoding != "ros2msg":
         return True  # nothing to compare with: trust the installed type

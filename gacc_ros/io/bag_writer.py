@@ -197,7 +197,7 @@ class BagWriter:
             self.flush()
 
     def write_batch(self, batch: MessageBatch) -> None:
-        """``write`` for every message of the batch, in one pass (issue 17).
+        """``write`` for every message of the batch, in one pass.
 
         Builds the MCAP message records itself and hands them to the writer's chunk builder a
         chunk at a time, doing the bookkeeping mcap's add_message does per message (message

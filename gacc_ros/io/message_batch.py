@@ -1,4 +1,4 @@
-"""Many messages for a bag at once, as arrays (issue 17): what BagWriter.write_batch takes.
+"""Many messages for a bag at once, as arrays: what BagWriter.write_batch takes.
 
 A recorded lifetime is about 17,000 messages; keeping them as one payload buffer with arrays
 of topics, times and sizes lets the writer lay them into MCAP chunks with numpy, without a

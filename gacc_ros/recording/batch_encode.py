@@ -1,4 +1,4 @@
-"""One recorded epoch (a `Recording` of the batch world) -> CDR bytes per topic, in batches (issue 17).
+"""One recorded epoch (a `Recording` of the batch world) -> CDR bytes per topic, in batches.
 
 The same messages, byte for byte, as building each with gacc_ros.interface.messages and
 io.markers and serializing it with rclpy (tests/test_cdr.py checks this), without a Python

@@ -1,4 +1,4 @@
-"""Recording an embedded evolution to a rosbag2 MCAP bag (issue 7).
+"""Recording an embedded evolution to a rosbag2 MCAP bag.
 
 Always recorded: the run's settings once (/gacc/run, JSON), each generation's summary
 (/evolution/generation_summary) and its fittest team's genotypes (/evolution/team, one
@@ -52,7 +52,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
     Returns the sim time after it. World: the batch world (the same as `verify` re-runs).
     Messages are encoded in batches (recording.batch_encode); per_message=True builds and
-    serializes each one instead (the path before issue 17, kept for the benchmark and tests).
+    serializes each one instead (the per-message path, kept for the benchmark and tests).
     """
     n = team.shape[0]
     add_lifetime_topics(bag, n)

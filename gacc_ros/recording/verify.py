@@ -1,6 +1,6 @@
-"""`gacc replay --verify`: re-simulate every lifetime recorded in a bag and compare (issue 7).
+"""`gacc replay --verify`: re-simulate every lifetime recorded in a bag and compare.
 
-Bags from both paths carry the same topics (gacc_ros.interface.topics, issue 16): the run
+Bags from both paths carry the same topics (gacc_ros.interface.topics): the run
 settings (/gacc/run: params, world), each lifetime's team (/evolution/team, one
 ControllerWeights per robot, robot 0 first), its trajectory (/world/state) and its result
 (/evolution/lifetime: seed, generation, team_index). `gacc evolve` records one showcase
@@ -97,7 +97,7 @@ def verify_bag(path, allow_truncated: bool = False) -> tuple[bool, str]:
         parts = seg.team if seg is not None else {}
         if len(parts) != life.robots:
             return False, f"generation {life.generation}: the bag holds {len(parts)} of {life.robots} genotypes"
-        faults = list(getattr(life, "faults", ()))  # bags before issue 6 have no faults field
+        faults = list(getattr(life, "faults", ()))  # older bags have no faults field
         if any(faults):
             return False, (f"generation {life.generation}, lifetime {life.team_index}: robots missed "
                            f"{sum(faults)} command(s), so it cannot re-simulate")
