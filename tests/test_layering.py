@@ -119,3 +119,15 @@ def test_only_the_live_view_imports_the_foxglove_sdk():
     users = {package_of(p, PACKAGE) for p in PACKAGE.rglob("*.py") if "foxglove" in top_level_imports(p)}
     assert users == {"view"}
     assert not [p.name for p in (PACKAGE / "view").glob("*.py") if "rclpy" in top_level_imports(p)]
+
+
+def test_the_readme_layout_and_documentation_tables_match_the_tree():
+    readme = (ROOT / "README.md").read_text()
+    layout = readme[readme.index("## Layout"):]
+    listed = set(re.findall(r"gacc_ros/(\w+)/", layout)) | set(re.findall(r"(?:^|, )(\w+)/", layout, re.M))
+    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    assert sorted(packages - listed) == [], "packages the README's Layout does not list"
+    assert sorted(listed - packages) == [], "the README's Layout lists packages that do not exist"
+    docs = {p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").glob("*.md")}
+    table = readme[readme.index("## Documentation"):readme.index("## Setup")]
+    assert sorted(docs - set(re.findall(r"\((docs/[\w.]+\.md)\)", table))) == [], "docs the README's table omits"
