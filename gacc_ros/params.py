@@ -133,10 +133,11 @@ def coerce(key: str, value: Any, where: str | None = None, spec: Spec | None = N
     value = named(key, value)
     kind = spec.kind
     if kind in (int, float):
-        ok = isinstance(value, (int, float)) and not isinstance(value, bool)
-        if not ok or (kind is int and not isinstance(value, int)):
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
             names = f" or one of {', '.join(NAMES[key])}" if key in NAMES else ""
-            raise ConfigError(f"{where} must be {KIND_NAMES[kind]}{names}, got {value!r}")
+            raise ConfigError(f"{where} must be a number{names}, got {value!r}")
+        if kind is int and not isinstance(value, int):
+            raise ConfigError(f"{where} must be a whole number, got {value!r}")
         value = kind(value)
         if not math.isfinite(value):
             raise ConfigError(f"{where} must be finite, got {value!r} ({spec.doc})")
