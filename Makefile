@@ -9,11 +9,12 @@ PYTEST_ARGS ?=
 # Every ROS process the targets start stays on this machine and in its own domain.
 ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(GACC_DOMAIN_ID)
 
-.PHONY: help setup test demo bench clean
+.PHONY: help setup test test-fast demo bench clean
 
 help:
 	@echo "make setup   .venv (requirements.lock), gacc_msgs into install/, gacc_ros editable"
 	@echo "make test    setup, then the tests (real rclpy, DDS on loopback)"
+	@echo "make test-fast  setup, then the tests not marked slow (under 2 minutes; every package)"
 	@echo "make demo    setup, then the main job on the embedded default (gacc demo)"
 	@echo "make bench   setup, then benchmarks/bench_*.py -> benchmarks/out/<name>.json"
 	@echo "make clean   remove build/ and install/ (keeps .venv and the download cache)"
@@ -25,6 +26,10 @@ setup:
 test: setup
 	@$(ROS_LOCAL) && echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
 		&& python -m pytest $(TESTS) $(PYTEST_ARGS)
+
+test-fast: setup
+	@$(ROS_LOCAL) && echo "test-fast: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
+		&& python -m pytest $(TESTS) -m "not slow" $(PYTEST_ARGS)
 
 demo: setup
 	@$(ROS_LOCAL) && gacc demo

@@ -11,6 +11,11 @@ Fixtures:
   imports gacc_msgs or starts nodes in-process.
 - ros_subprocess_env: an environment dict for ROS subprocesses (gacc_ros.rosenv.ros_env with
   this session's domain); pass it as `env=` to subprocess.Popen.
+
+Markers (setup.cfg registers them), assigned here so that a new test needs no decorator:
+- ros: the test uses one of the fixtures above, or its file starts ROS itself (ROS_FILES);
+- slow: its file is in SLOW_FILES, or its name starts with an entry of SLOW_TESTS for its file.
+  `make test-fast` runs the rest (every package is in it); `make test` runs everything.
 """
 
 from __future__ import annotations
@@ -21,6 +26,30 @@ from pathlib import Path
 import pytest
 
 from gacc_ros.rosenv import default_domain_id, ros_env, workspace_install
+
+
+ROS_FIXTURES = {"ros_workspace", "ros_subprocess_env", "ros_domain_id"}
+# files whose tests start rclpy or ROS processes without those fixtures
+ROS_FILES = {"test_bag.py", "test_deploy.py", "test_frames.py", "test_graph.py", "test_graph_faults.py",
+             "test_msgs_exchange.py", "test_packaging.py", "test_ros_package.py", "test_view.py"}
+# whole files of slow tests: ROS graphs and processes, colcon builds, Ray, kill-and-resume loops
+SLOW_FILES = {"test_cluster.py", "test_deploy.py", "test_graph.py", "test_graph_faults.py", "test_hostile_inputs.py",
+              "test_kill_resume.py", "test_packaging.py"}
+# single slow tests: file -> name prefixes
+SLOW_TESTS = {
+    "test_budget.py": ("test_budget_flag",),
+    "test_sim2sim.py": ("test_batch_and_pymunk_distributions_agree",),
+    "test_kernels.py": ("test_the_plain_njit_fallback_gives_the_same_bits",),
+}
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
+    for item in items:
+        name = item.path.name
+        if name in ROS_FILES or ROS_FIXTURES & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.ros)
+        if name in SLOW_FILES or item.name.startswith(SLOW_TESTS.get(name, ("\0",))):
+            item.add_marker(pytest.mark.slow)
 
 
 def pytest_configure(config: pytest.Config) -> None:

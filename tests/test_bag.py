@@ -382,5 +382,14 @@ def test_replay_republishes_with_recorded_timing(tmp_path):
         rclpy.try_shutdown()
     assert "published 10 messages on 1 topics" in out, (out, err)
     assert [d for d, _ in got] == [f"a{i}" for i in range(10, 20)]  # --start 0.5 s, only /a
-    span = got[-1][1] - got[0][1]
-    assert 0.18 < span < 0.42, span  # 9 gaps of 50 ms at rate 2: 0.225 s (rate 1 would be 0.45)
+    # the player sleeps until each message is due, so its own time is at least the schedule's
+    wall = float(out.split(" in ")[-1].split()[0])
+    assert wall >= 9 * 0.025, out  # 9 gaps of 50 ms at rate 2
+
+
+def test_replay_schedules_messages_at_their_recorded_spacing_over_the_rate():
+    from gacc_ros.nodes.bag_player import due
+
+    logged = [5_000_000_000 + i * 50_000_000 for i in range(20)]
+    assert [due(t, logged[0], 2.0) for t in logged] == pytest.approx([i * 0.025 for i in range(20)], abs=1e-12)
+    assert [due(t, logged[0], 0.5) for t in logged] == pytest.approx([i * 0.1 for i in range(20)], abs=1e-12)

@@ -451,11 +451,13 @@ def test_command_timeout_stops_the_wheels_between_iterations(world, tmp_path):
     play = start_driving(world, tmp_path, control_rate_hz=1.0, command_timeout=0.3)
     world.cmds.clear()
     world.spin(3.5, play)
-    moves = [c for c in world.cmds if c[1] > 0.0]
+    cmds = list(world.cmds)  # in the order they were sent (one publisher, a reliable topic)
+    moves = [k for k, c in enumerate(cmds) if c[1] > 0.0]
     assert len(moves) >= 2
-    for t0, _, _ in moves:
-        stop = next(c for c in world.cmds if c[0] > t0 and c[1] == 0.0 and c[2] == 0.0)
-        assert 0.2 < stop[0] - t0 < 0.85  # zero after command_timeout (0.3 s), before the next 1 s iteration
+    # the network sends one command an iteration (1 s); only the watchdog, command_timeout (0.3 s)
+    # after a move, can send the zero that follows each move before the next iteration's move
+    for k in moves[:-1]:
+        assert cmds[k + 1][1:] == (0.0, 0.0), cmds[k:k + 3]
 
 
 

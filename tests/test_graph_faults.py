@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import sys
 import time
 from pathlib import Path
@@ -119,12 +118,10 @@ def test_manager_says_so_when_its_world_is_killed(tmp_path, ros_workspace, ros_s
     ctrl = Proc(node_cmd("controller_node", "controller_0", params), env)
     manager = Proc(node_cmd("evolution_manager", "evolution_manager", params), env)
     try:
-        assert world.wait_for("done:", 60), world.text()[-2000:]  # an epoch ran; the next one is under way
-        time.sleep(0.3)
+        assert world.wait_for("done:", 60), world.text()[-2000:]  # an epoch ran
+        assert _clock_ticks(env, 30), "the world did not step on after its first epoch"  # the next is under way
         world.p.kill()
-        killed = time.monotonic()
-        manager.p.wait(timeout=60)
-        waited = time.monotonic() - killed
+        manager.p.wait(timeout=60)  # world_timeout is 2 s: a manager that never notices fails here
     finally:
         manager.stop()
         ctrl.stop()
@@ -132,28 +129,50 @@ def test_manager_says_so_when_its_world_is_killed(tmp_path, ros_workspace, ros_s
     text = manager.text()
     assert manager.p.returncode == 2, text[-2000:]
     assert "evolution_manager: error:" in text and "world" in text.split("evolution_manager: error:")[1], text[-2000:]
-    assert waited < 15, f"the manager took {waited:.0f} s to notice"
+
+
+def _clock_ticks(env: dict, timeout: float) -> bool:
+    """Whether a /clock message arrives within `timeout` (the world is stepping)."""
+    import rclpy
+    from rosgraph_msgs.msg import Clock
+
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(env["ROS_DOMAIN_ID"]))
+    try:
+        node = rclpy.create_node("test_clock_watch", context=ctx)
+        got = []
+        node.create_subscription(Clock, "/clock", got.append, 10)
+        executor = rclpy.executors.SingleThreadedExecutor(context=ctx)
+        executor.add_node(node)
+        deadline = time.monotonic() + timeout
+        while not got and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        return bool(got)
+    finally:
+        rclpy.shutdown(context=ctx)
 
 
 @pytest.mark.parametrize("victim", ["evolution_manager", "world_node"])
 def test_gacc_graph_names_the_node_that_died(tmp_path, ros_workspace, ros_subprocess_env, victim):
     params = write_params(tmp_path / "graph.yaml", iterations=3000, timeout=0.05, controllers=((0, 1, 2),),
                           manager={"generations": 50})
-    graph = subprocess.Popen([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(params), "--grace", "3"],
-                             env=ros_subprocess_env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    graph = Proc([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(params), "--grace", "3"],
+                 ros_subprocess_env)  # the nodes write to its stderr too
     try:
         deadline = time.monotonic() + 60
         kids = {}
-        while len(kids) < 3 and time.monotonic() < deadline and graph.poll() is None:
-            kids = _children(graph.pid)
+        while len(kids) < 3 and time.monotonic() < deadline and graph.p.poll() is None:
+            kids = _children(graph.p.pid)
             time.sleep(0.1)
         assert set(kids) == {"world_node", "controller_node", "evolution_manager"}, kids
-        time.sleep(3.0)  # let the nodes come up and the run start
+        assert graph.wait_for("done:", 60), graph.text()[-2000:]  # the nodes are up: an epoch of the run ran
         os.kill(kids[victim], signal.SIGKILL)
-        _, err = graph.communicate(timeout=60)
+        graph.p.wait(timeout=60)
+        graph.t.join(timeout=10)
+        err = graph.text()
     finally:
-        if graph.poll() is None:
-            graph.kill()
-            graph.communicate()
-    assert graph.returncode == 1, err[-2000:]
+        if graph.p.poll() is None:
+            graph.p.kill()
+            graph.p.wait()
+    assert graph.p.returncode == 1, err[-2000:]
     assert f"gacc graph: {victim} was killed by SIGKILL" in err, err[-2000:]

@@ -84,7 +84,7 @@ def child_env(without_gacc_msgs: bool = False) -> dict:
     return env
 
 
-def test_render_command_draws_a_recorded_lifetime(tmp_path):
+def test_render_command_draws_a_recorded_lifetime(tmp_path, capsys):
     bag = tmp_path / "life"
     if gm is None:  # without the interface package, no WorldState can be recorded here
         from std_msgs.msg import String
@@ -106,16 +106,21 @@ def test_render_command_draws_a_recorded_lifetime(tmp_path):
     assert np.allclose(d["structures"][0]["xy"], [(5.01, 5.0, 1), (5.02, 5.0, 0)])
     assert d["carrying"].tolist() == [-1, -1] and world_state_from_msg(msgs[0])["carrying"].tolist() == [0, -1]
 
-    for without in (False, True):  # True: decoded from the bag's own schema, no gacc_msgs
-        png, gif = tmp_path / f"s{without}.png", tmp_path / f"l{without}.gif"
-        for args in (["--out", png, "--step", "4"], ["--out", gif, "--gif"]):
-            r = subprocess.run([sys.executable, "-c", GACC_CLI, "render", str(bag), *map(str, args)],
-                               env=child_env(without), capture_output=True, text=True, timeout=120)
-            assert r.returncode == 0, r.stderr
-        assert Image.open(png).size == (1000, 520) and Image.open(gif).n_frames == 6
-    r = subprocess.run([sys.executable, "-c", GACC_CLI, "render", str(bag), "--out", str(png), "--step", "99"],
-                       env=child_env(), capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2 and "no step 99" in r.stderr
+    from gacc_ros.cli import main
+
+    runs = {without: ([str(bag), "--out", str(tmp_path / f"s{without}.png"), "--step", "4"],
+                      [str(bag), "--out", str(tmp_path / f"l{without}.gif"), "--gif"]) for without in (False, True)}
+    for argv in runs[False]:  # with gacc_msgs: the command in this process
+        assert main(["render", *argv]) == 0
+    # without gacc_msgs: decoded from the bag's own schema, in a process that cannot import it
+    both = f"import sys; from gacc_ros.cli import main; sys.exit(main({['render', *runs[True][0]]!r}) or main({['render', *runs[True][1]]!r}))"
+    r = subprocess.run([sys.executable, "-c", both], env=child_env(True), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    for without in (False, True):
+        assert Image.open(tmp_path / f"s{without}.png").size == (1000, 520)
+        assert Image.open(tmp_path / f"l{without}.gif").n_frames == 6
+    assert main(["render", str(bag), "--out", str(tmp_path / "x.png"), "--step", "99"]) == 2
+    assert "no step 99" in capsys.readouterr().err
 
 
 def test_world_snapshot_without_anchors_spreads_structures(tmp_path):

@@ -49,6 +49,11 @@ def qos_from_yaml(text: str):
     )
 
 
+def due(t_ns: int, first_ns: int, rate: float) -> float:
+    """Seconds after the first replayed message at which the message logged at t_ns goes out."""
+    return (t_ns - first_ns) / 1e9 / rate
+
+
 def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, node_name="gacc_replay"):
     """Publish the bag's messages at their recorded spacing / ``rate``; returns
     (messages published, topics, wall seconds)."""
@@ -82,7 +87,7 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
                 continue
             if first is None:
                 first, wall0 = raw.t_ns, time.monotonic()
-            wait = wall0 + (raw.t_ns - first) / 1e9 / rate - time.monotonic()
+            wait = wall0 + due(raw.t_ns, first, rate) - time.monotonic()
             if wait > 0:
                 time.sleep(wait)
             pubs[raw.topic].publish(raw.data)

@@ -29,7 +29,6 @@ from rclpy.clock import Clock as RosClock
 from rclpy.clock import ClockType
 from rclpy.node import Node
 
-from gacc_ros.errors import ConfigError
 from gacc_ros.interface import messages, parameters, tf, topics, wire
 from gacc_ros.io import markers
 from gacc_ros.nodes.entry import run_node
