@@ -34,12 +34,17 @@ ROS_FILES = {"test_bag.py", "test_deploy.py", "test_frames.py", "test_graph.py",
              "test_msgs_exchange.py", "test_packaging.py", "test_ros_package.py", "test_view.py"}
 # whole files of slow tests: ROS graphs and processes, colcon builds, Ray, kill-and-resume loops
 SLOW_FILES = {"test_cluster.py", "test_deploy.py", "test_graph.py", "test_graph_faults.py", "test_hostile_inputs.py",
-              "test_kill_resume.py", "test_packaging.py"}
-# single slow tests: file -> name prefixes
+              "test_hostile_resume.py", "test_kill_resume.py", "test_packaging.py", "test_ros_package.py"}
+# single slow tests: file -> name prefixes (a parametrized test's id starts with its name)
 SLOW_TESTS = {
+    "test_bag.py": ("test_bad_bags_give_one_line_and_exit_2", "test_killed_recorder_leaves_a_readable_partial_bag"),
     "test_budget.py": ("test_budget_flag",),
-    "test_sim2sim.py": ("test_batch_and_pymunk_distributions_agree",),
+    "test_frames.py": ("test_world_node_broadcasts_world_to_robot_frames",),
+    "test_grid.py": ("test_killed_grid_resumes_without_redoing_finished_runs", "test_tiny_grid_on_local_ray"),
     "test_kernels.py": ("test_the_plain_njit_fallback_gives_the_same_bits",),
+    "test_resume.py": ("test_kill9_then_resume_is_bit_identical",),
+    "test_sim2sim.py": ("test_batch_and_pymunk_distributions_agree",),
+    "test_view.py": ("test_a_running_evolution_streams_its_fittest_teams_lifetimes",),
 }
 
 
