@@ -81,7 +81,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--no-bag", action="store_true", help="do not record an MCAP bag into DIR/bag")
     p.add_argument("--record-every", type=A.integer(0, 100000), default=None, metavar="K",
                    help="record the fittest team's lifetime at full resolution every K generations (0: never) [1]")
-    p.add_argument("--record-epochs", type=A.integer(1, 1000), default=None, metavar="E",
+    p.add_argument("--record-epochs", type=A.integer(1, int(P.SPECS["epochs"].high)), default=None, metavar="E",
                    help="epochs of each recorded lifetime [1]")
     p.add_argument("--live", action="store_true", help="stream the run to Foxglove over WebSocket (docs/view.md)")
     p.add_argument("--live-rate", type=A.real(0.0, 1e6, open_low=True), default=None, metavar="R",

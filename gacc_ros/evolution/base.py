@@ -23,9 +23,9 @@ import numpy as np
 
 from gacc_ros.evaluation.base import EvalResult
 from gacc_ros.evolution import operators as ops
-from gacc_ros.params import population_size
+from gacc_ros.params import MAX_SEED, population_size
 
-SEED_HIGH = 2**62  # evaluation seeds are drawn in [0, 2**62): they fit int64 and the evaluator's SeedSequence
+SEED_HIGH = MAX_SEED + 1  # evaluation seeds are drawn in [0, 2**62): they fit int64 and the evaluator's SeedSequence
 
 
 def rng_state(rng: np.random.Generator) -> np.ndarray:
