@@ -1,4 +1,4 @@
-"""The kernels compiled without reference counting (core.kernel, issue 17) give the same bits
+"""The kernels compiled without reference counting (gacc_ros.jit) give the same bits
 as the same source compiled with it, and the grid lists are the ones a plain Python loop builds.
 
 Each kernel's reference is numba.njit of its own Python function: reference counting on, the

@@ -1,4 +1,4 @@
-"""The batch world's fast paths give the same bits as the shared per-robot kernels (issue 17).
+"""The batch world's fast paths give the same bits as the shared per-robot kernels.
 
 The network run across robots (network.forward_robot_minor) against forward, robot by robot;
 a whole batch-world epoch against the halves the pymunk world and the world node call
@@ -33,7 +33,7 @@ def _exps(x, numba_exp, libm_exp):
 
 
 def test_libm_exp_is_math_exp_bit_for_bit():
-    """The network's exp (core.kernel.exp, libm's called directly) against numba's math.exp,
+    """The network's exp (jit.exp, libm's called directly) against numba's math.exp,
     over the sigmoid's working range, past overflow and underflow, and the special values."""
     rng = np.random.default_rng(0)
     special = [0.0, -0.0, np.inf, -np.inf, np.nan, 709.78, 709.79, -708.4, -745.13, -745.14, 1e-300, 5e-324]

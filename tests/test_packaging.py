@@ -26,7 +26,7 @@ ROS_DEPENDS = {"rclpy", "gacc_msgs", "std_msgs", "builtin_interfaces", "rosgraph
 LAUNCH_ONLY = {"launch", "launch_ros"}  # used by launch/ only, not installed in this workspace
 PIP_NAME = {"yaml": "pyyaml", "pil": "pillow"}  # rosdep key stem -> pip distribution, where they differ
 # Python modules with a rosdep key (rosdistro's rosdep/python.yaml), and those without one
-# llvmlite (core/kernel.py binds libm's exp with it) comes with numba, in pip and rosdep alike: no key of its own
+# llvmlite (jit.py binds libm's exp with it) comes with numba, in pip and rosdep alike: no key of its own
 ROSDEP_KEY = {"numpy": "python3-numpy", "numba": "python3-numba", "llvmlite": "python3-numba", "scipy": "python3-scipy",
               "yaml": "python3-yaml", "matplotlib": "python3-matplotlib", "PIL": "python3-pil"}
 PIP_ONLY = {"pymunk": "pymunk", "mcap": "mcap", "mcap_ros2": "mcap-ros2-support", "ray": "ray",
