@@ -18,12 +18,6 @@ ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "gacc_ros"
 DOC = ROOT / "docs" / "architecture.md"
 
-# Upward imports that wait for a move in files under rewrite elsewhere (issue 13); each entry
-# must still occur (test_pending_upward_imports_still_exist), so the list only shrinks.
-PENDING = {
-}
-
-
 def layers(doc: Path = DOC) -> dict[str, int]:
     """package -> layer number, from the rows of the layer table in docs/architecture.md."""
     text = doc.read_text()
@@ -86,13 +80,8 @@ def test_every_package_has_a_layer():
 
 
 def test_imports_run_down():
-    bad = [b for b in upward_imports(PACKAGE, layers()) if (b[0], b[2]) not in PENDING]
+    bad = upward_imports(PACKAGE, layers())
     assert bad == [], "imports that run up the layers of docs/architecture.md"
-
-
-def test_pending_upward_imports_still_exist():
-    found = {(f, target) for f, _, target in upward_imports(PACKAGE, layers())}
-    assert sorted(set(PENDING) - found) == [], "done: remove these from PENDING"
 
 
 @pytest.mark.parametrize("line, where, target", [
@@ -130,3 +119,15 @@ def test_only_the_live_view_imports_the_foxglove_sdk():
     users = {package_of(p, PACKAGE) for p in PACKAGE.rglob("*.py") if "foxglove" in top_level_imports(p)}
     assert users == {"view"}
     assert not [p.name for p in (PACKAGE / "view").glob("*.py") if "rclpy" in top_level_imports(p)]
+
+
+def test_the_readme_layout_and_documentation_tables_match_the_tree():
+    readme = (ROOT / "README.md").read_text()
+    layout = readme[readme.index("## Layout"):]
+    listed = set(re.findall(r"gacc_ros/(\w+)/", layout)) | set(re.findall(r"(?:^|, )(\w+)/", layout, re.M))
+    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    assert sorted(packages - listed) == [], "packages the README's Layout does not list"
+    assert sorted(listed - packages) == [], "the README's Layout lists packages that do not exist"
+    docs = {p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").glob("*.md")}
+    table = readme[readme.index("## Documentation"):readme.index("## Setup")]
+    assert sorted(docs - set(re.findall(r"\((docs/[\w.]+\.md)\)", table))) == [], "docs the README's table omits"
