@@ -1,8 +1,10 @@
-"""ros2 launch gacc_ros gacc_graph.launch.py [params_file:=/path/to/graph.yaml]
+"""ros2 launch gacc_ros gacc_graph.launch.py [params_file:=FILE] [namespace:=/teamA] [use_sim_time:=true]
 
-Starts one process per section of the params file, exactly as `gacc graph` does
-(gacc_ros/cli/graph.py): world* -> world_node, controller* -> controller_node,
-evolution_manager* -> evolution_manager, node name = section name; `/**` is shared parameters.
+Starts one process per section of the params file, exactly as `gacc graph` does (both read
+the sections with gacc_ros.nodes.graph_plan): world* -> world_node, controller* ->
+controller_node, evolution_manager* -> evolution_manager (also under `/**/`), node name = the
+section's name, every node in `namespace`; `/**` holds the shared parameters.
+use_sim_time puts every node on the world's clock (in a namespace, the namespace's /clock).
 When the evolution manager exits (its run is done, or it failed), the whole launch shuts down.
 Default params file: share/gacc_ros/config/graph.yaml.
 """
@@ -17,21 +19,22 @@ from launch.event_handlers import OnProcessExit
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-EXECUTABLES = (("world", "world_node"), ("controller", "controller_node"), ("evolution_manager", "evolution_manager"))
+from gacc_ros.nodes.graph_plan import namespace, processes
 
 
 def _nodes(context):
     path = LaunchConfiguration("params_file").perform(context)
+    ns = namespace(LaunchConfiguration("namespace").perform(context))
+    sim = LaunchConfiguration("use_sim_time").perform(context).strip().lower() in ("true", "1", "yes")
     with open(path) as fh:
         data = yaml.safe_load(fh)
     out = []
-    for name in data:
-        if name.startswith("/"):
-            continue
-        exe = next((e for prefix, e in EXECUTABLES if name.startswith(prefix)), None)
-        if exe is None:
-            raise RuntimeError(f"{path}: section '{name}' is not world*, controller* or evolution_manager*")
-        node = Node(package="gacc_ros", executable=exe, name=name, parameters=[path], output="screen")
+    for name, exe in processes(data):
+        # after the file, so it wins over the file's sections (docs/graph.md, "Parameters")
+        params = [path, {"use_sim_time": True}] if sim else [path]
+        remaps = [("/clock", f"{ns}/clock")] if sim and ns else []
+        node = Node(package="gacc_ros", executable=exe, name=name, parameters=params, remappings=remaps,
+                    output="screen", **({"namespace": ns} if ns else {}))
         out.append(node)
         if exe == "evolution_manager":  # world and controllers serve the manager only
             out.append(RegisterEventHandler(OnProcessExit(
@@ -43,5 +46,7 @@ def generate_launch_description():
     default = os.path.join(get_package_share_directory("gacc_ros"), "config", "graph.yaml")
     return LaunchDescription([
         DeclareLaunchArgument("params_file", default_value=default, description="ROS 2 params file of the graph"),
+        DeclareLaunchArgument("namespace", default_value="", description="namespace of every node, e.g. /teamA"),
+        DeclareLaunchArgument("use_sim_time", default_value="false", description="every node on the world's /clock"),
         OpaqueFunction(function=_nodes),
     ])

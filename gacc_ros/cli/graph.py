@@ -1,11 +1,13 @@
 """`gacc graph`: start the ROS 2 graph (world, controllers, manager) from a params file.
 
     gacc graph --params config/graph.yaml
+    gacc graph --params config/graph.yaml --namespace /teamA --use-sim-time
     gacc graph --params config/graph.yaml --domain 7 --only world_node controller_0
 
 One subprocess per section of the params file, exactly as launch/gacc_graph.launch.py starts
-them on a ROS 2 install: world* -> world_node, controller* -> controller_node,
-evolution_manager* -> evolution_manager, node name = section name. Every process gets
+them on a ROS 2 install (gacc_ros.nodes.graph_plan): world* -> world_node, controller* ->
+controller_node, evolution_manager* -> evolution_manager, node name = the section's name
+(`/**/world_node` included), in --namespace if given. Every process gets
 ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the ROS_DOMAIN_ID (--domain, else $ROS_DOMAIN_ID,
 else one from the PID). It returns when the manager exits (or, without a manager, on Ctrl-C),
 stopping the others with SIGINT, then SIGKILL after a grace period.
@@ -22,29 +24,10 @@ import time
 
 from gacc_ros.cli._args import integer, real
 
-EXECUTABLES = (("world", "gacc_ros.nodes.world_node"), ("controller", "gacc_ros.nodes.controller_node"),
-               ("evolution_manager", "gacc_ros.nodes.evolution_manager"))
+def command(exe: str, name: str, params_file: str, namespace: str = "", use_sim_time: bool = False) -> list[str]:
+    from gacc_ros.nodes.graph_plan import ros_args
 
-
-def processes(data: dict) -> list[tuple[str, str]]:
-    """(section/node name, module) for each process section of a params file, in file order."""
-    out = []
-    for name in data:
-        if name.startswith("/"):
-            continue  # /** and other wildcards: parameters, not processes
-        for prefix, module in EXECUTABLES:
-            if name.startswith(prefix):
-                out.append((name, module))
-                break
-        else:
-            from gacc_ros.errors import ConfigError
-
-            raise ConfigError(f"section '{name}' is not world*, controller* or evolution_manager*")
-    return out
-
-
-def command(module: str, name: str, params_file: str) -> list[str]:
-    return [sys.executable, "-m", module, "--ros-args", "--params-file", params_file, "-r", f"__node:={name}"]
+    return [sys.executable, "-m", f"gacc_ros.nodes.{exe}", *ros_args(name, params_file, namespace, use_sim_time)]
 
 
 def _ended(returncode: int) -> str:
@@ -66,6 +49,8 @@ def register(subparsers) -> None:
     p.add_argument("--params", required=True, metavar="FILE", help="ROS 2 params file (config/graph.yaml)")
     p.add_argument("--domain", type=integer(0, 232), default=None, metavar="ID",
                    help="ROS_DOMAIN_ID for every process, 0..232")
+    p.add_argument("--namespace", default="", metavar="NS", help="ROS namespace of every process (e.g. /teamA)")
+    p.add_argument("--use-sim-time", action="store_true", help="every node on the world's /clock (use_sim_time)")
     p.add_argument("--only", nargs="+", default=None, metavar="SECTION", help="start only these sections")
     p.add_argument("--grace", type=real(0.0, 600.0), default=5.0, metavar="S", help="seconds to wait after SIGINT")
     p.set_defaults(func=run)
@@ -74,6 +59,7 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
     from gacc_ros.interface.parameters import check_params_file
+    from gacc_ros.nodes.graph_plan import processes
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)
@@ -89,8 +75,9 @@ def run(args: argparse.Namespace) -> int:
     domain = args.domain if args.domain is not None else int(os.environ.get("ROS_DOMAIN_ID") or default_domain_id())
     env = ros_env(domain_id=domain)
     print(f"gacc graph: ROS_DOMAIN_ID={domain}, {', '.join(n for n, _ in procs)}", file=sys.stderr, flush=True)
-    children = [(name, subprocess.Popen(command(module, name, os.path.abspath(args.params)), env=env))
-                for name, module in procs]
+    children = [(name, subprocess.Popen(command(exe, name, os.path.abspath(args.params), args.namespace,
+                                                args.use_sim_time), env=env))
+                for name, exe in procs]
     signal.signal(signal.SIGTERM, _interrupt)
     managers = [p for name, p in children if name.startswith("evolution_manager")]
     code = 0

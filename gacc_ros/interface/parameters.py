@@ -38,6 +38,8 @@ WORLD = {
     "state_every": Spec(1, int, 0, 1000000, "publish /world/state every k steps (0: only at an epoch's start and end)"),
     "markers_every": Spec(10, int, 0, 1000000, "publish /world/markers every k steps (0: never)"),
     "exit_when_done": Spec(False, bool, None, None, "exit when an autostarted run (epoch, or loop) is done"),
+    "frame_prefix": Spec("", str, None, None, "put before every frame the world names (/tf, headers, markers), "
+                         "e.g. 'teamA/'; not set: the node's namespace ('/teamA' -> 'teamA/', root -> '')"),
 }
 
 CONTROLLER = {

@@ -61,8 +61,8 @@ def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds:
 
 
 @functools.lru_cache(maxsize=16)
-def _robot_frames(n: int) -> list[bytes]:
-    return [tf.robot_frame(i).encode() for i in range(n)]
+def _robot_frames(n: int, prefix: str = "") -> list[bytes]:
+    return [(prefix + tf.robot_frame(i)).encode() for i in range(n)]
 
 
 @functools.lru_cache(maxsize=16)
@@ -156,8 +156,9 @@ class SensorsWire(_Codec):
     FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "step", "robot_id", "ir", "light",
               "light_setting", "gripper_setting", "carried_type", "carried_block")
 
-    def __init__(self):
+    def __init__(self, frame_prefix: str = ""):
         super().__init__("gacc_msgs/msg/RobotSensors")
+        self.frame_prefix = frame_prefix  # before each robot's frame (a namespaced world's, tf.py)
 
     def encode(self, step: int, inputs, light_setting, gripper_setting, carried_block, btype,
                seconds: float) -> list[bytes]:
@@ -166,7 +167,7 @@ class SensorsWire(_Codec):
         btype (Q,) the block types. One struct call per robot (for one step that beats numpy's
         per-call overhead)."""
         sec, nanosec = _stamp(seconds)
-        rows = zip(_robot_frames(len(inputs)), inputs[:, :8].tolist(), inputs[:, 8:16].tolist(),
+        rows = zip(_robot_frames(len(inputs), self.frame_prefix), inputs[:, :8].tolist(), inputs[:, 8:16].tolist(),
                    np.asarray(light_setting).tolist(), np.asarray(gripper_setting).tolist(),
                    messages.carried_types(carried_block, btype).tolist(), np.asarray(carried_block).tolist())
         step = int(step)
@@ -219,13 +220,15 @@ class ClockWire:
 
 
 class RobotsTFWire:
-    """tf2_msgs/TFMessage world -> robot_<i>/base_link of n robots (`tf.robots`)."""
+    """tf2_msgs/TFMessage world -> robot_<i>/base_link of n robots (`tf.robots`), every frame
+    after frame_prefix (a namespaced world's, tf.py)."""
 
-    def __init__(self, n: int):
-        frames = [{"header": {"frame_id": len(tf.WORLD)}, "child_frame_id": len(tf.robot_frame(i))} for i in range(n)]
+    def __init__(self, n: int, frame_prefix: str = ""):
+        world, robots = frame_prefix + tf.WORLD, [frame_prefix + tf.robot_frame(i) for i in range(n)]
+        frames = [{"header": {"frame_id": len(world)}, "child_frame_id": len(r)} for r in robots]
         self._record = cdr.Record(cdr.Layout(tf.TYPE, {"transforms": frames}))
-        self._frames = {"transforms.header.frame_id": tf.WORLD.encode() * n,
-                        "transforms.child_frame_id": "".join(tf.robot_frame(i) for i in range(n)).encode()}
+        self._frames = {"transforms.header.frame_id": world.encode() * n,
+                        "transforms.child_frame_id": "".join(robots).encode()}
         self.n = n
 
     def encode(self, seconds: float, pose) -> bytes:

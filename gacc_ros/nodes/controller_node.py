@@ -30,6 +30,8 @@ from gacc_ros.validation.sensors import sensors_problem
 
 
 class ControllerNode(Node):
+    KEY_PARAMETERS = ("robot_ids", "weights_file")  # logged with where each value came from
+
     def __init__(self, name: str = "controller_node"):
         super().__init__(name)
         from gacc_msgs.msg import ControllerWeights, MotorCommand, RobotSensors

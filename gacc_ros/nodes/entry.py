@@ -15,6 +15,7 @@ from typing import Callable, Mapping
 
 from gacc_ros.errors import GaccError
 from gacc_ros.interface import parameters
+from gacc_ros.nodes import param_sources
 from gacc_ros.params import Spec
 
 
@@ -26,7 +27,8 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     --params-file may hold, checked before ROS starts (None: the node checks its own);
     work(node, executor, stopped): the node's job instead of spinning (the evolution manager),
     where stopped() says a signal came; raising KeyboardInterrupt there exits 130.
-    The node may set `finished` and `exit_code`, and may define close().
+    The node may set `finished` and `exit_code`, and may define close(); its KEY_PARAMETERS
+    are logged with the file section or `-p` each value came from (nodes/param_sources.py).
     """
     import rclpy
     import rclpy.exceptions
@@ -52,6 +54,7 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     code = 0
     try:
         node = make_node()
+        param_sources.log(node, argv, getattr(node, "KEY_PARAMETERS", ()))
         if executor == "events":
             from rclpy.experimental.events_executor import EventsExecutor
 

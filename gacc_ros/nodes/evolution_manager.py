@@ -32,6 +32,8 @@ from gacc_ros.task import environments
 
 
 class EvolutionManager(Node):
+    KEY_PARAMETERS = ("method", "generations", "evaluator", "out_dir", "bag", "env", "robots")  # logged with where each value came from
+
     def __init__(self, name: str = "evolution_manager"):
         super().__init__(name)
         from gacc_msgs.msg import GenerationSummary, LifetimeResult

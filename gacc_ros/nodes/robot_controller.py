@@ -49,6 +49,8 @@ TRACE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durabi
 
 
 class RobotController(Node):
+    KEY_PARAMETERS = ("weights_file", "robot", "control_rate_hz")  # logged with where each value came from
+
     def __init__(self) -> None:
         super().__init__("robot_controller")
         self.cfg = self._declare_all()

@@ -13,12 +13,14 @@ passed; a robot without a valid command does nothing that step and counts as a f
 Free mode: a step every 1/rate_hz s with the commands that arrived.
 Also: /clock (sim time, iteration_dt per step), /world/state (gacc_msgs/WorldState), /world/markers
 (visualization_msgs/MarkerArray), /tf (world -> robot_<i>/base_link at every step,
-gacc_ros.interface.tf), services /world/reset_epoch (ResetEpoch) and /world/get_state.
+gacc_ros.interface.tf; every frame after frame_prefix, by default the namespace's), services
+/world/reset_epoch (ResetEpoch) and /world/get_state.
 These are the names in the default namespace: the node creates them relative, so `__ns` moves them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import sys
@@ -43,6 +45,8 @@ WORLD_LIVE = ("command_timeout", "start_timeout", "state_every", "markers_every"
 
 
 class WorldNode(Node):
+    KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "frame_prefix")  # logged with where each value came from
+
     def __init__(self, name: str = "world_node"):
         super().__init__(name)
         from gacc_msgs.msg import MotorCommand, RobotSensors, WorldState
@@ -51,8 +55,12 @@ class WorldNode(Node):
         from tf2_msgs.msg import TFMessage
         from visualization_msgs.msg import MarkerArray
 
-        self.v, self.params = parameters.declare_graph(self, parameters.WORLD, {"mode": ("lockstep", "free")},
-                                                       live=WORLD_LIVE)
+        # frames default to the namespace's prefix, so two namespaced worlds on one /tf do not collide
+        prefix = dataclasses.replace(parameters.WORLD["frame_prefix"], default=tf.prefix_of(self.get_namespace()))
+        self.v, self.params = parameters.declare_graph(self, {**parameters.WORLD, "frame_prefix": prefix},
+                                                       {"mode": ("lockstep", "free")}, live=WORLD_LIVE)
+        self.frame_prefix = str(self.v["frame_prefix"])
+        self.world_frame = self.frame_prefix + tf.WORLD
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
         self.n = self.spec.robots or int(self.v["robots"])
@@ -61,8 +69,8 @@ class WorldNode(Node):
         self.iterations = int(self.params["iterations"])
         self._WorldState, self._Clock = WorldState, Clock
         # the per-step topics go as CDR bytes (interface/wire.py): no Python message per robot and step
-        self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
-        self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n)
+        self.sensors_wire, self.command_wire = wire.SensorsWire(self.frame_prefix), wire.CommandWire()
+        self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n, self.frame_prefix)
         self._warm_up()  # before any topic or service shows: a client that sees them finds the node ready
 
         self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
@@ -229,7 +237,7 @@ class WorldNode(Node):
         seconds = self.total_steps * self.dt
         if self.state is None:
             m = self._WorldState(env=self.env_name, step=self.t, iterations=self.iterations, done=self.phase == "done")
-            m.header = messages.header(seconds, tf.WORLD)
+            m.header = messages.header(seconds, self.world_frame)
             return m
         s = self.state
         rf, ri, bf, bi, btype = s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype
@@ -249,11 +257,13 @@ class WorldNode(Node):
                                                  required=int(self.spec.structure_size)))
         counts = {"stats": self.stats, "behaviour": self.behaviour, "switches": self.switches,
                   "robot_placed": ri[:, layout.N_PLACED], "faults": self.faults}
-        return messages.world_state(seconds, self.env_name, self.seed, self.epoch, self.t, self.iterations,
+        msg = messages.world_state(seconds, self.env_name, self.seed, self.epoch, self.t, self.iterations,
                                     self.phase == "done", pose, ri[:, layout.SETTING], ri[:, layout.CARRY], blocks, btype,
                                     structures, self.stats[layout.ST_PLACED], actions=self.actions, outputs=self.outputs,
                                     gripper=ri[:, layout.GRIP], speeds=(linear, angular), faults_now=self.fault_now,
                                     counts=counts)
+        msg.header.frame_id = self.world_frame
+        return msg
 
     def _publish_state(self, force: bool = False) -> None:
         pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]]
@@ -263,8 +273,12 @@ class WorldNode(Node):
             self.state_pub.publish(self.state_msg())
 
     def _publish_markers(self) -> None:
-        self.marker_pub.publish(markers.build(self.state, 0, self.cfg, messages.time(self.total_steps * self.dt),
-                                              self.fault_now, float(self.params["block_size"])))
+        drawn = markers.build(self.state, 0, self.cfg, messages.time(self.total_steps * self.dt),
+                              self.fault_now, float(self.params["block_size"]))
+        if self.frame_prefix:
+            for m in drawn.markers:
+                m.header.frame_id = self.world_frame
+        self.marker_pub.publish(drawn)
 
     # -- services --------------------------------------------------------------------------------
     def _on_reset(self, request, response):
