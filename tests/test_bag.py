@@ -384,3 +384,37 @@ def test_replay_republishes_with_recorded_timing(tmp_path):
     assert [d for d, _ in got] == [f"a{i}" for i in range(10, 20)]  # --start 0.5 s, only /a
     span = got[-1][1] - got[0][1]
     assert 0.18 < span < 0.42, span  # 9 gaps of 50 ms at rate 2: 0.225 s (rate 1 would be 0.45)
+
+
+def test_the_committed_sample_is_rosbag2_v9_with_the_offered_qos_and_tf():
+    """bags/sample as committed: offered_qos_profiles a YAML sequence (rosbag2_storage decodes
+    one for version >= 9), each profile the one the topic's graph publisher offers (latched
+    markers and summaries stay transient-local), /tf with every recorded step, small."""
+    from rosbags.rosbag2 import Reader
+
+    from gacc_ros.interface import topics
+    from gacc_ros.io.bag_writer import qos_profiles
+
+    sample = ROOT / "bags" / "sample"
+    meta = yaml.safe_load((sample / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert meta["version"] == 9 and meta["storage_identifier"] == "mcap"
+    assert meta["relative_file_paths"] == ["sample_0.mcap"] and [f["path"] for f in meta["files"]] == ["sample_0.mcap"]
+    recorded = {}
+    for t in meta["topics_with_message_count"]:
+        tm = t["topic_metadata"]
+        assert isinstance(tm["offered_qos_profiles"], list), tm["name"]
+        assert tm["offered_qos_profiles"] == qos_profiles(topics.offered_qos(tm["name"])), tm["name"]
+        recorded[tm["name"]] = (tm["offered_qos_profiles"][0], t["message_count"])
+    for name in ("/world/markers", "/evolution/generation_summary", "/evolution/team"):
+        assert recorded[name][0]["durability"] == "transient_local", name
+    assert recorded["/world/state"][0]["durability"] == "volatile"
+    assert recorded["/tf"][1] == recorded["/world/state"][1] == recorded["/clock"][1] > 0  # a transform per step
+    assert sum(count for _, count in recorded.values()) == meta["message_count"]
+    with Reader(sample) as reader:  # rosbags parses it as v9, QoS included
+        assert {c.topic for c in reader.connections} == set(recorded)
+        for c in reader.connections:
+            assert c.ext.offered_qos_profiles[0].durability.name.lower() == recorded[c.topic][0]["durability"]
+    frames = [m for _, _, _, m in read_messages(sample, topics=["/tf"])]
+    assert {(t.header.frame_id, t.child_frame_id) for t in frames[0].transforms} == \
+        {("world", f"robot_{i}/base_link") for i in range(len(frames[0].transforms))}
+    assert sum(f.stat().st_size for f in sample.iterdir()) < 2_000_000  # it is committed: keep it small

@@ -237,7 +237,7 @@ def test_a_batch_recorded_lifetime_reads_back_like_the_per_message_one(tmp_path,
 
     written = list(read_messages(tmp_path / "old"))  # rclpy messages of the per-message path
     new = rosbags(tmp_path / "new")
-    assert len(new) == len(written) == 2 * (13 * 3 + 12 * 6) + 1
+    assert len(new) == len(written) == 2 * (13 * 4 + 12 * 6) + 1  # per step clock, state, markers, tf; sensors, commands
     for (topic, _, t, msg), (topic_b, t_b, b) in zip(written, new):
         assert (topic, t) == (topic_b, t_b)
         assert_same(msg, b, topic)

@@ -118,8 +118,8 @@ def test_standin_robot_frames_are_prefixed_by_its_namespace(probe, ros_subproces
 
 
 def test_headers_of_recorded_messages_and_old_bags_still_read(tmp_path, ros_workspace):
-    """A new recording carries the headers; the committed sample bag (old definitions: a bare
-    stamp, no headers) decodes from its own schemas, field for field as it was written."""
+    """A new recording carries the headers, as does the committed sample bag; a bag of older
+    definitions (a bare stamp, no header) decodes from its own schemas."""
     from gacc_ros import params as P
     from gacc_ros.io.bag_reader import read_messages
     from gacc_ros.recording.recorder import record_lifetime
@@ -138,9 +138,25 @@ def test_headers_of_recorded_messages_and_old_bags_still_read(tmp_path, ros_work
     assert {m.header.frame_id for m in sensed + cmd} == {"robot_2/base_link"}
     assert [stamp_ns(m.header.stamp) for m in cmd] == [stamp_ns(m.header.stamp) for m in sensed] == \
         [stamp_ns(s.header.stamp) for s in seen["/world/state"][:5]]
-    old = {}
+    sample = {}  # the committed sample, recorded with today's messages
     for topic, _, _, msg in read_messages(ROOT / "bags" / "sample", topics=["/world/state", "/robot_0/sensors"]):
-        old.setdefault(topic, msg)
-    assert hasattr(old["/world/state"], "stamp") and not hasattr(old["/world/state"], "header")
-    assert old["/world/state"].env == "4" and len(old["/world/state"].robots) == 10
-    assert not hasattr(old["/robot_0/sensors"], "header") and len(old["/robot_0/sensors"].ir) == 8
+        sample.setdefault(topic, msg)
+    assert sample["/world/state"].header.frame_id == "world" and sample["/world/state"].env == "4"
+    assert len(sample["/world/state"].robots) == 10
+    assert sample["/robot_0/sensors"].header.frame_id == "robot_0/base_link" and len(sample["/robot_0/sensors"].ir) == 8
+    # a bag of an older WorldState (a bare stamp, no header) decodes from the definition it stores
+    import struct
+
+    from mcap.writer import Writer
+
+    old_def = ("builtin_interfaces/Time stamp\nuint32 step\n" + "=" * 80 +
+               "\nMSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n")
+    with open(tmp_path / "old.mcap", "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2")
+        schema = w.register_schema(name="gacc_msgs/msg/WorldState", encoding="ros2msg", data=old_def.encode())
+        channel = w.register_channel(topic="/world/state", message_encoding="cdr", schema_id=schema)
+        w.add_message(channel, log_time=0, publish_time=0, data=b"\x00\x01\x00\x00" + struct.pack("<iII", 3, 5, 7))
+        w.finish()
+    ((_, _, _, msg),) = list(read_messages(tmp_path / "old.mcap"))
+    assert (msg.stamp.sec, msg.stamp.nanosec, msg.step) == (3, 5, 7) and not hasattr(msg, "header")

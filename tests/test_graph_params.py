@@ -139,6 +139,8 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     from gacc_msgs.msg import MotorCommand, WorldState
     from tf2_msgs.msg import TFMessage
 
+    from gacc_ros.interface import topics
+
     node, ex = probe
     team = tmp_path / "best_team.json"
     weights_io.save_team(team, np.random.default_rng(3).uniform(-1, 1, (3, 4, 24)), {"method": "cone", "env": "1", "generation": 0, "seed": 0, "fitness": 0.0})
@@ -157,11 +159,18 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
         "manager": Proc(ros + ["gacc_ros.nodes.evolution_manager", "--ros-args", "--params-file", GRAPH,
                                "-p", f"out_dir:={out}", "-p", "evaluator:=embedded"], ros_subprocess_env),
     }
+    offered = {}  # topic -> the QoS its live publisher offers, as discovery reports it
+    live = [f"/teamC{t}" for t in ("/world/markers", "/world/state", "/clock", "/tf", "/robot_0/sensors",
+                                   "/robot_0/motor_cmd")] + ["/evolution/generation_summary", "/evolution/lifetime"]
     try:
         deadline = time.monotonic() + 180
         while time.monotonic() < deadline and not (all(len(c) > 20 for c in commands.values())
                                                    and procs["manager"].p.poll() is not None):
             ex.spin_once(timeout_sec=0.05)
+            for name in live:
+                infos = node.get_publishers_info_by_topic(name)
+                if infos and name not in offered:
+                    offered[name] = infos[0].qos_profile
         assert procs["manager"].p.wait(timeout=60) == 0, procs["manager"].text()[-3000:]
     finally:
         for p in procs.values():
@@ -176,5 +185,11 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     tf = frames["/teamC/tf"][-1].transforms
     assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("teamC/world", f"teamC/robot_{i}/base_link")
                                                                     for i in range(3)]
+    # what a bag records for each topic (topics.offered_qos) is what its publisher offers
+    assert set(offered) == set(live), sorted(offered)
+    for name, qos in offered.items():
+        want = topics.offered_qos(name.removeprefix("/teamC"))
+        assert (qos.durability, qos.reliability) == (want.durability, want.reliability), name
+    assert offered["/teamC/world/markers"].durability.name == "TRANSIENT_LOCAL"
     lines = (out / "generations.jsonl").read_text().splitlines()
     assert len(lines) == 2 and json.loads(lines[-1])  # the file's generations, in the -p out_dir

@@ -16,7 +16,7 @@ from gacc_ros.cli import main
 from tests.foxglove_client import Client, addresses, read_url, rest_of_output
 from tests.generated_msgs import GACC_CLI, ROOT
 
-SAMPLE = ROOT / "bags" / "sample"  # 10 robots, 2 recorded lifetimes of 300 steps
+SAMPLE = ROOT / "bags" / "sample"  # 10 robots, 2 recorded lifetimes of 400 steps
 
 
 def _gacc(*args: str) -> subprocess.Popen:
@@ -46,7 +46,7 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
     proc = _gacc("view", str(SAMPLE), "--port", "0", "--rate", "20")
     try:
         client = Client(addresses(read_url(proc)))
-        wanted = ["/world/scene", "/robot_0/sensors", "/robot_0/motor_cmd", "/evolution/generation_summary"]
+        wanted = ["/world/scene", "/robot_0/sensors", "/robot_0/motor_cmd", "/evolution/generation_summary", "/tf"]
         client.wait_for_topics(wanted)
         assert "time" in client.server_info["capabilities"]  # serverInfo came first
         sensors = client.channels["/robot_0/sensors"]
@@ -55,10 +55,14 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
         assert client.channels["/world/scene"]["schemaName"] == "foxglove.SceneUpdate"
         client.subscribe(wanted)  # the view starts playing at the first subscription
         got = client.collect(lambda g: len(g["/world/scene"]) >= 10 and len(g["/robot_0/sensors"]) >= 10
-                             and len(g["/evolution/generation_summary"]) >= 1, timeout=300)
+                             and len(g["/evolution/generation_summary"]) >= 1 and len(g["/tf"]) >= 10, timeout=300)
         client.close()
     finally:
         _stop(proc)
+    assert client.channels["/tf"]["schemaName"] == "tf2_msgs/msg/TFMessage"
+    tf = client.decode("/tf", got["/tf"][-1][1]).transforms  # the recorded frames, for a 3D panel by frame
+    assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("world", f"robot_{i}/base_link") for i in range(10)]
+    assert all(0 <= t.transform.translation.x <= 10 and 0 <= t.transform.translation.y <= 10 for t in tf)
     positions = _robots(client, got["/world/scene"])
     assert all(p.shape == (10, 2) for p in positions)  # one entity per robot of the recorded team
     assert not np.allclose(positions[0], positions[-1])  # they move
@@ -84,11 +88,11 @@ def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
                  "--live", "--port", "0", "--live-rate", "1")
     try:
         client = Client(addresses(read_url(proc)))
-        wanted = ["/world/scene", "/robot_2/sensors", "/evolution/generation_summary"]
+        wanted = ["/world/scene", "/robot_2/sensors", "/evolution/generation_summary", "/tf"]
         client.wait_for_topics(wanted, timeout=300)  # advertised once the recorder has added them
         client.subscribe(wanted)
         got = client.collect(lambda g: len(g["/world/scene"]) >= 20 and len(g["/robot_2/sensors"]) >= 5
-                             and len(g["/evolution/generation_summary"]) >= 1, timeout=300)
+                             and len(g["/evolution/generation_summary"]) >= 1 and len(g["/tf"]) >= 5, timeout=300)
         client.close()
         out, err = rest_of_output(proc)
     finally:
@@ -100,6 +104,8 @@ def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
     assert not np.allclose(positions[0], positions[-1])
     s = client.decode("/robot_2/sensors", got["/robot_2/sensors"][-1][1])
     assert s.robot_id == 2 and len(s.ir) == 8
+    tf = client.decode("/tf", got["/tf"][-1][1]).transforms
+    assert [t.child_frame_id for t in tf] == [f"robot_{i}/base_link" for i in range(3)]
     g = client.decode("/evolution/generation_summary", got["/evolution/generation_summary"][0][1])
     assert g.method == "cone" and g.env == "4" and 0 <= g.generation < 3
 

@@ -9,9 +9,17 @@
 - CLOCK: reliable, keep-last 1 (matches both best-effort and reliable /clock subscribers).
 - LATCHED (run settings, generation summaries, weights, lifetimes): reliable, keep-last 100,
   transient-local.
+- /tf, /tf_static: as tf2's broadcasters offer them (interface/tf.py).
+`offered_qos(topic)` is the one answer to "what does this topic's publisher offer"; a bag
+records it as the topic's offered_qos_profiles, so `ros2 bag play` and `gacc replay` offer the
+same (a late RViz still gets the latched markers and summaries).
 """
 
 from __future__ import annotations
+
+import re
+
+from gacc_ros.interface import tf
 
 STATE = "/world/state"
 MARKERS = "/world/markers"
@@ -91,3 +99,18 @@ def clock_qos():
 
 def latched_qos():
     return _qos(100, transient=True)
+
+
+_LATCHED = (RUN, SUMMARY, LIFETIME, TEAM, WEIGHTS)
+
+
+def offered_qos(topic: str):
+    """The QoS profile the graph's publisher of `topic` (a default-namespace name) offers."""
+    fixed = {STATE: state_qos, MARKERS: markers_qos, CLOCK: clock_qos, tf.TF: tf.qos, tf.TF_STATIC: tf.static_qos}
+    if topic in fixed:
+        return fixed[topic]()
+    if topic in _LATCHED:
+        return latched_qos()
+    if re.fullmatch(r"/robot_\d+/(sensors|motor_cmd)", topic):
+        return sensors_qos() if topic.endswith("sensors") else commands_qos()
+    raise KeyError(f"no publisher of the graph offers {topic}")

@@ -26,7 +26,7 @@ from rclpy.node import Node
 
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.evaluation.base import Closing, EvalResult
-from gacc_ros.interface import messages, parameters, topics
+from gacc_ros.interface import messages, parameters, tf, topics
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.task import environments
 
@@ -52,9 +52,10 @@ class EvolutionManager(Node):
 
             self.bag = BagWriter(self.v["bag"])
             for topic in (topics.RUN, topics.SUMMARY, topics.TEAM, topics.LIFETIME):
-                self.bag.add_topic(topic, topics.TYPES[topic], topics.latched_qos())
+                self.bag.add_topic(topic, topics.TYPES[topic], topics.offered_qos(topic))
             if self.v["record_steps"] and self.v["evaluator"] == "graph":
-                self.bag.add_topic(topics.STATE, topics.TYPES[topics.STATE], topics.state_qos())
+                self.bag.add_topic(topics.STATE, topics.TYPES[topics.STATE], topics.offered_qos(topics.STATE))
+                self.bag.add_topic(tf.TF, tf.TYPE, topics.offered_qos(tf.TF))
             self._record(topics.RUN, self._run_settings())
         self.evaluator = None
         self.generation = 0
@@ -91,6 +92,11 @@ class EvolutionManager(Node):
                             on_weights=self._team)
         if self.v["record_steps"]:
             ev.on_state = lambda m: self._record(topics.STATE, m)
+            if self.bag is not None:  # the world's frames of every step, so the bag draws in 3D by frame
+                from tf2_msgs.msg import TFMessage
+
+                self.create_subscription(TFMessage, topics.node_relative(tf.TF), lambda m: self._record(tf.TF, m),
+                                         tf.qos(), raw=True)
         return ev
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:

@@ -5,7 +5,9 @@ Always recorded: the run's settings once (/gacc/run, JSON), each generation's su
 ControllerWeights per robot). For selected lifetimes, every `record_every` generations (by
 default each generation's fittest team), a showcase lifetime of that team is re-run and
 recorded at full resolution: /clock, /robot_<i>/sensors, /robot_<i>/motor_cmd, /world/state,
-/world/markers and its result (/evolution/lifetime). Its seed is derived from (run seed, generation), so
+/world/markers, /tf (world -> robot_<i>/base_link, as the world node sends it) and its result
+(/evolution/lifetime). Every topic is recorded with the QoS its graph publisher offers
+(topics.offered_qos). Its seed is derived from (run seed, generation), so
 `gacc replay --verify` can re-simulate it from the bag alone. Bag time is simulated time.
 """
 
@@ -15,7 +17,7 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.interface import cdr, messages, topics
+from gacc_ros.interface import cdr, messages, tf, topics, wire
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
@@ -40,10 +42,11 @@ def showcase_params(params: dict, record_epochs: int) -> dict:
 def add_lifetime_topics(bag: BagWriter, n: int) -> None:
     """The topics of a recorded lifetime of n robots (once per bag; later calls do nothing)."""
     for i in range(n):
-        bag.add_topic(topics.sensors_topic(i), topics.SENSORS_TYPE)
-        bag.add_topic(topics.command_topic(i), topics.COMMAND_TYPE)
+        for topic, kind in ((topics.sensors_topic(i), topics.SENSORS_TYPE), (topics.command_topic(i), topics.COMMAND_TYPE)):
+            bag.add_topic(topic, kind, topics.offered_qos(topic))
     for topic in (STATE, CLOCK, MARKERS, LIFETIME):
-        bag.add_topic(topic, topics.TYPES[topic])
+        bag.add_topic(topic, topics.TYPES[topic], topics.offered_qos(topic))
+    bag.add_topic(tf.TF, tf.TYPE, topics.offered_qos(tf.TF))
 
 
 def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
@@ -76,7 +79,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
 def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     """One recorded epoch, every topic encoded in batches, written in the per-message order:
-    per step /clock, /world/state, /world/markers, then each robot's sensors and command."""
+    per step /clock, /world/state, /world/markers, /tf, then each robot's sensors and command."""
     ns = np.round(seconds * 1e9).astype(np.int64)
     clocks = batch_encode.clock(seconds)
     step_s = np.arange(I + 1) * dt  # world states, sensors and commands: stamped from the epoch's start
@@ -84,15 +87,18 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
     robots, robot_sizes = batch_encode.robot_steps(rec, 0, btype, step_s)
     robot_rows = cdr.split(robots)
-    names = [CLOCK, STATE, MARKERS] + [name for i in range(n) for name in (topics.sensors_topic(i), topics.command_topic(i))]
-    per_step = 3 + 2 * n  # messages of a step but the last (which has no sensors or commands)
+    tf_wire = wire.RobotsTFWire(n)  # stamped as /clock, as the world node stamps it
+    frames = [tf_wire.encode(seconds[t], rec.pose[0, t]) for t in range(I + 1)]
+    names = [CLOCK, STATE, MARKERS, tf.TF] + [name for i in range(n) for name in (topics.sensors_topic(i), topics.command_topic(i))]
+    per_step = 4 + 2 * n  # messages of a step but the last (which has no sensors or commands)
     sizes = np.empty((I + 1, per_step), np.int64)
     sizes[:, 0] = [len(c) for c in clocks]
     sizes[:, 1] = [len(s) for s in states]
     sizes[:, 2] = [len(d) for d in drawn]
-    sizes[:, 3:] = robot_sizes
-    full = np.arange((I + 1) * per_step) < I * per_step + 3
-    parts = [part for t in range(I + 1) for part in (clocks[t], states[t], drawn[t], *robot_rows[t:t + 1])]
+    sizes[:, 3] = [len(f) for f in frames]
+    sizes[:, 4:] = robot_sizes
+    full = np.arange((I + 1) * per_step) < I * per_step + 4
+    parts = [part for t in range(I + 1) for part in (clocks[t], states[t], drawn[t], frames[t], *robot_rows[t:t + 1])]
     bag.write_batch(MessageBatch(names, np.tile(np.arange(per_step), I + 1)[full], np.repeat(ns, per_step)[full],
                                  sizes.reshape(-1)[full], b"".join(parts)))
 
@@ -108,6 +114,7 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
         bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
         bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
         bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
+        bag.write(tf.TF, tf.robots(messages.time(now), rec.pose[0, t]), ns)
         if t == I:
             break
         for i in range(n):
@@ -168,7 +175,7 @@ class EvolutionRecorder:
         self.clock = 0.0
         self.best_so_far = -np.inf
         for topic in (RUN, SUMMARY, TEAM):
-            self.bag.add_topic(topic, topics.TYPES[topic])
+            self.bag.add_topic(topic, topics.TYPES[topic], topics.offered_qos(topic))
         info = {"method": method, "env": self.env, "team_size": int(team_size), "seed": self.seed,
                 "params": self.params, "lifetime_params": self.lifetime_params, "world": "batch",
                 "gacc_ros": __version__}
