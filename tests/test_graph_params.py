@@ -3,7 +3,8 @@
 - nodes/param_sources.py's model of rcl's precedence gives the values rclpy itself gives, for
   the shipped files and the documented command lines (and says where each came from);
 - config/graph.yaml's graph started twice, in /teamA and /teamB of one domain (`gacc graph
-  --namespace`): each runs apart with the file's mode, robots, robot_ids and generations;
+  --namespace`, teamB's with --use-sim-time): each runs apart with the file's mode, robots,
+  robot_ids and generations;
 - the documented `-p` overrides beat the shipped file: a free-running autostarted world and a
   controller with a weights file in /teamC (frames prefixed 'teamC/'), a manager's out_dir.
 """
@@ -106,8 +107,9 @@ def test_shipped_graph_runs_apart_in_two_namespaces(probe, ros_subprocess_env):
                            + ["/evolution/generation_summary"], topics.latched_qos())
     lifetimes = _subscribe(node, LifetimeResult, [f"/{t}/evolution/lifetime" for t in teams]
                            + ["/evolution/lifetime"], topics.latched_qos())
-    graphs = {t: Proc([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", GRAPH, "--namespace", f"/{t}"],
-                      ros_subprocess_env) for t in teams}
+    sim = {"teamA": [], "teamB": ["--use-sim-time"]}  # teamB's nodes on the clock of teamB's world
+    graphs = {t: Proc([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", GRAPH, "--namespace", f"/{t}",
+                       *sim[t]], ros_subprocess_env) for t in teams}
     try:
         deadline = time.monotonic() + 240
         while time.monotonic() < deadline and any(g.p.poll() is None for g in graphs.values()):
@@ -124,6 +126,7 @@ def test_shipped_graph_runs_apart_in_two_namespaces(probe, ros_subprocess_env):
         assert f"robots=3 ({GRAPH} [/**])" in logs[t]
         assert f"[{t}.controller_0]: parameters: robot_ids=[0, 1, 2] ({GRAPH} [/**/controller_0])" in logs[t]
         assert f"frame_prefix='{t}/' (default)" in logs[t]
+        assert logs[t].count("use_sim_time=True (-p use_sim_time:=true)") == (3 if sim[t] else 0)
         other = "teamB" if t == "teamA" else "teamA"
         assert f"[{other}." not in logs[t]  # each graph's processes are its own
         gens = [m.generation for m in summaries[f"/{t}/evolution/generation_summary"]]

@@ -30,7 +30,8 @@ from gacc_ros.validation.sensors import sensors_problem
 
 
 class ControllerNode(Node):
-    KEY_PARAMETERS = ("robot_ids", "weights_file")  # logged with where each value came from
+    # logged at start with the file section or -p each value came from
+    KEY_PARAMETERS = ("robot_ids", "weights_file", "use_sim_time")
 
     def __init__(self, name: str = "controller_node"):
         super().__init__(name)

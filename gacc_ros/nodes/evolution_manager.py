@@ -32,7 +32,8 @@ from gacc_ros.task import environments
 
 
 class EvolutionManager(Node):
-    KEY_PARAMETERS = ("method", "generations", "evaluator", "out_dir", "bag", "env", "robots")  # logged with where each value came from
+    # logged at start with the file section or -p each value came from
+    KEY_PARAMETERS = ("method", "generations", "evaluator", "out_dir", "bag", "env", "robots", "use_sim_time")
 
     def __init__(self, name: str = "evolution_manager"):
         super().__init__(name)

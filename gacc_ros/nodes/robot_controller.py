@@ -49,7 +49,8 @@ TRACE_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durabi
 
 
 class RobotController(Node):
-    KEY_PARAMETERS = ("weights_file", "robot", "control_rate_hz")  # logged with where each value came from
+    # logged at start with the file section or -p each value came from
+    KEY_PARAMETERS = ("weights_file", "robot", "control_rate_hz")
 
     def __init__(self) -> None:
         super().__init__("robot_controller")

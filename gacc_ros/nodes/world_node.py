@@ -45,7 +45,8 @@ WORLD_LIVE = ("command_timeout", "start_timeout", "state_every", "markers_every"
 
 
 class WorldNode(Node):
-    KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "frame_prefix")  # logged with where each value came from
+    # logged at start with the file section or -p each value came from
+    KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "frame_prefix", "use_sim_time")
 
     def __init__(self, name: str = "world_node"):
         super().__init__(name)
