@@ -20,10 +20,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rclpy
-from rclpy.executors import SingleThreadedExecutor
 
 from gacc_ros.io import weights as weights_io
 from gacc_ros.nodes import param_sources
+from tests.test_frames import probe  # noqa: F401 - the probe node fixture
 from tests.test_graph import Proc
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -74,19 +74,6 @@ def test_wildcards_match_as_rcl():
     assert match("world_node", "/world_node") and not match("world_node", "/teamA/world_node")
     assert match("/*/world_node", "/teamA/world_node") and not match("/*/world_node", "/world_node")
     assert not match("/**/world_node", "/teamA/world_node_2")
-
-
-@pytest.fixture
-def probe(ros_workspace):
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("params_probe", context=ctx)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    yield node, ex
-    ex.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=ctx)
 
 
 def _subscribe(node, kind, names, qos):
