@@ -170,6 +170,17 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
     from gacc_ros.cli.render import lifetime_states
 
     assert [s["step"] for s in lifetime_states(bag, topics.STATE, 1)] == list(range(31))  # lifetimes share a seed
+    # the world's /tf is recorded too, each transform at a recorded pose, with the QoS the publishers offer
+    poses = {(r.pose.x, r.pose.y) for st in states for r in st.robots}
+    frames = msgs["/tf"]
+    assert len(frames) >= 0.9 * len(states) and all(  # the tf subscription may miss a first step or two
+        [t.child_frame_id for t in f.transforms] == [f"robot_{i}/base_link" for i in range(3)] for f in frames)
+    assert {(t.transform.translation.x, t.transform.translation.y) for t in frames[-1].transforms} <= poses
+    meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    durability = {t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"][0]["durability"]
+                  for t in meta["topics_with_message_count"]}
+    assert durability == {name: topics.offered_qos(name).durability.name.lower() for name in durability}
+    assert durability[topics.SUMMARY] == "transient_local" and durability["/tf"] == "volatile"
 
 
 def test_killed_controller_world_keeps_stepping(tmp_path, ros_workspace, ros_subprocess_env):
