@@ -183,3 +183,24 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     assert offered["/teamC/world/markers"].durability.name == "TRANSIENT_LOCAL"
     lines = (out / "generations.jsonl").read_text().splitlines()
     assert len(lines) == 2 and json.loads(lines[-1])  # the file's generations, in the -p out_dir
+
+
+def test_the_launch_file_and_gacc_graph_read_the_shipped_file_alike(capsys):
+    """What both start (gacc_ros.nodes.graph_plan; the launch file itself needs launch_ros,
+    which has no wheel here: docs/graph.md)."""
+    import yaml
+
+    from gacc_ros.cli import main
+    from gacc_ros.nodes import graph_plan
+
+    data = yaml.safe_load(Path(GRAPH).read_text())
+    assert graph_plan.processes(data) == [("world_node", "world_node"), ("controller_0", "controller_node"),
+                                          ("evolution_manager", "evolution_manager")]
+    assert list(data)[-1] == "/**"  # last: so a -p after the file wins
+    assert graph_plan.ros_args("controller_0", GRAPH, "teamA/", use_sim_time=True) == [
+        "--ros-args", "--params-file", GRAPH, "-r", "__node:=controller_0", "-r", "__ns:=/teamA",
+        "-p", "use_sim_time:=true", "-r", "/clock:=/teamA/clock"]
+    assert graph_plan.ros_args("world_node", GRAPH) == ["--ros-args", "--params-file", GRAPH, "-r", "__node:=world_node"]
+    assert main(["graph", "--params", GRAPH, "--namespace", "/team A"]) == 2
+    assert capsys.readouterr().err.splitlines() == [
+        "gacc graph: error: namespace 'team A': 'team A' is not a ROS name (letters, digits, _; no leading digit)"]

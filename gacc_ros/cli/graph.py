@@ -24,6 +24,7 @@ import time
 
 from gacc_ros.cli._args import integer, real
 
+
 def command(exe: str, name: str, params_file: str, namespace: str = "", use_sim_time: bool = False) -> list[str]:
     from gacc_ros.nodes.graph_plan import ros_args
 
@@ -59,10 +60,11 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
     from gacc_ros.interface.parameters import check_params_file
-    from gacc_ros.nodes.graph_plan import processes
+    from gacc_ros.nodes.graph_plan import namespace, processes
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)
+    namespace(args.namespace)  # a bad one: one line, before any process starts
     try:
         procs = processes(data)
     except ConfigError as exc:

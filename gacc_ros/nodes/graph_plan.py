@@ -9,6 +9,8 @@ parameters only.
 
 from __future__ import annotations
 
+import re
+
 from gacc_ros.errors import ConfigError
 
 EXECUTABLES = (("world", "world_node"), ("controller", "controller_node"), ("evolution_manager", "evolution_manager"))
@@ -37,8 +39,12 @@ def processes(data: dict) -> list[tuple[str, str]]:
 
 
 def namespace(ns: str) -> str:
-    """`teamA`, `/teamA/` -> `/teamA`; empty or `/` -> `` (the root namespace)."""
+    """`teamA`, `/teamA/` -> `/teamA`; empty or `/` -> `` (the root namespace). ConfigError if a
+    token is no ROS name (letters, digits, underscores, not starting with a digit)."""
     ns = ns.strip().strip("/")
+    bad = [t for t in ns.split("/") if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", t)] if ns else []
+    if bad:
+        raise ConfigError(f"namespace '{ns}': '{bad[0]}' is not a ROS name (letters, digits, _; no leading digit)")
     return f"/{ns}" if ns else ""
 
 
