@@ -15,6 +15,7 @@ envs: ["1", "4", "9", "10"]
 teams: [20]
 runs: 8
 seed: 2026
+seeding: per_method   # its committed results were made before paired seeds; keep their seeds
 test_lifetimes: 100
 lesion_methods: [cone]
 cpus_per_run: 1

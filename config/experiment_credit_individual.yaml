@@ -7,6 +7,7 @@ envs: ["4"]
 teams: [20]
 runs: 3
 seed: 2026
+seeding: per_method   # its committed results were made before paired seeds; keep their seeds
 test_lifetimes: 100
 lesion_methods: []
 cpus_per_run: 1

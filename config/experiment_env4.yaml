@@ -8,6 +8,7 @@ envs: ["4"]
 teams: [20]
 runs: 3
 seed: 2011
+seeding: per_method   # its committed results were made before paired seeds; keep their seeds
 test_lifetimes: 20
 lesion_methods: []
 cpus_per_run: 1

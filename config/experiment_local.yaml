@@ -13,6 +13,7 @@ envs: ["1", "4", "10"]
 teams: [20]
 runs: 2
 seed: 2011
+seeding: per_method   # its committed results were made before paired seeds; keep their seeds
 test_lifetimes: 100
 lesion_methods: [cone]
 cpus_per_run: 1

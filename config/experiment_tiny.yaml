@@ -6,6 +6,7 @@ envs: ["1"]
 teams: [4]
 runs: 2
 seed: 0
+seeding: paired
 test_lifetimes: 4
 lesion_methods: [cone]
 cpus_per_run: 1

@@ -153,7 +153,32 @@ def test_run_seed_is_a_pure_function_of_the_run():
     assert a not in others and len(others) == 5
     assert 0 <= a < 2 ** 62
     # pinned: a change here changes every run of every grid
-    assert grid.run_seed(0, "cone", "1", 4, 0) == grid.load_config(TINY).specs()[0].seed
+    assert grid.paired_seed(0, "1", 4, 0) == grid.load_config(TINY).specs()[0].seed
+    assert grid.run_seed(0, "cone", "1", 4, 0) == 3827795870285865087
+    assert grid.paired_seed(0, "1", 4, 0) == 358376158099590207
+
+
+def test_paired_grids_share_seeds_across_methods_and_per_method_grids_keep_theirs():
+    raw = {"methods": ["cone", "mesp", "ccga"], "envs": ["1", "4"], "teams": [4], "runs": 2}
+    paired = grid.parse_config(raw)
+    assert paired.seeding == "paired" and paired.as_dict()["seeding"] == "paired"
+    by = {}
+    for s in paired.specs():
+        by.setdefault((s.env, s.team, s.run), set()).add(s.seed)
+    assert len(by) == 4 and all(len(v) == 1 for v in by.values())  # one seed per cell and run, every method
+    assert len({next(iter(v)) for v in by.values()}) == 4  # ... and different runs differ
+    # run by run: run 0 of every method before run 1
+    assert [(s.method, s.env, s.run) for s in paired.specs()][:4] == [
+        ("cone", "1", 0), ("mesp", "1", 0), ("ccga", "1", 0), ("cone", "4", 0)]
+    old = grid.parse_config({**raw, "seeding": "per_method"})
+    assert all(s.seed == grid.run_seed(0, s.method, s.env, s.team, s.run) for s in old.specs())
+    assert "seeding" not in old.as_dict()  # the grid.json of a grid made before pairing still matches
+    assert [s.method for s in old.specs()][:4] == ["cone"] * 4
+    for name in ("comparison", "local", "env4", "credit_individual", "credit_team"):
+        cfg = grid.load_config(ROOT / "config" / f"experiment_{name}.yaml")
+        assert cfg.seeding == "per_method", name  # committed grids reproduce
+    with pytest.raises(grid.ConfigError, match="'seeding' must be one of"):
+        grid.parse_config({**raw, "seeding": "by_method"})
 
 
 @pytest.mark.parametrize("bad, needle", [
@@ -264,7 +289,7 @@ def test_projection_of_the_paper_grid():
 
 def test_cells_make_a_grid_of_blocks():
     raw = {"name": "cells", "methods": ["cone", "ccga"], "envs": ["1", "4"], "teams": [4], "runs": 2,
-           "cells": [{}, {"envs": ["4"], "teams": [6]}, {"methods": ["cone-1"], "envs": ["4"], "runs": 1},
+           "seeding": "per_method", "cells": [{}, {"envs": ["4"], "teams": [6]}, {"methods": ["cone-1"], "envs": ["4"], "runs": 1},
                      {"envs": ["1"]}]}  # the last repeats runs of the first: listed once
     cfg = grid.parse_config(raw)
     got = [(s.method, s.env, s.team, s.run) for s in cfg.specs()]

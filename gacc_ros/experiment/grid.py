@@ -19,7 +19,13 @@ Config (YAML; config/experiment_tiny.yaml, config/experiment_local.yaml)::
     lesion_methods: [cone]               # 6.2
     cpus_per_run: 1                      # Ray num_cpus per task = evaluation processes
     shaping: {generations: 10, population: 100, seed: 1}   # 4.2 once per grid; or null
+    shaped: docs/results/x/shaped.json   # or: a shaped controller file as every run's start (no shaping)
+    seeding: paired                      # every method of a cell gets the same run seeds (or per_method)
+    results: docs/results/x              # each finished run's small files kept here (experiment/store.py)
     params: {generations: 20, epochs: 3, iterations: 500}  # Table 1 overrides (gacc_ros.params)
+
+Paths in a config (`shaped`, `results`, `out`) are relative to the working directory: run
+`gacc experiment` from the repository root.
 
 Layout of OUT::
 
@@ -29,11 +35,14 @@ Layout of OUT::
                                       rows.csv, robots.csv, done.json (the marker, written last)
     results.csv                       ONE tidy table: a row per run, test lifetime and lesion state
 
-Determinism: a run's seed is a pure function of (grid seed, method, env, team, run)
-(`run_seed`), evolution depends only on its seed, and test lifetimes on the run seed
+Determinism: a run's seed is a pure function of (grid seed, env, team, run) with `seeding:
+paired` (`paired_seed`: the methods of a cell share run seeds and test layouts), of (grid seed,
+method, env, team, run) with `seeding: per_method` (`run_seed`, the grids before pairing); evolution depends only on its seed, and test lifetimes on the run seed
 (analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
-Resuming: a run with done.json is skipped (its files are not touched); one with a checkpoint
-continues from it (run_evolution(resume=True)); the rest start fresh.
+Resuming: a run with a done.json that records this run is skipped (its files are not touched);
+one with a checkpoint continues from it (run_evolution(resume=True)); the rest start fresh. A
+done.json that cannot be read, or that records another run, is not trusted: the run runs again,
+and the driver says so.
 """
 
 from __future__ import annotations
@@ -64,7 +73,8 @@ GRID_FILE = "grid.json"
 SHAPING_DIR = "shaping"
 
 KEYS = {"name", "methods", "envs", "teams", "runs", "seed", "test_lifetimes", "lesion_methods", "cpus_per_run",
-        "shaping", "params", "out", "cells"}
+        "shaping", "params", "out", "cells", "seeding", "shaped", "results"}
+SEEDINGS = ("paired", "per_method")  # a config without `seeding` is paired; the committed older grids say per_method
 CELL_KEYS = ("methods", "envs", "teams", "runs")  # what one entry of `cells` may set
 
 RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "population", "epochs", "iterations",
@@ -97,6 +107,9 @@ class GridConfig:
     out: str | None = None
     # blocks of the grid: (methods, envs, teams, runs) each; by default the one full cross product
     cells: tuple = ()
+    seeding: str = "paired"
+    shaped: str | None = None  # a shaped controller file, every run's start (instead of `shaping`)
+    results: str | None = None  # the folder that keeps each finished run's small files (experiment.store)
 
     def blocks(self) -> tuple:
         return self.cells or ((self.methods, self.envs, self.teams, self.runs),)
@@ -104,21 +117,34 @@ class GridConfig:
     def as_dict(self) -> dict:
         d = dataclasses.asdict(self)
         d.pop("out")
+        d.pop("results")  # where the small files are kept changes no result
         if not d["cells"]:
             d.pop("cells")  # grids written before cells existed keep their fingerprint
+        if d["seeding"] == "per_method":
+            d.pop("seeding")  # ... and so do grids written before pairing
+        if d["shaped"] is None:
+            d.pop("shaped")
         return json.loads(json.dumps(d))
 
+    def run_seed(self, method: str, env: str, team: int, run: int) -> int:
+        if self.seeding == "paired":
+            return paired_seed(self.seed, env, team, run)
+        return run_seed(self.seed, method, env, team, run)
+
     def specs(self) -> list["RunSpec"]:
-        """Every run, block by block in config order; a run two blocks share is listed once."""
+        """Every run, block by block in config order; a run two blocks share is listed once.
+        Within a block, a paired grid lists run by run (run 0 of every method, then run 1, ...),
+        so that the pairs finish together; a per-method grid lists method by method, as before."""
         seen, out = set(), []
         for methods, envs, teams, runs in self.blocks():
-            for m in methods:
-                for e in envs:
-                    for n in teams:
-                        for r in range(runs):
-                            if (m, e, n, r) not in seen:
-                                seen.add((m, e, n, r))
-                                out.append(RunSpec(m, e, n, r, run_seed(self.seed, m, e, n, r)))
+            if self.seeding == "paired":
+                keys = [(m, e, n, r) for r in range(runs) for n in teams for e in envs for m in methods]
+            else:
+                keys = [(m, e, n, r) for m in methods for e in envs for n in teams for r in range(runs)]
+            for m, e, n, r in keys:
+                if (m, e, n, r) not in seen:
+                    seen.add((m, e, n, r))
+                    out.append(RunSpec(m, e, n, r, self.run_seed(m, e, n, r)))
         return out
 
 
@@ -138,11 +164,23 @@ class RunSpec:
         return Path(out) / "runs" / self.method / f"env{self.env}" / f"team{self.team}" / f"run{self.run:02d}"
 
 
-def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
-    """A run's seed: a pure function of the grid seed and (method, env, team, run), in [0, 2^62)."""
-    digest = hashlib.sha256(f"{method}|{env}|{int(team)}|{int(run)}".encode()).digest()
+def _hashed_seed(grid_seed: int, text: str) -> int:
+    digest = hashlib.sha256(text.encode()).digest()
     words = [int(grid_seed)] + [int.from_bytes(digest[i:i + 4], "little") for i in range(0, 16, 4)]
     return sub_seed(*words)
+
+
+def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
+    """A run's seed with `seeding: per_method`: a pure function of the grid seed and (method,
+    env, team, run), in [0, 2^62). The committed grids before pairing used it."""
+    return _hashed_seed(grid_seed, f"{method}|{env}|{int(team)}|{int(run)}")
+
+
+def paired_seed(grid_seed: int, env: str, team: int, run: int) -> int:
+    """A run's seed with `seeding: paired`: the same for every method of an (env, team) cell, so
+    run r of CONE and run r of CCGA evolve from one seed and meet the same test layouts
+    (analysis.testing.testing_seeds) - the pairs of report's paired t-tests."""
+    return _hashed_seed(grid_seed, f"paired|{env}|{int(team)}|{int(run)}")
 
 
 def _list(raw: dict, key: str, where: str, kind=str) -> tuple:
@@ -167,11 +205,31 @@ def _int(raw: dict, key: str, where: str, default: int, low: int) -> int:
     return value
 
 
+def _name(raw: dict, where: str) -> str:
+    """The grid's name names its default folder runs/<name>: one plain folder name, never a path."""
+    name = raw.get("name", Path(where).stem)
+    if not isinstance(name, (str, int)) or isinstance(name, bool):
+        raise ConfigError(f"{where}: 'name' must be a folder name, got {name!r}")
+    name = str(name)
+    if name in ("", ".", "..") or any(c in name for c in "/\\\x00") or not name.isprintable():
+        raise ConfigError(f"{where}: 'name' must be one plain folder name (no '/', not '..'), got {name!r}")
+    return name
+
+
+def _relative(raw: dict, key: str, where: str) -> str | None:
+    """A path a config names that must stay inside the working directory (the repository)."""
+    value = raw.get(key)
+    if value is None:
+        return None
+    path = Path(value) if isinstance(value, str) and value and "\x00" not in value else None
+    if path is None or path.is_absolute() or ".." in path.parts:
+        raise ConfigError(f"{where}: '{key}' must be a relative path inside the repository (no '..'), got {value!r}")
+    return str(path)
+
+
 def parse_config(raw: Any, where: str = "config") -> GridConfig:
     """Validate a grid config mapping; every problem raises one ConfigError line."""
-    from gacc_ros.evolution import registry
-    from gacc_ros.task import environments
-    from gacc_ros.experiment.sizes import check_grid_sizes
+    from gacc_ros.experiment.sizes import check_grid_sizes, check_grid_totals
 
     if not isinstance(raw, dict):
         raise ConfigError(f"{where}: expected a mapping")
@@ -205,8 +263,17 @@ def parse_config(raw: Any, where: str = "config") -> GridConfig:
         params = P.merge(params, sh, f"{where}: shaping")
         shaping = {"generations": params["shaping_generations"], "population": params["shaping_population"],
                    "seed": _int(shaping, "seed", f"{where}: shaping", 0, 0)}
-    name = str(raw.get("name", Path(where).stem))
+    seeding = raw.get("seeding", "paired")
+    if seeding not in SEEDINGS:
+        raise ConfigError(f"{where}: 'seeding' must be one of {', '.join(SEEDINGS)}, got {seeding!r}")
+    shaped = _relative(raw, "shaped", where)
+    if shaped is not None and shaping is not None:
+        raise ConfigError(f"{where}: 'shaped' names the grid's start; 'shaping' must then be null")
+    blocks = cells or ((methods, envs, teams, runs),)
+    check_grid_totals(blocks, params, where)
+    name = _name(raw, where)
     return GridConfig(name=name, methods=methods, envs=envs, teams=teams, runs=runs, cells=cells or (),
+                      seeding=seeding, shaped=shaped, results=_relative(raw, "results", where),
                       seed=_int(raw, "seed", where, 0, 0), test_lifetimes=_int(raw, "test_lifetimes", where, 100, 1),
                       lesion_methods=lesion, cpus_per_run=_int(raw, "cpus_per_run", where, 1, 1), shaping=shaping,
                       params=params, out=str(raw["out"]) if raw.get("out") else None)
@@ -265,12 +332,39 @@ def write_csv(path: Path, rows: list[dict], cols: list[str] | None = None) -> No
 
 
 def read_csv(path: str | os.PathLike) -> list[dict]:
-    with open(path, newline="") as fh:
+    with open(path, newline="", encoding="utf-8") as fh:
         return list(csv.DictReader(fh))
 
 
-def is_done(run_dir: Path) -> bool:
-    return (Path(run_dir) / MARKER).exists() and (Path(run_dir) / ROWS).exists()
+def run_state(run_dir: Path, spec: "RunSpec | None" = None) -> tuple[bool, str | None]:
+    """(done, why a marker that is there is not trusted). Done: done.json is a JSON mapping that
+    records this run (its spec, when given) and rows.csv is UTF-8 text with the results table's
+    run columns. Anything else runs again: a corrupt marker must never count as a finished run."""
+    from gacc_ros.validation.files import read_text
+
+    d = Path(run_dir)
+    if not (d / MARKER).exists():
+        return False, None
+    try:
+        marker = json.loads(read_text(d / MARKER, "run marker"))
+    except (ConfigError, ValueError, RecursionError):
+        return False, f"{d / MARKER}: not a readable run marker"
+    if not isinstance(marker, dict):
+        return False, f"{d / MARKER}: not a readable run marker"
+    if spec is not None and marker.get("spec") != dataclasses.asdict(spec):
+        return False, f"{d / MARKER}: records another run ({marker.get('spec')!r})"
+    try:
+        header = read_text(d / ROWS, "run rows").split("\n", 1)[0].strip().split(",")
+    except ConfigError as exc:
+        return False, str(exc)
+    lacking = [c for c in RUN_COLUMNS[:5] + ["lifetime", "lesioned", "placed"] if c not in header]
+    if lacking:
+        return False, f"{d / ROWS}: not a run's rows (lacks column {lacking[0]})"
+    return True, None
+
+
+def is_done(run_dir: Path, spec: "RunSpec | None" = None) -> bool:
+    return run_state(run_dir, spec)[0]
 
 
 # ---------------------------------------------------------------- one run
@@ -343,14 +437,26 @@ def _ray_node() -> str | None:
 
 # ---------------------------------------------------------------- the grid
 
-def _fingerprint_check(out: Path, cfg: GridConfig) -> None:
-    path = out / GRID_FILE
+def fingerprint(cfg: GridConfig) -> dict:
+    """What grid.json holds: the resolved config and, with `shaped`, the shaped file's SHA-256."""
     want = cfg.as_dict()
+    if cfg.shaped:
+        want["shaped_sha256"] = hashlib.sha256(_shaped_bytes(cfg)).hexdigest()
+    return want
+
+
+def _fingerprint_check(out: Path, cfg: GridConfig, want: dict | None = None) -> None:
+    from gacc_ros.validation.files import read_text
+
+    path = out / GRID_FILE
+    want = fingerprint(cfg) if want is None else want
     if path.exists():
         try:
-            have = json.loads(path.read_text())
-        except ValueError:
+            have = json.loads(read_text(path, "grid file"))
+        except (ValueError, RecursionError):
             raise ConfigError(f"{path}: unreadable grid file") from None
+        if not isinstance(have, dict):
+            raise ConfigError(f"{path}: unreadable grid file")
         if have != want:
             diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
             raise ConfigError(f"{out} holds a different grid (differs in {', '.join(diff)}); use another --out")
@@ -363,12 +469,28 @@ def _log(msg: str, quiet: bool) -> None:
         print(msg, file=sys.stderr, flush=True)
 
 
+def _shaped_bytes(cfg: GridConfig) -> bytes:
+    from gacc_ros.validation.files import read_bytes
+
+    path = Path(cfg.shaped)
+    if not path.exists():
+        raise ConfigError(f"{path}: no such shaped controller file (the grid's 'shaped'; make one with "
+                          f"gacc shape --out DIR and copy DIR/shaped_controller.json there)")
+    return read_bytes(path, "shaped controller file")
+
+
 def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarray | None:
-    """The grid's shaped controller (4.2), made once (in the driver) and reused; None if shaping is off."""
-    if cfg.shaping is None:
-        return None
+    """The grid's shaped controller (4.2): the `shaped` file when the config names one, else made
+    once (in the driver) and reused; None if shaping is off."""
     from gacc_ros.evolution.shaping import SHAPED_FILENAME, run_shaping
     from gacc_ros.io import weights as wio
+
+    if cfg.shaped:
+        controller, _ = wio.load(cfg.shaped, robot=0)
+        _log(f"start: the shaped controller {cfg.shaped}", quiet)
+        return controller
+    if cfg.shaping is None:
+        return None
 
     path = out / SHAPING_DIR / SHAPED_FILENAME
     if not path.exists():
@@ -378,35 +500,66 @@ def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarra
     return controller
 
 
-def assemble(cfg: GridConfig, out: Path) -> tuple[Path, list[RunSpec]]:
-    """Concatenate finished runs' rows (grid order) into OUT/results.csv; returns (path, missing runs)."""
-    cols, lines, missing = columns(), [], []
+def assemble(cfg: GridConfig, out: Path, quiet: bool = True) -> tuple[Path, list[RunSpec]]:
+    """Concatenate finished runs' rows (grid order) into OUT/results.csv; returns (path, missing runs).
+    Runs whose rows carry other columns (another version's labels) keep theirs: the table has
+    this version's columns, then any others, blank where a run lacks one."""
+    cols, tables, missing, other = columns(), [], [], 0
     for s in cfg.specs():
         d = s.directory(out)
-        if not is_done(d):
+        if not is_done(d, s):
             missing.append(s)
             continue
-        text = (d / ROWS).read_text().splitlines()
-        if not text or text[0].split(",") != cols:
-            raise ConfigError(f"{d / ROWS}: columns differ from this version's table; rerun it into a new --out")
-        lines.extend(text[1:])
+        rows = read_csv(d / ROWS)
+        tables.append(rows)
+        if rows and list(rows[0]) != cols:
+            other += 1
+            cols += [c for c in rows[0] if c not in cols]
+    if other:
+        _log(f"{other} finished run(s) carry the columns of another version; the table's missing cells are blank",
+             quiet)
     path = out / RESULTS
-    _write_text_atomic(path, "\n".join([",".join(cols)] + lines) + "\n")
+    _write_text_atomic(path, csv_text([r for rows in tables for r in rows], cols))
     return path, missing
 
 
 def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None, num_cpus: int | None = None,
              quiet: bool = False) -> dict:
-    """Run every unfinished run of the grid on Ray; returns {'results', 'ran', 'skipped', 'failed', 'missing'}."""
+    """Run every unfinished run of the grid on Ray; returns {'results', 'ran', 'skipped', 'failed', 'missing'}.
+
+    With `results` in the config, runs whose small files are kept there count as done (they are
+    copied into OUT), and each run that finishes is written there at once (experiment.store)."""
+    from gacc_ros.experiment import store
+
     out = Path(out)
+    want = fingerprint(cfg)  # a missing or unreadable shaped file is refused before anything is written
+    kept = Path(cfg.results) if cfg.results else None
     out.mkdir(parents=True, exist_ok=True)
-    _fingerprint_check(out, cfg)
+    _fingerprint_check(out, cfg, want)
+    if kept is not None:
+        kept.mkdir(parents=True, exist_ok=True)
+        _fingerprint_check(kept, cfg, want)
     specs = cfg.specs()
-    todo = [s for s in specs if not is_done(s.directory(out))]
+    todo, restored = [], 0
+    for s in specs:
+        done, why = run_state(s.directory(out), s)
+        if not done and kept is not None:
+            done, kept_why = run_state(s.directory(kept), s)
+            if done:
+                store.restore(s.directory(kept), s.directory(out))
+                restored += 1
+            elif kept_why:
+                _log(f"{s.key}: {kept_why}; running it again", quiet)
+        elif done and kept is not None and not is_done(s.directory(kept), s):
+            store.publish(s.directory(out), s.directory(kept))  # finished before the driver could keep it
+        if not done:
+            if why:
+                _log(f"{s.key}: {why}; running it again", quiet)
+            todo.append(s)
     shape = " + ".join(f"{len(m)} methods x {len(e)} envs x {len(n)} team sizes x {r} runs"
                        for m, e, n, r in cfg.blocks())
-    _log(f"grid '{cfg.name}': {len(specs)} runs ({shape}), {len(specs) - len(todo)} already done, {len(todo)} to run",
-         quiet)
+    _log(f"grid '{cfg.name}': {len(specs)} runs ({shape}), {len(specs) - len(todo)} already done"
+         f"{f' ({restored} from {kept})' if restored else ''}, {len(todo)} to run", quiet)
     failed: list[tuple[RunSpec, str]] = []
     if todo:
         init = ensure_shaping(cfg, out, quiet)
@@ -421,17 +574,19 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
                          configure_logging=False)
             started = True
         try:
-            failed = _dispatch(ray, cfg, out, todo, init, quiet)
+            failed = _dispatch(ray, cfg, out, todo, init, quiet, kept)
         finally:
             if started:
                 ray.shutdown()
-    results, missing = assemble(cfg, out)
+    results, missing = assemble(cfg, out, quiet)
     _log(f"results: {results} ({len(specs) - len(missing)}/{len(specs)} runs)", quiet)
     return {"results": results, "ran": len(todo) - len(failed), "skipped": len(specs) - len(todo),
-            "failed": failed, "missing": missing}
+            "restored": restored, "failed": failed, "missing": missing}
 
 
-def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool) -> list:
+def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool, kept: Path | None = None) -> list:
+    from gacc_ros.experiment import store
+
     task = ray.remote(execute_run).options(num_cpus=cfg.cpus_per_run, max_retries=0)
     init_list = None if init is None else np.asarray(init).tolist()
     refs = {}
@@ -452,10 +607,12 @@ def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet:
             _log(f"[{done}/{len(todo)}] {s.key}: FAILED {failed[-1][1]}", quiet)
             continue
         d = s.directory(out)
-        if not is_done(d):  # no shared filesystem with the worker: keep its rows here
+        if not is_done(d, s):  # no shared filesystem with the worker: keep its rows here
             _write_text_atomic(d / ROWS, res["rows_csv"])
             _write_text_atomic(d / ROBOTS, res["robots_csv"])
             _write_text_atomic(d / MARKER, json.dumps({k: res[k] for k in res if not k.endswith("_csv")}) + "\n")
+        if kept is not None:
+            store.publish(d, s.directory(kept))
         el = time.monotonic() - t0
         eta = el / done * (len(todo) - done)
         _log(f"[{done}/{len(todo)}] {s.key}: best {res['best_fitness']:.3f}, test {res['test_mean']:.3f} blocks, "

@@ -1,7 +1,9 @@
 """An experiment grid config's sizes, before any run is planned: exact types, documented maxima.
 
 `teams: [4.7]` must not run a team of 4, and `runs: 10**12` must not plan a trillion runs;
-both are refused in one line naming the config file and the key (docs/limits.md).
+both are refused in one line naming the config file and the key (docs/limits.md). The same
+limits hold for the grid as a whole once its `cells` are expanded (check_grid_totals): cells
+that each stay under a limit must not add up to a grid beyond it.
 """
 
 from __future__ import annotations
@@ -54,3 +56,14 @@ def check_grid_sizes(raw, where: str) -> None:
             if n * gp > P.MAX_GENOTYPES:
                 raise ConfigError(f"{where}: team {n} x {gp} genotypes per population is more than the "
                                   f"limit of {P.MAX_GENOTYPES} genotypes")
+
+
+def check_grid_totals(blocks, params: dict, where: str) -> None:
+    """The grid's totals after its cells are expanded: the runs summed over the blocks (a run two
+    blocks share counts in each) and, for every team size of every block, robots x genotypes
+    per population (params.check_size) with the grid's resolved parameters."""
+    total = sum(len(m) * len(e) * len(n) * r for m, e, n, r in blocks)
+    if total > MAX_GRID_RUNS:
+        raise ConfigError(f"{where}: its cells add up to {total} runs, more than the limit of {MAX_GRID_RUNS}")
+    for n in sorted({n for _, _, teams, _ in blocks for n in teams}):
+        P.check_size(params, n, where)

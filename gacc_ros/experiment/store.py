@@ -1,0 +1,52 @@
+"""A grid's small results kept in the repository, so that a grid longer than one working
+session resumes from a fresh clone (grid config key `results`, docs/experiments.md).
+
+Each finished run's small files go to RESULTS/runs/<method>/env<E>/team<N>/run<R>/ as the run
+finishes: its results rows (rows.csv), per-robot test-phase rows (robots.csv), fittest team
+(best_team.json), generation log (generations.jsonl) and done.json. No checkpoints, no bags.
+`gacc experiment` counts a run kept there as done and copies its files into OUT.
+
+A run folder appears whole: the files are written into a hidden sibling (`.partial-*`) that is
+then renamed into place, so a commit taken at any moment (scripts/commit_grid_results.sh) never
+holds half a run; done.json is copied last in either direction.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+from pathlib import Path
+
+from gacc_ros.evolution.run import LOG
+from gacc_ros.experiment.grid import MARKER, ROBOTS, ROWS
+from gacc_ros.io.atomic import write_atomic
+from gacc_ros.io.weights import BEST_TEAM_FILENAME
+
+SMALL = (ROWS, ROBOTS, BEST_TEAM_FILENAME, LOG)  # then MARKER
+PARTIAL = ".partial-"
+
+
+def _copy(src: Path, dst: Path) -> None:
+    for name in SMALL + (MARKER,):
+        if (src / name).is_file():
+            write_atomic(dst / name, (src / name).read_bytes())
+
+
+def publish(run_dir: Path, kept_dir: Path) -> Path:
+    """Write a finished run's small files from its run folder to its folder in the results folder."""
+    run_dir, kept_dir = Path(run_dir), Path(kept_dir)
+    kept_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = kept_dir.parent / f"{PARTIAL}{kept_dir.name}-{os.getpid()}"
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir()
+    _copy(run_dir, tmp)
+    if kept_dir.exists():
+        shutil.rmtree(kept_dir)  # an untrusted copy; a kill right here leaves the run not kept, never half kept
+    os.replace(tmp, kept_dir)
+    return kept_dir
+
+
+def restore(kept_dir: Path, run_dir: Path) -> None:
+    """Copy a kept run's small files into its run folder in OUT (done.json last)."""
+    Path(run_dir).mkdir(parents=True, exist_ok=True)
+    _copy(Path(kept_dir), Path(run_dir))

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Commit a grid's kept results (grid config key `results`) as its runs finish.
+#
+#   scripts/commit_grid_results.sh DIR [SECONDS]     # loop: every SECONDS (default 300)
+#   scripts/commit_grid_results.sh --once DIR        # one pass, then exit
+#
+# Each pass stages only DIR (never anything else of the working tree), leaves out the hidden
+# `.partial-*` folders a run being written has, and commits only DIR's changes (`git commit --
+# DIR`: whatever else is staged stays staged and uncommitted). Nothing new: no commit. Run it
+# from anywhere inside the repository, in the background while the grid runs:
+#
+#   nohup scripts/commit_grid_results.sh docs/results/paper_length > /tmp/commit_grid.log 2>&1 &
+#
+# It commits on the current branch and never pushes. Stop it with `kill PID`.
+set -euo pipefail
+
+once=0
+if [[ "${1:-}" == "--once" ]]; then
+    once=1
+    shift
+fi
+dir="${1:-}"
+every="${2:-300}"
+if [[ -z "$dir" || ! "$every" =~ ^[1-9][0-9]*$ ]]; then
+    echo "usage: $0 [--once] DIR [SECONDS]" >&2
+    exit 2
+fi
+if [[ ! -d "$dir" ]]; then
+    echo "$0: $dir: no such folder" >&2
+    exit 2
+fi
+
+pass() {
+    git add -A -- "$dir" ":(exclude,glob)$dir/**/.partial-*/**"
+    if git diff --cached --quiet -- "$dir"; then
+        return 0
+    fi
+    local runs
+    runs=$(git diff --cached --name-only -- "$dir" | grep -c '/done\.json$' || true)
+    git commit --quiet -m "grid results: $runs run(s) finished in $dir" -- "$dir"
+    echo "$(date '+%F %T') committed $runs run(s) of $dir"
+}
+
+while true; do
+    pass
+    [[ $once == 1 ]] && exit 0
+    sleep "$every"
+done
