@@ -319,8 +319,8 @@ def test_bad_cells_are_refused(cells, needle):
 def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
     from gacc_ros.analysis import report
 
-    _synthetic_results(tmp_path / "results.csv", env4={"ccga": 40.0, "mesp": 40.0, "cone-1": 40.0, "cone-2": 40.0,
-                                                       "cone-3": 40.0})
+    _synthetic_results(tmp_path / "results.csv", env4={"ccga": 36.0, "mesp": 36.0, "cone-1": 36.0, "cone-2": 36.0,
+                                                       "cone-3": 36.0})
     rows = report.load_results(tmp_path / "results.csv")
     runs = report.run_table(rows)
     found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),

@@ -4,7 +4,10 @@ checked one by one.
 
     gacc report runs/local/results.csv --out docs/results
 
-Reads the tidy results.csv of gacc_ros.experiment.grid (and grid.json beside it, for the scale).
+Reads the tidy results.csv of gacc_ros.experiment.grid (and grid.json beside it, for the scale),
+or a grid's kept results folder (grid key `results`: runs/*/env*/team*/run*/rows.csv, each
+run's rows read and checked, whatever runs are there so far). A partial grid is reported as it
+stands: cells with fewer runs than grid.json plans are listed as incomplete.
 Writes, in OUT: report.md, table6.md/.csv, significance.md/.csv, normality.csv,
 specialization.md/.csv, figure6-7_methods_team<N>.png, figure8-9_ablations_team<N>.png,
 figure_specialization.png, and (with a benchmark file) the projection of the paper's grid.
@@ -13,7 +16,10 @@ Unit of analysis: one data set is one (method, lesioned, environment, team size)
 are the runs' mean test-phase performances (the unit the paper's 20 runs give: "task
 performance was calculated over 100 lifetimes and 20 simulation runs"). The same tests over
 all test lifetimes pooled (n = runs x lifetimes, lifetimes of one team are not independent
-samples of the method) are in significance.csv with unit = lifetime.
+samples of the method) are in significance.csv with unit = lifetime. Beside every unpaired
+test, the paired one (stats.paired_ttest): runs matched by run seed (a paired grid gives every
+method of a cell the same seeds and test layouts; a per-method grid has no pairs but the
+lesion's), lifetimes by (run seed, lifetime).
 """
 
 from __future__ import annotations
@@ -52,12 +58,29 @@ def _bool(v: str) -> bool:
     return str(v).strip().lower() in ("true", "1")
 
 
+KEPT_ROWS = "runs/*/env*/team*/run*/rows.csv"  # a kept results folder (experiment.store)
+
+
 def load_results(path: str | Path) -> list[dict]:
-    """A grid's results.csv (or its folder), every cell checked (gacc_ros.analysis.tables)."""
-    from gacc_ros.analysis.tables import read_results
+    """A grid's results.csv (or its folder, or its kept results folder), every cell checked
+    (gacc_ros.analysis.tables)."""
+    from gacc_ros.analysis.tables import KEY, read_results
 
     path = Path(path)
-    rows = read_results(path / "results.csv" if path.is_dir() else path)
+    if path.is_dir() and not (path / "results.csv").exists():
+        files = sorted(f for f in path.glob(KEPT_ROWS) if (f.parent / "done.json").is_file())
+        if not files:
+            raise ConfigError(f"{path}: holds neither results.csv nor finished runs ({KEPT_ROWS} with done.json)")
+        rows, seen = [], {}
+        for f in files:
+            for r in read_results(f):
+                key = tuple(r[k] for k in KEY)
+                if key in seen:
+                    raise ConfigError(f"{f}: repeats the rows of {seen[key]}")
+                seen[key] = f
+                rows.append(r)
+    else:
+        rows = read_results(path / "results.csv" if path.is_dir() else path)
     for r in rows:
         r["dataset"] = LESIONED if (r["lesioned"] and r["method"] == "cone") else (
             f"{r['method']}_lesioned" if r["lesioned"] else r["method"])
@@ -77,7 +100,10 @@ def run_table(rows: list[dict]) -> list[dict]:
     for (ds, env, team, run), rs in by.items():
         first = rs[0]
         rec = {"dataset": ds, "method": first["method"], "env": env, "team": team, "run": run,
+               "seed": first.get("seed") or None, "generations": _int(first.get("generations")),
+               "epochs": _int(first.get("epochs")), "iterations": _int(first.get("iterations")),
                "placed": float(np.mean([r["placed"] for r in rs])), "lifetimes": len(rs),
+               "drops": float(np.mean([float(r.get("drops") or 0) for r in rs])),
                "n_lesioned": int(first.get("n_lesioned") or 0),
                "max_placeable": int(first.get("max_placeable") or 0),
                "evolve_seconds": float(first.get("evolve_seconds") or 0.0),
@@ -89,6 +115,10 @@ def run_table(rows: list[dict]) -> list[dict]:
     return sorted(out, key=lambda r: (r["dataset"], env_key(r["env"]), r["team"], r["run"]))
 
 
+def _int(v) -> int | None:
+    return int(v) if v not in (None, "") else None
+
+
 def datasets(rows: list[dict], runs: list[dict], unit: str) -> dict[tuple, dict[str, list[float]]]:
     """(env, team) -> dataset -> values (per-run means, or every lifetime)."""
     groups: dict[tuple, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
@@ -97,12 +127,30 @@ def datasets(rows: list[dict], runs: list[dict], unit: str) -> dict[tuple, dict[
     return {k: dict(v) for k, v in sorted(groups.items(), key=lambda kv: (env_key(kv[0][0]), kv[0][1]))}
 
 
+def paired_datasets(rows: list[dict], runs: list[dict], unit: str) -> dict[tuple, dict[str, dict]]:
+    """(env, team) -> dataset -> pairing key -> value: the run seed (unit run) or (run seed,
+    lifetime). A table without seeds pairs a run only with its own lesioned team ((method, run));
+    a data set in which a key repeats (seeds not one per run) has no pairs."""
+    groups: dict[tuple, dict] = defaultdict(lambda: defaultdict(dict))
+    broken = set()
+    for r in (runs if unit == "run" else rows):
+        seed = r.get("seed") or (r["method"], r["run"])
+        key = seed if unit == "run" else (seed, r["lifetime"])
+        sets = groups[(r["env"], r["team"])]
+        if key in sets[r["dataset"]]:
+            broken.add((r["env"], r["team"], r["dataset"]))
+        sets[r["dataset"]][key] = r["placed"]
+    return {c: {ds: v for ds, v in sets.items() if (*c, ds) not in broken} for c, sets in groups.items()}
+
+
 def significance(rows, runs) -> list[dict]:
+    """Unpaired and paired tests per family and cell (stats.compare). Pairs are keyed by run seed,
+    so a per-method grid's methods have none; where a table has no seeds, runs pair by number."""
     out = []
     for unit in ("run", "lifetime"):
-        groups = datasets(rows, runs, unit)
+        groups, keyed = datasets(rows, runs, unit), paired_datasets(rows, runs, unit)
         for fam, pairs in FAMILIES.items():
-            for r in stats.compare(groups, pairs, family="cell"):
+            for r in stats.compare(groups, pairs, family="cell", keyed=keyed):
                 env, team = r.pop("cell")
                 out.append({"unit": unit, "family": fam, "env": env, "team": team, **r})
     return out
@@ -246,11 +294,19 @@ def _moves(values: list) -> int:
     return int(sum(a != b for a, b in zip(v, v[1:])))
 
 
-def dynamics_table(grid_dir: Path) -> tuple[list[dict], str]:
+def _climb(log: list[dict], k: int) -> float:
+    """Mean rise per generation of the fittest team's training fitness over the last k generations."""
+    back = min(k, len(log) - 1)
+    return (log[-1]["best"] - log[-1 - back]["best"]) / back if back > 0 else 0.0
+
+
+def dynamics_table(grid_dir: Path, runs: list[dict] | None = None) -> tuple[list[dict], str]:
     """How each cell's evolutions went, from the runs' generations.jsonl (2.3, 2.4): training
-    fitness at the first and last generation and its climb over the last 5, the share of
-    inter-population children, what the SDM and GDM judged similar, mean S, and how often GST
-    and SST moved. Empty when the run folders are not beside results.csv."""
+    fitness at the first and last generation and its climb per generation over the last 5 and
+    the last 10, the share of inter-population children, what the SDM and GDM judged similar,
+    mean S, the labels and specialised controllers among CONE's fittest, how often GST and SST
+    moved, and (from `runs`) the blocks the fittest teams dropped per test lifetime. Empty when
+    no run folders are beside results.csv (or in the kept results folder)."""
     per = defaultdict(list)
     for path in sorted(Path(grid_dir).glob("runs/*/env*/team*/run*/generations.jsonl")):
         log = _jsonl(path)
@@ -263,18 +319,24 @@ def dynamics_table(grid_dir: Path) -> tuple[list[dict], str]:
             vals = [v for log in logs for v in map(f, log) if v is not None]
             return round(float(np.mean(vals)), 4) if vals else None
         last = [log[-1]["best"] for log in logs]
-        climb = [(log[-1]["best"] - log[max(0, len(log) - 6)]["best"]) / max(1, min(5, len(log) - 1)) for log in logs]
+        drops = [r["drops"] for r in runs or () if (r["dataset"], r["env"], r["team"]) == (method, env, team)]
         recs.append({"method": method, "env": env, "team": team, "runs": len(logs),
                      "generations": int(np.mean([len(log) for log in logs])),
                      "best_first": round(float(np.mean([log[0]["best"] for log in logs])), 3),
-                     "best_last": round(float(np.mean(last)), 3), "climb_last5": round(float(np.mean(climb)), 3),
+                     "best_last": round(float(np.mean(last)), 3),
+                     "climb_last5": round(float(np.mean([_climb(log, 5) for log in logs])), 3),
+                     "climb_last10": round(float(np.mean([_climb(log, 10) for log in logs])), 3),
                      "inter_share": mean(lambda g: g["inter"] / max(1, g["inter"] + g["intra"])),
                      "sdm_similar": mean(lambda g: g.get("sdm_similar")), "gdm_similar": mean(lambda g: g.get("gdm_similar")),
-                     "mean_S": mean(lambda g: g.get("mean_S")),
+                     "mean_S": mean(lambda g: g.get("mean_S")), "labels": mean(lambda g: g.get("labels")),
+                     "specialised": mean(lambda g: g.get("specialised")),
+                     "train_drops": mean(lambda g: g.get("drops")),  # where a log carries them
+                     "test_drops": round(float(np.mean(drops)), 3) if drops else None,
                      "gst_moves": round(float(np.mean([_moves([g.get("gst") for g in log]) for log in logs])), 2),
                      "sst_moves": round(float(np.mean([_moves([g.get("sst") for g in log]) for log in logs])), 2)})
-    heads = ["method", "env", "team", "runs", "generations", "best_first", "best_last", "climb_last5", "inter_share",
-             "sdm_similar", "gdm_similar", "mean_S", "gst_moves", "sst_moves"]
+    heads = ["method", "env", "team", "runs", "generations", "best_first", "best_last", "climb_last5", "climb_last10",
+             "inter_share", "sdm_similar", "gdm_similar", "mean_S", "labels", "specialised", "gst_moves", "sst_moves",
+             "train_drops", "test_drops"]
     return recs, md_table(heads, [[r[h] for h in heads] for r in recs]) if recs else ""
 
 
@@ -373,8 +435,41 @@ def _pair(r: dict | None) -> str:
     """'CONE 14.2 vs CCGA 9.1, p 0.003 (Bonferroni 0.009)' for one comparison."""
     if r is None:
         return "-"
-    return (f"{r['b'].upper()} {r['mean_b']:.2f} vs {r['a'].upper()} {r['mean_a']:.2f}, p {_fmt(r['p'], 3)}"
+    text = (f"{r['b'].upper()} {r['mean_b']:.2f} vs {r['a'].upper()} {r['mean_a']:.2f}, p {_fmt(r['p'], 3)}"
             f" (Bonferroni {_fmt(r['p_bonferroni'], 3)}{', significant' if r['significant'] else ''})")
+    if r.get("n_pairs", 0) >= 2:
+        text += (f", paired by seed ({r['n_pairs']} pairs) p {_fmt(r['p_paired'], 3)} (Bonferroni "
+                 f"{_fmt(r['p_paired_bonferroni'], 3)}{', significant' if r['significant_paired'] else ''})")
+    return text
+
+
+def paired_view(sig: list[dict]) -> list[dict]:
+    """The comparisons that have at least 2 pairs, with the paired test in the unpaired one's
+    place: findings() over them gives each finding's verdict by paired tests."""
+    return [{**r, "t": r["t_paired"], "p": r["p_paired"], "p_bonferroni": r["p_paired_bonferroni"],
+             "significant": r["significant_paired"], "higher": r["higher_paired"]}
+            for r in sig if r.get("n_pairs", 0) >= 2]
+
+
+def incomplete_cells(runs: list[dict], grid_cfg: dict | None) -> list[tuple[str, str, int, int, int]]:
+    """(method, env, team, runs there, runs planned) for every cell of grid.json's blocks that has
+    fewer finished runs than planned (a grid still running, or one that lost runs)."""
+    if not grid_cfg:
+        return []
+    blocks = grid_cfg.get("cells") or [[grid_cfg["methods"], grid_cfg["envs"], grid_cfg["teams"], grid_cfg["runs"]]]
+    planned = defaultdict(set)
+    for methods, envs, teams, n in blocks:
+        for m in methods:
+            for e in envs:
+                for t in teams:
+                    planned[(m, str(e), int(t))].update(range(int(n)))
+    have = defaultdict(set)
+    for r in runs:
+        if r["dataset"] == r["method"]:  # unlesioned
+            have[(r["method"], r["env"], r["team"])].add(r["run"])
+    return [(m, e, t, len(have[(m, e, t)] & want), len(want))
+            for (m, e, t), want in sorted(planned.items(), key=lambda kv: (kv[0][0], env_key(kv[0][1]), kv[0][2]))
+            if len(have[(m, e, t)] & want) < len(want)]
 
 
 def findings(runs: list[dict], sig: list[dict], norm: list[dict], paper: dict) -> list[tuple[str, str, str, str]]:
@@ -525,6 +620,8 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     try:
         t6, t6_md = table6(runs, paper)
         found = findings(runs, sig, norm, paper)
+        paired = paired_view(sig)
+        found_paired = findings(runs, paired, norm, paper) if paired else None
         bench_md = projection_md(bench) if bench else None
     except (KeyError, TypeError, ValueError, IndexError, AttributeError) as exc:
         if paper_path is None and bench_path is None:
@@ -543,10 +640,13 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     (out / "specialization.md").write_text(sp_md)
     write_csv(out / "runs.csv", runs)
     sig_run = [r for r in sig if r["unit"] == "run"]
-    sig_md = md_table(["family", "env", "team", "a", "b", "mean a", "mean b", "t", "p", "m", "p Bonferroni",
-                       "significant", "higher"],
-                      [[r["family"], r["env"], r["team"], r["a"], r["b"], r["mean_a"], r["mean_b"], r["t"], r["p"],
-                        r["bonferroni_m"], r["p_bonferroni"], "yes" if r["significant"] else "no", r["higher"]]
+    sig_md = md_table(["family", "env", "team", "a", "b", "n a", "n b", "mean a", "mean b", "t", "p", "m",
+                       "p Bonferroni", "significant", "higher", "pairs", "p paired", "p paired Bonferroni",
+                       "significant paired"],
+                      [[r["family"], r["env"], r["team"], r["a"], r["b"], r["n_a"], r["n_b"], r["mean_a"], r["mean_b"],
+                        r["t"], r["p"], r["bonferroni_m"], r["p_bonferroni"], "yes" if r["significant"] else "no",
+                        r["higher"], r.get("n_pairs", 0), r.get("p_paired"), r.get("p_paired_bonferroni"),
+                        "-" if r.get("n_pairs", 0) < 2 else "yes" if r["significant_paired"] else "no"]
                        for r in sig_run])
     (out / "significance.md").write_text(sig_md)
     figs = figures(runs, out, paper)
@@ -558,6 +658,15 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
         md.append(f"Made by:\n\n```\n{command}\n```\n")
     md.append(f"Source table: `{results}` ({len(rows)} rows, {len({(r['dataset'], r['env'], r['team'], r['run']) for r in runs})} "
               f"test phases).\n")
+    gens = sorted({(r["generations"], r["epochs"], r["iterations"]) for r in runs if r["generations"] is not None})
+    if gens:
+        md.append("Runs of " + "; ".join(f"{g} generations of {e} x {i}-iteration lifetimes" for g, e, i in gens)
+                  + " (`runs.csv` gives each run's).\n")
+    missing = incomplete_cells(runs, grid_cfg)
+    if missing:
+        md.append(f"**Incomplete grid**: {len(missing)} cell(s) have fewer finished runs than grid.json plans; "
+                  "their statistics use the runs there: "
+                  + "; ".join(f"{m} env {e} team {t}: {k} of {n}" for m, e, t, k, n in missing) + ".\n")
     if grid_cfg:
         p = grid_cfg["params"]
         md.append("## Scale\n")
@@ -577,8 +686,12 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                   "iterations; 100 test lifetimes.\n")
     md.append("## The paper's findings against ours\n")
     md.append("Statistics on run-level data sets (each value: a run's mean over its test lifetimes), two-sided "
-              "Student's t-tests, Bonferroni at 0.95 with m = the comparisons in the (environment, team, family) cell.\n")
-    md.append(md_table(["finding", "paper", "ours", "verdict"], [list(f) for f in found]))
+              "Student's t-tests, Bonferroni at 0.95 with m = the comparisons in the (environment, team, family) cell. "
+              "The last column: the same verdict by paired t-tests, runs matched by run seed (the same seeds and "
+              "test layouts for every method of a cell in a paired grid; `-`: no pairs in this grid).\n")
+    by_paired = {f[0]: f[3] for f in found_paired or ()}
+    md.append(md_table(["finding", "paper", "ours", "verdict", "verdict, paired by seed"],
+                       [list(f) + [by_paired.get(f[0], "-") if f[0] != "Normality (KS)" else "-"] for f in found]))
     md.append("\n## Table 6: blocks placed per epoch, ours beside the paper's\n")
     md.append("Ours: mean over runs of the test-phase mean; the paper's A / B are teams 50 / 100. "
               "`max/epoch` is the most blocks a perfect team can place (gacc_ros.task.capacity).\n")
@@ -596,15 +709,17 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     md.append("\nThe label distribution: share of a fittest team's robots with each label in a test lifetime "
               "(mean over lifetimes and runs; `labels.csv`).\n")
     md.append(lab_md)
-    dyn, dyn_md = dynamics_table(results.parent if results.is_file() else results)
+    dyn, dyn_md = dynamics_table(results.parent if results.is_file() else results, runs)
     if dyn:
         write_csv(out / "dynamics.csv", dyn)
         md.append("\n## Evolution dynamics (2.3, 2.4)\n")
         md.append("Training fitness of the fittest team at the first and last generation, its climb per generation "
-                  "over the last 5 (still rising means the runs stopped early), the share of children made by "
+                  "over the last 5 and the last 10 (still rising means the runs stopped early), the share of children made by "
                   "inter-population recombination, the fraction of population pairs the SDM judged similar, of "
                   "candidate sub-population pairs the GDM judged similar, the mean S of the fittest controllers, "
-                  "and how often GST and SST moved per run (means over runs; `dynamics.csv`).\n")
+                  "the distinct labels and specialised controllers among them (CONE), how often GST and SST moved "
+                  "per run, and the blocks dropped per lifetime in training (where the log has them) and by the "
+                  "fittest team in its test phase (means over runs; `dynamics.csv`).\n")
         md.append(dyn_md)
     per_method = defaultdict(list)
     for r in runs:

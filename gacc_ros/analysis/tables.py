@@ -2,13 +2,17 @@
 
 A row cut short or with extra fields, a count that is not a whole number >= 0, a value that is
 NaN, infinite or negative, an unknown method or environment, NUL bytes or non-UTF-8 bytes:
-each is one ConfigError naming the file, the line and the column. Columns the report does not
-know are kept as text.
+each is one ConfigError naming the file, the line and the column. So are a byte-order mark
+before the header (a table gacc writes has none: it was edited or converted elsewhere), a row
+that repeats another's (method, env, team, run, lifetime, lesioned), and a `placed` above the
+environment's most placeable blocks per epoch (gacc_ros.task.capacity). Columns the report
+does not know are kept as text.
 """
 
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import math
 from pathlib import Path
@@ -75,10 +79,29 @@ def _names(where: str):
     return methods, env_ok
 
 
+@functools.lru_cache(maxsize=None)
+def most_placeable(env: str) -> int:
+    """The most blocks a team can place per epoch in env: the exact figure where capacity has
+    one, else the bound min(blocks, structures x structure size) it searched under."""
+    from gacc_ros.task import environments
+    from gacc_ros.task.capacity import max_placeable
+
+    found, exact = max_placeable(env)
+    spec = environments.get(env)
+    return found if exact else min(spec.blocks, spec.structures * spec.structure_size)
+
+
+KEY = ("method", "env", "team", "run", "lifetime", "lesioned")  # one row per run, test lifetime, lesion state
+
+
 def read_results(path) -> list[dict]:
     """The rows of a results table, checked; REQUIRED columns converted, the rest text."""
     path = Path(path)
-    text = read_text(path, "results table", MAX_TABLE_BYTES)
+    text = read_text(path, "results table", MAX_TABLE_BYTES)  # a regular file of bounded size, UTF-8
+    with open(path, "rb") as fh:
+        if fh.read(3) == b"\xef\xbb\xbf":
+            raise ConfigError(f"{path}: starts with a UTF-8 byte-order mark (not a table gacc wrote; "
+                              "save it without one)")
     try:
         table = list(csv.reader(io.StringIO(text, newline=""), strict=True))
     except csv.Error as exc:
@@ -95,7 +118,7 @@ def read_results(path) -> list[dict]:
         raise ConfigError(f"{path}: results table has a header but no rows")
     methods, env_ok = _names(str(path))
     kinds = [_kind(c) for c in header]
-    rows = []
+    rows, seen = [], {}
     for line, cells in enumerate(table[1:], start=2):
         if len(cells) != len(header):
             raise ConfigError(f"{path}: line {line} has {len(cells)} fields, the header {len(header)} "
@@ -120,5 +143,14 @@ def read_results(path) -> list[dict]:
             raise ConfigError(f"{path}: line {line}: unknown environment {row['env']!r}")
         if not 1 <= row["team"] <= MAX_TEAM:
             raise ConfigError(f"{path}: line {line}, column 'team': {row['team']} is outside [1, {MAX_TEAM}]")
+        cap = most_placeable(row["env"])
+        if row["placed"] > cap:
+            raise ConfigError(f"{path}: line {line}, column 'placed': {row['placed']!r} is above environment "
+                              f"{row['env']}'s most placeable blocks per epoch ({cap})")
+        key = tuple(row[k] for k in KEY)
+        if key in seen:
+            raise ConfigError(f"{path}: line {line} repeats line {seen[key]} (method {key[0]}, env {key[1]}, team "
+                              f"{key[2]}, run {key[3]}, lifetime {key[4]}, lesioned {key[5]})")
+        seen[key] = line
         rows.append(row)
     return rows

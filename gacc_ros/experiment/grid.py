@@ -487,7 +487,6 @@ def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarra
 
     if cfg.shaped:
         controller, _ = wio.load(cfg.shaped, robot=0)
-        _log(f"start: the shaped controller {cfg.shaped}", quiet)
         return controller
     if cfg.shaping is None:
         return None
@@ -532,7 +531,8 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     from gacc_ros.experiment import store
 
     out = Path(out)
-    want = fingerprint(cfg)  # a missing or unreadable shaped file is refused before anything is written
+    want = fingerprint(cfg)  # a missing, unreadable or malformed shaped file is refused before anything is written
+    shaped = ensure_shaping(cfg, out, quiet=True) if cfg.shaped else None
     kept = Path(cfg.results) if cfg.results else None
     out.mkdir(parents=True, exist_ok=True)
     _fingerprint_check(out, cfg, want)
@@ -562,7 +562,9 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
          f"{f' ({restored} from {kept})' if restored else ''}, {len(todo)} to run", quiet)
     failed: list[tuple[RunSpec, str]] = []
     if todo:
-        init = ensure_shaping(cfg, out, quiet)
+        init = shaped if cfg.shaped else ensure_shaping(cfg, out, quiet)
+        if cfg.shaped:
+            _log(f"start: the shaped controller {cfg.shaped}", quiet)
         import ray
 
         started = False

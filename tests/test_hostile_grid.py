@@ -1,0 +1,168 @@
+"""Hostile input on the experiment grid and its report, table-driven (docs/limits.md): a grid's
+limits on its totals after cells expand, output and kept-results paths that would leave the
+repository, a shaped start that is not there, and results tables that repeat rows, carry a
+byte-order mark, claim more blocks than an environment holds, or are not UTF-8.
+
+Every case runs the real CLI entry point in this process, from a working folder inside a
+sandbox, and must give exit status 2, one stderr line naming the input, no traceback, no
+"internal error", and leave the sandbox (every path's size, mtime and inode) as it was. The
+ones that are not refusals (a corrupt done.json is run again) are below the table.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from gacc_ros.cli import main
+from gacc_ros.experiment import grid
+from test_hostile_inputs import snapshot
+
+TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
+ALL_METHODS = ["cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"]
+ALL_ENVS = [str(e) for e in range(1, 11)]
+
+
+def _grid(**over) -> str:
+    return yaml.safe_dump({**TINY, **over})
+
+
+GRIDS = {
+    # each cell 60 000 runs, under the limit; together 120 000
+    "g_cells_sum.yaml": _grid(methods=ALL_METHODS, envs=ALL_ENVS, teams=[4], runs=1000,
+                              cells=[{}, {"teams": [5]}]),
+    # the top level is small (4 robots x 1000); a cell's team of 1000 x 1000 genotypes is not
+    "g_cell_genotypes.yaml": _grid(params={**TINY["params"], "genotypes_per_population": 1000},
+                                   cells=[{}, {"teams": [1000]}]),
+    "g_name_escape.yaml": _grid(name="../../escaped"),
+    "g_name_deep.yaml": _grid(name="../../../../tmp/x"),
+    "g_name_slash.yaml": _grid(name="a/b"),
+    "g_name_dotdot.yaml": _grid(name=".."),
+    "g_results_absolute.yaml": _grid(results="/tmp/kept"),
+    "g_results_escape.yaml": _grid(results="docs/../../kept"),
+    "g_shaped_escape.yaml": _grid(shaped="../shaped.json"),
+    "g_shaped_missing.yaml": _grid(shaped="no_such_shaped.json"),
+    "g_shaped_garbage.yaml": _grid(shaped="garbage_shaped.json"),
+    "g_shaped_and_shaping.yaml": _grid(shaped="garbage_shaped.json", shaping={"generations": 1}),
+    "g_seeding_unknown.yaml": _grid(seeding="by_method"),
+}
+
+HEAD = "method,env,team,run,seed,lifetime,lesioned,n_lesioned,placed,max_placeable\n"
+BODY = "".join(f"{m},4,20,{r},{100 + r},{k},False,0,{3.0 + r + k},40\n"
+               for m in ("cone", "ccga") for r in range(3) for k in range(2))
+TABLES = {
+    "t_rows_three_times.csv": (HEAD + BODY * 3).encode(),
+    "t_one_row_twice.csv": (HEAD + BODY + BODY.splitlines(keepends=True)[4]).encode(),
+    "t_bom.csv": b"\xef\xbb\xbf" + (HEAD + BODY).encode(),
+    "t_placed_1e300.csv": (HEAD + BODY.replace(",3.0,40", ",1e300,40", 1)).encode(),
+    "t_placed_above_env.csv": (HEAD + BODY.replace(",3.0,40", ",40.5,40", 1)).encode(),  # env 4 holds 40
+    "t_non_utf8.csv": (HEAD + BODY).encode().replace(b"ccga", b"cc\xffga", 1),
+}
+
+CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], needle) for name, needle in (
+    ("g_cells_sum.yaml", "add up to 120000 runs"),
+    ("g_cell_genotypes.yaml", "1000 robots x 1000 genotypes"),
+    ("g_name_escape.yaml", "'name' must be one plain folder name"),
+    ("g_name_deep.yaml", "'name' must be one plain folder name"),
+    ("g_name_slash.yaml", "'name'"),
+    ("g_name_dotdot.yaml", "'name'"),
+    ("g_results_absolute.yaml", "'results' must be a relative path"),
+    ("g_results_escape.yaml", "'results' must be a relative path"),
+    ("g_shaped_escape.yaml", "'shaped' must be a relative path"),
+    ("g_shaped_missing.yaml", "no_such_shaped.json: no such shaped controller file"),
+    ("g_shaped_garbage.yaml", "garbage_shaped.json"),
+    ("g_shaped_and_shaping.yaml", "'shaping' must then be null"),
+    ("g_seeding_unknown.yaml", "'seeding' must be one of paired, per_method"),
+)] + [(f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
+    ("t_rows_three_times.csv", "line 14 repeats line 2"),
+    ("t_one_row_twice.csv", "line 14 repeats line 6"),
+    ("t_bom.csv", "byte-order mark"),
+    ("t_placed_1e300.csv", "1e+300 is above environment 4's most placeable blocks per epoch (40)"),
+    ("t_placed_above_env.csv", "40.5 is above environment 4's most placeable"),
+    ("t_non_utf8.csv", "t_non_utf8.csv: results table is not UTF-8"),
+    ("kept_bad", "kept_bad/runs/cone/env4/team20/run00/rows.csv: results table is not UTF-8"),
+    ("kept_twice", "repeats the rows of"),
+    ("kept_empty", "holds neither results.csv nor finished runs"),
+)]
+
+
+def _kept(root: Path, runs: dict) -> None:
+    """A kept results folder: {(method, run): rows.csv bytes}, each with a done.json."""
+    for (method, run), data in runs.items():
+        d = root / "runs" / method / "env4" / "team20" / f"run{run:02d}"
+        d.mkdir(parents=True)
+        (d / "rows.csv").write_bytes(data)
+        (d / "done.json").write_text("{}")
+
+
+@pytest.fixture(scope="module")
+def sandbox(tmp_path_factory):
+    s = tmp_path_factory.mktemp("hostile_grid")
+    work = s / "work" / "repo"  # the working folder: '../../escaped' would land in the sandbox
+    work.mkdir(parents=True)
+    for name, text in GRIDS.items():
+        (work / name).write_text(text)
+    for name, data in TABLES.items():
+        (work / name).write_bytes(data)
+    (work / "garbage_shaped.json").write_text("{not json")
+    _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
+    _kept(work / "kept_twice", {("cone", 0): (HEAD + BODY).encode(), ("cone", 1): (HEAD + BODY).encode()})
+    (work / "kept_empty" / "runs").mkdir(parents=True)
+    return s
+
+
+@pytest.mark.parametrize("case, argv, needle", CASES, ids=[c[0] for c in CASES])
+def test_hostile_grid_input_is_refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, case, argv, needle):
+    monkeypatch.chdir(sandbox / "work" / "repo")
+    monkeypatch.setenv("GACC_LOG_DIR", str(tmp_path / "crash-logs"))
+    before = snapshot(sandbox)
+    rc = main(argv)
+    err = capsys.readouterr().err
+    lines = err.strip().splitlines()
+    assert rc == 2, f"exit {rc}: {err}"
+    assert len(lines) == 1, err
+    assert "Traceback" not in err and "internal error" not in err, err
+    assert needle in lines[0], f"{needle!r} not in: {lines[0]}"
+    assert not (tmp_path / "crash-logs").exists()
+    assert snapshot(sandbox) == before, "a refused command changed the sandbox"
+
+
+def test_every_table_and_grid_file_is_a_case():
+    named = {a for c in CASES for a in c[1]}
+    assert set(GRIDS) | set(TABLES) <= named
+
+
+# ---------------------------------------------------------------- not refusals: run again
+
+def _spec() -> grid.RunSpec:
+    return grid.RunSpec("cone", "1", 4, 0, grid.paired_seed(0, "1", 4, 0))
+
+
+def _finished(d: Path, spec: grid.RunSpec) -> None:
+    d.mkdir(parents=True, exist_ok=True)
+    grid.write_csv(d / grid.ROWS, [{c: 0 for c in grid.columns()}], grid.columns())
+    (d / grid.MARKER).write_text(json.dumps({"spec": {"method": spec.method, "env": spec.env, "team": spec.team,
+                                                      "run": spec.run, "seed": spec.seed}}))
+
+
+@pytest.mark.parametrize("damage, why", [
+    (lambda d: (d / grid.MARKER).write_text("{not json"), "not a readable run marker"),
+    (lambda d: (d / grid.MARKER).write_bytes(b"\xff\xfe"), "not a readable run marker"),
+    (lambda d: (d / grid.MARKER).write_text("[1, 2]"), "not a readable run marker"),
+    (lambda d: (d / grid.MARKER).write_text('{"spec": {"method": "ccga"}}'), "records another run"),
+    (lambda d: (d / grid.ROWS).write_bytes(b"method,env\xff\n"), "not UTF-8"),
+    (lambda d: (d / grid.ROWS).write_text("a,b\n1,2\n"), "lacks column method"),
+    (lambda d: (d / grid.ROWS).unlink(), "rows.csv"),
+])
+def test_an_untrusted_marker_is_not_a_finished_run(tmp_path, damage, why):
+    spec = _spec()
+    d = tmp_path / "run"
+    _finished(d, spec)
+    assert grid.run_state(d, spec) == (True, None)
+    damage(d)
+    done, reason = grid.run_state(d, spec)
+    assert not done and why in reason, reason
+    assert grid.run_state(tmp_path / "never_ran", spec) == (False, None)
