@@ -4,6 +4,8 @@ runs, and resuming after the driver (and the Ray instance it started) is SIGKILL
 from __future__ import annotations
 
 import csv
+import hashlib
+import json
 import os
 import signal
 import subprocess
@@ -130,8 +132,6 @@ def test_killed_grid_resumes_without_redoing_finished_runs(tmp_path):
     for p, (mtime, data) in snapshot.items():
         assert p.stat().st_mtime_ns == mtime and p.read_bytes() == data, f"{p} was rewritten"
     for d in partial:
-        import json
-
         assert json.loads((d / grid.MARKER).read_text())["resumed"] is True
     rows = read(out / grid.RESULTS)
     assert len(rows) == (6 + 3) * 3
@@ -239,7 +239,7 @@ def _synthetic_results(path: Path, env4: dict | None = None) -> None:
                 for lesioned in ((False, True) if method == "cone" else (False,)):
                     base = rng.normal(lv["les"], 1.0) if lesioned else mean_run
                     for k in range(5):
-                        rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 1, "lifetime": k,
+                        rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 100 + run, "lifetime": k,
                                      "lesioned": lesioned, "n_lesioned": 3 if method == "cone" else 0,
                                      "placed": round(base + rng.normal(0, 0.5), 3), "max_placeable": 40,
                                      "team_constructor": method == "cone" and env == "4", "team_any_specialised": True,
@@ -268,6 +268,14 @@ def test_report_on_a_synthetic_table(tmp_path):
     sig = read(tmp_path / "rep" / "significance.csv")
     methods_env4 = [r for r in sig if r["unit"] == "run" and r["family"] == "methods" and r["env"] == "4"]
     assert len(methods_env4) == 3 and all(r["bonferroni_m"] == "3" for r in methods_env4)
+    # paired by seed: every method's run r has seed 100 + r, so each comparison has 6 pairs
+    assert all(r["n_pairs"] == "6" and float(r["p_paired"]) < 0.05 / 3 for r in methods_env4 if "cone" in (r["a"], r["b"]))
+    assert "verdict, paired by seed" in md and "paired by seed (6 pairs) p " in md
+    paired = {f[0]: f[3] for f in report.findings(runs, report.paired_view(report.significance(rows, runs)),
+                                                  report.normality(rows, runs), report.load_yaml(report.PAPER))}
+    assert paired["CONE vs CCGA/MESP, environments 4-10"] == "reproduced"
+    assert paired["Lesion drop"] == "reproduced"
+    assert {(r["generations"], r["epochs"]) for r in read(tmp_path / "rep" / "runs.csv")} == {("", "")}
 
 
 def test_projection_of_the_paper_grid():
@@ -337,3 +345,64 @@ def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
     cone_spec = next(r for r in spec if r["dataset"] == "cone" and r["envs"] == "4-10")
     assert cone_spec["constructor"] == 1.0 and cone_spec["paper_constructor"] == 0.4
     assert "paper constructor" in spec_md
+
+
+def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
+    """A grid with `results` and `shaped` keeps each finished run's small files in the
+    repository; a fresh clone (the kept folder and the config, no runs/) skips them, runs again
+    what is missing or untrusted (a corrupt done.json), and gives the same table; the report
+    reads the kept folder and names the cells a partial grid lacks."""
+    import shutil
+
+    import numpy as np
+
+    from gacc_ros.analysis import report
+    from gacc_ros.io import weights as wio
+
+    first = tmp_path / "clone1"
+    first.mkdir()
+    raw = {**yaml.safe_load(TINY.read_text()), "name": "kept", "results": "docs/results/kept", "shaped": "shaped.json"}
+    (first / "grid.yaml").write_text(yaml.safe_dump(raw))
+    genes = np.random.default_rng(5).uniform(-1.0, 1.0, (4, 24))
+    wio.save_controller(first / "shaped.json", genes, {"method": "shaping", "env": "shape-7", "generation": 0,
+                                                       "seed": 1, "fitness": 0.0, "gene_range": 10.0})
+    rc, log = finish(gacc("experiment", "--config", "grid.yaml", "--num-cpus", 2, cwd=first))
+    assert rc == 0 and "start: the shaped controller shaped.json" in log, log
+    cfg = grid.load_config(first / "grid.yaml")
+    kept = first / "docs" / "results" / "kept"
+    for s in cfg.specs():
+        d = s.directory(kept)
+        assert sorted(p.name for p in d.iterdir()) == ["best_team.json", "done.json", "generations.jsonl",
+                                                       "robots.csv", "rows.csv"], d
+        assert (d / "rows.csv").read_bytes() == (s.directory(first / "runs" / "kept") / "rows.csv").read_bytes()
+    held = json.loads((kept / grid.GRID_FILE).read_text())
+    assert held == json.loads((first / "runs" / "kept" / grid.GRID_FILE).read_text())
+    assert held["shaped_sha256"] == hashlib.sha256((first / "shaped.json").read_bytes()).hexdigest()
+    assert not list(kept.rglob(".partial-*"))
+
+    clone = tmp_path / "clone2"
+    clone.mkdir()
+    for name in ("grid.yaml", "shaped.json"):
+        shutil.copy(first / name, clone / name)
+    shutil.copytree(first / "docs", clone / "docs")
+    specs = cfg.specs()
+    ckept = clone / "docs" / "results" / "kept"
+    (specs[0].directory(ckept) / grid.MARKER).write_text("{not json")
+    shutil.rmtree(specs[3].directory(ckept))
+    rc, log = finish(gacc("experiment", "--config", "grid.yaml", "--num-cpus", 2, cwd=clone))
+    assert rc == 0, log
+    assert "2 runs ran, 2 skipped" in log and "(2 from docs/results/kept)" in log, log
+    assert f"{specs[0].key}: {specs[0].directory(Path('docs/results/kept')) / grid.MARKER}: not a readable run " \
+           "marker; running it again" in log, log
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMING} for r in rs]  # noqa: E731
+    assert strip(read(clone / "runs" / "kept" / grid.RESULTS)) == strip(read(first / "runs" / "kept" / grid.RESULTS))
+    assert grid.is_done(specs[0].directory(ckept), specs[0]) and grid.is_done(specs[3].directory(ckept), specs[3])
+
+    # the report over the kept folder itself; then over a partial one
+    md = report.make_report(ckept, tmp_path / "rep").read_text()
+    assert "Incomplete grid" not in md and "2 generations of 1 x 40-iteration lifetimes" in md
+    runs_csv = read(tmp_path / "rep" / "runs.csv")
+    assert {(r["generations"], r["epochs"], r["iterations"]) for r in runs_csv} == {("2", "1", "40")}
+    shutil.rmtree(specs[3].directory(ckept))
+    md = report.make_report(ckept, tmp_path / "rep2").read_text()
+    assert "Incomplete grid**: 1 cell(s)" in md and f"{specs[3].method} env 1 team 4: 1 of 2" in md, md

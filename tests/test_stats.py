@@ -86,3 +86,30 @@ def test_compare_per_cell_and_over_the_whole_table():
     assert all(r["bonferroni_m"] == 6 for r in rows_all)
     with pytest.raises(ValueError):
         stats.compare(groups, pairs, family="everything")
+
+
+def test_paired_ttest_is_scipys_ttest_rel_over_shared_keys():
+    a = {"s1": 8.0, "s2": 9.0, "s3": 7.0, "s4": 8.5, "only_a": 100.0}
+    b = {"s1": 5.0, "s2": 6.5, "s3": 5.5, "s4": 4.5, "only_b": -100.0}
+    res = stats.paired_ttest(a, b)
+    ref = st.ttest_rel([8.0, 9.0, 7.0, 8.5], [5.0, 6.5, 5.5, 4.5])
+    assert res.n_pairs == 4 and res.mean_diff == pytest.approx(2.75)
+    assert res.t == pytest.approx(float(ref.statistic), rel=1e-12) and res.p == pytest.approx(float(ref.pvalue), rel=1e-12)
+    # by hand: the one-sample t of the differences
+    d = np.array([3.0, 2.5, 1.5, 4.0])
+    assert res.t == pytest.approx(d.mean() / (d.std(ddof=1) / math.sqrt(4)), rel=1e-12)
+    assert math.isnan(stats.paired_ttest({"x": 1.0}, {"x": 2.0}).p)  # one pair is no test
+    assert stats.paired_ttest({"x": 1.0, "y": 2.0}, {"x": 1.0, "y": 2.0}).p == 1.0  # every difference 0
+
+
+def test_compare_gives_the_paired_test_where_values_are_keyed():
+    x = [8.0, 9.0, 7.0, 8.5, 9.5, 7.5]
+    y = [v - 0.5 + 0.01 * k for k, v in enumerate(x)]  # the same runs, a little lower: paired shows it
+    groups = {("4", 20): {"cone": x, "ccga": y, "mesp": [1.0, 2.0, 3.0]}}
+    keyed = {("4", 20): {"cone": dict(enumerate(x)), "ccga": dict(enumerate(y))}}  # mesp: no pairs
+    rows = stats.compare(groups, [("ccga", "cone"), ("mesp", "cone")], keyed=keyed)
+    ccga, mesp = rows
+    assert ccga["p"] > 0.05 and ccga["p_paired"] < 1e-6 and ccga["n_pairs"] == 6
+    assert ccga["p_paired_bonferroni"] == pytest.approx(min(1.0, 2 * ccga["p_paired"]))  # m = 2 in the cell
+    assert ccga["significant_paired"] and ccga["higher_paired"] == "cone" and not ccga["significant"]
+    assert "p_paired" not in mesp and mesp["bonferroni_m"] == 2
