@@ -19,7 +19,8 @@ import yaml
 
 from gacc_ros.cli import main
 from gacc_ros.experiment import grid
-from test_hostile_inputs import snapshot
+# the same assertions as the older table: exit 2, one line naming the input, no traceback, sandbox unchanged
+from test_hostile_inputs import test_bad_input_is_refused_in_one_line as refused_in_one_line
 
 TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
 ALL_METHODS = ["cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"]
@@ -117,17 +118,7 @@ def sandbox(tmp_path_factory):
 @pytest.mark.parametrize("case, argv, needle", CASES, ids=[c[0] for c in CASES])
 def test_hostile_grid_input_is_refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, case, argv, needle):
     monkeypatch.chdir(sandbox / "work" / "repo")
-    monkeypatch.setenv("GACC_LOG_DIR", str(tmp_path / "crash-logs"))
-    before = snapshot(sandbox)
-    rc = main(argv)
-    err = capsys.readouterr().err
-    lines = err.strip().splitlines()
-    assert rc == 2, f"exit {rc}: {err}"
-    assert len(lines) == 1, err
-    assert "Traceback" not in err and "internal error" not in err, err
-    assert needle in lines[0], f"{needle!r} not in: {lines[0]}"
-    assert not (tmp_path / "crash-logs").exists()
-    assert snapshot(sandbox) == before, "a refused command changed the sandbox"
+    refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, *case.split(":"), argv, needle)
 
 
 def test_every_table_and_grid_file_is_a_case():

@@ -534,6 +534,8 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     want = fingerprint(cfg)  # a missing, unreadable or malformed shaped file is refused before anything is written
     shaped = ensure_shaping(cfg, out, quiet=True) if cfg.shaped else None
     kept = Path(cfg.results) if cfg.results else None
+    if kept is not None and kept.resolve() == out.resolve():
+        raise ConfigError(f"{out}: is the grid's 'results' folder; --out must be another (it holds checkpoints)")
     out.mkdir(parents=True, exist_ok=True)
     _fingerprint_check(out, cfg, want)
     if kept is not None:
