@@ -274,7 +274,8 @@ def test_report_on_a_synthetic_table(tmp_path):
     paired = {f[0]: f[3] for f in report.findings(runs, report.paired_view(report.significance(rows, runs)),
                                                   report.normality(rows, runs), report.load_yaml(report.PAPER))}
     assert paired["CONE vs CCGA/MESP, environments 4-10"] == "reproduced"
-    assert paired["Lesion drop"] == "reproduced"
+    lesion4 = next(r for r in sig if r["unit"] == "run" and r["family"] == "lesion" and r["env"] == "4")
+    assert lesion4["n_pairs"] == "6" and lesion4["significant_paired"] == "True"  # a run and its lesioned team
     assert {(r["generations"], r["epochs"]) for r in read(tmp_path / "rep" / "runs.csv")} == {("", "")}
 
 
@@ -402,6 +403,9 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     md = report.make_report(ckept, tmp_path / "rep").read_text()
     assert "Incomplete grid" not in md and "2 generations of 1 x 40-iteration lifetimes" in md
     runs_csv = read(tmp_path / "rep" / "runs.csv")
+    dyn = {r["method"]: r for r in read(tmp_path / "rep" / "dynamics.csv")}  # from the kept generation logs
+    assert dyn["cone"]["runs"] == "2" and dyn["cone"]["gst_up"] != "" and dyn["mesp"]["gst_up"] == ""
+    assert dyn["cone"]["generations"] == "2" and float(dyn["cone"]["test_drops"]) >= 0
     assert {(r["generations"], r["epochs"], r["iterations"]) for r in runs_csv} == {("2", "1", "40")}
     shutil.rmtree(specs[3].directory(ckept))
     md = report.make_report(ckept, tmp_path / "rep2").read_text()

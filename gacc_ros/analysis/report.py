@@ -289,54 +289,62 @@ def _jsonl(path: Path) -> list[dict]:
     return out
 
 
-def _moves(values: list) -> int:
-    v = [x for x in values if x is not None]
-    return int(sum(a != b for a, b in zip(v, v[1:])))
+def _summary(log: list[dict]) -> dict:
+    """analysis.dynamics.summarise of one run's log; a method without GST and SST (MESP, CCGA)
+    gets the fitness columns only (its threshold columns are None)."""
+    from gacc_ros.analysis.dynamics import summarise
+
+    adaptive = all(isinstance(g.get("gst"), (int, float)) and isinstance(g.get("sst"), (int, float)) for g in log)
+    rec = summarise(log if adaptive else [{**g, "gst": 0.0, "sst": 0.0} for g in log])
+    if not adaptive:
+        rec.update({k: None for k in ("gst_up", "gst_down", "sst_up", "sst_down")})
+    return rec
 
 
-def _climb(log: list[dict], k: int) -> float:
-    """Mean rise per generation of the fittest team's training fitness over the last k generations."""
-    back = min(k, len(log) - 1)
-    return (log[-1]["best"] - log[-1 - back]["best"]) / back if back > 0 else 0.0
+DYNAMICS = ("gdm_in_band", "sdm_in_band", "gdm_similar_mean", "sdm_similar_mean", "gst_up", "gst_down", "sst_up",
+            "sst_down", "climb_last_10")
 
 
 def dynamics_table(grid_dir: Path, runs: list[dict] | None = None) -> tuple[list[dict], str]:
     """How each cell's evolutions went, from the runs' generations.jsonl (2.3, 2.4): training
-    fitness at the first and last generation and its climb per generation over the last 5 and
-    the last 10, the share of inter-population children, what the SDM and GDM judged similar,
-    mean S, the labels and specialised controllers among CONE's fittest, how often GST and SST
-    moved, and (from `runs`) the blocks the fittest teams dropped per test lifetime. Empty when
-    no run folders are beside results.csv (or in the kept results folder)."""
+    fitness at the first and last generation and its climb per generation over the last 10
+    (analysis.dynamics: the slope), the share of inter-population children, the GDM's and SDM's
+    similar fractions (their means, and the share of generations inside the band that passes
+    some pairs and refuses others), GST and SST moves up and down, mean S, the labels and
+    specialised controllers among CONE's fittest, the blocks dropped per lifetime in training
+    (where the log has them) and (from `runs`) by the fittest team in its test phase; means over
+    runs. Empty when no run folders are beside results.csv (or in the kept results folder)."""
     per = defaultdict(list)
     for path in sorted(Path(grid_dir).glob("runs/*/env*/team*/run*/generations.jsonl")):
-        log = _jsonl(path)
+        log = [g for g in _jsonl(path) if all(isinstance(g.get(k), (int, float)) for k in ("best", "best_ever"))]
         if log:
             method, env, team = path.parts[-5], path.parts[-4][3:], int(path.parts[-3][4:])
             per[(method, env, team)].append(log)
     recs = []
     for (method, env, team), logs in sorted(per.items(), key=lambda kv: (kv[0][0], env_key(kv[0][1]), kv[0][2])):
         def mean(f):
-            vals = [v for log in logs for v in map(f, log) if v is not None]
+            vals = [v for log in logs for v in map(f, log) if isinstance(v, (int, float))]
             return round(float(np.mean(vals)), 4) if vals else None
-        last = [log[-1]["best"] for log in logs]
+
+        def over_runs(key):
+            vals = [v for v in (s[key] for s in summaries) if v is not None]
+            return round(float(np.mean(vals)), 4) if vals else None
+
+        summaries = [_summary(log) for log in logs]
         drops = [r["drops"] for r in runs or () if (r["dataset"], r["env"], r["team"]) == (method, env, team)]
         recs.append({"method": method, "env": env, "team": team, "runs": len(logs),
                      "generations": int(np.mean([len(log) for log in logs])),
                      "best_first": round(float(np.mean([log[0]["best"] for log in logs])), 3),
-                     "best_last": round(float(np.mean(last)), 3),
-                     "climb_last5": round(float(np.mean([_climb(log, 5) for log in logs])), 3),
-                     "climb_last10": round(float(np.mean([_climb(log, 10) for log in logs])), 3),
-                     "inter_share": mean(lambda g: g["inter"] / max(1, g["inter"] + g["intra"])),
-                     "sdm_similar": mean(lambda g: g.get("sdm_similar")), "gdm_similar": mean(lambda g: g.get("gdm_similar")),
+                     "best_last": round(float(np.mean([log[-1]["best"] for log in logs])), 3),
+                     **{k: over_runs(k) for k in DYNAMICS},
+                     "inter_share": mean(lambda g: g.get("inter", 0) / max(1, g.get("inter", 0) + g.get("intra", 0))),
                      "mean_S": mean(lambda g: g.get("mean_S")), "labels": mean(lambda g: g.get("labels")),
                      "specialised": mean(lambda g: g.get("specialised")),
                      "train_drops": mean(lambda g: g.get("drops")),  # where a log carries them
-                     "test_drops": round(float(np.mean(drops)), 3) if drops else None,
-                     "gst_moves": round(float(np.mean([_moves([g.get("gst") for g in log]) for log in logs])), 2),
-                     "sst_moves": round(float(np.mean([_moves([g.get("sst") for g in log]) for log in logs])), 2)})
-    heads = ["method", "env", "team", "runs", "generations", "best_first", "best_last", "climb_last5", "climb_last10",
-             "inter_share", "sdm_similar", "gdm_similar", "mean_S", "labels", "specialised", "gst_moves", "sst_moves",
-             "train_drops", "test_drops"]
+                     "test_drops": round(float(np.mean(drops)), 3) if drops else None})
+    heads = ["method", "env", "team", "runs", "generations", "best_first", "best_last", "climb_last_10", "inter_share",
+             "gdm_similar_mean", "sdm_similar_mean", "gdm_in_band", "sdm_in_band", "gst_up", "gst_down", "sst_up",
+             "sst_down", "mean_S", "labels", "specialised", "train_drops", "test_drops"]
     return recs, md_table(heads, [[r[h] for h in heads] for r in recs]) if recs else ""
 
 
@@ -714,12 +722,14 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
         write_csv(out / "dynamics.csv", dyn)
         md.append("\n## Evolution dynamics (2.3, 2.4)\n")
         md.append("Training fitness of the fittest team at the first and last generation, its climb per generation "
-                  "over the last 5 and the last 10 (still rising means the runs stopped early), the share of children made by "
-                  "inter-population recombination, the fraction of population pairs the SDM judged similar, of "
-                  "candidate sub-population pairs the GDM judged similar, the mean S of the fittest controllers, "
-                  "the distinct labels and specialised controllers among them (CONE), how often GST and SST moved "
-                  "per run, and the blocks dropped per lifetime in training (where the log has them) and by the "
-                  "fittest team in its test phase (means over runs; `dynamics.csv`).\n")
+                  "over the last 10 (the slope; still rising means the runs stopped early), the share of children "
+                  "made by inter-population recombination, the mean fraction of candidate sub-population pairs the "
+                  "GDM and of population pairs the SDM judged similar, and the share of generations where that "
+                  "fraction lay inside (0.1, 0.9) (the metric passes some pairs and refuses others), GST and SST "
+                  "moves up and down per run, the mean S of the fittest controllers, the distinct labels and "
+                  "specialised controllers among them (CONE), and the blocks dropped per lifetime in training "
+                  "(where the log has them) and by the fittest team in its test phase (means over runs; "
+                  "`dynamics.csv`; analysis/dynamics.py).\n")
         md.append(dyn_md)
     per_method = defaultdict(list)
     for r in runs:
