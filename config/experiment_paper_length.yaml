@@ -2,7 +2,9 @@
 # sequence rule makes specialization pay: about 12-15 CPU-hours on this project's 2 cores, so it
 # runs over several sessions and resumes from the repository.
 #
-#   gacc shape --out runs/shape && cp runs/shape/shaped_controller.json docs/results/paper_length/shaped.json
+#   mkdir -p docs/results/paper_length
+#   cp docs/results/roles/shaped_controller.json docs/results/paper_length/shaped.json   # the committed shaped seed
+#     (or a new one: gacc shape --out runs/shape && cp runs/shape/shaped_controller.json docs/results/paper_length/shaped.json)
 #   gacc experiment --config config/experiment_paper_length.yaml --out runs/paper_length --num-cpus 2
 #   nohup scripts/commit_grid_results.sh docs/results/paper_length > /tmp/commit_grid.log 2>&1 &
 #   gacc report docs/results/paper_length --out docs/results/paper_length/report

@@ -404,7 +404,7 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     assert "Incomplete grid" not in md and "2 generations of 1 x 40-iteration lifetimes" in md
     runs_csv = read(tmp_path / "rep" / "runs.csv")
     dyn = {r["method"]: r for r in read(tmp_path / "rep" / "dynamics.csv")}  # from the kept generation logs
-    assert dyn["cone"]["runs"] == "2" and dyn["cone"]["gst_up"] != "" and dyn["mesp"]["gst_up"] == ""
+    assert dyn["cone"]["runs"] == "2" and dyn["cone"]["gst_up"] != "" and dyn["mesp"]["gdm_similar_mean"] == ""  # MESP judges none
     assert dyn["cone"]["generations"] == "2" and float(dyn["cone"]["test_drops"]) >= 0
     assert {(r["generations"], r["epochs"], r["iterations"]) for r in runs_csv} == {("2", "1", "40")}
     shutil.rmtree(specs[3].directory(ckept))

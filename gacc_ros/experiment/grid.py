@@ -37,7 +37,8 @@ Layout of OUT::
 
 Determinism: a run's seed is a pure function of (grid seed, env, team, run) with `seeding:
 paired` (`paired_seed`: the methods of a cell share run seeds and test layouts), of (grid seed,
-method, env, team, run) with `seeding: per_method` (`run_seed`, the grids before pairing); evolution depends only on its seed, and test lifetimes on the run seed
+method, env, team, run) with `seeding: per_method` (`run_seed`, the grids before pairing);
+evolution depends only on its seed, and test lifetimes on the run seed
 (analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
 Resuming: a run with a done.json that records this run is skipped (its files are not touched);
 one with a checkpoint continues from it (run_evolution(resume=True)); the rest start fresh. A
