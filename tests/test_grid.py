@@ -4,6 +4,8 @@ runs, and resuming after the driver (and the Ray instance it started) is SIGKILL
 from __future__ import annotations
 
 import csv
+import hashlib
+import json
 import os
 import signal
 import subprocess
@@ -130,8 +132,6 @@ def test_killed_grid_resumes_without_redoing_finished_runs(tmp_path):
     for p, (mtime, data) in snapshot.items():
         assert p.stat().st_mtime_ns == mtime and p.read_bytes() == data, f"{p} was rewritten"
     for d in partial:
-        import json
-
         assert json.loads((d / grid.MARKER).read_text())["resumed"] is True
     rows = read(out / grid.RESULTS)
     assert len(rows) == (6 + 3) * 3
@@ -153,7 +153,32 @@ def test_run_seed_is_a_pure_function_of_the_run():
     assert a not in others and len(others) == 5
     assert 0 <= a < 2 ** 62
     # pinned: a change here changes every run of every grid
-    assert grid.run_seed(0, "cone", "1", 4, 0) == grid.load_config(TINY).specs()[0].seed
+    assert grid.paired_seed(0, "1", 4, 0) == grid.load_config(TINY).specs()[0].seed
+    assert grid.run_seed(0, "cone", "1", 4, 0) == 3827795870285865087
+    assert grid.paired_seed(0, "1", 4, 0) == 358376158099590207
+
+
+def test_paired_grids_share_seeds_across_methods_and_per_method_grids_keep_theirs():
+    raw = {"methods": ["cone", "mesp", "ccga"], "envs": ["1", "4"], "teams": [4], "runs": 2}
+    paired = grid.parse_config(raw)
+    assert paired.seeding == "paired" and paired.as_dict()["seeding"] == "paired"
+    by = {}
+    for s in paired.specs():
+        by.setdefault((s.env, s.team, s.run), set()).add(s.seed)
+    assert len(by) == 4 and all(len(v) == 1 for v in by.values())  # one seed per cell and run, every method
+    assert len({next(iter(v)) for v in by.values()}) == 4  # ... and different runs differ
+    # run by run: run 0 of every method before run 1
+    assert [(s.method, s.env, s.run) for s in paired.specs()][:4] == [
+        ("cone", "1", 0), ("mesp", "1", 0), ("ccga", "1", 0), ("cone", "4", 0)]
+    old = grid.parse_config({**raw, "seeding": "per_method"})
+    assert all(s.seed == grid.run_seed(0, s.method, s.env, s.team, s.run) for s in old.specs())
+    assert "seeding" not in old.as_dict()  # the grid.json of a grid made before pairing still matches
+    assert [s.method for s in old.specs()][:4] == ["cone"] * 4
+    for name in ("comparison", "local", "env4", "credit_individual", "credit_team"):
+        cfg = grid.load_config(ROOT / "config" / f"experiment_{name}.yaml")
+        assert cfg.seeding == "per_method", name  # committed grids reproduce
+    with pytest.raises(grid.ConfigError, match="'seeding' must be one of"):
+        grid.parse_config({**raw, "seeding": "by_method"})
 
 
 @pytest.mark.parametrize("bad, needle", [
@@ -214,7 +239,7 @@ def _synthetic_results(path: Path, env4: dict | None = None) -> None:
                 for lesioned in ((False, True) if method == "cone" else (False,)):
                     base = rng.normal(lv["les"], 1.0) if lesioned else mean_run
                     for k in range(5):
-                        rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 1, "lifetime": k,
+                        rows.append({"method": method, "env": env, "team": 20, "run": run, "seed": 100 + run, "lifetime": k,
                                      "lesioned": lesioned, "n_lesioned": 3 if method == "cone" else 0,
                                      "placed": round(base + rng.normal(0, 0.5), 3), "max_placeable": 40,
                                      "team_constructor": method == "cone" and env == "4", "team_any_specialised": True,
@@ -243,6 +268,15 @@ def test_report_on_a_synthetic_table(tmp_path):
     sig = read(tmp_path / "rep" / "significance.csv")
     methods_env4 = [r for r in sig if r["unit"] == "run" and r["family"] == "methods" and r["env"] == "4"]
     assert len(methods_env4) == 3 and all(r["bonferroni_m"] == "3" for r in methods_env4)
+    # paired by seed: every method's run r has seed 100 + r, so each comparison has 6 pairs
+    assert all(r["n_pairs"] == "6" and float(r["p_paired"]) < 0.05 / 3 for r in methods_env4 if "cone" in (r["a"], r["b"]))
+    assert "verdict, paired by seed" in md and "paired by seed (6 pairs) p " in md
+    paired = {f[0]: f[3] for f in report.findings(runs, report.paired_view(report.significance(rows, runs)),
+                                                  report.normality(rows, runs), report.load_yaml(report.PAPER))}
+    assert paired["CONE vs CCGA/MESP, environments 4-10"] == "reproduced"
+    lesion4 = next(r for r in sig if r["unit"] == "run" and r["family"] == "lesion" and r["env"] == "4")
+    assert lesion4["n_pairs"] == "6" and lesion4["significant_paired"] == "True"  # a run and its lesioned team
+    assert {(r["generations"], r["epochs"]) for r in read(tmp_path / "rep" / "runs.csv")} == {("", "")}
 
 
 def test_projection_of_the_paper_grid():
@@ -264,7 +298,7 @@ def test_projection_of_the_paper_grid():
 
 def test_cells_make_a_grid_of_blocks():
     raw = {"name": "cells", "methods": ["cone", "ccga"], "envs": ["1", "4"], "teams": [4], "runs": 2,
-           "cells": [{}, {"envs": ["4"], "teams": [6]}, {"methods": ["cone-1"], "envs": ["4"], "runs": 1},
+           "seeding": "per_method", "cells": [{}, {"envs": ["4"], "teams": [6]}, {"methods": ["cone-1"], "envs": ["4"], "runs": 1},
                      {"envs": ["1"]}]}  # the last repeats runs of the first: listed once
     cfg = grid.parse_config(raw)
     got = [(s.method, s.env, s.team, s.run) for s in cfg.specs()]
@@ -294,8 +328,8 @@ def test_bad_cells_are_refused(cells, needle):
 def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
     from gacc_ros.analysis import report
 
-    _synthetic_results(tmp_path / "results.csv", env4={"ccga": 40.0, "mesp": 40.0, "cone-1": 40.0, "cone-2": 40.0,
-                                                       "cone-3": 40.0})
+    _synthetic_results(tmp_path / "results.csv", env4={"ccga": 36.0, "mesp": 36.0, "cone-1": 36.0, "cone-2": 36.0,
+                                                       "cone-3": 36.0})
     rows = report.load_results(tmp_path / "results.csv")
     runs = report.run_table(rows)
     found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),
@@ -312,3 +346,67 @@ def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
     cone_spec = next(r for r in spec if r["dataset"] == "cone" and r["envs"] == "4-10")
     assert cone_spec["constructor"] == 1.0 and cone_spec["paper_constructor"] == 0.4
     assert "paper constructor" in spec_md
+
+
+def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
+    """A grid with `results` and `shaped` keeps each finished run's small files in the
+    repository; a fresh clone (the kept folder and the config, no runs/) skips them, runs again
+    what is missing or untrusted (a corrupt done.json), and gives the same table; the report
+    reads the kept folder and names the cells a partial grid lacks."""
+    import shutil
+
+    import numpy as np
+
+    from gacc_ros.analysis import report
+    from gacc_ros.io import weights as wio
+
+    first = tmp_path / "clone1"
+    first.mkdir()
+    raw = {**yaml.safe_load(TINY.read_text()), "name": "kept", "results": "docs/results/kept", "shaped": "shaped.json"}
+    (first / "grid.yaml").write_text(yaml.safe_dump(raw))
+    genes = np.random.default_rng(5).uniform(-1.0, 1.0, (4, 24))
+    wio.save_controller(first / "shaped.json", genes, {"method": "shaping", "env": "shape-7", "generation": 0,
+                                                       "seed": 1, "fitness": 0.0, "gene_range": 10.0})
+    rc, log = finish(gacc("experiment", "--config", "grid.yaml", "--num-cpus", 2, cwd=first))
+    assert rc == 0 and "start: the shaped controller shaped.json" in log, log
+    cfg = grid.load_config(first / "grid.yaml")
+    kept = first / "docs" / "results" / "kept"
+    for s in cfg.specs():
+        d = s.directory(kept)
+        assert sorted(p.name for p in d.iterdir()) == ["best_team.json", "done.json", "generations.jsonl",
+                                                       "robots.csv", "rows.csv"], d
+        assert (d / "rows.csv").read_bytes() == (s.directory(first / "runs" / "kept") / "rows.csv").read_bytes()
+    held = json.loads((kept / grid.GRID_FILE).read_text())
+    assert held == json.loads((first / "runs" / "kept" / grid.GRID_FILE).read_text())
+    assert held["shaped_sha256"] == hashlib.sha256((first / "shaped.json").read_bytes()).hexdigest()
+    assert not list(kept.rglob(".partial-*"))
+
+    clone = tmp_path / "clone2"
+    clone.mkdir()
+    for name in ("grid.yaml", "shaped.json"):
+        shutil.copy(first / name, clone / name)
+    shutil.copytree(first / "docs", clone / "docs")
+    specs = cfg.specs()
+    ckept = clone / "docs" / "results" / "kept"
+    (specs[0].directory(ckept) / grid.MARKER).write_text("{not json")
+    shutil.rmtree(specs[3].directory(ckept))
+    rc, log = finish(gacc("experiment", "--config", "grid.yaml", "--num-cpus", 2, cwd=clone))
+    assert rc == 0, log
+    assert "2 runs ran, 2 skipped" in log and "(2 from docs/results/kept)" in log, log
+    assert f"{specs[0].key}: {specs[0].directory(Path('docs/results/kept')) / grid.MARKER}: not a readable run " \
+           "marker; running it again" in log, log
+    strip = lambda rs: [{k: v for k, v in r.items() if k not in TIMING} for r in rs]  # noqa: E731
+    assert strip(read(clone / "runs" / "kept" / grid.RESULTS)) == strip(read(first / "runs" / "kept" / grid.RESULTS))
+    assert grid.is_done(specs[0].directory(ckept), specs[0]) and grid.is_done(specs[3].directory(ckept), specs[3])
+
+    # the report over the kept folder itself; then over a partial one
+    md = report.make_report(ckept, tmp_path / "rep").read_text()
+    assert "Incomplete grid" not in md and "2 generations of 1 x 40-iteration lifetimes" in md
+    runs_csv = read(tmp_path / "rep" / "runs.csv")
+    dyn = {r["method"]: r for r in read(tmp_path / "rep" / "dynamics.csv")}  # from the kept generation logs
+    assert dyn["cone"]["runs"] == "2" and dyn["cone"]["gst_up"] != "" and dyn["mesp"]["gdm_similar_mean"] == ""  # MESP judges none
+    assert dyn["cone"]["generations"] == "2" and float(dyn["cone"]["test_drops"]) >= 0
+    assert {(r["generations"], r["epochs"], r["iterations"]) for r in runs_csv} == {("2", "1", "40")}
+    shutil.rmtree(specs[3].directory(ckept))
+    md = report.make_report(ckept, tmp_path / "rep2").read_text()
+    assert "Incomplete grid**: 1 cell(s)" in md and f"{specs[3].method} env 1 team 4: 1 of 2" in md, md
