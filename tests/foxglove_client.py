@@ -57,6 +57,12 @@ class Client:
             subs.append({"id": sid, "channelId": self.channels[topic]["id"]})
         self.ws.send(json.dumps({"op": "subscribe", "subscriptions": subs}))
 
+    def unsubscribe(self, topics) -> None:
+        ids = [sid for sid, topic in self._subs.items() if topic in set(topics)]
+        self.ws.send(json.dumps({"op": "unsubscribe", "subscriptionIds": ids}))
+        for sid in ids:
+            del self._subs[sid]
+
     def collect(self, until, timeout: float = 60.0) -> dict[str, list[tuple[int, bytes]]]:
         """topic -> [(log time, payload)] until until(received) is true (or the server closes)."""
         got: dict[str, list] = {t: [] for t in self._subs.values()}
@@ -72,6 +78,8 @@ class Client:
             if frame[0] != 1:  # 2: the server's time (op + 8 bytes), not a message
                 continue
             _, sid, log_time = struct.unpack_from("<BIQ", frame, 0)
+            if sid not in self._subs:  # sent before the server read our unsubscribe
+                continue
             got[self._subs[sid]].append((log_time, bytes(frame[13:])))
         return got
 

@@ -77,6 +77,34 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
     assert times == sorted(times) and times[-1] > times[0]  # simulated time, as recorded
 
 
+def test_a_viewer_that_unsubscribes_and_disconnects_leaves_no_errors():
+    """Unsubscribing and disconnecting are ordinary events: no 'Callback failed' per channel."""
+    proc = _gacc("view", str(SAMPLE), "--port", "0", "--rate", "20", "--loop")
+    try:
+        url = addresses(read_url(proc))
+        wanted = ["/world/scene", "/robot_0/sensors", "/robot_1/sensors"]
+        first = Client(url)
+        first.wait_for_topics(wanted)
+        first.subscribe(wanted)
+        first.collect(lambda g: len(g["/robot_0/sensors"]) >= 3)
+        first.unsubscribe(["/robot_1/sensors"])
+        first.collect(lambda g: len(g["/robot_0/sensors"]) >= 3)
+        first.close()  # a disconnect with two channels still subscribed
+        second = Client(url)  # the server carries on after both
+        second.wait_for_topics(wanted)
+        second.subscribe(["/robot_0/sensors"])
+        got = second.collect(lambda g: len(g["/robot_0/sensors"]) >= 3)
+        second.close()
+        third = Client(url)  # and once more, so the second's disconnect has been handled
+        third.wait_for_topics(wanted)
+        third.close()
+    finally:
+        _stop(proc)
+    err = proc.stderr.read()
+    assert len(got["/robot_0/sensors"]) >= 3
+    assert "Callback failed" not in err and "AttributeError" not in err, err
+
+
 def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
     proc = _gacc("evolve", "--method", "cone", "--env", "4", "--team", "3", "--generations", "3", "--seed", "1",
                  "--population", "6", "--epochs", "1", "--iterations", "100", "--no-bag", "--quiet",

@@ -9,6 +9,7 @@ pointer to --help) instead of the usage block.
 from __future__ import annotations
 
 import argparse
+import difflib
 import math
 import re
 import sys
@@ -18,11 +19,57 @@ from gacc_ros import params as P
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """An ArgumentParser whose errors are one line on stderr and exit status 2."""
+    """An ArgumentParser whose errors are one line on stderr and exit status 2.
+
+    An unknown flag is reported by the subcommand it was given to, with the closest flag
+    that subcommand has. A positional that `bag_after_list` made optional is taken from the
+    end of the list flag that swallowed it (`--topics A B BAG`)."""
+
+    trailing: tuple[str, str] | None = None  # (positional dest, list-flag dest)
 
     def error(self, message: str):
         print(f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} --help)", file=sys.stderr)
         raise SystemExit(2)
+
+    def parse_known_args(self, args=None, namespace=None):
+        namespace, extras = super().parse_known_args(args, namespace)
+        if self.trailing is not None:
+            dest, listed = self.trailing
+            values = getattr(namespace, listed, None)
+            if getattr(namespace, dest, None) is None:
+                if not values or len(values) < 2:
+                    self.error(f"the following arguments are required: {dest}")
+                setattr(namespace, dest, values.pop())
+        return namespace, extras
+
+    def parse_args(self, args=None, namespace=None):
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            sub = self._chosen_subparser(namespace)
+            (sub or self).error(f"unrecognized arguments: {' '.join(extras)}{(sub or self).suggest(extras)}")
+        return namespace
+
+    def _chosen_subparser(self, namespace):
+        for action in self._subparsers._group_actions if self._subparsers else ():
+            chosen = getattr(namespace, action.dest, None)
+            if isinstance(action, argparse._SubParsersAction) and chosen in action.choices:
+                return action.choices[chosen]
+        return None
+
+    def suggest(self, extras: list[str]) -> str:
+        """'; did you mean --generations?' for the first unknown flag that is close to a known one."""
+        known = [o for a in self._actions for o in a.option_strings]
+        for word in extras:
+            if word.startswith("-"):
+                close = difflib.get_close_matches(word.split("=")[0], known, n=1, cutoff=0.6)
+                if close:
+                    return f"; did you mean {close[0]}?"
+        return ""
+
+
+def bag_after_list(parser: OneLineParser, dest: str, listed: str) -> None:
+    """Let the positional `dest` (added with nargs='?') follow the nargs='+' flag `listed`."""
+    parser.trailing = (dest, listed)
 
 
 def _bounds(low, high) -> str:
@@ -79,6 +126,10 @@ def param(key: str):
     convert.__name__ = check.__name__
     return convert
 
+
+# The method registry's names (gacc_ros.evolution.registry.names(), which tests/test_startup.py
+# compares with this), here so that building the parser does not compile the kernels.
+METHODS = ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3")
 
 # The flags every subcommand shares, with their documented maxima (docs/limits.md).
 team = integer(1, P.MAX_TEAM)

@@ -64,11 +64,9 @@ def params_from_args(args: argparse.Namespace) -> dict:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from gacc_ros.evolution import registry
-
     p = subparsers.add_parser("evolve", help="evolve a robot team (CONE, MESP, CCGA, CONE-1/2/3)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--method", choices=registry.names(), default=None)
+    p.add_argument("--method", choices=A.METHODS, default=None)
     p.add_argument("--env", default=None, help="environment 1-10 (Table 3) or a shaping task shape-1..7")
     p.add_argument("--team", type=A.team, default=None, metavar="N", help=f"team size (robots = populations; at most {P.MAX_TEAM})")
     p.add_argument("--generations", type=A.generations, default=None, metavar="G", help="generations [Table 1: 100]")

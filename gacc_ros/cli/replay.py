@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 
 from gacc_ros.cli import _live, view
-from gacc_ros.cli._args import real
+from gacc_ros.cli._args import bag_after_list, real
 from gacc_ros.errors import GaccError
 
 MAX_START_S = 1e9  # bag times are int64 nanoseconds: about 292 years
@@ -21,7 +21,7 @@ MAX_START_S = 1e9  # bag times are int64 nanoseconds: about 292 years
 def register(subparsers) -> None:
     p = subparsers.add_parser("replay", help="re-publish a recorded bag (or --verify it)",
                               description=__doc__)
-    p.add_argument("bag", help="bag directory (with metadata.yaml) or .mcap file")
+    p.add_argument("bag", nargs="?", help="bag directory (with metadata.yaml) or .mcap file")
     p.add_argument("--rate", type=real(0.0, 1e6, open_low=True), default=1.0,
                    help="playback speed factor, in (0, 1e6] (default 1)")
     p.add_argument("--start", type=real(0.0, MAX_START_S), default=0.0, metavar="S",
@@ -37,6 +37,7 @@ def register(subparsers) -> None:
                    help="play to the live view (Foxglove WebSocket) instead of ROS topics, as `gacc view`")
     view.add_playback_flags(p, timing=False)
     _live.add_flags(p)
+    bag_after_list(p, "bag", "topics")  # `--topics A B BAG` as well as `BAG --topics A B`
     p.set_defaults(func=run)
 
 

@@ -32,6 +32,11 @@ def run(args: argparse.Namespace) -> int:
 
     from gacc_ros.validation.files import check_out_dir
 
+    table = args.results / "results.csv" if args.results.is_dir() else args.results
+    if not table.exists():
+        raise ConfigError(f"{args.results}: no results table ({table}); a report reads the results of "
+                          "`gacc experiment`, e.g. `gacc experiment --config config/experiment_tiny.yaml "
+                          "--out runs/tiny` (under a minute), then `gacc report runs/tiny --out DIR`")
     if args.bench is not None and not args.bench.exists():
         raise ConfigError(f"{args.bench}: no such benchmark file")
     check_out_dir(args.out)

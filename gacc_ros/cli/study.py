@@ -85,6 +85,9 @@ def run(args) -> int:
 
     if args.robots < 1 or args.lifetimes < 1:
         raise ConfigError("--robots and --lifetimes must be at least 1")
+    from gacc_ros.validation.files import check_out_dir
+
+    check_out_dir(args.out)
     runs = _runs(args.runs)
     base = wio.load(args.team)[0] if args.team else None
     args.out.mkdir(parents=True, exist_ok=True)

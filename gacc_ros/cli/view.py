@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 
 from gacc_ros.cli import _live
-from gacc_ros.cli._args import real
+from gacc_ros.cli._args import bag_after_list, real
 
 MAX_START_S = 1e9
 
@@ -23,11 +23,12 @@ MAX_START_S = 1e9
 def register(subparsers) -> None:
     p = subparsers.add_parser("view", help="play a bag to Foxglove over WebSocket (no ROS needed)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("bag", help="bag directory (with metadata.yaml) or .mcap file")
+    p.add_argument("bag", nargs="?", help="bag directory (with metadata.yaml) or .mcap file")
     p.add_argument("--rate", type=real(0.0, 1e6, open_low=True), default=1.0,
                    help="playback speed factor, in (0, 1e6] (default 1)")
     add_playback_flags(p)
     _live.add_flags(p)
+    bag_after_list(p, "bag", "topics")  # `--topics A B BAG` as well as `BAG --topics A B`
     p.set_defaults(func=run)
 
 

@@ -1,9 +1,10 @@
 """Input files and output paths: checked before any work starts, so a refusal changes nothing.
 
 Inputs must be regular files (a FIFO or /dev/zero would block or never end) of bounded size,
-text inputs strict UTF-8 without NUL bytes. An output path must be creatable: its nearest
+text inputs strict UTF-8 without NUL bytes. An output directory must be creatable: its nearest
 existing ancestor is a directory we can create files in (probed with a temp file that is
-removed at once), and it is not a directory where a file belongs, or the reverse.
+removed at once); an output file goes into a directory that exists already. Neither is a
+directory where a file belongs, or the reverse.
 """
 
 from __future__ import annotations
@@ -83,7 +84,9 @@ def check_out_dir(path, flag: str = "--out") -> Path:
 
 
 def check_out_file(path, flag: str = "--out", suffixes: tuple[str, ...] = ()) -> Path:
-    """An output file: not a directory, the right suffix, in a creatable directory."""
+    """An output file: not a directory, the right suffix, in an existing writable directory.
+
+    The directory must exist already: a mistyped folder is refused rather than created."""
     path = Path(path)
     if path.is_dir():
         raise GaccError(f"{flag} {path}: is a directory, not a file")
@@ -91,5 +94,8 @@ def check_out_file(path, flag: str = "--out", suffixes: tuple[str, ...] = ()) ->
         raise GaccError(f"{flag} {path}: must end in {' or '.join(suffixes)}")
     if path.exists() and not os.access(path, os.W_OK):
         raise GaccError(f"{flag} {path}: file is not writable")
-    _creatable_dir(path.parent, flag, path)
+    parent = path.parent
+    if not parent.exists() and not parent.is_symlink():
+        raise GaccError(f"{flag} {path}: no such directory {parent} (create it first)")
+    _creatable_dir(parent, flag, path)
     return path

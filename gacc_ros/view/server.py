@@ -36,13 +36,30 @@ def _sdk():
 
 
 class _Subscriptions:
-    """foxglove ServerListener: counts subscriptions, so a player can wait for a viewer."""
+    """foxglove ServerListener: tracks subscriptions, so a player can wait for a viewer.
+
+    The SDK calls on_unsubscribe when a viewer unsubscribes, once per subscribed channel when
+    it disconnects, and when a subscribed channel goes away; each is an ordinary event."""
 
     def __init__(self):
-        self.any = threading.Event()
+        self.any = threading.Event()  # someone has subscribed (stays set)
+        self._lock = threading.Lock()
+        self._held: set[tuple[int, int]] = set()  # (client id, channel id) now subscribed
 
     def on_subscribe(self, client, channel) -> None:
+        with self._lock:
+            self._held.add((client.id, channel.id))
         self.any.set()
+
+    def on_unsubscribe(self, client, channel) -> None:
+        with self._lock:
+            self._held.discard((client.id, channel.id))
+
+    @property
+    def active(self) -> int:
+        """How many (viewer, channel) subscriptions are open now."""
+        with self._lock:
+            return len(self._held)
 
 
 class LiveView:
