@@ -1,13 +1,15 @@
 # The project's commands. `make help` lists them; README.md explains them.
 SHELL := /bin/bash
 PYTHON ?= python3.11
-# A DDS domain of its own for each `make test`/`make demo` (1..100, from this make's PID), so
-# runs side by side on one machine do not hear each other. Override: make test GACC_DOMAIN_ID=7
+# The DDS domain of `make test`/`make demo`/`make bench`: an exported ROS_DOMAIN_ID wins, as with
+# every ROS tool; else GACC_DOMAIN_ID (make test GACC_DOMAIN_ID=7); else one of its own (1..100,
+# from this make's PID), so runs side by side on one machine do not hear each other.
 GACC_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
+DOMAIN_ID := $(if $(strip $(ROS_DOMAIN_ID)),$(strip $(ROS_DOMAIN_ID)),$(GACC_DOMAIN_ID))
 TESTS ?= tests
 PYTEST_ARGS ?=
 # Every ROS process the targets start stays on this machine and in its own domain.
-ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(GACC_DOMAIN_ID)
+ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(DOMAIN_ID)
 
 .PHONY: help setup test demo bench clean
 
