@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 
+from gacc_ros import _numba_cache
 from gacc_ros.evaluation.base import Closing, EvalResult
 from gacc_ros.evaluation.lifetime import check_teams, run_lifetimes
 from gacc_ros.task import environments
@@ -18,7 +20,10 @@ class BatchEvaluator(Closing):
     """Every team of a call advances together in one compiled loop.
 
     kinds (T, n) or (n,), optional: controller kind per robot (layout.KIND_*); default: networks.
+    The first call in a process may compile the world (_numba_cache.compiling says so).
     """
+
+    announce = True  # a pool's workers leave that to the pool
 
     def __init__(self, env: str, team_size: int, params: dict, substitution: bool = True):
         self.env = str(env)
@@ -34,7 +39,19 @@ class BatchEvaluator(Closing):
     def evaluate(self, teams, seeds, kinds=None, on_epoch=None) -> EvalResult:
         teams, seeds = check_teams(teams, seeds, self.team_size)
         kinds = _kinds(kinds, teams.shape[:2])
-        return run_lifetimes(self.spec, self.params, self.cfg, teams, seeds, kinds, self._step, on_epoch)
+        with _first_call(self, self.announce):
+            return run_lifetimes(self.spec, self.params, self.cfg, teams, seeds, kinds, self._step, on_epoch)
+
+
+KERNELS = "the batch world's kernels (sensors, network, actions, contacts, assembly)"
+
+
+def _first_call(evaluator, announce: bool):
+    """_numba_cache.compiling around an evaluator's first call, nothing around the others."""
+    if not announce or getattr(evaluator, "_called", False):
+        return contextlib.nullcontext()
+    evaluator._called = True
+    return _numba_cache.compiling("batch", KERNELS)
 
 
 def _kinds(kinds, shape) -> np.ndarray:
@@ -56,6 +73,7 @@ def _init_worker(env, team_size, params, substitution):
     global _WORKER
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     _WORKER = BatchEvaluator(env, team_size, params, substitution)
+    _WORKER.announce = False
 
 
 def _evaluate_chunk(teams, seeds, kinds):
@@ -77,8 +95,9 @@ class PoolEvaluator(Closing):
         teams, seeds = check_teams(teams, seeds, self.team_size)
         kinds = _kinds(kinds, teams.shape[:2])
         chunks = np.array_split(np.arange(len(teams)), min(self.workers * _CHUNKS_PER_WORKER, len(teams)))
-        futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
-        return EvalResult.concatenate([f.result() for f in futures])
+        with _first_call(self, True):
+            futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
+            return EvalResult.concatenate([f.result() for f in futures])
 
     def close(self) -> None:
         self._pool.shutdown(cancel_futures=True)
