@@ -99,15 +99,21 @@ def _marks(what: str) -> list[Path]:
     return sorted(_root().glob(f"*/{_MARK.format(what)}"), key=lambda p: p.stat().st_mtime)
 
 
+def compiled(what: str) -> bool:
+    """Has this cache compiled `what` already (a first evaluation finished)?"""
+    folder = os.environ.get("NUMBA_CACHE_DIR")
+    return bool(folder) and (Path(folder) / _MARK.format(what)).exists()
+
+
 @contextlib.contextmanager
 def compiling(what: str, label: str):
     """Around the first evaluation of `what` in a process: if this cache has not compiled it
     yet, say so on stderr (with the last cold compile this machine timed), and time it."""
     folder = os.environ.get("NUMBA_CACHE_DIR")
-    mark = Path(folder) / _MARK.format(what) if folder else None
-    if mark is None or mark.exists():
+    if not folder or compiled(what):
         yield
         return
+    mark = Path(folder) / _MARK.format(what)
     timed = []
     for path in reversed(_marks(what)):
         with contextlib.suppress(OSError, ValueError, KeyError, TypeError):

@@ -341,7 +341,7 @@ def test_info_lists_topics_counts_and_generations(tmp_path):
         assert line in out
     assert any(line.split()[-1] == "12" for line in out.splitlines() if "/pose" in line)
     if gm is not None:
-        assert "generations: 12 on /evolution/generation_summary (first 0, last 11)" in out
+        assert "generations: 12 on /evolution/generation_summary (first 1, last 12)" in out
     info = bag_info(bag)
     assert info.message_count == 12 * len(info.topics)
 

@@ -43,7 +43,7 @@ def test_png_from_dict_shows_both_block_types(tmp_path):
     out = tmp_path / "w.png"
     render_png(state(7), out)
     image = Image.open(out)
-    assert image.format == "PNG" and image.size == (1000, 520)
+    assert image.format == "PNG" and image.size == (1000, 600)
     assert colour_pixels(out, TYPE_COLOURS[0]) > 20 and colour_pixels(out, TYPE_COLOURS[1]) > 20
 
 
@@ -55,9 +55,25 @@ def test_structure_cells_are_placed_from_their_anchor():
 
 def test_gif_has_one_frame_per_state(tmp_path):
     out = tmp_path / "life.gif"
-    assert render_gif([state(k) for k in range(6)], out, fps=5) == 6
+    seen = []
+    assert render_gif([state(k) for k in range(6)], out, fps=5, on_frame=lambda k, n: seen.append((k, n))) == 6
     image = Image.open(out)
-    assert image.format == "GIF" and image.n_frames == 6
+    assert image.format == "GIF" and image.n_frames == 6 and image.size[0] >= 1000
+    assert seen == [(k, 6) for k in range(1, 7)]  # progress after each frame
+
+
+def test_every_structure_of_the_environment_is_drawn(tmp_path):
+    import matplotlib.pyplot as plt
+
+    from gacc_ros.analysis.render import _draw
+
+    s = state()
+    s["env"] = "4"  # 4 structures of 10 blocks; one started
+    fig = plt.figure()
+    _draw(fig, normalise(s))
+    labels = [t.get_text() for ax in fig.axes for t in ax.texts if t.get_text().startswith("S")]
+    plt.close(fig)
+    assert labels == ["S1  3/10", "S2  0/10", "S3  0/10", "S4  0/10"]
 
 
 def world_messages(n: int):
@@ -72,6 +88,35 @@ def world_messages(n: int):
         if i >= 3:
             ws.structures = [gm.Structure(structure_id=0, block_ids=[1, 2], block_types=[2, 1])]
         yield ws
+
+
+def _bag_of_lifetimes(path, finals):
+    """One recorded epoch per entry of finals (its fitness at the end), seeds 1, 2, ..."""
+    with BagWriter(path) as w:
+        w.add_topic("/world/state", "gacc_msgs/msg/WorldState")
+        t = 0
+        for k, final in enumerate(finals):
+            for ws in world_messages(6):
+                ws.seed, ws.fitness = k + 1, final * ws.step / 5
+                w.write("/world/state", ws, t)
+                t += 1_000_000
+
+
+def test_render_draws_the_fittest_recorded_lifetime_unless_asked(tmp_path):
+    bag = tmp_path / "three"
+    _bag_of_lifetimes(bag, [1.0, 5.0, 2.0])
+    run = lambda *a: subprocess.run([sys.executable, "-c", GACC_CLI, "render", str(bag), *map(str, a)],  # noqa: E731
+                                    env=child_env(), capture_output=True, text=True, timeout=120)
+    r = run("--out", tmp_path / "best.png")
+    assert r.returncode == 0, r.stderr
+    assert "the fittest of the 3 recorded lifetime(s), 5 placed" in r.stdout, r.stdout
+    r = run("--out", tmp_path / "first.png", "--lifetime", "0")
+    assert r.returncode == 0 and "recorded lifetime 0, as asked" in r.stdout, r.stdout
+    r = run("--out", tmp_path / "best.gif", "--gif", "--every", "4")
+    assert r.returncode == 0, r.stderr
+    assert "steps 0..5" in r.stdout and "frame 3/3" in r.stderr, (r.stdout, r.stderr)  # steps 0, 4 and the last, 5
+    gif = Image.open(tmp_path / "best.gif")
+    assert gif.n_frames == 3 and gif.size[0] >= 1000
 
 
 def child_env(without_gacc_msgs: bool = False) -> dict:
@@ -112,7 +157,7 @@ def test_render_command_draws_a_recorded_lifetime(tmp_path):
             r = subprocess.run([sys.executable, "-c", GACC_CLI, "render", str(bag), *map(str, args)],
                                env=child_env(without), capture_output=True, text=True, timeout=120)
             assert r.returncode == 0, r.stderr
-        assert Image.open(png).size == (1000, 520) and Image.open(gif).n_frames == 6
+        assert Image.open(png).size == (1000, 600) and Image.open(gif).n_frames == 6
     r = subprocess.run([sys.executable, "-c", GACC_CLI, "render", str(bag), "--out", str(png), "--step", "99"],
                        env=child_env(), capture_output=True, text=True, timeout=60)
     assert r.returncode == 2 and "no step 99" in r.stderr

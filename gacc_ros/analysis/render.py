@@ -23,20 +23,21 @@ them as fixed-size markers and the right panel shows the construction zone to sc
 from __future__ import annotations
 
 import io
-from typing import Iterable
+from typing import Callable, Sequence
 
 import matplotlib
 
 matplotlib.use("Agg")  # files only; never needs a display
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.patches import Circle, Rectangle  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Rectangle  # noqa: E402
 
 from gacc_ros.errors import GaccError  # noqa: E402
 
 TYPE_COLOURS = ("#e69f00", "#0072b2")  # A orange, B blue (colour-blind safe)
 ROBOT_COLOURS = ("#cccccc", "#f5d59a", "#9cc3e0")  # light sensors off, set for A, set for B (lighter)
-STRUCTURE_ZOOM = 4  # 1 cm blocks are a pixel wide in a 1.2 m view
 DEFAULTS = {"zone_centre": (5.0, 5.0), "zone_size": 1.0, "arena": 10.0, "block_size": 0.01,
             "robot_radius": 0.0275}
 
@@ -111,67 +112,114 @@ def world_state_from_msg(msg) -> dict:
     }
 
 
+def _schema(env) -> tuple[int, list[int]] | None:
+    """(structures, schema block types in order) of a known environment, else None."""
+    from gacc_ros.task import environments
+
+    try:
+        spec = environments.get(str(env).removeprefix("env"))
+    except GaccError:
+        return None
+    return int(spec.structures), [int(t) for t, _ in spec.schema]
+
+
+def _draw_arena(ax, s: dict, placed) -> None:
+    """The whole arena to scale (axes in metres); robots and blocks as fixed-size markers."""
+    arena, zc, zs = s["arena"], s["zone_centre"], s["zone_size"]
+    ax.set_aspect("equal")
+    ax.add_patch(Rectangle((0, 0), arena, arena, fill=False, edgecolor="k", lw=1.0, zorder=0))
+    ax.add_patch(Rectangle((zc[0] - zs / 2, zc[1] - zs / 2), zs, zs, facecolor="#f0f0f0",
+                           edgecolor="k", lw=1.0, ls="--", zorder=0))
+    free = s["block_state"] == 0
+    for t in (0, 1):
+        for mask, edge, size, z in ((free, "none", 14, 2), (placed, "k", 22, 4.5)):  # placed: above robots
+            xy = s["block_xy"][mask & (s["block_type"] == t)]
+            if len(xy):
+                ax.scatter(xy[:, 0], xy[:, 1], s=size, marker="s", c=TYPE_COLOURS[t], edgecolors=edge,
+                           linewidths=0.6, zorder=z)
+    if placed.any():
+        ax.annotate(f"{int(placed.sum())} placed", (zc[0] + zs / 2, zc[1] + zs / 2), xytext=(3, 3),
+                    textcoords="offset points", fontsize=8, zorder=6)
+    xy, th = s["robot_xy"], s["robot_heading"]
+    light = np.where((s["light_setting"] >= 0) & (s["light_setting"] < 3), s["light_setting"], 0)
+    r = arena * 0.012  # drawn radius; the real 2.75 cm would be a pixel
+    if len(xy):
+        ax.scatter(xy[:, 0], xy[:, 1], s=60, c=[ROBOT_COLOURS[k] for k in light], edgecolors="k",
+                   linewidths=0.8, zorder=4)
+        tip = xy + r * np.column_stack([np.cos(th), np.sin(th)])
+        ax.add_collection(LineCollection(np.stack([xy, tip], axis=1), colors="k", linewidths=0.9, zorder=5))
+        carried = [(i, b) for i, b in enumerate(s["carrying"]) if 0 <= b < len(s["block_type"])]
+        for t in (0, 1):  # a carried block at its robot's gripper, in front
+            held = [i for i, b in carried if s["block_type"][b] == t]
+            if held:
+                at = xy[held] + 1.6 * r * np.column_stack([np.cos(th[held]), np.sin(th[held])])
+                ax.scatter(at[:, 0], at[:, 1], s=16, marker="s", c=TYPE_COLOURS[t], edgecolors="k",
+                           linewidths=0.6, zorder=5)
+    pad = arena * 0.03  # a robot on the wall stays whole
+    ax.set_xlim(-pad, arena + pad)
+    ax.set_ylim(-pad, arena + pad)
+    ax.set_xlabel("x [m]", fontsize=9)
+    ax.set_ylabel("y [m]", fontsize=9)
+    ax.set_title(f"arena, {arena:g} m x {arena:g} m (robots and blocks not to scale)", fontsize=10)
+
+
+def _draw_structures(ax, s: dict) -> None:
+    """Each structure of the environment as a row of its schema's cells, in schema order: a
+    faint cell is a block still needed, a solid one a block placed (in placement order)."""
+    known = _schema(s.get("env"))
+    built = [[int(t) for t in cells[:, 2]] for cells in s["structures"]]
+    n, order = known if known is not None else (len(built), [])
+    n = max(n, len(built), 1)
+    width = max([len(order)] + [len(b) for b in built] + [1])
+    for k in range(n):
+        y = n - 1 - k
+        done = built[k] if k < len(built) else []
+        for j in range(width):
+            want = order[j] if j < len(order) else None
+            if j < len(done):
+                ax.add_patch(Rectangle((j, y + 0.1), 0.9, 0.8, facecolor=TYPE_COLOURS[done[j]], edgecolor="k", lw=0.8))
+            elif want is not None:
+                ax.add_patch(Rectangle((j, y + 0.1), 0.9, 0.8, facecolor=TYPE_COLOURS[want], alpha=0.25,
+                                       edgecolor="#888888", lw=0.6))
+            if want is not None:
+                ax.text(j + 0.45, y + 0.5, "AB"[want], ha="center", va="center", fontsize=7,
+                        color="k" if j < len(done) else "#555555")
+        total = f"/{len(order)}" if order else ""
+        ax.text(-0.3, y + 0.5, f"S{k + 1}  {len(done)}{total}", ha="right", va="center", fontsize=9)
+    ax.set_xlim(-3.2, width + 0.2)
+    ax.set_ylim(-0.2, n + 0.2)
+    ax.set_axis_off()
+    where = f"environment {s['env']}'s {n} structures" if known is not None else f"{n} structure(s)"
+    ax.set_title(f"{where}, in schema order (blocks placed / needed)", fontsize=10)
+
+
+def _legend(fig) -> None:
+    def square(face, edge="none", alpha=1.0, size=7):
+        return Line2D([], [], ls="none", marker="s", markersize=size, markerfacecolor=face, markeredgecolor=edge,
+                      alpha=alpha)
+
+    def robot(face):
+        return Line2D([], [], ls="none", marker="o", markersize=8, markerfacecolor=face, markeredgecolor="k")
+
+    entries = [(square(TYPE_COLOURS[0]), "free block A"), (square(TYPE_COLOURS[1]), "free block B"),
+               (square(TYPE_COLOURS[0], "k", size=8), "placed block (black edge)"),
+               (square(TYPE_COLOURS[1], "k", size=5), "carried block (at a robot's front)"),
+               (robot(ROBOT_COLOURS[0]), "robot, lights off"), (robot(ROBOT_COLOURS[1]), "robot, type A"),
+               (robot(ROBOT_COLOURS[2]), "robot, type B"), (Line2D([], [], color="k", lw=1), "robot's heading"),
+               (Rectangle((0, 0), 1, 1, facecolor="#f0f0f0", edgecolor="k", ls="--"), "construction zone"),
+               (square(TYPE_COLOURS[0], "#888888", alpha=0.3, size=8), "block a structure still needs")]
+    fig.legend(*zip(*entries), loc="lower center", ncol=5, fontsize=8, frameon=False)
+
+
 def _draw(fig, s: dict, title: str | None = None) -> None:
     fig.clear()
-    arena, zc, zs, bs = s["arena"], s["zone_centre"], s["zone_size"], s["block_size"]
-    ax_arena, ax_zone = fig.subplots(1, 2)
-    free = s["block_state"] == 0
     placed = s["block_state"] == 2
-    for ax, scale in ((ax_arena, False), (ax_zone, True)):
-        ax.set_aspect("equal")
-        ax.add_patch(Rectangle((zc[0] - zs / 2, zc[1] - zs / 2), zs, zs, facecolor="#f0f0f0",
-                               edgecolor="k", lw=1.0, ls="--", zorder=0))
-        in_structures = scale and len(s["structures"]) > 0  # the zone panel draws them magnified
-        for t in (0, 1):
-            for mask, edge in ((free, "none"), (placed & ~in_structures, "k")):
-                xy = s["block_xy"][mask & (s["block_type"] == t)]
-                if scale:
-                    for x, y in xy:
-                        ax.add_patch(Rectangle((x - bs / 2, y - bs / 2), bs, bs, facecolor=TYPE_COLOURS[t],
-                                               edgecolor=edge, lw=0.4, zorder=2))
-                elif len(xy):
-                    ax.scatter(xy[:, 0], xy[:, 1], s=10, marker="s", c=TYPE_COLOURS[t],
-                               edgecolors=edge, linewidths=0.4, zorder=2)
-        for k, cells in enumerate(s["structures"] if scale else []):  # too small at arena scale
-            c = s["structure_cell"][k] * STRUCTURE_ZOOM
-            if len(cells):  # magnified about the structure's first block, so 1 cm blocks show
-                cells = cells.copy()
-                cells[:, :2] = cells[0, :2] + STRUCTURE_ZOOM * (cells[:, :2] - cells[0, :2])
-            for x, y, t in cells:
-                ax.add_patch(Rectangle((x - c / 2, y - c / 2), c, c, facecolor=TYPE_COLOURS[int(t)],
-                                       edgecolor="k", lw=0.4, zorder=3))
-            if len(cells):
-                lo = cells[:, :2].min(axis=0) - c
-                hi = cells[:, :2].max(axis=0) + c
-                ax.add_patch(Rectangle(lo, *(hi - lo), fill=False, edgecolor="#009e73", lw=1.2, zorder=3))
-                ax.annotate(f"S{k}", hi, fontsize=7, color="#009e73", zorder=5)
-        for i, ((x, y), th) in enumerate(zip(s["robot_xy"], s["robot_heading"])):
-            r = s["robot_radius"] if scale else arena * 0.012
-            face = ROBOT_COLOURS[s["light_setting"][i]] if 0 <= s["light_setting"][i] < 3 else ROBOT_COLOURS[0]
-            ax.add_patch(Circle((x, y), r, facecolor=face, edgecolor="k", lw=0.8, zorder=4))
-            ax.plot([x, x + r * np.cos(th)], [y, y + r * np.sin(th)], "k-", lw=0.8, zorder=5)
-            b = s["carrying"][i]
-            if 0 <= b < len(s["block_type"]):  # carried block drawn at the gripper, in front
-                g = r * 1.3
-                side = bs if scale else r * 0.8
-                ax.add_patch(Rectangle((x + g * np.cos(th) - side / 2, y + g * np.sin(th) - side / 2),
-                                       side, side, facecolor=TYPE_COLOURS[s["block_type"][b]],
-                                       edgecolor="k", lw=0.5, zorder=5))
-        ax.tick_params(labelsize=7)
-    ax_arena.set_xlim(0, arena)
-    ax_arena.set_ylim(0, arena)
-    ax_arena.set_title("arena (markers not to scale)", fontsize=9)
-    m = zs * 0.6
-    ax_zone.set_xlim(zc[0] - m, zc[0] + m)
-    ax_zone.set_ylim(zc[1] - m, zc[1] + m)
-    ax_zone.set_title(f"construction zone; structures magnified {STRUCTURE_ZOOM}x about their first block",
-                      fontsize=9)
-    handles = [Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[0], label="block A"),
-               Rectangle((0, 0), 1, 1, color=TYPE_COLOURS[1], label="block B"),
-               Circle((0, 0), 1, facecolor=ROBOT_COLOURS[1], edgecolor="k", label="robot, type A"),
-               Circle((0, 0), 1, facecolor=ROBOT_COLOURS[2], edgecolor="k", label="robot, type B"),
-               Rectangle((0, 0), 1, 1, fill=False, edgecolor="#009e73", label="structure")]
-    ax_zone.legend(handles=handles, fontsize=7, loc="upper right")
+    ax_arena = fig.add_axes([0.07, 0.15, 0.36, 0.67])
+    ax_zone = fig.add_axes([0.5, 0.15, 0.48, 0.67])
+    _draw_arena(ax_arena, s, placed)
+    _draw_structures(ax_zone, s)
+    ax_arena.tick_params(labelsize=8)
+    _legend(fig)
     parts = [f"step {s.get('step', 0)}"]
     for key in ("env", "epoch", "seed"):
         if s.get(key) not in (None, ""):
@@ -179,11 +227,12 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
     if s.get("fitness") is not None:
         parts.append(f"fitness {float(s['fitness']):.2f}")
     parts.append(f"placed {int(placed.sum())}/{len(placed)}")
-    fig.suptitle(title or "   ".join(parts), fontsize=10)
+    line = "   ".join(parts)
+    fig.suptitle(f"{title}\n{line}" if title else line, fontsize=11)
 
 
 def _figure():
-    return plt.figure(figsize=(10, 5.2), dpi=100)
+    return plt.figure(figsize=(10, 6), dpi=100)
 
 
 def render_png(state: dict, path, title: str | None = None) -> None:
@@ -195,18 +244,22 @@ def render_png(state: dict, path, title: str | None = None) -> None:
         plt.close(fig)
 
 
-def render_gif(states: Iterable[dict], path, fps: float = 10.0, dpi: int = 60) -> int:
-    """Animate the states (in order) into an animated GIF; returns the frame count."""
+def render_gif(states: Sequence[dict], path, fps: float = 10.0, dpi: int = 100, title: str | None = None,
+               on_frame: Callable[[int, int], None] | None = None) -> int:
+    """Animate the states (in order) into an animated GIF, 1000 px wide at the default dpi;
+    on_frame(done, total) after each frame; returns the frame count."""
     from PIL import Image
 
     fig = _figure()
     frames = []
     try:
         for state in states:
-            _draw(fig, normalise(state))
+            _draw(fig, normalise(state), title)
             buf = io.BytesIO()
             fig.savefig(buf, format="png", dpi=dpi)
             frames.append(Image.open(buf).convert("P", palette=Image.ADAPTIVE))
+            if on_frame is not None:
+                on_frame(len(frames), len(states))
     finally:
         plt.close(fig)
     if not frames:

@@ -338,7 +338,7 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
             made.append(_save(fig, out, f"figure8-9_ablations_team{n}.png"))
     recs, _ = spec_table(runs)
     if recs:
-        fig, ax = plt.subplots(figsize=(8, 4))
+        fig, ax = plt.subplots(figsize=(10, 4))
         labels = [f"{r['dataset']}\nenvs {r['envs']}" for r in recs]
         x = np.arange(len(recs))
         shown = SHOWN_GROUPS[:-1]
@@ -348,7 +348,7 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
         ax.set_xticks(x, labels, fontsize=6)
         ax.set_ylabel("fraction of teams")
         ax.set_ylim(0, 1.05)
-        ax.legend(fontsize=7, ncol=3)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside, not over, the bars
         ax.set_title("Specializations that emerged (5.2):\nfraction of fittest teams with >= 1 such robot", fontsize=9)
         made.append(_save(fig, out, "figure_specialization.png"))
     return made

@@ -127,6 +127,11 @@ def param(key: str):
     return convert
 
 
+# What the columns of an evolution's progress line mean (gacc demo prints it above them).
+PROGRESS = ("progress: gen G/total; best, mean: the fittest and the mean team's blocks placed per epoch; "
+            "GST, SST: CONE's genotype and specialization similarity thresholds (2.3; '-' without them); "
+            "inter, intra: children bred between and within populations; s/gen; ETA")
+
 # The method registry's names (gacc_ros.evolution.registry.names(), which tests/test_startup.py
 # compares with this), here so that building the parser does not compile the kernels.
 METHODS = ("cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3")

@@ -31,10 +31,14 @@ MARKER = ".gacc-demo"
 def register(subparsers) -> None:
     p = subparsers.add_parser("demo", help="run the main job: a recorded CONE evolution", description=__doc__,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", type=Path, default=Path("runs/demo"), metavar="DIR")
-    p.add_argument("--generations", type=A.generations, default=DEFAULT["generations"], metavar="G")
-    p.add_argument("--seed", type=A.seed, default=DEFAULT["seed"])
-    p.add_argument("--workers", type=A.workers, default=2, metavar="W")
+    p.add_argument("--out", type=Path, default=Path("runs/demo"), metavar="DIR",
+                   help="output folder, replaced by the next demo [runs/demo]")
+    p.add_argument("--generations", type=A.generations, default=DEFAULT["generations"], metavar="G",
+                   help=f"generations to evolve [{DEFAULT['generations']}]")
+    p.add_argument("--seed", type=A.seed, default=DEFAULT["seed"], metavar="S",
+                   help=f"run seed: fixes the whole run [{DEFAULT['seed']}]")
+    p.add_argument("--workers", type=A.workers, default=2, metavar="W",
+                   help="evaluation processes; the result does not depend on it [2]")
     p.set_defaults(func=run)
 
 
@@ -61,7 +65,12 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     ax.plot(gens, [r["mean"] for r in rows], "s--", label="mean team")
     ax.set_xlabel("generation")
     ax.set_ylabel("blocks placed per epoch")
-    ax.set_title("CONE on environment 4")
+    from gacc_ros.task import capacity
+
+    most, _ = capacity.max_placeable(DEFAULT["env"])
+    ax.axhline(most, color="k", ls=":", lw=1, label=f"most a team can place ({most})")
+    ax.set_ylim(0, most * 1.08)
+    ax.set_title(f"CONE on environment {DEFAULT['env']}")
     ax.grid(alpha=0.3)
     ax.legend()
     fig.tight_layout()
@@ -99,6 +108,7 @@ def run(args) -> int:
     print(f"gacc demo: {m.upper()} on environment {env}, {n} robots, {args.generations} generations, "
           f"{P.population_size(params, n)} genotypes per population, {params['epochs']} epochs x "
           f"{params['iterations']} iterations, seed {args.seed}")
+    print(A.PROGRESS, flush=True)
     recorder = EvolutionRecorder(out / "bag", m, env, n, params, args.seed, record_every=every, record_epochs=1)
     try:
         res = run_evolution(m, env, n, params, args.seed, out, args.generations, workers=args.workers,
@@ -109,7 +119,8 @@ def run(args) -> int:
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
     state, generation = _best_recorded_state(out / "bag")
     render_png(state, out / "arena.png",
-               title=f"generation {generation + 1}'s fittest team at the end of its recorded lifetime (env {env})")
+               title=f"generation {generation + 1}'s fittest team: of the lifetimes recorded (every {every} "
+                     "generations), the one that placed the most blocks")
     best_gen = int(np.argmax([g["best"] for g in res["log"]]))
     cap, _ = capacity.max_placeable(env)
     print()

@@ -11,6 +11,10 @@ of a shaped controller (4.4; `gacc shape` writes one).
 fittest team at once, and each recorded lifetime (--record-every) played at --live-rate times
 simulated time; with --no-bag the lifetimes are still recorded, for the view only.
 
+The progress line: gen G/total; best, mean: the fittest and the mean team's blocks placed per
+epoch; GST, SST: CONE's genotype and specialization similarity thresholds (2.3); inter, intra:
+children bred between and within populations.
+
 A resumed run keeps the settings stored in its checkpoint and the recording settings of its
 first session: a flag that contradicts them is refused; only --generations may differ (it
 extends or shortens what is left) and --workers (it never changes a result). A directory that

@@ -57,9 +57,6 @@ def _team(args) -> tuple[np.ndarray, int]:
 
 
 def run(args) -> int:
-    from gacc_ros.core import specialization as spec
-    from gacc_ros.evaluation import make_evaluator
-
     from gacc_ros.task import environments
 
     params = P.load(args.params, epochs=args.epochs, iterations=args.iterations)
@@ -68,6 +65,8 @@ def run(args) -> int:
         check_out_file(args.png, "--png", (".png",))
     team, kind = _team(args)
     A.check_batch(len(team), args.lifetimes, "--lifetimes")
+    from gacc_ros.core import specialization as spec  # after the checks: these compile the world
+    from gacc_ros.evaluation import make_evaluator
     ev = make_evaluator(args.env, len(team), params, kind=args.world)
     if ev.team_size != len(team):
         raise ConfigError(f"environment {args.env} is a shaping task for {ev.team_size} robot(s)")

@@ -23,7 +23,7 @@ class BatchEvaluator(Closing):
     The first call in a process may compile the world (_numba_cache.compiling says so).
     """
 
-    announce = True  # a pool's workers leave that to the pool
+    announce = True  # a pool's workers leave that to the pool, and the pool's local evaluator
 
     def __init__(self, env: str, team_size: int, params: dict, substitution: bool = True):
         self.env = str(env)
@@ -49,9 +49,12 @@ KERNELS = "the batch world's kernels (sensors, network, actions, contacts, assem
 def _first_call(evaluator, announce: bool):
     """_numba_cache.compiling around an evaluator's first call, nothing around the others."""
     if not announce or getattr(evaluator, "_called", False):
-        return contextlib.nullcontext()
+        return _NOTHING
     evaluator._called = True
-    return _numba_cache.compiling("batch", KERNELS)
+    return _numba_cache.compiling("batch", KERNELS) if not _numba_cache.compiled("batch") else _NOTHING
+
+
+_NOTHING = contextlib.nullcontext()
 
 
 def _kinds(kinds, shape) -> np.ndarray:
@@ -86,6 +89,7 @@ class PoolEvaluator(Closing):
 
     def __init__(self, env: str, team_size: int, params: dict, workers: int | None = None, substitution: bool = True):
         self.local = BatchEvaluator(env, team_size, params, substitution)
+        self.local.announce = False
         self.env, self.params, self.team_size = self.local.env, self.local.params, self.local.team_size
         self.workers = max(1, workers or os.cpu_count() or 1)
         self._pool = ProcessPoolExecutor(self.workers, initializer=_init_worker,
@@ -95,7 +99,10 @@ class PoolEvaluator(Closing):
         teams, seeds = check_teams(teams, seeds, self.team_size)
         kinds = _kinds(kinds, teams.shape[:2])
         chunks = np.array_split(np.arange(len(teams)), min(self.workers * _CHUNKS_PER_WORKER, len(teams)))
-        with _first_call(self, True):
+        first = _first_call(self, True)
+        with first:
+            if first is not _NOTHING:  # compile once here; the workers then load the kernels from the cache
+                self.local.evaluate(teams[:1], seeds[:1], kinds[:1])
             futures = [self._pool.submit(_evaluate_chunk, teams[c], seeds[c], kinds[c]) for c in chunks if len(c)]
             return EvalResult.concatenate([f.result() for f in futures])
 
