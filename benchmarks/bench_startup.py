@@ -26,6 +26,7 @@ COMMANDS = {
     "mistyped_flag": ["evolve", "--generatons", "5"],
     "unknown_env": ["simulate", "--env", "99", "--team", "2", "--controller", "heuristic"],
     "missing_bag": ["info", "/nonexistent/bag"],
+    "evolve_unknown_env": ["evolve", "--method", "cone", "--env", "99", "--team", "2", "--out", "/tmp/gacc-bench-none"],
     "bad_out_dir": ["simulate", "--env", "1", "--team", "2", "--controller", "heuristic", "--png", "/nonexistent/a.png"],
 }
 

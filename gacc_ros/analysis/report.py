@@ -345,7 +345,7 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
         w = 0.8 / len(shown)
         for k, g in enumerate(shown):
             ax.bar(x + (k - (len(shown) - 1) / 2) * w, [r[g] for r in recs], w, label=g)
-        ax.set_xticks(x, labels, fontsize=6)
+        ax.set_xticks(x, labels, fontsize=8)
         ax.set_ylabel("fraction of teams")
         ax.set_ylim(0, 1.05)
         ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside, not over, the bars

@@ -64,6 +64,7 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     ax.plot(gens, [r["best"] for r in rows], "o-", label="fittest team")
     ax.plot(gens, [r["mean"] for r in rows], "s--", label="mean team")
     ax.set_xlabel("generation")
+    ax.xaxis.set_major_locator(plt.MaxNLocator(integer=True))
     ax.set_ylabel("blocks placed per epoch")
     from gacc_ros.task import capacity
 
@@ -119,8 +120,8 @@ def run(args) -> int:
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
     state, generation = _best_recorded_state(out / "bag")
     render_png(state, out / "arena.png",
-               title=f"generation {generation + 1}'s fittest team: of the lifetimes recorded (every {every} "
-                     "generations), the one that placed the most blocks")
+               title=f"generation {generation + 1}'s fittest team: of the lifetimes recorded (every "
+                     f"{'generation' if every == 1 else f'{every} generations'}), the one that placed the most blocks")
     best_gen = int(np.argmax([g["best"] for g in res["log"]]))
     cap, _ = capacity.max_placeable(env)
     print()
