@@ -11,6 +11,10 @@ of a shaped controller (4.4; `gacc shape` writes one).
 fittest team at once, and each recorded lifetime (--record-every) played at --live-rate times
 simulated time; with --no-bag the lifetimes are still recorded, for the view only.
 
+The progress line: gen G/total; best, mean: the fittest and the mean team's blocks placed per
+epoch; GST, SST: CONE's genotype and specialization similarity thresholds (2.3); inter, intra:
+children bred between and within populations.
+
 A resumed run keeps the settings stored in its checkpoint and the recording settings of its
 first session: a flag that contradicts them is refused; only --generations may differ (it
 extends or shortens what is left) and --workers (it never changes a result). A directory that
@@ -62,11 +66,9 @@ def params_from_args(args: argparse.Namespace) -> dict:
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    from gacc_ros.evolution import registry
-
     p = subparsers.add_parser("evolve", help="evolve a robot team (CONE, MESP, CCGA, CONE-1/2/3)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--method", choices=registry.names(), default=None)
+    p.add_argument("--method", choices=A.METHODS, default=None)
     p.add_argument("--env", default=None, help="environment 1-10 (Table 3) or a shaping task shape-1..7")
     p.add_argument("--team", type=A.team, default=None, metavar="N", help=f"team size (robots = populations; at most {P.MAX_TEAM})")
     p.add_argument("--generations", type=A.generations, default=None, metavar="G", help="generations [Table 1: 100]")
