@@ -95,18 +95,32 @@ def command(step: int, robot: int, outputs_row, action: int, answers=None, secon
     return m
 
 
-def check_command(msg, robot: int) -> str | None:
-    """None for a usable MotorCommand for `robot`, else why it is refused."""
+def command_fault(msg, robot: int) -> tuple[str, str] | None:
+    """None for a usable MotorCommand for `robot`, else (kind, why) it is refused: the
+    documented ranges (docs/messages.md) are the world's boundary, so a controller that sends
+    absurd but finite values (1e308, an output outside the sigmoid's [0, 1], an action that is
+    not the argmax of its outputs) never moves a robot. kind names the fault for logging once."""
     outputs = [float(v) for v in msg.outputs]  # plain floats: this runs per robot and step
     if len(outputs) != 4:
-        return f"outputs has {len(outputs)} values, expected 4"
+        return "size", f"outputs has {len(outputs)} values, expected 4"
     if not all(map(math.isfinite, outputs)):
-        return f"outputs {outputs} contain NaN or infinity"
-    if int(msg.action) > 3:
-        return f"action {int(msg.action)} is not 0..3"
+        return "finite", f"outputs {outputs} contain NaN or infinity"
+    if not all(0.0 <= v <= 1.0 for v in outputs):
+        return "range", f"outputs {outputs} are not all in [0, 1] (sigmoid activations)"
+    action = int(msg.action)
+    if action > 3:
+        return "action", f"action {action} is not 0..3"
+    if outputs[action] != max(outputs):
+        return "argmax", f"action {action} is not the argmax of outputs {outputs} (paper 3.3.5)"
     if int(msg.robot_id) != robot:
-        return f"robot_id {int(msg.robot_id)} on robot {robot}'s topic"
+        return "robot_id", f"robot_id {int(msg.robot_id)} on robot {robot}'s topic"
     return None
+
+
+def check_command(msg, robot: int) -> str | None:
+    """None for a usable MotorCommand for `robot`, else why it is refused (`command_fault`)."""
+    fault = command_fault(msg, robot)
+    return None if fault is None else fault[1]
 
 
 def structure(structure_id: int, block_ids, block_types, correct: int | None = None, required: int | None = None):

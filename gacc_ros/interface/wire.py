@@ -108,13 +108,20 @@ class _Codec:
             return None
 
     def rclpy_message(self, data: bytes):
-        """rclpy's decoding of data; ValueError for bytes that are no such message."""
-        from rclpy.serialization import deserialize_message
+        """rclpy's decoding of data; ValueError for bytes that are no such message. rclpy's
+        deserializer stops where the message ends, so bytes past that are refused here: a
+        message re-encodes to its own length, plus at most CDR's 3 zero bytes of end padding."""
+        from rclpy.serialization import deserialize_message, serialize_message
 
         try:
-            return deserialize_message(bytes(data), self.cls)
+            msg = deserialize_message(bytes(data), self.cls)
+            size = len(serialize_message(msg))
         except Exception as exc:  # noqa: BLE001 - rclpy raises its own error types
             raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({exc})") from None
+        extra = bytes(data[size:])
+        if len(extra) > 3 or extra.strip(b"\0"):
+            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({len(extra)} bytes past its end)")
+        return msg
 
 
 class SensorsView(NamedTuple):

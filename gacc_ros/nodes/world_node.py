@@ -89,6 +89,7 @@ class WorldNode(Node):
         self.commands: dict[int, tuple] = {}
         self.fault_now = np.zeros(self.n, dtype=bool)
         self.refused = 0
+        self._named: set[tuple[int, str]] = set()  # (robot, fault) already logged
         self.finished = False
         self.exit_code = 0
         self.seed, self.epoch, self.env_name = int(self.v["seed"]), int(self.v["epoch"]), str(self.v["env"])
@@ -207,22 +208,33 @@ class WorldNode(Node):
         try:
             msg = self.command_wire.decode(data)
         except ValueError as exc:
-            self.refused += 1
-            self.get_logger().error(f"robot {i}: refused motor command: {exc}")
+            self._refuse(i, "bytes", f"refused motor command: {exc}")
             return
         self._on_command(i, msg)
 
     def _on_command(self, i: int, msg) -> None:
-        why = messages.check_command(msg, i)
-        if why is not None:
-            self.refused += 1
-            self.get_logger().error(f"robot {i}: refused motor command for step {msg.step}: {why}")
+        fault = messages.command_fault(msg, i)
+        if fault is not None:
+            self._refuse(i, fault[0], f"refused motor command for step {msg.step}: {fault[1]}")
             return
         if self.phase != "waiting" or msg.step != self.t:
             return  # a command for a step that is over (after a timeout or a reset)
         self.commands[i] = (msg.outputs, msg.action)
         if self.lockstep and len(self.commands) == self.n:
             self._advance()
+
+    def _refuse(self, i: int, kind: str, text: str) -> None:
+        """Count a refused command; name its sender once per robot and kind of fault (a hostile
+        controller sends one every step: the log gets one line, the epoch's summary the count)."""
+        self.refused += 1
+        if (i, kind) in self._named:
+            return
+        self._named.add((i, kind))
+        topic = topics.command_topic(i)
+        senders = sorted({f"{e.node_namespace.rstrip('/')}/{e.node_name}"
+                          for e in self.get_publishers_info_by_topic(self.cmd_subs[i].topic_name)})
+        self.get_logger().error(f"robot {i}: {text} (on {topic} from {', '.join(senders) or 'an unknown node'}; "
+                                "further commands refused for this reason are counted, not logged)")
 
     # -- state -----------------------------------------------------------------------------------
     def state_msg(self):
