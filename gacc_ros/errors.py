@@ -15,3 +15,8 @@ class WeightsError(GaccError):
 
 class BagError(GaccError):
     """A bag that is missing, empty, truncated or not MCAP."""
+
+
+class WriteError(GaccError):
+    """An output file the system refused to write: a full disk (ENOSPC), a file-size limit
+    (EFBIG), a read-only or forbidden folder (EROFS, EACCES). Its message names the file."""

@@ -33,6 +33,7 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
 from gacc_ros.errors import GaccError  # noqa: E402
+from gacc_ros.io.atomic import write_atomic  # noqa: E402
 
 TYPE_COLOURS = ("#e69f00", "#0072b2")  # A orange, B blue (colour-blind safe)
 ROBOT_COLOURS = ("#cccccc", "#f5d59a", "#9cc3e0")  # light sensors off, set for A, set for B (lighter)
@@ -190,7 +191,7 @@ def render_png(state: dict, path, title: str | None = None) -> None:
     fig = _figure()
     try:
         _draw(fig, normalise(state), title)
-        fig.savefig(path, format="png")
+        write_atomic(path, lambda fh: fig.savefig(fh, format="png"))  # never half a picture
     finally:
         plt.close(fig)
 
@@ -211,6 +212,6 @@ def render_gif(states: Iterable[dict], path, fps: float = 10.0, dpi: int = 60) -
         plt.close(fig)
     if not frames:
         raise GaccError(f"{path}: no world states to animate")
-    frames[0].save(path, format="GIF", save_all=True, append_images=frames[1:],
-                   duration=max(20, int(1000 / fps)), loop=0)
+    write_atomic(path, lambda fh: frames[0].save(fh, format="GIF", save_all=True, append_images=frames[1:],
+                                                 duration=max(20, int(1000 / fps)), loop=0))
     return len(frames)

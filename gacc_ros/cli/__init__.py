@@ -5,7 +5,8 @@ callable taking the parsed arguments and returning an exit code. Modules are fou
 so adding a subcommand never edits this file.
 
 Bad input (a GaccError, or an argument argparse refuses) is one line on stderr and exit
-status 2. Anything else is a bug: its traceback goes to a log file (GACC_LOG_DIR, else the
+status 2, and so is an OS fault on a write (a full disk, a file-size limit, a read-only or
+forbidden folder), naming the file. Anything else is a bug: its traceback goes to a log file (GACC_LOG_DIR, else the
 temp folder) and stderr gets one line with its path, exit status 1.
 """
 
@@ -22,7 +23,8 @@ import traceback
 from pathlib import Path
 
 from gacc_ros import __version__
-from gacc_ros.errors import GaccError
+from gacc_ros.errors import GaccError, WriteError
+from gacc_ros.io.atomic import FAULTS, write_error
 from gacc_ros.cli._args import OneLineParser
 
 
@@ -66,7 +68,12 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.func(args) or 0)
     except GaccError as exc:
-        print(f"gacc {args.command}: error: {' '.join(str(exc).split())}", file=sys.stderr)
+        print(f"gacc {args.command}: error: {' '.join(str(first_fault(exc)).split())}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if exc.errno not in FAULTS:  # not the system refusing a file: a bug, below
+            return internal_error(args.command, exc)
+        print(f"gacc {args.command}: error: {os_fault(exc, getattr(args, 'out', None))}", file=sys.stderr)
         return 2
     except BrokenPipeError:  # output piped into `head` and the like
         sys.stderr.close()
@@ -75,10 +82,32 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gacc {args.command}: interrupted", file=sys.stderr)
         return 130
     except Exception as exc:  # noqa: BLE001 - the last resort: a bug, never a bare traceback
-        log = crash_log(args.command)
-        print(f"gacc {args.command}: internal error: {type(exc).__name__}: {' '.join(str(exc).split())[:200]} "
-              f"(traceback in {log})", file=sys.stderr)
-        return 1
+        return internal_error(args.command, exc)
+
+
+def internal_error(command: str, exc: BaseException) -> int:
+    log = crash_log(command)
+    print(f"gacc {command}: internal error: {type(exc).__name__}: {' '.join(str(exc).split())[:200]} "
+          f"(traceback in {log})", file=sys.stderr)
+    return 1
+
+
+def first_fault(exc: GaccError) -> GaccError:
+    """The first WriteError of the chain that led to exc: closing a bag after a full disk
+    stopped a checkpoint may fail too, and the first file is the one to name."""
+    first, seen = exc, exc.__context__
+    while seen is not None:
+        if isinstance(seen, WriteError):
+            first = seen
+        seen = seen.__context__
+    return first
+
+
+def os_fault(exc: OSError, out) -> str:
+    """One line for an OS fault raised where no writer named its file (a library writing in
+    place): the file if the error has it, else the command's output."""
+    where = exc.filename or (f"--out {out}" if out is not None else "an output file")
+    return ' '.join(str(write_error(where, exc)).split())
 
 
 if __name__ == "__main__":

@@ -18,7 +18,10 @@ import shlex
 import sys
 from pathlib import Path
 
+from gacc_ros.cli import _args as A
 from gacc_ros.errors import ConfigError
+
+METRICS = ("best", "mean", "gst", "sst", "inter", "sdm_similar", "gdm_similar")  # numbers or null in a log line
 
 
 def register(subparsers) -> None:
@@ -28,8 +31,9 @@ def register(subparsers) -> None:
     p.add_argument("--team", type=Path, default=None, metavar="FILE", help="a team whose mutants to test (weights file)")
     p.add_argument("--runs", nargs="*", default=[], metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
     p.add_argument("--env", default="4")
-    p.add_argument("--robots", type=int, default=20)
-    p.add_argument("--lifetimes", type=int, default=20, help="lifetimes per S distribution and reachability")
+    p.add_argument("--robots", type=A.team, default=20, metavar="N", help="team size [20; at most 1000]")
+    p.add_argument("--lifetimes", type=A.lifetimes, default=20, metavar="L",
+                   help="lifetimes per S distribution and reachability [20; at most 10000]")
     p.set_defaults(func=run)
 
 
@@ -41,8 +45,32 @@ def _runs(specs: list[str]) -> dict[str, Path]:
             raise ConfigError(f"--runs: expected NAME=DIR, got {item!r}")
         if not (Path(path) / "generations.jsonl").is_file():
             raise ConfigError(f"--runs {name}: {path} has no generations.jsonl")
+        _check_log(Path(path) / "generations.jsonl", f"--runs {name}")
         out[name] = Path(path)
     return out
+
+
+def _check_log(path: Path, flag: str) -> None:
+    """A run's generations.jsonl as the study reads it: bounded UTF-8 text, one JSON object per
+    line with a whole generation number and numbers (or null) for the metrics it plots."""
+    from gacc_ros.validation.files import read_text
+
+    for k, line in enumerate(read_text(path, "generation log").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except ValueError:
+            raise ConfigError(f"{flag}: {path}: line {k} is not JSON") from None
+        if not isinstance(row, dict):
+            raise ConfigError(f"{flag}: {path}: line {k} is not a JSON object")
+        g = row.get("generation")
+        if isinstance(g, bool) or not isinstance(g, int) or g < 0:
+            raise ConfigError(f"{flag}: {path}: line {k}: 'generation' must be a whole number >= 0, got {g!r}")
+        for key in METRICS:
+            v = row.get(key)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or v != v or abs(v) == float("inf")):
+                raise ConfigError(f"{flag}: {path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
 
 
 def _table(rows: list[dict], cols: list[str], fmt=lambda v: f"{v:.3f}" if isinstance(v, float) else str(v)) -> str:
@@ -54,6 +82,8 @@ def _table(rows: list[dict], cols: list[str], fmt=lambda v: f"{v:.3f}" if isinst
 
 def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
     import matplotlib
+
+    from gacc_ros.io.atomic import write_atomic
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -73,7 +103,7 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path)
+    write_atomic(path, lambda fh: fig.savefig(fh, format="png"))
     plt.close(fig)
 
 
@@ -81,13 +111,18 @@ def run(args) -> int:
     from gacc_ros import params as P
     from gacc_ros.analysis import world_study as ws
     from gacc_ros.io import weights as wio
-    from gacc_ros.io.atomic import write_atomic
+    from gacc_ros.io.atomic import write_atomic, writing
 
-    if args.robots < 1 or args.lifetimes < 1:
-        raise ConfigError("--robots and --lifetimes must be at least 1")
+    from gacc_ros.task import environments
+    from gacc_ros.validation.files import check_out_dir
+
+    A.check_batch(args.robots, args.lifetimes, "--lifetimes")
+    environments.get(str(args.env))
+    check_out_dir(args.out)
     runs = _runs(args.runs)
     base = wio.load(args.team)[0] if args.team else None
-    args.out.mkdir(parents=True, exist_ok=True)
+    with writing(args.out):
+        args.out.mkdir(parents=True, exist_ok=True)
     params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000}, "study")
     teams = {f"team {args.team.name}": base} if base is not None else {}
     for name, path in runs.items():

@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from gacc_ros.errors import ConfigError
+from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.cli import _args as A
 from gacc_ros.validation.files import check_out_dir
 
@@ -74,7 +74,11 @@ def run(args: argparse.Namespace) -> int:
     finally:
         ev.close()
     write_csv(out / "test_rows.csv", rows, columns())
-    write_csv(out / "test_robots.csv", robots)
+    try:
+        write_csv(out / "test_robots.csv", robots)
+    except GaccError:  # a full disk: both tables or neither, never rows without their robots
+        (out / "test_rows.csv").unlink(missing_ok=True)
+        raise
     print(f"{common['method']} on env {env}, {n} robots, {args.lifetimes} test lifetimes "
           f"(most placeable per epoch: {mp}{'' if exact else ' (lower bound)'}):")
     for name, res, k in results:

@@ -25,7 +25,7 @@ import numpy as np
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.evaluation import SYNTHETIC, Evaluator, make_evaluator
-from gacc_ros.io.atomic import remove_stale_temps, write_atomic
+from gacc_ros.io.atomic import remove_stale_temps, write_atomic, writing
 from gacc_ros.evolution import checkpoint as checkpoint_check
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
@@ -138,7 +138,7 @@ def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int
                 state = {f"a_{k}": v for k, v in algo.state().items()}
                 save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
                 line = {**summary, "seconds": round(time.monotonic() - t, 3), **(log_extra() if log_extra else {})}
-                with open(out / LOG, "a") as fh:
+                with writing(out / LOG), open(out / LOG, "a") as fh:  # a cut line: repaired on resume (_sync_log)
                     fh.write(json.dumps(line) + "\n")
             if progress:
                 _progress(summary, run["generations"], start, t0)

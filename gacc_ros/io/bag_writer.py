@@ -4,7 +4,9 @@ Works in-process without a ROS graph (the embedded evolution) and from a node (p
 received message or its serialized bytes). Chunks are compressed and written straight to
 the file as each one completes (the file is unbuffered) and at least every
 ``flush_interval_s``, so a process killed mid-run leaves a bag readable up to its last
-complete chunk; metadata.yaml is written at open and replaced atomically at close.
+complete chunk; metadata.yaml is written at open and replaced atomically at close. An OS
+fault (a full disk, a file-size limit) is one WriteError naming the file; the bag is then left
+as a kill leaves it (readable up to its last complete chunk), and closing it writes nothing more.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from mcap.writer import CompressionType, Writer
 from gacc_ros.core.kernel import counted
 from gacc_ros.errors import BagError
 from gacc_ros.io import msgdef
+from gacc_ros.io.atomic import writing
 from gacc_ros.io.message_batch import MessageBatch
 
 BAG_VERSION = 9
@@ -35,15 +38,23 @@ class _UnbufferedFile:
     (Not an io.RawIOBase: mcap would wrap that in a BufferedWriter.)"""
 
     def __init__(self, path: Path):
-        self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self.path = path
+        with writing(path):
+            self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
         self._pos = 0
+        self.failed = False  # an OS fault cut a write short: the file ends mid-record
 
     def write(self, data) -> int:
         view = memoryview(data)
-        while view:
-            n = os.write(self._fd, view)
-            view = view[n:]
-            self._pos += n
+        try:
+            with writing(self.path):
+                while view:
+                    n = os.write(self._fd, view)
+                    view = view[n:]
+                    self._pos += n
+        except BaseException:
+            self.failed = True
+            raise
         return len(data)
 
     def tell(self) -> int:
@@ -140,7 +151,8 @@ class BagWriter:
         self.dir = Path(dir_path)
         if self.dir.exists() and any(self.dir.iterdir()):
             raise BagError(f"{self.dir}: bag directory exists and is not empty")
-        self.dir.mkdir(parents=True, exist_ok=True)
+        with writing(self.dir):
+            self.dir.mkdir(parents=True, exist_ok=True)
         self.file_name = f"{self.dir.name}_0.mcap"
         self._file = _UnbufferedFile(self.dir / self.file_name)
         self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
@@ -303,21 +315,30 @@ class BagWriter:
     def _write_metadata(self) -> None:
         text = yaml.safe_dump(self.metadata(), sort_keys=False, default_flow_style=False)
         tmp = self.dir / "metadata.yaml.tmp"
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, self.dir / "metadata.yaml")
+        try:
+            with writing(self.dir / "metadata.yaml"):
+                tmp.write_text(text, encoding="utf-8")
+                os.replace(tmp, self.dir / "metadata.yaml")
+        finally:
+            tmp.unlink(missing_ok=True)
 
     # -- closing ---------------------------------------------------------------------------
     def close(self) -> None:
         if self._closed:
             return
         self._closed = True
+        if self._file.failed:  # the file ends mid-record: leave it as a kill would
+            self._file.close()
+            return
         info = self.metadata()["rosbag2_bagfile_information"]
-        # rosbag2's MCAP plugin keeps a copy of the bag metadata inside the file as well
-        self._mcap.add_metadata("rosbag2", {
-            "serialized_metadata": yaml.safe_dump(info, sort_keys=False),
-            "ros_distro": ROS_DISTRO})
-        self._mcap.finish()
-        self._file.close()
+        try:
+            # rosbag2's MCAP plugin keeps a copy of the bag metadata inside the file as well
+            self._mcap.add_metadata("rosbag2", {
+                "serialized_metadata": yaml.safe_dump(info, sort_keys=False),
+                "ros_distro": ROS_DISTRO})
+            self._mcap.finish()
+        finally:
+            self._file.close()
         self._write_metadata()
 
     def __enter__(self) -> "BagWriter":
