@@ -8,6 +8,7 @@ removed at once), and it is not a directory where a file belongs, or the reverse
 
 from __future__ import annotations
 
+import errno
 import os
 import stat
 import tempfile
@@ -59,7 +60,7 @@ def _creatable_dir(path: Path, flag: str, shown: Path) -> None:
     probe = path
     while not probe.exists():
         if probe.is_symlink():
-            raise GaccError(f"{flag} {shown}: {probe} is a dangling symbolic link")
+            raise GaccError(f"{flag} {shown}: {probe} is {_broken_link(probe)}")
         if probe.parent == probe:
             break
         probe = probe.parent
@@ -71,6 +72,16 @@ def _creatable_dir(path: Path, flag: str, shown: Path) -> None:
             pass
     except OSError as exc:
         raise GaccError(f"{flag} {shown}: cannot create files in {probe} ({exc.strerror})") from None
+
+
+def _broken_link(path: Path) -> str:
+    """What a symbolic link that leads nowhere is: a loop (ELOOP) or dangling."""
+    try:
+        os.stat(path)
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            return "a loop of symbolic links (it never reaches a file or folder)"
+    return "a dangling symbolic link"
 
 
 def check_out_dir(path, flag: str = "--out") -> Path:
@@ -87,6 +98,8 @@ def check_out_file(path, flag: str = "--out", suffixes: tuple[str, ...] = ()) ->
     path = Path(path)
     if path.is_dir():
         raise GaccError(f"{flag} {path}: is a directory, not a file")
+    if path.is_symlink() and not path.exists() and "loop" in _broken_link(path):
+        raise GaccError(f"{flag} {path}: is {_broken_link(path)}")  # a dangling one is replaced by the file
     if suffixes and path.suffix.lower() not in suffixes:
         raise GaccError(f"{flag} {path}: must end in {' or '.join(suffixes)}")
     if path.exists() and not os.access(path, os.W_OK):
