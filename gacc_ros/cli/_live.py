@@ -16,9 +16,16 @@ def _host(text: str) -> str:
     if text.strip().lower() == "localhost":
         return LOCALHOST
     try:
-        return str(ipaddress.ip_address(text.strip()))
+        ip = ipaddress.ip_address(text.strip())
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be an IP address such as {LOCALHOST}, got {text!r}") from None
+    # a server listens on one of this machine's unicast addresses (or all: 0.0.0.0, ::); a
+    # multicast group, the broadcast address or a reserved block names no interface
+    if ip.is_multicast or (ip.version == 4 and ip.is_reserved):
+        kind = "a multicast group" if ip.is_multicast else "a reserved or broadcast address"
+        raise argparse.ArgumentTypeError(f"{ip} is {kind}, not an address a server can listen on "
+                                         f"(e.g. {LOCALHOST}, or 0.0.0.0 for every interface)")
+    return str(ip)
 
 
 def add_flags(parser: argparse.ArgumentParser) -> None:

@@ -47,9 +47,10 @@ def _timing_flags(p) -> None:
 
 def play(args, command: str) -> int:
     """Check the bag, start the view, play (shared with `gacc replay --live`)."""
-    from gacc_ros.view.player import bag_topics, play_bag
+    from gacc_ros.view.player import bag_topics, check_playback, play_bag
 
     bag_topics(args.bag)  # a bad bag is one line before any port is taken
+    check_playback(args.bag, args.topics, args.start)
     view = _live.start(args, command)
     try:
         def waiting():

@@ -160,6 +160,15 @@ def iter_raw(bag_path, topics: Iterable[str] | None = None,
         yield from _iter_file(path, wanted, allow_truncated)
 
 
+def iter_written(bag_path) -> Iterator[RawMessage]:
+    """Undecoded messages of every file of a complete bag in the order they were written (not
+    sorted by log time: a check of that order reads them so)."""
+    for path in bag_files(bag_path):
+        _check_magic(path)
+        with open(path, "rb") as f:
+            yield from _stream_file(path, f, None)
+
+
 # -- decoding ---------------------------------------------------------------------------------
 _CLASSES: dict[str, object] = {}
 

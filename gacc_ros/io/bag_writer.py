@@ -155,8 +155,12 @@ class BagWriter:
             self.dir.mkdir(parents=True, exist_ok=True)
         self.file_name = f"{self.dir.name}_0.mcap"
         self._file = _UnbufferedFile(self.dir / self.file_name)
-        self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
-        self._mcap.start(profile="ros2", library="gacc_ros bag_writer (mcap python)")
+        try:
+            self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
+            self._mcap.start(profile="ros2", library="gacc_ros bag_writer (mcap python)")
+        except BaseException:  # a full disk at once: no writer to close later
+            self._file.close()
+            raise
         self._flush_interval = flush_interval_s
         self._last_flush = time.monotonic()
         self._schemas: dict[str, int] = {}

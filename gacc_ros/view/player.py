@@ -14,6 +14,9 @@ a message at bag time t goes out (t - t0) / rate wall seconds after the first on
 
 from __future__ import annotations
 
+import contextlib
+import io
+import re
 import threading
 import time
 from pathlib import Path
@@ -42,9 +45,14 @@ def pace(view, messages: Iterable[tuple], rate: float, stop: threading.Event) ->
 
 
 # -- bags ---------------------------------------------------------------------------------------
+ROS_TYPE = re.compile(r"[A-Za-z][A-Za-z0-9_]*/msg/[A-Za-z][A-Za-z0-9_]*")  # what a ros2msg schema names
+
+
 def bag_topics(bag) -> list[tuple[str, str, str]]:
-    """(topic, type, schema text) of every channel of a complete bag, from its summaries."""
+    """(topic, type, schema text) of every channel of a complete bag, from its summaries; each
+    schema a ROS type name with UTF-8 text that parses (the view decodes states with it)."""
     from mcap.reader import SeekingReader
+    from mcap_ros2.decoder import DecoderFactory
 
     out = {}
     for path in bag_reader.bag_files(bag):
@@ -58,10 +66,74 @@ def bag_topics(bag) -> list[tuple[str, str, str]]:
             raise BagError(f"{path}: truncated MCAP file (no valid footer); the live view plays complete bags")
         for channel in summary.channels.values():
             schema = summary.schemas.get(channel.schema_id)
+            where = f"{path}: topic {channel.topic}"
             if schema is None or schema.encoding != "ros2msg":
-                raise BagError(f"{path}: topic {channel.topic} has no ros2msg schema")
-            out.setdefault(channel.topic, (channel.topic, schema.name, schema.data.decode("utf-8")))
+                raise BagError(f"{where} has no ros2msg schema")
+            if not ROS_TYPE.fullmatch(schema.name):
+                raise BagError(f"{where}: schema name {schema.name!r} is not a ROS type (package/msg/Type)")
+            try:
+                text = schema.data.decode("utf-8")
+                with contextlib.redirect_stderr(io.StringIO()):  # its parser prints the bad line, then raises
+                    DecoderFactory().decoder_for(channel.message_encoding, schema)
+            except UnicodeDecodeError as exc:
+                raise BagError(f"{where}: schema {schema.name} is not UTF-8 text (bad byte at offset {exc.start})") \
+                    from None
+            except Exception as exc:  # noqa: BLE001 - mcap_ros2 raises its own kinds on a bad definition
+                raise BagError(f"{where}: schema {schema.name} does not parse ({' '.join(str(exc).split())[:120]})") \
+                    from None
+            if channel.message_encoding != "cdr":
+                raise BagError(f"{where}: message encoding {channel.message_encoding!r}, the view reads cdr")
+            out.setdefault(channel.topic, (channel.topic, schema.name, text))
     return sorted(out.values())
+
+
+def check_playback(bag, topics: list[str] | None, start_s: float) -> None:
+    """What playing a bag trusts, checked before any port is taken: each topic's log times never
+    go back in the order they were written, --start lies within the bag, and the run settings
+    (/gacc/run) give an arena the scene can draw (params.SPECS ranges, finite)."""
+    from gacc_ros.interface import topics as T
+
+    last: dict[str, int] = {}
+    first = end = None
+    for raw in bag_reader.iter_written(bag):
+        if raw.t_ns < last.get(raw.topic, raw.t_ns):
+            raise BagError(f"{Path(bag)}: topic {raw.topic}: log time {raw.t_ns} ns comes after "
+                           f"{last[raw.topic]} ns (times run backwards)")
+        last[raw.topic] = raw.t_ns
+        if topics is None or raw.topic in topics:
+            first = raw.t_ns if first is None else min(first, raw.t_ns)
+            end = raw.t_ns if end is None else max(end, raw.t_ns)
+        if raw.topic == T.RUN:
+            _check_run(bag, raw)
+    length = 0.0 if first is None else (end - first) / 1e9
+    if start_s > length:
+        raise BagError(f"--start {start_s:g}: {Path(bag)} lasts {length:.3f} s"
+                       f"{' on the topics asked for' if topics else ''}; nothing would be played")
+
+
+def _check_run(bag, raw) -> None:
+    """A /gacc/run message: JSON whose 'params' are a run's parameters, within range."""
+    import json
+
+    from mcap_ros2.decoder import DecoderFactory
+
+    from gacc_ros import params as P
+    from gacc_ros.errors import GaccError
+
+    where = f"{Path(bag)}: /gacc/run at {raw.t_ns} ns"
+    try:
+        info = json.loads(DecoderFactory().decoder_for("cdr", raw.schema)(raw.data).data)
+    except Exception as exc:  # noqa: BLE001 - a payload that is no std_msgs/String of JSON
+        raise BagError(f"{where}: not a std_msgs/String of JSON ({type(exc).__name__})") from None
+    params = info.get("params", {}) if isinstance(info, dict) else None
+    if not isinstance(params, dict):
+        raise BagError(f"{where}: 'params' must be a mapping of the run's parameters")
+    try:
+        full = P.recorded(params, where)
+    except GaccError as exc:
+        raise BagError(str(exc)) from None
+    if full["zone_size"] >= full["arena_size"]:
+        raise BagError(f"{where}: zone_size {full['zone_size']} does not fit in arena_size {full['arena_size']}")
 
 
 def bag_messages(bag, topics: list[str] | None, start_s: float) -> Iterator[tuple]:
@@ -95,7 +167,12 @@ def play_bag(view, bag, rate: float = 1.0, start_s: float = 0.0, topics: list[st
                 return 0
     total = 0
     while not stop.is_set():
-        total += pace(view, bag_messages(bag, topics, start_s), rate, stop)
+        try:
+            total += pace(view, bag_messages(bag, topics, start_s), rate, stop)
+        except BagError as exc:  # a message the view could not draw: name the bag
+            if str(exc).startswith(str(Path(bag))):
+                raise
+            raise BagError(f"{Path(bag)}: {exc}") from None
         if not loop:
             break
     return total

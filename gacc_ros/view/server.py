@@ -16,7 +16,7 @@ import json
 import threading
 import time
 
-from gacc_ros.errors import GaccError
+from gacc_ros.errors import BagError, GaccError
 from gacc_ros.interface import topics
 from gacc_ros.io import msgdef
 from gacc_ros.view.scene import Geometry, scene_update
@@ -118,7 +118,12 @@ class LiveView:
             return
         data, t_ns = self._held
         self._held = None
-        self._scene.log(scene_update(self._decode(topics.STATE, data), self.geometry, t_ns), log_time=t_ns)
+        try:
+            scene = scene_update(self._decode(topics.STATE, data), self.geometry, t_ns)
+        except Exception as exc:  # noqa: BLE001 - bytes that are no WorldState of the channel's schema
+            why = " ".join(f"{type(exc).__name__}: {exc}".split())[:160]
+            raise BagError(f"{topics.STATE} at {t_ns} ns: {len(data)} bytes that are no WorldState ({why})") from None
+        self._scene.log(scene, log_time=t_ns)
         self._last_scene = time.monotonic()
         self.scenes += 1
 
