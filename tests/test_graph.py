@@ -92,6 +92,14 @@ class Proc:
         return self.p.returncode
 
 
+def spin_until(ex, until, timeout: float) -> bool:
+    """Spin an rclpy executor until until() holds or timeout seconds pass; until()'s last value."""
+    deadline = time.monotonic() + timeout
+    while not until() and time.monotonic() < deadline:
+        ex.spin_once(timeout_sec=0.02)
+    return until()
+
+
 def read_bag(bag: Path) -> dict[str, list]:
     from gacc_ros.io.bag_reader import read_messages
 

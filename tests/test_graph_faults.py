@@ -22,7 +22,7 @@ import yaml
 
 from gacc_ros.control.network import robot_step
 from gacc_ros.io import weights as wio
-from test_graph import Proc, node_cmd, write_params
+from test_graph import Proc, node_cmd, spin_until, write_params
 
 
 def _children(pid: int) -> dict[str, int]:
@@ -66,10 +66,7 @@ def test_controller_refuses_nan_and_stale_sensors(tmp_path, ros_workspace, ros_s
         ex.add_node(node)
 
         def spin(until, timeout):
-            deadline = time.monotonic() + timeout
-            while not until() and time.monotonic() < deadline:
-                ex.spin_once(timeout_sec=0.02)
-            return until()
+            return spin_until(ex, until, timeout)
 
         assert spin(lambda: pub.get_subscription_count() > 0 and node.count_publishers(C.command_topic(0)) > 0, 30), \
             ctrl.text()[-2000:]

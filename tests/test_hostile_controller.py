@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import struct
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
 
 from gacc_ros import params as P
-from test_graph import Proc, node_cmd, write_params
+from test_graph import Proc, node_cmd, spin_until, write_params
 
 HERE = Path(__file__).resolve().parent
 STEPS = 30
@@ -73,10 +72,7 @@ def test_hostile_commands_never_move_a_robot(tmp_path, ros_workspace, ros_subpro
         ex.add_node(node)
 
         def spin(until, timeout):
-            deadline = time.monotonic() + timeout
-            while not until() and time.monotonic() < deadline:
-                ex.spin_once(timeout_sec=0.02)
-            return until()
+            return spin_until(ex, until, timeout)
 
         def run_epoch(epoch: int) -> None:
             future = reset.call_async(ResetEpoch.Request(env="1", seed=5, epoch=epoch))

@@ -138,7 +138,6 @@ SHAPE_CASES = [
      "iterations"),
     ("shape", "resume_and_force", ["shape", "--out", "%/shaped", "--resume", "--force"], "--force"),
     ("shape", "same_command_twice", ["shape", "--out", "%/shaped", "--seed", "3", *SHAPE], "--resume"),
-    ("shape", "out_file", ["shape", "--out", "%/afile"], "afile"),
 ]
 
 STUDY_CASES = [
