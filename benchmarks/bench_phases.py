@@ -30,7 +30,7 @@ def _sense(rf, ri, bf, bi, btype, cfg, si, sf, its):
 @numba.njit
 def _decide(rf, ri, bf, bi, btype, cfg, w, sf, key, outputs, actions, its):
     for t in range(its):
-        decide(rf, ri, bf, bi, btype, cfg, w, sf, key, t, outputs, actions)
+        decide(rf, ri, bf, bi, btype, cfg, w, sf, key, t, outputs, actions, np.zeros(2, dtype=np.int64))
 
 
 @numba.njit

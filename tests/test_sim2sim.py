@@ -10,7 +10,9 @@ from gacc_ros.core import layout as F
 SEEDS = np.arange(50)
 TEAM = 50
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 200})
-METRIC = {"heuristic": "fitness", "random": "near_obstacle", "sensed": "moved"}  # one per registered controller
+# one per registered controller (waiters alone place next to nothing: how far they go instead)
+METRIC = {"heuristic": "fitness", "random": "near_obstacle", "sensed": "moved", "dropper": "fitness",
+          "fetcher": "fitness", "waiter": "moved"}
 CASES = [(env, ctrl, METRIC[ctrl]) for env in ("1", "4", "10") for ctrl in F.CONTROLLER_KINDS]
 
 

@@ -8,7 +8,10 @@ Four studies, each a pure function of its seeds (`gacc study` writes them as a p
   most a perfect team can place and Table 6's lesioned column;
 - `s_distribution`: S (equation 1) and the labels (2.2, 3.4) of random networks, the two
   hand-written controllers and any given team, under the old and the new reading of S;
-- `metric_log`: a CONE run's generations.jsonl as the metrics that the issue asks to watch.
+- `metric_log`: a CONE run's generations.jsonl as the metrics that the issue asks to watch;
+- `reference`: per environment and team, what the hand-written reference strategies place
+  (the heuristic of 6.2, and the division of labour of 5.1 and 6.1 written in), the rows an
+  evolved team is read against.
 """
 
 from __future__ import annotations
@@ -146,3 +149,51 @@ def moves(values: list) -> int:
     """How many times a logged threshold changed between consecutive generations."""
     v = [x for x in values if x is not None]
     return int(sum(1 for a, b in zip(v, v[1:]) if a != b))
+
+
+# the reference strategies: name -> what it is (control/policies.py has the controllers)
+REFERENCE = {
+    "H0 heuristic": "the heuristic of 6.2: carries every block home and retries it, never drops",
+    "H1 dropper": "drops a refused block at once and leaves the zone; ignores free blocks in the zone",
+    "H3 fetcher": "H1, and in the zone with nothing in hand fetches a free block that may be placed now",
+    "H2 waiters": "c robots wait in the zone and fetch (as H3 there); the others are H1",
+}
+
+
+def waiters(team_size: int, share: float = 0.1) -> int:
+    """H2's zone robots: a share of the team, at least one (2 of 20, 5 of 50)."""
+    return max(1, int(round(share * team_size)))
+
+
+def reference_kinds(strategy: str, team_size: int, share: float = 0.1) -> np.ndarray:
+    """(n,) controller kinds of a reference strategy's team (REFERENCE)."""
+    single = {"H0 heuristic": layout.KIND_HEURISTIC, "H1 dropper": layout.KIND_DROPPER,
+              "H3 fetcher": layout.KIND_FETCHER}
+    if strategy in single:
+        return np.full(team_size, single[strategy], dtype=np.int64)
+    kinds = np.full(team_size, layout.KIND_DROPPER, dtype=np.int64)
+    kinds[: waiters(team_size, share)] = layout.KIND_WAITER
+    return kinds
+
+
+def reference(params: dict, envs=("4", "9"), teams=(20, 50), lifetimes: int = 5, seed: int = 0,
+              share: float = 0.1) -> list[dict]:
+    """Rows (env, team, strategy, waiters, placed per epoch and its sd over lifetimes, drops
+    per epoch, capacity, blocks) for each environment, team size and reference strategy, with
+    seeds seed .. seed + lifetimes - 1 and the epochs and iterations of `params`."""
+    from gacc_ros.task import capacity, environments
+
+    seeds = np.arange(lifetimes, dtype=np.int64) + seed
+    rows = []
+    for env in envs:
+        cap = capacity.max_placeable(env, mode=int(params["assembly_rule"]))[0]
+        for n in teams:
+            for strategy in REFERENCE:
+                r = _evaluate(env, np.zeros((lifetimes, n, 4, 24)), seeds, params, reference_kinds(strategy, n, share))
+                placed = r.placed.astype(float)
+                rows.append({"env": env, "team": int(n), "strategy": strategy,
+                             "waiters": waiters(n, share) if strategy == "H2 waiters" else 0,
+                             "placed": float(placed.mean()), "placed_sd": float(placed.mean(axis=1).std()),
+                             "drops": float(r.stats["drops"].mean()), "capacity": int(cap),
+                             "blocks": environments.get(env).blocks})
+    return rows

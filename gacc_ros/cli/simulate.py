@@ -26,7 +26,8 @@ def register(subparsers) -> None:
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--env", required=True, help="environment 1-10 or shape-1..7")
     p.add_argument("--team", type=A.team, default=None, metavar="N", help="robots (default: the weights file's team)")
-    p.add_argument("--controller", default="heuristic", help="heuristic, sensed (the heuristic with the robot's own sensors), random, or a weights file")
+    p.add_argument("--controller", default="heuristic", help="heuristic, sensed (the heuristic with the robot's own sensors), random, "
+                   "dropper, fetcher, waiter (the reference strategies, gacc study --reference-only), or a weights file")
     p.add_argument("--seed", type=A.seed, default=0)
     p.add_argument("--lifetimes", type=A.lifetimes, default=1, metavar="L", help="lifetimes, seeds S..S+L-1 [1]")
     p.add_argument("--epochs", type=A.param("epochs"), default=None)

@@ -7,7 +7,12 @@ I-3b, I-9a, I-17). Writes DIR/world_study.md with its CSV/JSON and pictures:
 - reachability of the type B settings, random networks and mutants of --team, both readings;
 - the heuristic team's placements and refused attempts per environment, both rules;
 - S and label distributions of random, hand-written and --team/--runs teams, both readings;
-- the CONE metric logs of --runs (GDM/SDM fractions, inter-population recombinations, GST, SST).
+- the CONE metric logs of --runs (GDM/SDM fractions, inter-population recombinations, GST, SST);
+- the reference strategies (the 6.2 heuristic and the division of labour of 5.1 and 6.1 written
+  in) per environment and team, as DIR/reference.csv and DIR/reference.md. On their own:
+
+    gacc study --out docs/results/reference --reference-only --reference-envs 4 9 \\
+        --reference-teams 20 50 --reference-lifetimes 5
 """
 
 from __future__ import annotations
@@ -18,6 +23,7 @@ import shlex
 import sys
 from pathlib import Path
 
+from gacc_ros.cli import _args as A
 from gacc_ros.errors import ConfigError
 
 
@@ -30,6 +36,16 @@ def register(subparsers) -> None:
     p.add_argument("--env", default="4")
     p.add_argument("--robots", type=int, default=20)
     p.add_argument("--lifetimes", type=int, default=20, help="lifetimes per S distribution and reachability")
+    p.add_argument("--reference-only", action="store_true", help="only the reference strategies' table")
+    p.add_argument("--reference-envs", nargs="+", default=["4", "9"], metavar="ENV", help="environments [4 9]")
+    p.add_argument("--reference-teams", nargs="+", type=A.team, default=[20, 50], metavar="N", help="team sizes [20 50]")
+    p.add_argument("--reference-lifetimes", type=A.lifetimes, default=5, metavar="L",
+                   help="lifetimes per row, seeds 0..L-1 [5]")
+    p.add_argument("--reference-epochs", type=A.param("epochs"), default=10, metavar="E", help="epochs a lifetime [10]")
+    p.add_argument("--reference-iterations", type=A.param("iterations"), default=1000, metavar="I",
+                   help="iterations an epoch [1000]")
+    p.add_argument("--waiters", type=A.real(0.0, 1.0, open_low=True), default=0.1, metavar="SHARE",
+                   help="the share of an H2 team that waits in the zone, at least one robot [0.1]")
     p.set_defaults(func=run)
 
 
@@ -77,6 +93,47 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
     plt.close(fig)
 
 
+REFERENCE_COLS = ["env", "team", "strategy", "waiters", "placed", "placed_sd", "drops", "capacity", "blocks"]
+
+
+def _check_reference(args) -> None:
+    from gacc_ros.task import environments
+
+    known = environments.gacc_names()
+    for env in args.reference_envs:
+        if env not in known:
+            raise ConfigError(f"--reference-envs: {env!r} is not a construction environment; known: {', '.join(known)}")
+    for n in args.reference_teams:
+        A.check_batch(n, args.reference_lifetimes, "--reference-lifetimes")
+
+
+def _reference(args, write_atomic) -> str:
+    """Write DIR/reference.csv and DIR/reference.md; return the markdown section."""
+    import csv
+    import io
+
+    from gacc_ros import params as P
+    from gacc_ros.analysis import world_study as ws
+
+    params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations}, "study")
+    print("study: reference strategies ...", file=sys.stderr, flush=True)
+    rows = ws.reference(params, args.reference_envs, args.reference_teams, args.reference_lifetimes,
+                        share=args.waiters)
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=REFERENCE_COLS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    write_atomic(args.out / "reference.csv", buf.getvalue().encode())
+    md = [f"## Reference strategies ({args.reference_lifetimes} lifetimes of {args.reference_epochs} x "
+          f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1})", "",
+          "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops per epoch; capacity: the "
+          "most a perfect team can place).", ""]
+    md += [f"- {name}: {what}" for name, what in ws.REFERENCE.items()] + [""]
+    md += [_table(rows, REFERENCE_COLS), ""]
+    write_atomic(args.out / "reference.md", "\n".join(["# Reference strategies", ""] + md[1:]).encode())
+    return "\n".join(md)
+
+
 def run(args) -> int:
     from gacc_ros import params as P
     from gacc_ros.analysis import world_study as ws
@@ -85,6 +142,12 @@ def run(args) -> int:
 
     if args.robots < 1 or args.lifetimes < 1:
         raise ConfigError("--robots and --lifetimes must be at least 1")
+    _check_reference(args)
+    if args.reference_only:
+        args.out.mkdir(parents=True, exist_ok=True)
+        _reference(args, write_atomic)
+        print(f"study: {args.out / 'reference.md'}")
+        return 0
     runs = _runs(args.runs)
     base = wio.load(args.team)[0] if args.team else None
     args.out.mkdir(parents=True, exist_ok=True)
@@ -131,6 +194,7 @@ def run(args) -> int:
                     "inter children (mean)": sum(r["inter"] for r in rows) / max(len(rows), 1)}
                    for name, rows in logs.items()]
         md += [_table(summary, list(summary[0])), ""]
+    md += [_reference(args, write_atomic), ""]
     write_atomic(args.out / "world_study.md", "\n".join(md).encode())
     print(f"study: {args.out / 'world_study.md'}")
     return 0

@@ -11,6 +11,14 @@ inputs, its light setting and gripper width as they start (A), no positions. It 
 brightest light quadrant, else away from the nearest IR obstacle (a random turn within 60
 degrees of straight away), else straight on; the
 persistent gripper (I-9) takes what it reaches, and the carrying frame (I-13) brings it home.
+KIND_DROPPER, KIND_FETCHER, KIND_WAITER: the reference strategies, the heuristic with the
+division of labour of 5.1 and 6.1 written in. A dropper drops its block at once when the
+assembly rule refused it (a carrier still holding its block inside the zone: settle tried to
+place it there and failed), then leaves the zone, and ignores free blocks inside the zone. A
+fetcher is a dropper that, inside the zone with nothing in hand, first fetches the closest free
+block in the zone that may be placed now (the per-world flags `wanted`, world/actuators.
+wanted_types). A waiter goes to the zone and stays there, fetching as a fetcher does; teams mix
+waiters and droppers (the idle constructors of 6.1).
 The heuristics express their choice as network-like outputs so the same actuators apply.
 """
 
@@ -23,7 +31,8 @@ import numba
 from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.core.kernel import kernel
-from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_HEURISTIC, KIND_NETWORK, KIND_SENSED, WANDER, X, Y)
+from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
+                                   KIND_NETWORK, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -59,8 +68,30 @@ def _move_world(rf, i, dx, dy, cfg, out):
     _move_towards(dx, dy, cfg[C_DMAX], out)
 
 
+@numba.njit(cache=True, inline="always")
+def in_zone(x, y, cfg):
+    """Inside the construction zone, edges included (where settle places)."""
+    return cfg[C_ZONE_LO] <= x <= cfg[C_ZONE_HI] and cfg[C_ZONE_LO] <= y <= cfg[C_ZONE_HI]
+
+
 @numba.njit(cache=True)
-def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
+def _go_grip(i, k, rf, ri, bf, btype, cfg, out):
+    """Towards block k, or, within reach, the action that grips it."""
+    if math.hypot(bf[k, 0] - rf[i, X], bf[k, 1] - rf[i, Y]) <= cfg[C_REACH]:
+        out[:] = 0.0
+        if cfg[C_TYPE_CHOICE] > 0.0 and ri[i, SETTING] != btype[k] + 1:
+            # one type choice (I-9a): a light action sets the type, the persistent gripper then grips
+            out[3] = 0.5 * cfg[C_LIGHT_THR] if btype[k] == 0 else 1.0
+            return 3
+        out[2] = 0.5 * cfg[C_GRIP_THR] if btype[k] == 0 else 1.0  # half width for A, full for B
+        return 2
+    _move_world(rf, i, bf[k, 0] - rf[i, X], bf[k, 1] - rf[i, Y], cfg, out)
+    return 0
+
+
+@numba.njit(cache=True)
+def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out, skip_zone=False):
+    """skip_zone: free blocks inside the zone are not sought (the reference strategies)."""
     dmax = cfg[C_DMAX]
     x = rf[i, X]
     y = rf[i, Y]
@@ -74,21 +105,12 @@ def _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out):
     best = -1
     best_d = cfg[C_RANGE]
     for k in range(bf.shape[0]):
-        if bi[k, BSTATE] == FREE:
+        if bi[k, BSTATE] == FREE and not (skip_zone and in_zone(bf[k, 0], bf[k, 1], cfg)):
             d = math.hypot(bf[k, 0] - x, bf[k, 1] - y)
             if d <= best_d:
                 best, best_d = k, d
-    if best >= 0 and best_d <= cfg[C_REACH]:
-        out[:] = 0.0
-        if cfg[C_TYPE_CHOICE] > 0.0 and ri[i, SETTING] != btype[best] + 1:
-            # one type choice (I-9a): a light action sets the type, the persistent gripper then grips
-            out[3] = 0.5 * cfg[C_LIGHT_THR] if btype[best] == 0 else 1.0
-            return 3
-        out[2] = 0.5 * cfg[C_GRIP_THR] if btype[best] == 0 else 1.0  # half width for A, full for B
-        return 2
     if best >= 0:
-        _move_world(rf, i, bf[best, 0] - x, bf[best, 1] - y, cfg, out)
-        return 0
+        return _go_grip(i, best, rf, ri, bf, btype, cfg, out)
     a = rf[i, WANDER]
     step = 0.5 * dmax * 0.999
     nx = x + step * math.cos(a)
@@ -129,8 +151,47 @@ def _sensed(i, rf, ri, inputs, cfg, key, t, out):
 
 
 @numba.njit(cache=True)
-def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions):
-    """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind."""
+def _reference(i, rf, ri, bf, bi, btype, cfg, key, t, out, wanted, fetch, wait):
+    """The dropper (neither flag), the fetcher (fetch) and the waiter (fetch and wait); see
+    the module docstring (5.1, 6.1)."""
+    k = ri[i, CARRY]
+    zone = in_zone(rf[i, X], rf[i, Y], cfg)
+    if k >= 0 and zone:
+        # refused (settle tries every carrier in the zone): drop it. A gripper action at the
+        # other width releases it under both type readings (world/actuators.act)
+        out[:] = 0.0
+        out[2] = 1.0 if btype[k] == 0 else 0.5 * cfg[C_GRIP_THR]
+        return 2
+    if k < 0 and zone and fetch:
+        best = -1
+        best_d = math.inf
+        for q in range(bf.shape[0]):
+            if bi[q, BSTATE] == FREE and wanted[btype[q]] != 0 and in_zone(bf[q, 0], bf[q, 1], cfg):
+                d = math.hypot(bf[q, 0] - rf[i, X], bf[q, 1] - rf[i, Y])
+                if d < best_d:
+                    best, best_d = q, d
+        if best >= 0:
+            return _go_grip(i, best, rf, ri, bf, btype, cfg, out)
+    c = 0.5 * cfg[C_L]
+    if k < 0 and wait:
+        if zone:
+            _move_towards(0.0, 0.0, cfg[C_DMAX], out)  # idle
+        else:
+            _move_world(rf, i, c - rf[i, X], c - rf[i, Y], cfg, out)
+        return 0
+    if k < 0 and zone:  # leave, straight away from the zone's centre, and wander on that way
+        a = math.atan2(rf[i, Y] - c, rf[i, X] - c)
+        rf[i, WANDER] = a
+        step = 0.5 * cfg[C_DMAX] * 0.999
+        _move_world(rf, i, step * math.cos(a), step * math.sin(a), cfg, out)
+        return 0
+    return _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out, True)
+
+
+@numba.njit(cache=True)
+def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions, wanted):
+    """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind.
+    wanted (2,): 1 where a block of that type may be placed now (world/actuators.wanted_types)."""
     n = rf.shape[0]
     for i in range(n):
         kind = ri[i, KIND]
@@ -141,6 +202,9 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
             actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
         elif kind == KIND_SENSED:
             actions[i] = _sensed(i, rf, ri, inputs, cfg, key, t, outputs[i])
+        elif kind == KIND_DROPPER or kind == KIND_FETCHER or kind == KIND_WAITER:
+            actions[i] = _reference(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i], wanted, kind != KIND_DROPPER,
+                                    kind == KIND_WAITER)
         else:
             for k in range(4):
                 outputs[i, k] = uniform(key, (t * n + i) * 4 + k)

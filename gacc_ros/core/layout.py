@@ -48,6 +48,10 @@ SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
 KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM, KIND_SENSED = 0, 1, 2, 3
 # the hand-written controllers by name (gacc simulate --controller, the sim2sim checks)
 CONTROLLER_KINDS = {"heuristic": KIND_HEURISTIC, "random": KIND_RANDOM, "sensed": KIND_SENSED}
+# the reference strategies (5.1, 6.1): drop a refused block and leave; that, and fetch placeable
+# blocks in the zone; wait in the zone and fetch (control/policies.py)
+KIND_DROPPER, KIND_FETCHER, KIND_WAITER = 4, 5, 6
+CONTROLLER_KINDS.update({"dropper": KIND_DROPPER, "fetcher": KIND_FETCHER, "waiter": KIND_WAITER})
 
 # block int fields
 BSTATE, BSTRUCT = 0, 1

@@ -104,7 +104,8 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                 act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_behaviour, w_switches, w_stats, t)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
-                                w_switches, w_stats, outputs, actions)
+                                w_switches, w_stats, outputs, actions, w_cells, w_sizes, w_n_structures, w_remaining,
+                                rule)
             contacts.resolve(w_rf, cfg, passes, rhead, rnext, rcell)
             after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_cells, w_sizes, w_n_structures, w_remaining, rule,
                            w_stats)

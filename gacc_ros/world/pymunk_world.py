@@ -91,7 +91,8 @@ class PymunkWorld:
         rf = s.rf[b]
         old = rf[:, [layout.X, layout.Y]].copy()
         before_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.weights, s.keys[b], t, self.si,
-                        self.sf, behaviour, switches, stats, self.outputs, self.actions)
+                        self.sf, behaviour, switches, stats, self.outputs, self.actions, s.cells[b], s.sizes[b],
+                        s.n_structures[b], s.remaining[b], self.rule)
         self._contacts_and_settle(old, stats)
 
     # -- the iteration in halves, for controllers that run elsewhere (gacc_ros.nodes.world_node) --

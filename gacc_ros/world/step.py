@@ -20,13 +20,14 @@ from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
 # scratch_i's rows (scratch_shape): the robots' grid lists (grid.build) and each robot's cell,
 # kept for the contacts (contacts.resolve), and the free blocks' grid lists
 R_HEAD, R_NEXT, B_HEAD, B_NEXT, R_CELL = range(5)
+WANTED = 5  # its first two entries: the types a block may be placed of now (actuators.wanted_types)
 
 
 @numba.njit(cache=True)
 def scratch_shape(cfg, n, Q):
     """The shape of sense_only's integer scratch for n robots and Q blocks."""
     g = int(cfg[C_GRID])
-    return 5, max(g * g, n, Q, 1)
+    return 6, max(g * g, n, Q, 2)
 
 
 @kernel
@@ -72,9 +73,13 @@ def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour,
 
 @numba.njit(cache=True)
 def before_contacts(rf, ri, bf, bi, btype, cfg, weights, key, t, scratch_i, scratch_f, behaviour, switches, stats,
-                    outputs, actions):
+                    outputs, actions, cells, sizes, n_structures, remaining, rule):
+    """One world's iteration up to the contacts; the structures (after_contacts' arrays) tell
+    the hand-written controllers which block types may be placed now."""
     sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f)
-    decide(rf, ri, bf, bi, btype, cfg, weights, scratch_f[: rf.shape[0], :16], key, t, outputs, actions)
+    wanted = scratch_i[WANTED, :2]
+    actuators.wanted_types(cells, sizes, n_structures, remaining, rule, cfg, wanted)
+    decide(rf, ri, bf, bi, btype, cfg, weights, scratch_f[: rf.shape[0], :16], key, t, outputs, actions, wanted)
     act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t)
 
 
