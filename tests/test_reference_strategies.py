@@ -60,6 +60,7 @@ def _refused_carrier():
     _start_structure(bench)
     bench.s.ri[0, 0, F.CARRY] = 0
     bench.s.bi[0, 0, F.BSTATE] = F.CARRIED
+    bench.rf[0, F.WANDER] = np.pi / 4  # the heading it wanders on after a drop
     return bench
 
 
@@ -78,7 +79,7 @@ def test_a_refused_carrier_in_the_zone_drops_under_the_dropper_and_holds_under_t
     assert dropped.ri[0, F.CARRY] == -1 and dropped.stats[F.ST_DROPS] == 1
     assert dropped.s.bi[0, 0, F.BSTATE] == F.FREE
     np.testing.assert_allclose(dropped.s.bf[0, 0], (CENTRE + 0.1, CENTRE + 0.1))  # where it stood
-    for _ in range(40):  # then it leaves the zone, away from its centre, without re-gripping the block
+    for _ in range(40):  # then it wanders on out of the zone without re-gripping the block
         _iterate(dropped, F.KIND_DROPPER)
     x, y = dropped.rf[0, F.X], dropped.rf[0, F.Y]
     assert dropped.ri[0, F.CARRY] == -1 and dropped.stats[F.ST_DROPS] == 1
@@ -90,6 +91,7 @@ def _zone_blocks(types):
     upper right (0.3 m), both in the zone, off the robot's way out (+x); the structure wants B."""
     bench = Bench([(CENTRE + 0.02, CENTRE)], [(CENTRE - 0.15, CENTRE), (CENTRE + 0.25, CENTRE + 0.2)], types)
     _start_structure(bench)
+    bench.rf[0, F.WANDER] = 0.0  # +x, when it wanders
     return bench
 
 

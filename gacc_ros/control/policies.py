@@ -14,7 +14,8 @@ persistent gripper (I-9) takes what it reaches, and the carrying frame (I-13) br
 KIND_DROPPER, KIND_FETCHER, KIND_WAITER: the reference strategies, the heuristic with the
 division of labour of 5.1 and 6.1 written in. A dropper drops its block at once when the
 assembly rule refused it (a carrier still holding its block inside the zone: settle tried to
-place it there and failed), then leaves the zone, and ignores free blocks inside the zone. A
+place it there and failed) and wanders on out of the zone: it ignores free blocks inside the
+zone, else it is the heuristic. A
 fetcher is a dropper that, inside the zone with nothing in hand, first fetches the closest free
 block in the zone that may be placed now (the per-world flags `wanted`, world/actuators.
 wanted_types). A waiter goes to the zone and stays there, fetching as a fetcher does; teams mix
@@ -179,12 +180,8 @@ def _reference(i, rf, ri, bf, bi, btype, cfg, key, t, out, wanted, fetch, wait):
         else:
             _move_world(rf, i, c - rf[i, X], c - rf[i, Y], cfg, out)
         return 0
-    if k < 0 and zone:  # leave, straight away from the zone's centre, and wander on that way
-        a = math.atan2(rf[i, Y] - c, rf[i, X] - c)
-        rf[i, WANDER] = a
-        step = 0.5 * cfg[C_DMAX] * 0.999
-        _move_world(rf, i, step * math.cos(a), step * math.sin(a), cfg, out)
-        return 0
+    # otherwise the heuristic, blind to the zone's free blocks: a robot in the zone with nothing
+    # to fetch wanders on (its wander heading is straight) and so leaves it
     return _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, out, True)
 
 
