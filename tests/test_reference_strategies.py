@@ -88,8 +88,10 @@ def test_a_refused_carrier_in_the_zone_drops_under_the_dropper_and_holds_under_t
 
 def _zone_blocks(types):
     """A free robot just right of the zone's centre, a block to its left (0.17 m) and one to its
-    upper right (0.3 m), both in the zone, off the robot's way out (+x); the structure wants B."""
-    bench = Bench([(CENTRE + 0.02, CENTRE)], [(CENTRE - 0.15, CENTRE), (CENTRE + 0.25, CENTRE + 0.2)], types)
+    upper right (0.3 m), both in the zone, off the robot's way out (+x), and a B block far
+    outside (so that A may not substitute for B); the structure wants B."""
+    bench = Bench([(CENTRE + 0.02, CENTRE)], [(CENTRE - 0.15, CENTRE), (CENTRE + 0.25, CENTRE + 0.2), (1.0, 1.0)],
+                  list(types) + [1])
     _start_structure(bench)
     bench.rf[0, F.WANDER] = 0.0  # +x, when it wanders
     return bench
@@ -151,7 +153,10 @@ def test_wanted_flags_agree_with_the_assembly_rule_on_random_placements(mode, en
         st = assembly.Structures(e.rule, e.structures, e.structure_size, (e.blocks_a, e.blocks_b), True, mode)
         for _ in range(e.blocks):
             wanted = np.zeros(2, dtype=np.int64)
+            before = (st.cells.copy(), st.sizes.copy(), st.n.copy())
             actuators.wanted_types(st.cells, st.sizes, st.n, st.remaining, st.rule, cfg, wanted)
+            for a, b in zip(before, (st.cells, st.sizes, st.n)):  # the structures are left as they were
+                np.testing.assert_array_equal(a, b)
             for T in (0, 1):
                 trial = assembly.Structures(e.rule, e.structures, e.structure_size, st.remaining.copy(), True, mode)
                 trial.cells[:], trial.sizes[:], trial.n[:] = st.cells, st.sizes, st.n

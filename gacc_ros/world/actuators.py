@@ -28,11 +28,9 @@ from __future__ import annotations
 import math
 
 import numba
-import numpy as np
 
 from gacc_ros.core.kernel import kernel
 from gacc_ros.task.assembly import try_place
-from gacc_ros.task.assembly import _DX, _DY, EITHER_END, LOCAL, _fits, _local_allowed, _occupied
 from gacc_ros.world.grid import cell_of
 from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_GRIP_PERSIST, HEADING_COS, HEADING_SIN, HEADING_TRIG, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
@@ -275,58 +273,13 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, ru
                 ri[i, N_REFUSED] += 1
 
 
-@numba.njit(cache=True)
-def placeable(cells, sizes, n_structures, rule, block_type, remaining, substitution, mode, allowed):
-    """Would try_place accept a block of block_type now? The same candidates, nothing placed.
-    allowed: assembly._local_allowed(rule) under the LOCAL rule (unused otherwise)."""
-    L = rule.shape[0]
-    for s in range(n_structures[0]):
-        size = sizes[s]
-        if size >= cells.shape[1]:
-            continue
-        if mode == LOCAL:
-            for c in range(size):
-                for side in range(4):
-                    t_here = cells[s, c, 2]
-                    if allowed[t_here, side, block_type] or (
-                            substitution and remaining[1 - block_type] == 0 and allowed[t_here, side, 1 - block_type]):
-                        if not _occupied(cells[s], size, cells[s, c, 0] + _DX[side], cells[s, c, 1] + _DY[side]):
-                            return True
-            continue
-        first, last, c_first, c_last = L, -1, 0, 0
-        for c in range(size):
-            p = cells[s, c, 3]
-            if p < first:
-                first, c_first = p, c
-            if p > last:
-                last, c_last = p, c
-        if last + 1 < L and _fits(rule[last + 1, 0], block_type, remaining, substitution):
-            for side in range(4):
-                if rule[last, 1 + side] and not _occupied(cells[s], size, cells[s, c_last, 0] + _DX[side],
-                                                          cells[s, c_last, 1] + _DY[side]):
-                    return True
-        if mode == EITHER_END and first - 1 >= 0 and _fits(rule[first - 1, 0], block_type, remaining, substitution):
-            for side in range(4):
-                if rule[first - 1, 1 + side] and not _occupied(cells[s], size, cells[s, c_first, 0] - _DX[side],
-                                                               cells[s, c_first, 1] - _DY[side]):
-                    return True
-    if n_structures[0] >= cells.shape[0]:
-        return False
-    if mode == LOCAL:
-        return True
-    for k in range(L):  # a new structure starts at the first position the block may take
-        if _fits(rule[k, 0], block_type, remaining, substitution):
-            return True
-    return False
-
 
 @numba.njit(cache=True)
 def wanted_types(cells, sizes, n_structures, remaining, rule, cfg, wanted):
-    """wanted[T] = 1 if a block of type T could be placed now (placeable), else 0: what the
-    reference strategies' zone robots fetch (control/policies.py). Only hand-written teams need
-    it, so only the world's general path (step.before_contacts) computes it."""
-    mode = int(cfg[C_RULE])
-    allowed = _local_allowed(rule) if mode == LOCAL else np.zeros((2, 4, 2), dtype=np.bool_)
+    """wanted[T] = 1 if try_place would accept a block of type T now, else 0 (tried on copies of
+    the structures): what the reference strategies' zone robots fetch (control/policies.py).
+    Only hand-written teams need it, so only the world's general path (step.before_contacts)
+    computes it; it allocates, so it is no kernel."""
     for T in range(2):
-        wanted[T] = 1 if placeable(cells, sizes, n_structures, rule, T, remaining, cfg[C_SUBST] > 0.0, mode,
-                                   allowed) else 0
+        c, s, k = cells.copy(), sizes.copy(), n_structures.copy()
+        wanted[T] = 1 if try_place(c, s, k, rule, T, remaining, cfg[C_SUBST] > 0.0, int(cfg[C_RULE])) >= 0 else 0
