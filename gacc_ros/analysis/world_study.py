@@ -178,8 +178,8 @@ def reference_kinds(strategy: str, team_size: int, share: float = 0.1) -> np.nda
 
 def reference(params: dict, envs=("4", "9"), teams=(20, 50), lifetimes: int = 5, seed: int = 0,
               share: float = 0.1) -> list[dict]:
-    """Rows (env, team, strategy, waiters, placed per epoch and its sd over lifetimes, drops
-    per epoch, capacity, blocks) for each environment, team size and reference strategy, with
+    """Rows (env, team, strategy, waiters, placed per epoch and its sd over lifetimes, drops and
+    grips inside the zone per epoch, capacity, blocks) for each environment, team size and reference strategy, with
     seeds seed .. seed + lifetimes - 1 and the epochs and iterations of `params`."""
     from gacc_ros.task import capacity, environments
 
@@ -194,6 +194,7 @@ def reference(params: dict, envs=("4", "9"), teams=(20, 50), lifetimes: int = 5,
                 rows.append({"env": env, "team": int(n), "strategy": strategy,
                              "waiters": waiters(n, share) if strategy == "H2 waiters" else 0,
                              "placed": float(placed.mean()), "placed_sd": float(placed.mean(axis=1).std()),
-                             "drops": float(r.stats["drops"].mean()), "capacity": int(cap),
+                             "drops": float(r.stats["drops"].mean()),
+                             "zone_grips": float(r.stats["zone_grips"].mean()), "capacity": int(cap),
                              "blocks": environments.get(env).blocks})
     return rows

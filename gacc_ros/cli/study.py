@@ -93,7 +93,8 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
     plt.close(fig)
 
 
-REFERENCE_COLS = ["env", "team", "strategy", "waiters", "placed", "placed_sd", "drops", "capacity", "blocks"]
+REFERENCE_COLS = ["env", "team", "strategy", "waiters", "placed", "placed_sd", "drops", "zone_grips", "capacity",
+                  "blocks"]
 
 
 def _check_reference(args) -> None:
@@ -126,8 +127,8 @@ def _reference(args, write_atomic) -> str:
     write_atomic(args.out / "reference.csv", buf.getvalue().encode())
     md = [f"## Reference strategies ({args.reference_lifetimes} lifetimes of {args.reference_epochs} x "
           f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1})", "",
-          "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops per epoch; capacity: the "
-          "most a perfect team can place).", ""]
+          "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops and grips inside the zone "
+          "per epoch; capacity: the most a perfect team can place).", ""]
     md += [f"- {name}: {what}" for name, what in ws.REFERENCE.items()] + [""]
     md += [_table(rows, REFERENCE_COLS), ""]
     write_atomic(args.out / "reference.md", "\n".join(["# Reference strategies", ""] + md[1:]).encode())
