@@ -15,11 +15,10 @@ KIND_DROPPER, KIND_FETCHER, KIND_WAITER: the reference strategies, the heuristic
 division of labour of 5.1 and 6.1 written in. A dropper drops its block at once when the
 assembly rule refused it (a carrier still holding its block inside the zone: settle tried to
 place it there and failed) and wanders on out of the zone: it ignores free blocks inside the
-zone, else it is the heuristic. A
-fetcher is a dropper that, inside the zone with nothing in hand, first fetches the closest free
-block in the zone that may be placed now (the per-world flags `wanted`, world/actuators.
-wanted_types). A waiter goes to the zone and stays there, fetching as a fetcher does; teams mix
-waiters and droppers (the idle constructors of 6.1).
+zone, else it is the heuristic. A fetcher is a dropper that, inside the zone with nothing in
+hand, first fetches the closest free block in the zone that may be placed now (the per-world
+flags `wanted`, world/actuators.wanted_types). A waiter goes to the zone and idles there,
+fetching as a fetcher does; teams mix waiters and droppers (the idle constructors of 6.1).
 The heuristics express their choice as network-like outputs so the same actuators apply.
 """
 
