@@ -139,7 +139,7 @@ def test_wanted_flags_by_hand_for_environment_1():
         s.remaining[0, block_type] -= 1
         assert _wanted(bench) == wanted_after
     s.remaining[0] = [0, 3]  # no A left anywhere: a B may take the last A's position (substitution)
-    assert _wanted(bench) == [0, 1]
+    assert _wanted(bench) == [1, 1]
 
 
 @pytest.mark.parametrize("mode", [assembly.LOCAL, assembly.SEQUENCE, assembly.EITHER_END])
