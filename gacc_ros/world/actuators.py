@@ -271,3 +271,15 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, ru
                 stats[ST_PLACED] += 1
             else:
                 ri[i, N_REFUSED] += 1
+
+
+
+@numba.njit(cache=True)
+def wanted_types(cells, sizes, n_structures, remaining, rule, cfg, wanted):
+    """wanted[T] = 1 if try_place would accept a block of type T now, else 0 (tried on copies of
+    the structures): what the reference strategies' zone robots fetch (control/policies.py).
+    Only hand-written teams need it, so only the world's general path (step.before_contacts)
+    computes it; it allocates, so it is no kernel."""
+    for T in range(2):
+        c, s, k = cells.copy(), sizes.copy(), n_structures.copy()
+        wanted[T] = 1 if try_place(c, s, k, rule, T, remaining, cfg[C_SUBST] > 0.0, int(cfg[C_RULE])) >= 0 else 0
