@@ -127,6 +127,13 @@ def test_split_step_equals_step():
     assert np.array_equal(beh, result.behaviour[0]) and np.array_equal(sw, result.switches[0])
 
 
+def test_world_state_carries_every_epoch_statistic(ros_workspace):
+    """The graph evaluator computes fitness from the final WorldState's stats: all of them."""
+    from gacc_msgs.msg import WorldState
+
+    assert len(WorldState().stats) == layout.NSTAT == len(layout.STAT_NAMES)
+
+
 def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_subprocess_env):
     bag = tmp_path / "bag"
     params = write_params(tmp_path / "graph.yaml", iterations=30, manager={"bag": str(bag)})

@@ -533,7 +533,7 @@ rosbag2_bagfile_information:
           sec: 0
           nsec: 0
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_7e3ee0857fe0d2ee46f9ecf4607809cd797d04c392468ee44c670e5abcda8d72
+      type_description_hash: RIHS01_9d930aff39ecc3433bbab6105db17483f1f3d94e4a113cb980862157f8efe9c1
     message_count: 802
   - topic_metadata:
       name: /clock

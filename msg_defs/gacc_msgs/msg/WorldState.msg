@@ -15,4 +15,4 @@ uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-majo
 uint32[] switches          # action switches this epoch, length n
 uint32[] robot_placed      # blocks each robot placed this epoch, length n (individual credit, E-16)
 uint32[] faults            # steps this epoch without a valid motor command, per robot, length n
-float64[12] stats          # per-epoch statistics (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
+float64[15] stats          # per-epoch statistics, layout.NSTAT of them (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
