@@ -33,7 +33,8 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.validation.files import check_out_dir
 
     table = args.results / "results.csv" if args.results.is_dir() else args.results
-    if not table.exists():
+    kept = args.results.is_dir() and (args.results / "runs").is_dir()  # a grid's kept results folder
+    if not table.exists() and not kept:
         raise ConfigError(f"{args.results}: no results table ({table}); a report reads the results of "
                           "`gacc experiment`, e.g. `gacc experiment --config config/experiment_tiny.yaml "
                           "--out runs/tiny` (under a minute), then `gacc report runs/tiny --out DIR`")
