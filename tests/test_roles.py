@@ -164,3 +164,11 @@ def test_shaping_tasks_6_and_7_forage_for_the_type_their_robot_is_set_for():
         p = shaping_params(P.defaults(), task)
         assert p["initial_light"] == light and p["epochs"] == 4
     assert shaping_params(P.defaults(), "shape-1")["initial_light"] == P.defaults()["initial_light"]
+
+
+def test_the_world_keeps_a_move_within_d_max_whatever_the_outputs():
+    bench = Bench([(3.0, 3.0)])
+    bench.step([[1e308, 0.5, 0.0, 0.0]])  # an absurd MO-0 moves as MO-0 = 1: d_max / 2 ahead
+    assert bench.rf[0, F.X] == pytest.approx(3.05) and bench.rf[0, F.Y] == pytest.approx(3.0)
+    bench.step([[0.0, float("nan"), -1e308, -1e308]])  # NaN reads 0: a move of d_max / 2 to the right
+    assert np.hypot(bench.rf[0, F.X] - 3.05, bench.rf[0, F.Y] - 3.0) == pytest.approx(0.05 * np.sqrt(2))

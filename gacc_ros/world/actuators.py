@@ -29,6 +29,7 @@ import math
 
 import numba
 
+from gacc_ros.control.policies import in_zone
 from gacc_ros.jit import kernel
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
@@ -44,10 +45,12 @@ _SWITCH_GROUP = (0, 1, 1, 2, 2, 3, 3, 4)
 
 
 @numba.njit(cache=True, inline="always")
-def in_zone(x, y, cfg):
-    """Whether the point (x, y) [m] lies in the construction zone (3.1)."""
-    lo, hi = cfg[C_ZONE_LO], cfg[C_ZONE_HI]
-    return lo <= x <= hi and lo <= y <= hi
+def _unit(v):
+    """A motor output within its documented range [0, 1] (NaN reads 0): whatever a caller
+    hands the world, a move stays within d_max / 2 per axis."""
+    if not v >= 0.0:
+        return 0.0
+    return 1.0 if v > 1.0 else v
 
 
 @numba.njit(cache=True, inline="always")
@@ -148,8 +151,8 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats
         if carried < 0 and cfg[C_GRIP_PERSIST] > 0.0 and ri[i, GRIP] != GRIP_CLOSED:
             carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
         if a <= 1:
-            dx = dmax * (outputs[i, 0] - 0.5)
-            dy = dmax * (outputs[i, 1] - 0.5)
+            dx = dmax * (_unit(outputs[i, 0]) - 0.5)
+            dy = dmax * (_unit(outputs[i, 1]) - 0.5)
             if carried >= 0 and cfg[C_HOMING] > 0.0:
                 # a priori zone knowledge (3, I-13): the carrying frame's +x points at the zone
                 phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
