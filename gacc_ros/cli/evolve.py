@@ -94,6 +94,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.resume is None and args.env is not None:
+        from gacc_ros.task import environments
+
+        environments.get(str(args.env))  # before the kernels are imported: a typo answers at once
     from gacc_ros.evolution.run import best_team_path
     from gacc_ros.recording import session
 
