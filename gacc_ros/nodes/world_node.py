@@ -239,7 +239,7 @@ class WorldNode(Node):
         topic = topics.command_topic(i)
         senders = sorted({f"{e.node_namespace.rstrip('/')}/{e.node_name}"
                           for e in self.get_publishers_info_by_topic(self.cmd_subs[i].topic_name)})
-        self.get_logger().error(f"robot {i}: {text} (on {topic} from {', '.join(senders) or 'an unknown node'}; "
+        self.get_logger().error(f"robot {i}: {text} (on {topic} from {', '.join(senders) or 'a node not discovered yet'}; "
                                 "further commands refused for this reason are counted, not logged)")
 
     # -- state -----------------------------------------------------------------------------------
