@@ -110,7 +110,7 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
                 state = {f"a_{k}": v for k, v in algo.state().items()}
                 save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
                 line = {**summary, "seconds": round(time.monotonic() - t, 3), **(log_extra() if log_extra else {})}
-                with writing(out / LOG), open(out / LOG, "a") as fh:  # a cut line: repaired on resume (_sync_log)
+                with writing(out / LOG), open(out / LOG, "a") as fh:  # a cut line: rebuilt on resume (rundir.check_log)
                     fh.write(json.dumps(line) + "\n")
             if progress:
                 _progress(summary, run["generations"], start, timing)
