@@ -42,11 +42,15 @@ SLOW_TESTS = {
     "test_bag.py": ("test_bad_bags_give_one_line_and_exit_2", "test_killed_recorder_leaves_a_readable_partial_bag"),
     "test_budget.py": ("test_budget_flag",),
     "test_frames.py": ("test_world_node_broadcasts_world_to_robot_frames",),
-    "test_grid.py": ("test_killed_grid_resumes_without_redoing_finished_runs", "test_tiny_grid_on_local_ray"),
+    "test_grid.py": ("test_killed_grid_resumes_without_redoing_finished_runs", "test_tiny_grid_on_local_ray",
+                     "test_kept_results_resume_a_grid_on_a_fresh_clone"),
+    "test_numba_cache.py": ("test_a_second_clone_loads_what_the_first_compiled",),
+    "test_render.py": ("test_render_draws_the_fittest_recorded_lifetime_unless_asked",),
     "test_kernels.py": ("test_the_plain_njit_fallback_gives_the_same_bits",),
     "test_resume.py": ("test_kill9_then_resume_is_bit_identical",),
     "test_sim2sim.py": ("test_batch_and_pymunk_distributions_agree",),
-    "test_view.py": ("test_a_running_evolution_streams_its_fittest_teams_lifetimes",),
+    "test_view.py": ("test_a_running_evolution_streams_its_fittest_teams_lifetimes",
+                     "test_a_viewer_that_unsubscribes_and_disconnects_leaves_no_errors"),
 }
 
 
