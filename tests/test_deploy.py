@@ -82,11 +82,11 @@ def test_move_turns_first_then_drives():
 
 
 def test_decide_follows_table_4():
-    assert commands.decide(np.array([0.9, 0.7, 0.1, 0.1]), 0.1, 0.75, 0.55).dx == pytest.approx(0.04)
-    assert commands.decide(np.array([0.1, 0.1, 0.7, 0.1]), 0.1, 0.75, 0.55).gripper == 0.5
-    assert commands.decide(np.array([0.1, 0.1, 0.8, 0.1]), 0.1, 0.75, 0.55).gripper == 1.0
-    assert commands.decide(np.array([0.1, 0.1, 0.1, 0.5]), 0.1, 0.75, 0.55).light == sensors.LIGHT_A
-    assert commands.decide(np.array([0.1, 0.1, 0.1, 0.6]), 0.1, 0.75, 0.55).light == sensors.LIGHT_B
+    assert commands.decide(np.array([0.9, 0.7, 0.1, 0.1]), 0.1, 0.75, 0.55, 0.005).dx == pytest.approx(0.04)
+    assert commands.decide(np.array([0.1, 0.1, 0.7, 0.1]), 0.1, 0.75, 0.55, 0.005).gripper == 0.5
+    assert commands.decide(np.array([0.1, 0.1, 0.8, 0.1]), 0.1, 0.75, 0.55, 0.005).gripper == 1.0
+    assert commands.decide(np.array([0.1, 0.1, 0.1, 0.5]), 0.1, 0.75, 0.55, 0.005).light == sensors.LIGHT_A
+    assert commands.decide(np.array([0.1, 0.1, 0.1, 0.6]), 0.1, 0.75, 0.55, 0.005).light == sensors.LIGHT_B
 
 
 # ---------------------------------------------------------------- helpers for the ROS tests
@@ -286,7 +286,7 @@ def _search_controller(phases):
             for step in range(20):
                 inputs = expected_inputs(ph["ranges"], ph["luxes"], ph["yaw"], setting)
                 out, hidden = network.step(team[1][None], inputs[None], hidden)
-                d = commands.decide(out[0], 0.1, 0.75, 0.55)
+                d = commands.decide(out[0], 0.1, 0.75, 0.55, 0.005)
                 actions.add(d.action)
                 setting = d.light if d.light is not None else setting
                 if ph["carrying"] and step >= 5 and d.action in (Action.MOVE_X, Action.MOVE_Y):

@@ -103,7 +103,7 @@ def sim_move(x, y, outputs, carrying, homing=1, arena=10.0, heading=0.0, body=1)
 
 def _deploy_move(x, y, heading, outputs, carrying, homing, body, arena):
     d_max = P.defaults()["move_range_frac"] * arena
-    d = commands.decide(np.asarray(outputs), d_max, 0.75, 0.55)
+    d = commands.decide(np.asarray(outputs), d_max, 0.75, 0.55, P.defaults()["idle_epsilon"])
     return frames.world_move(d.dx, d.dy, x, y, heading, carrying, homing, not body, arena / 2, arena / 2)
 
 
@@ -164,3 +164,11 @@ def test_config_rejects_bad_frame_parameters(changes, message):
     with pytest.raises(ConfigError) as err:
         deploy_config.check(_values(**changes))
     assert str(err.value) == message
+
+
+def test_a_move_shorter_than_idle_epsilon_is_no_move_on_the_robot_as_in_the_simulation():
+    outputs = [0.52, 0.51, 0.1, 0.1]  # 2.2 mm: idle under the 5 mm reading (I-8)
+    assert _deploy_move(3.0, 4.0, 0.3, outputs, False, 1, 1, 10.0) == pytest.approx((0.0, 0.0))
+    assert sim_move(3.0, 4.0, outputs, False, heading=0.3) == pytest.approx((0.0, 0.0))
+    longer = [0.56, 0.5, 0.1, 0.1]  # 6 mm moves in both
+    assert _deploy_move(3.0, 4.0, 0.0, longer, False, 1, 1, 10.0) == pytest.approx(sim_move(3.0, 4.0, longer, False))

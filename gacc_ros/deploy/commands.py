@@ -37,11 +37,16 @@ class Decision:
     light: int | None = None  # LIGHT action: new light setting
 
 
-def decide(outputs: np.ndarray, d_max: float, gripper_threshold: float, light_threshold: float) -> Decision:
-    """The executed action and its argument, from the 4 motor outputs (3.3.5)."""
+def decide(outputs: np.ndarray, d_max: float, gripper_threshold: float, light_threshold: float,
+           idle_epsilon: float) -> Decision:
+    """The executed action and its argument, from the 4 motor outputs (3.3.5); a move shorter
+    than idle_epsilon is no move, as in the simulation (I-8)."""
     action = Action(int(np.argmax(outputs)))
     if action in (Action.MOVE_X, Action.MOVE_Y):
-        return Decision(action, dx=d_max * (outputs[0] - 0.5), dy=d_max * (outputs[1] - 0.5))
+        dx, dy = d_max * (outputs[0] - 0.5), d_max * (outputs[1] - 0.5)
+        if math.hypot(dx, dy) < idle_epsilon:
+            return Decision(action)
+        return Decision(action, dx=dx, dy=dy)
     if action == Action.GRIPPER:
         return Decision(action, gripper=GRIPPER_HALF if outputs[2] < gripper_threshold else GRIPPER_FULL)
     return Decision(action, light=LIGHT_A if outputs[3] < light_threshold else LIGHT_B)

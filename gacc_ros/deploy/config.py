@@ -79,6 +79,8 @@ SPECS: dict[str, Spec] = {
     # --- action semantics (section 3.3.3-3.3.5, Table 4) ---
     "d_max": Param(_SIM["move_range_frac"] * _SIM["arena_size"], 1e-6, 100.0,
                    "[m] simulated move per iteration the network was evolved with (Table 1)"),
+    "idle_epsilon": Param(_SIM["idle_epsilon"], 0.0, 100.0,
+                          "[m] a simulated move shorter than this is idle: the robot stands still (I-8)"),
     "light_threshold": Param(_SIM["light_threshold"], 0.0, 1.0, "MO-3 below this selects light setting A, else B"),
     "gripper_threshold": Param(_SIM["gripper_threshold"], 0.0, 1.0, "MO-2 below this sets half width (A), else full (B)"),
     "carry_homing": Param(int(_SIM["carry_homing"]), 0, 1,

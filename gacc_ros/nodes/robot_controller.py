@@ -142,7 +142,8 @@ class RobotController(Node):
                                   frames.sensor_quadrants(self.cfg.light_bearings, heading, world_frame))
         hidden_before = self.hidden
         outputs, self.hidden = network.step(self.weights, inputs[None], hidden_before)
-        decision = commands.decide(outputs[0], self.cfg.d_max, self.cfg.gripper_threshold, self.cfg.light_threshold)
+        decision = commands.decide(outputs[0], self.cfg.d_max, self.cfg.gripper_threshold, self.cfg.light_threshold,
+                                   self.cfg.idle_epsilon)
         setting_used = self.light_setting
         move = (0.0, 0.0)
         if decision.action in (Action.MOVE_X, Action.MOVE_Y):
