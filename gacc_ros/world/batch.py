@@ -1,4 +1,4 @@
-"""The batch world: B independent worlds advanced together in one compiled loop (issue 4).
+"""The batch world: B independent worlds advanced together in one compiled loop.
 
 Same sensors, controllers, actions and task rules as the pymunk world (world/step.py); only
 contact resolution differs (world/contacts.py).
