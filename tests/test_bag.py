@@ -96,7 +96,7 @@ def gacc_messages(i: int) -> list[tuple[str, str, object]]:
     sens = gm.RobotSensors(step=i, robot_id=1, ir=[0.125 * k for k in range(8)],
                            light=[1.0 - 0.125 * k for k in range(8)], carried_block=-1)
     cmd = gm.MotorCommand(step=i, robot_id=1, outputs=[0.1, 0.9, 0.2, 0.3], action=1)
-    gen = gm.GenerationSummary(method="cone", env="env1", generation=i, best_fitness=1.5 * i)
+    gen = gm.GenerationSummary(method="cone", env="env1", generation=i + 1, best_fitness=1.5 * i)
     w = gm.ControllerWeights(method="cone", robot_id=0, generation=i, shape=[4, 24],
                              data=list(np.linspace(-1, 1, 96)))
     return [

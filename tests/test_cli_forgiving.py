@@ -97,3 +97,12 @@ def test_output_paths_are_checked_before_the_work(argv, flag, capsys, tmp_path, 
     assert "no such directory" in lines[0] or "is a file" in lines[0], lines
     assert out == ""  # nothing ran
     assert not (tmp_path / "missing").exists()
+
+
+def test_output_piped_into_a_reader_that_stops_early_is_no_error(ros_subprocess_env):
+    """`gacc info BAG | head -1`: the closed pipe ends the command quietly, exit 0."""
+    proc = subprocess.Popen([sys.executable, "-m", "gacc_ros.cli", "info", str(ROOT / "bags" / "sample")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=ros_subprocess_env)
+    proc.stdout.close()  # the reader is gone before the first line, as `head` may be
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 0 and err == "", err

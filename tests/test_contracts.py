@@ -77,7 +77,7 @@ def test_method_ask_tell_contract(method):
                     break
                 assert not algo.done_generation
             assert rounds == 2 and algo.done_generation and algo.generation == generation + 1
-            assert set(metrics) >= METRICS and metrics["generation"] == generation
+            assert set(metrics) >= METRICS and metrics["generation"] == generation + 1  # numbered from 1
             assert metrics == algo.summary and metrics is not algo.summary  # a copy
 
 

@@ -117,7 +117,7 @@ def test_shipped_graph_runs_apart_in_two_namespaces(probe, ros_subprocess_env):
         other = "teamB" if t == "teamA" else "teamA"
         assert f"[{other}." not in logs[t]  # each graph's processes are its own
         gens = [m.generation for m in summaries[f"/{t}/evolution/generation_summary"]]
-        assert gens == [0, 1], gens  # generations: 2
+        assert gens == [1, 2], gens  # generations: 2, numbered from 1
         runs = lifetimes[f"/{t}/evolution/lifetime"]
         assert runs and all(m.robots == 3 for m in runs)
         # every robot commanded: its namespace's controller_0 got the weights of robots 0, 1, 2

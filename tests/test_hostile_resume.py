@@ -110,7 +110,7 @@ def test_a_log_line_cut_short_by_a_kill_is_rebuilt(runs, tmp_path, capsys):
     log.write_text(lines[0] + "\n" + lines[1][:25])  # the kill came while the last line was written
     assert main(["evolve", "--resume", str(run), "--generations", "3", "--quiet"]) == 0
     got = [json.loads(line) for line in log.read_text().splitlines()]
-    assert [g["generation"] for g in got] == [0, 1, 2]
+    assert [g["generation"] for g in got] == [1, 2, 3]
     assert got[1]["best"] == json.loads(lines[1])["best"]
 
 
@@ -134,4 +134,4 @@ def test_a_resumed_demo_records_with_the_demos_settings(tmp_path, capsys, monkey
     assert json.loads((out / "recording.json").read_text())["record_every"] == 2
     assert main(["evolve", "--resume", str(out), "--generations", "12", "--quiet"]) == 0
     recorded = sorted({int(m.generation) for _, _, _, m in read_messages(out / "bag_2", topics=[LIFETIME])})
-    assert recorded == [8, 10], recorded  # with `gacc evolve`'s default (every generation) it would be 8..11
+    assert recorded == [9, 11], recorded  # with `gacc evolve`'s default (every generation) it would be 9..12

@@ -198,7 +198,7 @@ def test_twenty_kills_resume_bit_identical_bags_included(reference, tmp_path):
         assert np.array_equal(ref[key], got[key]), key
     assert (reference / "best_team.json").read_bytes() == (out / "best_team.json").read_bytes()
     assert _log(reference) == _log(out)
-    assert _summaries(out) == list(range(GENS)), "each generation in the bags exactly once"
+    assert _summaries(out) == list(range(1, GENS + 1)), "each generation in the bags exactly once"
     want, have = _bag_contents(reference), _bag_contents(out)
     assert want.keys() == have.keys()
     for topic in want:

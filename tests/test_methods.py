@@ -68,7 +68,7 @@ def test_summary_and_progress(name):
     algo = run(name, 11, 15)
     s = algo.summary
     assert set(s) >= {"generation", "best", "mean", "best_ever", "gst", "sst", "inter", "intra"}
-    assert s["generation"] == 14 and len(algo.history["fitness"]) == 15
+    assert s["generation"] == 15 and len(algo.history["fitness"]) == 15
     assert algo.best_fitness > algo.history["fitness"][0]  # selection makes progress
     assert algo.best_team.shape == (N, 4, 24)
     if name == "mesp" or name == "ccga":

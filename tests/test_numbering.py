@@ -21,3 +21,46 @@ def test_console_info_render_and_export_count_generations_alike(tmp_path, capsys
     assert json.loads((tmp_path / "team.json").read_text())["meta"]["generation"] == 3
     assert main(["render", str(run / "bag"), "--out", str(tmp_path / "a.png"), "--lifetime", "1"]) == 0
     assert "generation 3's fittest team" in capsys.readouterr().out  # recorded: the first and the third
+
+
+def test_generation_log_and_bag_count_from_one(tmp_path):
+    run = tmp_path / "run"
+    assert main(["evolve", "--method", "ccga", "--env", "1", "--team", "2", "--generations", "3", "--population", "4",
+                 "--epochs", "1", "--iterations", "20", "--record-every", "2", "--out", str(run), "--quiet"]) == 0
+    log = [json.loads(line) for line in (run / "generations.jsonl").read_text().splitlines()]
+    assert [r["generation"] for r in log] == [1, 2, 3]
+    from gacc_ros.io.bag_reader import read_messages
+    from gacc_ros.interface.topics import LIFETIME, SUMMARY
+
+    assert [int(m.generation) for *_, m in read_messages(run / "bag", topics=[SUMMARY])] == [1, 2, 3]
+    assert sorted({int(m.generation) for *_, m in read_messages(run / "bag", topics=[LIFETIME])}) == [1, 3]
+
+
+def _as_written_numbering_from_zero(run):
+    """Rewrite a run directory as gacc_ros wrote it before generations counted from 1."""
+    import numpy as np
+
+    ck = dict(np.load(run / "checkpoint.npz", allow_pickle=False))
+    record = json.loads(str(ck["run"]))
+    record.pop("format_version")
+    for s in record["log"]:
+        s["generation"] -= 1
+    ck["run"] = np.array(json.dumps(record))
+    np.savez(run / "checkpoint.npz", **ck)
+    rows = [json.loads(line) for line in (run / "generations.jsonl").read_text().splitlines()]
+    (run / "generations.jsonl").write_text("".join(json.dumps({**r, "generation": r["generation"] - 1}) + "\n"
+                                                   for r in rows))
+
+
+def test_a_run_written_numbering_from_zero_resumes_renumbered(tmp_path):
+    args = ["--method", "cone", "--env", "1", "--team", "2", "--population", "4", "--epochs", "1",
+            "--iterations", "20", "--no-bag", "--quiet"]
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    assert main(["evolve", *args, "--generations", "3", "--out", str(whole)]) == 0
+    assert main(["evolve", *args, "--generations", "2", "--out", str(part)]) == 0
+    _as_written_numbering_from_zero(part)
+    assert main(["evolve", "--resume", str(part), "--generations", "3", "--quiet"]) == 0
+    strip = lambda p: [{k: v for k, v in json.loads(x).items() if k != "seconds"}  # noqa: E731
+                       for x in (p / "generations.jsonl").read_text().splitlines()]
+    assert [r["generation"] for r in strip(part)] == [1, 2, 3]
+    assert strip(part) == strip(whole)

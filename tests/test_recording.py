@@ -31,7 +31,7 @@ def test_bag_holds_summaries_lifetimes_and_trajectories(bag):
     topics = {}
     for topic, _, _, msg in read_messages(bag):
         topics.setdefault(topic, []).append(msg)
-    assert [m.generation for m in topics[SUMMARY]] == [0, 1]
+    assert [m.generation for m in topics[SUMMARY]] == [1, 2]
     assert len(topics[LIFETIME]) == 2
     assert len(topics[STATE]) == len(topics[MARKERS]) == 2 * 31  # I + 1 per recorded one-epoch lifetime
     assert {m.ns for m in topics[MARKERS][0].markers} >= {"arena", "zone", "blocks_a", "blocks_b", "robots"}

@@ -135,7 +135,7 @@ def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
     tf = client.decode("/tf", got["/tf"][-1][1]).transforms
     assert [t.child_frame_id for t in tf] == [f"robot_{i}/base_link" for i in range(3)]
     g = client.decode("/evolution/generation_summary", got["/evolution/generation_summary"][0][1])
-    assert g.method == "cone" and g.env == "4" and 0 <= g.generation < 3
+    assert g.method == "cone" and g.env == "4" and 1 <= g.generation <= 3
 
 
 def test_a_port_in_use_and_a_bad_bag_are_one_line_errors(capsys, tmp_path):

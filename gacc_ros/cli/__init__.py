@@ -66,18 +66,20 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # here, so that a reader gone early is the BrokenPipeError below
+        return code
     except GaccError as exc:
         print(f"gacc {args.command}: error: {' '.join(str(first_fault(exc)).split())}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # output piped into `head` and the like: stop quietly
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so the exit's flush cannot fail again
+        return 0
     except OSError as exc:
         if exc.errno not in FAULTS:  # not the system refusing a file: a bug, below
             return internal_error(args.command, exc)
         print(f"gacc {args.command}: error: {os_fault(exc, getattr(args, 'out', None))}", file=sys.stderr)
         return 2
-    except BrokenPipeError:  # output piped into `head` and the like
-        sys.stderr.close()
-        return 0
     except KeyboardInterrupt:
         print(f"gacc {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -59,7 +59,7 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     import matplotlib.pyplot as plt
 
     rows = [json.loads(line) for line in log_path.read_text().splitlines() if line.strip()]
-    gens = [r["generation"] + 1 for r in rows]
+    gens = [r["generation"] for r in rows]
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
     ax.plot(gens, [r["best"] for r in rows], "o-", label="fittest team")
     ax.plot(gens, [r["mean"] for r in rows], "s--", label="mean team")

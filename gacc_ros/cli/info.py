@@ -58,8 +58,7 @@ def run(args) -> int:
     for topic in generation_topics(info):
         gens = generations(args.bag, topic, args.partial)
         if gens:
-            # numbered from 1, as the progress line and the run's exported weights count them
-            print(f"generations: {len(gens)} on {topic} (first {min(gens) + 1}, last {max(gens) + 1})")
+            print(f"generations: {len(gens)} on {topic} (first {min(gens)}, last {max(gens)})")
         else:
             print(f"generations: none readable on {topic}")
     return 0

@@ -101,7 +101,7 @@ def _generations(bag) -> dict[int, int]:
 def describe(bag, states: list[dict], index: int, count: int, asked: bool) -> str:
     """The title's first line: which recorded lifetime is drawn, its generation, and why."""
     gen = _generations(bag).get(int(states[0].get("seed", -1)))
-    who = f"generation {gen + 1}'s fittest team" if gen is not None else "a recorded team"
+    who = f"generation {gen}'s fittest team" if gen is not None else "a recorded team"
     why = (f"recorded lifetime {index}, as asked" if asked else
            f"the fittest of the {count} recorded lifetime(s), {states[-1]['fitness']:g} placed; --lifetime N draws another")
     return f"{who} ({why})"

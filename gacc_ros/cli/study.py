@@ -105,7 +105,7 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
 
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
     for name, rows in logs.items():
-        g = [r["generation"] + 1 for r in rows]
+        g = [r["generation"] for r in rows]
         for ax, key in zip(axes, ("best", "sdm_similar", "gdm_similar", "inter")):
             ax.plot(g, [r[key] if r[key] is not None else float("nan") for r in rows], label=name)
         axes[1].plot(g, [r["sst"] for r in rows], ":", color=axes[1].lines[-1].get_color())

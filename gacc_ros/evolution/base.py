@@ -78,9 +78,14 @@ class Algorithm(abc.ABC):
 
     def tell(self, result: EvalResult) -> dict | None:
         """Take the result of the last ask's T lifetimes; the generation's metrics (a copy of
-        `summary`) when this round ended the generation, else None."""
+        `summary`, with 'generation' the number of the generation that ended, counted from 1) when
+        this round ended the generation, else None."""
         self._tell(result)
-        return dict(self.summary) if self.done_generation else None
+        if not self.done_generation:
+            return None
+        # numbered from 1: the generation that just ended
+        self.summary = {"generation": self.generation, **{k: v for k, v in self.summary.items() if k != "generation"}}
+        return dict(self.summary)
 
     def _credit(self, result: EvalResult) -> np.ndarray:
         """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16)."""

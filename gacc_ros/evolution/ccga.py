@@ -87,7 +87,7 @@ class Ccga(Algorithm):
         self.history["fitness"].append(best_f)
         self.history["inter"].append(0)
         self.history["intra"].append(self.n * kids)
-        self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
+        self.summary = {"best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": None, "sst": None, "inter": 0,
                         "intra": self.n * kids, "utility": self.utility, "specialised": None,
                         "lifetimes": self.pop_size + self.e, "genotype_evaluations": self.n * (self.pop_size + self.e),

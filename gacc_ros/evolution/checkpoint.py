@@ -25,7 +25,9 @@ from gacc_ros.evaluation import SYNTHETIC
 MAX_CHECKPOINT_BYTES = 4 << 30
 KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
 RUN_KEYS = {"method": str, "env": str, "team_size": int, "seed": int, "generations": int, "params": dict, "log": list}
-FORMAT_VERSION = 1  # of the run record; a record without the field was written before it, as version 1
+FORMAT_VERSION = 2  # of the run record; a record without the field was written before it, as version 1
+# Version 1 numbered the log's generations from 0; `renumber` brings such a record to version 2.
+READS = (1, 2)
 
 
 def load(path) -> dict[str, np.ndarray]:
@@ -80,9 +82,10 @@ def check_run(run, where: str) -> dict:
 
     if not isinstance(run, dict):
         raise ConfigError(f"{where}: entry 'run' is not a mapping")
-    version = run.get("format_version", FORMAT_VERSION)
-    if isinstance(version, bool) or version != FORMAT_VERSION:
-        raise ConfigError(f"{where}: run record has format_version {version!r}; this gacc_ros reads {FORMAT_VERSION}")
+    version = run.get("format_version", 1)
+    if isinstance(version, bool) or version not in READS:
+        raise ConfigError(f"{where}: run record has format_version {version!r}; this gacc_ros reads "
+                          f"{' and '.join(map(str, READS))}")
     extra = sorted(set(run) - set(RUN_KEYS) - {"format_version"})
     if extra:
         raise ConfigError(f"{where}: run record has unexpected field '{extra[0]}'")
@@ -157,6 +160,15 @@ def check_state(run: dict, state: dict[str, np.ndarray], where: str) -> None:
                               f"[-{bound:g}, {bound:g}]")
     _check_rng(state["rng"], where)
     _json(state["summary"], where, "a_summary")
+
+
+def renumber(run: dict) -> int:
+    """Bring a checked run record to FORMAT_VERSION in place; returns what was added to each
+    logged generation number (1 for a version-1 record, whose log counted from 0)."""
+    shift = 1 if run.get("format_version", 1) == 1 else 0
+    run["log"] = [{**s, "generation": s.get("generation", k) + shift} for k, s in enumerate(run["log"])]
+    run["format_version"] = FORMAT_VERSION
+    return shift
 
 
 def read(path) -> tuple[dict, dict[str, np.ndarray]]:

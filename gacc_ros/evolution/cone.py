@@ -116,7 +116,7 @@ class Cone(Algorithm):
         self.history["intra"].append(intra)
         self.s_history.append(np.asarray(s, dtype=np.float64))
         self.adapt.update(best_f, np.array(self.history["inter"]), np.array(self.s_history), controller_f)
-        self.summary = {"generation": self.generation, "best": best_f, "mean": self.mean_fitness,
+        self.summary = {"best": best_f, "mean": self.mean_fitness,
                         "best_ever": self.best_fitness, "gst": gst, "sst": sst, "inter": inter, "intra": intra,
                         "utility": float(self.utility[:, 0].mean()), "specialised": int(np.sum(lab >= 0)),
                         "mean_S": float(np.mean(s)), "labels": int(len(np.unique(lab))), **judged,

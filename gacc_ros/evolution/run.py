@@ -62,7 +62,7 @@ def new_record(method: str, env: str, team_size: int, seed: int, generations: in
 def _progress(summary: dict, total: int, start_gen: int, timing: list) -> None:
     """The console line; the ETA leaves out the session's first generation, which also
     compiles the kernels (numba), so it is given from the second generation on."""
-    g = summary["generation"] + 1
+    g = summary["generation"]
     now = time.monotonic()
     if g == start_gen + 1:
         timing.append(now)

@@ -24,9 +24,10 @@ def _same(a, b) -> bool:
     return json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)  # NaN equals NaN here
 
 
-def check_log(path: Path, log: list[dict]) -> str:
+def check_log(path: Path, log: list[dict], shift: int = 0) -> str:
     """The text generations.jsonl must hold for checkpoint log `log`; ConfigError if the file
-    at `path` is not this run's log up to a kill's damage."""
+    at `path` is not this run's log up to a kill's damage. `shift` is added to the file's
+    generation numbers first (checkpoint.renumber: a log written numbering from 0)."""
     if not path.exists():
         return "".join(json.dumps(s) + "\n" for s in log)
     raw = read_bytes(path, "generation log", max_bytes=MAX_LOG_BYTES, error=ConfigError)
@@ -46,11 +47,15 @@ def check_log(path: Path, log: list[dict]) -> str:
             row = None
         if not isinstance(row, dict):
             raise ConfigError(f"{path}: line {k + 1} is not a JSON object")
+        if shift and isinstance(row.get("generation"), int):
+            row["generation"] += shift
+            lines[k] = json.dumps(row)
         for key, want in log[k].items():
             if key not in row or not _same(row[key], want):
                 raise ConfigError(f"{path}: line {k + 1} does not match the checkpoint's generation "
                                   f"{log[k].get('generation', k)} ('{key}'); it is not this run's log")
-    if cut and not _cut_short(cut, log[len(lines):]):
+    pending = [{**s, "generation": s["generation"] - shift} for s in log[len(lines):len(lines) + 1]]
+    if cut and not _cut_short(cut, pending):
         raise ConfigError(f"{path}: ends in a line that is not a generation of the checkpoint")
     kept = "".join(line + "\n" for line in lines)
     return kept + "".join(json.dumps(s) + "\n" for s in log[len(lines):])

@@ -72,6 +72,7 @@ class OpenRun:
     run: dict
     state: dict
     log_text: str
+    renumbered: int = 0  # added to the generation numbers of a run written numbering from 0
 
     @property
     def done(self) -> int:
@@ -87,14 +88,15 @@ def open_run(run_dir) -> OpenRun:
     if not out.is_dir():
         raise ConfigError(f"{out}: no such run directory")
     run, state = checkpoint.read(out / CHECKPOINT)
+    shift = checkpoint.renumber(run)
     robots = team_of(run["env"])
     if robots is not None and robots != run["team_size"]:
         raise ConfigError(f"{out / CHECKPOINT}: environment '{run['env']}' is a shaping task for {robots} robot(s), "
                           f"not {run['team_size']}")
-    text = rundir.check_log(out / LOG, run["log"])
+    text = rundir.check_log(out / LOG, run["log"], shift)
     if best_team_path(out).exists():
         rundir.check_best_team(best_team_path(out), run)
-    return OpenRun(out, run, state, text)
+    return OpenRun(out, run, state, text, shift)
 
 
 def start(spec: RunSpec, out_dir, *, workers: int = 1, progress: bool = True, on_generation: Callable | None = None,

@@ -59,7 +59,7 @@ class EvolutionManager(Node):
                 self.bag.add_topic(tf.TF, tf.TYPE, topics.offered_qos(tf.TF))
             self._record(topics.RUN, self._run_settings())
         self.evaluator = None
-        self.generation = 0
+        self.generation = 1  # the number of the generation being evaluated, from 1
         self.evaluations = 0
         self.faults_total = 0
         self.finished = False

@@ -32,13 +32,14 @@ def bag_dirs(run_dir) -> list[Path]:
     return [p for _, p in sorted(found)]
 
 
-def recorded_generations(run_dir) -> set[int]:
-    """Generations whose summary (the last message of a generation) is in one of the bags."""
+def recorded_generations(run_dir, shift: int = 0) -> set[int]:
+    """Generations whose summary (the last message of a generation) is in one of the bags;
+    `shift` is added to bags written numbering generations from 0 (checkpoint.renumber)."""
     done: set[int] = set()
     for bag in bag_dirs(run_dir):
         try:
             for _, _, _, msg in read_messages(bag, topics=[SUMMARY], allow_truncated=True):
-                done.add(int(msg.generation))
+                done.add(int(msg.generation) + shift)
         except GaccError:
             continue  # nothing readable in it: it holds no whole generation
     return done
@@ -82,17 +83,17 @@ def clock_after(recorder, generations: int) -> float:
     dt = float(recorder.params["iteration_dt"])
     life = (int(recorder.lifetime_params["iterations"]) + 1) * float(recorder.lifetime_params["iteration_dt"])
     clock = 0.0
-    for g in range(generations):
-        if recorder.record_every and g % recorder.record_every == 0:
+    for g in range(1, generations + 1):
+        if recorder.showcased(g):
             for _ in range(int(recorder.lifetime_params["epochs"])):
                 clock += life
         clock += dt
     return clock
 
 
-def resumed_hook(recorder, run_dir, log: list[dict]):
+def resumed_hook(recorder, run_dir, log: list[dict], shift: int = 0):
     """The on_generation hook of a resumed run: skip what the bags hold, record the rest."""
-    done = recorded_generations(run_dir)
+    done = recorded_generations(run_dir, shift)
     start = len(log)
     recorder.best_so_far = max([-math.inf] + [float(s["best"]) for s in log])
     recorder.clock = clock_after(recorder, start)
@@ -100,7 +101,7 @@ def resumed_hook(recorder, run_dir, log: list[dict]):
     def hook(generation: int, summary: dict, best_team, result) -> None:
         if generation in done:
             recorder.best_so_far = max(recorder.best_so_far, float(summary["best"]))
-            recorder.clock = clock_after(recorder, generation + 1)
+            recorder.clock = clock_after(recorder, generation)
             return
         recorder.on_generation(generation, summary, best_team, result)
 

@@ -32,7 +32,8 @@ SHOWCASE_STREAM = 0x5EED  # last word of a showcase lifetime's sub-seed
 
 
 def showcase_seed(run_seed: int, generation: int) -> int:
-    return sub_seed(run_seed, generation, SHOWCASE_STREAM)
+    """The showcase lifetime's seed for generation `generation` (numbered from 1)."""
+    return sub_seed(run_seed, generation - 1, SHOWCASE_STREAM)  # by index: the seeds bags always had
 
 
 def showcase_params(params: dict, record_epochs: int) -> dict:
@@ -181,12 +182,18 @@ class EvolutionRecorder:
                 "gacc_ros": __version__}
         self.bag.write(RUN, messages.json_string(info), 0)
 
+    def showcased(self, generation: int) -> bool:
+        """Whether generation `generation` (numbered from 1) gets a showcase lifetime: the first
+        and every `record_every`-th after it."""
+        return bool(self.record_every) and (generation - 1) % self.record_every == 0
+
     def on_generation(self, generation: int, summary: dict, best_team: np.ndarray, result) -> None:
+        """Record generation `generation` (numbered from 1, as in generations.jsonl)."""
         self.best_so_far = max(self.best_so_far, float(summary["best"]))
         ns = int(round(self.clock * 1e9))
         for i, controller in enumerate(best_team):
             self.bag.write(TEAM, messages.weights(self.method, i, generation, controller), ns)
-        if self.record_every and generation % self.record_every == 0:
+        if self.showcased(generation):
             self.clock = record_lifetime(self.bag, self.env, best_team, showcase_seed(self.seed, generation),
                                          self.lifetime_params, generation, self.clock)
         evaluations = int(len(result.fitness)) if result is not None else 0

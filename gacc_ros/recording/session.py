@@ -143,7 +143,7 @@ def resume(res: Resumable, generations: int | None = None, *, bag: bool = True, 
     recorder = None
     if not complete:
         recorder = _recorder(opened.out, opened.run, recording, bag and recording.bag, live)
-    hook = None if recorder is None else bag_resume.resumed_hook(recorder, opened.out, opened.run["log"])
+    hook = None if recorder is None else bag_resume.resumed_hook(recorder, opened.out, opened.run["log"], opened.renumbered)
     out = _run(recorder, live, lambda _: boundary.resume(opened, generations, workers=workers, progress=progress,
                                                          on_generation=hook))
     out["already_complete"] = complete

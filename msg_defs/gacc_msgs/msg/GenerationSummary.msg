@@ -1,7 +1,7 @@
 # Progress of one generation of a run (paper 2, 4.4).
 string method              # "cone", "mesp", "ccga", or a CONE ablation
 string env                 # environment name
-uint32 generation          # generation index (0 = first)
+uint32 generation          # generation number (1 = first)
 float64 best_fitness       # best team fitness this generation
 float64 mean_fitness       # mean team fitness this generation
 float64 best_fitness_so_far  # best team fitness over all generations up to this one

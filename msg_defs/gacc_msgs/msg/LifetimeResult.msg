@@ -2,7 +2,7 @@
 # Per-robot arrays are flattened row-major; n = robots.
 string env                 # environment name
 uint64 seed                # lifetime seed (epoch e starts from SeedSequence([seed, e]))
-uint32 generation          # generation the team was evaluated in
+uint32 generation          # generation the team was evaluated in (1 = first)
 uint32 team_index          # index of the lifetime among its generation's, in evaluation order
 uint32 robots              # n, robots in the team
 float64 fitness            # mean over epochs of blocks placed in correct sequence
