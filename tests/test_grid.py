@@ -265,6 +265,7 @@ def test_report_on_a_synthetic_table(tmp_path):
     for name in ("table6.csv", "table6.md", "significance.csv", "normality.csv", "specialization.csv",
                  "figure6-7_methods_team20.png", "figure8-9_ablations_team20.png"):
         assert (tmp_path / "rep" / name).stat().st_size > 0
+    assert "reference strategies beside each cell" not in md  # no reference.csv beside the table
     sig = read(tmp_path / "rep" / "significance.csv")
     methods_env4 = [r for r in sig if r["unit"] == "run" and r["family"] == "methods" and r["env"] == "4"]
     assert len(methods_env4) == 3 and all(r["bonferroni_m"] == "3" for r in methods_env4)
@@ -410,3 +411,22 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     shutil.rmtree(specs[3].directory(ckept))
     md = report.make_report(ckept, tmp_path / "rep2").read_text()
     assert "Incomplete grid**: 1 cell(s)" in md and f"{specs[3].method} env 1 team 4: 1 of 2" in md, md
+
+
+def test_report_sets_the_reference_strategies_beside_each_cell(tmp_path):
+    import numpy as np
+
+    from gacc_ros.analysis import report
+
+    _synthetic_results(tmp_path / "results.csv")
+    head = "env,team,strategy,waiters,placed,placed_sd,drops,zone_grips,capacity,blocks\n"
+    (tmp_path / "reference.csv").write_text(head + "4,20,H0 heuristic,0,10.0,1.0,0,0,40,40\n"
+                                            "4,20,H3 fetcher,0,36.0,2.0,9,8,40,40\n")
+    md = report.make_report(tmp_path / "results.csv", tmp_path / "rep").read_text()
+    assert "## The hand-written reference strategies beside each cell" in md
+    cell = read(tmp_path / "rep" / "reference_cells.csv")
+    assert [c["env"] for c in cell] == ["4"]  # env 1 has no reference rows
+    rows = report.run_table(report.load_results(tmp_path / "results.csv"))
+    cone = np.mean([r["placed"] for r in rows if r["dataset"] == "cone" and r["env"] == "4"])
+    assert cell[0]["best_strategy"] == "H3 fetcher"
+    assert float(cell[0]["best_over_evolved"]) == pytest.approx(36.0 / cone)  # CONE is the best evolved there

@@ -87,7 +87,17 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("kept_bad", "kept_bad/runs/cone/env4/team20/run00/rows.csv: results table is not UTF-8"),
     ("kept_twice", "repeats the rows of"),
     ("kept_empty", "holds neither results.csv nor finished runs"),
+    ("kept_ref_columns", "reference.csv: columns"),
+    ("kept_ref_strategy", "reference.csv: line 2: unknown strategy 'H9 magic'"),
+    ("kept_ref_nan", "reference.csv: line 2: placed 'nan'"),
 )]
+
+REF_HEAD = "env,team,strategy,waiters,placed,placed_sd,drops,zone_grips,capacity,blocks\n"
+REFERENCES = {
+    "kept_ref_columns": "env,team,placed\n4,20,3.0\n",
+    "kept_ref_strategy": REF_HEAD + "4,20,H9 magic,0,3.0,0.1,0,0,40,40\n",
+    "kept_ref_nan": REF_HEAD + "4,20,H1 dropper,0,nan,0.1,0,0,40,40\n",
+}
 
 
 def _kept(root: Path, runs: dict) -> None:
@@ -112,6 +122,9 @@ def sandbox(tmp_path_factory):
     _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
     _kept(work / "kept_twice", {("cone", 0): (HEAD + BODY).encode(), ("cone", 1): (HEAD + BODY).encode()})
     (work / "kept_empty" / "runs").mkdir(parents=True)
+    for name, text in REFERENCES.items():  # a good kept folder whose reference table is not
+        _kept(work / name, {("cone", 0): (HEAD + BODY).encode()})
+        (work / name / "reference.csv").write_text(text)
     return s
 
 

@@ -32,8 +32,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.analysis import stats
+from gacc_ros.analysis import reference_cells, stats
 from gacc_ros.analysis.testing import GROUPS
+from gacc_ros.analysis.world_study import REFERENCE
 from gacc_ros.errors import ConfigError
 from gacc_ros.params import load_yaml
 
@@ -622,6 +623,8 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     grid_file = results.parent / "grid.json" if results.is_file() else results / "grid.json"
     grid_cfg = _json_input(grid_file, "grid file", dict) if grid_file.exists() else None
     bench = _json_input(bench_path, "benchmark file", list) if bench_path else None
+    ref_path = (results.parent if results.is_file() else results) / reference_cells.FILE
+    ref = reference_cells.load(ref_path) if ref_path.exists() else None
     runs = run_table(rows)
     sig = significance(rows, runs)
     norm = normality(rows, runs)
@@ -704,6 +707,17 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     md.append("Ours: mean over runs of the test-phase mean; the paper's A / B are teams 50 / 100. "
               "`max/epoch` is the most blocks a perfect team can place (gacc_ros.task.capacity).\n")
     md.append(t6_md)
+    if ref:
+        ref_recs, ref_md = reference_cells.table(ref, runs)
+        write_csv(out / "reference_cells.csv", ref_recs)
+        md.append("\n## The hand-written reference strategies beside each cell\n")
+        md.append(f"Blocks placed per epoch in the same environment and team size: the evolved methods' test-phase "
+                  f"means (as in Table 6) beside hand-written teams (`{ref_path}`, made by `gacc study "
+                  f"--reference-only`; the strategies: gacc_ros/analysis/world_study.py REFERENCE). A ratio well "
+                  f"above 1 says the world rewards a behaviour that evolution did not find.\n")
+        md += [f"- {name}: {what}" for name, what in REFERENCE.items()]
+        md.append("")
+        md += ref_md
     md.append("\n## Figures\n")
     md += [f"![{f}]({f})\n" for f in figs]
     md.append("\n## Significance (run level)\n")

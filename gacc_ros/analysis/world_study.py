@@ -158,6 +158,9 @@ REFERENCE = {
     "H3 fetcher": "H1, and in the zone with nothing in hand fetches a free block that may be placed now",
     "H2 waiters": "c robots wait in the zone and fetch (as H3 there); the others are H1",
 }
+# the columns of `reference`'s rows (reference.csv)
+REFERENCE_COLS = ["env", "team", "strategy", "waiters", "placed", "placed_sd", "drops", "zone_grips", "capacity",
+                  "blocks"]
 
 
 def waiters(team_size: int, share: float = 0.1) -> int:

@@ -122,10 +122,6 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
     plt.close(fig)
 
 
-REFERENCE_COLS = ["env", "team", "strategy", "waiters", "placed", "placed_sd", "drops", "zone_grips", "capacity",
-                  "blocks"]
-
-
 def _check_reference(args) -> None:
     from gacc_ros.task import environments
 
@@ -150,7 +146,7 @@ def _reference(args, write_atomic) -> str:
     rows = ws.reference(params, args.reference_envs, args.reference_teams, args.reference_lifetimes,
                         share=args.waiters)
     buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=REFERENCE_COLS, lineterminator="\n")
+    writer = csv.DictWriter(buf, fieldnames=ws.REFERENCE_COLS, lineterminator="\n")
     writer.writeheader()
     writer.writerows(rows)
     write_atomic(args.out / "reference.csv", buf.getvalue().encode())
@@ -159,7 +155,7 @@ def _reference(args, write_atomic) -> str:
           "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops and grips inside the zone "
           "per epoch; capacity: the most a perfect team can place).", ""]
     md += [f"- {name}: {what}" for name, what in ws.REFERENCE.items()] + [""]
-    md += [_table(rows, REFERENCE_COLS), ""]
+    md += [_table(rows, ws.REFERENCE_COLS), ""]
     write_atomic(args.out / "reference.md", "\n".join(["# Reference strategies", ""] + md[1:]).encode())
     return "\n".join(md)
 

@@ -1,0 +1,71 @@
+"""The hand-written reference strategies beside each cell of a grid (issue of roles; 6.2's
+heuristic and the division of labour of 5.1 and 6.1 written in): what a team that drops
+refused blocks and fetches in the zone places in the same environment and team size, next to
+what evolution found there. Reads the reference.csv that `gacc study --reference-only` writes.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+
+from gacc_ros.analysis.world_study import REFERENCE, REFERENCE_COLS
+from gacc_ros.errors import ConfigError
+from gacc_ros.validation.files import read_text
+
+FILE = "reference.csv"
+EVOLVED = ("cone", "ccga", "mesp")
+
+
+def load(path: Path) -> list[dict]:
+    """reference.csv's rows, every cell checked; one ConfigError line naming the file."""
+    text = read_text(path, "reference strategies table")
+    reader = csv.DictReader(io.StringIO(text.lstrip("\ufeff")))
+    if reader.fieldnames != REFERENCE_COLS:
+        raise ConfigError(f"{path}: columns {reader.fieldnames} are not a reference table's "
+                          f"({', '.join(REFERENCE_COLS)}; made by gacc study --reference-only)")
+    rows = []
+    for k, r in enumerate(reader, 2):
+        if r["strategy"] not in REFERENCE:
+            raise ConfigError(f"{path}: line {k}: unknown strategy {r['strategy']!r} (one of {', '.join(REFERENCE)})")
+        try:
+            placed, team = float(r["placed"]), int(r["team"])
+        except (TypeError, ValueError):
+            raise ConfigError(f"{path}: line {k}: 'placed' and 'team' must be numbers") from None
+        if not math.isfinite(placed) or placed < 0 or team < 1:
+            raise ConfigError(f"{path}: line {k}: placed {r['placed']!r} or team {r['team']!r} out of range")
+        rows.append({**r, "placed": placed, "team": team, "placed_sd": float(r["placed_sd"] or 0.0)})
+    return rows
+
+
+def table(ref: list[dict], runs: list[dict]) -> tuple[list[dict], list[str]]:
+    """One record per (env, team) cell of `runs` that the reference table covers: the evolved
+    methods' mean test-phase placed per epoch, then each strategy's; and the markdown rows."""
+    import numpy as np
+
+    cells = sorted({(r["env"], r["team"]) for r in runs}, key=lambda c: (int(c[0]) if c[0].isdigit() else 99, c[1]))
+    recs = []
+    for env, team in cells:
+        mine = [r for r in ref if r["env"] == env and r["team"] == team]
+        if not mine:
+            continue
+        rec = {"env": env, "team": team}
+        for m in EVOLVED:
+            v = [r["placed"] for r in runs if r["dataset"] == m and r["env"] == env and r["team"] == team]
+            rec[m] = float(np.mean(v)) if v else None
+        for r in mine:
+            rec[r["strategy"]] = r["placed"]
+        best = max(mine, key=lambda r: r["placed"])
+        top = max((rec[m] for m in EVOLVED if rec[m] is not None), default=None)
+        rec["best_strategy"] = best["strategy"]
+        rec["best_over_evolved"] = None if not top else best["placed"] / top
+        recs.append(rec)
+    heads = ["env", "team", *(m.upper() for m in EVOLVED), *REFERENCE, "best hand-written / best evolved"]
+    fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
+    lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
+    for rec in recs:
+        lines.append("| " + " | ".join([rec["env"], str(rec["team"]), *(fmt(rec[m]) for m in EVOLVED),
+                                        *(fmt(rec.get(s)) for s in REFERENCE), fmt(rec["best_over_evolved"])]) + " |")
+    return recs, lines
