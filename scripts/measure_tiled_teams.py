@@ -1,0 +1,62 @@
+"""How jammed are the evolved teams? The fittest teams of a grid's runs, each robot's
+controller repeated over teams of other sizes (robot i gets controller i mod 20): blocks placed
+per epoch (and per robot), the share of robot-iterations whose placement was refused (a robot
+holding a block the sequence rule does not want yet), and drops per epoch. A share near 0.7
+(the heuristic of 6.2) means a jam that dropping resolves; a share near 0.1 bounds what a
+dropping reflex can free.
+
+    python scripts/measure_tiled_teams.py docs/results/paper_length --env 9 --teams 20 50
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from gacc_ros import params as P
+from gacc_ros.evaluation import make_evaluator
+from gacc_ros.io import weights as wio
+
+
+def measure(results: Path, env: str, team_size: int, methods, params: dict, lifetimes: int, seed: int):
+    seeds = np.arange(lifetimes, dtype=np.int64) + seed
+    iterations = int(params["epochs"]) * int(params["iterations"])
+    rows = []
+    with make_evaluator(env, team_size, params, 1) as ev:
+        for method in methods:
+            runs = sorted((results / "runs" / method / f"env{env}").glob("team*/run*/best_team.json"))
+            got = []
+            for path in runs:
+                team, _ = wio.load(path)
+                tiled = np.resize(team, (team_size,) + team.shape[1:])
+                r = ev.evaluate(np.repeat(tiled[None], lifetimes, axis=0), seeds)
+                got.append((r.placed.mean(), r.robot_counts["refused"].sum() / (lifetimes * team_size * iterations),
+                            r.robot_counts["drops"].sum() / (lifetimes * int(params["epochs"]))))
+            if got:
+                placed, refused, drops = np.mean(got, axis=0)
+                rows.append({"method": method, "team": team_size, "runs": len(got), "placed": placed,
+                             "per_robot": placed / team_size, "refused_share": refused, "drops": drops})
+    return rows
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("results", type=Path, help="a grid's kept results folder (runs/<method>/env<E>/...)")
+    ap.add_argument("--env", default="9")
+    ap.add_argument("--teams", type=int, nargs="+", default=[20, 50])
+    ap.add_argument("--methods", nargs="+", default=["cone", "ccga"])
+    ap.add_argument("--lifetimes", type=int, default=10)
+    ap.add_argument("--seed", type=int, default=500)
+    args = ap.parse_args()
+    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000}, "measure")
+    print("| method | team | runs | placed/epoch | per robot | refused share | drops/epoch |\n|---|---|---|---|---|---|---|")
+    for n in args.teams:
+        for r in measure(args.results, args.env, n, args.methods, params, args.lifetimes, args.seed):
+            print(f"| {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | {r['per_robot']:.2f} | "
+                  f"{r['refused_share']:.3f} | {r['drops']:.2f} |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
