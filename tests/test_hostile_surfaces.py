@@ -272,6 +272,8 @@ def test_a_write_fault_is_one_line_naming_the_file(sandbox, capsys, monkeypatch,
         rc = main(argv)
         line = _fault_line(rc, capsys.readouterr().err, str(out), tmp_path / "crash-logs")
         assert STRERROR[kind] in line, line
+        if command == "report":  # the file that failed, not just the folder
+            assert f"{out}/rep/" in line, line
         assert _trusted_leftovers(out) == []
     assert snapshot(sandbox) == before
 

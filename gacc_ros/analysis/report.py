@@ -25,6 +25,7 @@ lesion's), lifetimes by (run seed, lifetime).
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from collections import defaultdict
@@ -36,6 +37,7 @@ from gacc_ros.analysis import reference_cells, stats
 from gacc_ros.analysis.testing import GROUPS
 from gacc_ros.analysis.world_study import REFERENCE
 from gacc_ros.errors import ConfigError
+from gacc_ros.io.atomic import write_atomic
 from gacc_ros.params import load_yaml
 
 PAPER = Path(__file__).resolve().parents[2] / "config" / "paper_table6.yaml"
@@ -183,16 +185,18 @@ def md_table(headers: list[str], body: list[list]) -> str:
 
 
 def write_csv(path: Path, recs: list[dict]) -> None:
+    """recs as CSV (every key of any record a column), written whole or not at all."""
     if not recs:
-        path.write_text("")
+        write_atomic(path, "")
         return
     cols = list(recs[0])
     for r in recs:
         cols += [k for k in r if k not in cols]
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=cols, lineterminator="\n")
-        w.writeheader()
-        w.writerows(recs)
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
+    w.writeheader()
+    w.writerows(recs)
+    write_atomic(path, buf.getvalue())
 
 
 def _mean(runs, ds, env, team):
@@ -375,7 +379,7 @@ def _save(fig, out: Path, name: str) -> str:
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
-    fig.savefig(out / name, dpi=110)
+    write_atomic(out / name, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
     return name
 
@@ -644,11 +648,11 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "labels.csv", lab)
     write_csv(out / "table6.csv", t6)
-    (out / "table6.md").write_text(t6_md)
+    write_atomic(out / "table6.md", t6_md)
     write_csv(out / "significance.csv", sig)
     write_csv(out / "normality.csv", norm)
     write_csv(out / "specialization.csv", sp)
-    (out / "specialization.md").write_text(sp_md)
+    write_atomic(out / "specialization.md", sp_md)
     write_csv(out / "runs.csv", runs)
     sig_run = [r for r in sig if r["unit"] == "run"]
     sig_md = md_table(["family", "env", "team", "a", "b", "n a", "n b", "mean a", "mean b", "t", "p", "m",
@@ -659,10 +663,10 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                         r["higher"], r.get("n_pairs", 0), r.get("p_paired"), r.get("p_paired_bonferroni"),
                         "-" if r.get("n_pairs", 0) < 2 else "yes" if r["significant_paired"] else "no"]
                        for r in sig_run])
-    (out / "significance.md").write_text(sig_md)
+    write_atomic(out / "significance.md", sig_md)
     figs = figures(runs, out, paper)
     if bench is not None:
-        (out / "bench_experiment.json").write_text(json.dumps(bench, indent=1) + "\n")
+        write_atomic(out / "bench_experiment.json", json.dumps(bench, indent=1) + "\n")
 
     md = ["# Reproduction report: CONE vs CCGA/MESP on GACC (sections 5 and 6)\n"]
     if command:
@@ -757,5 +761,5 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     if bench is not None:
         md.append("\n## Projected wall time of the paper's full grid\n")
         md.append(bench_md)
-    (out / "report.md").write_text("\n".join(md))
+    write_atomic(out / "report.md", "\n".join(md))
     return out / "report.md"
