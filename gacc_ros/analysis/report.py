@@ -384,7 +384,9 @@ def _save(fig, out: Path, name: str) -> str:
     return name
 
 
-def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
+def figures(runs: list[dict], out: Path, paper: dict, ref: list[dict] | None = None) -> list[str]:
+    """Figures 6-9 and the specializations chart; `ref` (reference_cells.load): the best
+    hand-written team of each cell drawn beside the methods."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -401,6 +403,12 @@ def figures(runs: list[dict], out: Path, paper: dict) -> list[str]:
         if names:
             fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(envs) + 2), 4))
             _bars(ax, runs, envs, n, names, prow, idx)
+            best = [max((r["placed"] for r in ref or () if r["env"] == e and r["team"] == n), default=np.nan)
+                    for e in envs]
+            if not np.all(np.isnan(best)):
+                ax.plot(np.arange(len(envs)), best, "_", color="0.45", ms=22, mew=2.5, linestyle="none",
+                        label="best hand-written team")
+                ax.legend(fontsize=7)
             ax.set_title(f"Figures 6/7: test-phase task performance, team {n}\n"
                          f"(bars: ours, mean +- SD over runs; circles: paper, team {(50, 100)[idx]})", fontsize=9)
             made.append(_save(fig, out, f"figure6-7_methods_team{n}.png"))
@@ -664,7 +672,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                         "-" if r.get("n_pairs", 0) < 2 else "yes" if r["significant_paired"] else "no"]
                        for r in sig_run])
     write_atomic(out / "significance.md", sig_md)
-    figs = figures(runs, out, paper)
+    figs = figures(runs, out, paper, ref)
     if bench is not None:
         write_atomic(out / "bench_experiment.json", json.dumps(bench, indent=1) + "\n")
 
