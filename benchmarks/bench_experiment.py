@@ -4,7 +4,7 @@
     python benchmarks/run.py experiment              # the same through `make bench`
 
 Measured (CPU seconds of one single-threaded process on this machine, so that other load on
-the machine does not inflate them; wall seconds are kept beside them): one real generation (run_evolution, checkpoint included)
+the machine does not inflate them; wall seconds are kept beside them): one real generation (evolution.start, checkpoint included)
 of CONE and of CCGA at Table 1 sizes: team 50 and 100, 10000 / team genotypes per
 population, lifetimes of 10 epochs x 1000 iterations, environment 10, the populations
 started from uniform random genes. MESP and CONE-1/2/3 evaluate the same m + e lifetimes
@@ -39,11 +39,11 @@ CLUSTERS = (2, 16, 64, 500)  # this machine ... the paper's 250 nodes x 2 CPUs
 
 
 def _generation(method: str, env: str, team: int, params: dict) -> dict:
-    from gacc_ros.evolution.run import run_evolution
+    from gacc_ros.evolution.start import RunSpec, start
 
     with tempfile.TemporaryDirectory() as tmp:
         t, c = time.perf_counter(), time.process_time()
-        res = run_evolution(method, env, team, params, 1, tmp, 1, progress=False)
+        res = start(RunSpec(method, env, team, params, 1, 1), tmp, progress=False)
         seconds, cpu = time.perf_counter() - t, time.process_time() - c
     algo = res["algorithm"]
     lifetimes = int(algo.summary.get("lifetimes", 0)) or None

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.evolution.run import run_evolution
+from gacc_ros.evolution.start import RunSpec, start
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.recording.recorder import CLOCK, LIFETIME, MARKERS, STATE, SUMMARY, EvolutionRecorder
@@ -21,7 +21,7 @@ def bag(tmp_path_factory, ros_workspace):
     out = tmp_path_factory.mktemp("run")
     rec = EvolutionRecorder(out / "bag", "cone", "1", 3, PARAMS, 5, record_every=1)
     try:
-        run_evolution("cone", "1", 3, PARAMS, 5, out, 2, on_generation=rec.on_generation, progress=False)
+        start(RunSpec("cone", "1", 3, PARAMS, 5, 2), out, on_generation=rec.on_generation, progress=False)
     finally:
         rec.close()
     return out / "bag"

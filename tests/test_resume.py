@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint, run_evolution
+from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+from gacc_ros.evolution.start import RunSpec, open_run, resume, start
 
 GENS = 30
 OVERRIDES = dict(epochs=1, iterations=1500, genotypes_per_population=24, generations=GENS)
@@ -44,7 +45,7 @@ def assert_same_checkpoint(a, b):
 @pytest.mark.parametrize("method", ["cone", "ccga"])
 def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     ref = tmp_path / "ref"
-    run_evolution(method, "1", TEAM, P.load(**OVERRIDES), 9, ref, GENS, progress=False)
+    start(RunSpec(method, "1", TEAM, P.load(**OVERRIDES), 9, GENS), ref, progress=False)
     out = tmp_path / "killed"
     child = subprocess.Popen(gacc(*CLI, "--method", method, "--out", str(out)))
     deadline = time.monotonic() + 60
@@ -68,15 +69,15 @@ def test_kill9_then_resume_is_bit_identical(tmp_path, method):
 def test_checkpoint_is_plain_data_and_log_is_repaired(tmp_path):
     params = P.load(**OVERRIDES)
     ref = tmp_path / "ref"
-    run_evolution("cone-2", "synthetic", 3, params, 1, ref, 5, progress=False)
+    start(RunSpec("cone-2", "synthetic", 3, params, 1, 5), ref, progress=False)
     part = tmp_path / "part"
-    run_evolution("cone-2", "synthetic", 3, params, 1, part, 3, progress=False)
+    start(RunSpec("cone-2", "synthetic", 3, params, 1, 3), part, progress=False)
     with np.load(part / CHECKPOINT, allow_pickle=False) as data:  # would raise on object arrays
         assert int(data["a_generation"]) == 3 and all(data[k].dtype != object for k in data.files)
     # a kill between the checkpoint and the log line: the log lost its last line
     lines = (part / LOG).read_text().splitlines()
     (part / LOG).write_text("\n".join(lines[:2]) + "\n")
-    run_evolution(None, None, None, None, None, part, 5, resume=True, progress=False)
+    resume(open_run(part), 5, progress=False)
     assert_same_checkpoint(ref / CHECKPOINT, part / CHECKPOINT)
     got, want = log_lines(part), log_lines(ref)
     assert got == want
@@ -86,3 +87,19 @@ def test_resume_without_checkpoint_is_a_clear_error(tmp_path):
     from gacc_ros.cli import main
 
     assert main(["evolve", "--resume", str(tmp_path)]) == 2
+
+
+def test_start_or_resume_continues_its_own_run_and_refuses_another(tmp_path):
+    from gacc_ros.errors import ConfigError
+    from gacc_ros.evolution.start import start_or_resume
+
+    params = P.load(**OVERRIDES)
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    start(RunSpec("cone", "1", TEAM, params, 9, 3), whole, progress=False)
+    start_or_resume(RunSpec("cone", "1", TEAM, params, 9, 2), part, progress=False)  # nothing there: starts
+    start_or_resume(RunSpec("cone", "1", TEAM, params, 9, 3), part, progress=False)  # its checkpoint: resumes
+    assert (part / LOG).read_text().count("\n") == 3
+    ref, got = load_checkpoint(whole / CHECKPOINT), load_checkpoint(part / CHECKPOINT)
+    assert all(np.array_equal(ref[k], got[k]) for k in ref if k != "run")
+    with pytest.raises(ConfigError, match="holds a run with seed 9, not 10"):
+        start_or_resume(RunSpec("cone", "1", TEAM, params, 10, 4), part, progress=False)

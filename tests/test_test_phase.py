@@ -120,10 +120,10 @@ def test_lifetime_rows_are_tidy(evaluator, team):
 
 
 def test_cli_test_phase_on_a_run_dir(tmp_path, capsys):
-    from gacc_ros.evolution.run import run_evolution
+    from gacc_ros.evolution.start import RunSpec, start
 
     params = P.load(epochs=1, iterations=40, genotypes_per_population=8, generations=1)
-    run_evolution("cone", "1", N, params, 3, tmp_path / "run", 1, progress=False)
+    start(RunSpec("cone", "1", N, params, 3, 1), tmp_path / "run", progress=False)
     assert main(["test-phase", str(tmp_path / "run"), "--lifetimes", "3", "--lesion", "--out", str(tmp_path / "t")]) == 0
     out = capsys.readouterr().out
     assert "3 test lifetimes" in out and "lesioned team" in out

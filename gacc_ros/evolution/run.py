@@ -120,18 +120,3 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
         export_team(best_team_path(out), algo.best_team, meta)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}
 
-
-def run_evolution(method: str, env: str, team_size: int, params: dict, seed: int, out_dir, generations: int,
-                  workers: int = 1, on_generation: Callable | None = None, resume: bool = False,
-                  progress: bool = True, init_controller: np.ndarray | None = None,
-                  evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
-    """evolution.start's start() or, with resume=True, resume() of out_dir, in one call (for the
-    experiment grid and shaping, which do either per run directory)."""
-    from gacc_ros.evolution import start as boundary
-
-    opts = {"workers": workers, "progress": progress, "on_generation": on_generation, "evaluator": evaluator,
-            "log_extra": log_extra}
-    if resume:
-        return boundary.resume(boundary.open_run(out_dir), generations, **opts)
-    spec = boundary.RunSpec(method, env, team_size, params, seed, generations, init_controller)
-    return boundary.start(spec, out_dir, **opts)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.evolution.run import CHECKPOINT, run_evolution
+from gacc_ros.evolution import start as boundary
 from gacc_ros.seeds import sub_seed
 
 SHAPED_FILENAME = "shaped_controller.json"
@@ -58,10 +58,10 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
     for k, (task, robots) in enumerate(tasks):
         task_seed = sub_seed(seed, k)
         sub = out / f"task{k + 1}-{task}"
-        res = run_evolution(method, task, robots, shaping_params(params, task), task_seed, sub,
-                            int(p["shaping_generations"]), workers=workers,
-                            resume=resume and (sub / CHECKPOINT).exists(), progress=progress,
-                            init_controller=controller)
+        spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), task_seed,
+                                int(p["shaping_generations"]), controller, source=f"shaping {task}")
+        go = boundary.start_or_resume if resume else boundary.start
+        res = go(spec, sub, workers=workers, progress=progress)
         controller, fitness, last = res["best_team"][0].copy(), res["best_fitness"], task
         if progress:
             import sys

@@ -3,6 +3,7 @@ resolved and checked once (sections 2.4, 4.4).
 
     start(RunSpec("cone", "4", 20, params, seed=1), out_dir)   # a new run
     resume(open_run(out_dir), generations=60)                  # continue it
+    start_or_resume(spec, out_dir)                             # either, by what out_dir holds
 
 `RunSpec` refuses an unknown method or environment, a team a shaping task does not take, and
 a population that would not fit (params.check_size). `open_run` reads and checks everything
@@ -118,3 +119,20 @@ def resume(opened: OpenRun, generations: int | None = None, *, workers: int = 1,
     algo = registry.from_state(run["method"], opened.state, run["params"])
     return loop(run, algo, opened.out, opened.log_text, workers=workers, progress=progress,
                 on_generation=on_generation, evaluator=evaluator, log_extra=log_extra)
+
+
+def start_or_resume(spec: RunSpec, out_dir, **opts) -> dict:
+    """Resume out_dir if it holds a checkpoint of this very run (method, environment, team,
+    seed), else start `spec` there: for the experiment grid and shaping, which keep one run
+    directory per run. `opts`: those of start and resume."""
+    out = Path(out_dir)
+    if not (out / CHECKPOINT).exists():
+        return start(spec, out, **opts)
+    opened = open_run(out)
+    stored = {"method": opened.run["method"], "env": opened.run["env"], "team_size": opened.run["team_size"],
+              "seed": opened.run["seed"]}
+    for key, want in {"method": spec.method, "env": spec.env, "team_size": spec.team, "seed": spec.seed}.items():
+        if str(stored[key]) != str(want):
+            raise ConfigError(f"{out / CHECKPOINT}: holds a run with {key.replace('_', ' ')} {stored[key]}, "
+                              f"not {want}; it is another run's directory")
+    return resume(opened, spec.generations, **opts)

@@ -1,6 +1,6 @@
 """The experiment grid on Ray (sections 4, 5, 6): methods x environments x team sizes x runs.
 
-Each run is one Ray task: evolve (gacc_ros.evolution.run.run_evolution), then the test phase
+Each run is one Ray task: evolve (gacc_ros.evolution.start.start_or_resume), then the test phase
 of its fittest team (4.5), then, for the methods in `lesion_methods`, the lesion study (6.2)
 on the same test seeds. A local Ray instance is started by default
 (ray.init(num_cpus=..., include_dashboard=False)); `address` joins an existing cluster (every
@@ -41,7 +41,7 @@ method, env, team, run) with `seeding: per_method` (`run_seed`, the grids before
 evolution depends only on its seed, and test lifetimes on the run seed
 (analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
 Resuming: a run with a done.json that records this run is skipped (its files are not touched);
-one with a checkpoint continues from it (run_evolution(resume=True)); the rest start fresh. A
+one with a checkpoint continues from it (start_or_resume); the rest start fresh. A
 done.json that cannot be read, or that records another run, is not trusted: the run runs again,
 and the driver says so.
 """
@@ -380,16 +380,17 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     from gacc_ros.analysis.lesion import run_lesion
     from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
-    from gacc_ros.evolution.run import CHECKPOINT, LOG, run_evolution
+    from gacc_ros.evolution import start as boundary
+    from gacc_ros.evolution.run import CHECKPOINT, LOG
     from gacc_ros.task.capacity import max_placeable
 
     s = RunSpec(**spec)
     d = s.directory(Path(out))
     d.mkdir(parents=True, exist_ok=True)
-    resume = (d / CHECKPOINT).exists()
+    resume = (d / CHECKPOINT).exists()  # reported in the results row
     init = None if init_controller is None else np.asarray(init_controller, dtype=np.float64)
-    res = run_evolution(s.method, s.env, s.team, params, s.seed, d, int(params["generations"]), workers=workers,
-                        resume=resume, progress=False, init_controller=init)
+    run = boundary.RunSpec(s.method, s.env, s.team, params, s.seed, int(params["generations"]), init, source=str(d))
+    res = boundary.start_or_resume(run, d, workers=workers, progress=False)
     log = [json.loads(line) for line in (d / LOG).read_text().splitlines() if line.strip()]
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)

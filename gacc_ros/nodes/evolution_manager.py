@@ -1,5 +1,4 @@
-"""evolution_manager: runs an evolution (gacc_ros.evolution.run.run_evolution, the one run
-loop) and evaluates each lifetime through the ROS graph or in-process.
+"""evolution_manager: runs an evolution (gacc_ros.evolution.start, the one run loop) and evaluates each lifetime through the ROS graph or in-process.
 
     ros2 run gacc_ros evolution_manager --ros-args --params-file config/graph.yaml
 
@@ -11,7 +10,7 @@ controller_node(s) run each lifetime); 'embedded': the in-process pymunk evaluat
 settings (/gacc/run) and, with record_steps, every /world/state to an MCAP bag
 (gacc_ros.io.bag_writer): the topics and types of a `gacc evolve` bag, so `gacc replay
 --verify` re-simulates it (in the pymunk world, the graph's). With out_dir set the run directory is
-run_evolution's (generations.jsonl, with the faults so far on each line, best_team.json,
+that of `gacc evolve` (generations.jsonl, with the faults so far on each line, best_team.json,
 checkpoint.npz). Faults (steps a robot had no valid command) are logged and carried in
 LifetimeResult.faults.
 """
@@ -129,16 +128,16 @@ class EvolutionManager(Node):
         self.generation, self.evaluations, self.t_generation = generation + 1, 0, time.monotonic()
 
     def run(self, executor, stopped) -> None:
-        """The evolution, through run_evolution; executor spins this node while it waits."""
-        from gacc_ros.evolution.run import run_evolution
+        """The evolution, through evolution.start; executor spins this node while it waits."""
+        from gacc_ros.evolution import start as boundary
 
         self.evaluator = self._make_evaluator(executor, stopped)
         self.t_generation = time.monotonic()
         with self.evaluator:
-            res = run_evolution(self.method, self.env, self.n, self.params, int(self.v["run_seed"]),
-                                self.v["out_dir"] or None, int(self.v["generations"]), progress=False,
-                                on_generation=self.on_generation, evaluator=_Published(self),
-                                log_extra=lambda: {"faults": self.faults_total})
+            spec = boundary.RunSpec(self.method, self.env, self.n, self.params, int(self.v["run_seed"]),
+                                    int(self.v["generations"]), source="evolution_manager")
+            res = boundary.start(spec, self.v["out_dir"] or None, progress=False, on_generation=self.on_generation,
+                                 evaluator=_Published(self), log_extra=lambda: {"faults": self.faults_total})
         self.get_logger().info(f"done: best fitness {res['best_fitness']:.3f}, {self.faults_total} faults")
 
     def close(self) -> None:
@@ -148,7 +147,7 @@ class EvolutionManager(Node):
 
 
 class _Published(Closing):
-    """The manager's evaluator as run_evolution sees it: every lifetime published."""
+    """The manager's evaluator as the run loop sees it: every lifetime published."""
 
     def __init__(self, manager: EvolutionManager):
         self.manager, self.env, self.params = manager, manager.env, manager.params

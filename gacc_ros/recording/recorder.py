@@ -155,7 +155,7 @@ class Fanout:
 
 
 class EvolutionRecorder:
-    """`on_generation` hook for gacc_ros.evolution.run.run_evolution.
+    """`on_generation` hook for gacc_ros.evolution.start's start and resume.
 
     bag_dir None records no bag; `live` is another writer with BagWriter's methods (the live
     view's view.player.LiveFeed, which the cli hands in) that gets every message too."""
