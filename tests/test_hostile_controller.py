@@ -52,6 +52,7 @@ def malformed(robot: int) -> dict[str, bytes]:
 def test_hostile_commands_never_move_a_robot(tmp_path, ros_workspace, ros_subprocess_env):
     import rclpy
     from gacc_msgs.msg import MotorCommand, WorldState
+    from rclpy.duration import Duration
     from gacc_msgs.srv import ResetEpoch
 
     from gacc_ros.interface import topics as C
@@ -80,9 +81,11 @@ def test_hostile_commands_never_move_a_robot(tmp_path, ros_workspace, ros_subpro
             assert world.wait_for(f"epoch {epoch} of seed 5 done", 60), world.text()[-3000:]
 
         assert spin(lambda: raw.get_subscription_count() > 0 and reset.service_is_ready(), 30), world.text()[-2000:]
-        for data in list(malformed(2).values()) * 3:
-            raw.publish(data)
-            spin(lambda: False, 0.02)  # keep within the topic's history depth (10)
+        for _ in range(3):  # three bursts of the ten kinds: each fits the topic's history depth (10) whole
+            for data in malformed(2).values():
+                raw.publish(data)
+            assert raw.wait_for_all_acked(Duration(seconds=30)), "the world did not take the commands"
+            spin(lambda: False, 0.5)  # its callbacks take them before the next burst, however busy the machine
         run_epoch(0)  # no controller: the world starts after start_timeout; its summary counts the refusals
         assert "30 refused commands" in world.text(), world.text()[-3000:]
         lines = [line for line in world.text().splitlines() if "refused motor command" in line]
