@@ -133,7 +133,7 @@ def assert_same(ref, other, where="msg"):
     else:
         a = ref.item() if hasattr(ref, "item") else ref
         b = other.item() if hasattr(other, "item") else other
-        assert a == b, f"{where}: wrote {a!r}, read {b!r}"
+        assert a == b or (a != a and b != b), f"{where}: wrote {a!r}, read {b!r}"  # NaN reads back as NaN
 
 
 # -- tests ----------------------------------------------------------------------------------

@@ -19,15 +19,22 @@ MSG_TYPES = sorted(p.stem for p in (ROOT / "msg_defs" / "gacc_msgs" / "msg").glo
 OTHER_TYPES = ["rosgraph_msgs/msg/Clock", "std_msgs/msg/String", "visualization_msgs/msg/MarkerArray"]
 EDGE_FLOATS = [math.nan, math.inf, -math.inf, -0.0, 0.0, 5e-324, 1.7976931348623157e308]
 LONG = 4096  # characters of the longest strings tried
+# rosidl's primitive names (rclpy's introspection, independent of the codec's .msg reading)
+ROSIDL = {"boolean": "u1", "octet": "u1", "char": "u1", "uint8": "u1", "int8": "i1", "uint16": "<u2", "int16": "<i2",
+          "uint32": "<u4", "int32": "<i4", "uint64": "<u8", "int64": "<i8", "float": "<f4", "double": "<f8"}
+
+
+def _class_of(namespaced):
+    import importlib
+
+    return getattr(importlib.import_module(".".join(namespaced.namespaces)), namespaced.name)
 
 
 def _random_value(slot, rng, full: bool):
     """A random value for a field of rosidl type `slot`; full: long sequences and strings."""
-    from gacc_ros.interface.cdr import _BASIC, _class_of
-
     kind = type(slot).__name__
     if kind == "BasicType":
-        dt = np.dtype(_BASIC[slot.typename])
+        dt = np.dtype(ROSIDL[slot.typename])
         if slot.typename == "boolean":
             return bool(rng.integers(2))
         if dt.kind == "f":
@@ -109,22 +116,6 @@ def test_a_batch_is_encoded_at_once_and_decoded_back(ros_workspace):
     assert np.array_equal(decoded["ir"], values["ir"], equal_nan=True)
     with pytest.raises(ValueError, match="not of this shape"):
         cdr.Layout(gm.MotorCommand, {"outputs": 4}).decode(serialize_message(gm.MotorCommand(outputs=[1.0] * 3)))
-
-
-def test_a_type_without_a_layout_is_refused(ros_workspace):
-    from gacc_ros.interface import cdr
-
-    class Wide:  # a wide string: no layout here, rclpy serializes it
-        from rosidl_parser.definition import UnboundedWString
-
-        SLOT_TYPES = (UnboundedWString(),)
-
-        @staticmethod
-        def get_fields_and_field_types():
-            return {"text": "wstring"}
-
-    with pytest.raises(TypeError, match="use rclpy"):
-        cdr.Layout(Wide)
 
 
 def _synthetic_recording(rng, I=25, n=4, Q=9):

@@ -31,35 +31,33 @@ in message order.
 
 from __future__ import annotations
 
-import importlib
 import operator
 import struct
 
 import numpy as np
 
+from gacc_ros.interface import codec
+
 HEADER = bytes((0, 1, 0, 0))  # CDR_LE, no options
-_BASIC = {
-    "boolean": "u1", "octet": "u1", "char": "u1", "uint8": "u1", "int8": "i1", "uint16": "<u2", "int16": "<i2",
-    "uint32": "<u4", "int32": "<i4", "uint64": "<u8", "int64": "<i8", "float": "<f4", "double": "<f8",
-}
+_KEEP = 256  # layouts kept by `layout` (a MarkerArray's shape changes with every pick-up; a run sees many)
+_LAYOUTS: dict[tuple, "Layout"] = {}
+message_class = codec.message_class
 
 
-# struct's standard-size codes of the numpy dtypes above
-_STRUCT = {"u1": "B", "i1": "b", "u2": "H", "i2": "h", "u4": "I", "i4": "i", "u8": "Q", "i8": "q", "f4": "f", "f8": "d"}
+def layout(msg_type, shape: dict | None = None) -> "Layout":
+    """Layout(msg_type, shape), built once per process and kept (the most recent _KEEP)."""
+    key = (codec.type_name(msg_type), repr(shape or {}))
+    lay = _LAYOUTS.pop(key, None) or Layout(msg_type, shape)
+    _LAYOUTS[key] = lay  # now the most recent
+    if len(_LAYOUTS) > _KEEP:
+        del _LAYOUTS[next(iter(_LAYOUTS))]
+    return lay
 
 
-def message_class(type_name: str):
-    """The rclpy class of 'pkg/msg/Type' (or 'pkg/Type')."""
-    parts = type_name.split("/")
-    return getattr(importlib.import_module(f"{parts[0]}.msg"), parts[-1])
-
-
-def _class_of(namespaced):
-    return getattr(importlib.import_module(".".join(namespaced.namespaces)), namespaced.name)
-
-
-def _fields(cls):
-    return list(zip(cls.get_fields_and_field_types(), cls.SLOT_TYPES))
+def reload() -> None:
+    """Read the message definitions again (they changed: tests) and forget the layouts."""
+    codec.clear_caches()
+    _LAYOUTS.clear()
 
 
 class Layout:
@@ -71,13 +69,14 @@ class Layout:
     """
 
     def __init__(self, msg_type, shape: dict | None = None):
-        self.cls = message_class(msg_type) if isinstance(msg_type, str) else msg_type
+        self.type_name = codec.type_name(msg_type)  # 'pkg/msg/Type'; a class gives its name
+        self.name = self.type_name.rsplit("/", 1)[-1]
         self.leaves: dict[str, tuple[list, np.dtype]] = {}
         self.strings: set[str] = set()  # leaves that are strings (their values are UTF-8 bytes)
         self._const: list[tuple[int, bytes]] = [(0, HEADER)]
         self._pos = 0  # where the next byte goes
         self._end = 0  # where Fast CDR's size computation has got to (see _leaf)
-        self._struct(self.cls, shape or {}, "")
+        self._struct(self.type_name, shape or {}, "")
         self.size = 4 + self._end
         self.template = np.zeros(self.size, np.uint8)
         self.defined = np.zeros(self.size, bool)
@@ -119,40 +118,38 @@ class Layout:
         self._const.append((4 + self._pos, int(n).to_bytes(4, "little")))
         self._advance(4)
 
-    def _struct(self, cls, shape: dict, prefix: str) -> None:
-        for name, slot in _fields(cls):
-            self._field(slot, shape.get(name), prefix + name)
+    def _struct(self, type_name: str, shape: dict, prefix: str) -> None:
+        for f in codec.fields(type_name):
+            self._field(f, shape.get(f.name), prefix + f.name)
 
-    def _field(self, slot, shape, path: str) -> None:
-        kind = type(slot).__name__
-        if kind == "BasicType":
-            self._leaf(path, np.dtype(_BASIC[slot.typename]), 1)
-        elif kind in ("UnboundedString", "BoundedString"):
+    def _field(self, f, shape, path: str) -> None:
+        """One field of the definition (codec.fields): one value, a fixed array or a sequence."""
+        if f.size is None and not f.sequence:
+            return self._value(f.type, shape, path)
+        if f.sequence:
+            elements = shape if isinstance(shape, list) else int(shape or 0)
+            self._length(len(elements) if isinstance(elements, list) else elements)
+        else:
+            elements = [{}] * f.size if not isinstance(shape, list) else shape
+        if f.type in codec.DTYPES:
+            self._leaf(path, np.dtype(codec.DTYPES[f.type]), len(elements) if isinstance(elements, list)
+                       else elements, sequence=f.sequence)
+            return
+        for element in elements if isinstance(elements, list) else [{}] * elements:
+            self._value(f.type, element, path)
+
+    def _value(self, kind: str, shape, path: str) -> None:
+        if kind in codec.DTYPES:
+            self._leaf(path, np.dtype(codec.DTYPES[kind]), 1)
+        elif kind == "string":
             n = int(shape or 0)
             self.strings.add(path)
             self._length(n + 1)
             self._leaf(path, np.dtype("u1"), n)
             self._const.append((4 + self._pos, b"\0"))
             self._advance(1)
-        elif kind == "NamespacedType":
-            self._struct(_class_of(slot), shape or {}, path + ".")
-        elif kind in ("Array", "UnboundedSequence", "BoundedSequence"):
-            if kind == "Array":
-                elements = [{}] * slot.size if not isinstance(shape, list) else shape
-            else:
-                elements = shape if isinstance(shape, list) else int(shape or 0)
-                self._length(len(elements) if isinstance(elements, list) else elements)
-            inner = slot.value_type
-            if type(inner).__name__ == "BasicType":
-                self._leaf(path, np.dtype(_BASIC[inner.typename]), len(elements) if isinstance(elements, list)
-                           else elements, sequence=kind != "Array")
-            else:
-                if not isinstance(elements, list):
-                    elements = [{}] * elements
-                for element in elements:
-                    self._field(inner, element, path)
         else:
-            raise TypeError(f"{self.cls.__name__}: field {path} of kind {kind} has no CDR layout here (use rclpy)")
+            self._struct(kind, shape or {}, path + ".")
 
     # -- encoding ------------------------------------------------------------------------------
     def encode(self, values: dict, n: int) -> np.ndarray:
@@ -163,7 +160,7 @@ class Layout:
         for path, value in values.items():
             if path not in self.leaves:
                 if np.size(value) and not isinstance(value, (bytes, str)):
-                    raise KeyError(f"{self.cls.__name__}: no field {path} in this shape")
+                    raise KeyError(f"{self.name}: no field {path} in this shape")
                 continue
             offs, dt = self.leaves[path]
             if isinstance(value, (bytes, str)):
@@ -189,12 +186,12 @@ class Layout:
         if not isinstance(buf, np.ndarray):
             sizes = {len(b) for b in buf}
             if sizes - {self.size}:
-                raise ValueError(f"{self.cls.__name__}: a message of {sorted(sizes - {self.size})[0]} bytes is not "
+                raise ValueError(f"{self.name}: a message of {sorted(sizes - {self.size})[0]} bytes is not "
                                  f"of this shape ({self.size} bytes)")
             buf = np.frombuffer(b"".join(buf), np.uint8)
         buf = buf.reshape(-1, self.size)
         if not (buf[:, self.const_mask] == self.template[self.const_mask]).all():
-            raise ValueError(f"{self.cls.__name__}: a message is not of this shape (lengths or header differ)")
+            raise ValueError(f"{self.name}: a message is not of this shape (lengths or header differ)")
         out = {}
         for path, (offs, dt) in self.leaves.items():
             w = dt.itemsize
@@ -221,7 +218,7 @@ class Record:
                 for run in _runs(offs):
                     items.append((int(run[0]), len(run), f"{len(run)}s", path))
                 continue
-            code = _STRUCT[dt.kind + str(dt.itemsize)]
+            code = codec.STRUCT[dt.kind + str(dt.itemsize)]
             for o in offs:
                 items.append((int(o), dt.itemsize, code, path))
         for run in _runs(np.flatnonzero(layout.const_mask)):
@@ -251,11 +248,11 @@ class Record:
 
     def unpack(self, data) -> dict:
         if len(data) != self.size:
-            raise ValueError(f"{self.layout.cls.__name__}: {len(data)} bytes, this layout has {self.size}")
+            raise ValueError(f"{self.layout.name}: {len(data)} bytes, this layout has {self.size}")
         flat = self._struct.unpack(data)
         for k, expected in self._consts:
             if flat[k] != expected:
-                raise ValueError(f"{self.layout.cls.__name__}: not of this layout (lengths or header differ)")
+                raise ValueError(f"{self.layout.name}: not of this layout (lengths or header differ)")
         out = dict(self._empty)
         for path, at in self._paths:
             value = flat[at] if isinstance(at, slice) else tuple(flat[k] for k in at)
@@ -269,7 +266,7 @@ class Record:
             if at is None and path in self._empty and not len(value):
                 continue
             if at is None:
-                raise KeyError(f"{self.layout.cls.__name__}: no field {path} in this layout")
+                raise KeyError(f"{self.layout.name}: no field {path} in this layout")
             if path in self._string_runs:
                 value = value.encode() if isinstance(value, str) else bytes(value)
                 cuts = self._string_runs[path]
@@ -291,7 +288,7 @@ class Record:
                 continue
             at = self._slot_of.get(path)
             if not isinstance(at, slice) or self._string_runs.get(path):
-                raise ValueError(f"{self.layout.cls.__name__}: {path} is not one run of values in this layout")
+                raise ValueError(f"{self.layout.name}: {path} is not one run of values in this layout")
             one = at.stop - at.start == 1 and (path in self._string_runs or len(self.layout.leaves[path][0]) == 1)
             spans.append(at.start if one else at)
         return spans
@@ -314,7 +311,7 @@ class Record:
         """`unpack` of these leaves only: f(data) -> their values in this order (a one-value leaf
         as a scalar, a string as bytes, longer ones as tuples); ValueError as unpack."""
         spans, consts, unpack, size, name = self._spans(paths), self._consts, self._struct.unpack, self.size, \
-            self.layout.cls.__name__
+            self.layout.name
         empties = [self._empty.get(path) for path in paths]
         # one C call each to pick the values and the constants (this runs per robot and step)
         picks = [at for at in spans if at is not None]
@@ -355,36 +352,37 @@ def split(buf: np.ndarray) -> list[bytes]:
 def shape_of(msg) -> dict:
     """The shape of an rclpy message (for checks and rclpy-built messages)."""
     out = {}
-    for name, slot in _fields(type(msg)):
-        value, kind = getattr(msg, name), type(slot).__name__
-        if kind in ("UnboundedString", "BoundedString"):
-            out[name] = len(value.encode())
-        elif kind == "NamespacedType":
-            out[name] = shape_of(value)
-        elif kind in ("UnboundedSequence", "BoundedSequence", "Array"):
-            if type(slot.value_type).__name__ == "BasicType":
-                out[name] = len(value)
-            else:
-                out[name] = [shape_of(v) for v in value]
+    for f in codec.fields(codec.type_name(type(msg))):
+        value = getattr(msg, f.name)
+        if f.size is None and not f.sequence:
+            if f.type == "string":
+                out[f.name] = len(value.encode())
+            elif f.type not in codec.DTYPES:
+                out[f.name] = shape_of(value)
+        elif f.type in codec.DTYPES:
+            out[f.name] = len(value)
+        elif f.type == "string":
+            out[f.name] = [len(v.encode()) for v in value]
+        else:
+            out[f.name] = [shape_of(v) for v in value]
     return out
 
 
 def values_of(msg, prefix: str = "", out: dict | None = None) -> dict:
     """path -> list of leaf values of an rclpy message, in the order `Layout` lays them out."""
     out = {} if out is None else out
-    for name, slot in _fields(type(msg)):
-        value, kind, path = getattr(msg, name), type(slot).__name__, prefix + name
-        if kind == "BasicType":
-            out.setdefault(path, []).append(value)
-        elif kind in ("UnboundedString", "BoundedString"):
-            out.setdefault(path, []).extend(value.encode())
-        elif kind == "NamespacedType":
-            values_of(value, path + ".", out)
-        elif type(slot.value_type).__name__ == "BasicType":
-            out.setdefault(path, []).extend(bytes(value) if isinstance(value, bytes) else list(value))
-        else:
-            for v in value:
+    for f in codec.fields(codec.type_name(type(msg))):
+        value, path = getattr(msg, f.name), prefix + f.name
+        one = f.size is None and not f.sequence
+        for v in [value] if one else value if f.type not in codec.DTYPES else ():
+            if f.type == "string":
+                out.setdefault(path, []).extend(v.encode())
+            elif f.type in codec.DTYPES:
+                out.setdefault(path, []).append(v)
+            else:
                 values_of(v, path + ".", out)
+        if not one and f.type in codec.DTYPES:
+            out.setdefault(path, []).extend(bytes(value) if isinstance(value, bytes) else list(value))
     return out
 
 

@@ -17,28 +17,16 @@ length covers every sender.
 from __future__ import annotations
 
 import functools
-import struct
 from typing import NamedTuple
 
 import numpy as np
 
-from gacc_ros.interface import cdr, messages, tf
+from gacc_ros.interface import cdr, codec, messages, tf
 
 _FRAME_LEN = slice(12, 16)  # CDR header (4), stamp (8), then frame_id's length (NUL included)
 
 
-_LAYOUTS: dict[tuple, cdr.Layout] = {}
-_KEEP = 256  # layouts kept (a MarkerArray's shape changes with every pick-up; a run sees many)
-
-
-def layout(msg_type, shape: dict | None = None) -> cdr.Layout:
-    """cdr.Layout(msg_type, shape), built once per process and kept (the most recent _KEEP)."""
-    key = (msg_type, repr(shape or {}))
-    lay = _LAYOUTS.pop(key, None) or cdr.Layout(msg_type, shape)
-    _LAYOUTS[key] = lay  # now the most recent
-    if len(_LAYOUTS) > _KEEP:
-        del _LAYOUTS[next(iter(_LAYOUTS))]
-    return lay
+layout = cdr.layout  # recording/batch_encode.py takes its layouts from here too
 
 
 def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
@@ -46,11 +34,10 @@ def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds:
     in robot i's frame, as (robots, (I, k, size) uint8) per group of robots whose frame_ids
     have one length (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1.
     vals: path -> (I * n, k) values, step-major."""
-    cls = cdr.message_class(msg_type) if isinstance(msg_type, str) else msg_type
     sec, nsec = messages.stamps(np.asarray(seconds)[:I])
     out = []
     for size, robots, frames in _frame_groups(n):
-        lay = layout(cls, {**shape, "header": {"frame_id": size}})
+        lay = layout(msg_type, {**shape, "header": {"frame_id": size}})
         k = len(frames)
         values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
         values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
@@ -85,7 +72,8 @@ class _Codec:
     FIELDS: tuple[str, ...] = ()  # the leaves encode and decode carry, in their order
 
     def __init__(self, type_name: str, sequences: dict | None = None):
-        self.cls = cdr.message_class(type_name)
+        self.type_name = type_name
+        self.cls = cdr.message_class(type_name)  # rclpy's, for messages of other layouts
         self.sequences = dict(sequences or {})
         self._codecs: dict[int, tuple] = {}
 
@@ -93,7 +81,7 @@ class _Codec:
         """(pack, unpack) of FIELDS for a frame_id of frame_len bytes."""
         pair = self._codecs.get(frame_len)
         if pair is None:
-            rec = cdr.Record(layout(self.cls, {"header": {"frame_id": frame_len}, **self.sequences}))
+            rec = cdr.Record(layout(self.type_name, {"header": {"frame_id": frame_len}, **self.sequences}))
             pair = self._codecs[frame_len] = (rec.packer(*self.FIELDS), rec.unpacker(*self.FIELDS))
         return pair
 
@@ -106,6 +94,15 @@ class _Codec:
             return self.codec(frame_len)[1](data)
         except ValueError:
             return None
+
+    def rclpy_values(self, data: bytes) -> tuple:
+        """FIELDS of rclpy's decoding of data (`rclpy_message`), as `values` gives them."""
+        msg, out = self.rclpy_message(data), []
+        for path in self.FIELDS:
+            value = functools.reduce(getattr, path.split("."), msg)
+            out.append(value.encode() if isinstance(value, str) else value if isinstance(value, (int, float))
+                       else tuple(value))
+        return tuple(out)
 
     def rclpy_message(self, data: bytes):
         """rclpy's decoding of data; ValueError for bytes that are no such message. rclpy's
@@ -184,11 +181,7 @@ class SensorsWire(_Codec):
     def decode(self, data: bytes) -> "SensorsView":
         """A view with RobotSensors' fields (the header as stamp (sec, nanosec) and frame_id)."""
         v = self.values(data)
-        if v is None:
-            m = self.rclpy_message(data)
-            v = (m.header.stamp.sec, m.header.stamp.nanosec, m.header.frame_id.encode(), m.step, m.robot_id,
-                 tuple(m.ir), tuple(m.light), m.light_setting, m.gripper_setting, m.carried_type, m.carried_block)
-        return SensorsView._make(v)
+        return SensorsView._make(self.rclpy_values(data) if v is None else v)
 
 
 class CommandWire(_Codec):
@@ -209,10 +202,7 @@ class CommandWire(_Codec):
     def decode(self, data: bytes) -> "CommandView":
         """A view with MotorCommand's step, robot_id, action and outputs."""
         v = self.values(data)
-        if v is None:
-            m = self.rclpy_message(data)
-            return CommandView(m.step, m.robot_id, m.action, tuple(m.outputs))
-        return CommandView._make(v[3:])
+        return CommandView._make((self.rclpy_values(data) if v is None else v)[3:])
 
 
 class ClockWire:
@@ -256,23 +246,13 @@ def _stamp(seconds: float) -> tuple[int, int]:
     return (sec + 2**31) % 2**32 - 2**31, nanosec
 
 
-def _aligned(pos: int, size: int) -> int:
-    """pos (from the message's first byte) moved up to CDR's alignment of size (counted after the 4-byte header)."""
-    return pos + (-(pos - 4)) % size
-
-
 def world_state_head(data: bytes) -> tuple[int, str, int, int]:
     """(step, env, seed, epoch) of gacc_msgs/WorldState bytes: the fields before its first
     sequence, read without decoding the robots and blocks (a recorder that waits for the final
     state of an epoch reads only these of every other one). ValueError: bytes too short or
     not UTF-8 where env is."""
+    step, env, seed, epoch = codec.head("gacc_msgs/msg/WorldState", data, "step", "env", "seed", "epoch")
     try:
-        pos = 16 + int.from_bytes(data[_FRAME_LEN], "little")  # after the header's frame_id
-        pos = _aligned(pos, 4)
-        (step, env_len), pos = struct.unpack_from("<II", data, pos), pos + 8
-        env = bytes(data[pos:pos + env_len - 1]).decode()
-        pos = _aligned(pos + env_len, 8)
-        seed, epoch = struct.unpack_from("<QI", data, pos)
-    except (struct.error, UnicodeDecodeError) as exc:
+        return step, env.decode(), seed, epoch
+    except UnicodeDecodeError as exc:
         raise ValueError(f"{len(data)} bytes that are no WorldState ({exc})") from None
-    return step, env, seed, epoch

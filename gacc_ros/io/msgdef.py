@@ -14,6 +14,7 @@ import importlib.util
 import json
 import os
 import sys
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 
@@ -69,20 +70,61 @@ def msg_text(type_name: str) -> str:
     return path.read_text(encoding="utf-8")
 
 
-def dependencies(text: str, pkg: str) -> list[str]:
-    """Sorted non-primitive field types of a .msg text, as 'pkg/Type'."""
-    deps = set()
-    for line in text.splitlines():
-        line = line.split("#", 1)[0].strip()
+@dataclass(frozen=True)
+class Field:
+    """One field of a .msg definition, in file order: its name, its type (a primitive such as
+    'float64' or 'string', else 'pkg/Type') and its multiplicity: one value (size None,
+    sequence False), a fixed array of size values, or a sequence (sequence True; size its
+    bound or None). Bounds of bounded strings and sequences are not kept: CDR ignores them."""
+
+    name: str
+    type: str
+    size: int | None = None
+    sequence: bool = False
+
+
+def parse(text: str, pkg: str) -> list[Field]:
+    """The fields of a .msg text of package pkg, in order; constants and comments dropped,
+    default values ignored."""
+    out = []
+    for raw in text.splitlines():
+        line = raw.split("#", 1)[0].strip()
         if not line:
             continue
-        # first token is the type, also for constants ("int32 ARROW=0"); drop array and
-        # string bounds ("Point[<=5]", "string<=10")
-        base = line.split()[0].split("[", 1)[0].split("<=", 1)[0]
-        if base in PRIMITIVES:
-            continue
-        deps.add(base if "/" in base else f"{pkg}/{base}")
-    return sorted(deps)
+        parts = line.split(None, 2)
+        if len(parts) < 2:
+            raise GaccError(f"message definition of package {pkg}: line {raw.strip()!r} has no field name")
+        token, name = parts[0], parts[1]
+        if "=" in name or (len(parts) > 2 and parts[2].startswith("=")):
+            continue  # a constant ("uint8 TYPE_A=1")
+        base, bracket, bound = token.partition("[")
+        base = base.split("<=", 1)[0]  # a bounded string ("string<=10")
+        if base not in PRIMITIVES:
+            base = base if "/" in base else f"{pkg}/{base}"
+        if not bracket:
+            out.append(Field(name, base))
+        elif bound in ("]", "") or bound.startswith("<="):
+            out.append(Field(name, base, int(bound[2:-1]) if bound.startswith("<=") else None, True))
+        else:
+            out.append(Field(name, base, int(bound.rstrip("]"))))
+    return out
+
+
+def dependencies(text: str, pkg: str) -> list[str]:
+    """Sorted non-primitive field types of a .msg text, as 'pkg/Type'."""
+    return sorted({f.type for f in parse(text, pkg) if f.type not in PRIMITIVES})
+
+
+@lru_cache(maxsize=None)
+def fields(type_name: str) -> tuple[Field, ...]:
+    """The fields of an installed message type ('pkg/msg/Type' or 'pkg/Type'), read once."""
+    return tuple(parse(msg_text(type_name), split_type_name(type_name)[0]))
+
+
+def clear_caches() -> None:
+    """Forget every definition read (and where it was found): for a definition that changed."""
+    for cached in (share_dir, msg_text, fields, full_definition, type_hash):
+        cached.cache_clear()
 
 
 @lru_cache(maxsize=None)
