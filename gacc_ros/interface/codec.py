@@ -57,46 +57,59 @@ def clear_caches() -> None:
     """Forget every definition read: for definitions that changed (tests)."""
     msgdef.clear_caches()
     fields.cache_clear()
+    _head_plan.cache_clear()
 
 
-def _aligned(pos: int, size: int) -> int:
-    return pos + (-(pos - 4)) % size  # CDR aligns from the end of the 4-byte header
+@lru_cache(maxsize=64)
+def _head_plan(msg_type: str, paths: tuple[str, ...]) -> tuple:
+    """The leaves of msg_type up to the last of paths, flattened: (alignment, struct or None for
+    a string, index in paths or -1) each."""
+    wanted, plan = {p: k for k, p in enumerate(paths)}, []
+
+    def walk(name: str, prefix: str) -> None:
+        for f in fields(name):
+            if len(wanted) == sum(k >= 0 for *_, k in plan):
+                return
+            path = prefix + f.name
+            if f.size is not None or f.sequence:
+                raise ValueError(f"{short_name(msg_type)}.{path}: a sequence or array, not read by head")
+            if f.type == "string":
+                plan.append((4, None, wanted.get(path, -1)))
+            elif f.type in DTYPES:
+                code = DTYPES[f.type].lstrip("<")
+                plan.append((int(code[1]), struct.Struct("<" + STRUCT[code]), wanted.get(path, -1)))
+            else:
+                walk(f.type, path + ".")
+
+    walk(msg_type, "")
+    missing = set(paths) - {paths[k] for *_, k in plan if k >= 0}
+    if missing:
+        raise KeyError(f"{short_name(msg_type)} has no field {sorted(missing)[0]}")
+    return tuple(plan)
+
+
+_LENGTH = struct.Struct("<I")
 
 
 def head(msg_type, data, *paths: str) -> tuple:
     """The values of these leaves ("step", "header.frame_id") of a message's bytes, in this
     order (strings as bytes), read field by field up to the last of them, without decoding
     the rest. ValueError: bytes too short for them, or a sequence or array before them."""
-    wanted, found = set(paths), {}
-
-    def walk(name: str, prefix: str, pos: int) -> int:
-        for f in fields(name):
-            if len(found) == len(wanted):
-                return pos
-            path = prefix + f.name
-            if f.size is not None or f.sequence:
-                raise ValueError(f"{short_name(msg_type)}.{path}: a sequence or array, not read by head")
-            if f.type == "string":
-                pos = _aligned(pos, 4)
-                (n,) = struct.unpack_from("<I", data, pos)
-                if n < 1 or pos + 4 + n > len(data):
-                    raise ValueError(f"{len(data)} bytes: no string of {n} bytes at {pos}")
-                value, pos = bytes(data[pos + 4:pos + 3 + n]), pos + 4 + n
-            elif f.type in DTYPES:
-                code = DTYPES[f.type].lstrip("<")
-                pos = _aligned(pos, int(code[1]))
-                value, pos = struct.unpack_from("<" + STRUCT[code], data, pos)[0], pos + int(code[1])
-            else:
-                pos = walk(f.type, path + ".", pos)
-                continue
-            if path in wanted:
-                found[path] = value
-        return pos
-
+    out = [None] * len(paths)
+    pos = 4  # CDR aligns from the end of the 4-byte header
     try:
-        walk(type_name(msg_type), "", 4)
+        for align, code, k in _head_plan(type_name(msg_type), paths):
+            pos += -(pos - 4) % align
+            if code is None:
+                (n,) = _LENGTH.unpack_from(data, pos)
+                if n < 1 or pos + 4 + n > len(data):
+                    raise ValueError(f"{len(data)} bytes that are no {short_name(msg_type)} (no string of {n} bytes "
+                                     f"at {pos})")
+                value, pos = bytes(data[pos + 4:pos + 3 + n]), pos + 4 + n
+            else:
+                value, pos = code.unpack_from(data, pos)[0], pos + align
+            if k >= 0:
+                out[k] = value
     except struct.error as exc:
         raise ValueError(f"{len(data)} bytes that are no {short_name(msg_type)} ({exc})") from None
-    if len(found) < len(wanted):
-        raise KeyError(f"{short_name(msg_type)} has no field {sorted(wanted - set(found))[0]}")
-    return tuple(found[p] for p in paths)
+    return tuple(out)
