@@ -2,11 +2,12 @@
 recording run uses it. `run()` returns records {"name", "value", "unit", ...conditions}.
 
 Recording overhead: one lifetime of a 20-robot team on environment 4 (1 epoch x 400
-iterations) run bare, then run and recorded at full resolution, by the old path (a message
-built per sample) and the new one (issue 17: batches encoded from the arrays), side by side (sensors and commands of every
-robot, world state, markers and /clock every iteration), as gacc_ros.recording.recorder does for
-each generation's showcase lifetime; and that overhead spread over one evolution generation,
-which records one such lifetime beside the lifetimes it evaluates.
+iterations) run bare, then run and recorded at full resolution (batches encoded from the arrays:
+sensors and commands of every robot, world state, markers, /tf and /clock every iteration), as
+gacc_ros.recording.recorder does for each generation's showcase lifetime; and that overhead
+spread over one evolution generation, which records one such lifetime beside the lifetimes it
+evaluates. (The per-message recorder this was once compared with is gone: tests/test_cdr.py
+keeps it as the batch recorder's oracle.)
 """
 
 from __future__ import annotations
@@ -67,8 +68,7 @@ def _one(kind: str, compression: str, n: int) -> list[dict]:
 
 
 def _recording_overhead() -> list[dict]:
-    """The old path (a message built and serialized per sample) and the new one (batches
-    encoded with gacc_ros.interface.cdr) record the same lifetime side by side."""
+    """The recorder's batch path (gacc_ros.interface.cdr) records one lifetime, three times."""
     import numpy as np
 
     from gacc_ros import params as P
@@ -84,36 +84,27 @@ def _recording_overhead() -> list[dict]:
     ev.evaluate(team[None], np.array([1]))
     bare = time.perf_counter() - t
     tmp = Path(tempfile.mkdtemp())
-    cost, sizes = {}, {}
+    cost, size = np.inf, 0
     try:
-        for k, per_message in enumerate((True, False) * 3):  # alternating, three times each; the fastest counts
+        for k in range(3):  # the fastest counts
             with BagWriter(tmp / f"bag{k}") as bag:
                 add_lifetime_topics(bag, 20)  # a run adds them once, at its first recorded lifetime
                 t = time.perf_counter()
-                record_lifetime(bag, "4", team, 1, params, 0, 0.0, per_message=per_message)
+                record_lifetime(bag, "4", team, 1, params, 0, 0.0)
                 took = time.perf_counter() - t
-            cost[per_message] = min(cost.get(per_message, np.inf), took - bare)
-            sizes[per_message] = sum(f.stat().st_size for f in (tmp / f"bag{k}").iterdir())
+            cost = min(cost, took - bare)
+            size = sum(f.stat().st_size for f in (tmp / f"bag{k}").iterdir())
     finally:
         shutil.rmtree(tmp)
     lifetimes_per_generation = 40 // 4 + 2  # CONE: m + e lifetimes (docs/interpretations.md, I-20)
-    cond = {"env": "4", "robots": 20, "iterations": 400, "epochs": 1, "messages": 401 * 3 + 400 * 40,
+    cond = {"env": "4", "robots": 20, "iterations": 400, "epochs": 1, "messages": 401 * 4 + 400 * 40 + 1,
             "simulation_s": round(bare, 4), **conditions()}
-    records = []
-    for per_message, path in ((True, "old (per message)"), (False, "new (batches)")):
-        c = cost[per_message]
-        records += [
-            {"name": f"recording one lifetime, {path}", "value": round(c, 4), "unit": "s",
-             "bag_bytes": sizes[per_message], **cond},
-            {"name": f"recording one lifetime / its simulation, {path}", "value": round(c / bare, 1), "unit": "x",
-             **cond},
-            {"name": f"recording overhead, one CONE generation, {path}",
-             "value": round(100 * c / (bare * lifetimes_per_generation), 1), "unit": "%",
-             "lifetimes_per_generation": lifetimes_per_generation, **cond},
-        ]
-    records.append({"name": "recording one lifetime, old / new", "value": round(cost[True] / cost[False], 1),
-                    "unit": "x", "target": 20, **cond})
-    return records
+    return [
+        {"name": "recording one lifetime", "value": round(cost, 4), "unit": "s", "bag_bytes": size, **cond},
+        {"name": "recording one lifetime / its simulation", "value": round(cost / bare, 1), "unit": "x", **cond},
+        {"name": "recording overhead, one CONE generation", "value": round(100 * cost / (bare * lifetimes_per_generation), 1),
+         "unit": "%", "lifetimes_per_generation": lifetimes_per_generation, **cond},
+    ]
 
 
 def run() -> list[dict]:

@@ -19,7 +19,6 @@ from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
 from gacc_ros.interface import cdr, messages, tf, topics, wire
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
-from gacc_ros.io import markers
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.io.message_batch import MessageBatch
 from gacc_ros.recording import batch_encode
@@ -51,12 +50,12 @@ def add_lifetime_topics(bag: BagWriter, n: int) -> None:
 
 
 def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
-                    t0: float, per_message: bool = False) -> float:
+                    t0: float) -> float:
     """Run `team` for one showcase lifetime and write it at full resolution from sim time t0.
 
     Returns the sim time after it. World: the batch world (the same as `verify` re-runs).
-    Messages are encoded in batches (recording.batch_encode); per_message=True builds and
-    serializes each one instead (the per-message path, kept for the benchmark and tests).
+    Messages are encoded in batches (recording.batch_encode), byte for byte the builders'
+    messages (tests/test_cdr.py).
     """
     n = team.shape[0]
     add_lifetime_topics(bag, n)
@@ -67,10 +66,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
     def on_epoch(e, start, rec):
         seconds = clock[0] + np.arange(I + 1) * dt
-        if per_message:
-            _write_epoch_per_message(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
-        else:
-            _write_epoch(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
+        _write_epoch(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
         clock[0] += (I + 1) * dt
 
     result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
@@ -79,7 +75,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
 
 def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
-    """One recorded epoch, every topic encoded in batches, written in the per-message order:
+    """One recorded epoch, every topic encoded in batches, written in bag order:
     per step /clock, /world/state, /world/markers, /tf, then each robot's sensors and command."""
     ns = np.round(seconds * 1e9).astype(np.int64)
     clocks = batch_encode.clock(seconds)
@@ -102,29 +98,6 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     parts = [part for t in range(I + 1) for part in (clocks[t], states[t], drawn[t], frames[t], *robot_rows[t:t + 1])]
     bag.write_batch(MessageBatch(names, np.tile(np.arange(per_step), I + 1)[full], np.repeat(ns, per_step)[full],
                                  sizes.reshape(-1)[full], b"".join(parts)))
-
-
-def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
-    """One recorded epoch, one rclpy message built and serialized per sample."""
-    from rosgraph_msgs.msg import Clock
-
-    for t in range(I + 1):
-        now = float(seconds[t])
-        ns = int(round(now * 1e9))
-        stamp = t * dt  # sensors and commands are stamped as the step's world state
-        bag.write(CLOCK, Clock(clock=messages.time(now)), ns)
-        bag.write(STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
-        bag.write(MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
-        bag.write(tf.TF, tf.robots(messages.time(now), rec.pose[0, t]), ns)
-        if t == I:
-            break
-        for i in range(n):
-            k = int(rec.carrying[0, t, i])
-            sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                      messages.carried_type(k, btype), stamp)  # a Recording keeps no gripper width
-            bag.write(topics.sensors_topic(i), sensed, ns)
-            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
-                                                                answers=sensed), ns)
 
 
 class Fanout:
