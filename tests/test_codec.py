@@ -86,6 +86,8 @@ def test_a_field_added_to_a_definition_reaches_every_encoder(definitions):
     from tests.test_bag import assert_same
 
     before = _encoded()
+    views = {name: [codec().decode(d)._asdict() for d in before[name]]
+             for name, codec in ((SENSORS, wire.SensorsWire), (COMMAND, wire.CommandWire))}
     definitions("RobotSensors", "uint32 robot_id", "float64 throwaway")
     definitions("MotorCommand", "uint32 robot_id", "uint32[] throwaway_seq")
     definitions("WorldState", "string env", "float64 throwaway")
@@ -102,10 +104,10 @@ def test_a_field_added_to_a_definition_reaches_every_encoder(definitions):
                 assert got.throwaway == 0.0
             if type_name != SENSORS:
                 assert len(got.throwaway_seq) == 0
-    for old, new in zip(before[SENSORS], after[SENSORS]):  # the wire decoders follow as well
-        assert wire.SensorsWire().decode(new) == wire.SensorsWire().decode(old)
-    for old, new in zip(before[COMMAND], after[COMMAND]):
-        assert wire.CommandWire().decode(new) == wire.CommandWire().decode(old)
+    for name, codec, added in ((SENSORS, wire.SensorsWire, {"throwaway": 0.0}),
+                               (COMMAND, wire.CommandWire, {"throwaway_seq": ()})):
+        for old, new in zip(views[name], after[name]):  # the wire decoders' views gain the field
+            assert codec().decode(new)._asdict() == {**old, **added}
     for t, new in enumerate(after[STATE]):  # the head's seed now sits behind the new float64
         assert wire.world_state_head(new) == (t, "env4", 2**63 + 5, 3)
 
@@ -157,3 +159,27 @@ std_msgs/Header header
         Field("x", "float64"), Field("name", "string"), Field("nearest", "geometry_msgs/Point", 3, True),
         Field("quad", "float64", 4), Field("data", "uint8", None, True), Field("header", "std_msgs/Header")]
     assert dependencies(text, "geometry_msgs") == ["geometry_msgs/Point", "std_msgs/Header"]
+
+
+def test_a_value_for_an_added_field_is_one_edit(definitions, monkeypatch):
+    """The field's value is stated once, in messages.<type>_fields (the edit is simulated here:
+    half the robot index, the step plus a quarter): the graph's per-step bytes and the batch
+    recorder carry it (rclpy's builder would too once `make setup` rebuilt gacc_msgs)."""
+    from gacc_ros.interface import messages
+
+    definitions("RobotSensors", "uint32 robot_id", "float64 throwaway")
+    definitions("MotorCommand", "uint8 action", "float64 throwaway")
+    sensors_fields, command_fields = messages.sensors_fields, messages.command_fields
+    monkeypatch.setattr(messages, "sensors_fields", lambda step, robot, *rest: {
+        **sensors_fields(step, robot, *rest), "throwaway": np.asarray(robot) * 0.5})
+    monkeypatch.setattr(messages, "command_fields", lambda step, *rest: {
+        **command_fields(step, *rest), "throwaway": np.asarray(step) + 0.25})
+    store = _typestore(SENSORS, COMMAND)
+    encoded = _encoded()
+    for data in encoded[SENSORS]:
+        got = store.deserialize_cdr(data, SENSORS)
+        assert got.throwaway == got.robot_id * 0.5
+    for data in encoded[COMMAND]:
+        got = store.deserialize_cdr(data, COMMAND)
+        assert got.throwaway == got.step + 0.25
+    assert len({store.deserialize_cdr(d, SENSORS).throwaway for d in encoded[SENSORS]}) > 5

@@ -152,4 +152,4 @@ def test_a_frame_length_the_message_cannot_hold_goes_to_rclpy(ros_workspace):
     assert codec.values(bytes(data)) is None
     with pytest.raises(ValueError, match="bytes that are no RobotSensors"):
         codec.decode(bytes(data))
-    assert not codec._codecs  # no layout was built for it
+    assert not codec._unpackers  # no layout was built for it

@@ -386,6 +386,26 @@ def values_of(msg, prefix: str = "", out: dict | None = None) -> dict:
     return out
 
 
+def fill(msg, values: dict):
+    """msg with its fields set from path -> value ("step", "header.frame_id"; a scalar, or the
+    leaf's values for an array or sequence), as the Python types rclpy takes; returns msg."""
+    for path, value in values.items():
+        *outer, name = path.split(".")
+        target = msg
+        for part in outer:
+            target = getattr(target, part)
+        f = codec.field(codec.type_name(type(target)), name)
+        as_type = _PYTHON.get(f.type[:4], int)
+        if f.size is None and not f.sequence:
+            setattr(target, name, as_type(value))
+        else:
+            setattr(target, name, [as_type(v) for v in np.asarray(value).reshape(-1).tolist()])
+    return msg
+
+
+_PYTHON = {"floa": float, "bool": bool, "stri": str}
+
+
 def serialize(msg) -> bytes:
     """One rclpy message -> its CDR bytes, without rclpy (for writers that must not need it:
     the live view). The same bytes as rclpy's serializer on every byte CDR defines."""

@@ -53,10 +53,20 @@ def fields(msg_type: str) -> tuple[msgdef.Field, ...]:
     return tuple(out)
 
 
+@lru_cache(maxsize=None)
+def field(msg_type: str, name: str) -> msgdef.Field:
+    """The field `name` of 'pkg/msg/Type' (KeyError: no such field)."""
+    for f in fields(msg_type):
+        if f.name == name:
+            return f
+    raise KeyError(f"{short_name(msg_type)} has no field {name}")
+
+
 def clear_caches() -> None:
     """Forget every definition read: for definitions that changed (tests)."""
     msgdef.clear_caches()
     fields.cache_clear()
+    field.cache_clear()
     _head_plan.cache_clear()
 
 

@@ -16,8 +16,8 @@ length covers every sender.
 
 from __future__ import annotations
 
+import collections
 import functools
-from typing import NamedTuple
 
 import numpy as np
 
@@ -48,6 +48,11 @@ def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds:
 
 
 @functools.lru_cache(maxsize=16)
+def _robot_ids(n: int) -> list[int]:
+    return list(range(n))
+
+
+@functools.lru_cache(maxsize=16)
 def _robot_frames(n: int, prefix: str = "") -> list[bytes]:
     return [(prefix + tf.robot_frame(i)).encode() for i in range(n)]
 
@@ -65,35 +70,64 @@ def _frame_groups(n: int) -> list:
     return out
 
 
+class _Packers(dict):
+    """frame_id length -> `cdr.Record.packer` of the header and these leaves, built on first use."""
+
+    def __init__(self, codec: "_Codec", paths: tuple):
+        super().__init__()
+        self.codec, self.paths = codec, ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", *paths)
+
+    def __missing__(self, frame_len: int):
+        pack = self[frame_len] = self.codec.record(frame_len).packer(*self.paths)
+        return pack
+
+
 class _Codec:
-    """One message type's per-step codec: a packer and an unpacker of the fields it carries per
-    frame_id length (and fixed sequence lengths), built on first use."""
+    """One message type's per-step codec, laid out from its definition (interface/codec.py):
+    packers of the header and the fields messages.<type>_fields gives, and an unpacker of
+    every leaf into a view, per frame_id length (and fixed sequence lengths), built on first
+    use."""
 
-    FIELDS: tuple[str, ...] = ()  # the leaves encode and decode carry, in their order
-
-    def __init__(self, type_name: str, sequences: dict | None = None):
+    def __init__(self, type_name: str, view_base: type, sequences: dict | None = None):
         self.type_name = type_name
         self.cls = cdr.message_class(type_name)  # rclpy's, for messages of other layouts
         self.sequences = dict(sequences or {})
-        self._codecs: dict[int, tuple] = {}
+        self.FIELDS = tuple(self._layout(0).leaves)  # every leaf, in message order
+        self.View = _view(view_base, self.FIELDS)
+        self._unpackers: dict[int, object] = {}
+        self._packers: dict[tuple, _Packers] = {}
 
-    def codec(self, frame_len: int) -> tuple:
-        """(pack, unpack) of FIELDS for a frame_id of frame_len bytes."""
-        pair = self._codecs.get(frame_len)
-        if pair is None:
-            rec = cdr.Record(layout(self.type_name, {"header": {"frame_id": frame_len}, **self.sequences}))
-            pair = self._codecs[frame_len] = (rec.packer(*self.FIELDS), rec.unpacker(*self.FIELDS))
-        return pair
+    def _layout(self, frame_len: int) -> cdr.Layout:
+        return layout(self.type_name, {"header": {"frame_id": frame_len}, **self.sequences})
+
+    def record(self, frame_len: int) -> cdr.Record:
+        return cdr.Record(self._layout(frame_len))
+
+    def packers(self, paths: tuple) -> _Packers:
+        """frame_id length -> pack(sec, nanosec, frame, *values of paths) -> bytes."""
+        found = self._packers.get(paths)
+        if found is None:
+            found = self._packers[paths] = _Packers(self, paths)
+        return found
 
     def values(self, data: bytes) -> tuple | None:
         """FIELDS of a message of this codec's layout, or None (another layout: use rclpy)."""
         frame_len = int.from_bytes(data[_FRAME_LEN], "little") - 1
         if not 0 <= frame_len <= len(data) - 16:  # a length the data cannot hold: not ours to build a layout for
             return None
+        unpack = self._unpackers.get(frame_len)
+        if unpack is None:
+            unpack = self._unpackers[frame_len] = self.record(frame_len).unpacker(*self.FIELDS)
         try:
-            return self.codec(frame_len)[1](data)
+            return unpack(data)
         except ValueError:
             return None
+
+    def decode(self, data: bytes):
+        """A view of every field of the message (the header as sec, nanosec, frame (bytes); a
+        nested field's name with _ for .); a message of another layout through rclpy."""
+        v = self.values(data)
+        return self.View._make(self.rclpy_values(data) if v is None else v)
 
     def rclpy_values(self, data: bytes) -> tuple:
         """FIELDS of rclpy's decoding of data (`rclpy_message`), as `values` gives them."""
@@ -121,20 +155,20 @@ class _Codec:
         return msg
 
 
-class SensorsView(NamedTuple):
-    """A decoded RobotSensors (a tuple: built in one call per robot and step)."""
+_HEADER_NAMES = {"header.stamp.sec": "sec", "header.stamp.nanosec": "nanosec", "header.frame_id": "frame"}
 
-    sec: int
-    nanosec: int
-    frame: bytes
-    step: int
-    robot_id: int
-    ir: tuple
-    light: tuple
-    light_setting: int
-    gripper_setting: int
-    carried_type: int
-    carried_block: int
+
+@functools.lru_cache(maxsize=None)
+def _view(base: type, paths: tuple) -> type:
+    """A named tuple of these leaves (a tuple: built in one call per robot and step)."""
+    names = [_HEADER_NAMES.get(p, p.replace(".", "_")) for p in paths]
+    return type(base.__name__, (collections.namedtuple(base.__name__, names), base), {"__slots__": ()})
+
+
+class HeaderView:
+    """What a decoded per-step message adds to its fields: the header's stamp and frame_id."""
+
+    __slots__ = ()
 
     @property
     def stamp(self) -> tuple[int, int]:
@@ -145,23 +179,48 @@ class SensorsView(NamedTuple):
         return self.frame.decode()
 
 
-class CommandView(NamedTuple):
-    """A decoded MotorCommand: the fields the world reads."""
+class SensorsView(HeaderView):
+    """A decoded RobotSensors: sec, nanosec, frame, then its fields by name."""
 
-    step: int
-    robot_id: int
-    action: int
-    outputs: tuple
+    __slots__ = ()
+
+
+class CommandView(HeaderView):
+    """A decoded MotorCommand: sec, nanosec, frame, then its fields by name."""
+
+    __slots__ = ()
+
+
+def _columns(values, n: int) -> list:
+    """Each value (a scalar, a list or an array of n rows) as a list of n Python values."""
+    out = []
+    for v in values:
+        if isinstance(v, np.ndarray) and v.ndim:
+            out.append(v.tolist())
+        elif isinstance(v, list):
+            out.append(v)
+        else:
+            out.append([v.item() if isinstance(v, np.generic) else v] * n)
+    return out
+
+
+def _argument_paths(fields, arity: int) -> tuple | None:
+    """The field each argument of `fields` (messages.<type>_fields) goes to, in argument order,
+    when each argument is one field as given (none computed, none left out); else None."""
+    probes = [object() for _ in range(arity)]
+    try:
+        found = {id(v): path for path, v in fields(*probes).items()}
+    except TypeError:  # a value computed from an argument
+        return None
+    paths = tuple(found.get(id(p)) for p in probes)
+    return paths if None not in paths and len(found) == arity else None
 
 
 class SensorsWire(_Codec):
     """gacc_msgs/RobotSensors."""
 
-    FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "step", "robot_id", "ir", "light",
-              "light_setting", "gripper_setting", "carried_type", "carried_block")
-
     def __init__(self, frame_prefix: str = ""):
-        super().__init__("gacc_msgs/msg/RobotSensors")
+        super().__init__("gacc_msgs/msg/RobotSensors", SensorsView)
         self.frame_prefix = frame_prefix  # before each robot's frame (a namespaced world's, tf.py)
 
     def encode(self, step: int, inputs, light_setting, gripper_setting, carried_block, btype,
@@ -171,38 +230,34 @@ class SensorsWire(_Codec):
         btype (Q,) the block types. One struct call per robot (for one step that beats numpy's
         per-call overhead)."""
         sec, nanosec = _stamp(seconds)
-        rows = zip(_robot_frames(len(inputs), self.frame_prefix), inputs[:, :8].tolist(), inputs[:, 8:16].tolist(),
-                   np.asarray(light_setting).tolist(), np.asarray(gripper_setting).tolist(),
-                   messages.carried_types(carried_block, btype).tolist(), np.asarray(carried_block).tolist())
-        step = int(step)
-        return [self.codec(len(frame))[0](sec, nanosec, frame, step, i, ir, light, setting, grip, ctype, block)
-                for i, (frame, ir, light, setting, grip, ctype, block) in enumerate(rows)]
-
-    def decode(self, data: bytes) -> "SensorsView":
-        """A view with RobotSensors' fields (the header as stamp (sec, nanosec) and frame_id)."""
-        v = self.values(data)
-        return SensorsView._make(self.rclpy_values(data) if v is None else v)
+        n = len(inputs)
+        fields = messages.sensors_fields(int(step), _robot_ids(n), np.asarray(inputs), np.asarray(light_setting),
+                                         np.asarray(gripper_setting), np.asarray(carried_block),
+                                         messages.carried_types(carried_block, btype))
+        packers = self.packers(tuple(fields))
+        return [packers[len(frame)](sec, nanosec, frame, *row)
+                for frame, row in zip(_robot_frames(n, self.frame_prefix), zip(*_columns(fields.values(), n)))]
 
 
 class CommandWire(_Codec):
     """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode through rclpy)."""
 
-    FIELDS = ("header.stamp.sec", "header.stamp.nanosec", "header.frame_id", "step", "robot_id", "action", "outputs")
-
     def __init__(self):
-        super().__init__("gacc_msgs/msg/MotorCommand", {"outputs": 4})
+        super().__init__("gacc_msgs/msg/MotorCommand", CommandView, {"outputs": 4})
+        # one command a robot and step: a packer in messages.command_fields' argument order, read
+        # once, spares a dict a message
+        paths = _argument_paths(messages.command_fields, 4)
+        self._direct = None if paths is None else self.packers(paths)
 
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
         """The bytes of messages.command(...) answering the decoded sensors `answers`."""
-        frame = answers.frame
-        return self.codec(len(frame))[0](answers.sec, answers.nanosec, frame, int(step), int(robot), int(action),
-                                         outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
+        frame, outputs = answers.frame, (outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
                                          else [float(v) for v in outputs_row])
-
-    def decode(self, data: bytes) -> "CommandView":
-        """A view with MotorCommand's step, robot_id, action and outputs."""
-        v = self.values(data)
-        return CommandView._make((self.rclpy_values(data) if v is None else v)[3:])
+        if self._direct is not None:
+            return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,
+                                            int(action))
+        fields = messages.command_fields(int(step), int(robot), outputs, int(action))
+        return self.packers(tuple(fields))[len(frame)](answers.sec, answers.nanosec, frame, *fields.values())
 
 
 class ClockWire:

@@ -26,20 +26,28 @@ def clock(seconds: np.ndarray) -> list[bytes]:
                                                                    "clock.nanosec": nsec[:, None]}, len(seconds)))
 
 
+def _per_robot_step(fields: dict, I: int, n: int) -> dict:
+    """Field values broadcast over steps and robots ((I, n, k) or less) as (I * n, k), step-major."""
+    out = {}
+    for path, v in fields.items():
+        v = np.asarray(v)
+        v = v if v.ndim == 3 else v[..., None]
+        out[path] = np.broadcast_to(v, (I, n, v.shape[-1])).reshape(I * n, -1)
+    return out
+
+
 def _sensor_values(rec, b: int, btype: np.ndarray) -> dict:
     I, n = rec.actions.shape[1:3]
     carry = rec.carrying[b, :I]
-    steps = np.broadcast_to(np.arange(I)[:, None], (I, n)).reshape(-1, 1)
-    return {"step": steps, "robot_id": np.tile(np.arange(n), I)[:, None],
-            "ir": rec.inputs[b, :, :, :8].reshape(-1, 8), "light": rec.inputs[b, :, :, 8:].reshape(-1, 8),
-            "light_setting": rec.setting[b, :I].reshape(-1, 1), "carried_block": carry.reshape(-1, 1),
-            "carried_type": messages.carried_types(carry, btype).reshape(-1, 1)}
+    return _per_robot_step(messages.sensors_fields(  # a Recording keeps no gripper width
+        np.arange(I)[:, None], np.arange(n)[None, :], rec.inputs[b], rec.setting[b, :I], 0, carry,
+        messages.carried_types(carry, btype)), I, n)
 
 
 def _command_values(rec, b: int) -> dict:
     I, n = rec.actions.shape[1:3]
-    return {"step": np.repeat(np.arange(I), n)[:, None], "robot_id": np.tile(np.arange(n), I)[:, None],
-            "action": rec.actions[b].reshape(-1, 1), "outputs": rec.outputs[b].reshape(-1, 4)}
+    return _per_robot_step(messages.command_fields(np.arange(I)[:, None], np.arange(n)[None, :], rec.outputs[b],
+                                                   rec.actions[b]), I, n)
 
 
 def robot_steps(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
