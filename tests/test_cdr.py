@@ -194,44 +194,30 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     assert len(shapes) > 5  # the groups by shape were exercised
 
 
-def _record_per_message(bag, env, team, seed, params, generation, t0) -> None:
-    """The oracle of the batch recorder: the same lifetime as record_lifetime records, one
-    rclpy message built by the builders and serialized per sample, in the recorder's order."""
+def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
+    """The oracle of the batch recorder (record_lifetime's write_epoch): one rclpy message built
+    by the builders and serialized per sample, in the recorder's order."""
     from rosgraph_msgs.msg import Clock
 
-    from gacc_ros.evaluation import BatchEvaluator
     from gacc_ros.interface import messages, tf, topics
     from gacc_ros.io import markers
-    from gacc_ros.recording.recorder import add_lifetime_topics
 
-    n = team.shape[0]
-    add_lifetime_topics(bag, n)
-    ev = BatchEvaluator(env, n, params)
-    btype = ev.environment.block_types()
-    dt, I = float(params["iteration_dt"]), int(params["iterations"])
-    clock = [t0]
-
-    def on_epoch(e, start, rec):
-        for t in range(I + 1):
-            now = clock[0] + t * dt
-            ns = int(round(now * 1e9))
-            bag.write(topics.CLOCK, Clock(clock=messages.time(now)), ns)
-            bag.write(topics.STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
-            bag.write(topics.MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, ev.cfg, messages.time(now)), ns)
-            bag.write(tf.TF, tf.robots(messages.time(now), rec.pose[0, t]), ns)
-            if t == I:
-                break
-            for i in range(n):
-                k = int(rec.carrying[0, t, i])
-                sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                          messages.carried_type(k, btype), t * dt)  # stamped as the step's state
-                bag.write(topics.sensors_topic(i), sensed, ns)
-                bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
-                                                                    answers=sensed), ns)
-        clock[0] += (I + 1) * dt
-
-    result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
-    bag.write(topics.LIFETIME, messages.lifetime_result(env, seed, generation, result), int(round(clock[0] * 1e9)))
+    for t in range(I + 1):
+        now = float(seconds[t])
+        ns = int(round(now * 1e9))
+        bag.write(topics.CLOCK, Clock(clock=messages.time(now)), ns)
+        bag.write(topics.STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
+        bag.write(topics.MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
+        bag.write(tf.TF, tf.robots(messages.time(now), rec.pose[0, t]), ns)
+        if t == I:
+            break
+        for i in range(n):
+            k = int(rec.carrying[0, t, i])
+            sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                                      messages.carried_type(k, btype), t * dt)  # stamped as the step's state
+            bag.write(topics.sensors_topic(i), sensed, ns)
+            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
+                                                                answers=sensed), ns)
 
 
 def test_a_batch_recorded_lifetime_reads_back_like_the_per_message_one(tmp_path, ros_workspace):
@@ -252,7 +238,7 @@ def test_a_batch_recorded_lifetime_reads_back_like_the_per_message_one(tmp_path,
     params = P.merge(P.defaults(), {"epochs": 2, "iterations": 12})
     team = np.random.default_rng(4).uniform(-1, 1, (3, 4, 24))
     with BagWriter(tmp_path / "old", chunk_size=8192) as bag:
-        _record_per_message(bag, "1", team, 9, params, 0, 1.5)
+        record_lifetime(bag, "1", team, 9, params, 0, 1.5, write_epoch=_write_epoch_per_message)
     with BagWriter(tmp_path / "new", chunk_size=8192) as bag:
         end = record_lifetime(bag, "1", team, 9, params, 0, 1.5)
     assert end == pytest.approx(1.5 + 2 * 13 * params["iteration_dt"])

@@ -50,12 +50,13 @@ def add_lifetime_topics(bag: BagWriter, n: int) -> None:
 
 
 def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, params: dict, generation: int,
-                    t0: float) -> float:
+                    t0: float, write_epoch=None) -> float:
     """Run `team` for one showcase lifetime and write it at full resolution from sim time t0.
 
     Returns the sim time after it. World: the batch world (the same as `verify` re-runs).
     Messages are encoded in batches (recording.batch_encode), byte for byte the builders'
-    messages (tests/test_cdr.py).
+    messages: tests/test_cdr.py hands in, as write_epoch, a writer of one built message a
+    sample (`_write_epoch`'s arguments) to check that.
     """
     n = team.shape[0]
     add_lifetime_topics(bag, n)
@@ -66,7 +67,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
 
     def on_epoch(e, start, rec):
         seconds = clock[0] + np.arange(I + 1) * dt
-        _write_epoch(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
+        (write_epoch or _write_epoch)(bag, rec, e, seconds, btype, ev.cfg, env, seed, dt, I, n)
         clock[0] += (I + 1) * dt
 
     result = ev.evaluate(team[None], np.array([seed]), on_epoch=on_epoch)
