@@ -169,6 +169,8 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
                 assert np.array_equal(np.array([r.outputs for r in s.robots]), rec.outputs[0, s.step - 1])
         assert life.fitness == res.fitness[0] and list(life.placed) == res.placed[0].tolist()
         assert list(steps[-1].robot_placed) == rec.final.ri[0, :, layout.N_PLACED].tolist()  # individual credit (E-16)
+        per_robot = rec.final.ri[0][:, list(layout.ROBOT_COUNTS.values())]  # placed, drops, ..., refused (I-21)
+        assert list(steps[-1].robot_counts) == per_robot.reshape(-1).tolist()
         assert list(life.behaviour) == res.behaviour[0].reshape(-1).tolist()
         assert list(life.switches) == res.switches[0].tolist() and list(life.faults) == [0, 0, 0]
     # the lifetimes really did something: robots moved

@@ -152,7 +152,7 @@ def world_state(seconds: float, env: str, seed: int, epoch: int, step: int, iter
     blocks (Q, 4) x, y, state, structure; btype (Q,) 0 A, 1 B; structures: Structure messages.
     Optional: actions (n,), outputs (n, 4) of the last step; gripper (n,); speeds ((n,), (n,))
     linear and angular; faults_now (n,) bool; counts: stats, behaviour, switches, robot_placed,
-    faults (flat arrays of the epoch so far).
+    faults, robot_counts (flat arrays of the epoch so far).
     """
     m = _msgs()
     ws = m.WorldState()

@@ -156,6 +156,7 @@ class GraphEvaluator(Closing):
         behaviour = np.zeros((T, n, 8), dtype=np.int64)
         switches = np.zeros((T, n), dtype=np.int64)
         robot_placed = np.zeros((T, n))
+        counts = {name: np.zeros((T, n), dtype=np.int64) for name in layout.ROBOT_COUNTS}
         self.faults = np.zeros((T, n), dtype=np.int64)
         for k in range(T):
             self._load_team(teams[k])
@@ -165,11 +166,14 @@ class GraphEvaluator(Closing):
                 behaviour[k] += np.asarray(m.behaviour, dtype=np.int64).reshape(n, 8)
                 switches[k] += np.asarray(m.switches, dtype=np.int64)
                 robot_placed[k] += np.asarray(m.robot_placed, dtype=np.float64)
+                per_robot = np.asarray(m.robot_counts, dtype=np.int64).reshape(n, len(layout.ROBOT_COUNTS))
+                for j, name in enumerate(layout.ROBOT_COUNTS):
+                    counts[name][k] += per_robot[:, j]
                 self.faults[k] += np.asarray(m.faults, dtype=np.int64)
             if self.faults[k].any():
                 self.node.get_logger().warning(f"lifetime {k} (seed {int(seeds[k])}): faults per robot "
                                                f"{self.faults[k].tolist()}")
-        return collect(self.spec, self.cfg, stats, behaviour, switches, robot_placed, I)
+        return collect(self.spec, self.cfg, stats, behaviour, switches, robot_placed, I, counts)
 
     def close(self) -> None:
         for client in [self._reset, *self._load]:

@@ -266,7 +266,8 @@ class WorldNode(Node):
             structures.append(messages.structure(sid, ids, [int(c) + 1 for c in s.cells[0, sid, :size, 2]], correct=size,
                                                  required=int(self.spec.structure_size)))
         counts = {"stats": self.stats, "behaviour": self.behaviour, "switches": self.switches,
-                  "robot_placed": ri[:, layout.N_PLACED], "faults": self.faults}
+                  "robot_placed": ri[:, layout.N_PLACED], "faults": self.faults,
+                  "robot_counts": ri[:, list(layout.ROBOT_COUNTS.values())]}
         msg = messages.world_state(seconds, self.env_name, self.seed, self.epoch, self.t, self.iterations,
                                     self.phase == "done", pose, ri[:, layout.SETTING], ri[:, layout.CARRY], blocks, btype,
                                     structures, self.stats[layout.ST_PLACED], actions=self.actions, outputs=self.outputs,
