@@ -107,7 +107,8 @@ def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> 
 
 
 def defaults() -> dict[str, Any]:
-    return {k: s.default for k, s in SPECS.items()}
+    """Every parameter at its default, of its spec's kind (like every value merge hands out)."""
+    return {k: coerce(k, s.default, f"default of '{k}'") for k, s in SPECS.items()}
 
 
 # Integer parameters that also take a name (YAML and flags): `budget: lifetimes`, `--budget lifetimes`.
@@ -138,7 +139,10 @@ def coerce(key: str, value: Any, where: str | None = None, spec: Spec | None = N
             raise ConfigError(f"{where} must be a number{names}, got {value!r}")
         if kind is int and not isinstance(value, int):
             raise ConfigError(f"{where} must be a whole number, got {value!r}")
-        value = kind(value)
+        try:
+            value = kind(value)
+        except OverflowError:  # an int too large for a float
+            raise ConfigError(f"{where} must be finite, got a number too large for a float ({spec.doc})") from None
         if not math.isfinite(value):
             raise ConfigError(f"{where} must be finite, got {value!r} ({spec.doc})")
     elif kind in (bool, str):
@@ -166,8 +170,10 @@ ALIASES = {"move_frame": ("move_world_frame", lambda v: 1 - v)}  # 1 meant the r
 
 
 def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "parameters") -> dict[str, Any]:
-    """Return base updated with validated overrides; unknown keys are refused."""
-    out = dict(base)
+    """Return base updated with validated overrides; unknown keys are refused. Every value of a
+    SPECS key comes out of its spec's kind (coerce), the base's too, so that consumers read
+    params["iterations"] as an int and params["arena_size"] as a float without casting."""
+    out = {k: coerce(k, v, f"{source}: '{k}'") if k in SPECS else v for k, v in base.items()}
     for key, value in overrides.items():
         if key in ALIASES:
             key, value = ALIASES[key][0], ALIASES[key][1](coerce(ALIASES[key][0], value, f"{source}: '{key}'"))
@@ -212,5 +218,5 @@ def check_size(params: Mapping[str, Any], team_size: int, source: str) -> None:
 
 def population_size(params: Mapping[str, Any], team_size: int) -> int:
     """Genotypes per population: the explicit value, else Table 1's 10000 / team size."""
-    explicit = int(params["genotypes_per_population"])
+    explicit = params["genotypes_per_population"]
     return explicit if explicit > 0 else max(2, 10000 // team_size)
