@@ -35,5 +35,5 @@ def mutant_teams(team: np.ndarray, rng: np.random.Generator, teams: int, params:
     from gacc_ros.evolution.operators import burst_mutation
 
     base = np.broadcast_to(np.asarray(team, dtype=np.float64), (teams,) + np.shape(team))
-    return burst_mutation(np.array(base), rng, float(params["mutation_prob"]), float(params["cauchy_scale"]),
-                          float(params["gene_range"]))
+    return burst_mutation(np.array(base), rng, params["mutation_prob"], params["cauchy_scale"],
+                          params["gene_range"])

@@ -56,12 +56,12 @@ def reachability(params: dict, env: str = "4", team_size: int = 20, teams: int =
     from gacc_ros.evolution.operators import burst_mutation
 
     rng = np.random.default_rng(seed)
-    g = float(params["gene_range"])
+    g = params["gene_range"]
     sources = {"random [-1, 1] networks": rng.uniform(-g, g, (teams, team_size, 4, 24))}
     if base_team is not None:
         base = np.broadcast_to(np.asarray(base_team, dtype=np.float64), (teams,) + np.shape(base_team))
-        sources["mutants of the given team"] = burst_mutation(base, rng, float(params["mutation_prob"]),
-                                                              float(params["cauchy_scale"]), g)
+        sources["mutants of the given team"] = burst_mutation(base, rng, params["mutation_prob"],
+                                                              params["cauchy_scale"], g)
     rows = []
     seeds = np.arange(teams, dtype=np.int64) + seed
     # the old reading, the one type choice from the old all-A start, and today's defaults
@@ -113,7 +113,7 @@ def s_distribution(params: dict, env: str = "4", team_size: int = 20, lifetimes:
                    teams: dict[str, np.ndarray] | None = None) -> list[dict]:
     """Rows (controller, reading, S quantiles, share specialised, label shares) per robot lifetime."""
     rng = np.random.default_rng(seed)
-    g = float(params["gene_range"])
+    g = params["gene_range"]
     zeros = np.zeros((lifetimes, team_size, 4, 24))
     cases = {"random [-1, 1] networks": (rng.uniform(-g, g, (lifetimes, team_size, 4, 24)), None),
              "heuristic (6.2)": (zeros, np.full(team_size, layout.KIND_HEURISTIC)),
@@ -122,7 +122,7 @@ def s_distribution(params: dict, env: str = "4", team_size: int = 20, lifetimes:
         team = np.asarray(team, dtype=np.float64)
         cases[name] = (np.broadcast_to(team, (lifetimes,) + team.shape), None)
     seeds = np.arange(lifetimes, dtype=np.int64) + seed
-    thr = float(params["specialization_threshold"])
+    thr = params["specialization_threshold"]
     rows = []
     for name, (pop, kinds) in cases.items():
         for reading, over in (("actions, every iteration (old)", OLD_S), ("behaviours, activity periods", {})):
@@ -189,7 +189,7 @@ def reference(params: dict, envs=("4", "9"), teams=(20, 50), lifetimes: int = 5,
     seeds = np.arange(lifetimes, dtype=np.int64) + seed
     rows = []
     for env in envs:
-        cap = capacity.max_placeable(env, mode=int(params["assembly_rule"]))[0]
+        cap = capacity.max_placeable(env, mode=params["assembly_rule"])[0]
         for n in teams:
             for strategy in REFERENCE:
                 r = _evaluate(env, np.zeros((lifetimes, n, 4, 24)), seeds, params, reference_kinds(strategy, n, share))

@@ -92,7 +92,7 @@ def run(args) -> int:
 
         world = final["state"].world(0, ev.cfg)
         render_png({**world, "fitness": float(result.placed[0, -1]), "env": args.env,
-                    "step": int(params["iterations"])}, args.png,
+                    "step": params["iterations"]}, args.png,
                    title=f"env {args.env}, {args.controller}, seed {args.seed}: final arena")
         print(f"arena: {args.png}")
     return 0

@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     A.check_batch(n, args.lifetimes, "--lifetimes")
     out = check_out_dir(args.out or args.run_dir)
     seed = int(run_info["seed"] if args.seed is None else args.seed)
-    thr = float(params["specialization_threshold"])
+    thr = params["specialization_threshold"]
     mp, exact = max_placeable(env)
     common = {"method": run_info["method"], "env": env, "team": n, "run": "", "seed": seed,
               "generations": len(run_info.get("log", [])), "population": P.population_size(params, n),

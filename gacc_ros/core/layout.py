@@ -98,17 +98,17 @@ _COPIED = ((C_R, "robot_radius"), (C_REACH, "grip_reach"), (C_INT_A, "light_inte
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:
     """Constants of the world, in SI units, derived from the Table 1 parameters."""
-    L = float(params["arena_size"])
-    rng = float(params["sensor_range_frac"]) * L
+    L = params["arena_size"]
+    rng = params["sensor_range_frac"] * L
     cfg = np.zeros(NCFG)
     for index, name in _COPIED:
         cfg[index] = float(params[name])
     cfg[C_L] = L
-    cfg[C_ZONE_LO] = (L - float(params["zone_size"])) / 2
-    cfg[C_ZONE_HI] = (L + float(params["zone_size"])) / 2
+    cfg[C_ZONE_LO] = (L - params["zone_size"]) / 2
+    cfg[C_ZONE_HI] = (L + params["zone_size"]) / 2
     cfg[C_RANGE] = rng
-    cfg[C_DMAX] = float(params["move_range_frac"]) * L
-    cfg[C_DELTA] = min(float(params["distance_bound"]), 0.5 * rng)
+    cfg[C_DMAX] = params["move_range_frac"] * L
+    cfg[C_DELTA] = min(params["distance_bound"], 0.5 * rng)
     # grid cells no smaller than the sensor range, so a 3x3 neighbourhood covers it
     grid = max(1, int(math.floor(L / max(rng, 2 * cfg[C_R], cfg[C_REACH]))))
     cfg[C_GRID] = grid

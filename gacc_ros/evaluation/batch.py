@@ -33,8 +33,8 @@ class BatchEvaluator(Closing):
         self.cfg = layout.make_cfg(self.params)
 
     def _step(self, state, weights, behaviour, switches, record):
-        return batch.run_epoch(state, self.cfg, self.environment.rule, weights, int(self.params["iterations"]),
-                               int(self.params["contact_iterations"]), behaviour, switches, record)
+        return batch.run_epoch(state, self.cfg, self.environment.rule, weights, self.params["iterations"],
+                               self.params["contact_iterations"], behaviour, switches, record)
 
     def evaluate(self, teams, seeds, kinds=None, on_epoch=None) -> EvalResult:
         teams, seeds = check_teams(teams, seeds, self.team_size)

@@ -38,7 +38,7 @@ def run_lifetimes(environment, params: dict, cfg: np.ndarray, teams: np.ndarray,
                   step_epoch: EpochStepper, on_epoch=None) -> EvalResult:
     """Evaluate T teams; on_epoch(epoch, state, recording) sees each epoch (for bags)."""
     T, n = teams.shape[:2]
-    E, I = int(params["epochs"]), int(params["iterations"])
+    E, I = params["epochs"], params["iterations"]
     behaviour = np.zeros((T, n, 8), dtype=np.int64)
     switches = np.zeros((T, n), dtype=np.int64)
     stats = np.zeros((T, E, layout.NSTAT))

@@ -11,4 +11,4 @@ class PymunkEvaluator(BatchEvaluator):
 
     def _step(self, state, weights, behaviour, switches, record):
         return pymunk_world.run_epoch(state, self.cfg, self.environment.rule, self.params, weights,
-                                      int(self.params["iterations"]), behaviour, switches, record)
+                                      self.params["iterations"], behaviour, switches, record)

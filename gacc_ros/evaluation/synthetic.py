@@ -22,7 +22,7 @@ class SyntheticEvaluator(Closing):
         self.params = dict(params)
         self.n = team_size
         self.noise = noise
-        self.epochs, self.iterations = int(params["epochs"]), int(params["iterations"])
+        self.epochs, self.iterations = params["epochs"], params["iterations"]
         self.target = np.random.default_rng(12345).uniform(-0.5, 0.5, (4, 24))
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:

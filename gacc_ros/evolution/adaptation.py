@@ -71,14 +71,14 @@ class Adaptation:
                  inter_ceiling: float = np.inf):
         self.gst, self.sst = float(gst), float(sst)
         self.gdm, self.sdm = gdm, sdm
-        self.v, self.w = int(params["stagnation_v"]), int(params["stagnation_w"])
-        self.delta_gst, self.delta_sst = float(params["delta_gst"]), float(params["delta_sst"])
+        self.v, self.w = params["stagnation_v"], params["stagnation_w"]
+        self.delta_gst, self.delta_sst = params["delta_gst"], params["delta_sst"]
         self.quantiles = int(params.get("threshold_scale", 0)) == 1
         self.inter_ceiling = float(inter_ceiling)
         if self.quantiles:
             self.gst_range = self.sst_range = QUANTILE_RANGE
         else:
-            self.gst_range, self.sst_range = (0.0, 2.0 * float(params["gene_range"])), (0.0, 1.0)
+            self.gst_range, self.sst_range = (0.0, 2.0 * params["gene_range"]), (0.0, 1.0)
         self.per_controller = int(params.get("stagnation_signal", 1)) == 1
         k = n if self.per_controller else 1
         self.stagnant_v = np.zeros(k, dtype=np.int64)

@@ -89,7 +89,7 @@ class Algorithm(abc.ABC):
 
     def _credit(self, result: EvalResult) -> np.ndarray:
         """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16)."""
-        return result.credit(int(self.params["individual_credit"]) == 1)
+        return result.credit(self.params["individual_credit"] == 1)
 
     def _mutate(self, genes: np.ndarray) -> np.ndarray:
         """Step 6 (2.4): burst mutation of every gene with probability mutation_prob."""

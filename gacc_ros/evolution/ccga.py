@@ -36,15 +36,15 @@ class Ccga(Algorithm):
         """E-12a: under the lifetimes budget CCGA gets the lifetimes CONE spends, P / hidden
         genotypes of whole networks per population (CONE's sub-population size m)."""
         full = population_size(params, team_size)
-        if int(params["budget"]) == LIFETIMES_BUDGET:
-            return max(2, full // int(params["hidden"]))
+        if params["budget"] == LIFETIMES_BUDGET:
+            return max(2, full // params["hidden"])
         return full
 
     def __init__(self, team_size, params, seed, init_controller=None):
         super().__init__(team_size, params, seed)
-        self.e = ops.elite_count(self.pop_size, float(params["elite_fraction"]))
+        self.e = ops.elite_count(self.pop_size, params["elite_fraction"])
         shape = (self.n, self.pop_size, 96)
-        g = float(params["gene_range"])
+        g = params["gene_range"]
         if init_controller is None:
             self.pop = self.rng.uniform(-g, g, shape)
         else:  # 4.4: burst-mutated copies of the flattened shaped controller

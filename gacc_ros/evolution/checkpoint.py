@@ -153,7 +153,7 @@ def check_state(run: dict, state: dict[str, np.ndarray], where: str) -> None:
     if not 0 <= gen <= run["generations"] or gen != len(run["log"]):
         raise ConfigError(f"{where}: algorithm state is at generation {gen}, its log holds {len(run['log'])} "
                           f"of {run['generations']}")
-    bound = float(params["gene_range"])
+    bound = params["gene_range"]
     for key in ("pop", "best_team"):
         if not np.isfinite(state[key]).all() or np.abs(state[key]).max(initial=0.0) > bound:
             raise ConfigError(f"{where}: entry 'a_{key}' holds genes that are not finite numbers in "

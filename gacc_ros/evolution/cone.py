@@ -34,11 +34,11 @@ class Cone(Algorithm):
 
     def __init__(self, team_size, params, seed, init_controller=None):
         super().__init__(team_size, params, seed)
-        self.u = int(params["hidden"])
+        self.u = params["hidden"]
         self.m = max(2, self.pop_size // self.u)
-        self.e = ops.elite_count(self.m, float(params["elite_fraction"]))
+        self.e = ops.elite_count(self.m, params["elite_fraction"])
         shape = (self.n, self.u, self.m, 24)
-        g = float(params["gene_range"])
+        g = params["gene_range"]
         if init_controller is None:
             self.pop = self.rng.uniform(-g, g, shape)
         else:  # 4.4: burst-mutated copies of the shaped controller, neuron j -> sub-population j
@@ -77,7 +77,7 @@ class Cone(Algorithm):
             return
         k = self._record_best(result, self.teams)
         s = degree(result.switches[k], result.possible_switches)
-        lab = spec_labels(result.behaviour[k], s, float(self.params["specialization_threshold"]))
+        lab = spec_labels(result.behaviour[k], s, self.params["specialization_threshold"])
         # step 3: the elite lifetime's fitness overwrites; re-rank each population's elite by it
         rank = np.stack([ops.rank_order(c) for c in self._credit(result).T])  # (n, e)
         elites = np.take_along_axis(self.pop, np.take_along_axis(self.elite_idx, rank[:, None, :], axis=2)[..., None],
@@ -91,7 +91,7 @@ class Cone(Algorithm):
         gst, sst = self.adapt.gst, self.adapt.sst
         if self.inter:
             # genes in gene-range units, so that GST means the same whatever the range (E-6)
-            scaled = elites / float(self.params["gene_range"])
+            scaled = elites / self.params["gene_range"]
             partner, judged = select_partners(scaled, s, lab, gst, sst, self.gdm, self.sdm, self.rng, self.quantiles)
         else:
             partner = np.full((self.n, self.u), -1, dtype=np.int64)

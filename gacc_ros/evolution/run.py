@@ -116,7 +116,7 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
                 _progress(summary, run["generations"], start, timing)
     if out is not None:
         meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
-                "fitness": float(algo.best_fitness), "gene_range": float(params["gene_range"])}
+                "fitness": float(algo.best_fitness), "gene_range": params["gene_range"]}
         export_team(best_team_path(out), algo.best_team, meta)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}
 

@@ -33,10 +33,10 @@ def shaping_params(params: dict, task: str | None = None) -> dict:
     """The parameters of a shaping task: shaping_population genotypes, and the task's own light
     setting at the start of an epoch where it fixes one (I-11)."""
     p = dict(params)
-    if int(p["genotypes_per_population"]) == 0:
-        p["genotypes_per_population"] = int(p["shaping_population"])
+    if p["genotypes_per_population"] == 0:
+        p["genotypes_per_population"] = p["shaping_population"]
     if int(p.get("shaping_epochs", 0)) > 0:
-        p["epochs"] = int(p["shaping_epochs"])
+        p["epochs"] = p["shaping_epochs"]
     if task is not None:
         from gacc_ros.task import environments
 
@@ -59,7 +59,7 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
         task_seed = sub_seed(seed, k)
         sub = out / f"task{k + 1}-{task}"
         spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), task_seed,
-                                int(p["shaping_generations"]), controller, source=f"shaping {task}")
+                                p["shaping_generations"], controller, source=f"shaping {task}")
         go = boundary.start_or_resume if resume else boundary.start
         res = go(spec, sub, workers=workers, progress=progress)
         controller, fitness, last = res["best_team"][0].copy(), res["best_fitness"], task
@@ -70,6 +70,6 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
     from gacc_ros.io import weights as wio
 
     wio.save_controller(out / SHAPED_FILENAME, controller, {
-        "method": method, "env": last, "generation": int(p["shaping_generations"]), "seed": int(seed),
-        "fitness": float(fitness), "gene_range": float(p["gene_range"]), "phase": "shaping", "tasks": [t for t, _ in tasks]})
+        "method": method, "env": last, "generation": p["shaping_generations"], "seed": int(seed),
+        "fitness": float(fitness), "gene_range": p["gene_range"], "phase": "shaping", "tasks": [t for t, _ in tasks]})
     return controller

@@ -52,7 +52,7 @@ class RunSpec:
         if not 0 <= int(self.seed) <= P.MAX_SEED:
             raise ConfigError(f"{self.source}: seed {self.seed} is outside [0, {P.MAX_SEED}]")
         if self.generations is None:
-            object.__setattr__(self, "generations", int(self.params["generations"]))
+            object.__setattr__(self, "generations", self.params["generations"])
 
 
 def team_of(env: str) -> int | None:

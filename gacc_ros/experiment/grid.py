@@ -389,21 +389,21 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     d.mkdir(parents=True, exist_ok=True)
     resume = (d / CHECKPOINT).exists()  # reported in the results row
     init = None if init_controller is None else np.asarray(init_controller, dtype=np.float64)
-    run = boundary.RunSpec(s.method, s.env, s.team, params, s.seed, int(params["generations"]), init, source=str(d))
+    run = boundary.RunSpec(s.method, s.env, s.team, params, s.seed, params["generations"], init, source=str(d))
     res = boundary.start_or_resume(run, d, workers=workers, progress=False)
     log = [json.loads(line) for line in (d / LOG).read_text().splitlines() if line.strip()]
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)
     common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
               "generations": len(log), "population": int(res["algorithm"].pop_size),
-              "epochs": int(params["epochs"]), "iterations": int(params["iterations"]),
-              "budget": int(params["budget"]), "individual_credit": int(params["individual_credit"]),
+              "epochs": params["epochs"], "iterations": params["iterations"],
+              "budget": params["budget"], "individual_credit": params["individual_credit"],
               "lifetimes": int(sum(g["lifetimes"] for g in log)),
               "genotype_evaluations": int(sum(g["genotype_evaluations"] for g in log)),
               "best_fitness": round(float(res["best_fitness"]), 6), "evolve_seconds": round(evolve_s, 3),
               "seconds_per_generation": round(evolve_s / max(1, len(log)), 4), "max_placeable": mp,
               "max_placeable_exact": bool(exact)}
-    thr = float(params["specialization_threshold"])
+    thr = params["specialization_threshold"]
     ev = make_evaluator(s.env, s.team, params, workers=workers)
     try:
         team = res["best_team"]

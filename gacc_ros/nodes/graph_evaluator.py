@@ -110,7 +110,7 @@ class GraphEvaluator(Closing):
         except ValueError as exc:
             self.node.get_logger().error(f"ignored a /world/state: {exc}", throttle_duration_sec=5.0)
             return
-        if (seed, epoch) == self.expect and step == int(self.params["iterations"]):
+        if (seed, epoch) == self.expect and step == self.params["iterations"]:
             msg = deserialize_message(data, self._WorldState)
             if msg.done and msg.step == msg.iterations:
                 self.final = msg
@@ -151,7 +151,7 @@ class GraphEvaluator(Closing):
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
         """teams (T, n, 4, 24), seeds (T,) -> EvalResult (as gacc_ros.evaluation.lifetime)."""
         T, n = teams.shape[:2]
-        E, I = int(self.params["epochs"]), int(self.params["iterations"])
+        E, I = self.params["epochs"], self.params["iterations"]
         stats = np.zeros((T, E, layout.NSTAT))
         behaviour = np.zeros((T, n, 8), dtype=np.int64)
         switches = np.zeros((T, n), dtype=np.int64)

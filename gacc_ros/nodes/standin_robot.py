@@ -113,7 +113,7 @@ class StandinRobot(Node):
         self.cmd = (0.0, 0.0)
         self.cmd_time = None
         self.velocity = (0.0, 0.0)  # the wheel-limited (v, omega) actually driven
-        self.gripper = {1: 0.5, 2: 1.0}.get(int(p["initial_gripper"]))  # the width set last (None: closed)
+        self.gripper = {1: 0.5, 2: 1.0}.get(p["initial_gripper"])  # the width set last (None: closed)
         self.light_setting = 0
         self.create_subscription(Twist, "cmd_vel", self._on_cmd, 10)
         self.create_subscription(Float64, "gripper", self._on_gripper, 10)

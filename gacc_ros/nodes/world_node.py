@@ -65,8 +65,8 @@ class WorldNode(Node):
         self.spec = environments.get(self.v["env"])
         self.n = environments.team_size(self.v["env"], int(self.v["robots"]), "parameter 'robots'")
         self.cfg = layout.make_cfg(self.params)
-        self.dt = float(self.params["iteration_dt"])
-        self.iterations = int(self.params["iterations"])
+        self.dt = self.params["iteration_dt"]
+        self.iterations = self.params["iterations"]
         self._WorldState, self._Clock = WorldState, Clock
         # the per-step topics go as CDR bytes (interface/wire.py): no Python message per robot and step
         self.sensors_wire, self.command_wire = wire.SensorsWire(self.frame_prefix), wire.CommandWire()
@@ -192,7 +192,7 @@ class WorldNode(Node):
                                f"{int(self.faults.sum())} faults, {self.refused} refused commands")
         if self.v["loop"]:
             epoch, seed = self.epoch + 1, self.seed
-            if epoch >= int(self.params["epochs"]):
+            if epoch >= self.params["epochs"]:
                 epoch, seed = 0, seed + 1
             self.reset(self.env_name, seed, epoch)
         elif self.v["autostart"] and self.v["exit_when_done"]:
@@ -284,7 +284,7 @@ class WorldNode(Node):
 
     def _publish_markers(self) -> None:
         drawn = markers.build(self.state, 0, self.cfg, messages.time(self.total_steps * self.dt),
-                              self.fault_now, float(self.params["block_size"]))
+                              self.fault_now, self.params["block_size"])
         if self.frame_prefix:
             for m in drawn.markers:
                 m.header.frame_id = self.world_frame

@@ -30,7 +30,7 @@ class PymunkWorld:
         self.b = b
         self.cfg = cfg
         self.rule = rule
-        self.dt = float(params["iteration_dt"])
+        self.dt = params["iteration_dt"]
         self.weights = np.ascontiguousarray(weights, dtype=np.float64)
         n, Q = state.rf.shape[1], state.bf.shape[1]
         self.si = np.zeros(scratch_shape(cfg, n, Q), dtype=np.int64)
