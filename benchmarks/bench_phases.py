@@ -16,6 +16,7 @@ from gacc_ros.control.policies import decide, decide_networks
 from gacc_ros.world import actuators, contacts
 from gacc_ros.core import layout as F
 from gacc_ros.core.layout import C_GRID
+from gacc_ros.world.state import Tally
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, scratch_shape, sense_only
 
 ITERATIONS = 2000
@@ -43,14 +44,14 @@ def _decide_lanes(rf, wt, sf, outputs, actions, xin, hid, out, its):
 def _act(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, its):
     g2, n = int(cfg[C_GRID]) ** 2, rf.shape[0]
     for t in range(its):  # the same outputs every iteration; the contacts keep robots in the arena
-        act_only(rf, ri, bf, bi, btype, cfg, si, outputs, actions, beh, sw, stats, t)
+        act_only(rf, ri, bf, bi, btype, cfg, si, outputs, actions, Tally(beh, sw, stats), t)
         contacts.resolve(rf, cfg, 2, si[R_HEAD, :g2], si[R_NEXT, :n], si[R_CELL, :n])
 
 
 @numba.njit
-def _settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats, its):
+def _settle(rf, ri, bf, bi, btype, cfg, assembly, stats, its):
     for _ in range(its):
-        actuators.settle(rf, ri, bf, bi, btype, cfg, cells, sizes, ns, rem, rule, stats)
+        actuators.settle(rf, ri, bf, bi, btype, cfg, assembly, stats)
 
 
 def run() -> list[dict]:
@@ -69,8 +70,7 @@ def _phases(robots: int) -> list[dict]:
         "controllers (the network, per robot)": lambda k: _decide(rf, ri, bf, bi, st.btype, cfg, w[0], sf, st.keys[0], out, act, k),
         "controllers (the network, across robots)": lambda k: _decide_lanes(rf, wt, sf, out, act, *lanes, k),
         "actions and contacts": lambda k: _act(rf, ri, bf, bi, st.btype, cfg, si, out, act, beh[0], sw[0], stats, k),
-        "carrying and placement": lambda k: _settle(rf, ri, bf, bi, st.btype, cfg, st.cells[0], st.sizes[0],
-                                                    st.n_structures[0], st.remaining[0], env.rule, stats, k),
+        "carrying and placement": lambda k: _settle(rf, ri, bf, bi, st.btype, cfg, st.assembly(env.rule, 0), stats, k),
     }
     records = []
     for name, fn in phases.items():

@@ -17,7 +17,7 @@ from gacc_ros.control import network
 from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import actuators, contacts, grid, sensors
-from gacc_ros.world.state import new_epoch
+from gacc_ros.world.state import Tally, new_epoch
 
 
 def _reference(kernel):
@@ -89,7 +89,7 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
         forward(wt, np.vstack([inputs.T, rf[:, F.HIDDEN:F.HIDDEN + 4].T]), hid, out)
         rf[:, F.HIDDEN:F.HIDDEN + 4] = hid.T
         actions = np.argmax(out, axis=0)  # the first of the highest, as policies._argmax4
-        act(rf, ri, bf, bi, btype, cfg, out.T.copy(), actions, behaviour, switches, stats, t, head[1], nxt[1])
+        act(rf, ri, bf, bi, btype, cfg, out.T.copy(), actions, Tally(behaviour, switches, stats), t, head[1], nxt[1])
         contacts.resolve(rf, cfg, 2, head[0], nxt[0], cells)
         trace.append([a.copy() for a in (rf, ri, bf, bi, inputs, hid, out, behaviour, switches, stats)])
     return trace

@@ -21,7 +21,7 @@ from gacc_ros import jit as kernel
 from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import batch, contacts
-from gacc_ros.world.state import new_epoch
+from gacc_ros.world.state import Tally, new_epoch
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, WANTED, act_only, after_contacts, before_contacts, scratch_shape, sense_only
 
 
@@ -77,14 +77,12 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
             decide(rf, ri, bf, bi, state.btype, cfg, weights[0], sf[:n, :16], state.keys[0], t, outputs, actions,
                    si[WANTED, :2])
             rf[:, F.HEADING_TRIG] = np.nan
-            act_only(rf, ri, bf, bi, state.btype, cfg, si, outputs, actions, behaviour, switches, stats, t)
+            act_only(rf, ri, bf, bi, state.btype, cfg, si, outputs, actions, Tally(behaviour, switches, stats), t)
         else:
-            before_contacts(rf, ri, bf, bi, state.btype, cfg, weights[0], state.keys[0], t, si, sf, behaviour,
-                            switches, stats, outputs, actions, state.cells[0], state.sizes[0], state.n_structures[0],
-                            state.remaining[0], rule)
+            before_contacts(rf, ri, bf, bi, state.btype, cfg, weights[0], state.keys[0], t, si, sf, outputs, actions,
+                            Tally(behaviour, switches, stats), state.assembly(rule, 0))
         contacts.resolve(rf, cfg, passes, si[R_HEAD, : g * g], si[R_NEXT, :n], si[R_CELL, :n])
-        after_contacts(rf, ri, bf, bi, state.btype, cfg, state.cells[0], state.sizes[0], state.n_structures[0],
-                       state.remaining[0], rule, stats)
+        after_contacts(rf, ri, bf, bi, state.btype, cfg, state.assembly(rule, 0), stats)
         trace.append(actions.copy())
     return np.array(trace), behaviour, switches, stats
 

@@ -13,6 +13,7 @@ from gacc_ros.core import layout as F
 from gacc_ros.task import assembly
 from gacc_ros.task import environments
 from gacc_ros.world import actuators
+from gacc_ros.world.state import Assembly, Tally
 from gacc_ros.world.step import after_contacts, before_contacts, scratch_shape
 from worlds import Bench
 
@@ -28,10 +29,9 @@ def _iterate(bench, kind):
     si = np.zeros(scratch_shape(cfg, n, Q), dtype=np.int64)
     sf, outputs, actions = np.zeros((n, 16)), np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
     before_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, np.zeros((n, 4, 24)), s.keys[0], bench.t, si,
-                    sf, bench.behaviour, bench.switches, bench.stats, outputs, actions, s.cells[0], s.sizes[0],
-                    s.n_structures[0], s.remaining[0], bench.env.rule)
-    after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, s.cells[0], s.sizes[0], s.n_structures[0],
-                   s.remaining[0], bench.env.rule, bench.stats)
+                    sf, outputs, actions, Tally(bench.behaviour, bench.switches, bench.stats),
+                    s.assembly(bench.env.rule, 0))
+    after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, s.assembly(bench.env.rule, 0), bench.stats)
     bench.t += 1
     return actions.copy()
 
@@ -49,7 +49,7 @@ def _start_structure(bench):
 def _wanted(bench):
     s = bench.s
     out = np.zeros(2, dtype=np.int64)
-    actuators.wanted_types(s.cells[0], s.sizes[0], s.n_structures[0], s.remaining[0], bench.env.rule, bench.cfg, out)
+    actuators.wanted_types(s.assembly(bench.env.rule, 0), bench.cfg, out)
     return out.tolist()
 
 
@@ -154,7 +154,7 @@ def test_wanted_flags_agree_with_the_assembly_rule_on_random_placements(mode, en
         for _ in range(e.blocks):
             wanted = np.zeros(2, dtype=np.int64)
             before = (st.cells.copy(), st.sizes.copy(), st.n.copy())
-            actuators.wanted_types(st.cells, st.sizes, st.n, st.remaining, st.rule, cfg, wanted)
+            actuators.wanted_types(Assembly(st.cells, st.sizes, st.n, st.remaining, st.rule), cfg, wanted)
             for a, b in zip(before, (st.cells, st.sizes, st.n)):  # the structures are left as they were
                 np.testing.assert_array_equal(a, b)
             for T in (0, 1):

@@ -8,6 +8,7 @@ from gacc_ros import params as P
 from gacc_ros.task import environments
 from gacc_ros.core import layout as F
 from gacc_ros.world.state import new_epoch
+from gacc_ros.world.state import Tally
 from gacc_ros.world.step import after_contacts
 
 
@@ -53,11 +54,11 @@ class Bench:
         actions = outputs.argmax(axis=1).astype(np.int64)
         s = self.s
         _, _, bh, bn = self._grids()
-        actuators.act(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, outputs, actions, self.behaviour,
-                      self.switches, self.stats, self.t, bh, bn)
+        actuators.act(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, outputs, actions,
+                      Tally(self.behaviour, self.switches, self.stats), self.t, bh, bn)
         if settle:
-            after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, s.cells[0], s.sizes[0],
-                           s.n_structures[0], s.remaining[0], self.env.rule, self.stats)
+            after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, s.assembly(self.env.rule, 0),
+                           self.stats)
         self.t += 1
         return actions
 

@@ -135,11 +135,13 @@ def _release(i, carried, rf, ri, bf, bi, cfg, stats):
 
 
 @kernel
-def act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext):
-    """Apply each robot's action; moves are written to rf as proposed positions.
+def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
+    """Apply each robot's action; moves are written to rf as proposed positions, and the
+    behaviour, switches and statistics counted in tally (world.state.Tally).
 
     bhead/bnext: the grid of free blocks (grid.build), so a grip looks at 3x3 cells only.
     """
+    behaviour, switches, stats = tally
     n = rf.shape[0]
     dmax = cfg[C_DMAX]
     one_type = cfg[C_TYPE_CHOICE] > 0.0
@@ -218,8 +220,10 @@ def structure_anchor(s, n_slots, cfg):
 
 
 @kernel
-def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, rule, stats):
-    """After contacts: carried blocks follow their robots, and carriers in the zone place."""
+def settle(rf, ri, bf, bi, btype, cfg, assembly, stats):
+    """After contacts: carried blocks follow their robots, and carriers in the zone place
+    (assembly: the world's structures, world.state.Assembly)."""
+    cells, sizes, n_structures, remaining, rule = assembly
     n = rf.shape[0]
     lo = cfg[C_ZONE_LO]
     hi = cfg[C_ZONE_HI]
@@ -278,11 +282,12 @@ def settle(rf, ri, bf, bi, btype, cfg, cells, sizes, n_structures, remaining, ru
 
 
 @numba.njit(cache=True)
-def wanted_types(cells, sizes, n_structures, remaining, rule, cfg, wanted):
+def wanted_types(assembly, cfg, wanted):
     """wanted[T] = 1 if try_place would accept a block of type T now, else 0 (tried on copies of
     the structures): what the reference strategies' zone robots fetch (control/policies.py).
     Only hand-written teams need it, so only the world's general path (step.before_contacts)
     computes it; it allocates, so it is no kernel."""
+    cells, sizes, n_structures, remaining, rule = assembly
     for T in range(2):
         c, s, k = cells.copy(), sizes.copy(), n_structures.copy()
         wanted[T] = 1 if try_place(c, s, k, rule, T, remaining, cfg[C_SUBST] > 0.0, int(cfg[C_RULE])) >= 0 else 0

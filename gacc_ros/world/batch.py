@@ -7,6 +7,7 @@ contact resolution differs (world/contacts.py).
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -14,10 +15,39 @@ import numpy as np
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import all_networks, decide_lanes, hidden_lanes
 from gacc_ros.world import contacts
-from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, ST_DROPS, X, Y, empty_stats
-from gacc_ros.world.state import WorldState
+from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, ST_DROPS, ST_PLACED, X, Y, empty_stats
+from gacc_ros.world.state import Assembly, Tally, WorldState
 from gacc_ros.world.step import (R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, block_grid,
                                  scratch_shape, sense_kept_blocks)
+
+
+class Trajectory(NamedTuple):
+    """A Recording's arrays, as the compiled loop writes them (B = 0: not recording)."""
+
+    pose: np.ndarray
+    actions: np.ndarray
+    outputs: np.ndarray
+    inputs: np.ndarray
+    setting: np.ndarray
+    carrying: np.ndarray
+    blocks: np.ndarray
+    placed: np.ndarray
+
+
+class Team(NamedTuple):
+    """Each world's team of networks, in both layouts the controllers read."""
+
+    weights: np.ndarray  # (B, n, 4, 24)
+    weights_t: np.ndarray  # (B, 4, 24, n) control.network.robot_minor
+
+
+class Epoch(NamedTuple):
+    """What an epoch runs by: the world's constants (layout.make_cfg), its length, and the
+    relaxation passes of the contacts."""
+
+    cfg: np.ndarray
+    iterations: int
+    passes: int
 
 
 @dataclasses.dataclass
@@ -51,29 +81,37 @@ class Recording:
                          np.zeros((B, I, n, 16)), np.zeros((B, I1, n), dtype=np.int64),
                          np.zeros((B, I1, n), dtype=np.int64), np.zeros((B, I1, Q, 4)), np.zeros((B, I1), dtype=np.int64))
 
+    def trajectory(self) -> Trajectory:
+        return Trajectory(*(getattr(self, name) for name in Trajectory._fields))
+
 
 @numba.njit(cache=True)
-def _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t, rf, ri, bf, bi, placed):
+def _snapshot(track, b, t, rf, ri, bf, bi, placed):
+    """World b's state after t iterations into the trajectory (Recording's layout)."""
+    pose, setting, carrying, blocks = track.pose, track.setting, track.carrying, track.blocks
     for i in range(rf.shape[0]):
-        rec_pose[b, t, i, 0] = rf[i, X]
-        rec_pose[b, t, i, 1] = rf[i, Y]
-        rec_pose[b, t, i, 2] = rf[i, HEADING]
-        rec_setting[b, t, i] = ri[i, SETTING]
-        rec_carry[b, t, i] = ri[i, CARRY]
+        pose[b, t, i, 0] = rf[i, X]
+        pose[b, t, i, 1] = rf[i, Y]
+        pose[b, t, i, 2] = rf[i, HEADING]
+        setting[b, t, i] = ri[i, SETTING]
+        carrying[b, t, i] = ri[i, CARRY]
     for k in range(bf.shape[0]):
-        rec_blocks[b, t, k, 0] = bf[k, 0]
-        rec_blocks[b, t, k, 1] = bf[k, 1]
-        rec_blocks[b, t, k, 2] = bi[k, BSTATE]
-        rec_blocks[b, t, k, 3] = bi[k, BSTRUCT]
-    rec_placed[b, t] = placed
+        blocks[b, t, k, 0] = bf[k, 0]
+        blocks[b, t, k, 1] = bf[k, 1]
+        blocks[b, t, k, 2] = bi[k, BSTATE]
+        blocks[b, t, k, 3] = bi[k, BSTRUCT]
+    track.placed[b, t] = placed
 
 
 @numba.njit(cache=True)
-def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, keys, cfg, rule, weights, weights_t,
-               iterations, passes, behaviour, switches, stats, rec_pose, rec_actions, rec_outputs, rec_inputs,
-               rec_setting, rec_carry, rec_blocks, rec_placed):
+def _run_epoch(world, team, tally, track, epoch):
+    """world: WorldState.arrays; team: Team; tally: Tally of the B worlds; track: Trajectory;
+    epoch: Epoch."""
+    rf, ri, bf, bi, btype, assembly, keys = world
+    cfg, iterations, passes = epoch
     B, n = rf.shape[0], rf.shape[1]
-    record = rec_pose.shape[0] > 0
+    record = track.pose.shape[0] > 0
+    rec_actions, rec_outputs, rec_inputs = track.actions, track.outputs, track.inputs
     si = np.zeros(scratch_shape(cfg, n, bf.shape[1]), dtype=np.int64)
     sf = np.zeros((n, 16))
     outputs = np.zeros((n, 4))
@@ -84,11 +122,14 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
     rhead, rnext, rcell = si[R_HEAD, : int(cfg[C_GRID]) ** 2], si[R_NEXT, :n], si[R_CELL, :n]
     for b in range(B):
         # each world's views once, not every iteration: a view costs an atomic reference count
-        w_rf, w_ri, w_bf, w_bi, w_stats = rf[b], ri[b], bf[b], bi[b], stats[b]
-        w_behaviour, w_switches, w_weights, w_weights_t = behaviour[b], switches[b], weights[b], weights_t[b]
-        w_cells, w_sizes, w_n_structures, w_remaining = cells[b], sizes[b], n_structures[b], remaining[b]
+        w_rf, w_ri, w_bf, w_bi = rf[b], ri[b], bf[b], bi[b]
+        w_tally = Tally(tally.behaviour[b], tally.switches[b], tally.stats[b])
+        w_stats = w_tally.stats
+        w_assembly = Assembly(assembly.cells[b], assembly.sizes[b], assembly.n_structures[b], assembly.remaining[b],
+                              assembly.rule)
+        w_weights, w_weights_t = team.weights[b], team.weights_t[b]
         if record:
-            _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, 0, w_rf, w_ri, w_bf, w_bi, 0)
+            _snapshot(track, b, 0, w_rf, w_ri, w_bf, w_bi, 0)
         networks = all_networks(w_ri)  # kinds are fixed for the epoch
         if networks:  # the hidden state lives in xin's rows for the epoch, and goes back to rf after it
             hidden_lanes(w_rf, xin, True)
@@ -101,20 +142,17 @@ def _run_epoch(rf, ri, bf, bi, btype, cells, sizes, n_structures, remaining, key
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
                 decide_lanes(w_weights_t, xin, hid, out, actions)
-                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_behaviour, w_switches, w_stats, t)
+                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_tally, t)
             else:
-                before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, w_behaviour,
-                                w_switches, w_stats, outputs, actions, w_cells, w_sizes, w_n_structures, w_remaining,
-                                rule)
+                before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, outputs, actions,
+                                w_tally, w_assembly)
             contacts.resolve(w_rf, cfg, passes, rhead, rnext, rcell)
-            after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_cells, w_sizes, w_n_structures, w_remaining, rule,
-                           w_stats)
+            after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_assembly, w_stats)
             if record:
                 rec_actions[b, t] = actions
                 rec_outputs[b, t] = out_t if networks else outputs
                 rec_inputs[b, t] = xin_t[:, :16] if networks else sf
-                _snapshot(rec_pose, rec_setting, rec_carry, rec_blocks, rec_placed, b, t + 1, w_rf, w_ri, w_bf, w_bi,
-                          int(w_stats[0]))
+                _snapshot(track, b, t + 1, w_rf, w_ri, w_bf, w_bi, int(w_stats[ST_PLACED]))
         if networks:
             hidden_lanes(w_rf, xin, False)
 
@@ -130,8 +168,6 @@ def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: in
     stats = empty_stats(B)
     rec = Recording.empty(B, iterations, n, Q, record)
     weights = np.ascontiguousarray(weights, dtype=np.float64)
-    _run_epoch(state.rf, state.ri, state.bf, state.bi, state.btype, state.cells, state.sizes, state.n_structures,
-               state.remaining, state.keys, cfg, rule, weights, robot_minor(weights),
-               iterations, passes, behaviour, switches, stats, rec.pose, rec.actions, rec.outputs, rec.inputs,
-               rec.setting, rec.carrying, rec.blocks, rec.placed)
+    _run_epoch(state.arrays(rule), Team(weights, robot_minor(weights)), Tally(behaviour, switches, stats),
+               rec.trajectory(), Epoch(cfg, iterations, passes))
     return stats, rec

@@ -14,7 +14,7 @@ import pymunk
 
 from gacc_ros.core import layout
 from gacc_ros.world.batch import Recording
-from gacc_ros.world.state import WorldState
+from gacc_ros.world.state import Tally, WorldState
 from gacc_ros.world.step import act_only, after_contacts, before_contacts, scratch_shape, sense_only
 
 BLOCK_MASS = 0.01  # kg; a Khepera is about 0.08 kg, a 1 cm block much lighter
@@ -91,8 +91,7 @@ class PymunkWorld:
         rf = s.rf[b]
         old = rf[:, [layout.X, layout.Y]].copy()
         before_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, self.weights, s.keys[b], t, self.si,
-                        self.sf, behaviour, switches, stats, self.outputs, self.actions, s.cells[b], s.sizes[b],
-                        s.n_structures[b], s.remaining[b], self.rule)
+                        self.sf, self.outputs, self.actions, Tally(behaviour, switches, stats), s.assembly(self.rule, b))
         self._contacts_and_settle(old, stats)
 
     # -- the iteration in halves, for controllers that run elsewhere (gacc_ros.nodes.world_node) --
@@ -122,8 +121,8 @@ class PymunkWorld:
             saved = (idx, rf[idx].copy(), ri[idx].copy(), behaviour[idx].copy(), switches[idx].copy())
             self.outputs[idx] = (0.5, 0.5, 0.0, 0.0)  # a zero move: touches no block, no setting
             self.actions[idx] = 0
-        act_only(rf, ri, s.bf[b], s.bi[b], s.btype, self.cfg, self.si, self.outputs, self.actions, behaviour, switches,
-                 stats, t)
+        act_only(rf, ri, s.bf[b], s.bi[b], s.btype, self.cfg, self.si, self.outputs, self.actions,
+                 Tally(behaviour, switches, stats), t)
         if saved is not None:
             idx, rf_i, ri_i, beh_i, sw_i = saved
             rf[idx], ri[idx], behaviour[idx], switches[idx] = rf_i, ri_i, beh_i, sw_i
@@ -144,8 +143,7 @@ class PymunkWorld:
         for k, body in enumerate(self.blocks):
             if body is not None:
                 s.bf[b, k] = body.position
-        after_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, s.cells[b], s.sizes[b], s.n_structures[b],
-                       s.remaining[b], self.rule, stats)
+        after_contacts(rf, s.ri[b], s.bf[b], s.bi[b], s.btype, self.cfg, s.assembly(self.rule, b), stats)
         self._sync_blocks()
 
 

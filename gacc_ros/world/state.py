@@ -3,10 +3,43 @@
 from __future__ import annotations
 
 import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 
 from gacc_ros.core import layout
+
+
+# Named groups of arrays the compiled world takes (numba reads a NamedTuple's fields by name at
+# no cost), each either one world's arrays or B worlds' batch-first.
+class Assembly(NamedTuple):
+    """The structures under construction and the rule they are built by (3.2, task/assembly.py)."""
+
+    cells: np.ndarray  # (K, S, 4) gx, gy, type, schema position
+    sizes: np.ndarray  # (K,) blocks placed in each structure
+    n_structures: np.ndarray  # (1,) structures started
+    remaining: np.ndarray  # (2,) blocks of each type not yet placed
+    rule: np.ndarray  # the environment's assembly rule table (shared by every world)
+
+
+class Tally(NamedTuple):
+    """What a lifetime counts as it goes, one world's or B worlds' (leading axis)."""
+
+    behaviour: np.ndarray  # (n, 8) iterations in each behaviour category (actuators.B_*)
+    switches: np.ndarray  # (n,) switches between activity periods (equation 1)
+    stats: np.ndarray  # (NSTAT,) this epoch's statistics (layout.ST_*)
+
+
+class Arrays(NamedTuple):
+    """A WorldState's arrays as the compiled batch world takes them (B worlds)."""
+
+    rf: np.ndarray
+    ri: np.ndarray
+    bf: np.ndarray
+    bi: np.ndarray
+    btype: np.ndarray
+    assembly: Assembly  # batch-first, but for the shared rule
+    keys: np.ndarray
 
 
 @dataclasses.dataclass
@@ -27,6 +60,15 @@ class WorldState:
     @property
     def shape(self) -> tuple[int, int, int]:
         return self.rf.shape[0], self.rf.shape[1], self.bf.shape[1]
+
+    def assembly(self, rule: np.ndarray, b: int | None = None) -> Assembly:
+        """World b's structures (all B worlds' with b None) and the environment's rule."""
+        if b is None:
+            return Assembly(self.cells, self.sizes, self.n_structures, self.remaining, rule)
+        return Assembly(self.cells[b], self.sizes[b], self.n_structures[b], self.remaining[b], rule)
+
+    def arrays(self, rule: np.ndarray) -> Arrays:
+        return Arrays(self.rf, self.ri, self.bf, self.bi, self.btype, self.assembly(rule), self.keys)
 
     def copy(self) -> "WorldState":
         return WorldState(*(np.copy(getattr(self, f.name)) for f in dataclasses.fields(self)))

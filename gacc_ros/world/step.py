@@ -63,24 +63,25 @@ def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
 
 
 @kernel
-def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t):
-    """The actions, after sense_only (whose block grid scratch_i still holds)."""
+def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, tally, t):
+    """The actions, after sense_only (whose block grid scratch_i still holds), counted in
+    tally (world.state.Tally)."""
     g = int(cfg[C_GRID])
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
-    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, behaviour, switches, stats, t, bhead, bnext)
+    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext)
 
 
 @numba.njit(cache=True)
-def before_contacts(rf, ri, bf, bi, btype, cfg, weights, key, t, scratch_i, scratch_f, behaviour, switches, stats,
-                    outputs, actions, cells, sizes, n_structures, remaining, rule):
-    """One world's iteration up to the contacts; the structures (after_contacts' arrays) tell
-    the hand-written controllers which block types may be placed now."""
+def before_contacts(rf, ri, bf, bi, btype, cfg, weights, key, t, scratch_i, scratch_f, outputs, actions, tally,
+                    assembly):
+    """One world's iteration up to the contacts; the structures (assembly, after_contacts'
+    world.state.Assembly) tell the hand-written controllers which block types may be placed now."""
     sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f)
     wanted = scratch_i[WANTED, :2]
-    actuators.wanted_types(cells, sizes, n_structures, remaining, rule, cfg, wanted)
+    actuators.wanted_types(assembly, cfg, wanted)
     decide(rf, ri, bf, bi, btype, cfg, weights, scratch_f[: rf.shape[0], :16], key, t, outputs, actions, wanted)
-    act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, behaviour, switches, stats, t)
+    act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, tally, t)
 
 
 after_contacts = actuators.settle
