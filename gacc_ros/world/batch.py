@@ -21,19 +21,6 @@ from gacc_ros.world.step import (R_CELL, R_HEAD, R_NEXT, act_only, after_contact
                                  scratch_shape, sense_kept_blocks)
 
 
-class Trajectory(NamedTuple):
-    """A Recording's arrays, as the compiled loop writes them (B = 0: not recording)."""
-
-    pose: np.ndarray
-    actions: np.ndarray
-    outputs: np.ndarray
-    inputs: np.ndarray
-    setting: np.ndarray
-    carrying: np.ndarray
-    blocks: np.ndarray
-    placed: np.ndarray
-
-
 class Team(NamedTuple):
     """Each world's team of networks, in both layouts the controllers read."""
 
@@ -81,8 +68,12 @@ class Recording:
                          np.zeros((B, I, n, 16)), np.zeros((B, I1, n), dtype=np.int64),
                          np.zeros((B, I1, n), dtype=np.int64), np.zeros((B, I1, Q, 4)), np.zeros((B, I1), dtype=np.int64))
 
-    def trajectory(self) -> Trajectory:
+    def trajectory(self) -> "Trajectory":
         return Trajectory(*(getattr(self, name) for name in Trajectory._fields))
+
+
+# A Recording's arrays, as the compiled loop writes them (B = 0: not recording)
+Trajectory = NamedTuple("Trajectory", [(f.name, np.ndarray) for f in dataclasses.fields(Recording) if f.name != "final"])
 
 
 @numba.njit(cache=True)
