@@ -22,7 +22,7 @@ from gacc_ros.io import weights as wio
 
 def measure(results: Path, env: str, team_size: int, methods, params: dict, lifetimes: int, seed: int):
     seeds = np.arange(lifetimes, dtype=np.int64) + seed
-    iterations = int(params["epochs"]) * int(params["iterations"])
+    iterations = params["epochs"] * params["iterations"]
     rows = []
     with make_evaluator(env, team_size, params, 1) as ev:
         for method in methods:
@@ -33,7 +33,7 @@ def measure(results: Path, env: str, team_size: int, methods, params: dict, life
                 tiled = np.resize(team, (team_size,) + team.shape[1:])
                 r = ev.evaluate(np.repeat(tiled[None], lifetimes, axis=0), seeds)
                 got.append((r.placed.mean(), r.robot_counts["refused"].sum() / (lifetimes * team_size * iterations),
-                            r.robot_counts["drops"].sum() / (lifetimes * int(params["epochs"]))))
+                            r.robot_counts["drops"].sum() / (lifetimes * params["epochs"])))
             if got:
                 placed, refused, drops = np.mean(got, axis=0)
                 rows.append({"method": method, "team": team_size, "runs": len(got), "placed": placed,
