@@ -80,12 +80,12 @@ def load_settings(run_dir) -> dict | None:
 
 def clock_after(recorder, generations: int) -> float:
     """The recorder's sim clock after `generations` generations, by the same float additions."""
-    dt = float(recorder.params["iteration_dt"])
-    life = (int(recorder.lifetime_params["iterations"]) + 1) * float(recorder.lifetime_params["iteration_dt"])
+    dt = recorder.params["iteration_dt"]
+    life = (recorder.lifetime_params["iterations"] + 1) * recorder.lifetime_params["iteration_dt"]
     clock = 0.0
     for g in range(1, generations + 1):
         if recorder.showcased(g):
-            for _ in range(int(recorder.lifetime_params["epochs"])):
+            for _ in range(recorder.lifetime_params["epochs"]):
                 clock += life
         clock += dt
     return clock

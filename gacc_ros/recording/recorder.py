@@ -36,7 +36,7 @@ def showcase_seed(run_seed: int, generation: int) -> int:
 
 
 def showcase_params(params: dict, record_epochs: int) -> dict:
-    return {**params, "epochs": min(int(record_epochs), int(params["epochs"]))}
+    return {**params, "epochs": min(int(record_epochs), params["epochs"])}
 
 
 def add_lifetime_topics(bag: BagWriter, n: int) -> None:
@@ -62,7 +62,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
     add_lifetime_topics(bag, n)
     ev = BatchEvaluator(env, n, params)
     btype = ev.environment.block_types()
-    dt, I = float(params["iteration_dt"]), int(params["iterations"])
+    dt, I = params["iteration_dt"], params["iterations"]
     clock = [t0]
 
     def on_epoch(e, start, rec):
@@ -174,7 +174,7 @@ class EvolutionRecorder:
         self.bag.write(SUMMARY, messages.generation_summary(self.method, self.env, summary, self.best_so_far,
                                                             evaluations, float(summary.get("seconds", 0.0))),
                        int(round(self.clock * 1e9)))
-        self.clock += float(self.params["iteration_dt"])
+        self.clock += self.params["iteration_dt"]
         self.bag.flush()
 
     def close(self) -> None:
