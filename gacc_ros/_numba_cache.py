@@ -31,7 +31,7 @@ _FILES = ("jit.py",)  # how they are compiled
 _NUMBA_LOCATORS = ("UserProvidedCacheLocator", "InTreeCacheLocator", "UserWideCacheLocator",
                    "IPythonCacheLocator", "ZipCacheLocator")
 _MARK = ".gacc-compiled-{}.json"  # in the cache folder once a first evaluation has compiled
-GUESS_S = 120  # a cold compile of the batch world on two idle cores, when none was timed here
+GUESS_S = 40  # a cold compile of the batch world on two idle cores (37 s measured), when none was timed here
 
 
 def configure() -> None:
@@ -122,7 +122,7 @@ def compiling(what: str, label: str):
             timed.append(float(json.loads(path.read_text())["seconds"]))
             break
     guess = (f"took {timed[0]:.0f} s last time on this machine" if timed
-             else f"about {GUESS_S // 60} min on two idle cores, more under load")
+             else f"about {GUESS_S} s on two idle cores, minutes under load")
     print(f"gacc: compiling {label} (numba; once per machine and source version: {guess}); "
           f"cached in {folder}", file=sys.stderr, flush=True)
     t0 = time.monotonic()

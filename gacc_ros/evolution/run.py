@@ -66,7 +66,7 @@ def _progress(summary: dict, total: int, start_gen: int, timing: list) -> None:
     now = time.monotonic()
     if g == start_gen + 1:
         timing.append(now)
-        rate, eta = now - timing[0], f"ETA from gen {g + 1} on (gen {g} includes compiling)"
+        rate, eta = now - timing[0], f"ETA from gen {g + 1} on (gen {g} includes loading or compiling the kernels)"
     else:
         rate = (now - timing[1]) / (g - start_gen - 1)
         left = int(rate * (total - g))
