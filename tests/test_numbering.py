@@ -64,3 +64,19 @@ def test_a_run_written_numbering_from_zero_resumes_renumbered(tmp_path):
                        for x in (p / "generations.jsonl").read_text().splitlines()]
     assert [r["generation"] for r in strip(part)] == [1, 2, 3]
     assert strip(part) == strip(whole)
+
+
+def test_the_demo_names_the_generations_as_the_log_counts_them(tmp_path, capsys, monkeypatch):
+    from gacc_ros.cli import demo
+    from gacc_ros.interface.topics import LIFETIME
+    from gacc_ros.io.bag_reader import read_messages
+
+    monkeypatch.setitem(demo.DEFAULT, "params", {"epochs": 1, "iterations": 20, "genotypes_per_population": 4})
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--generations", "8", "--workers", "1"]) == 0
+    log = [json.loads(line) for line in (out / "generations.jsonl").read_text().splitlines()]
+    best = max(log, key=lambda g: g["best"])
+    assert f"(best in generation {best['generation']}; " in capsys.readouterr().out
+    recorded = sorted({int(m.generation) for *_, m in read_messages(out / "bag", topics=[LIFETIME])})
+    assert recorded == [1, 3, 5, 7]  # every 8 // 4 = 2 generations, from the first
+    assert demo.arena_title(recorded[-1], 2).startswith("generation 7's fittest team")

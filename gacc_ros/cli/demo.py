@@ -16,7 +16,6 @@ import json
 import shutil
 from pathlib import Path
 
-import numpy as np
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
@@ -94,6 +93,12 @@ def _best_recorded_state(bag: Path) -> tuple[dict, int]:
     return world_state_from_msg(last[best.seed]), int(best.generation)
 
 
+def arena_title(generation: int, every: int) -> str:
+    """arena.png's title: which recorded lifetime is drawn (generation numbered from 1) and why."""
+    return (f"generation {generation}'s fittest team: of the lifetimes recorded (every "
+            f"{'generation' if every == 1 else f'{every} generations'}), the one that placed the most blocks")
+
+
 def run(args) -> int:
     from gacc_ros.analysis.render import render_png
     from gacc_ros.evolution.start import RunSpec
@@ -115,13 +120,11 @@ def run(args) -> int:
     ok, message = verify_bag(out / "bag")
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
     state, generation = _best_recorded_state(out / "bag")
-    render_png(state, out / "arena.png",
-               title=f"generation {generation + 1}'s fittest team: of the lifetimes recorded (every "
-                     f"{'generation' if every == 1 else f'{every} generations'}), the one that placed the most blocks")
-    best_gen = int(np.argmax([g["best"] for g in res["log"]]))
+    render_png(state, out / "arena.png", title=arena_title(generation, every))
+    best = max(res["log"], key=lambda g: g["best"])  # the first of equals
     cap, _ = capacity.max_placeable(env)
     print()
-    print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (best in generation {best_gen + 1}; "
+    print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (best in generation {best['generation']}; "
           f"a perfect team could place {cap})")
     print(f"bag verified by re-simulation: {'yes' if ok else 'NO'} ({message})")
     print("outputs:")
