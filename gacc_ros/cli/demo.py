@@ -16,7 +16,6 @@ import json
 import shutil
 from pathlib import Path
 
-
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.cli import _args as A
