@@ -1,4 +1,4 @@
-# Issue 14's comparison grid, sized for about 1.5-2 hours on this project's 2-core machine.
+# The 15-generation comparison grid, sized for about 1.5-2 hours on this project's 2-core machine.
 #   gacc experiment --config config/experiment_comparison.yaml --out runs/comparison --num-cpus 2
 #   gacc report runs/comparison/results.csv --out docs/results/comparison
 # Resumable: run the same command again after an interruption. Scale against the paper

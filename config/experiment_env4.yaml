@@ -1,4 +1,4 @@
-# Issue 5's evidence run: CONE, MESP and CCGA on environment 4 with 20 robots and Table 1's
+# The first evidence run: CONE, MESP and CCGA on environment 4 with 20 robots and Table 1's
 # population (500 genotypes per population), from the shaped controller, 3 seeds each.
 #   gacc experiment --config config/experiment_env4.yaml --out runs/env4 --num-cpus 2
 #   gacc report runs/env4/results.csv --out docs/results/env4

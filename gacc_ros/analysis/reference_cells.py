@@ -1,7 +1,7 @@
-"""The hand-written reference strategies beside each cell of a grid (issue of roles; 6.2's
-heuristic and the division of labour of 5.1 and 6.1 written in): what a team that drops
-refused blocks and fetches in the zone places in the same environment and team size, next to
-what evolution found there. Reads the reference.csv that `gacc study --reference-only` writes.
+"""The hand-written reference strategies beside each cell of a grid (6.2's heuristic and the
+division of labour of 5.1 and 6.1 written in): what a team that drops refused blocks and
+fetches in the zone places in the same environment and team size, next to what evolution
+found there. Reads the reference.csv that `gacc study --reference-only` writes.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ RobotState[] robots        # one per robot, ordered by robot_id
 BlockState[] blocks        # one per block, ordered by block_id
 Structure[] structures     # structures started so far
 float64 fitness            # fitness so far this epoch: blocks placed in correct sequence
-# Added for the world node (issue 6); all per-epoch, reset by ResetEpoch.
+# For the world node's clients; all per-epoch, reset by ResetEpoch.
 uint32 iterations          # iterations of this epoch (the epoch is done at step == iterations)
 bool done                  # true once step == iterations (no further steps this epoch)
 uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-major
