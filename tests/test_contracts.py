@@ -91,3 +91,18 @@ def test_run_generation_is_the_ask_tell_loop(method):
     assert metrics == by_hand.summary and lifetimes == by_loop.summary["lifetimes"]
     assert isinstance(result, EvalResult)
     assert all(np.array_equal(v, by_hand.state()[k]) for k, v in by_loop.state().items())
+
+
+@pytest.mark.parametrize("method", registry.names())
+def test_a_generations_metrics_count_its_last_rounds_drops(method):
+    """'drops' in generations.jsonl: blocks dropped per lifetime in the generation's last round
+    (random networks drop none, so each round's real result gets known drop counts)."""
+    algo = registry.create(method, N, PARAMS, 5)
+    with make_evaluator("4", N, PARAMS) as ev:
+        metrics = None
+        while metrics is None:
+            result = ev.evaluate(*algo.ask())
+            T, E = result.stats["drops"].shape
+            result.stats["drops"] = np.arange(T * E, dtype=np.float64).reshape(T, E)
+            metrics = algo.tell(result)
+    assert metrics["drops"] == pytest.approx(np.arange(T * E).reshape(T, E).sum(axis=1).mean())

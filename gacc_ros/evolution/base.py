@@ -85,6 +85,8 @@ class Algorithm(abc.ABC):
             return None
         # numbered from 1: the generation that just ended
         self.summary = {"generation": self.generation, **{k: v for k, v in self.summary.items() if k != "generation"}}
+        if "drops" in result.stats:  # blocks dropped per lifetime in the generation's last round (6.1's droppers)
+            self.summary["drops"] = float(result.stats["drops"].sum(axis=1).mean())
         return dict(self.summary)
 
     def _credit(self, result: EvalResult) -> np.ndarray:
