@@ -40,12 +40,13 @@ def load(path: Path) -> list[dict]:
     return rows
 
 
-def table(ref: list[dict], runs: list[dict]) -> tuple[list[dict], list[str]]:
+def table(ref: list[dict], runs: list[dict], env_order) -> tuple[list[dict], list[str]]:
     """One record per (env, team) cell of `runs` that the reference table covers: the evolved
-    methods' mean test-phase placed per epoch, then each strategy's; and the markdown rows."""
+    methods' mean test-phase placed per epoch, then each strategy's; and the markdown rows.
+    env_order: the sort key of environment names (the report's)."""
     import numpy as np
 
-    cells = sorted({(r["env"], r["team"]) for r in runs}, key=lambda c: (int(c[0]) if c[0].isdigit() else 99, c[1]))
+    cells = sorted({(r["env"], r["team"]) for r in runs}, key=lambda c: (env_order(c[0]), c[1]))
     recs = []
     for env, team in cells:
         mine = [r for r in ref if r["env"] == env and r["team"] == team]

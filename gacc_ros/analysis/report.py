@@ -720,7 +720,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
               "`max/epoch` is the most blocks a perfect team can place (gacc_ros.task.capacity).\n")
     md.append(t6_md)
     if ref:
-        ref_recs, ref_md = reference_cells.table(ref, runs)
+        ref_recs, ref_md = reference_cells.table(ref, runs, env_key)
         write_csv(out / "reference_cells.csv", ref_recs)
         md.append("\n## The hand-written reference strategies beside each cell\n")
         md.append(f"Blocks placed per epoch in the same environment and team size: the evolved methods' test-phase "

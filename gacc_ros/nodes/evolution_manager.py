@@ -1,4 +1,5 @@
-"""evolution_manager: runs an evolution (gacc_ros.evolution.start, the one run loop) and evaluates each lifetime through the ROS graph or in-process.
+"""evolution_manager: runs an evolution (gacc_ros.evolution.start, the one run loop) and
+evaluates each lifetime through the ROS graph or in-process.
 
     ros2 run gacc_ros evolution_manager --ros-args --params-file config/graph.yaml
 
