@@ -3,19 +3,24 @@ controller repeated over teams of other sizes (robot i gets controller i mod 20)
 per epoch (and per robot), the share of robot-iterations whose placement was refused (a robot
 holding a block the sequence rule does not want yet), and drops per epoch. A share near 0.7
 (the heuristic of 6.2) means a jam that dropping resolves; a share near 0.1 bounds what a
-dropping reflex can free.
+dropping reflex can free. The last columns measure that reflex: the same teams, the same seeds,
+with the dropper's zone behaviour written over the networks (layout.KIND_NETWORK_DROPPER: drop
+a refused block; in the zone with nothing in hand, no gripper or light action).
 
-    python scripts/measure_tiled_teams.py docs/results/paper_length --env 9 --teams 20 50
+    python scripts/measure_tiled_teams.py docs/results/paper_length --env 4 6 9 10 --teams 20 50 \
+        --methods cone ccga mesp > docs/results/paper_length/jam.md
 """
 
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from gacc_ros import params as P
+from gacc_ros.core import layout
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.io import weights as wio
 
@@ -31,31 +36,42 @@ def measure(results: Path, env: str, team_size: int, methods, params: dict, life
             for path in runs:
                 team, _ = wio.load(path)
                 tiled = np.resize(team, (team_size,) + team.shape[1:])
-                r = ev.evaluate(np.repeat(tiled[None], lifetimes, axis=0), seeds)
+                teams = np.repeat(tiled[None], lifetimes, axis=0)
+                r = ev.evaluate(teams, seeds)
+                reflex = ev.evaluate(teams, seeds, kinds=layout.KIND_NETWORK_DROPPER)
                 got.append((r.placed.mean(), r.robot_counts["refused"].sum() / (lifetimes * team_size * iterations),
-                            r.robot_counts["drops"].sum() / (lifetimes * params["epochs"])))
+                            r.robot_counts["drops"].sum() / (lifetimes * params["epochs"]), reflex.placed.mean(),
+                            reflex.robot_counts["drops"].sum() / (lifetimes * params["epochs"])))
             if got:
-                placed, refused, drops = np.mean(got, axis=0)
+                placed, refused, drops, reflex_placed, reflex_drops = np.mean(got, axis=0)
                 rows.append({"method": method, "team": team_size, "runs": len(got), "placed": placed,
-                             "per_robot": placed / team_size, "refused_share": refused, "drops": drops})
+                             "per_robot": placed / team_size, "refused_share": refused, "drops": drops,
+                             "reflex_placed": reflex_placed, "reflex_drops": reflex_drops})
     return rows
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, help="a grid's kept results folder (runs/<method>/env<E>/...)")
-    ap.add_argument("--env", default="9")
+    ap.add_argument("--env", nargs="+", default=["9"])
     ap.add_argument("--teams", type=int, nargs="+", default=[20, 50])
     ap.add_argument("--methods", nargs="+", default=["cone", "ccga"])
     ap.add_argument("--lifetimes", type=int, default=10)
+    ap.add_argument("--epochs", type=int, default=2, help="epochs of 1000 iterations per lifetime")
     ap.add_argument("--seed", type=int, default=500)
     args = ap.parse_args()
-    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000}, "measure")
-    print("| method | team | runs | placed/epoch | per robot | refused share | drops/epoch |\n|---|---|---|---|---|---|---|")
-    for n in args.teams:
-        for r in measure(args.results, args.env, n, args.methods, params, args.lifetimes, args.seed):
-            print(f"| {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | {r['per_robot']:.2f} | "
-                  f"{r['refused_share']:.3f} | {r['drops']:.2f} |", flush=True)
+    params = P.merge(P.defaults(), {"epochs": args.epochs, "iterations": 1000}, "measure")
+    print("# The evolved teams' jam, and what a drop reflex pays them\n\n" + " ".join(__doc__.split("\n\n")[0].split()) + "\n\nMade by "
+          f"`python scripts/measure_tiled_teams.py {' '.join(sys.argv[1:])}` ({args.lifetimes} lifetimes of "
+          f"{args.epochs} x 1000 iterations, seeds {args.seed}..{args.seed + args.lifetimes - 1}).\n")
+    print("| env | method | team | runs | placed/epoch | per robot | refused share | drops/epoch | with the drop "
+          "reflex: placed/epoch | its drops/epoch |\n|---|---|---|---|---|---|---|---|---|---|")
+    for env in args.env:
+        for n in args.teams:
+            for r in measure(args.results, env, n, args.methods, params, args.lifetimes, args.seed):
+                print(f"| {env} | {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | {r['per_robot']:.2f} | "
+                      f"{r['refused_share']:.3f} | {r['drops']:.2f} | {r['reflex_placed']:.2f} | "
+                      f"{r['reflex_drops']:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -20,15 +20,16 @@ from worlds import Bench
 CENTRE = 5.0  # the zone is [4.5, 5.5] in both axes with the default arena
 
 
-def _iterate(bench, kind):
+def _iterate(bench, kind, weights=None):
     """One iteration of the bench world with every robot of controller `kind` (no contacts:
-    the robots are far apart)."""
+    the robots are far apart); networks get weights (n, 4, 24), default zeros."""
     s, cfg = bench.s, bench.cfg
     n, Q = s.rf.shape[1], s.bf.shape[1]
     s.ri[0, :, F.KIND] = kind
     si = np.zeros(scratch_shape(cfg, n, Q), dtype=np.int64)
     sf, outputs, actions = np.zeros((n, 16)), np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
-    before_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, np.zeros((n, 4, 24)), s.keys[0], bench.t, si,
+    weights = np.zeros((n, 4, 24)) if weights is None else weights
+    before_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, weights, s.keys[0], bench.t, si,
                     sf, outputs, actions, Tally(bench.behaviour, bench.switches, bench.stats),
                     s.assembly(bench.env.rule, 0))
     after_contacts(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, s.assembly(bench.env.rule, 0), bench.stats)
@@ -84,6 +85,36 @@ def test_a_refused_carrier_in_the_zone_drops_under_the_dropper_and_holds_under_t
     x, y = dropped.rf[0, F.X], dropped.rf[0, F.Y]
     assert dropped.ri[0, F.CARRY] == -1 and dropped.stats[F.ST_DROPS] == 1
     assert not (4.5 <= x <= 5.5 and 4.5 <= y <= 5.5) and x > CENTRE and y > CENTRE
+
+
+def test_the_drop_reflex_drops_a_refused_block_and_is_the_network_everywhere_else():
+    """KIND_NETWORK_DROPPER: the probe of scripts/measure_tiled_teams.py."""
+    held, dropped = _refused_carrier(), _refused_carrier()
+    for _ in range(3):
+        assert _iterate(held, F.KIND_NETWORK)[0] == 0  # zero weights: outputs tie, the first (move) wins
+    assert held.ri[0, F.CARRY] == 0 and held.stats[F.ST_ATTEMPTS] == 3 and held.stats[F.ST_DROPS] == 0
+    assert _iterate(dropped, F.KIND_NETWORK_DROPPER)[0] == 2
+    assert dropped.ri[0, F.CARRY] == -1 and dropped.stats[F.ST_DROPS] == 1
+    gripping = np.zeros((1, 4, 24))
+    gripping[0, :, 22] = 2.0  # every hidden neuron drives MO-2: the network always grips
+    for _ in range(5):  # in the zone with nothing in hand the reflex keeps the gripper shut ...
+        assert _iterate(dropped, F.KIND_NETWORK_DROPPER, gripping)[0] in (0, 1)
+    assert dropped.ri[0, F.CARRY] == -1
+    _iterate(dropped, F.KIND_NETWORK, gripping)  # ... where the network alone takes the block back
+    assert dropped.ri[0, F.CARRY] == 0
+    weights = np.random.default_rng(3).uniform(-1, 1, (1, 4, 24))
+    for carrying in (False, True):  # outside the zone, with and without a block: the network's steps
+        a = Bench([(1.5, 1.5)], [(1.5, 1.5), (8.0, 8.0)], [0, 1])
+        b = Bench([(1.5, 1.5)], [(1.5, 1.5), (8.0, 8.0)], [0, 1])
+        for bench in (a, b) if carrying else ():
+            bench.s.ri[0, 0, F.CARRY] = 0
+            bench.s.bi[0, 0, F.BSTATE] = F.CARRIED
+        for _ in range(20):
+            assert _iterate(a, F.KIND_NETWORK, weights)[0] == _iterate(b, F.KIND_NETWORK_DROPPER, weights)[0]
+        np.testing.assert_array_equal(a.s.rf, b.s.rf)
+        others = [c for c in range(F.RI) if c != F.KIND]
+        np.testing.assert_array_equal(a.s.ri[..., others], b.s.ri[..., others])
+        assert a.stats[F.ST_DROPS] == b.stats[F.ST_DROPS]
 
 
 def _zone_blocks(types):

@@ -1,6 +1,7 @@
 """Controllers as compiled policies: sensors in, (action, outputs) out.
 
 KIND_NETWORK: the evolved recurrent network (3.3.5), action = argmax of its outputs.
+KIND_NETWORK_DROPPER: the network under the dropper's reflex in the zone (_drop_reflex).
 KIND_HEURISTIC: the lesion study's hand-written controller (6.2): light and IR always on, it
 heads straight for the closest free block in sensor range, grips any block it reaches and
 carries it to the zone centre, where it retries placement every iteration; otherwise it
@@ -32,7 +33,7 @@ from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.jit import kernel
 from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
-                                   KIND_NETWORK, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
+                                   KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -151,17 +152,40 @@ def _sensed(i, rf, ri, inputs, cfg, key, t, out):
 
 
 @numba.njit(cache=True)
+def _drop_refused(i, rf, ri, btype, cfg, out):
+    """A carrier still holding its block inside the zone was refused (settle tries every carrier
+    there): set out to the gripper action that drops it and return True. The other width
+    releases it under both type readings (world/actuators.act)."""
+    k = ri[i, CARRY]
+    if k < 0 or not in_zone(rf[i, X], rf[i, Y], cfg):
+        return False
+    out[:] = 0.0
+    out[2] = 1.0 if btype[k] == 0 else 0.5 * cfg[C_GRIP_THR]
+    return True
+
+
+@numba.njit(cache=True)
+def _drop_reflex(i, rf, ri, btype, cfg, out, action):
+    """The dropper's zone behaviour over a network's choice: drop a refused block; in the zone
+    with nothing in hand, move as the network would, without its gripper or light action (a
+    gripper closed by the drop stays closed, so the robot leaves without taking the block back)."""
+    if _drop_refused(i, rf, ri, btype, cfg, out):
+        return 2
+    if action >= 2 and ri[i, CARRY] < 0 and in_zone(rf[i, X], rf[i, Y], cfg):
+        out[2] = 0.0
+        out[3] = 0.0
+        return 0 if out[0] >= out[1] else 1
+    return action
+
+
+@numba.njit(cache=True)
 def _reference(i, rf, ri, bf, bi, btype, cfg, key, t, out, wanted, fetch, wait):
     """The dropper (neither flag), the fetcher (fetch) and the waiter (fetch and wait); see
     the module docstring (5.1, 6.1)."""
+    if _drop_refused(i, rf, ri, btype, cfg, out):
+        return 2
     k = ri[i, CARRY]
     zone = in_zone(rf[i, X], rf[i, Y], cfg)
-    if k >= 0 and zone:
-        # refused (settle tries every carrier in the zone): drop it. A gripper action at the
-        # other width releases it under both type readings (world/actuators.act)
-        out[:] = 0.0
-        out[2] = 1.0 if btype[k] == 0 else 0.5 * cfg[C_GRIP_THR]
-        return 2
     if k < 0 and zone and fetch:
         best = -1
         best_d = math.inf
@@ -191,9 +215,11 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
     n = rf.shape[0]
     for i in range(n):
         kind = ri[i, KIND]
-        if kind == KIND_NETWORK:
+        if kind == KIND_NETWORK or kind == KIND_NETWORK_DROPPER:
             forward(weights, i, inputs, i, rf, i, HIDDEN, outputs, i, rf, i, HIDDEN)  # hidden state in place
             actions[i] = _argmax4(outputs, i)
+            if kind == KIND_NETWORK_DROPPER:
+                actions[i] = _drop_reflex(i, rf, ri, btype, cfg, outputs[i], actions[i])
         elif kind == KIND_HEURISTIC:
             actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
         elif kind == KIND_SENSED:
