@@ -11,6 +11,7 @@ Payloads are decoded by independent decoders: protobuf from the advertised FileD
 from __future__ import annotations
 
 import base64
+import contextlib
 import json
 import struct
 import time
@@ -22,14 +23,15 @@ class Client:
     def __init__(self, url: str, timeout: float = 60.0):
         from websockets.sync.client import connect
 
-        self.ws = connect(url, subprotocols=SUBPROTOCOLS, open_timeout=timeout, proxy=None)
+        self._open = contextlib.ExitStack()  # websockets 17 wants its connection entered as a context
+        self.ws = self._open.enter_context(connect(url, subprotocols=SUBPROTOCOLS, open_timeout=timeout, proxy=None))
         self.server_info = None
         self.channels: dict[str, dict] = {}  # topic -> advertised channel
         self._subs: dict[int, str] = {}  # subscription id -> topic
         self._decoders: dict[str, object] = {}
 
     def close(self) -> None:
-        self.ws.close()
+        self._open.close()
 
     def _control(self, text: str) -> None:
         msg = json.loads(text)
