@@ -181,6 +181,20 @@ def test_paired_grids_share_seeds_across_methods_and_per_method_grids_keep_their
         grid.parse_config({**raw, "seeding": "by_method"})
 
 
+def test_every_committed_grid_loads_and_the_ten_epoch_grid_pairs_with_the_paper_length_one():
+    configs = sorted((ROOT / "config").glob("experiment_*.yaml"))
+    assert len(configs) >= 8
+    for path in configs:
+        cfg = grid.load_config(path)
+        assert cfg.specs(), path.name
+        assert cfg.shaped is None or (ROOT / cfg.shaped).is_file(), path.name  # its start is committed
+    ten = grid.load_config(ROOT / "config" / "experiment_ten_epochs.yaml")
+    two = {(s.method, s.env, s.team, s.run): s.seed
+           for s in grid.load_config(ROOT / "config" / "experiment_paper_length.yaml").specs()}
+    assert ten.params["epochs"] == 10 and two  # ... and the 2-epoch grid is what it is paired with
+    assert all(s.seed == two[(s.method, s.env, s.team, s.run)] for s in ten.specs())  # same seeds and test layouts
+
+
 @pytest.mark.parametrize("bad, needle", [
     ({"methods": ["cone", "nope"]}, "unknown method 'nope'"),
     ({"envs": ["11"]}, "unknown environment '11'"),
