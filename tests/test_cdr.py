@@ -265,3 +265,34 @@ def test_a_batch_recorded_lifetime_reads_back_like_the_per_message_one(tmp_path,
     for (_, _, _, msg), (topic, key, _), (topic_b, key_b, b) in zip(written, old, new):
         assert (topic, key) == (topic_b, key_b)
         assert_same(msg, b, topic)
+
+
+def test_world_state_puts_every_value_where_its_field_says(ros_workspace):
+    """messages.world_state by hand: the values both WorldState builders read
+    (messages.world_state_fields) land on their robots and blocks, optional fields too."""
+    from gacc_ros.core import layout as F
+    from gacc_ros.interface import messages
+
+    pose = np.array([[1.0, 2.0, 0.5], [3.0, 4.0, -0.5], [5.0, 6.0, 3.0]])
+    blocks = np.array([[7.0, 8.0, F.CARRIED, -1], [4.9, 5.1, F.PLACED, 2]])
+    ws = messages.world_state(1.25, "9", 7, 2, 40, 1000, True, pose, [1, 2, 0], [0, -1, 0], blocks,
+                              np.array([1, 0]), [messages.structure(2, [1], [1])], 3.0, actions=[3, 0, 1],
+                              outputs=np.arange(12.0).reshape(3, 4) / 12, gripper=[1, 2, 0],
+                              speeds=([0.1, 0.2, 0.3], [-1.0, 0.0, 1.0]), faults_now=[False, True, False],
+                              counts={"robot_placed": [0, 1, 0], "behaviour": np.ones((3, 8), int)})
+    assert (ws.header.stamp.sec, ws.header.stamp.nanosec, ws.env, ws.seed, ws.epoch) == (1, 250_000_000, "9", 7, 2)
+    assert (ws.step, ws.iterations, ws.done, ws.fitness) == (40, 1000, True, 3.0)
+    assert [r.robot_id for r in ws.robots] == [0, 1, 2]
+    assert [(r.pose.x, r.pose.y, r.pose.theta) for r in ws.robots] == [tuple(p) for p in pose.tolist()]
+    assert [(r.light_setting, r.carried_block, r.last_action, r.gripper_setting) for r in ws.robots] == [
+        (1, 0, 3, 1), (2, -1, 0, 2), (0, 0, 1, 0)]
+    assert list(ws.robots[1].outputs) == [4 / 12, 5 / 12, 6 / 12, 7 / 12]
+    assert [(r.linear_speed, r.angular_speed, r.fault) for r in ws.robots] == [
+        (0.1, -1.0, False), (0.2, 0.0, True), (0.3, 1.0, False)]
+    assert [(b.block_id, b.type, b.pose.x, b.carried_by, b.placed, b.structure_id) for b in ws.blocks] == [
+        (0, 2, 7.0, 2, False, -1), (1, 1, 4.9, -1, True, 2)]  # robots 0 and 2 claim block 0: the later wins
+    assert list(ws.robot_placed) == [0, 1, 0] and list(ws.behaviour) == [1] * 24
+    assert [s.structure_id for s in ws.structures] == [2]
+    bare = messages.world_state(0.0, "1", 0, 0, 0, 10, False, np.zeros((2, 3)), [0, 0], [-1, -1], np.zeros((0, 4)),
+                                np.zeros(0, int), [], 0.0)
+    assert len(bare.robots) == 2 and len(bare.blocks) == 0 and bare.robots[0].last_action == 0

@@ -388,19 +388,58 @@ def values_of(msg, prefix: str = "", out: dict | None = None) -> dict:
 
 def fill(msg, values: dict):
     """msg with its fields set from path -> value ("step", "header.frame_id"; a scalar, or the
-    leaf's values for an array or sequence), as the Python types rclpy takes; returns msg."""
+    leaf's values for an array or sequence), as the Python types rclpy takes; returns msg. A path
+    through an array or sequence of messages ("robots.pose.x") holds one value per element on its
+    leading axis; a sequence grows to that many elements."""
+    nested: dict[str, dict] = {}
+    for path, value in values.items():
+        name, _, rest = path.partition(".")
+        if rest:
+            nested.setdefault(name, {})[rest] = value
+            continue
+        as_type, one = _leaf(codec.type_name(type(msg)), name)
+        setattr(msg, name, as_type(value) if one else [as_type(v) for v in np.asarray(value).reshape(-1).tolist()])
+    for name, inner in nested.items():
+        f = codec.field(codec.type_name(type(msg)), name)
+        if f.size is None and not f.sequence:
+            fill(getattr(msg, name), inner)
+        else:
+            _fill_elements(getattr(msg, name), f.type, inner)
+    return msg
+
+
+def _leaf(msg_type: str, name: str) -> tuple:
+    """(the Python type rclpy takes, whether the field holds one value) of field `name`."""
+    f = codec.field(msg_type, name)
+    return _PYTHON.get(f.type[:4], int), f.size is None and not f.sequence
+
+
+def _fill_elements(items: list, msg_type: str, values: dict) -> None:
+    """fill() of the elements of an array or sequence of msg_type messages, element j from row j
+    of each value; the columns are read once, as Python lists (the world node's hot path)."""
+    columns = []
     for path, value in values.items():
         *outer, name = path.split(".")
-        target = msg
+        owner = msg_type
         for part in outer:
-            target = getattr(target, part)
-        f = codec.field(codec.type_name(type(target)), name)
-        as_type = _PYTHON.get(f.type[:4], int)
-        if f.size is None and not f.sequence:
-            setattr(target, name, as_type(value))
-        else:
-            setattr(target, name, [as_type(v) for v in np.asarray(value).reshape(-1).tolist()])
-    return msg
+            f = codec.field(owner, part)
+            if f.size is not None or f.sequence:
+                raise TypeError(f"{codec.short_name(msg_type)}.{path}: a sequence inside a sequence is not filled here")
+            owner = f.type
+        as_type, one = _leaf(owner, name)
+        rows = np.asarray(value)
+        columns.append((outer, name, as_type, one, rows.tolist() if one else rows.reshape(len(rows), -1).tolist()))
+    count = max(len(c[-1]) for c in columns)
+    cls = codec.message_class(msg_type)
+    while len(items) < count:
+        items.append(cls())
+    for j in range(count):
+        item = items[j]
+        for outer, name, as_type, one, rows in columns:
+            target = item
+            for part in outer:
+                target = getattr(target, part)
+            setattr(target, name, as_type(rows[j]) if one else [as_type(v) for v in rows[j]])
 
 
 _PYTHON = {"floa": float, "bool": bool, "stri": str}

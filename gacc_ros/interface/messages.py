@@ -143,51 +143,58 @@ def structure(structure_id: int, block_ids, block_types, correct: int | None = N
     return m
 
 
+def world_state_fields(step, pose, light, carried, blocks, btype, fitness, actions=None, outputs=None) -> dict:
+    """WorldState's fields of a world's state, as path -> values: the one statement of which
+    value goes where, read by `world_state` and recording/batch_encode.world_states. One state
+    (step, fitness scalars; pose (n, 3) x, y, heading; light, carried (n,) setting and carried
+    block, -1 none; blocks (Q, 4) x, y, state, structure; btype (Q,) 0 A, 1 B; actions (n,) and
+    outputs (n, 4) of the last step) or T states with a leading axis on every argument but btype
+    (step, fitness (T, 1), pose (T, n, 3), ...). Every value has the states' leading axes."""
+    pose, carried, blocks = np.asarray(pose), np.asarray(carried), np.asarray(blocks)
+    lead, Q = pose.shape[:-2], blocks.shape[-2]
+    out = {"step": step, "fitness": fitness, "robots.robot_id": np.broadcast_to(np.arange(pose.shape[-2]), pose.shape[:-1]),
+           "robots.pose.x": pose[..., 0], "robots.pose.y": pose[..., 1], "robots.pose.theta": pose[..., 2],
+           "robots.light_setting": light, "robots.carried_block": carried,
+           "blocks.block_id": np.broadcast_to(np.arange(Q), lead + (Q,)),
+           "blocks.type": np.broadcast_to(np.asarray(btype) + 1, lead + (Q,)),
+           "blocks.pose.x": blocks[..., 0], "blocks.pose.y": blocks[..., 1], "blocks.carried_by": carriers(carried, Q),
+           "blocks.placed": blocks[..., 2].astype(int) == layout.PLACED, "blocks.structure_id": blocks[..., 3].astype(np.int64)}
+    if actions is not None:
+        out["robots.last_action"], out["robots.outputs"] = actions, outputs
+    return out
+
+
+def carriers(carried, Q: int) -> np.ndarray:
+    """(..., Q) the robot carrying each block (-1 none) from carried (..., n); if two robots
+    claim one block, the later robot wins."""
+    carried = np.asarray(carried)
+    flat = carried.reshape(-1, carried.shape[-1])
+    out = np.full((len(flat), Q), -1, np.int64)
+    for i in range(flat.shape[1]):
+        rows = np.flatnonzero(flat[:, i] >= 0)
+        out[rows, flat[rows, i]] = i
+    return out.reshape(carried.shape[:-1] + (Q,))
+
+
 def world_state(seconds: float, env: str, seed: int, epoch: int, step: int, iterations: int, done: bool,
                 pose, light, carried, blocks, btype, structures, fitness: float, actions=None, outputs=None,
                 gripper=None, speeds=None, faults_now=None, counts: dict | None = None):
-    """WorldState of one world.
-
-    pose (n, 3) x, y, heading; light, carried (n,) setting and carried block (-1 none);
-    blocks (Q, 4) x, y, state, structure; btype (Q,) 0 A, 1 B; structures: Structure messages.
-    Optional: actions (n,), outputs (n, 4) of the last step; gripper (n,); speeds ((n,), (n,))
-    linear and angular; faults_now (n,) bool; counts: stats, behaviour, switches, robot_placed,
+    """WorldState of one world: `world_state_fields` of one state, stamped `seconds` [s], and
+    structures (Structure messages). Optional: gripper (n,); speeds ((n,), (n,)) linear [m/s]
+    and angular [rad/s]; faults_now (n,) bool; counts: stats, behaviour, switches, robot_placed,
     faults, robot_counts (flat arrays of the epoch so far).
     """
-    m = _msgs()
-    ws = m.WorldState()
-    ws.header = header(seconds, tf.WORLD)
-    ws.env, ws.seed, ws.epoch = str(env), int(seed), int(epoch)
-    ws.step, ws.iterations, ws.done = int(step), int(iterations), bool(done)
-    for i in range(len(pose)):
-        r = m.RobotState()
-        r.robot_id = i
-        r.pose.x, r.pose.y, r.pose.theta = (float(v) for v in pose[i])
-        r.light_setting = int(light[i])
-        r.carried_block = int(carried[i])
-        if gripper is not None:
-            r.gripper_setting = int(gripper[i])
-        if actions is not None:
-            r.last_action = int(actions[i])
-            r.outputs = [float(v) for v in outputs[i]]
-        if speeds is not None:
-            r.linear_speed, r.angular_speed = float(speeds[0][i]), float(speeds[1][i])
-        if faults_now is not None:
-            r.fault = bool(faults_now[i])
-        ws.robots.append(r)
-    carrier = {int(k): i for i, k in enumerate(carried) if k >= 0}
-    for k in range(len(btype)):
-        s = m.BlockState()
-        s.block_id, s.type = k, int(btype[k]) + 1
-        s.pose.x, s.pose.y = float(blocks[k, 0]), float(blocks[k, 1])
-        s.carried_by = carrier.get(k, -1)
-        s.placed = int(blocks[k, 2]) == layout.PLACED
-        s.structure_id = int(blocks[k, 3])
-        ws.blocks.append(s)
+    values = {"env": str(env), "seed": seed, "epoch": epoch, "iterations": iterations, "done": done,
+              **world_state_fields(step, pose, light, carried, blocks, btype, fitness, actions, outputs)}
+    if gripper is not None:
+        values["robots.gripper_setting"] = gripper
+    if speeds is not None:
+        values["robots.linear_speed"], values["robots.angular_speed"] = speeds
+    if faults_now is not None:
+        values["robots.fault"] = faults_now
+    values.update(counts or {})
+    ws = fill(_msgs().WorldState(header=header(seconds, tf.WORLD)), values)
     ws.structures = list(structures)
-    ws.fitness = float(fitness)
-    for key, value in (counts or {}).items():
-        setattr(ws, key, [v for v in np.asarray(value).reshape(-1).tolist()])
     return ws
 
 

@@ -88,25 +88,16 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
     shown = first[None, :] <= np.arange(T)[:, None]  # placed by step t: in a structure
     keys = np.concatenate([shown, np.where(shown, blocks[:, :, 3].astype(int), 0)], axis=1)
     sec, nsec = messages.stamps(seconds)
-    carried_by = np.full((T, Q), -1, np.int64)
-    for i in range(n):  # later robots win, as in messages.world_state
-        rows = np.flatnonzero(rec.carrying[b, :, i] >= 0)
-        carried_by[rows, rec.carrying[b, rows, i]] = i
     actions = np.zeros((T, n), np.int64)
     outputs = np.zeros((T, n, 4))
     actions[1:], outputs[1:] = rec.actions[b], rec.outputs[b]
     t_all = np.arange(T)
-    per_step = {
-        "header.stamp.sec": sec[:, None], "header.stamp.nanosec": nsec[:, None], "step": t_all[:, None],
-        "robots.pose.x": rec.pose[b, :, :, 0], "robots.pose.y": rec.pose[b, :, :, 1],
-        "robots.pose.theta": rec.pose[b, :, :, 2], "robots.light_setting": rec.setting[b],
-        "robots.carried_block": rec.carrying[b], "robots.last_action": actions,
-        "robots.outputs": outputs.reshape(T, -1), "blocks.pose.x": blocks[:, :, 0], "blocks.pose.y": blocks[:, :, 1],
-        "blocks.carried_by": carried_by, "blocks.placed": blocks[:, :, 2].astype(int) == F.PLACED,
-        "blocks.structure_id": blocks[:, :, 3].astype(np.int64), "fitness": rec.placed[b][:, None].astype(float),
-        "done": (t_all >= iterations)[:, None]}
-    fixed = {"header.frame_id": tf.WORLD, "env": str(env), "seed": int(seed), "epoch": int(epoch), "iterations": int(iterations),
-             "robots.robot_id": np.arange(n), "blocks.block_id": np.arange(Q), "blocks.type": btype + 1}
+    per_step = messages.world_state_fields(t_all[:, None], rec.pose[b], rec.setting[b], rec.carrying[b], blocks, btype,
+                                           rec.placed[b][:, None].astype(float), actions, outputs)
+    per_step.update({"header.stamp.sec": sec[:, None], "header.stamp.nanosec": nsec[:, None],
+                     "done": (t_all >= iterations)[:, None]})
+    fixed = {"header.frame_id": tf.WORLD, "env": str(env), "seed": int(seed), "epoch": int(epoch),
+             "iterations": int(iterations)}
     out: list = [None] * T
     for t, steps in _groups(keys):
         structures = messages.recorded_structures(rec, b, t, btype)
@@ -116,7 +107,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
         layout = wire.layout("gacc_msgs/msg/WorldState", {"header": {"frame_id": len(tf.WORLD)},
                                                          "env": len(str(env).encode()), "robots": n, "blocks": Q,
                                                          "structures": [cdr.shape_of(s) for s in structures]})
-        values.update({k: v[steps] for k, v in per_step.items()})
+        values.update({k: np.asarray(v)[steps].reshape(len(steps), -1) for k, v in per_step.items()})
         for t_, data in zip(steps, cdr.split(layout.encode(values, len(steps)))):
             out[t_] = data
     return out
