@@ -22,7 +22,7 @@ seed: 2027
 seeding: paired
 test_lifetimes: 100
 lesion_methods: [cone]
-cpus_per_run: 1
+cpus_per_run: 2   # one run at a time on both cores: runs finish one by one, so a session's end loses less
 shaping: null
 shaped: docs/results/paper_length/shaped.json
 results: docs/results/ten_epochs
