@@ -5,7 +5,9 @@ holding a block the sequence rule does not want yet), and drops per epoch. A sha
 (the heuristic of 6.2) means a jam that dropping resolves; a share near 0.1 bounds what a
 dropping reflex can free. The last columns measure that reflex: the same teams, the same seeds,
 with the dropper's zone behaviour written over the networks (layout.KIND_NETWORK_DROPPER: drop
-a refused block; in the zone with nothing in hand, no gripper or light action).
+a refused block; in the zone with nothing in hand, no gripper or light action), then the
+fetcher's (KIND_NETWORK_FETCHER: that, and first take a zone block that may be placed now,
+the constructors' part of 6.1, with the world's knowledge of what may be placed).
 
     python scripts/measure_tiled_teams.py docs/results/paper_length --env 4 6 9 10 --teams 20 50 \
         --methods cone ccga mesp > docs/results/paper_length/jam.md
@@ -28,6 +30,7 @@ from gacc_ros.io import weights as wio
 def measure(results: Path, env: str, team_size: int, methods, params: dict, lifetimes: int, seed: int):
     seeds = np.arange(lifetimes, dtype=np.int64) + seed
     iterations = params["epochs"] * params["iterations"]
+    epochs = lifetimes * params["epochs"]
     rows = []
     with make_evaluator(env, team_size, params, 1) as ev:
         for method in methods:
@@ -35,18 +38,17 @@ def measure(results: Path, env: str, team_size: int, methods, params: dict, life
             got = []
             for path in runs:
                 team, _ = wio.load(path)
-                tiled = np.resize(team, (team_size,) + team.shape[1:])
-                teams = np.repeat(tiled[None], lifetimes, axis=0)
-                r = ev.evaluate(teams, seeds)
-                reflex = ev.evaluate(teams, seeds, kinds=layout.KIND_NETWORK_DROPPER)
+                teams = np.repeat(np.resize(team, (team_size,) + team.shape[1:])[None], lifetimes, axis=0)
+                r, drop, fetch = (ev.evaluate(teams, seeds, kinds=k) for k in
+                                  (layout.KIND_NETWORK, layout.KIND_NETWORK_DROPPER, layout.KIND_NETWORK_FETCHER))
                 got.append((r.placed.mean(), r.robot_counts["refused"].sum() / (lifetimes * team_size * iterations),
-                            r.robot_counts["drops"].sum() / (lifetimes * params["epochs"]), reflex.placed.mean(),
-                            reflex.robot_counts["drops"].sum() / (lifetimes * params["epochs"])))
+                            r.robot_counts["drops"].sum() / epochs, drop.placed.mean(),
+                            drop.robot_counts["drops"].sum() / epochs, fetch.placed.mean()))
             if got:
-                placed, refused, drops, reflex_placed, reflex_drops = np.mean(got, axis=0)
+                placed, refused, drops, drop_placed, drop_drops, fetch_placed = np.mean(got, axis=0)
                 rows.append({"method": method, "team": team_size, "runs": len(got), "placed": placed,
                              "per_robot": placed / team_size, "refused_share": refused, "drops": drops,
-                             "reflex_placed": reflex_placed, "reflex_drops": reflex_drops})
+                             "drop_placed": drop_placed, "drop_drops": drop_drops, "fetch_placed": fetch_placed})
     return rows
 
 
@@ -65,13 +67,14 @@ def main() -> None:
           f"`python scripts/measure_tiled_teams.py {' '.join(sys.argv[1:])}` ({args.lifetimes} lifetimes of "
           f"{args.epochs} x 1000 iterations, seeds {args.seed}..{args.seed + args.lifetimes - 1}).\n")
     print("| env | method | team | runs | placed/epoch | per robot | refused share | drops/epoch | with the drop "
-          "reflex: placed/epoch | its drops/epoch |\n|---|---|---|---|---|---|---|---|---|---|")
+          "reflex: placed/epoch | its drops/epoch | with the drop and fetch reflex: placed/epoch |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|")
     for env in args.env:
         for n in args.teams:
             for r in measure(args.results, env, n, args.methods, params, args.lifetimes, args.seed):
                 print(f"| {env} | {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | {r['per_robot']:.2f} | "
-                      f"{r['refused_share']:.3f} | {r['drops']:.2f} | {r['reflex_placed']:.2f} | "
-                      f"{r['reflex_drops']:.2f} |", flush=True)
+                      f"{r['refused_share']:.3f} | {r['drops']:.2f} | {r['drop_placed']:.2f} | {r['drop_drops']:.2f} | "
+                      f"{r['fetch_placed']:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

@@ -128,7 +128,7 @@ def _zone_blocks(types):
     return bench
 
 
-@pytest.mark.parametrize("kind", [F.KIND_FETCHER, F.KIND_WAITER])
+@pytest.mark.parametrize("kind", [F.KIND_FETCHER, F.KIND_WAITER, F.KIND_NETWORK_FETCHER])
 def test_a_zone_fetcher_grips_and_places_a_wanted_block_and_ignores_an_unwanted_one(kind):
     bench = _zone_blocks([0, 1])
     assert _wanted(bench) == [0, 1]
@@ -153,10 +153,11 @@ def test_a_fetcher_with_only_unwanted_blocks_in_the_zone_leaves_and_a_waiter_sta
     assert bench.behaviour[0, actuators.B_IDLE] == 40  # the waiter idled throughout
 
 
-def test_a_dropper_ignores_free_blocks_inside_the_zone():
+@pytest.mark.parametrize("kind", [F.KIND_DROPPER, F.KIND_NETWORK_DROPPER])
+def test_a_dropper_ignores_free_blocks_inside_the_zone(kind):
     bench = _zone_blocks([0, 1])
     for _ in range(40):
-        _iterate(bench, F.KIND_DROPPER)
+        _iterate(bench, kind)
     assert bench.stats[F.ST_GRIPS_A] + bench.stats[F.ST_GRIPS_B] == 0 and bench.stats[F.ST_PLACED] == 0
 
 

@@ -1,7 +1,8 @@
 """Controllers as compiled policies: sensors in, (action, outputs) out.
 
 KIND_NETWORK: the evolved recurrent network (3.3.5), action = argmax of its outputs.
-KIND_NETWORK_DROPPER: the network under the dropper's reflex in the zone (_drop_reflex).
+KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER: the network under the dropper's or the fetcher's
+behaviour in the zone (_zone_reflex), probes of what that division of labour pays an evolved team.
 KIND_HEURISTIC: the lesion study's hand-written controller (6.2): light and IR always on, it
 heads straight for the closest free block in sensor range, grips any block it reaches and
 carries it to the zone centre, where it retries placement every iteration; otherwise it
@@ -33,7 +34,7 @@ from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.jit import kernel
 from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
-                                   KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
+                                   KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")
@@ -165,12 +166,36 @@ def _drop_refused(i, rf, ri, btype, cfg, out):
 
 
 @numba.njit(cache=True)
-def _drop_reflex(i, rf, ri, btype, cfg, out, action):
-    """The dropper's zone behaviour over a network's choice: drop a refused block; in the zone
-    with nothing in hand, move as the network would, without its gripper or light action (a
-    gripper closed by the drop stays closed, so the robot leaves without taking the block back)."""
+def _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted):
+    """In the zone with nothing in hand: go for the closest free zone block that may be placed
+    now (wanted) and return the action, or -1 where there is none."""
+    if ri[i, CARRY] >= 0 or not in_zone(rf[i, X], rf[i, Y], cfg):
+        return -1
+    best = -1
+    best_d = math.inf
+    for q in range(bf.shape[0]):
+        if bi[q, BSTATE] == FREE and wanted[btype[q]] != 0 and in_zone(bf[q, 0], bf[q, 1], cfg):
+            d = math.hypot(bf[q, 0] - rf[i, X], bf[q, 1] - rf[i, Y])
+            if d < best_d:
+                best, best_d = q, d
+    if best < 0:
+        return -1
+    return _go_grip(i, best, rf, ri, bf, btype, cfg, out)
+
+
+@numba.njit(cache=True)
+def _zone_reflex(i, rf, ri, bf, bi, btype, cfg, out, action, wanted, fetch):
+    """The dropper's zone behaviour over a network's choice (KIND_NETWORK_DROPPER): drop a
+    refused block; in the zone with nothing in hand, move as the network would, without its
+    gripper or light action (a gripper closed by the drop stays closed, so the robot leaves
+    without taking the block back). With fetch (KIND_NETWORK_FETCHER) the fetcher's: first
+    take a zone block that may be placed now."""
     if _drop_refused(i, rf, ri, btype, cfg, out):
         return 2
+    if fetch:
+        a = _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted)
+        if a >= 0:
+            return a
     if action >= 2 and ri[i, CARRY] < 0 and in_zone(rf[i, X], rf[i, Y], cfg):
         out[2] = 0.0
         out[3] = 0.0
@@ -184,18 +209,12 @@ def _reference(i, rf, ri, bf, bi, btype, cfg, key, t, out, wanted, fetch, wait):
     the module docstring (5.1, 6.1)."""
     if _drop_refused(i, rf, ri, btype, cfg, out):
         return 2
+    if fetch:
+        a = _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted)
+        if a >= 0:
+            return a
     k = ri[i, CARRY]
     zone = in_zone(rf[i, X], rf[i, Y], cfg)
-    if k < 0 and zone and fetch:
-        best = -1
-        best_d = math.inf
-        for q in range(bf.shape[0]):
-            if bi[q, BSTATE] == FREE and wanted[btype[q]] != 0 and in_zone(bf[q, 0], bf[q, 1], cfg):
-                d = math.hypot(bf[q, 0] - rf[i, X], bf[q, 1] - rf[i, Y])
-                if d < best_d:
-                    best, best_d = q, d
-        if best >= 0:
-            return _go_grip(i, best, rf, ri, bf, btype, cfg, out)
     c = 0.5 * cfg[C_L]
     if k < 0 and wait:
         if zone:
@@ -215,11 +234,12 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
     n = rf.shape[0]
     for i in range(n):
         kind = ri[i, KIND]
-        if kind == KIND_NETWORK or kind == KIND_NETWORK_DROPPER:
+        if kind == KIND_NETWORK or kind == KIND_NETWORK_DROPPER or kind == KIND_NETWORK_FETCHER:
             forward(weights, i, inputs, i, rf, i, HIDDEN, outputs, i, rf, i, HIDDEN)  # hidden state in place
             actions[i] = _argmax4(outputs, i)
-            if kind == KIND_NETWORK_DROPPER:
-                actions[i] = _drop_reflex(i, rf, ri, btype, cfg, outputs[i], actions[i])
+            if kind != KIND_NETWORK:
+                actions[i] = _zone_reflex(i, rf, ri, bf, bi, btype, cfg, outputs[i], actions[i], wanted,
+                                          kind == KIND_NETWORK_FETCHER)
         elif kind == KIND_HEURISTIC:
             actions[i] = _heuristic(i, rf, ri, bf, bi, btype, cfg, key, t, outputs[i])
         elif kind == KIND_SENSED:

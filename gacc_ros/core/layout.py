@@ -52,9 +52,10 @@ CONTROLLER_KINDS = {"heuristic": KIND_HEURISTIC, "random": KIND_RANDOM, "sensed"
 # blocks in the zone; wait in the zone and fetch (control/policies.py)
 KIND_DROPPER, KIND_FETCHER, KIND_WAITER = 4, 5, 6
 CONTROLLER_KINDS.update({"dropper": KIND_DROPPER, "fetcher": KIND_FETCHER, "waiter": KIND_WAITER})
-# the evolved network with the dropper's reflex written in: a probe of what dropping would pay an
-# evolved team (scripts/measure_tiled_teams.py), so it has weights and no name to pick it by
-KIND_NETWORK_DROPPER = 7
+# the evolved network with the dropper's (the fetcher's) zone behaviour written in: probes of what
+# dropping (and fetching) would pay an evolved team (scripts/measure_tiled_teams.py), so they
+# have weights and no name to pick them by
+KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER = 7, 8
 
 # block int fields
 BSTATE, BSTRUCT = 0, 1
