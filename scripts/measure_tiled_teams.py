@@ -63,7 +63,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=500)
     args = ap.parse_args()
     params = P.merge(P.defaults(), {"epochs": args.epochs, "iterations": 1000}, "measure")
-    print("# The evolved teams' jam, and what a drop reflex pays them\n\n" + " ".join(__doc__.split("\n\n")[0].split()) + "\n\nMade by "
+    about = " ".join(__doc__.split("\n\n")[0].split())
+    print("# The evolved teams' jam, and what dropping and fetching would pay them\n\n" + about + "\n\nMade by "
           f"`python scripts/measure_tiled_teams.py {' '.join(sys.argv[1:])}` ({args.lifetimes} lifetimes of "
           f"{args.epochs} x 1000 iterations, seeds {args.seed}..{args.seed + args.lifetimes - 1}).\n")
     print("| env | method | team | runs | placed/epoch | per robot | refused share | drops/epoch | with the drop "
@@ -72,7 +73,8 @@ def main() -> None:
     for env in args.env:
         for n in args.teams:
             for r in measure(args.results, env, n, args.methods, params, args.lifetimes, args.seed):
-                print(f"| {env} | {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | {r['per_robot']:.2f} | "
+                print(f"| {env} | {r['method']} | {r['team']} | {r['runs']} | {r['placed']:.2f} | "
+                      f"{r['per_robot']:.2f} | "
                       f"{r['refused_share']:.3f} | {r['drops']:.2f} | {r['drop_placed']:.2f} | {r['drop_drops']:.2f} | "
                       f"{r['fetch_placed']:.2f} |", flush=True)
 

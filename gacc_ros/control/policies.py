@@ -34,7 +34,8 @@ from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.jit import kernel
 from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
-                                   KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER, KIND_SENSED, KIND_WAITER, WANDER, X, Y)
+                                   KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER, KIND_SENSED, KIND_WAITER,
+                                   WANDER, X, Y)
 
 
 @numba.njit(cache=True, inline="always")

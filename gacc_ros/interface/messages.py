@@ -152,13 +152,15 @@ def world_state_fields(step, pose, light, carried, blocks, btype, fitness, actio
     (step, fitness (T, 1), pose (T, n, 3), ...). Every value has the states' leading axes."""
     pose, carried, blocks = np.asarray(pose), np.asarray(carried), np.asarray(blocks)
     lead, Q = pose.shape[:-2], blocks.shape[-2]
-    out = {"step": step, "fitness": fitness, "robots.robot_id": np.broadcast_to(np.arange(pose.shape[-2]), pose.shape[:-1]),
+    out = {"step": step, "fitness": fitness,
+           "robots.robot_id": np.broadcast_to(np.arange(pose.shape[-2]), pose.shape[:-1]),
            "robots.pose.x": pose[..., 0], "robots.pose.y": pose[..., 1], "robots.pose.theta": pose[..., 2],
            "robots.light_setting": light, "robots.carried_block": carried,
            "blocks.block_id": np.broadcast_to(np.arange(Q), lead + (Q,)),
            "blocks.type": np.broadcast_to(np.asarray(btype) + 1, lead + (Q,)),
            "blocks.pose.x": blocks[..., 0], "blocks.pose.y": blocks[..., 1], "blocks.carried_by": carriers(carried, Q),
-           "blocks.placed": blocks[..., 2].astype(int) == layout.PLACED, "blocks.structure_id": blocks[..., 3].astype(np.int64)}
+           "blocks.placed": blocks[..., 2].astype(int) == layout.PLACED,
+           "blocks.structure_id": blocks[..., 3].astype(np.int64)}
     if actions is not None:
         out["robots.last_action"], out["robots.outputs"] = actions, outputs
     return out
