@@ -185,18 +185,26 @@ def _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted):
 
 
 @numba.njit(cache=True)
+def _drop_or_fetch(i, rf, ri, bf, bi, btype, cfg, out, wanted, fetch):
+    """The zone behaviour the reference strategies share: drop a refused block, else (with
+    fetch) go for a zone block that may be placed now; the action, or -1 for neither."""
+    if _drop_refused(i, rf, ri, btype, cfg, out):
+        return 2
+    if fetch:
+        return _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted)
+    return -1
+
+
+@numba.njit(cache=True)
 def _zone_reflex(i, rf, ri, bf, bi, btype, cfg, out, action, wanted, fetch):
     """The dropper's zone behaviour over a network's choice (KIND_NETWORK_DROPPER): drop a
     refused block; in the zone with nothing in hand, move as the network would, without its
     gripper or light action (a gripper closed by the drop stays closed, so the robot leaves
     without taking the block back). With fetch (KIND_NETWORK_FETCHER) the fetcher's: first
     take a zone block that may be placed now."""
-    if _drop_refused(i, rf, ri, btype, cfg, out):
-        return 2
-    if fetch:
-        a = _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted)
-        if a >= 0:
-            return a
+    a = _drop_or_fetch(i, rf, ri, bf, bi, btype, cfg, out, wanted, fetch)
+    if a >= 0:
+        return a
     if action >= 2 and ri[i, CARRY] < 0 and in_zone(rf[i, X], rf[i, Y], cfg):
         out[2] = 0.0
         out[3] = 0.0
@@ -208,12 +216,9 @@ def _zone_reflex(i, rf, ri, bf, bi, btype, cfg, out, action, wanted, fetch):
 def _reference(i, rf, ri, bf, bi, btype, cfg, key, t, out, wanted, fetch, wait):
     """The dropper (neither flag), the fetcher (fetch) and the waiter (fetch and wait); see
     the module docstring (5.1, 6.1)."""
-    if _drop_refused(i, rf, ri, btype, cfg, out):
-        return 2
-    if fetch:
-        a = _fetch_wanted(i, rf, ri, bf, bi, btype, cfg, out, wanted)
-        if a >= 0:
-            return a
+    a = _drop_or_fetch(i, rf, ri, bf, bi, btype, cfg, out, wanted, fetch)
+    if a >= 0:
+        return a
     k = ri[i, CARRY]
     zone = in_zone(rf[i, X], rf[i, Y], cfg)
     c = 0.5 * cfg[C_L]
