@@ -8,7 +8,8 @@
 #
 # Paired with the 2-epoch grid: the same grid seed and `seeding: paired`, so run r here starts
 # from the same seed and meets the same test layouts as run r of CONE and CCGA on environment 9
-# there. Cost: about 35 CPU-minutes a run (5x a 2-epoch run), 4.7 CPU-hours for the 8 runs.
+# there. Cost measured here: about 22 CPU-minutes a run (11-13 minutes on both cores), 3 CPU-hours
+# for the 8 runs.
 #
 #   gacc experiment --config config/experiment_ten_epochs.yaml --out runs/ten_epochs --num-cpus 2
 #   scripts/commit_grid_results.sh docs/results/ten_epochs
