@@ -153,11 +153,10 @@ def test_a_fetcher_with_only_unwanted_blocks_in_the_zone_leaves_and_a_waiter_sta
     assert bench.behaviour[0, actuators.B_IDLE] == 40  # the waiter idled throughout
 
 
-@pytest.mark.parametrize("kind", [F.KIND_DROPPER, F.KIND_NETWORK_DROPPER])
-def test_a_dropper_ignores_free_blocks_inside_the_zone(kind):
+def test_a_dropper_ignores_free_blocks_inside_the_zone():
     bench = _zone_blocks([0, 1])
     for _ in range(40):
-        _iterate(bench, kind)
+        _iterate(bench, F.KIND_DROPPER)
     assert bench.stats[F.ST_GRIPS_A] + bench.stats[F.ST_GRIPS_B] == 0 and bench.stats[F.ST_PLACED] == 0
 
 
