@@ -65,6 +65,8 @@ SPECS: dict[str, Spec] = {
     "initial_light": Spec(3, int, 0, 3, "light setting at the start of an epoch: 0 off, 1 A, 2 B, 3 A or B at random, like the IR sensors' random start (I-7a: robots start out searching with their light sensors, 3.4)"),
     "initial_gripper": Spec(1, int, 0, 3, "gripper width at the start of an epoch: 0 closed, 1 half (A), 2 full (B), 3 A or B at random (I-9, like initial_light)"),
     "type_choice": Spec(1, int, 0, 1, "1: a light action (MO-3) chooses the block type, setting the light sensors and the gripper width together, and a gripper action (MO-2) grips or drops (I-9a); 0: separate light and gripper thresholds, and the other width drops"),
+    "drop_reading": Spec(0, int, 0, 1, "what a gripper action that releases a block leaves (I-9b): 0 a closed gripper until the next type choice (the robot is out for the rest of the epoch unless it chooses a type again); 1 the gripper open at the type's width, the released block barred to that robot for regrip_delay iterations"),
+    "regrip_delay": Spec(50, int, 0, 100000, "with drop_reading 1: iterations after a drop during which the robot cannot grip the block it released (I-9b: one activity period, 5 s)"),
     "assembly_rule": Spec(1, int, 0, 2, "1: each structure is built in its schema's order, one wanted type at a time (I-3b); 2: the same, grown at either end; 0: local schema pairs on any face (I-3)"),
     "specialization_period": Spec(50, int, 1, 100000, "iterations per activity period of equation 1: S counts switches between the dominant categories of consecutive periods (I-17)"),
     "switch_categories": Spec(1, int, 0, 1, "what S switches between (I-17): 1 behaviour categories (move, carry, grip, detect, idle); 0 actions (move, gripper, light)"),
@@ -79,7 +81,8 @@ SPECS: dict[str, Spec] = {
     "mutation_prob": Spec(0.05, float, 0.0, 1.0, "per-gene burst-mutation probability (Table 1)"),
     "cauchy_scale": Spec(0.3, float, 1e-6, 10.0, "scale of the Cauchy burst-mutation distribution"),
     "budget": Spec(0, int, 0, 1, "evaluation budget per generation (E-12a): 0 'genotypes', 4.4's count, every genotype once plus the elite round, Table 1's population for every method; 1 'lifetimes', every method the same team lifetimes (CCGA's population shrinks to P / hidden)"),
-    "individual_credit": Spec(1, int, 0, 1, "1: each genotype receives its robot's own blocks placed per epoch (E-16); 0: its team's fitness"),
+    "credit": Spec(1, int, 0, 2, "what a genotype receives (E-16, E-17): 1 'individual', its robot's own blocks placed per epoch; 0 'team', its team's fitness; 2 'provenance', its robot's blocks placed plus provenance_weight for each block it dropped in the zone that another robot then placed"),
+    "provenance_weight": Spec(0.5, float, 0.0, 1.0, "with credit 'provenance': what a block placed by another robot pays the robot that dropped it in the zone (E-17)"),
     "gene_range": Spec(1.0, float, 0.01, 100.0, "genes are clipped to [-gene_range, gene_range] (Table 1)"),
     "stagnation_v": Spec(5, int, 1, 1000, "V: generations without progress before GST adapts (2.3.1)"),
     "stagnation_w": Spec(10, int, 1, 1000, "W: generations without progress before SST adapts (2.3.2)"),
@@ -97,7 +100,8 @@ SPECS: dict[str, Spec] = {
 # Parameters added after files were first written, with the value that reproduces what such a
 # file's run did: a bag or checkpoint without them is read with these, not today's defaults.
 RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0,
-                   "stagnation_signal": 0, "carry_light": 0, "placed_light": 0, "threshold_scale": 0}
+                   "stagnation_signal": 0, "carry_light": 0, "placed_light": 0, "threshold_scale": 0,
+                   "drop_reading": 0}
 
 
 def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> dict[str, Any]:
@@ -113,7 +117,7 @@ def defaults() -> dict[str, Any]:
 
 # Integer parameters that also take a name (YAML and flags): `budget: lifetimes`, `--budget lifetimes`.
 NAMES = {"budget": {"genotypes": 0, "lifetimes": 1},
-         "individual_credit": {"team": 0, "individual": 1}}
+         "credit": {"team": 0, "individual": 1, "provenance": 2}}
 
 
 def named(key: str, value: Any) -> Any:
@@ -166,7 +170,8 @@ def _fits(v: Any, kind: type) -> bool:
 
 
 # old name -> (new name, value map): files written before a rename still load
-ALIASES = {"move_frame": ("move_world_frame", lambda v: 1 - v)}  # 1 meant the robot's frame
+ALIASES = {"move_frame": ("move_world_frame", lambda v: 1 - v),  # 1 meant the robot's frame
+           "individual_credit": ("credit", lambda v: v)}  # its 0 / 1 are credit's team / individual
 
 
 def merge(base: Mapping[str, Any], overrides: Mapping[str, Any], source: str = "parameters") -> dict[str, Any]:

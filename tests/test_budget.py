@@ -69,7 +69,9 @@ def test_budgets_differ_only_for_ccga():
 def test_budget_takes_names_and_numbers_and_refuses_others():
     assert P.merge(P.defaults(), {"budget": "lifetimes"})["budget"] == 1
     assert P.merge(P.defaults(), {"budget": 0})["budget"] == 0
-    assert P.merge(P.defaults(), {"individual_credit": "team"})["individual_credit"] == 0
+    assert P.merge(P.defaults(), {"credit": "team"})["credit"] == 0
+    assert P.merge(P.defaults(), {"credit": "provenance"})["credit"] == 2
+    assert P.merge(P.defaults(), {"individual_credit": "team"})["credit"] == 0  # files before the rename
     with pytest.raises(ConfigError, match="'budget' must be a number or one of genotypes, lifetimes"):
         P.merge(P.defaults(), {"budget": "compute"})
     with pytest.raises(ConfigError, match="outside"):

@@ -133,17 +133,22 @@ def test_round_one_evaluates_every_genotype_once(small):
 
 
 @pytest.mark.parametrize("method", registry.names())
-@pytest.mark.parametrize("individual", [1, 0])
-def test_individual_credit_goes_to_each_robots_genotypes(small, method, individual):
-    """Round 1: population i's fittest genotype comes from the lifetime that credited robot i most."""
+@pytest.mark.parametrize("credit", ["individual", "team", "provenance"])
+def test_each_credit_goes_to_each_robots_genotypes(small, method, credit):
+    """Round 1: population i's fittest genotype comes from the lifetime that credited robot i
+    most: its own placements (individual), the team's fitness (team), or its placements plus
+    0.5 for each block it handed on (provenance, E-17), which ranks the lifetimes otherwise."""
     params, ev = small
-    algo = registry.create(method, 3, P.merge(params, {"individual_credit": individual}), 5)
+    algo = registry.create(method, 3, P.merge(params, {"credit": credit, "provenance_weight": 0.5}), 5)
     teams, seeds = algo.ask()
     res = ev.evaluate(teams, seeds)
     T = len(teams)
-    res.robot_fitness = np.random.default_rng(0).permutation(T * 3).reshape(T, 3).astype(float)  # no ties
+    rng = np.random.default_rng(0)
+    res.robot_fitness = rng.permutation(T * 3).reshape(T, 3).astype(float)  # no ties
+    res.robot_assists = 10.0 * rng.permutation(T * 3).reshape(T, 3)  # outweighs the placements
     algo.tell(res)
-    credit = res.robot_fitness if individual else np.repeat(res.fitness[:, None], 3, axis=1)
+    credit = {"individual": res.robot_fitness, "team": np.repeat(res.fitness[:, None], 3, axis=1),
+              "provenance": res.robot_fitness + 0.5 * res.robot_assists}[credit]
     for i in range(3):
         order, best = algo.order[i], algo.elite_idx[i]
         if order.ndim == 1:  # CCGA: (P,) genotypes per lifetime

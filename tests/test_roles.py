@@ -60,7 +60,7 @@ def test_per_robot_placements_refusals_drops_and_zone_grips_are_counted():
     assert bench.ri[0, F.CARRY] == -1
     bench.step([[0.5, 0.5, 0.0, 0.0]])  # the open gripper takes it again: refused again
     counts = {name: int(bench.ri[0, field]) for name, field in F.ROBOT_COUNTS.items()}
-    assert counts == {"placed": 1, "drops": 1, "zone_drops": 1, "zone_grips": 3, "refused": 2}
+    assert counts == {"placed": 1, "drops": 1, "zone_drops": 1, "zone_grips": 3, "refused": 2, "assists": 0}
     assert bench.stats[F.ST_ZONE_DROPS] == 1 and bench.stats[F.ST_ZONE_GRIPS] == 3
 
 

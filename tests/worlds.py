@@ -28,6 +28,7 @@ class Bench:
         self.s.bf = np.asarray(blocks, dtype=float).reshape(1, Q, 2).copy()
         self.s.bi = np.zeros((1, Q, F.BI), dtype=np.int64)
         self.s.bi[0, :, F.BSTRUCT] = -1
+        self.s.bi[0, :, F.BDROPPER] = -1
         self.s.btype = np.asarray(types, dtype=np.int64).reshape(Q)
         self.s.remaining[0] = [int((self.s.btype == 0).sum()), int((self.s.btype == 1).sum())]
         self.s.rf[0, :, F.X] = robots[:, 0]

@@ -698,7 +698,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                            for m, e, n, r in blocks)
         md.append(f"Grid `{grid_cfg['name']}`: {shape}; budget "
                   f"{('genotypes', 'lifetimes')[int(p.get('budget', 0))]} (E-12a); "
-                  f"{('team', 'individual')[int(p.get('individual_credit', 1))]} credit (E-16); "
+                  f"{('team', 'individual', 'provenance')[int(p.get('credit', p.get('individual_credit', 1)))]} credit (E-16, E-17); "
                   f"{p['generations']} generations; "
                   f"{p['genotypes_per_population'] or '10000 / team'} genotypes per population; lifetimes of "
                   f"{p['epochs']} epochs x {p['iterations']} iterations; {grid_cfg['test_lifetimes']} test lifetimes; "

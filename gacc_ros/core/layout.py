@@ -38,11 +38,14 @@ N_DROPS, N_ZONE_DROPS, N_ZONE_GRIPS, N_REFUSED = 6, 7, 8, 9
 # this period's count of each switch category
 PERIOD_LAST = 10
 PERIOD_COUNTS = 11  # N_SWITCH_CATEGORIES values
+N_SWITCH_CATEGORIES = 5
+# the block the robot last released (-1: none) and the iteration it did (drop_reading 1, I-9b);
+# blocks it dropped in the zone that another robot then placed (credit 'provenance', E-17)
+RELEASED, RELEASED_AT, N_ASSISTS = 16, 17, 18
+RI = 19
 # the per-robot counts a lifetime returns (EvalResult.robot_counts), by name
 ROBOT_COUNTS = {"placed": N_PLACED, "drops": N_DROPS, "zone_drops": N_ZONE_DROPS, "zone_grips": N_ZONE_GRIPS,
-                "refused": N_REFUSED}
-N_SWITCH_CATEGORIES = 5
-RI = PERIOD_COUNTS + N_SWITCH_CATEGORIES
+                "refused": N_REFUSED, "assists": N_ASSISTS}
 GRIP_CLOSED, GRIP_A, GRIP_B = 0, 1, 2  # gripper width: closed, half (type A), full (type B)
 SETTING_OFF, SETTING_A, SETTING_B = 0, 1, 2
 KIND_NETWORK, KIND_HEURISTIC, KIND_RANDOM, KIND_SENSED = 0, 1, 2, 3
@@ -57,9 +60,10 @@ CONTROLLER_KINDS.update({"dropper": KIND_DROPPER, "fetcher": KIND_FETCHER, "wait
 # have weights and no name to pick them by
 KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER = 7, 8
 
-# block int fields
-BSTATE, BSTRUCT = 0, 1
-BI = 2
+# block int fields: state, structure, the robot that last dropped it inside the zone (-1: none
+# since it was last dropped outside it; credit 'provenance', E-17)
+BSTATE, BSTRUCT, BDROPPER = 0, 1, 2
+BI = 3
 FREE, CARRIED, PLACED = 0, 1, 2
 
 # per-epoch statistics (stats (B, NSTAT) float64)
@@ -87,7 +91,8 @@ C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
 C_SENSOR_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_MOVE_WORLD_FRAME = 16, 17, 18, 19, 20, 21
 C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK, C_CARRY_LIGHT, C_PLACED_LIGHT = 22, 23, 24, 25, 26, 27, 28
-NCFG = 29
+C_DROP_READING, C_REGRIP_DELAY = 29, 30
+NCFG = 31
 
 
 # cfg entries that are a Table 1 parameter as it is
@@ -97,7 +102,8 @@ _COPIED = ((C_R, "robot_radius"), (C_REACH, "grip_reach"), (C_INT_A, "light_inte
            (C_INITIAL_LIGHT, "initial_light"), (C_GRIP_PERSIST, "gripper_persistent"),
            (C_INITIAL_GRIP, "initial_gripper"), (C_MOVE_WORLD_FRAME, "move_world_frame"), (C_RULE, "assembly_rule"),
            (C_TYPE_CHOICE, "type_choice"), (C_PERIOD, "specialization_period"),
-           (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"), (C_CARRY_LIGHT, "carry_light"), (C_PLACED_LIGHT, "placed_light"))
+           (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"), (C_CARRY_LIGHT, "carry_light"), (C_PLACED_LIGHT, "placed_light"),
+           (C_DROP_READING, "drop_reading"), (C_REGRIP_DELAY, "regrip_delay"))
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:

@@ -9,6 +9,8 @@ import numpy as np
 
 from gacc_ros.core.specialization import degree
 
+CREDIT_TEAM, CREDIT_INDIVIDUAL, CREDIT_PROVENANCE = 0, 1, 2  # the `credit` parameter's values
+
 
 @dataclasses.dataclass
 class EvalResult:
@@ -22,6 +24,8 @@ class EvalResult:
     stats               name -> (T, E) array, read by the shaping fitness functions
     robot_fitness (T, n) each robot's own share: GACC, the blocks it placed per epoch; other
                         environments, the team's fitness (E-16: individual credit)
+    robot_assists (T, n) GACC: blocks per epoch that the robot dropped in the zone and another
+                        robot then placed (E-17: provenance credit); other environments 0
     robot_counts        name -> (T, n) per-robot counts summed over the lifetime's epochs
                         (layout.ROBOT_COUNTS: placed, drops, refused placement attempts; I-21);
                         empty where the evaluator does not report them
@@ -35,12 +39,17 @@ class EvalResult:
     stats: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
     robot_fitness: np.ndarray | None = None
     robot_counts: dict[str, np.ndarray] = dataclasses.field(default_factory=dict)
+    robot_assists: np.ndarray | None = None
 
-    def credit(self, individual: bool) -> np.ndarray:
-        """The fitness each robot's genotypes receive, (T, n): the team's, or the robot's own."""
-        if individual and self.robot_fitness is not None:
-            return self.robot_fitness
-        return np.repeat(self.fitness[:, None], self.behaviour.shape[1], axis=1)
+    def credit(self, mode: int, weight: float = 0.0) -> np.ndarray:
+        """The fitness each robot's genotypes receive, (T, n), by the `credit` parameter: 0 the
+        team's (2.1: "collectively evaluated"), 1 the robot's own (E-16), 2 its own plus
+        `weight` for each block it dropped in the zone that another robot placed (E-17)."""
+        if mode == CREDIT_TEAM or self.robot_fitness is None:
+            return np.repeat(self.fitness[:, None], self.behaviour.shape[1], axis=1)
+        if mode == CREDIT_PROVENANCE and self.robot_assists is not None:
+            return self.robot_fitness + weight * self.robot_assists
+        return self.robot_fitness
 
     def specialization(self) -> np.ndarray:
         """S = A / N per robot (equation 1), shape (T, n)."""
@@ -54,6 +63,7 @@ class EvalResult:
             self.possible_switches, {k: v[idx] for k, v in self.stats.items()},
             None if self.robot_fitness is None else self.robot_fitness[idx],
             {k: v[idx] for k, v in self.robot_counts.items()},
+            None if self.robot_assists is None else self.robot_assists[idx],
         )
 
     @staticmethod
@@ -68,6 +78,7 @@ class EvalResult:
             None if any(p.robot_fitness is None for p in parts) else np.concatenate([p.robot_fitness for p in parts]),
             {k: np.concatenate([p.robot_counts[k] for p in parts]) for k in parts[0].robot_counts
              if all(k in p.robot_counts for p in parts)},
+            None if any(p.robot_assists is None for p in parts) else np.concatenate([p.robot_assists for p in parts]),
         )
 
 

@@ -74,4 +74,6 @@ def collect(environment, cfg: np.ndarray, stats: np.ndarray, behaviour: np.ndarr
         stats={name: stats[:, :, k] for k, name in enumerate(layout.STAT_NAMES)},
         robot_fitness=fitness.robot_fitness(environment.fitness, robot_placed, fit, E),
         robot_counts=dict(robot_counts or {}),
+        robot_assists=None if robot_counts is None or "assists" not in robot_counts
+        else fitness.robot_assists(environment.fitness, robot_counts["assists"], E),
     )

@@ -90,8 +90,8 @@ class Algorithm(abc.ABC):
         return dict(self.summary)
 
     def _credit(self, result: EvalResult) -> np.ndarray:
-        """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16)."""
-        return result.credit(self.params["individual_credit"] == 1)
+        """(T, n): the fitness robot i's genotypes receive from each lifetime (E-16, E-17)."""
+        return result.credit(self.params["credit"], self.params["provenance_weight"])
 
     def _mutate(self, genes: np.ndarray) -> np.ndarray:
         """Step 6 (2.4): burst mutation of every gene with probability mutation_prob."""

@@ -79,7 +79,7 @@ SEEDINGS = ("paired", "per_method")  # a config without `seeding` is paired; the
 CELL_KEYS = ("methods", "envs", "teams", "runs")  # what one entry of `cells` may set
 
 RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "population", "epochs", "iterations",
-               "budget", "individual_credit", "lifetimes", "genotype_evaluations", "best_fitness", "evolve_seconds",
+               "budget", "credit", "lifetimes", "genotype_evaluations", "best_fitness", "evolve_seconds",
                "seconds_per_generation", "test_seconds", "max_placeable", "max_placeable_exact"]
 
 
@@ -397,7 +397,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
               "generations": len(log), "population": int(res["algorithm"].pop_size),
               "epochs": params["epochs"], "iterations": params["iterations"],
-              "budget": params["budget"], "individual_credit": params["individual_credit"],
+              "budget": params["budget"], "credit": params["credit"],
               "lifetimes": int(sum(g["lifetimes"] for g in log)),
               "genotype_evaluations": int(sum(g["genotype_evaluations"] for g in log)),
               "best_fitness": round(float(res["best_fitness"]), 6), "evolve_seconds": round(evolve_s, 3),

@@ -67,3 +67,11 @@ def robot_fitness(kind: str, robot_placed: np.ndarray, team_fitness: np.ndarray,
         return np.asarray(robot_placed, dtype=np.float64) / epochs
     return np.repeat(np.asarray(team_fitness, dtype=np.float64)[:, None], robot_placed.shape[1], axis=1)
 
+
+
+def robot_assists(kind: str, assists: np.ndarray, epochs: int) -> np.ndarray:
+    """Per epoch, the blocks each robot dropped in the zone that another robot then placed
+    (T, n) (E-17, provenance credit): GACC only; other tasks have no blocks to hand on, 0."""
+    if kind == "gacc":
+        return np.asarray(assists, dtype=np.float64) / epochs
+    return np.zeros(np.shape(assists))

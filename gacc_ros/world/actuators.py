@@ -8,9 +8,10 @@ One action per robot per iteration (3.3.5):
 - MO-3: a light action. With one type choice (type_choice 1, I-9a) it sets the robot's type:
   light sensors for A (MO-3 below the threshold; 0.1 in Table 4) or B (1.0) and the gripper to
   the matching width. With type_choice 0 it sets the light sensors only.
-- MO-2: a gripper action. With one type choice it drops the block the robot held (and closes
-  the gripper), else opens at the type's width and grips the closest free block of that type
-  within reach. With type_choice 0 the gripper goes to half width (MO-2 below its threshold,
+- MO-2: a gripper action. With one type choice it drops the block the robot held, else opens
+  at the type's width and grips the closest free block of that type within reach. After a drop
+  the gripper closes (drop_reading 0) or stays open with the released block barred to that robot
+  for regrip_delay iterations (drop_reading 1, I-9b). With type_choice 0 the gripper goes to half width (MO-2 below its threshold,
   type A) or full width (B): not carrying, it grips; carrying, the same width keeps the block
   and the other width releases it.
 - The gripper keeps its width (`gripper_persistent`, I-9): at the start of an iteration a free
@@ -33,7 +34,7 @@ from gacc_ros.control.policies import in_zone
 from gacc_ros.jit import kernel
 from gacc_ros.task.assembly import try_place
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+from gacc_ros.core.layout import (BDROPPER, C_DROP_READING, C_REGRIP_DELAY, N_ASSISTS, RELEASED, RELEASED_AT, BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_GRIP_PERSIST, HEADING_COS, HEADING_SIN, HEADING_TRIG, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    N_DROPS, N_REFUSED, N_ZONE_DROPS, N_ZONE_GRIPS, ST_HOME_DIST, ST_ZONE_DROPS, ST_ZONE_GRIPS, SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
@@ -54,9 +55,10 @@ def _unit(v):
 
 
 @numba.njit(cache=True, inline="always")
-def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext):
+def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext, barred=-1):
     """Index of the closest free block of a type (-1: any type) within reach, or -1 (the lowest
-    index among the closest, so the grid may list blocks that are no longer free)."""
+    index among the closest, so the grid may list blocks that are no longer free); block
+    `barred` is never chosen."""
     grid = int(cfg[C_GRID])
     # only the cells the reach overlaps (usually one: the grip reach is far below a cell)
     x0, y0 = cell_of(x - reach, y - reach, cfg[C_CELL], grid)
@@ -67,7 +69,7 @@ def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext
         for gy in range(y0, y1 + 1):
             k = bhead[gx * grid + gy]
             while k >= 0:
-                if bi[k, BSTATE] == FREE and (block_type < 0 or btype[k] == block_type):
+                if bi[k, BSTATE] == FREE and k != barred and (block_type < 0 or btype[k] == block_type):
                     d = math.hypot(bf[k, 0] - x, bf[k, 1] - y)
                     if d < best_d or (d == best_d and (best < 0 or k < best)):
                         best, best_d = k, d
@@ -76,9 +78,20 @@ def closest_free_block(x, y, block_type, reach, bf, bi, btype, cfg, bhead, bnext
 
 
 @numba.njit(cache=True, inline="always")
-def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext):
+def barred_block(i, ri, cfg, t):
+    """The block robot i may not grip at iteration t, or -1 (I-9b): under drop_reading 1 the
+    block it released, for regrip_delay iterations, so that an open gripper leaves it instead
+    of taking it straight back; under drop_reading 0 the closed gripper does that."""
+    if cfg[C_DROP_READING] > 0.0 and t - ri[i, RELEASED_AT] < cfg[C_REGRIP_DELAY]:
+        return ri[i, RELEASED]
+    return -1
+
+
+@numba.njit(cache=True, inline="always")
+def _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext, t):
     """Robot i grips the closest free block of type `width` within reach; its index or -1."""
-    best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext)
+    best = closest_free_block(rf[i, X], rf[i, Y], width, cfg[C_REACH], bf, bi, btype, cfg, bhead, bnext,
+                              barred_block(i, ri, cfg, t))
     if best >= 0:
         bi[best, BSTATE] = CARRIED
         ri[i, CARRY] = best
@@ -121,17 +134,22 @@ def _count_period(i, ri, cfg, behaviour_index, cls, switches, period_end):
 
 
 @numba.njit(cache=True, inline="always")
-def _release(i, carried, rf, ri, bf, bi, cfg, stats):
-    """Drop the carried block where the robot stands."""
+def _release(i, carried, rf, ri, bf, bi, cfg, stats, t):
+    """Drop the carried block where the robot stands; remember it (I-9b) and, inside the zone,
+    who dropped it there (E-17)."""
     bi[carried, BSTATE] = FREE
     bf[carried, 0] = rf[i, X]
     bf[carried, 1] = rf[i, Y]
     ri[i, CARRY] = -1
     ri[i, N_DROPS] += 1
+    ri[i, RELEASED] = carried
+    ri[i, RELEASED_AT] = t
     stats[ST_DROPS] += 1
+    bi[carried, BDROPPER] = -1
     if in_zone(rf[i, X], rf[i, Y], cfg):
         ri[i, N_ZONE_DROPS] += 1
         stats[ST_ZONE_DROPS] += 1
+        bi[carried, BDROPPER] = i
 
 
 @kernel
@@ -151,7 +169,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
         cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions of equation 1 (switch_categories 0)
         held = carried = ri[i, CARRY]
         if carried < 0 and cfg[C_GRIP_PERSIST] > 0.0 and ri[i, GRIP] != GRIP_CLOSED:
-            carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
+            carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext, t)
         if a <= 1:
             dx = dmax * (_unit(outputs[i, 0]) - 0.5)
             dy = dmax * (_unit(outputs[i, 1]) - 0.5)
@@ -180,11 +198,13 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
             width = GRIP_A - 1 if ri[i, SETTING] != SETTING_B else GRIP_B - 1
             beh = B_GRIP_A + width
             if held >= 0:
-                _release(i, held, rf, ri, bf, bi, cfg, stats)
-                ri[i, GRIP] = GRIP_CLOSED  # so that it leaves the block instead of re-gripping it
+                _release(i, held, rf, ri, bf, bi, cfg, stats, t)
+                # it leaves the block instead of re-gripping it: a closed gripper, or (I-9b) an
+                # open one to which that block is barred for a while
+                ri[i, GRIP] = GRIP_CLOSED if cfg[C_DROP_READING] == 0.0 else width + 1
             elif carried < 0:  # (a block the open gripper took this iteration stays held)
                 ri[i, GRIP] = width + 1
-                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
+                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext, t)
         elif a == 2:
             width = 0 if outputs[i, 2] < cfg[C_GRIP_THR] else 1
             ri[i, GRIP] = width + 1
@@ -193,9 +213,9 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
                 pass  # the gripper already holds this block at this width
             elif carried >= 0:
                 # the other width releases the block (Table 4: each type needs its own setting)
-                _release(i, carried, rf, ri, bf, bi, cfg, stats)
+                _release(i, carried, rf, ri, bf, bi, cfg, stats, t)
             else:
-                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext)
+                _grip(i, width, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext, t)
         else:
             setting = SETTING_A if outputs[i, 3] < cfg[C_LIGHT_THR] else SETTING_B
             ri[i, SETTING] = setting
@@ -276,6 +296,9 @@ def settle(rf, ri, bf, bi, btype, cfg, assembly, stats):
                 ri[i, CARRY] = -1
                 ri[i, N_PLACED] += 1
                 stats[ST_PLACED] += 1
+                helper = bi[k, BDROPPER]
+                if helper >= 0 and helper != i:  # dropped in the zone by another robot (E-17)
+                    ri[helper, N_ASSISTS] += 1
             else:
                 ri[i, N_REFUSED] += 1
 

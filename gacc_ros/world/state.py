@@ -161,8 +161,10 @@ def new_epoch(env, n: int, cfg: np.ndarray, seeds, epoch: int, kinds: np.ndarray
         ri[:, :, layout.GRIP] = ri[:, :, layout.SETTING]
     ri[:, :, layout.CARRY] = -1
     ri[:, :, layout.PERIOD_LAST] = -1
+    ri[:, :, layout.RELEASED] = -1
     ri[:, :, layout.KIND] = kinds
     bi[:, :, layout.BSTRUCT] = -1
+    bi[:, :, layout.BDROPPER] = -1
     K, S = env.structures, env.structure_size
     remaining = np.tile(np.array([env.blocks_a, env.blocks_b], dtype=np.int64), (B, 1))
     return WorldState(rf, ri, np.ascontiguousarray(bf), bi, env.block_types(), np.zeros((B, K, S, 4), dtype=np.int64),
