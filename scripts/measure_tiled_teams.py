@@ -11,6 +11,10 @@ the constructors' part of 6.1, with the world's knowledge of what may be placed)
 
     python scripts/measure_tiled_teams.py docs/results/paper_length --env 4 6 9 10 --teams 20 50 \
         --methods cone ccga mesp > docs/results/paper_length/jam.md
+
+--drop-reading 1 measures the same under the open drop (I-9b): a probe that drops keeps its
+gripper open and forages on, instead of closing it for the rest of the epoch (the evolved
+networks never reopen it), so the reflexes' cost is no longer that of lost robots.
 """
 
 from __future__ import annotations
@@ -61,8 +65,11 @@ def main() -> None:
     ap.add_argument("--lifetimes", type=int, default=10)
     ap.add_argument("--epochs", type=int, default=2, help="epochs of 1000 iterations per lifetime")
     ap.add_argument("--seed", type=int, default=500)
+    ap.add_argument("--drop-reading", type=int, choices=(0, 1), default=0,
+                    help="0: a drop closes the gripper (the grids' reading); 1: the open drop (I-9b)")
     args = ap.parse_args()
-    params = P.merge(P.defaults(), {"epochs": args.epochs, "iterations": 1000}, "measure")
+    params = P.merge(P.defaults(), {"epochs": args.epochs, "iterations": 1000, "drop_reading": args.drop_reading},
+                     "measure")
     about = " ".join(__doc__.split("\n\n")[0].split())
     print("# The evolved teams' jam, and what dropping and fetching would pay them\n\n" + about + "\n\nMade by "
           f"`python scripts/measure_tiled_teams.py {' '.join(sys.argv[1:])}` ({args.lifetimes} lifetimes of "

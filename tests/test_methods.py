@@ -126,3 +126,25 @@ def test_cli_has_a_flag_per_parameter_and_refuses_bad_values(tmp_path, capsys):
                  "--generations", "2", "--population", "12", "--epochs", "1", "--iterations", "10", "--quiet"]) == 0
     assert len((tmp_path / "generations.jsonl").read_text().splitlines()) == 2
     assert (tmp_path / "bag" / "metadata.yaml").exists()  # the run was recorded
+
+
+def test_shaping_restarts_keep_the_chain_that_validates_best(tmp_path):
+    """I-11a: two restarts; restart 0 is the single chain (same folders, same controller), and
+    the shaped controller is the restart whose clone places most on the validation team."""
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, run_shaping, validate
+    from gacc_ros.io import weights as wio
+
+    params = P.load(epochs=1, iterations=20, shaping_generations=2, shaping_population=16)
+    tasks = [("synthetic", 2)]
+    # a fitness that is continuous, so two restarts score apart even after 2 generations
+    validation = {"env": "synthetic", "team": 3, "lifetimes": 2, "epochs": 1, "iterations": 20, "seed_word": 5}
+    single = run_shaping(tmp_path / "one", P.merge(params, {"shaping_restarts": 1}), 3, tasks=tasks, progress=False)
+    both = run_shaping(tmp_path / "two", P.merge(params, {"shaping_restarts": 2}), 3, tasks=tasks, progress=False,
+                       validation=validation)
+    first, _ = wio.load(tmp_path / "two" / "task1-synthetic" / wio.BEST_TEAM_FILENAME)
+    second, _ = wio.load(tmp_path / "two" / "restart1" / "task1-synthetic" / wio.BEST_TEAM_FILENAME)
+    assert np.array_equal(first[0], single) and not np.array_equal(first[0], second[0])
+    scores = [validate(c[0], params, validation) for c in (first, second)]
+    _, meta = wio.load(tmp_path / "two" / SHAPED_FILENAME)
+    assert meta["validation"] == [round(v, 6) for v in scores] and scores[0] != scores[1]
+    assert np.array_equal(both, (first, second)[int(np.argmax(scores))][0]) and meta["restart"] == np.argmax(scores)

@@ -77,7 +77,7 @@ def _held(out: Path) -> list[Path]:
     """The files of a shaping run in `out` (what --force deletes)."""
     from gacc_ros.evolution.shaping import SHAPED_FILENAME
 
-    paths = [out / RECORD, *_task_dirs(out), out / SHAPED_FILENAME]
+    paths = [out / RECORD, *_task_dirs(out), *sorted(out.glob("restart[0-9]*")), out / SHAPED_FILENAME]
     return [p for p in paths if p.exists() or p.is_symlink()]
 
 

@@ -4,13 +4,14 @@ n populations (one per robot) of P whole-network genotypes of 96 genes (Table 1)
 generation is two ask/tell rounds:
 - round 1: P lifetimes; in lifetime t every population contributes one genotype (in an order
   shuffled each generation), so each genotype is evaluated once, its collaborators drawn at
-  random from the other populations, and receives its team's fitness. (Collaborating with
+  random from the other populations, and receives its robot's credit in that lifetime (E-16,
+  E-17: the `credit` parameter). (Collaborating with
   the others' single best would take n times as many lifetimes; the elite round below is
   where genotypes meet elite collaborators.)
 - round 2 (4.4's elite re-evaluation): e lifetimes; "elite portion genotypes are
   systematically selected and evaluated together with genotypes randomly selected from the
   elite portions of the other populations": lifetime k takes, from each population, elite
-  genotype k of a per-population random permutation of its elite. The fitness overwrites.
+  genotype k of a per-population random permutation of its elite. The credit overwrites.
 Reproduction uses the same operators as CONE's within-sub-population recombination: the
 elite survives, children come from one-point crossover of elite genotypes, then burst mutation.
 """

@@ -5,10 +5,12 @@ the genotypes of hidden neuron j (2.1). One generation is two ask/tell rounds:
 - round 1 (step 2): m lifetimes; in lifetime t every sub-population contributes one genotype,
   in an order shuffled each generation, so every genotype is evaluated once in a complete
   controller among n - 1 controllers of randomly chosen neurons. Credit assignment (paper
-  gap): each genotype receives its team's fitness.
+  gap, E-16, E-17): each genotype receives its robot's credit in that lifetime (the `credit`
+  parameter: its own blocks placed by default, or the team's fitness, or provenance).
 - round 2 (step 3): e elite lifetimes; in lifetime k every population's controller is built
   from the rank-k elite genotype of each sub-population (ranked by utility, the average
-  fitness of its genotypes); that team's fitness overwrites its genotypes' fitness.
+  fitness of its genotypes); each robot's credit in that lifetime overwrites its genotypes'
+  fitness.
 Then parent selection (step 4, selection.py), recombination (step 5), burst mutation of the
 children (step 6: the elite is kept unmutated, else it would not be an elite) and GST/SST
 adaptation (step 7, adaptation.py).

@@ -8,6 +8,11 @@ Decisions (docs/evolution.md): a task runs `shaping_generations` generations wit
 `shaping_population` genotypes per population (4.2 gives neither); the fittest controller of
 a two-robot task is robot 0's of the fittest team (both share the team's fitness); task k's
 run seed is derived from the shaping seed and k.
+Restarts (I-11a): the chain runs `shaping_restarts` times, restart r from seeds derived from
+(seed, r) (restart 0 is the single chain of earlier versions, in out_dir itself; restart r in
+out_dir/restart<r>), and the shaped controller is the restart whose controller, cloned over
+the validation team, places most blocks on the validation seeds. One chain's result varies
+with its seed from about 2 to 19 blocks per epoch cloned over 20 robots in environment 4.
 """
 
 from __future__ import annotations
@@ -17,10 +22,14 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros.evolution import start as boundary
-from gacc_ros.seeds import sub_seed
+from gacc_ros.seeds import sub_seed, sub_seeds
 
 SHAPED_FILENAME = "shaped_controller.json"
 TASKS = tuple(f"shape-{k}" for k in range(1, 8))
+# I-11a: what a restart's shaped controller is judged on: environment 4 (the schema binds, both
+# types matter), 20 robots, 5 lifetimes of 2 x 1000 iterations, on seeds from a word no test
+# phase or simulate uses
+VALIDATION = {"env": "4", "team": 20, "lifetimes": 5, "epochs": 2, "iterations": 1000, "seed_word": 4_211}
 
 
 def task_robots(task: str) -> int:
@@ -47,29 +56,68 @@ def shaping_params(params: dict, task: str | None = None) -> dict:
 
 
 def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, resume: bool = False,
-                progress: bool = True, method: str = "cone") -> np.ndarray:
-    """Run the tasks (default TASKS; (name, robots) pairs may be given for tests) in order and
-    write out_dir/shaped_controller.json; returns the fittest shaped controller (4, 24).
-    With resume, finished tasks are read back from their checkpoints and a killed one continues."""
+                progress: bool = True, method: str = "cone", validation: dict | None = None) -> np.ndarray:
+    """Run the tasks (default TASKS; (name, robots) pairs may be given for tests) in order,
+    `shaping_restarts` times (I-11a), and write out_dir/shaped_controller.json; returns the
+    shaped controller (4, 24), the restart's that validates best (`validation`, default
+    VALIDATION). With resume, finished tasks are read back from their checkpoints and a killed
+    one continues."""
+    import sys
+
     out = Path(out_dir)
     p = shaping_params(params)
     tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t) for t in (tasks or TASKS)]
-    controller, fitness, last = None, float("nan"), None
-    for k, (task, robots) in enumerate(tasks):
-        task_seed = sub_seed(seed, k)
-        sub = out / f"task{k + 1}-{task}"
-        spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), task_seed,
-                                p["shaping_generations"], controller, source=f"shaping {task}")
-        go = boundary.start_or_resume if resume else boundary.start
-        res = go(spec, sub, workers=workers, progress=progress)
-        controller, fitness, last = res["best_team"][0].copy(), res["best_fitness"], task
+    restarts = int(params.get("shaping_restarts", 1))
+    results = []
+    for r in range(restarts):
+        folder = out if r == 0 else out / f"restart{r}"
+        chain_seed = seed if r == 0 else sub_seed(seed, 1000 + r)
+        results.append(_chain(folder, params, chain_seed, tasks, workers, resume, progress, method))
+    scores = [float("nan")] * restarts
+    best = 0
+    if restarts > 1:
+        scores = [validate(c, params, validation or VALIDATION, workers) for c, _ in results]
+        best = int(np.argmax(scores))
         if progress:
-            import sys
-
-            print(f"shaping {task}: fittest controller fitness {fitness:.3f}", file=sys.stderr)
+            print("shaping: validation, blocks per epoch cloned over the validation team: "
+                  + ", ".join(f"restart {r} {v:.2f}" for r, v in enumerate(scores)) + f"; chosen: restart {best}",
+                  file=sys.stderr)
+    controller, fitness = results[best]
     from gacc_ros.io import weights as wio
 
     wio.save_controller(out / SHAPED_FILENAME, controller, {
-        "method": method, "env": last, "generation": p["shaping_generations"], "seed": int(seed),
-        "fitness": float(fitness), "gene_range": p["gene_range"], "phase": "shaping", "tasks": [t for t, _ in tasks]})
+        "method": method, "env": tasks[-1][0], "generation": p["shaping_generations"], "seed": int(seed),
+        "fitness": float(fitness), "gene_range": p["gene_range"], "phase": "shaping", "tasks": [t for t, _ in tasks],
+        "restart": best, "validation": [round(v, 6) for v in scores] if restarts > 1 else None})
     return controller
+
+
+def _chain(out: Path, params: dict, seed: int, tasks, workers: int, resume: bool, progress: bool,
+           method: str) -> tuple[np.ndarray, float]:
+    """One shaping chain in `out`: (its last task's fittest controller (4, 24), its fitness)."""
+    import sys
+
+    p = shaping_params(params)
+    controller, fitness = None, float("nan")
+    for k, (task, robots) in enumerate(tasks):
+        spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), sub_seed(seed, k),
+                                p["shaping_generations"], controller, source=f"shaping {task}")
+        go = boundary.start_or_resume if resume else boundary.start
+        res = go(spec, out / f"task{k + 1}-{task}", workers=workers, progress=progress)
+        controller, fitness = res["best_team"][0].copy(), res["best_fitness"]
+        if progress:
+            print(f"shaping {task}: fittest controller fitness {fitness:.3f}", file=sys.stderr)
+    return controller, float(fitness)
+
+
+def validate(controller: np.ndarray, params: dict, validation: dict, workers: int = 1) -> float:
+    """I-11a: blocks placed per epoch by `controller` (4, 24) cloned over the validation team,
+    mean over the validation lifetimes (their seeds depend on nothing but the validation)."""
+    from gacc_ros import params as P
+    from gacc_ros.evaluation import make_evaluator
+
+    v = validation
+    vp = P.merge(params, {"epochs": v["epochs"], "iterations": v["iterations"]}, "shaping validation")
+    teams = np.repeat(np.repeat(np.asarray(controller)[None, None], v["team"], axis=1), v["lifetimes"], axis=0)
+    with make_evaluator(v["env"], v["team"], vp, workers) as ev:
+        return float(ev.evaluate(teams, sub_seeds([v["seed_word"]], v["lifetimes"])).fitness.mean())
