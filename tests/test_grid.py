@@ -182,8 +182,8 @@ def test_paired_grids_share_seeds_across_methods_and_per_method_grids_keep_their
 
 
 def test_every_committed_grid_loads_and_the_ten_epoch_grid_pairs_with_the_paper_length_one():
-    configs = sorted((ROOT / "config").glob("experiment_*.yaml"))
-    assert len(configs) >= 8
+    configs = sorted((ROOT / "config").glob("experiment_*.yaml")) + sorted((ROOT / "config" / "screening").glob("*.yaml"))
+    assert len(configs) >= 14
     for path in configs:
         cfg = grid.load_config(path)
         assert cfg.specs(), path.name
@@ -193,6 +193,9 @@ def test_every_committed_grid_loads_and_the_ten_epoch_grid_pairs_with_the_paper_
            for s in grid.load_config(ROOT / "config" / "experiment_paper_length.yaml").specs()}
     assert ten.params["epochs"] == 10 and two  # ... and the 2-epoch grid is what it is paired with
     assert all(s.seed == two[(s.method, s.env, s.team, s.run)] for s in ten.specs())  # same seeds and test layouts
+    for path in sorted((ROOT / "config" / "screening").glob("*.yaml")):  # the factorial's cells pair with it too
+        cell = grid.load_config(path)
+        assert all(s.seed == two[(s.method, s.env, s.team, s.run)] for s in cell.specs()), path.name
 
 
 @pytest.mark.parametrize("bad, needle", [
