@@ -85,3 +85,28 @@ def test_credit_takes_its_names_from_files_and_flags_and_the_old_key_still_loads
     assert param("credit")("provenance") == 2 and param("credit")("team") == 0
     assert P.merge(P.defaults(), {"individual_credit": 0})["credit"] == 0
     assert P.recorded({"individual_credit": 1})["drop_reading"] == 0  # files before I-9b dropped closed
+
+
+def test_gacc_evolve_takes_credit_and_the_drop_reading_as_flags():
+    from gacc_ros.cli import build_parser
+    from gacc_ros.cli.evolve import params_from_args
+
+    args = build_parser().parse_args(["evolve", "--method", "cone", "--env", "9", "--team", "3", "--out", "x",
+                                      "--credit", "provenance", "--drop-reading", "1", "--provenance-weight", "0.25"])
+    p = params_from_args(args)
+    assert (p["credit"], p["drop_reading"], p["provenance_weight"]) == (2, 1, 0.25)
+
+
+def test_a_lifetime_hands_the_assists_to_the_credit():
+    """Fetchers in environment 9 drop refused blocks and take wanted ones in the zone: some of
+    their placements are hand-ons, which the lifetime counts per robot and provenance pays."""
+    from gacc_ros.evaluation.batch import BatchEvaluator
+
+    params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000, "drop_reading": 1})
+    ev = BatchEvaluator("9", 20, params)
+    kinds = np.full((1, 20), F.KIND_FETCHER, dtype=np.int64)
+    res = ev.evaluate(np.zeros((1, 20, 4, 24)), np.array([3]), kinds=kinds)
+    assists, placed = res.robot_counts["assists"], res.robot_counts["placed"]
+    assert 0 < assists.sum() <= placed.sum()
+    np.testing.assert_array_equal(res.robot_assists, assists / 2)
+    np.testing.assert_array_equal(res.credit(2, 0.5), placed / 2 + 0.25 * assists)
