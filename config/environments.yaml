@@ -33,3 +33,7 @@ shaping:
   # set for (I-11)
   shape-6: {robots: 1, blocks_a: 20, blocks_b: 0, fitness: transport_a, light: a}
   shape-7: {robots: 1, blocks_a: 0, blocks_b: 20, fitness: transport_b, light: b}
+  # 8 (ours, shaping_tasks 8): the whole task of environment 4 for one robot, both types, the
+  # light set for A or B at random as in the evolution phase, so that the shaped controller
+  # forages for either type it is set for (I-11b)
+  shape-8: {robots: 1, blocks_a: 22, blocks_b: 18, structures: 4, schema: s4, fitness: transport_ab}

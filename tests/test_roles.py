@@ -154,6 +154,25 @@ def test_transport_fitness_rewards_bringing_the_block_home_and_placing_it():
     assert lifetime_fitness("transport_a", F.empty_stats(1, 1), 1, 10, cfg)[0] == pytest.approx(0.0)
 
 
+def test_task_8_pays_the_transport_of_either_type():
+    """I-11b: one robot set for B for 6 of 10 iterations (best reading 0.5 each) grips a B and
+    places it; transport_ab pays what transport_b pays, transport_a only the approach."""
+    cfg = F.make_cfg(P.defaults())
+    s = F.empty_stats(1, 1)
+    s[..., F.ST_SET_B], s[..., F.ST_LIGHT_B], s[..., F.ST_GRIPS_B] = 6, 3.0, 1
+    s[..., F.ST_MIN_DIST], s[..., F.ST_HOME_DIST], s[..., F.ST_PLACED] = 0.0, 0.0, 1
+    detect = (0.2 * 6 + 0.8 * 3.0) / 10
+    assert lifetime_fitness("transport_ab", s, 1, 10, cfg)[0] == pytest.approx(0.5 * detect + 1.5 + 1.0 + 2.0)
+    assert lifetime_fitness("transport_b", s, 1, 10, cfg)[0] == pytest.approx(0.5 * detect + 1.5 + 1.0 + 2.0)
+    assert lifetime_fitness("transport_a", s, 1, 10, cfg)[0] == pytest.approx(0.5 + 1.0 + 2.0)
+    from gacc_ros.evolution.shaping import TASKS, shaping_params
+    from gacc_ros.task import environments
+
+    env = environments.get("shape-8")
+    assert (env.robots, env.blocks_a, env.blocks_b, env.structures, env.light, env.fitness) == (1, 22, 18, 4, None, "transport_ab")
+    assert shaping_params(P.defaults(), "shape-8")["initial_light"] == 3 and TASKS[7] == "shape-8"
+
+
 def test_shaping_tasks_6_and_7_forage_for_the_type_their_robot_is_set_for():
     from gacc_ros.evolution.shaping import shaping_params
     from gacc_ros.task import environments

@@ -25,7 +25,7 @@ from gacc_ros.evolution import start as boundary
 from gacc_ros.seeds import sub_seed, sub_seeds
 
 SHAPED_FILENAME = "shaped_controller.json"
-TASKS = tuple(f"shape-{k}" for k in range(1, 8))
+TASKS = tuple(f"shape-{k}" for k in range(1, 9))  # the first shaping_tasks of them run (I-11b)
 # I-11a: what a restart's shaped controller is judged on: environment 4 (the schema binds, both
 # types matter), 20 robots, 5 lifetimes of 2 x 1000 iterations, on seeds from a word no test
 # phase or simulate uses
@@ -66,7 +66,8 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
 
     out = Path(out_dir)
     p = shaping_params(params)
-    tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t) for t in (tasks or TASKS)]
+    tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t)
+             for t in (tasks or TASKS[: int(params.get("shaping_tasks", 7))])]
     restarts = int(params.get("shaping_restarts", 1))
     results = []
     for r in range(restarts):

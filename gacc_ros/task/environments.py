@@ -17,7 +17,7 @@ from gacc_ros.task import schema as schema_mod
 
 CONFIG = Path(__file__).resolve().parents[2] / "config" / "environments.yaml"
 FITNESS_KINDS = ("gacc", "avoid", "detect_a", "detect_b", "grip_a", "grip_b", "detect_grip_a", "detect_grip_b",
-                 "transport_a", "transport_b")
+                 "transport_a", "transport_b", "transport_ab")
 
 
 @dataclasses.dataclass(frozen=True)

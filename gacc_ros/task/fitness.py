@@ -11,7 +11,8 @@ epochs. GACC: blocks placed in correct sequence. The paper gives no shaping fitn
   transport_x    detect_grip_x, plus up to 1 for bringing a gripped block towards the zone
                  centre (1 - its closest distance there / the arena's half diagonal) and 2 for
                  each block placed: 4.2's "gripping, transportation" behaviours in tasks 6 and 7, so
-                 the shaped controller forages (I-11)
+                 the shaped controller forages (I-11); transport_ab: the same for either type,
+                 whichever the robot is set for (task 8, I-11b)
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg:
         reach = steps * 0.5 * cfg[layout.C_DMAX]
         per_epoch = np.minimum(stats[..., layout.ST_MOVED] / reach, 1.0) * (1.0 - stats[..., layout.ST_NEAR] / steps)
     elif kind.startswith("transport_"):
-        per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg) + _transport(stats, cfg)
+        types = kind.split("_")[-1]  # a, b, or ab (I-11b: either type, whichever the robot is set for)
+        per_epoch = 0.5 * _detect(types, stats, steps) + _grip(types, stats, cfg) + _transport(stats, cfg)
     elif kind.startswith("detect_grip_"):
         per_epoch = 0.5 * _detect(kind[-1], stats, steps) + _grip(kind[-1], stats, cfg)
     elif kind.startswith("detect_"):
@@ -41,14 +43,18 @@ def lifetime_fitness(kind: str, stats: np.ndarray, n: int, iterations: int, cfg:
     return per_epoch.mean(axis=-1)
 
 
-def _detect(block: str, stats, steps):
-    a = block == "a"
-    reading = stats[..., layout.ST_LIGHT_A if a else layout.ST_LIGHT_B]
-    return (0.2 * stats[..., layout.ST_SET_A if a else layout.ST_SET_B] + 0.8 * reading) / steps
+def _detect(types: str, stats, steps):
+    """0.2 per robot-iteration set for one of `types` plus 0.8 x the best light reading then."""
+    total = 0.0
+    for t, (setting, light) in {"a": (layout.ST_SET_A, layout.ST_LIGHT_A), "b": (layout.ST_SET_B, layout.ST_LIGHT_B)}.items():
+        if t in types:
+            total = total + 0.2 * stats[..., setting] + 0.8 * stats[..., light]
+    return total / steps
 
 
-def _grip(block: str, stats, cfg):
-    grips = stats[..., layout.ST_GRIPS_A if block == "a" else layout.ST_GRIPS_B]
+def _grip(types: str, stats, cfg):
+    """1 if a block of one of `types` was gripped, plus up to 0.5 for the closest approach."""
+    grips = sum(stats[..., layout.ST_GRIPS_A if t == "a" else layout.ST_GRIPS_B] for t in types)
     closest = np.minimum(stats[..., layout.ST_MIN_DIST], cfg[layout.C_RANGE]) / cfg[layout.C_RANGE]
     return (grips > 0).astype(float) + 0.5 * (1.0 - closest)
 
