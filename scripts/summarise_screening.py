@@ -59,6 +59,10 @@ def run_row(run: Path) -> dict:
     }
 
 
+def _num(v: float) -> str:
+    return "n/a" if np.isnan(v) else f"{v:.2f}"
+
+
 def main() -> None:
     keys = ("placed", "zone_drops", "zone_grips", "handed_on", "refused_share", "mo2_share", "mo3_share")
     print("# The roles screening factorial\n\n" + " ".join(__doc__.split("\n\n")[0].split()) + "\n\n"
@@ -72,7 +76,7 @@ def main() -> None:
             continue
         mean = {k: float(np.mean([r[k] for r in rows])) for k in keys}
         print(f"| {credit} | {('closed', 'open')[drop]} | {len(rows)} | {mean['placed']:.2f} | {mean['zone_drops']:.2f} | "
-              f"{mean['zone_grips']:.2f} | {mean['handed_on']:.2f} | {mean['refused_share']:.3f} | "
+              f"{mean['zone_grips']:.2f} | {_num(mean['handed_on'])} | {mean['refused_share']:.3f} | "
               f"{mean['mo2_share']:.4f} | {mean['mo3_share']:.4f} | {', '.join(str(r['constructors']) for r in rows)} | "
               f"{'; '.join(r['labels'] for r in rows)} |", flush=True)
     print("\nPer run (test-phase means over 100 lifetimes of 2 x 1000 iterations):\n")
@@ -81,7 +85,7 @@ def main() -> None:
     for credit, drop in CELLS:
         for r in (run_row(p) for p in run_dirs(credit, drop)):
             print(f"| {credit} | {('closed', 'open')[drop]} | {r['run']} | {r['placed']:.2f} | {r['zone_drops']:.2f} | "
-                  f"{r['zone_grips']:.2f} | {r['handed_on']:.2f} |")
+                  f"{r['zone_grips']:.2f} | {_num(r['handed_on'])} |")
 
 
 if __name__ == "__main__":

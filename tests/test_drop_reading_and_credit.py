@@ -110,3 +110,25 @@ def test_a_lifetime_hands_the_assists_to_the_credit():
     assert 0 < assists.sum() <= placed.sum()
     np.testing.assert_array_equal(res.robot_assists, assists / 2)
     np.testing.assert_array_equal(res.credit(2, 0.5), placed / 2 + 0.25 * assists)
+
+
+def test_the_committed_grids_world_is_unchanged_under_its_recorded_readings():
+    """A committed fittest team (paper_length, CONE, env 9, run 0), re-tested on 3 of its test
+    seeds with grid.json's parameters read as recorded (the readings added since take their old
+    values), places exactly what its rows.csv says: the new fields change nothing old."""
+    import csv
+    import json
+    from pathlib import Path
+
+    from gacc_ros.evaluation.batch import BatchEvaluator
+    from gacc_ros.io import weights as W
+
+    root = Path(__file__).resolve().parent.parent / "docs" / "results" / "paper_length"
+    run = root / "runs" / "cone" / "env9" / "team20" / "run00"
+    params = P.recorded(json.loads((root / "grid.json").read_text())["params"])
+    assert params["drop_reading"] == 0 and params["credit"] == 1
+    rows = [r for r in csv.DictReader((run / "rows.csv").open()) if r["lesioned"] == "False"][:3]
+    team, _ = W.load(run / "best_team.json")
+    res = BatchEvaluator("9", 20, params).evaluate(np.repeat(team[None], 3, axis=0),
+                                                   np.array([int(r["test_seed"]) for r in rows]))
+    assert res.fitness.tolist() == [float(r["placed"]) for r in rows]
