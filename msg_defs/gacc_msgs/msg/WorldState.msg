@@ -14,6 +14,6 @@ bool done                  # true once step == iterations (no further steps this
 uint32[] behaviour         # behaviour counts this epoch, shape [n, 8], row-major
 uint32[] switches          # action switches this epoch, length n
 uint32[] robot_placed      # blocks each robot placed this epoch, length n (individual credit, E-16)
-uint32[] robot_counts      # per-robot counts this epoch, shape [n, 5], row-major: placed, drops, zone drops, zone grips, refused placements (gacc_ros.core.layout.ROBOT_COUNTS order)
+uint32[] robot_counts      # per-robot counts this epoch, shape [n, 6], row-major: placed, drops, zone drops, zone grips, refused placements, blocks handed on (gacc_ros.core.layout.ROBOT_COUNTS order)
 uint32[] faults            # steps this epoch without a valid motor command, per robot, length n
 float64[15] stats          # per-epoch statistics, layout.NSTAT of them (fixed size: an empty float64 sequence is aligned differently by some CDR readers), gacc_ros.world.layout.STAT_NAMES order
