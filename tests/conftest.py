@@ -12,6 +12,11 @@ Fixtures:
 - ros_subprocess_env: an environment dict for ROS subprocesses (gacc_ros.rosenv.ros_env with
   this session's domain); pass it as `env=` to subprocess.Popen.
 
+- compiled_kernels: the simulation kernels compiled into this session's numba cache (`gacc
+  compile`, in this process, with no deadline), so that processes a test starts load them
+  instead of compiling; a test in COMPILING_FILES gets it first without asking. On a machine that
+  has not compiled them yet this takes a minute or more, once.
+
 Markers (setup.cfg registers them), assigned here so that a new test needs no decorator:
 - ros: the test uses one of the fixtures above, or its file starts ROS itself (ROS_FILES);
 - slow: its file is in SLOW_FILES, or its name starts with an entry of SLOW_TESTS for its file.
@@ -37,6 +42,12 @@ ROS_FILES = {"test_bag.py", "test_deploy.py", "test_frames.py", "test_graph.py",
 SLOW_FILES = {"test_cluster.py", "test_deploy.py", "test_graph.py", "test_graph_faults.py", "test_graph_params.py",
               "test_hostile_controller.py", "test_hostile_grid.py", "test_hostile_inputs.py", "test_hostile_resume.py",
               "test_hostile_surfaces.py", "test_kill_resume.py", "test_packaging.py", "test_ros_package.py"}
+# files whose tests start processes that evaluate (ROS nodes, Ray workers, forked sessions) and
+# wait on them with a deadline: a process that compiled the kernels first would miss it
+COMPILING_FILES = {"test_bag.py", "test_cluster.py", "test_deploy.py", "test_frames.py", "test_graph.py",
+                   "test_graph_faults.py", "test_graph_params.py", "test_grid.py", "test_hostile_controller.py",
+                   "test_hostile_grid.py", "test_kill_resume.py", "test_msgs_exchange.py", "test_render.py",
+                   "test_resume.py", "test_ros_package.py", "test_view.py"}
 # single slow tests: file -> name prefixes (a parametrized test's id starts with its name)
 SLOW_TESTS = {
     "test_bag.py": ("test_bad_bags_give_one_line_and_exit_2", "test_killed_recorder_leaves_a_readable_partial_bag"),
@@ -59,6 +70,8 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
         name = item.path.name
         if name in ROS_FILES or ROS_FIXTURES & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.ros)
+        if name in COMPILING_FILES and "compiled_kernels" not in item.fixturenames:
+            item.fixturenames.insert(0, "compiled_kernels")  # first: before the module's own fixtures
         if name in SLOW_FILES or item.name.startswith(SLOW_TESTS.get(name, ("\0",))):
             item.add_marker(pytest.mark.slow)
 
@@ -88,3 +101,11 @@ def ros_workspace() -> Path:
 @pytest.fixture(scope="session")
 def ros_subprocess_env(ros_domain_id: int) -> dict[str, str]:
     return ros_env(domain_id=ros_domain_id)
+
+
+@pytest.fixture(scope="session")
+def compiled_kernels() -> None:
+    from gacc_ros.cli import main
+
+    assert main(["compile", "--quiet"]) == 0
+

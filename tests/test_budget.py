@@ -85,6 +85,7 @@ def test_budget_flag(tmp_path, capsys):
     import json
     line = json.loads((out / "generations.jsonl").read_text().splitlines()[0])
     assert line["population"] == 5 and line["lifetimes"] == 5 + 1
+    capsys.readouterr()  # the first run's stderr: a machine that compiles the kernels adds its notice there
     assert main(["evolve", "--env", "1", "--budget", "compute", "--out", str(tmp_path / "x")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "budget" in err[0]

@@ -30,17 +30,37 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
-def ray_node(*args) -> subprocess.Popen:
+# A node's first start on a new machine imports and byte-compiles all of Ray (and a busy machine
+# slows that down several times); later starts take seconds. The wait ends as soon as the
+# cluster is up, or when a node's process has ended.
+FIRST_START_S = 300
+
+
+def ray_node(log: Path, *args) -> subprocess.Popen:
     env = {**os.environ, "RAY_USAGE_STATS_ENABLED": "0"}
-    return subprocess.Popen([str(RAY), "start", "--block", "--num-cpus", "1", "--disable-usage-stats", *args],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT, start_new_session=True, env=env)
+    with open(log, "wb") as fh:
+        return subprocess.Popen([str(RAY), "start", "--block", "--num-cpus", "1", "--disable-usage-stats", *args],
+                                stdout=fh, stderr=subprocess.STDOUT, start_new_session=True, env=env)
 
 
 def nodes_alive(address: str) -> int:
     code = ("import ray; ray.init(address=%r, include_dashboard=False, log_to_driver=False); "
             "print(sum(n['Alive'] for n in ray.nodes()))" % address)
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    try:
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    except subprocess.TimeoutExpired:
+        return 0
     return int(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 and out.stdout.strip() else 0
+
+
+def wait_for_nodes(address: str, want: int, procs: list, logs: list, seconds: float = FIRST_START_S) -> None:
+    """Until `want` nodes are alive; fails naming the node that ended, or after `seconds`."""
+    deadline = time.monotonic() + seconds
+    while nodes_alive(address) < want:
+        for p, log in zip(procs, logs):
+            assert p.poll() is None, f"a Ray node ended ({p.returncode}): {log.read_text()[-2000:]}"
+        assert time.monotonic() < deadline, f"the two-node cluster did not come up in {seconds} s ({want} node(s) awaited)"
+        time.sleep(1)
 
 
 @pytest.fixture
@@ -50,17 +70,14 @@ def cluster():
     temp = tempfile.mkdtemp(prefix="ray", dir="/tmp")  # short: Ray's socket paths must fit 107 bytes
     # Ray takes the machine's own address for its nodes (a --node-ip-address of 127.0.0.1
     # leaves drivers waiting for a raylet on the other address); both nodes are this machine.
-    head = ray_node("--head", "--port", str(port), "--temp-dir", temp,
+    logs = [Path(temp) / "head.log", Path(temp) / "worker.log"]
+    head = ray_node(logs[0], "--head", "--port", str(port), "--temp-dir", temp,
                     "--include-dashboard", "false")
     procs = [head]
     try:
-        deadline = time.monotonic() + 90
-        while time.monotonic() < deadline and nodes_alive(address) < 1:
-            time.sleep(1)
-        procs.append(ray_node("--address", address))
-        while time.monotonic() < deadline and nodes_alive(address) < 2:
-            time.sleep(1)
-        assert nodes_alive(address) == 2, "the two-node cluster did not come up"
+        wait_for_nodes(address, 1, procs, logs)
+        procs.append(ray_node(logs[1], "--address", address))
+        wait_for_nodes(address, 2, procs, logs)
         yield address
     finally:
         for p in reversed(procs):
