@@ -49,8 +49,8 @@ def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     out = tmp_path / "killed"
     child = subprocess.Popen(gacc(*CLI, "--method", method, "--out", str(out)))
     deadline = time.monotonic() + 60
-    while not (out / CHECKPOINT).exists():
-        assert child.poll() is None and time.monotonic() < deadline, "child ended before its first checkpoint"
+    while not (out / LOG).exists() or not (out / LOG).read_text():  # a first generation done
+        assert child.poll() is None and time.monotonic() < deadline, "child ended before its first generation"
         time.sleep(0.01)
     delay = float(np.random.default_rng().uniform(0.0, 0.5))  # a random point in the run
     time.sleep(delay)

@@ -1,7 +1,8 @@
 """The `gacc` command line. Each module in this package adds one subcommand.
 
 A module defines ``register(subparsers)``, which adds its parser and sets ``func`` to a
-callable taking the parsed arguments and returning an exit code. Modules are found by name,
+callable taking the parsed arguments and returning an exit code, and may set ``on_interrupt``,
+a callable taking them that says, after Ctrl-C, how to continue (one clause, or None). Modules are found by name,
 so adding a subcommand never edits this file.
 
 Bad input (a GaccError, or an argument argparse refuses) is one line on stderr and exit
@@ -81,7 +82,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gacc {args.command}: error: {os_fault(exc, getattr(args, 'out', None))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print(f"gacc {args.command}: interrupted", file=sys.stderr)
+        hint = getattr(args, "on_interrupt", None)
+        tail = hint(args) if hint is not None else None
+        print(f"gacc {args.command}: interrupted" + (f"; {tail}" if tail else ""), file=sys.stderr)
         return 130
     except Exception as exc:  # noqa: BLE001 - the last resort: a bug, never a bare traceback
         return internal_error(args.command, exc)

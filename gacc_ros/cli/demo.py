@@ -37,7 +37,9 @@ def register(subparsers) -> None:
                    help=f"run seed: fixes the whole run [{DEFAULT['seed']}]")
     p.add_argument("--workers", type=A.workers, default=2, metavar="W",
                    help="evaluation processes; the result does not depend on it [2]")
-    p.set_defaults(func=run)
+    from gacc_ros.cli.evolve import interrupted
+
+    p.set_defaults(func=run, on_interrupt=interrupted)
 
 
 def _fresh(out: Path) -> None:

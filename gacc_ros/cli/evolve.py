@@ -24,6 +24,7 @@ holds a run is never started afresh without --force, which deletes that run's fi
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from gacc_ros import params as P
@@ -90,7 +91,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                    help=f"with --live: play recorded lifetimes at R x simulated time [{LIVE_RATE:g}]")
     _live.add_flags(p)
     add_param_flags(p)
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, on_interrupt=interrupted)
+
+
+def interrupted(args: argparse.Namespace) -> str | None:
+    """After Ctrl-C: the command that continues the run, and its fittest team so far."""
+    out = getattr(args, "resume", None) or args.out
+    if out is None or not (Path(out) / "checkpoint.npz").exists():
+        return None
+    from gacc_ros.evolution.run import best_team_path
+
+    best = best_team_path(out)
+    kept = f"; the fittest team so far: {best}" if best.exists() else ""
+    return f"continue with: gacc evolve --resume {out}{kept}"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -145,6 +158,10 @@ def _check_fresh(args):
                    source="command line")
     check_out_dir(args.out)
     held = session.held(args.out)
+    if held and not (args.out / "checkpoint.npz").exists():  # stopped before its run began: nothing to keep
+        print(f"--out {args.out}: an earlier start stopped before its first checkpoint; starting afresh", file=sys.stderr)
+        session.remove_run(args.out)
+        held = []
     if held and not args.force:
         raise ConfigError(f"--out {args.out}: holds a run ({', '.join(held)}); continue it with --resume "
                           f"{args.out} or replace it with --force")
@@ -166,6 +183,9 @@ def _check_resume(args):
     where = f"--resume {args.resume}"
     if args.shaped:
         raise ConfigError(f"--shaped starts a new run; it cannot change the run being resumed ({where})")
+    if not (args.resume / "checkpoint.npz").exists() and session.held(args.resume):
+        raise ConfigError(f"{where}: the run there stopped before its first checkpoint, so there is nothing to "
+                          f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)
     given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
              "record_every": args.record_every, "record_epochs": args.record_epochs,

@@ -37,7 +37,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true", help="replace the shaping run that --out DIR already holds")
     p.add_argument("--quiet", action="store_true")
     add_param_flags(p)
-    p.set_defaults(func=run, generations=None)
+    p.set_defaults(func=run, generations=None, on_interrupt=interrupted)
+
+
+def interrupted(args: argparse.Namespace) -> str | None:
+    """After Ctrl-C: the command that continues the shaping run."""
+    return f"continue with: gacc shape --out {args.out} --resume" if (args.out / RECORD).exists() else None
 
 
 def run(args: argparse.Namespace) -> int:
@@ -52,6 +57,10 @@ def run(args: argparse.Namespace) -> int:
         if not held:
             raise ConfigError(f"--resume: {args.out} holds no shaping run to continue")
         seed, params = _check_resume(args)
+        if _complete(args.out, params):
+            print(f"the shaping run in {args.out} is already complete (all {len(_task_dirs(args.out))} tasks); "
+                  f"nothing was run; shaped controller: {args.out / SHAPED_FILENAME}")
+            return 0
     else:
         if held and not args.force:
             raise ConfigError(f"--out {args.out}: holds a shaping run ({', '.join(p.name for p in held)}); "
@@ -65,6 +74,21 @@ def run(args: argparse.Namespace) -> int:
     run_shaping(args.out, params, seed, workers=args.workers, resume=args.resume, progress=not args.quiet)
     print(f"shaped controller: {args.out / SHAPED_FILENAME}")
     return 0
+
+
+def _complete(out: Path, params: dict) -> bool:
+    """Whether every task has run its generations and the shaped controller is written."""
+    from gacc_ros.evolution.checkpoint import read
+    from gacc_ros.evolution.run import CHECKPOINT
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, shaping_params
+
+    if not (out / SHAPED_FILENAME).exists():
+        return False
+    want = shaping_params(params)["shaping_generations"]
+    for sub in _task_dirs(out):
+        if not (sub / CHECKPOINT).exists() or len(read(sub)[0]["log"]) < want:
+            return False
+    return True
 
 
 def _task_dirs(out: Path) -> list[Path]:
@@ -121,10 +145,12 @@ def _check_resume(args) -> tuple[int, dict]:
         for key, value in given_params(args).items():
             if value != params[key]:
                 raise ConfigError(f"parameter '{key}' = {value} contradicts {where}: it has {params[key]}")
-    want = shaping_params(params)
+    from gacc_ros.evolution.shaping import TASKS
+
     for k, sub in enumerate(_task_dirs(args.out)):
         if not (sub / CHECKPOINT).exists():
             continue
+        want = shaping_params(params, TASKS[k])  # a task's own settings (its light) included
         run_info, _ = read(sub)
         if run_info["seed"] != sub_seed(seed, k):
             raise ConfigError(f"{sub / CHECKPOINT}: its seed is not task {k + 1}'s of shaping seed {seed}; "

@@ -5,7 +5,11 @@ out_dir holds
   generation, written to a temp file then os.replace'd (a kill never leaves half a file);
   plain arrays, loaded with allow_pickle=False;
 - generations.jsonl: one JSON line per generation (the algorithm's summary + seconds);
-- best_team.json (gacc_ros.io.weights): the fittest team so far, written at the end.
+- best_team.json (gacc_ros.io.weights): the fittest team so far, rewritten after every
+  generation (an interrupted run leaves its fittest team for export and test-phase); its meta
+  says the generation that found it ('found_in_generation').
+A fresh run writes checkpoint.npz before its first generation too (generation 0), so that a
+run stopped while the kernels compile or the first generation runs can be resumed.
 Resuming continues from checkpoint.npz with the stored parameters; since all randomness is
 in the stored RNG state and evaluation depends only on (team, seed), the resumed run ends
 bit-identical to an uninterrupted one.
@@ -79,6 +83,26 @@ def _progress(summary: dict, total: int, start_gen: int, timing: list) -> None:
     print(line, file=sys.stderr, end=end, flush=True)
 
 
+def found_in(log: list[dict], fitness: float) -> int:
+    """The generation that found the fittest team: the first whose best_ever reached it."""
+    for summary in log:
+        if summary.get("best_ever", -np.inf) >= fitness:
+            return int(summary["generation"])
+    return len(log)
+
+
+def _save(out: Path, run: dict, algo) -> None:
+    state = {f"a_{k}": v for k, v in algo.state().items()}
+    save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
+
+
+def _export_best(out: Path, run: dict, algo) -> None:
+    meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
+            "fitness": float(algo.best_fitness), "gene_range": run["params"]["gene_range"],
+            "found_in_generation": found_in(run["log"], algo.best_fitness)}
+    export_team(best_team_path(out), algo.best_team, meta)
+
+
 def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_generation: Callable | None = None,
          progress: bool = True, evaluator: Evaluator | None = None, log_extra: Callable[[], dict] | None = None) -> dict:
     """The one run loop, whatever evaluates (evolution/start.py starts and resumes it).
@@ -96,6 +120,11 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
         out.mkdir(parents=True, exist_ok=True)
         remove_stale_temps(out)  # what a kill during an atomic write left
         write_atomic(out / LOG, log_text)
+        if not run["log"]:
+            _save(out, run, algo)  # generation 0: resumable before the first generation ends
+    if progress:
+        print(f"{run['method']} on env {run['env']}, {run['team_size']} robots: generation {algo.generation + 1} "
+              f"to {run['generations']}" + (f", into {out}" if out is not None else ""), file=sys.stderr, flush=True)
     start, timing = algo.generation, [time.monotonic()]
     with contextlib.ExitStack() as owned:
         if evaluator is None:
@@ -107,16 +136,14 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
             if on_generation is not None:  # before the checkpoint: a kill between them leaves the bag ahead,
                 on_generation(summary["generation"], summary, algo.best_team.copy(), result)  # never behind
             if out is not None:
-                state = {f"a_{k}": v for k, v in algo.state().items()}
-                save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
+                _save(out, run, algo)
                 line = {**summary, "seconds": round(time.monotonic() - t, 3), **(log_extra() if log_extra else {})}
                 with writing(out / LOG), open(out / LOG, "a") as fh:  # a cut line: rebuilt on resume (rundir.check_log)
                     fh.write(json.dumps(line) + "\n")
+                _export_best(out, run, algo)
             if progress:
                 _progress(summary, run["generations"], start, timing)
-    if out is not None:
-        meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
-                "fitness": float(algo.best_fitness), "gene_range": params["gene_range"]}
-        export_team(best_team_path(out), algo.best_team, meta)
+    if out is not None and run["log"]:
+        _export_best(out, run, algo)
     return {**run, "best_fitness": float(algo.best_fitness), "best_team": algo.best_team, "algorithm": algo}
 
