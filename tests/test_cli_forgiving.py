@@ -71,10 +71,10 @@ def run_dir(tmp_path_factory):
 # Every output flag of every command that writes: (argv, flag); @ is the test's folder, @/file a
 # regular file, so @/file/x is a directory that cannot exist.
 OUTPUTS = [
-    (["simulate", "--env", "1", "--team", "2", "--controller", "heuristic", "--png", "@/missing/a.png"], "--png"),
-    (["render", str(SAMPLE), "--out", "@/missing/a.png"], "--out"),
-    (["render", str(SAMPLE), "--gif", "--out", "@/missing/a.gif"], "--out"),
-    (["export", "{run}", "--out", "@/missing/team.json"], "--out"),
+    (["simulate", "--env", "1", "--team", "2", "--controller", "heuristic", "--png", "@/file/x/a.png"], "--png"),
+    (["render", str(SAMPLE), "--out", "@/file/x/a.png"], "--out"),
+    (["render", str(SAMPLE), "--gif", "--out", "@/file/x/a.gif"], "--out"),
+    (["export", "{run}", "--out", "@/file/x/team.json"], "--out"),
     (["evolve", "--method", "cone", "--env", "1", "--team", "2", "--out", "@/file/x"], "--out"),
     (["demo", "--generations", "1", "--out", "@/file/x"], "--out"),
     (["shape", "--out", "@/file/x"], "--out"),
@@ -97,6 +97,16 @@ def test_output_paths_are_checked_before_the_work(argv, flag, capsys, tmp_path, 
     assert "no such directory" in lines[0] or "is a file" in lines[0], lines
     assert out == ""  # nothing ran
     assert not (tmp_path / "missing").exists()
+
+
+def test_a_missing_folder_is_created_for_a_file_as_for_a_folder(tmp_path, capsys):
+    """One rule: --png FILE and --out FILE create a missing folder, as --out DIR does."""
+    png = tmp_path / "new" / "deeper" / "arena.png"
+    assert main(["simulate", "--env", "1", "--team", "1", "--iterations", "20", "--epochs", "1", "--png", str(png)]) == 0
+    assert png.stat().st_size > 0
+    gif = tmp_path / "other" / "a.gif"
+    assert main(["render", str(SAMPLE), "--gif", "--every", "100", "--out", str(gif)]) == 0
+    assert gif.stat().st_size > 0
 
 
 def test_output_piped_into_a_reader_that_stops_early_is_no_error(ros_subprocess_env):

@@ -151,3 +151,19 @@ def check_batch(team_size: int, lifetimes: int, flag: str) -> None:
     if team_size * lifetimes > P.MAX_GENOTYPES:
         raise ConfigError(f"{flag} {lifetimes}: {lifetimes} lifetimes x {team_size} robots = "
                           f"{lifetimes * team_size} robot-lifetimes, more than the limit of {P.MAX_GENOTYPES}")
+
+
+def add_force(parser) -> None:
+    parser.add_argument("--force", action="store_true", help="replace the outputs an earlier run of this command left")
+
+
+def check_replacing(paths, force: bool, flag: str = "--out") -> None:
+    """One rule for every command: outputs that exist are replaced only with --force."""
+    from pathlib import Path
+
+    from gacc_ros.errors import ConfigError
+
+    held = [Path(p) for p in paths if Path(p).exists()]
+    if held and not force:
+        raise ConfigError(f"{flag} {held[0].parent}: holds earlier outputs ({', '.join(p.name for p in held)}); "
+                          f"replace them with --force or choose another {flag}")

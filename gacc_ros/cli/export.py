@@ -13,7 +13,7 @@ from pathlib import Path
 from gacc_ros.errors import WeightsError
 from gacc_ros.io import weights as wio
 from gacc_ros.params import MAX_TEAM
-from gacc_ros.cli._args import integer
+from gacc_ros.cli._args import add_force, check_replacing, integer
 from gacc_ros.validation.files import check_out_file
 
 # Fields load() adds from the file header; save_* writes them again itself.
@@ -27,6 +27,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--robot", type=integer(0, MAX_TEAM - 1), default=None, metavar="I", help="export only robot I's controller (0-based)")
     p.add_argument("--out", type=Path, default=None, metavar="FILE",
                    help="output file (default: RUN_DIR/robot_I.json, or RUN_DIR/team.json without --robot)")
+    add_force(p)
     p.set_defaults(func=run)
 
 
@@ -41,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
         raise WeightsError(f"{team_file}: is a single controller, not a team; nothing to export")
     out = args.out or (folder / "team.json" if args.robot is None else folder / f"robot_{args.robot}.json")
     check_out_file(out, "--out", (".json",))
+    check_replacing([out], args.force)
     for key in _HEADER_FIELDS:
         meta.pop(key, None)
     meta["source"] = str(team_file)

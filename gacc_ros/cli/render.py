@@ -117,6 +117,8 @@ def _progress(done: int, total: int) -> None:
 def run(args) -> int:
     from gacc_ros.analysis.render import render_gif, render_png
 
+    if not args.gif and args.out.suffix.lower() == ".gif":
+        raise GaccError(f"--out {args.out}: an animated GIF needs --gif (without it, render draws one step as a .png)")
     check_out_file(args.out, "--out", (".gif",) if args.gif else (".png",))
     topic = world_topic(args.bag, args.topic)
     states, index, count = pick_lifetime(args.bag, topic, args.lifetime)

@@ -15,6 +15,8 @@ import shlex
 import sys
 from pathlib import Path
 
+from gacc_ros.cli import _args as A
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("report", help="figures, Table 6 and statistics of an experiment grid",
@@ -23,6 +25,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="report folder")
     p.add_argument("--paper", type=Path, default=None, metavar="FILE", help="the paper's numbers [config/paper_table6.yaml]")
     p.add_argument("--bench", type=Path, default=None, metavar="FILE", help="benchmarks/out/experiment.json")
+    A.add_force(p)
     p.set_defaults(func=run)
 
 
@@ -41,6 +44,7 @@ def run(args: argparse.Namespace) -> int:
     if args.bench is not None and not args.bench.exists():
         raise ConfigError(f"{args.bench}: no such benchmark file")
     check_out_dir(args.out)
+    A.check_replacing([args.out / "report.md"], args.force)
     command = "gacc " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if Path(sys.argv[0]).name == "gacc" else None
     path = make_report(args.results, args.out, args.paper, args.bench, command=command)
     print(f"report: {path}")

@@ -11,6 +11,7 @@ fitness are reported (a reference for evolved teams' test phases).
 from __future__ import annotations
 
 import argparse
+import difflib
 from pathlib import Path
 
 import numpy as np
@@ -48,6 +49,11 @@ def _team(args) -> tuple[np.ndarray, int]:
         return np.zeros((args.team, 4, 24)), layout.CONTROLLER_KINDS[args.controller]
     from gacc_ros.io import weights as wio
 
+    if not Path(args.controller).exists() and not args.controller.endswith(".json") and "/" not in args.controller:
+        close = difflib.get_close_matches(args.controller, list(layout.CONTROLLER_KINDS), n=1)
+        hint = f"did you mean '{close[0]}'? " if close else ""
+        raise ConfigError(f"--controller {args.controller}: no such controller or weights file; {hint}"
+                          f"the built-in ones: {', '.join(layout.CONTROLLER_KINDS)}")
     team, _ = wio.load(args.controller)
     team = team[None] if team.ndim == 2 else team
     if args.team and args.team != len(team):
@@ -55,6 +61,10 @@ def _team(args) -> tuple[np.ndarray, int]:
             raise ConfigError(f"{args.controller}: holds {len(team)} controllers, not --team {args.team}")
         team = np.repeat(team, args.team, axis=0)  # one controller cloned over the team
     return team, layout.KIND_NETWORK
+
+
+def _robots(n: int) -> str:
+    return f"{n} robot" + ("" if n == 1 else "s")
 
 
 def run(args) -> int:
@@ -71,11 +81,12 @@ def run(args) -> int:
     ev = make_evaluator(args.env, len(team), params, kind=args.world)
     if ev.team_size != len(team):
         raise ConfigError(f"environment {args.env} is a shaping task for {ev.team_size} robot(s)")
+    who = f"env {args.env}, {_robots(len(team))}, {args.controller} controller, {args.world} world"
     if args.lifetimes > 1:
         L = args.lifetimes
         result = ev.evaluate(np.repeat(team[None], L, axis=0), args.seed + np.arange(L), kinds=kind)
         f = result.fitness
-        print(f"env {args.env}, {len(team)} robots, {args.controller}, seeds {args.seed}..{args.seed + L - 1}: "
+        print(f"{who}, seeds {args.seed}..{args.seed + L - 1}: "
               f"fitness {f.mean():.3f} +- {f.std(ddof=1):.3f} (min {f.min():.3f}, max {f.max():.3f}) over {L} lifetimes")
         return 0
     final = {}
@@ -83,10 +94,13 @@ def run(args) -> int:
                          on_epoch=lambda e, start, rec: final.update(state=rec.final))
     s = result.specialization()[0]
     names = [spec.label_name(x) for x in spec.labels(result.behaviour[0], s, params["specialization_threshold"])]
-    print(f"env {args.env}, {len(team)} robots, {args.controller}, seed {args.seed}: fitness {result.fitness[0]:.3f} "
+    print(f"{who}, seed {args.seed}: fitness {result.fitness[0]:.3f} "
           f"(blocks placed per epoch: {', '.join(str(v) for v in result.placed[0])})")
     for i, (si, name) in enumerate(zip(s, names)):
         print(f"  robot {i:3d}  S {si:.3f}  {name}")
+    counts = {n: names.count(n) for n in dict.fromkeys(names)}
+    print(f"summary: {result.fitness[0]:.3f} blocks placed per epoch by {_robots(len(team))} "
+          f"({', '.join(f'{k} {v}' for k, v in counts.items())}) in the {args.world} world")
     if args.png:
         from gacc_ros.analysis.render import render_png
 

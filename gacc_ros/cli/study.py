@@ -33,6 +33,7 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("study", help="measure whether specialization can emerge (type reach, rule, S)",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, required=True, metavar="DIR")
+    A.add_force(p)
     p.add_argument("--team", type=Path, default=None, metavar="FILE", help="a team whose mutants to test (weights file)")
     p.add_argument("--runs", nargs="*", default=[], metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
     p.add_argument("--env", default="4")
@@ -172,6 +173,8 @@ def run(args) -> int:
     A.check_batch(args.robots, args.lifetimes, "--lifetimes")
     environments.get(str(args.env))
     check_out_dir(args.out)
+    A.check_replacing([args.out / "reference.md"] if args.reference_only else
+                      [args.out / "world_study.md", args.out / "world_study.json"], args.force)
     _check_reference(args)
     if args.reference_only:
         with writing(args.out):

@@ -6,7 +6,9 @@ S and label, the specializations that emerged.
     gacc test-phase runs/cone --lifetimes 100 --lesion --out runs/cone/test
 
 RUN_DIR is a `gacc evolve` run directory (best_team.json; the parameters come from its
-checkpoint.npz). Writes OUT/test_rows.csv (one row per lifetime, the columns of the grid's
+checkpoint.npz), or one run of an experiment folder (DIR/runs/METHOD/envE/teamN/runNN, which
+keeps best_team.json and done.json; the parameters come from DIR/grid.json), committed
+results included. Writes OUT/test_rows.csv (one row per lifetime, the columns of the grid's
 results.csv) and OUT/test_robots.csv (one row per robot); OUT defaults to RUN_DIR.
 """
 
@@ -29,7 +31,67 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=A.seed, default=None, metavar="S", help="test seed [the run's seed]")
     p.add_argument("--workers", type=A.workers, default=1, metavar="W", help="evaluation processes")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="output folder [RUN_DIR]")
+    A.add_force(p)
     p.set_defaults(func=run)
+
+
+WANTED = "test-phase takes a gacc evolve run directory (checkpoint.npz, best_team.json) or one run of an experiment"
+
+
+def _run_record(run_dir: Path) -> dict:
+    """The run record of RUN_DIR: its checkpoint's, or an experiment run's (done.json and the
+    experiment's grid.json); a folder of another kind is named, with what is wanted instead."""
+    from gacc_ros.evolution.checkpoint import read as read_checkpoint
+
+    if not run_dir.is_dir():
+        raise ConfigError(f"{run_dir}: no such run directory")
+    if (run_dir / "checkpoint.npz").exists():
+        return read_checkpoint(run_dir)[0]
+    if (run_dir / "done.json").exists() and (run_dir / "best_team.json").exists():
+        return _experiment_run(run_dir)
+    raise ConfigError(f"{run_dir}: {_kind_of(run_dir)}; {WANTED}")
+
+
+def _kind_of(folder: Path) -> str:
+    """What a folder that is no run directory holds, and where its runs are if it has any."""
+    if (folder / "metadata.yaml").exists() or any(folder.glob("*.mcap")):
+        return f"a bag, not a run directory (the run that recorded it is the folder above it, {folder.parent})"
+    if (folder / "shaping.json").exists():
+        return (f"a shaping run (gacc shape), not an evolution; its controller {folder / 'shaped_controller.json'} "
+                f"starts one with gacc evolve --shaped")
+    runs = sorted(folder.glob("runs/*/env*/team*/run*"))
+    if (folder / "grid.json").exists() or runs:
+        example = f", e.g. {runs[0]}" if runs else ""
+        return f"an experiment folder; give one of its runs{example}"
+    return "not a run directory (no checkpoint.npz, no best_team.json with done.json)"
+
+
+def _experiment_run(run_dir: Path) -> dict:
+    """The run record of an experiment run: its spec from done.json, the parameters from the
+    experiment's grid.json (DIR/runs/METHOD/envE/teamN/runNN)."""
+    import json
+
+    from gacc_ros.experiment.grid import GRID_FILE
+    from gacc_ros.validation.files import read_text
+
+    grid_file = run_dir.resolve().parents[4] / GRID_FILE if len(run_dir.resolve().parents) > 4 else None
+    if grid_file is None or not grid_file.exists():
+        raise ConfigError(f"{run_dir}: an experiment run whose experiment's {GRID_FILE} is missing "
+                          f"(looked for {grid_file}); {WANTED}")
+    try:
+        done = json.loads(read_text(run_dir / "done.json", "run marker"))
+        spec = done["spec"]
+        run = {"method": spec["method"], "env": str(spec["env"]), "team_size": int(spec["team"]),
+               "seed": int(spec["seed"]), "log": [{}] * int(done.get("generations", 0))}
+    except (ValueError, KeyError, TypeError):
+        raise ConfigError(f"{run_dir / 'done.json'}: not an experiment run's marker (spec, generations)") from None
+    try:
+        params = json.loads(read_text(grid_file, "grid file"))["params"]
+    except (ValueError, KeyError, TypeError):
+        raise ConfigError(f"{grid_file}: not an experiment's grid file (no 'params')") from None
+    from gacc_ros import params as P
+
+    return {**run, "params": P.recorded(params, f"{grid_file}: its parameters")}
 
 
 def run(args: argparse.Namespace) -> int:
@@ -39,18 +101,16 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.analysis.testing import LABEL_KEYS, lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution.run import best_team_path
-    from gacc_ros.evolution.checkpoint import read as read_checkpoint
     from gacc_ros.evolution.rundir import check_best_team
     from gacc_ros.task.capacity import max_placeable
 
-    if not args.run_dir.is_dir():
-        raise ConfigError(f"{args.run_dir}: no such run directory")
-    run_info, _ = read_checkpoint(args.run_dir)
+    run_info = _run_record(args.run_dir)
     team, meta = check_best_team(best_team_path(args.run_dir), run_info)
     params = run_info["params"]
     env, n = str(run_info["env"]), int(team.shape[0])
     A.check_batch(n, args.lifetimes, "--lifetimes")
     out = check_out_dir(args.out or args.run_dir)
+    A.check_replacing([out / "test_rows.csv", out / "test_robots.csv"], args.force)
     seed = int(run_info["seed"] if args.seed is None else args.seed)
     thr = params["specialization_threshold"]
     mp, exact = max_placeable(env)

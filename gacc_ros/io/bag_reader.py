@@ -49,6 +49,11 @@ def bag_files(bag_path) -> list[Path]:
     if not files:
         files = sorted(path.glob("*.mcap"))
     if not files:
+        inner = sorted((p for p in path.glob("bag*") if (p / "metadata.yaml").exists()
+                        and (p.name == "bag" or p.name[4:].isdigit())), key=lambda p: int(p.name[4:] or 1))
+        if inner:  # a run directory: its bags are its bag/, bag_2/, ... folders
+            raise BagError(f"{path}: a run directory, not a bag; its bag{'s' if len(inner) > 1 else ''}: "
+                           f"{', '.join(str(p) for p in inner)}")
         raise BagError(f"{path}: empty bag directory (no .mcap file)")
     return files
 

@@ -95,9 +95,8 @@ def check_out_dir(path, flag: str = "--out") -> Path:
 
 
 def check_out_file(path, flag: str = "--out", suffixes: tuple[str, ...] = ()) -> Path:
-    """An output file: not a directory, the right suffix, in an existing writable directory.
-
-    The directory must exist already: a mistyped folder is refused rather than created."""
+    """An output file: not a directory, the right suffix, in a writable directory; a missing
+    directory is created when the file is written, as a missing --out DIR is (one rule)."""
     path = Path(path)
     if path.is_dir():
         raise GaccError(f"{flag} {path}: is a directory, not a file")
@@ -107,8 +106,5 @@ def check_out_file(path, flag: str = "--out", suffixes: tuple[str, ...] = ()) ->
         raise GaccError(f"{flag} {path}: must end in {' or '.join(suffixes)}")
     if path.exists() and not os.access(path, os.W_OK):
         raise GaccError(f"{flag} {path}: file is not writable")
-    parent = path.parent
-    if not parent.exists() and not parent.is_symlink():
-        raise GaccError(f"{flag} {path}: no such directory {parent} (create it first)")
-    _creatable_dir(parent, flag, path)
+    _creatable_dir(path.parent, flag, path)
     return path
