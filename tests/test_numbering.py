@@ -75,8 +75,10 @@ def test_the_demo_names_the_generations_as_the_log_counts_them(tmp_path, capsys,
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--generations", "8", "--workers", "1"]) == 0
     log = [json.loads(line) for line in (out / "generations.jsonl").read_text().splitlines()]
-    best = max(log, key=lambda g: g["best"])
-    assert f"(best in generation {best['generation']}; " in capsys.readouterr().out
+    best = max(log, key=lambda g: g["best_ever"])  # the first generation that reached the fittest
+    assert f"(found in generation {best['generation']}; " in capsys.readouterr().out
     recorded = sorted({int(m.generation) for *_, m in read_messages(out / "bag", topics=[LIFETIME])})
-    assert recorded == [1, 3, 5, 7]  # every 8 // 4 = 2 generations, from the first
-    assert demo.arena_title(recorded[-1], 2).startswith("generation 7's fittest team")
+    assert recorded == [1, 3, 5, 7, 8]  # every 8 // 4 = 2 generations from the first, and the last
+    assert json.loads((out / "best_team.json").read_text())["meta"]["found_in_generation"] == best["generation"]
+    assert demo.arena_title(best["generation"], 1.0, 2).startswith(f"the run's fittest team (found in generation "
+                                                                   f"{best['generation']}")

@@ -11,7 +11,9 @@ Input is a plain dict, so the world can feed it directly:
                     ``structure_anchors[s]`` (x, y) metres, cell side ``block_size``; without
                     anchors (the world's abstract grid) they are spread along the zone with
                     cells of zone_size/25 (or ``cell_size``); or {"anchor": (x, y), "cells":
-                    [...]}; or {"xy": (k, 3) world (x, y, type)} (what a WorldState gives)
+                    [...]}; or {"xy": (k, 3) world (x, y, type)} (what a WorldState gives);
+                    a dict may add "positions": the schema position each block took
+                    (task/assembly.py's cells[:, 3]), else they are inferred (`schema_positions`)
     optional        zone_centre (5, 5), zone_size 1, arena 10, block_size 0.01,
                     robot_radius 0.0275, env, epoch, seed, fitness
 ``world_state_from_msg`` turns a gacc_msgs/WorldState into this form.
@@ -39,6 +41,7 @@ from gacc_ros.io.atomic import write_atomic  # noqa: E402
 
 TYPE_COLOURS = ("#e69f00", "#0072b2")  # A orange, B blue (colour-blind safe)
 ROBOT_COLOURS = ("#cccccc", "#f5d59a", "#9cc3e0")  # light sensors off, set for A, set for B (lighter)
+SHOWN_SEEDS = 10**6  # a grid's 19-digit run seeds say nothing in a title; they are in the run's files
 DEFAULTS = {"zone_centre": (5.0, 5.0), "zone_size": 1.0, "arena": 10.0, "block_size": 0.01,
             "robot_radius": 0.0275}
 
@@ -62,8 +65,10 @@ def normalise(state: dict) -> dict:
         raise GaccError("world state: block_xy, block_type and block_state disagree in length")
     anchors = s.get("structure_anchors")
     n_st = len(s.get("structures") or [])
-    structures, cell_sizes = [], []
+    structures, cell_sizes, positions = [], [], []
     for k, st in enumerate(s.get("structures") or []):
+        known = st.get("positions") if isinstance(st, dict) else None
+        positions.append(None if known is None else [int(p) for p in known])
         if isinstance(st, dict) and "xy" in st:  # already world (x, y, type)
             structures.append(np.asarray(st["xy"], float).reshape(-1, 3))
             cell_sizes.append(s["block_size"])
@@ -85,7 +90,17 @@ def normalise(state: dict) -> dict:
         cell_sizes.append(cell)
     out["structures"] = structures
     out["structure_cell"] = cell_sizes
+    out["structure_positions"] = positions
     return out
+
+
+def world_of(state, b: int, cfg) -> dict:
+    """World b of a batch world state (world/state.py) in the dict form above, each structure
+    with the schema position each of its blocks took (task/assembly.py's cells[:, 3])."""
+    world = state.world(b, cfg)
+    for k, st in enumerate(world["structures"]):
+        st["positions"] = state.cells[b, k, : state.sizes[b, k], 3].tolist()
+    return world
 
 
 def world_state_from_msg(msg) -> dict:
@@ -124,6 +139,31 @@ def _schema(env) -> tuple[int, list[int]] | None:
     return int(spec.structures), [int(t) for t, _ in spec.schema]
 
 
+def schema_positions(types: Sequence[int], order: Sequence[int]) -> list[int]:
+    """The schema position of each block of a structure (types in placement order) built by the
+    sequence rule (task/assembly.py, I-3b) where only the types are known (a bag records no
+    positions): a structure starts at the first position its first block's type may take and
+    grows one position a block. That start is the first position of that type, or position 0
+    when substitution let the block take it; of the two, the one its blocks match best."""
+    if not types:
+        return []
+    first = next((k for k, t in enumerate(order) if t == types[0]), 0)
+    fits = lambda start: sum(start + c < len(order) and order[start + c] == t for c, t in enumerate(types))  # noqa: E731
+    start = first if fits(first) >= fits(0) else 0
+    return [start + c for c in range(len(types))]
+
+
+def _placed_at(s: dict, k: int, types: list[int], order: list[int]) -> list[int] | None:
+    """Structure k's blocks' schema positions: given, or inferred under the sequence rules;
+    None under the local rule (no positions: drawn in placement order)."""
+    given = s["structure_positions"][k] if k < len(s["structure_positions"]) else None
+    if given is not None:
+        return given if all(p >= 0 for p in given) else None
+    if not order or int(s.get("assembly_rule", 1)) == 0:
+        return None
+    return schema_positions(types, order)
+
+
 def _draw_arena(ax, s: dict, placed) -> None:
     """The whole arena to scale (axes in metres); robots and blocks as fixed-size markers."""
     arena, zc, zs = s["arena"], s["zone_centre"], s["zone_size"]
@@ -133,14 +173,10 @@ def _draw_arena(ax, s: dict, placed) -> None:
                            edgecolor="k", lw=1.0, ls="--", zorder=0))
     free = s["block_state"] == 0
     for t in (0, 1):
-        for mask, edge, size, z in ((free, "none", 14, 2), (placed, "k", 22, 4.5)):  # placed: above robots
-            xy = s["block_xy"][mask & (s["block_type"] == t)]
-            if len(xy):
-                ax.scatter(xy[:, 0], xy[:, 1], s=size, marker="s", c=TYPE_COLOURS[t], edgecolors=edge,
-                           linewidths=0.6, zorder=z)
-    if placed.any():
-        ax.annotate(f"{int(placed.sum())} placed", (zc[0] + zs / 2, zc[1] + zs / 2), xytext=(3, 3),
-                    textcoords="offset points", fontsize=8, zorder=6)
+        xy = s["block_xy"][free & (s["block_type"] == t)]
+        if len(xy):
+            ax.scatter(xy[:, 0], xy[:, 1], s=14, marker="s", c=TYPE_COLOURS[t], edgecolors="none", zorder=2)
+    _draw_placed(ax, s, placed)
     xy, th = s["robot_xy"], s["robot_heading"]
     light = np.where((s["light_setting"] >= 0) & (s["light_setting"] < 3), s["light_setting"], 0)
     r = arena * 0.012  # drawn radius; the real 2.75 cm would be a pixel
@@ -164,9 +200,23 @@ def _draw_arena(ax, s: dict, placed) -> None:
     ax.set_title(f"arena, {arena:g} m x {arena:g} m (robots and blocks not to scale)", fontsize=10)
 
 
+def _draw_placed(ax, s: dict, placed) -> None:
+    """Placed blocks, one marker per structure at its site with its block count: a structure's
+    1 cm blocks at arena scale would all fall on one marker."""
+    sites = [(cells[:, :2].mean(axis=0), len(cells)) for cells in s["structures"] if len(cells)]
+    if not sites and placed.any():  # no structures given: the placed blocks themselves
+        xy = s["block_xy"][placed]
+        sites = [(xy.mean(axis=0), int(placed.sum()))]
+    for (x, y), count in sites:
+        ax.scatter([x], [y], s=40, marker="s", c="#777777", edgecolors="k", linewidths=0.8, zorder=4.5)
+        ax.annotate(str(count), (x, y), xytext=(4, 4), textcoords="offset points", fontsize=7, zorder=6,
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.8})
+
+
 def _draw_structures(ax, s: dict) -> None:
     """Each structure of the environment as a row of its schema's cells, in schema order: a
-    faint cell is a block still needed, a solid one a block placed (in placement order)."""
+    faint cell is a block still needed, a solid one the block placed at that schema position
+    (its colour its type, the letter the type the schema asks for there)."""
     known = _schema(s.get("env"))
     built = [[int(t) for t in cells[:, 2]] for cells in s["structures"]]
     n, order = known if known is not None else (len(built), [])
@@ -174,17 +224,21 @@ def _draw_structures(ax, s: dict) -> None:
     width = max([len(order)] + [len(b) for b in built] + [1])
     for k in range(n):
         y = n - 1 - k
-        done = built[k] if k < len(built) else []
+        types = built[k] if k < len(built) else []
+        at = _placed_at(s, k, types, order) if types else []
+        cells = dict(zip(at if at is not None else range(len(types)), types))
+        width = max([width] + [j + 1 for j in cells])
         for j in range(width):
             want = order[j] if j < len(order) else None
-            if j < len(done):
-                ax.add_patch(Rectangle((j, y + 0.1), 0.9, 0.8, facecolor=TYPE_COLOURS[done[j]], edgecolor="k", lw=0.8))
+            if j in cells:
+                ax.add_patch(Rectangle((j, y + 0.1), 0.9, 0.8, facecolor=TYPE_COLOURS[cells[j]], edgecolor="k", lw=0.8))
             elif want is not None:
                 ax.add_patch(Rectangle((j, y + 0.1), 0.9, 0.8, facecolor=TYPE_COLOURS[want], alpha=0.25,
                                        edgecolor="#888888", lw=0.6))
             if want is not None:
                 ax.text(j + 0.45, y + 0.5, "AB"[want], ha="center", va="center", fontsize=7,
-                        color="k" if j < len(done) else "#555555")
+                        color="k" if j in cells else "#555555")
+        done = types
         total = f"/{len(order)}" if order else ""
         ax.text(-0.3, y + 0.5, f"S{k + 1}  {len(done)}{total}", ha="right", va="center", fontsize=9)
     ax.set_xlim(-3.2, width + 0.2)
@@ -203,7 +257,7 @@ def _legend(fig) -> None:
         return Line2D([], [], ls="none", marker="o", markersize=8, markerfacecolor=face, markeredgecolor="k")
 
     entries = [(square(TYPE_COLOURS[0]), "free block A"), (square(TYPE_COLOURS[1]), "free block B"),
-               (square(TYPE_COLOURS[0], "k", size=8), "placed block (black edge)"),
+               (square("#777777", "k", size=8), "a structure (its blocks placed)"),
                (square(TYPE_COLOURS[1], "k", size=5), "carried block (at a robot's front)"),
                (robot(ROBOT_COLOURS[0]), "robot, lights off"), (robot(ROBOT_COLOURS[1]), "robot, type A"),
                (robot(ROBOT_COLOURS[2]), "robot, type B"), (Line2D([], [], color="k", lw=1), "robot's heading"),
@@ -223,7 +277,7 @@ def _draw(fig, s: dict, title: str | None = None) -> None:
     _legend(fig)
     parts = [f"step {s.get('step', 0)}"]
     for key in ("env", "epoch", "seed"):
-        if s.get(key) not in (None, ""):
+        if s.get(key) not in (None, "") and not (key == "seed" and int(s[key]) >= SHOWN_SEEDS):
             parts.append(f"{key} {s[key]}")
     if s.get("fitness") is not None:
         parts.append(f"fitness {float(s['fitness']):.2f}")

@@ -79,29 +79,32 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     plt.close(fig)
 
 
-def _best_recorded_state(bag: Path) -> tuple[dict, int]:
-    """The last world state of the recorded lifetime that placed the most blocks."""
+def recorded_state(bag: Path, generation: int) -> tuple[dict, float]:
+    """The last world state of the lifetime recorded in generation `generation`, and its fitness."""
     from gacc_ros.analysis.render import world_state_from_msg
     from gacc_ros.io.bag_reader import read_messages
     from gacc_ros.interface.topics import LIFETIME, STATE
 
-    last, best = {}, None
+    last, chosen = {}, None
     for topic, _, _, msg in read_messages(bag, topics=[STATE, LIFETIME]):
         if topic == STATE:
             last[msg.seed] = msg
-        elif best is None or msg.fitness > best.fitness:
-            best = msg
-    return world_state_from_msg(last[best.seed]), int(best.generation)
+        elif int(msg.generation) == generation:
+            chosen = msg
+    if chosen is None:
+        raise ConfigError(f"{bag}: no lifetime recorded in generation {generation}")
+    return world_state_from_msg(last[chosen.seed]), float(chosen.fitness)
 
 
-def arena_title(generation: int, every: int) -> str:
-    """arena.png's title: which recorded lifetime is drawn (generation numbered from 1) and why."""
-    return (f"generation {generation}'s fittest team: of the lifetimes recorded (every "
-            f"{'generation' if every == 1 else f'{every} generations'}), the one that placed the most blocks")
+def arena_title(found: int, fitness: float, placed: float) -> str:
+    """arena.png's title: the run's fittest team (the generation that found it) in one recorded lifetime."""
+    return (f"the run's fittest team (found in generation {found}, {fitness:.2f} blocks per epoch there): "
+            f"a recorded lifetime of it, {placed:g} placed")
 
 
 def run(args) -> int:
     from gacc_ros.analysis.render import render_png
+    from gacc_ros.evolution.run import found_in
     from gacc_ros.evolution.start import RunSpec
     from gacc_ros.recording import session
     from gacc_ros.recording.verify import verify_bag
@@ -117,19 +120,22 @@ def run(args) -> int:
           f"{params['iterations']} iterations, seed {args.seed}")
     print(A.PROGRESS, flush=True)
     spec = RunSpec(m, env, n, params, args.seed, args.generations, source="demo")
-    res = session.start(spec, out, session.Recording(True, every, 1), workers=args.workers)
+    # the last generation is recorded too: its fittest team so far is the run's fittest team
+    res = session.start(spec, out, session.Recording(True, every, 1, record_last=True), workers=args.workers)
+    print("gacc demo: verifying the bag by re-simulating its recorded lifetimes ...", flush=True)
     ok, message = verify_bag(out / "bag")
+    print("gacc demo: drawing fitness.png and arena.png ...", flush=True)
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
-    state, generation = _best_recorded_state(out / "bag")
-    render_png(state, out / "arena.png", title=arena_title(generation, every))
-    best = max(res["log"], key=lambda g: g["best"])  # the first of equals
+    found = found_in(res["log"], res["best_fitness"])
+    state, placed = recorded_state(out / "bag", len(res["log"]))
+    render_png(state, out / "arena.png", title=arena_title(found, res["best_fitness"], placed))
     cap, _ = capacity.max_placeable(env)
     print()
-    print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (best in generation {best['generation']}; "
+    print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (found in generation {found}; "
           f"a perfect team could place {cap})")
     print(f"bag verified by re-simulation: {'yes' if ok else 'NO'} ({message})")
     print("outputs:")
-    for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "arena at the end of the best recorded lifetime"),
+    for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "the fittest team's arena at the end of a recorded lifetime"),
                        ("bag", "MCAP bag: gacc info / gacc replay / gacc render"), ("best_team.json", "fittest team's weights"),
                        ("generations.jsonl", "one line per generation"), ("checkpoint.npz", "resume with gacc evolve --resume")):
         print(f"  {out / name}  ({what})")

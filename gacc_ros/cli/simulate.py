@@ -102,9 +102,9 @@ def run(args) -> int:
     print(f"summary: {result.fitness[0]:.3f} blocks placed per epoch by {_robots(len(team))} "
           f"({', '.join(f'{k} {v}' for k, v in counts.items())}) in the {args.world} world")
     if args.png:
-        from gacc_ros.analysis.render import render_png
+        from gacc_ros.analysis.render import render_png, world_of
 
-        world = final["state"].world(0, ev.cfg)
+        world = world_of(final["state"], 0, ev.cfg)
         render_png({**world, "fitness": float(result.placed[0, -1]), "env": args.env,
                     "step": params["iterations"]}, args.png,
                    title=f"env {args.env}, {args.controller}, seed {args.seed}: final arena")

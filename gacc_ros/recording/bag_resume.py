@@ -47,10 +47,12 @@ def recorded_generations(run_dir, shift: int = 0) -> set[int]:
 
 SETTINGS_VERSION = 1  # of recording.json; a file without the field was written before it, as version 1
 SETTINGS_KEYS = ("bag", "record_every", "record_epochs")
+OPTIONAL_KEYS = ("record_last",)  # written only when set, so earlier files read as they were
 
 
 def save_settings(run_dir, settings: dict) -> None:
-    doc = {"format_version": SETTINGS_VERSION, **{k: settings[k] for k in SETTINGS_KEYS}}
+    doc = {"format_version": SETTINGS_VERSION, **{k: settings[k] for k in SETTINGS_KEYS},
+           **{k: settings[k] for k in OPTIONAL_KEYS if settings.get(k)}}
     write_atomic(Path(run_dir) / SETTINGS, json.dumps(doc, sort_keys=True) + "\n")
 
 
@@ -70,7 +72,8 @@ def load_settings(run_dir) -> dict | None:
     if isinstance(version, bool) or version != SETTINGS_VERSION:
         raise GaccError(f"{path}: recording settings have format_version {version!r}; this gacc_ros reads "
                         f"{SETTINGS_VERSION}")
-    ok = set(data) == set(SETTINGS_KEYS) and isinstance(data["bag"], bool) and all(
+    ok = set(data) - set(OPTIONAL_KEYS) == set(SETTINGS_KEYS) and isinstance(data["bag"], bool) and all(
+        isinstance(data.get(k, False), bool) for k in OPTIONAL_KEYS) and all(
         isinstance(data[k], int) and not isinstance(data[k], bool) and data[k] >= 0
         for k in ("record_every", "record_epochs"))
     if not ok:

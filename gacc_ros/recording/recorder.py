@@ -135,7 +135,7 @@ class EvolutionRecorder:
     view's view.player.LiveFeed, which the cli hands in) that gets every message too."""
 
     def __init__(self, bag_dir, method: str, env: str, team_size: int, params: dict, seed: int,
-                 record_every: int = 1, record_epochs: int = 1, live=None):
+                 record_every: int = 1, record_epochs: int = 1, live=None, last: int | None = None):
         # one chunk per generation, flushed whole: a kill keeps a generation or drops it (recording/bag_resume.py)
         writers = [] if bag_dir is None else [BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None)]
         writers += [] if live is None else [live]
@@ -146,6 +146,7 @@ class EvolutionRecorder:
         self.method, self.env, self.seed = method, str(env), int(seed)
         self.params = dict(params)
         self.record_every = max(0, int(record_every))
+        self.last = last  # a generation showcased whatever record_every says (the run's last)
         self.lifetime_params = showcase_params(self.params, record_epochs)
         self.clock = 0.0
         self.best_so_far = -np.inf
@@ -158,8 +159,8 @@ class EvolutionRecorder:
 
     def showcased(self, generation: int) -> bool:
         """Whether generation `generation` (numbered from 1) gets a showcase lifetime: the first
-        and every `record_every`-th after it."""
-        return bool(self.record_every) and (generation - 1) % self.record_every == 0
+        and every `record_every`-th after it, and `last`."""
+        return (bool(self.record_every) and (generation - 1) % self.record_every == 0) or generation == self.last
 
     def on_generation(self, generation: int, summary: dict, best_team: np.ndarray, result) -> None:
         """Record generation `generation` (numbered from 1, as in generations.jsonl)."""

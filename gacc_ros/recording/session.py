@@ -23,11 +23,13 @@ RUN_FILES = ("checkpoint.npz", "generations.jsonl", "best_team.json", bag_resume
 @dataclasses.dataclass(frozen=True)
 class Recording:
     """How a run records: a bag or not, the fittest team's lifetime every `record_every`
-    generations (0: never), `record_epochs` epochs of it."""
+    generations (0: never), `record_epochs` epochs of it, and with `record_last` the last
+    generation's too (its fittest team so far is the run's fittest team)."""
 
     bag: bool = True
     record_every: int = 1
     record_epochs: int = 1
+    record_last: bool = False
 
     def as_dict(self) -> dict:
         return dataclasses.asdict(self)
@@ -48,7 +50,7 @@ def remove_run(out: Path) -> None:
         (out / name).unlink(missing_ok=True)
 
 
-def _recorder(out: Path, run: dict, recording: Recording, bag: bool, live):
+def _recorder(out: Path, run: dict, recording: Recording, bag: bool, live, generations: int):
     """A recorder into DIR/bag (DIR/bag_2, ... for resumed sessions), or None if nothing records."""
     from gacc_ros.recording.recorder import EvolutionRecorder
 
@@ -59,7 +61,8 @@ def _recorder(out: Path, run: dict, recording: Recording, bag: bool, live):
         k += 1
         path = out / f"bag_{k}"
     return EvolutionRecorder(path if bag else None, run["method"], run["env"], run["team_size"], run["params"],
-                             run["seed"], recording.record_every, recording.record_epochs, live=live)
+                             run["seed"], recording.record_every, recording.record_epochs, live=live,
+                             last=generations if recording.record_last else None)
 
 
 def _run(recorder, live, body):
@@ -89,7 +92,7 @@ def start(spec: boundary.RunSpec, out: Path, recording: Recording, *, workers: i
     out.mkdir(parents=True, exist_ok=True)
     bag_resume.save_settings(out, recording.as_dict())
     run = {"method": spec.method, "env": spec.env, "team_size": spec.team, "params": spec.params, "seed": spec.seed}
-    recorder = _recorder(out, run, recording, recording.bag, live)
+    recorder = _recorder(out, run, recording, recording.bag, live, spec.generations)
     return _run(recorder, live, lambda hook: boundary.start(spec, out, workers=workers, progress=progress,
                                                             on_generation=hook))
 
@@ -142,7 +145,8 @@ def resume(res: Resumable, generations: int | None = None, *, bag: bool = True, 
     complete = opened.complete(generations)
     recorder = None
     if not complete:
-        recorder = _recorder(opened.out, opened.run, recording, bag and recording.bag, live)
+        recorder = _recorder(opened.out, opened.run, recording, bag and recording.bag, live,
+                             generations or opened.run["generations"])
     hook = None if recorder is None else bag_resume.resumed_hook(recorder, opened.out, opened.run["log"], opened.renumbered)
     out = _run(recorder, live, lambda _: boundary.resume(opened, generations, workers=workers, progress=progress,
                                                          on_generation=hook))
