@@ -413,28 +413,54 @@ def figures(runs: list[dict], out: Path, paper: dict, ref: list[dict] | None = N
                          f"(bars: ours, mean +- SD over runs; circles: paper, team {(50, 100)[idx]})", fontsize=9)
             made.append(_save(fig, out, f"figure6-7_methods_team{n}.png"))
         names = [m for m in ("cone",) + ABLATIONS if m in present]
-        if len(names) > 1:
-            fig, ax = plt.subplots(figsize=(max(5, 1.4 * len(envs) + 2), 4))
-            _bars(ax, runs, envs, n, names)
-            ax.set_title(f"Figures 8/9: CONE without GDM (CONE-1), SDM (CONE-2), both (CONE-3)\n"
-                         f"team {n}, mean +- SD over runs", fontsize=9)
+        # only the environments the ablations ran in: elsewhere a panel would hold CONE alone
+        ablated = [e for e in envs if any(r["env"] == e and r["team"] == n and r["dataset"] in ABLATIONS for r in runs)]
+        if len(names) > 1 and ablated:
+            fig, ax = plt.subplots(figsize=(max(6.5, 1.4 * len(ablated) + 4), 4))
+            _bars(ax, runs, ablated, n, names)
+            ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # clear of the bars
+            ax.set_title(f"Figures 8/9: CONE and its ablations, team {n}, mean +- SD over runs\n"
+                         f"(CONE-1: without GDM, CONE-2: without SDM, CONE-3: without both)", fontsize=9)
             made.append(_save(fig, out, f"figure8-9_ablations_team{n}.png"))
     recs, _ = spec_table(runs)
     if recs:
-        fig, ax = plt.subplots(figsize=(10, 4))
-        labels = [f"{r['dataset']}\nenvs {r['envs']}" for r in recs]
-        x = np.arange(len(recs))
-        shown = SHOWN_GROUPS[:-1]
-        w = 0.8 / len(shown)
-        for k, g in enumerate(shown):
-            ax.bar(x + (k - (len(shown) - 1) / 2) * w, [r[g] for r in recs], w, label=g)
-        ax.set_xticks(x, labels, fontsize=8)
-        ax.set_ylabel("fraction of teams")
-        ax.set_ylim(0, 1.05)
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside, not over, the bars
-        ax.set_title("Specializations that emerged (5.2):\nfraction of fittest teams with >= 1 such robot", fontsize=9)
-        made.append(_save(fig, out, "figure_specialization.png"))
+        made.append(_specialization_figure(runs, recs, out))
     return made
+
+
+def _display_name(dataset: str) -> str:
+    return "lesioned CONE" if dataset == LESIONED else dataset.upper()
+
+
+def _envs_ran(runs: list[dict], dataset: str, group: str) -> str:
+    """The environments of a data set's environment group that have runs, e.g. '4, 6, 9, 10'."""
+    members = dict(ENV_GROUPS)[group]
+    return ", ".join(sorted({r["env"] for r in runs if r["dataset"] == dataset and r["env"] in members}, key=env_key))
+
+
+def _specialization_figure(runs: list[dict], recs: list[dict], out: Path) -> str:
+    """The fraction of fittest teams with each specialization, per data set: only the
+    specializations some team shows get a bar and a legend entry; the others are named."""
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(10, 4))
+    labels = [f"{_display_name(r['dataset'])}\nenv{'s' if ',' in _envs_ran(runs, r['dataset'], r['envs']) else ''} "
+              f"{_envs_ran(runs, r['dataset'], r['envs'])}" for r in recs]
+    x = np.arange(len(recs))
+    groups = SHOWN_GROUPS[:-1]
+    shown = [g for g in groups if any(r[g] > 0 for r in recs)] or list(groups[:1])
+    w = 0.8 / len(shown)
+    colours = dict(zip(groups, plt.rcParams["axes.prop_cycle"].by_key()["color"]))
+    for k, g in enumerate(shown):
+        ax.bar(x + (k - (len(shown) - 1) / 2) * w, [r[g] for r in recs], w, label=g, color=colours.get(g))
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel("fraction of teams")
+    ax.set_ylim(0, 1.05)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)  # beside, not over, the bars
+    absent = [g for g in groups if g not in shown]
+    none = f"; no team had a {', '.join(absent)} robot" if absent else ""
+    ax.set_title(f"Specializations that emerged (5.2): fraction of fittest teams with >= 1 such robot{none}", fontsize=9)
+    return _save(fig, out, "figure_specialization.png")
 
 
 # ---------------------------------------------------------------- findings

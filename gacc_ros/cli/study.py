@@ -111,11 +111,15 @@ def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
             ax.plot(g, [r[key] if r[key] is not None else float("nan") for r in rows], label=name)
         axes[1].plot(g, [r["sst"] for r in rows], ":", color=axes[1].lines[-1].get_color())
         axes[2].plot(g, [r["gst"] for r in rows], ":", color=axes[2].lines[-1].get_color())
-    titles = ("fittest team (blocks per epoch)", "SDM-similar pairs (solid), SST (dotted)",
-              "GDM-similar pairs (solid), GST (dotted)", "inter-population children")
-    for ax, title in zip(axes, titles):
+    titles = ("the fittest team of each generation",
+              "specialization distance metric (SDM, 2.3):\nsimilar population pairs (solid), threshold SST (dotted)",
+              "genotype distance metric (GDM, 2.3):\nsimilar population pairs (solid), threshold GST (dotted)",
+              "children bred between populations")
+    ylabels = ("blocks placed per epoch", "share of pairs; threshold", "share of pairs; threshold", "children")
+    for ax, title, ylabel in zip(axes, titles, ylabels):
         ax.set_title(title, fontsize=9)
         ax.set_xlabel("generation")
+        ax.set_ylabel(ylabel, fontsize=9)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=8)
     fig.tight_layout()
