@@ -73,6 +73,8 @@ def test_tiny_grid_on_local_ray(tmp_path):
     out = tmp_path / "tiny"
     rc, log = finish(gacc("experiment", "--config", TINY, "--out", out, "--num-cpus", 2))
     assert rc == 0, log
+    # no silent wait: Ray's start and the submitted runs are said before the first run's line
+    assert log.index("starting Ray on 2 CPU(s) ...") < log.index("run(s) submitted") < log.index("[1/"), log
     cfg = grid.load_config(TINY)
     rows = read(out / grid.RESULTS)
     assert list(rows[0]) == grid.columns()

@@ -47,7 +47,8 @@ def run(args) -> int:
     if args.verify:
         from gacc_ros.recording.verify import verify_bag
 
-        ok, message = verify_bag(args.bag, allow_truncated=args.partial)
+        ok, message = verify_bag(args.bag, allow_truncated=args.partial,
+                                 progress=lambda line: print(f"gacc replay --verify: {line}", file=sys.stderr, flush=True))
         print(f"gacc replay --verify: {'OK' if ok else 'MISMATCH'}: {message}",
               file=sys.stdout if ok else sys.stderr)
         return 0 if ok else 1

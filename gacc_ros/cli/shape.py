@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import sys
 from pathlib import Path
 
 from gacc_ros import params as P
@@ -71,6 +72,12 @@ def run(args: argparse.Namespace) -> int:
             shutil.rmtree(path) if path.is_dir() else path.unlink()
         write_atomic(args.out / RECORD, json.dumps({"format_version": FORMAT_VERSION, "seed": seed,
                                                     "params": params}, indent=1) + "\n")
+    if not args.quiet:
+        from gacc_ros.evolution.shaping import TASKS
+
+        print(f"gacc shape: CONE on {len(TASKS)} shaping tasks ({TASKS[0]} .. {TASKS[-1]}), "
+              f"{shaping_params(params)['shaping_generations']} generations each, seed {seed}, into {args.out}"
+              + (" (resumed)" if args.resume else ""), file=sys.stderr, flush=True)
     run_shaping(args.out, params, seed, workers=args.workers, resume=args.resume, progress=not args.quiet)
     print(f"shaped controller: {args.out / SHAPED_FILENAME}")
     return 0

@@ -573,12 +573,17 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
 
         started = False
         if not ray.is_initialized():
+            t0 = time.monotonic()
+            cpus = num_cpus or os.cpu_count() or 1
+            _log(f"joining the Ray cluster at {address} ..." if address else f"starting Ray on {cpus} CPU(s) ...", quiet)
             if address:
                 ray.init(address=address, include_dashboard=False, log_to_driver=not quiet)
             else:
-                ray.init(num_cpus=num_cpus or os.cpu_count() or 1, include_dashboard=False, log_to_driver=not quiet,
-                         configure_logging=False)
+                ray.init(num_cpus=cpus, include_dashboard=False, log_to_driver=not quiet, configure_logging=False)
             started = True
+            _log(f"Ray is up ({time.monotonic() - t0:.0f} s)", quiet)
+        _log(f"{len(todo)} run(s) submitted, {cfg.cpus_per_run} CPU(s) each; a line for each as it finishes "
+             f"(the first also compiles the kernels where this machine has not)", quiet)
         try:
             failed = _dispatch(ray, cfg, out, todo, init, quiet, kept)
         finally:

@@ -83,16 +83,21 @@ def _compare(life, seg: Segment, recs) -> str | None:
     return None
 
 
-def verify_bag(path, allow_truncated: bool = False) -> tuple[bool, str]:
+def verify_bag(path, allow_truncated: bool = False, progress=None) -> tuple[bool, str]:
     """(ok, message): whether every recorded lifetime re-simulates to the same trajectory
-    (allow_truncated: of a killed recorder's bag, those in its complete chunks)."""
+    (allow_truncated: of a killed recorder's bag, those in its complete chunks). progress(line),
+    where given, hears what is being done: reading the bag, then each lifetime."""
+    say = progress or (lambda line: None)
+    say(f"reading {path} ...")
     run, segments, lifetimes = _load(path, allow_truncated)
     if not lifetimes:
         return False, f"{path}: no recorded lifetimes to verify"
     params = P.recorded(run["lifetime_params"], f"{path}: recorded parameters")
     world = str(run.get("world", "batch"))
     checked = 0
-    for life in lifetimes:
+    for k, life in enumerate(lifetimes, 1):
+        say(f"re-simulating recorded lifetime {k}/{len(lifetimes)} (generation {life.generation}, "
+            f"{life.robots} robots) ...")
         seg = segments.get((life.generation, life.team_index))
         parts = seg.team if seg is not None else {}
         if len(parts) != life.robots:
