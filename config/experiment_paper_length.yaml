@@ -1,6 +1,7 @@
 # The comparison at the paper's length (100 generations), in the environments where the
-# sequence rule makes specialization pay: about 12-15 CPU-hours on this project's 2 cores, so it
-# runs over several sessions and resumes from the repository.
+# sequence rule makes specialization pay: 9.1 CPU-hours of evolution on this project's 2 cores
+# (measured: the sum of its 84 runs' evolve_seconds), so it ran over several sessions, resuming
+# from the repository.
 #
 #   mkdir -p docs/results/paper_length
 #   cp docs/results/roles/shaped_controller.json docs/results/paper_length/shaped.json   # the committed shaped seed
