@@ -159,7 +159,9 @@ def _check_fresh(args):
     check_out_dir(args.out)
     held = session.held(args.out)
     if held and not (args.out / "checkpoint.npz").exists():  # stopped before its run began: nothing to keep
-        print(f"--out {args.out}: an earlier start stopped before its first checkpoint; starting afresh", file=sys.stderr)
+        if not args.force:
+            print(f"--out {args.out}: an earlier start stopped before its first checkpoint; starting afresh",
+                  file=sys.stderr)
         session.remove_run(args.out)
         held = []
     if held and not args.force:
