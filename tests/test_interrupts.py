@@ -7,6 +7,7 @@ interrupted shaping run with the settings it stored, and says when one is comple
 from __future__ import annotations
 
 import json
+import os
 import signal
 import subprocess
 import sys
@@ -22,11 +23,16 @@ RUN = ["evolve", "--method", "cone", "--env", "1", "--team", "3", "--generations
        "--iterations", "400", "--population", "30", "--seed", "2", "--no-bag"]
 
 
+def _foreground():
+    """In the child: a process group of its own (a terminal's foreground job), SIGINT at its default."""
+    os.setpgid(0, 0)
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _as_a_terminal(*args) -> subprocess.Popen:
     code = "import sys; from gacc_ros.cli import main; sys.exit(main(sys.argv[1:]))"
     return subprocess.Popen([sys.executable, "-c", code, *map(str, args)], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_foreground)
 
 
 def _interrupt_at(proc: subprocess.Popen, ready) -> tuple[str, str]:
@@ -38,7 +44,7 @@ def _interrupt_at(proc: subprocess.Popen, ready) -> tuple[str, str]:
         if ready(line):
             break
         assert time.monotonic() < deadline and proc.poll() is None, "".join(seen)
-    proc.send_signal(signal.SIGINT)
+    os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C: to every process of the job, workers included
     out, err = proc.communicate(timeout=120)
     return out, "".join(seen) + err
 
@@ -75,6 +81,13 @@ def test_ctrl_c_keeps_the_fittest_team_so_far(tmp_path):
     assert 2 <= done < 4 and meta["generation"] == done
     assert 1 <= meta["found_in_generation"] <= done
     assert main(["export", str(out), "--robot", "0", "--out", str(tmp_path / "r0.json")]) == 0
+
+
+def test_ctrl_c_with_worker_processes_is_one_line(tmp_path):
+    proc = _as_a_terminal(*RUN, "--workers", "2", "--out", tmp_path / "run")
+    _, err = _interrupt_at(proc, lambda line: line.startswith("gen 2/4"))
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and err.strip().splitlines()[-1].startswith("gacc evolve: interrupted; "), err
 
 
 def test_a_start_stopped_before_its_checkpoint_is_no_dead_end(tmp_path, capsys):

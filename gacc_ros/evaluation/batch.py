@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import signal
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
@@ -74,6 +75,7 @@ _WORKER: BatchEvaluator | None = None
 
 def _init_worker(env_name, team_size, params):
     global _WORKER
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the parent stops the pool
     os.environ.setdefault("OMP_NUM_THREADS", "1")
     _WORKER = BatchEvaluator(env_name, team_size, params)
     _WORKER.announce = False
