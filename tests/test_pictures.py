@@ -81,3 +81,20 @@ def test_a_bags_structures_are_drawn_at_their_schema_positions():
     types = [int(t) for t in state["structures"][0]["xy"][:, 2]]
     assert types == [0]
     assert _drawn(state)[0] == {1: render.TYPE_COLOURS[0]}  # at the schema's first A, not at its first cell (a B)
+
+
+def test_titles_carry_no_long_seeds_and_no_command_hints():
+    from gacc_ros.cli.render import describe, pick_lifetime, world_topic
+
+    topic = world_topic(SAMPLE, None)
+    states, index, count = pick_lifetime(SAMPLE, topic, None)
+    title = describe(SAMPLE, states, index, count, False)
+    assert "--" not in title, title
+    seed = int(states[-1]["seed"])
+    assert seed >= render.SHOWN_SEEDS  # the sample's seeds are a grid's 19-digit ones
+    fig = plt.figure()
+    try:
+        render._draw(fig, render.normalise(states[-1]), title)
+        assert str(seed) not in fig._suptitle.get_text() and "epoch 0" in fig._suptitle.get_text()
+    finally:
+        plt.close(fig)

@@ -103,8 +103,8 @@ def describe(bag, states: list[dict], index: int, count: int, asked: bool) -> st
     gen = _generations(bag).get(int(states[0].get("seed", -1)))
     who = f"generation {gen}'s fittest team" if gen is not None else "a recorded team"
     why = (f"recorded lifetime {index}, as asked" if asked else
-           f"the fittest of the {count} recorded lifetime(s), {states[-1]['fitness']:g} placed; --lifetime N draws another")
-    return f"{who} ({why})"
+           f"the fittest of the {count} recorded lifetime(s), {states[-1]['fitness']:g} placed")
+    return f"{who} ({why})"  # a picture's title: the command's hints go to the terminal
 
 
 def _progress(done: int, total: int) -> None:
@@ -144,4 +144,6 @@ def run(args) -> int:
         state = match[0]
     render_png(state, args.out, title=title)
     print(f"gacc render: wrote {args.out} (step {state['step']}; {title})")
+    if args.lifetime is None and count and count > 1:
+        print(f"gacc render: --lifetime N (0..{count - 1}) draws another recorded lifetime")
     return 0
