@@ -11,7 +11,6 @@ Fixtures:
   imports gacc_msgs or starts nodes in-process.
 - ros_subprocess_env: an environment dict for ROS subprocesses (gacc_ros.rosenv.ros_env with
   this session's domain); pass it as `env=` to subprocess.Popen.
-
 - compiled_kernels: the simulation kernels compiled into this session's numba cache (`gacc
   compile`, in this process, with no deadline), so that processes a test starts load them
   instead of compiling; a test in COMPILING_FILES gets it first without asking. On a machine that
@@ -55,7 +54,8 @@ SLOW_TESTS = {
     "test_frames.py": ("test_world_node_broadcasts_world_to_robot_frames",),
     "test_grid.py": ("test_killed_grid_resumes_without_redoing_finished_runs", "test_tiny_grid_on_local_ray",
                      "test_kept_results_resume_a_grid_on_a_fresh_clone"),
-    "test_numba_cache.py": ("test_a_second_clone_loads_what_the_first_compiled",),
+    "test_numba_cache.py": ("test_a_second_clone_loads_what_the_first_compiled",
+                            "test_gacc_compile_leaves_nothing_to_compile"),
     "test_render.py": ("test_render_draws_the_fittest_recorded_lifetime_unless_asked",),
     "test_kernels.py": ("test_the_plain_njit_fallback_gives_the_same_bits",),
     "test_resume.py": ("test_kill9_then_resume_is_bit_identical",),
@@ -108,4 +108,3 @@ def compiled_kernels() -> None:
     from gacc_ros.cli import main
 
     assert main(["compile", "--quiet"]) == 0
-

@@ -36,3 +36,24 @@ def test_a_second_clone_loads_what_the_first_compiled(tmp_path):
     (second / "gacc_ros" / "control" / "rng.py").write_text(
         (second / "gacc_ros" / "control" / "rng.py").read_text().replace("0x9E3779B97F4A7C15", "0x9E3779B97F4A7C17"))
     assert _hits_misses(second, cache)[1] == 1  # changed sources compile afresh
+
+
+def test_gacc_compile_leaves_nothing_to_compile(tmp_path, ros_subprocess_env):
+    """From an empty cache (a new machine, or .ci/run), `gacc compile` compiles what the
+    commands then only load: an evolution recorded to a bag and the pymunk world compile nothing."""
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    env = {**ros_subprocess_env, "NUMBA_CACHE_DIR": str(cache)}
+    gacc = [sys.executable, "-m", "gacc_ros.cli"]
+    out = subprocess.run(gacc + ["compile"], capture_output=True, text=True, env=env, timeout=1800)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.splitlines()[-1].startswith("gacc compile: all kernels compiled or loaded in "), out.stdout
+    files = sorted(p.relative_to(cache) for p in cache.rglob("*.nb[ic]"))  # one .nbc a compiled signature
+    assert files
+    for argv in (["evolve", "--method", "ccga", "--env", "2", "--team", "3", "--generations", "2", "--population", "6",
+                  "--epochs", "1", "--iterations", "30", "--out", str(tmp_path / "run")],
+                 ["simulate", "--env", "3", "--team", "4", "--iterations", "30", "--epochs", "1"]):
+        run = subprocess.run(gacc + argv, capture_output=True, text=True, env=env, timeout=600)
+        assert run.returncode == 0, run.stderr
+        assert "gacc: compiling" not in run.stderr, run.stderr
+    assert sorted(p.relative_to(cache) for p in cache.rglob("*.nb[ic]")) == files  # nothing compiled again
