@@ -61,8 +61,10 @@ def _fitness_plot(log_path: Path, png: Path) -> None:
     rows = [json.loads(line) for line in log_path.read_text().splitlines() if line.strip()]
     gens = [r["generation"] for r in rows]
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    ax.plot(gens, [r["best"] for r in rows], "o-", label="fittest team")
-    ax.plot(gens, [r["mean"] for r in rows], "s--", label="mean team")
+    ax.plot(gens, [r["best"] for r in rows], "o-", label="the generation's fittest team")
+    ax.plot(gens, [r["mean"] for r in rows], "s--", label="the generation's mean team")
+    top = max(rows, key=lambda r: r["best"])  # the first of equals: where the run's fittest team was found
+    ax.plot([top["generation"]], [top["best"]], "*", color="k", ms=12, label="the run's fittest (arena.png)")
     ax.set_xlabel("generation")
     ax.xaxis.set_major_locator(plt.MaxNLocator(integer=True))
     ax.set_ylabel("blocks placed per epoch")
