@@ -33,6 +33,8 @@ def _error(capsys, argv) -> str:
 @pytest.mark.parametrize("argv, outputs", [
     (["test-phase", "{run}", "--lifetimes", "2", "--out", "{tmp}"], ["test_rows.csv", "test_robots.csv"]),
     (["export", "{run}", "--robot", "1", "--out", "{tmp}/robot1.json"], ["robot1.json"]),
+    (["render", str(SAMPLE), "--out", "{tmp}/a.png"], ["a.png"]),
+    (["simulate", "--env", "1", "--team", "1", "--iterations", "20", "--epochs", "1", "--png", "{tmp}/b.png"], ["b.png"]),
 ])
 def test_an_earlier_output_is_replaced_only_with_force(argv, outputs, run_dir, tmp_path, capsys):
     args = [a.replace("{run}", str(run_dir)).replace("{tmp}", str(tmp_path)) for a in argv]

@@ -28,9 +28,8 @@ def test_replay_verify_says_which_lifetime_it_re_simulates(capsys):
     assert main(["replay", "--verify", str(SAMPLE)]) == 0
     out, err = capsys.readouterr()
     lines = err.splitlines()
-    assert lines[0] == f"gacc replay --verify: reading {SAMPLE} ...", lines
-    assert lines[1].startswith("gacc replay --verify: re-simulating recorded lifetime 1/2 (generation "), lines
-    assert lines[2].startswith("gacc replay --verify: re-simulating recorded lifetime 2/2"), lines
+    assert lines[0].startswith("gacc replay --verify: re-simulating recorded lifetime 1/2 (generation "), lines
+    assert lines[1].startswith("gacc replay --verify: re-simulating recorded lifetime 2/2"), lines
     assert out.startswith("gacc replay --verify: OK")
 
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from gacc_ros.errors import BagError, GaccError
 from gacc_ros.io.bag_reader import bag_info, read_messages
-from gacc_ros.cli._args import integer, real
+from gacc_ros.cli._args import add_force, check_replacing, integer, real
 from gacc_ros.validation.files import check_out_file
 
 
@@ -32,6 +32,7 @@ def register(subparsers) -> None:
                    help="GIF: draw every E-th step (default: at most 200 frames)")
     p.add_argument("--fps", type=real(0.0, 100.0, open_low=True), default=10.0,
                    help="GIF frames per second, in (0, 100] (default 10)")
+    add_force(p)
     p.set_defaults(func=run)
 
 
@@ -120,6 +121,7 @@ def run(args) -> int:
     if not args.gif and args.out.suffix.lower() == ".gif":
         raise GaccError(f"--out {args.out}: an animated GIF needs --gif (without it, render draws one step as a .png)")
     check_out_file(args.out, "--out", (".gif",) if args.gif else (".png",))
+    check_replacing([args.out], args.force)
     topic = world_topic(args.bag, args.topic)
     states, index, count = pick_lifetime(args.bag, topic, args.lifetime)
     title = describe(args.bag, states, index, count, args.lifetime is not None)

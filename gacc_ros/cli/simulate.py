@@ -37,6 +37,7 @@ def register(subparsers) -> None:
                    help="pymunk: the reference physics; batch: the fast world")
     p.add_argument("--params", default=None, metavar="FILE", help="YAML parameter file")
     p.add_argument("--png", type=Path, default=None, metavar="FILE", help="draw the final arena")
+    A.add_force(p)
     p.set_defaults(func=run)
 
 
@@ -74,6 +75,7 @@ def run(args) -> int:
     environments.get(args.env)
     if args.png is not None:
         check_out_file(args.png, "--png", (".png",))
+        A.check_replacing([args.png], args.force, "--png")
     team, kind = _team(args)
     A.check_batch(len(team), args.lifetimes, "--lifetimes")
     from gacc_ros.core import specialization as spec  # after the checks: these compile the world

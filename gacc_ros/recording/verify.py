@@ -86,9 +86,9 @@ def _compare(life, seg: Segment, recs) -> str | None:
 def verify_bag(path, allow_truncated: bool = False, progress=None) -> tuple[bool, str]:
     """(ok, message): whether every recorded lifetime re-simulates to the same trajectory
     (allow_truncated: of a killed recorder's bag, those in its complete chunks). progress(line),
-    where given, hears what is being done: reading the bag, then each lifetime."""
+    where given, hears each lifetime as it is re-simulated (once the bag is read and checked: a
+    bad bag stays one line)."""
     say = progress or (lambda line: None)
-    say(f"reading {path} ...")
     run, segments, lifetimes = _load(path, allow_truncated)
     if not lifetimes:
         return False, f"{path}: no recorded lifetimes to verify"
