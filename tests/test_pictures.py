@@ -98,3 +98,14 @@ def test_titles_carry_no_long_seeds_and_no_command_hints():
         assert str(seed) not in fig._suptitle.get_text() and "epoch 0" in fig._suptitle.get_text()
     finally:
         plt.close(fig)
+
+
+def test_a_bag_of_another_assembly_rule_is_drawn_in_placement_order():
+    from gacc_ros.cli.render import assembly_rule
+    from gacc_ros.interface.topics import STATE
+    from gacc_ros.io.bag_reader import read_messages
+
+    assert assembly_rule(SAMPLE) == 1  # the sample records its settings: the sequence rule
+    msg = list(read_messages(SAMPLE, topics=[STATE]))[-1][3]
+    state = {**render.world_state_from_msg(msg), "assembly_rule": 0}  # local pairs: positions are not types'
+    assert _drawn(state)[0] == {0: render.TYPE_COLOURS[0]}

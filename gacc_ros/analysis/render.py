@@ -154,12 +154,12 @@ def schema_positions(types: Sequence[int], order: Sequence[int]) -> list[int]:
 
 
 def _placed_at(s: dict, k: int, types: list[int], order: list[int]) -> list[int] | None:
-    """Structure k's blocks' schema positions: given, or inferred under the sequence rules;
-    None under the local rule (no positions: drawn in placement order)."""
+    """Structure k's blocks' schema positions: given, or inferred under the sequence rule (the
+    state's 'assembly_rule', default 1); else None: drawn in placement order."""
     given = s["structure_positions"][k] if k < len(s["structure_positions"]) else None
     if given is not None:
         return given if all(p >= 0 for p in given) else None
-    if not order or int(s.get("assembly_rule", 1)) == 0:
+    if not order or int(s.get("assembly_rule", 1)) != 1:  # grown at either end, or local pairs: not from types
         return None
     return schema_positions(types, order)
 

@@ -130,6 +130,7 @@ def run(args) -> int:
     _fitness_plot(out / "generations.jsonl", out / "fitness.png")
     found = found_in(res["log"], res["best_fitness"])
     state, placed = recorded_state(out / "bag", len(res["log"]))
+    state["assembly_rule"] = params["assembly_rule"]  # how the structure panel reads the bag's structures
     render_png(state, out / "arena.png", title=arena_title(found, res["best_fitness"], placed))
     cap, _ = capacity.max_placeable(env)
     print()

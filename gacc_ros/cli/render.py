@@ -90,6 +90,22 @@ def pick_lifetime(bag, topic: str, index: int | None) -> tuple[list[dict], int, 
     return chosen[1], chosen[0], seen
 
 
+def assembly_rule(bag) -> int | None:
+    """The assembly rule a recorded run used (its /gacc/run settings), None where the bag has none."""
+    import json
+
+    from gacc_ros.interface.topics import RUN
+
+    if RUN not in bag_info(bag).topics:
+        return None
+    for _, _, _, msg in read_messages(bag, topics=[RUN]):
+        try:
+            return int(json.loads(msg.data)["params"]["assembly_rule"])
+        except (ValueError, KeyError, TypeError):
+            return None
+    return None
+
+
 def _generations(bag) -> dict[int, int]:
     """seed -> generation of the bag's recorded lifetimes (LifetimeResult), where it has them."""
     from gacc_ros.interface.topics import LIFETIME
@@ -124,6 +140,8 @@ def run(args) -> int:
     check_replacing([args.out], args.force)
     topic = world_topic(args.bag, args.topic)
     states, index, count = pick_lifetime(args.bag, topic, args.lifetime)
+    rule = assembly_rule(args.bag)
+    states = [{**s, "assembly_rule": rule} for s in states] if rule is not None else states
     title = describe(args.bag, states, index, count, args.lifetime is not None)
     if args.gif:
         every = args.every if args.every > 0 else max(1, -(-len(states) // 200))
