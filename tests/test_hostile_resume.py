@@ -124,14 +124,16 @@ def test_resuming_a_finished_run_says_it_was_complete(runs, tmp_path, capsys):
 
 
 def test_a_resumed_demo_records_with_the_demos_settings(tmp_path, capsys, monkeypatch, ros_workspace):
-    """gacc demo records a lifetime every generations // 4 generations; its resume must too."""
+    """gacc demo records a lifetime every generations // 4 generations and in the last (its
+    fittest team); its resume must too, the last being the resumed run's last."""
     from gacc_ros.cli import demo
 
     small = {"epochs": 1, "iterations": 20, "genotypes_per_population": 4}
     monkeypatch.setitem(demo.DEFAULT, "params", small)  # the demo's run, sized for a test
     out = tmp_path / "demo"
     main(["demo", "--out", str(out), "--generations", "8", "--workers", "1"])
-    assert json.loads((out / "recording.json").read_text())["record_every"] == 2
+    settings = json.loads((out / "recording.json").read_text())
+    assert settings["record_every"] == 2 and settings["record_last"] is True
     assert main(["evolve", "--resume", str(out), "--generations", "12", "--quiet"]) == 0
     recorded = sorted({int(m.generation) for _, _, _, m in read_messages(out / "bag_2", topics=[LIFETIME])})
-    assert recorded == [9, 11], recorded  # with `gacc evolve`'s default (every generation) it would be 9..12
+    assert recorded == [9, 11, 12], recorded  # with `gacc evolve`'s default (every generation) it would be 9..12
