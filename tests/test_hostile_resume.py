@@ -137,3 +137,6 @@ def test_a_resumed_demo_records_with_the_demos_settings(tmp_path, capsys, monkey
     assert main(["evolve", "--resume", str(out), "--generations", "12", "--quiet"]) == 0
     recorded = sorted({int(m.generation) for _, _, _, m in read_messages(out / "bag_2", topics=[LIFETIME])})
     assert recorded == [9, 11, 12], recorded  # with `gacc evolve`'s default (every generation) it would be 9..12
+    # the resumed bag's sim time goes on from the first's, whose last lifetime (generation 8) was its last generation's
+    first = max(t for _, _, t, _ in read_messages(out / "bag"))
+    assert min(t for _, _, t, _ in read_messages(out / "bag_2") if t > 0) > first

@@ -17,7 +17,7 @@ from pathlib import Path
 from gacc_ros.errors import GaccError
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.io.bag_reader import read_messages
-from gacc_ros.interface.topics import SUMMARY
+from gacc_ros.interface.topics import LIFETIME, SUMMARY
 
 SETTINGS = "recording.json"  # what a fresh `gacc evolve` recorded with; resume records the same way
 
@@ -35,14 +35,20 @@ def bag_dirs(run_dir) -> list[Path]:
 def recorded_generations(run_dir, shift: int = 0) -> set[int]:
     """Generations whose summary (the last message of a generation) is in one of the bags;
     `shift` is added to bags written numbering generations from 0 (checkpoint.renumber)."""
+    return held_generations(run_dir, shift)[0]
+
+
+def held_generations(run_dir, shift: int = 0) -> tuple[set[int], set[int]]:
+    """(generations whose summary is in the bags, generations whose showcase lifetime is)."""
     done: set[int] = set()
+    shown: set[int] = set()
     for bag in bag_dirs(run_dir):
         try:
-            for _, _, _, msg in read_messages(bag, topics=[SUMMARY], allow_truncated=True):
-                done.add(int(msg.generation) + shift)
+            for topic, _, _, msg in read_messages(bag, topics=[SUMMARY, LIFETIME], allow_truncated=True):
+                (done if topic == SUMMARY else shown).add(int(msg.generation) + shift)
         except GaccError:
             continue  # nothing readable in it: it holds no whole generation
-    return done
+    return done, shown & done  # a lifetime without its generation's summary was cut off by a kill
 
 
 SETTINGS_VERSION = 1  # of recording.json; a file without the field was written before it, as version 1
@@ -81,13 +87,16 @@ def load_settings(run_dir) -> dict | None:
     return data
 
 
-def clock_after(recorder, generations: int) -> float:
-    """The recorder's sim clock after `generations` generations, by the same float additions."""
+def clock_after(recorder, generations: int, held: tuple[set[int], set[int]] = (set(), set())) -> float:
+    """The recorder's sim clock after `generations` generations, by the same float additions.
+    `held` (held_generations): where the bags hold a generation, whether it was showcased is
+    what they hold (a session's last generation was, with record_last, whatever the target now)."""
     dt = recorder.params["iteration_dt"]
     life = (recorder.lifetime_params["iterations"] + 1) * recorder.lifetime_params["iteration_dt"]
+    done, shown = held
     clock = 0.0
     for g in range(1, generations + 1):
-        if recorder.showcased(g):
+        if g in shown or (g not in done and recorder.showcased(g)):
             for _ in range(recorder.lifetime_params["epochs"]):
                 clock += life
         clock += dt
@@ -96,15 +105,16 @@ def clock_after(recorder, generations: int) -> float:
 
 def resumed_hook(recorder, run_dir, log: list[dict], shift: int = 0):
     """The on_generation hook of a resumed run: skip what the bags hold, record the rest."""
-    done = recorded_generations(run_dir, shift)
+    held = held_generations(run_dir, shift)
+    done = held[0]
     start = len(log)
     recorder.best_so_far = max([-math.inf] + [float(s["best"]) for s in log])
-    recorder.clock = clock_after(recorder, start)
+    recorder.clock = clock_after(recorder, start, held)
 
     def hook(generation: int, summary: dict, best_team, result) -> None:
         if generation in done:
             recorder.best_so_far = max(recorder.best_so_far, float(summary["best"]))
-            recorder.clock = clock_after(recorder, generation)
+            recorder.clock = clock_after(recorder, generation, held)
             return
         recorder.on_generation(generation, summary, best_team, result)
 
