@@ -21,3 +21,11 @@ def test_the_paper_scale_grid_is_the_papers():
     cfg = grid.load_config(ROOT / "config" / "experiment_paper_scale.yaml")
     assert tuple(cfg.teams) == (50,) and cfg.params["epochs"] == 10 and cfg.params["iterations"] == 1000
     assert cfg.params["generations"] == 100 and len(cfg.specs()) == 6 * 10 * 20
+
+
+def test_ci_starts_from_an_empty_kernel_cache_compiled_before_the_tests():
+    script = (ROOT / ".ci" / "run").read_text()
+    steps = [line.strip() for line in script.splitlines() if line.strip() and not line.lstrip().startswith("#")]
+    at = lambda text: next(k for k, line in enumerate(steps) if text in line)  # noqa: E731
+    assert 'NUMBA_CACHE_DIR="$(mktemp -d' in script and "export NUMBA_CACHE_DIR" in script
+    assert at("export NUMBA_CACHE_DIR") < at("gacc compile") < at("make test")
