@@ -13,7 +13,7 @@ from pathlib import Path
 
 from gacc_ros.errors import BagError, GaccError
 from gacc_ros.io.bag_reader import bag_info, read_messages
-from gacc_ros.cli._args import integer, real
+from gacc_ros.cli._args import add_force, check_replacing, integer, real
 from gacc_ros.validation.files import check_out_file
 
 
@@ -32,6 +32,7 @@ def register(subparsers) -> None:
                    help="GIF: draw every E-th step (default: at most 200 frames)")
     p.add_argument("--fps", type=real(0.0, 100.0, open_low=True), default=10.0,
                    help="GIF frames per second, in (0, 100] (default 10)")
+    add_force(p)
     p.set_defaults(func=run)
 
 
@@ -89,6 +90,22 @@ def pick_lifetime(bag, topic: str, index: int | None) -> tuple[list[dict], int, 
     return chosen[1], chosen[0], seen
 
 
+def assembly_rule(bag) -> int | None:
+    """The assembly rule a recorded run used (its /gacc/run settings), None where the bag has none."""
+    import json
+
+    from gacc_ros.interface.topics import RUN
+
+    if RUN not in bag_info(bag).topics:
+        return None
+    for _, _, _, msg in read_messages(bag, topics=[RUN]):
+        try:
+            return int(json.loads(msg.data)["params"]["assembly_rule"])
+        except (ValueError, KeyError, TypeError):
+            return None
+    return None
+
+
 def _generations(bag) -> dict[int, int]:
     """seed -> generation of the bag's recorded lifetimes (LifetimeResult), where it has them."""
     from gacc_ros.interface.topics import LIFETIME
@@ -103,8 +120,8 @@ def describe(bag, states: list[dict], index: int, count: int, asked: bool) -> st
     gen = _generations(bag).get(int(states[0].get("seed", -1)))
     who = f"generation {gen}'s fittest team" if gen is not None else "a recorded team"
     why = (f"recorded lifetime {index}, as asked" if asked else
-           f"the fittest of the {count} recorded lifetime(s), {states[-1]['fitness']:g} placed; --lifetime N draws another")
-    return f"{who} ({why})"
+           f"the fittest of the {count} recorded lifetime(s), {states[-1]['fitness']:g} placed")
+    return f"{who} ({why})"  # a picture's title: the command's hints go to the terminal
 
 
 def _progress(done: int, total: int) -> None:
@@ -117,9 +134,14 @@ def _progress(done: int, total: int) -> None:
 def run(args) -> int:
     from gacc_ros.analysis.render import render_gif, render_png
 
+    if not args.gif and args.out.suffix.lower() == ".gif":
+        raise GaccError(f"--out {args.out}: an animated GIF needs --gif (without it, render draws one step as a .png)")
     check_out_file(args.out, "--out", (".gif",) if args.gif else (".png",))
+    check_replacing([args.out], args.force)
     topic = world_topic(args.bag, args.topic)
     states, index, count = pick_lifetime(args.bag, topic, args.lifetime)
+    rule = assembly_rule(args.bag)
+    states = [{**s, "assembly_rule": rule} for s in states] if rule is not None else states
     title = describe(args.bag, states, index, count, args.lifetime is not None)
     if args.gif:
         every = args.every if args.every > 0 else max(1, -(-len(states) // 200))
@@ -142,4 +164,6 @@ def run(args) -> int:
         state = match[0]
     render_png(state, args.out, title=title)
     print(f"gacc render: wrote {args.out} (step {state['step']}; {title})")
+    if args.lifetime is None and count and count > 1:
+        print(f"gacc render: --lifetime N (0..{count - 1}) draws another recorded lifetime")
     return 0
