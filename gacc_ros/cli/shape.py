@@ -47,7 +47,7 @@ def interrupted(args: argparse.Namespace) -> str | None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gacc_ros.evolution.shaping import SHAPED_FILENAME, run_shaping, shaping_params
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, run_shaping, shaping_params, task_folders, tasks_of
     from gacc_ros.io.atomic import write_atomic
 
     check_out_dir(args.out)
@@ -58,8 +58,8 @@ def run(args: argparse.Namespace) -> int:
         if not held:
             raise ConfigError(f"--resume: {args.out} holds no shaping run to continue")
         seed, params = _check_resume(args)
-        if _complete(args.out, params):
-            print(f"the shaping run in {args.out} is already complete (all {len(_task_dirs(args.out))} tasks); "
+        if _complete(args.out, params, seed):
+            print(f"the shaping run in {args.out} is already complete (all {len(task_folders(args.out, params, seed))} tasks); "
                   f"nothing was run; shaped controller: {args.out / SHAPED_FILENAME}")
             return 0
     else:
@@ -73,42 +73,38 @@ def run(args: argparse.Namespace) -> int:
         write_atomic(args.out / RECORD, json.dumps({"format_version": FORMAT_VERSION, "seed": seed,
                                                     "params": params}, indent=1) + "\n")
     if not args.quiet:
-        from gacc_ros.evolution.shaping import TASKS
-
-        print(f"gacc shape: CONE on {len(TASKS)} shaping tasks ({TASKS[0]} .. {TASKS[-1]}), "
-              f"{shaping_params(params)['shaping_generations']} generations each, seed {seed}, into {args.out}"
+        tasks = tasks_of(params)
+        print(f"gacc shape: CONE on {len(tasks)} shaping tasks ({tasks[0]} .. {tasks[-1]}), "
+              f"{shaping_params(params)['shaping_generations']} generations each, "
+              f"{params['shaping_restarts']} restart(s), seed {seed}, into {args.out}"
               + (" (resumed)" if args.resume else ""), file=sys.stderr, flush=True)
     run_shaping(args.out, params, seed, workers=args.workers, resume=args.resume, progress=not args.quiet)
     print(f"shaped controller: {args.out / SHAPED_FILENAME}")
     return 0
 
 
-def _complete(out: Path, params: dict) -> bool:
-    """Whether every task has run its generations and the shaped controller is written."""
+def _complete(out: Path, params: dict, seed: int) -> bool:
+    """Whether every task of every restart has run its generations and the shaped controller is written."""
     from gacc_ros.evolution.checkpoint import read
     from gacc_ros.evolution.run import CHECKPOINT
-    from gacc_ros.evolution.shaping import SHAPED_FILENAME, shaping_params
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, shaping_params, task_folders
 
     if not (out / SHAPED_FILENAME).exists():
         return False
     want = shaping_params(params)["shaping_generations"]
-    for sub in _task_dirs(out):
+    for sub, _, _ in task_folders(out, params, seed):
         if not (sub / CHECKPOINT).exists() or len(read(sub)[0]["log"]) < want:
             return False
     return True
 
 
-def _task_dirs(out: Path) -> list[Path]:
-    from gacc_ros.evolution.shaping import TASKS
-
-    return [out / f"task{k + 1}-{task}" for k, task in enumerate(TASKS)]
-
-
 def _held(out: Path) -> list[Path]:
-    """The files of a shaping run in `out` (what --force deletes)."""
-    from gacc_ros.evolution.shaping import SHAPED_FILENAME
+    """The files of a shaping run in `out` (what --force deletes): any task folder, restart
+    folder and record a run of any settings writes."""
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, TASKS
 
-    paths = [out / RECORD, *_task_dirs(out), *sorted(out.glob("restart[0-9]*")), out / SHAPED_FILENAME]
+    tasks = [out / f"task{k + 1}-{task}" for k, task in enumerate(TASKS)]
+    paths = [out / RECORD, *tasks, *sorted(out.glob("restart[0-9]*")), out / SHAPED_FILENAME]
     return [p for p in paths if p.exists() or p.is_symlink()]
 
 
@@ -139,7 +135,6 @@ def _check_resume(args) -> tuple[int, dict]:
     from gacc_ros.evolution.checkpoint import read
     from gacc_ros.evolution.run import CHECKPOINT
     from gacc_ros.evolution.shaping import shaping_params
-    from gacc_ros.seeds import sub_seed
 
     where = f"--resume (the shaping run in {args.out})"
     stored = _record(args.out)
@@ -152,15 +147,15 @@ def _check_resume(args) -> tuple[int, dict]:
         for key, value in given_params(args).items():
             if value != params[key]:
                 raise ConfigError(f"parameter '{key}' = {value} contradicts {where}: it has {params[key]}")
-    from gacc_ros.evolution.shaping import TASKS
+    from gacc_ros.evolution.shaping import task_folders
 
-    for k, sub in enumerate(_task_dirs(args.out)):
+    for sub, task, task_seed in task_folders(args.out, params, seed):
         if not (sub / CHECKPOINT).exists():
             continue
-        want = shaping_params(params, TASKS[k])  # a task's own settings (its light) included
+        want = shaping_params(params, task)  # a task's own settings (its light) included
         run_info, _ = read(sub)
-        if run_info["seed"] != sub_seed(seed, k):
-            raise ConfigError(f"{sub / CHECKPOINT}: its seed is not task {k + 1}'s of shaping seed {seed}; "
+        if run_info["seed"] != task_seed:
+            raise ConfigError(f"{sub / CHECKPOINT}: its seed is not {task}'s of shaping seed {seed}; "
                               "give the --seed the run was started with")
         for key, value in want.items():
             if key != "generations" and run_info["params"].get(key) != value:

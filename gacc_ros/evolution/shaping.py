@@ -55,6 +55,23 @@ def shaping_params(params: dict, task: str | None = None) -> dict:
     return p
 
 
+def tasks_of(params: dict) -> tuple[str, ...]:
+    """The tasks a shaping run with these parameters runs, in order (I-11b)."""
+    return TASKS[: int(params.get("shaping_tasks", 7))]
+
+
+def chains(out: Path, params: dict, seed: int) -> list[tuple[Path, int]]:
+    """(folder, seed) of each restart's chain (I-11a): restart 0 in `out` with the run's seed."""
+    return [(out, seed) if r == 0 else (out / f"restart{r}", sub_seed(seed, 1000 + r))
+            for r in range(int(params.get("shaping_restarts", 1)))]
+
+
+def task_folders(out: Path, params: dict, seed: int) -> list[tuple[Path, str, int]]:
+    """(folder, task, seed) of every task of every restart: what a shaping run in `out` writes."""
+    return [(folder / f"task{k + 1}-{task}", task, sub_seed(chain_seed, k))
+            for folder, chain_seed in chains(Path(out), params, seed) for k, task in enumerate(tasks_of(params))]
+
+
 def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, resume: bool = False,
                 progress: bool = True, method: str = "cone", validation: dict | None = None) -> np.ndarray:
     """Run the tasks (default TASKS; (name, robots) pairs may be given for tests) in order,
@@ -66,14 +83,10 @@ def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, 
 
     out = Path(out_dir)
     p = shaping_params(params)
-    tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t)
-             for t in (tasks or TASKS[: int(params.get("shaping_tasks", 7))])]
+    tasks = [(t, task_robots(t)) if isinstance(t, str) else tuple(t) for t in (tasks or tasks_of(params))]
     restarts = int(params.get("shaping_restarts", 1))
-    results = []
-    for r in range(restarts):
-        folder = out if r == 0 else out / f"restart{r}"
-        chain_seed = seed if r == 0 else sub_seed(seed, 1000 + r)
-        results.append(_chain(folder, params, chain_seed, tasks, workers, resume, progress, method))
+    results = [_chain(folder, params, chain_seed, tasks, workers, resume, progress, method)
+               for folder, chain_seed in chains(out, params, seed)]
     scores = [float("nan")] * restarts
     best = 0
     if restarts > 1:
