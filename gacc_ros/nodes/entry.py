@@ -9,6 +9,7 @@ and returns 2.
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import sys
 from typing import Callable, Mapping
@@ -19,6 +20,40 @@ from gacc_ros.nodes import param_sources
 from gacc_ros.params import Spec
 
 
+class StopSignal:
+    """What SIGINT and SIGTERM do: stop() is True once one came.
+
+    The node's on_stop_signal(), if it has one, runs at once in the handler, so no callback of
+    the rest of the current spin slice acts after the signal (a robot's wheels). Inside
+    `with stop.interruptible():` the signal also raises KeyboardInterrupt there and then, for
+    work that never returns to a loop that could ask stop() (the embedded evaluator's lifetimes).
+    """
+
+    def __init__(self) -> None:
+        self.came, self.node, self._depth = False, None, 0
+
+    def __call__(self) -> bool:
+        return self.came
+
+    def handle(self, signum, frame) -> None:
+        first, self.came = not self.came, True
+        hook = getattr(self.node, "on_stop_signal", None)
+        if first and callable(hook):
+            hook()
+        if self._depth:
+            raise KeyboardInterrupt
+
+    @contextlib.contextmanager
+    def interruptible(self):
+        if self.came:
+            raise KeyboardInterrupt
+        self._depth += 1
+        try:
+            yield
+        finally:
+            self._depth -= 1
+
+
 def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, executor: str = "single",
              file_specs: Mapping[str, Spec] | None = parameters.GRAPH, work: Callable | None = None) -> int:
     """Run one node process; returns its exit code.
@@ -26,7 +61,7 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     executor: "single" or "events" (rclpy's EventsExecutor); file_specs: what each
     --params-file may hold, checked before ROS starts (None: the node checks its own);
     work(node, executor, stopped): the node's job instead of spinning (the evolution manager),
-    where stopped() says a signal came; raising KeyboardInterrupt there exits 130.
+    where stopped (a StopSignal) says a signal came; raising KeyboardInterrupt there exits 130.
     The node may set `finished` and `exit_code`, and may define close(); its KEY_PARAMETERS
     are logged with the file section or `-p` each value came from (nodes/param_sources.py).
     """
@@ -43,17 +78,14 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
     rclpy.init(args=argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
-    stop = {"flag": False}
-
-    def on_signal(signum, frame):
-        stop["flag"] = True
-
-    signal.signal(signal.SIGINT, on_signal)
-    signal.signal(signal.SIGTERM, on_signal)
+    stop = StopSignal()
+    signal.signal(signal.SIGINT, stop.handle)
+    signal.signal(signal.SIGTERM, stop.handle)
     node = None
     code = 0
     try:
         node = make_node()
+        stop.node = node
         param_sources.log(node, argv, getattr(node, "KEY_PARAMETERS", ()))
         if executor == "events":
             from rclpy.experimental.events_executor import EventsExecutor
@@ -63,12 +95,12 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
             ex = SingleThreadedExecutor()
         ex.add_node(node)
         if work is not None:
-            work(node, ex, lambda: stop["flag"])
+            work(node, ex, stop)
         else:
             # a future that never completes: each call runs the callbacks of 0.1 s inside the
             # executor (the EventsExecutor's C++ loop), not one callback per Python round trip
             idle = Future()
-            while not stop["flag"] and not getattr(node, "finished", False) and rclpy.ok():
+            while not stop() and not getattr(node, "finished", False) and rclpy.ok():
                 ex.spin_until_future_complete(idle, timeout_sec=0.1)
         code = int(getattr(node, "exit_code", 0))
     except (GaccError, rclpy.exceptions.ParameterException) as exc:

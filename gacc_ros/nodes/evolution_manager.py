@@ -19,6 +19,7 @@ LifetimeResult.faults.
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 import numpy as np
@@ -107,7 +108,11 @@ class EvolutionManager(Node):
             for team in teams:
                 for i, controller in enumerate(team):
                     self._team(messages.weights(self.method, i, self.generation, controller))
-        result = self.evaluator.evaluate(teams, seeds)
+        if self.v["evaluator"] == "embedded":  # a lifetime never returns to a loop: a signal ends it there
+            with self.stopped.interruptible():
+                result = self.evaluator.evaluate(teams, seeds)
+        else:
+            result = self.evaluator.evaluate(teams, seeds)
         faults = self.evaluator.faults if self.v["evaluator"] == "graph" else None  # only there can robots fail
         for k in range(len(result.fitness)):
             f = np.zeros(self.n, dtype=np.int64) if faults is None else faults[k]
@@ -129,7 +134,22 @@ class EvolutionManager(Node):
         self.generation, self.evaluations, self.t_generation = generation + 1, 0, time.monotonic()
 
     def run(self, executor, stopped) -> None:
-        """The evolution, through evolution.start; executor spins this node while it waits."""
+        """The evolution, through evolution.start. The graph evaluator spins this node while it
+        waits; beside the embedded one a thread spins it (parameter services, late subscribers)."""
+        self.stopped = stopped
+        if self.v["evaluator"] == "graph":
+            self._run(executor, stopped)
+            return
+        done = threading.Event()
+        spinner = threading.Thread(target=_spin_until, args=(executor, done), name="spin", daemon=True)
+        spinner.start()
+        try:
+            self._run(executor, stopped)
+        finally:
+            done.set()
+            spinner.join()
+
+    def _run(self, executor, stopped) -> None:
         from gacc_ros.evolution import start as boundary
 
         self.evaluator = self._make_evaluator(executor, stopped)
@@ -145,6 +165,11 @@ class EvolutionManager(Node):
         if self.bag is not None:
             self.bag.close()
             self.bag = None
+
+
+def _spin_until(executor, done: threading.Event) -> None:
+    while not done.is_set():
+        executor.spin_once(timeout_sec=0.1)
 
 
 class _Published(Closing):
