@@ -85,3 +85,126 @@ def test_a_signal_ends_the_embedded_manager_with_a_closed_bag(tmp_path, probe, r
     counts = mcap_topics(bag)
     assert counts.get("/gacc/run") == 1 and counts.get("/evolution/team", 0) >= 3, counts
     print(f"stopped {took:.2f} s after the signal")
+
+
+# ---------------------------------------------------------------- item 1: bags that replay
+
+SAMPLE = ROOT / "bags" / "sample"
+OLD_STATE_HASH = "RIHS01_9d930aff39ecc3433bbab6105db17483f1f3d94e4a113cb980862157f8efe9c1"  # before robot_counts
+
+
+def sample_topics() -> list[dict]:
+    meta = yaml.safe_load((SAMPLE / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    return [t["topic_metadata"] for t in meta["topics_with_message_count"]]
+
+
+def test_the_sample_bag_holds_the_installed_types():
+    """Every topic of bags/sample was recorded with the type installed now: metadata.yaml's and
+    the MCAP channel's type hash are the installed type's (re-record it when a .msg changes)."""
+    from gacc_ros.io.bag_reader import bag_info
+    from gacc_ros.io.msgdef import type_hash
+
+    recorded = {t["name"]: (t["type"], t["type_description_hash"]) for t in sample_topics()}
+    assert len(recorded) == 28
+    assert {name: h for name, (typ, h) in recorded.items() if h != type_hash(typ)} == {}
+    channels = bag_info(SAMPLE).topics
+    assert {name: t.type_hash for name, t in channels.items()} == {n: h for n, (_, h) in recorded.items()}
+
+
+def _replay(args, env) -> Proc:
+    return Proc([sys.executable, "-m", "gacc_ros.cli", "replay", *map(str, args)], env)
+
+
+def _late_subscribers(node, ex, proc, names: dict[str, str]) -> dict[str, list]:
+    """Subscribe (with the installed types) to each topic once the player offers it."""
+    from gacc_ros.io.bag_reader import message_class
+    from gacc_ros.nodes.bag_player import qos_from_yaml
+
+    got: dict[str, list] = {}
+    assert spin_until(ex, lambda: all(node.get_publishers_info_by_topic(n) for n in names), 60), proc.text()
+    for name, typ in names.items():
+        got[name] = []
+        qos = node.get_publishers_info_by_topic(name)[0].qos_profile
+        node.create_subscription(message_class(typ), name, got[name].append,
+                                 qos_from_yaml(yaml.safe_dump([{"reliability": qos.reliability.name,
+                                                                "durability": qos.durability.name, "depth": 100}])))
+    return got
+
+
+def test_a_late_subscriber_decodes_every_replayed_topic_of_the_sample(probe, ros_subprocess_env):
+    """`gacc replay bags/sample`: a subscriber of the installed types that joins once the player
+    offers the topics gets messages on every one of its 28 topics (a message it could not
+    deserialize never reaches the callback)."""
+    node, ex = probe
+    names = {t["name"]: t["type"] for t in sample_topics()}
+    proc = _replay([SAMPLE, "--rate", "10", "--delay", "2.0"], ros_subprocess_env)
+    try:
+        got = _late_subscribers(node, ex, proc, names)
+        spin_until(ex, lambda: proc.p.poll() is not None, 120)
+        spin_until(ex, lambda: False, 1.0)
+    finally:
+        proc.stop()
+    assert proc.p.returncode == 0, proc.text()
+    assert sorted(n for n, msgs in got.items() if not msgs) == []
+    assert len(got["/world/state"]) > 100 and got["/gacc/run"][0].data.startswith("{")
+
+
+def _old_state_bag(path: Path) -> list[dict]:
+    """An MCAP file of three WorldStates as recorded before WorldState had robot_counts: the
+    schema of that day (today's without the field), the type hash it had, its CDR bytes (encoded
+    by mcap_ros2 from that schema)."""
+    from mcap.writer import Writer
+    from mcap_ros2._dynamic import serialize_dynamic
+
+    from gacc_ros.interface import topics
+    from gacc_ros.io.bag_writer import qos_profiles
+    from gacc_ros.io.msgdef import full_definition
+
+    name = "gacc_msgs/msg/WorldState"
+    text = "\n".join(line for line in full_definition(name).splitlines() if "robot_counts" not in line)
+    encode = serialize_dynamic(name, text)[name]
+    states = [{"header": {"stamp": {"sec": k, "nanosec": 0}, "frame_id": "world"}, "step": k, "env": "4",
+               "seed": 7, "epoch": 0, "robots": [], "blocks": [], "structures": [], "fitness": 0.5 * k,
+               "iterations": 10, "done": False, "behaviour": [1, 2], "switches": [3], "robot_placed": [k],
+               "faults": [0], "stats": [0.0] * 15} for k in range(3)]
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start(profile="ros2", library="test")
+        schema = w.register_schema(name=name, encoding="ros2msg", data=text.encode())
+        channel = w.register_channel(topic="/world/state", message_encoding="cdr", schema_id=schema, metadata={
+            "topic_type_hash": OLD_STATE_HASH,
+            "offered_qos_profiles": yaml.safe_dump(qos_profiles(topics.offered_qos(topics.STATE)))})
+        for k, s in enumerate(states):
+            w.add_message(channel_id=channel, log_time=k * 10**8, publish_time=k * 10**8, data=encode(s))
+        w.finish()
+    return states
+
+
+def test_the_player_refuses_a_bag_of_other_type_hashes_in_one_line(tmp_path, ros_subprocess_env):
+    import subprocess
+
+    bag = tmp_path / "old.mcap"
+    _old_state_bag(bag)
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "replay", str(bag)], capture_output=True, text=True,
+                         env=ros_subprocess_env, timeout=120)
+    assert run.returncode == 2 and run.stdout == "", run
+    (line,) = run.stderr.splitlines()
+    assert line.startswith(f"gacc replay: error: {bag}: /world/state: ") and "RIHS01_9d930aff" in line, line
+    assert "--by-bag-schema" in line
+
+
+def test_by_bag_schema_republishes_an_old_bag_as_the_installed_type(tmp_path, probe, ros_subprocess_env):
+    """--by-bag-schema: each message decoded by the bag's definition, sent as today's type: a
+    subscriber of the installed WorldState gets every field the bag had, robot_counts empty."""
+    node, ex = probe
+    bag = tmp_path / "old.mcap"
+    states = _old_state_bag(bag)
+    proc = _replay([bag, "--by-bag-schema", "--delay", "2.0"], ros_subprocess_env)
+    try:
+        got = _late_subscribers(node, ex, proc, {"/world/state": "gacc_msgs/msg/WorldState"})["/world/state"]
+        spin_until(ex, lambda: len(got) == 3 and proc.p.poll() is not None, 60)
+    finally:
+        proc.stop()
+    assert proc.p.returncode == 0, proc.text()
+    assert [(m.step, m.fitness, list(m.robot_placed), list(m.behaviour), list(m.robot_counts), m.header.stamp.sec)
+            for m in got] == [(s["step"], s["fitness"], s["robot_placed"], [1, 2], [], s["step"]) for s in states]

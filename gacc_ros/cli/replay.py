@@ -29,6 +29,10 @@ def register(subparsers) -> None:
     p.add_argument("--topics", nargs="+", default=None, metavar="T", help="replay only these topics")
     p.add_argument("--delay", type=real(0.0, 60.0), default=0.5, metavar="D",
                    help="seconds to wait after creating publishers, for discovery (default 0.5)")
+    p.add_argument("--by-bag-schema", action="store_true",
+                   help="republish topics whose recorded type differs from the installed one (their type hashes "
+                        "differ) decoded by the bag's own definitions, as the installed type (a field the bag "
+                        "lacks keeps its default); without it such a bag is refused")
     p.add_argument("--verify", action="store_true",
                    help="re-simulate every recorded lifetime and check the trajectories match")
     p.add_argument("--partial", action="store_true",
@@ -60,6 +64,6 @@ def run(args) -> int:
     from gacc_ros.nodes.bag_player import replay
 
     count, n_topics, wall = replay(args.bag, rate=args.rate, start_s=args.start,
-                                   topics=args.topics, delay_s=args.delay)
+                                   topics=args.topics, delay_s=args.delay, by_bag_schema=args.by_bag_schema)
     print(f"gacc replay: published {count} messages on {n_topics} topics in {wall:.2f} s")
     return 0

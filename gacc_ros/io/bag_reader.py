@@ -254,6 +254,7 @@ class TopicInfo:
     count: int = 0
     qos: str = ""
     type_hash: str = ""
+    definition: bytes = b""  # the schema the bag holds for type_name (ros2msg text)
 
 
 @dataclass
@@ -286,16 +287,38 @@ def bag_info(bag_path, allow_truncated: bool = False) -> BagInfo:
             schema = summary.schemas.get(ch.schema_id)
             info.topics.setdefault(ch.topic, TopicInfo(
                 ch.topic, schema.name if schema else "", qos=ch.metadata.get("offered_qos_profiles", ""),
-                type_hash=ch.metadata.get("topic_type_hash", "")))
+                type_hash=ch.metadata.get("topic_type_hash", ""), definition=schema.data if schema else b""))
     for raw in iter_raw(bag_path, allow_truncated=allow_truncated):
         t = info.topics.get(raw.topic)
         if t is None:
             meta = raw.channel.metadata
             t = info.topics[raw.topic] = TopicInfo(raw.topic, raw.type_name,
                                                    qos=meta.get("offered_qos_profiles", ""),
-                                                   type_hash=meta.get("topic_type_hash", ""))
+                                                   type_hash=meta.get("topic_type_hash", ""),
+                                                   definition=raw.schema.data if raw.schema else b"")
         t.count += 1
         info.message_count += 1
         info.start_ns = raw.t_ns if info.start_ns is None else min(info.start_ns, raw.t_ns)
         info.end_ns = raw.t_ns if info.end_ns is None else max(info.end_ns, raw.t_ns)
     return info
+
+
+def type_change(topic: TopicInfo) -> str | None:
+    """Why the installed type of a recorded topic is not the type recorded (a subscriber of the
+    installed type could not decode the recorded bytes), or None if they are the same or the
+    type is not installed. The type hashes (RIHS01) decide where the bag and the installed
+    package both have one; else the definitions' text."""
+    from gacc_ros.io.msgdef import type_hash
+
+    if message_class(topic.type_name) is None:
+        return None
+    installed = type_hash(topic.type_name)
+    if topic.type_hash and installed:
+        if topic.type_hash == installed:
+            return None
+        return (f"the bag's {topic.type_name} has type hash {topic.type_hash[:15]}..., "
+                f"the installed one {installed[:15]}...")
+    if topic.definition and not _installed_matches(Schema(id=0, name=topic.type_name, encoding="ros2msg", data=topic.definition),
+                                                   topic.type_name):
+        return f"the bag's definition of {topic.type_name} is not the installed one"
+    return None

@@ -1,18 +1,23 @@
 """Publishing a bag with its recorded timing (`gacc replay`): a short-lived ROS node.
 
 Messages are published as the recorded CDR bytes (no decode/encode round trip), each topic
-with the QoS its original publisher offered.
+with the QoS its original publisher offered. A topic whose recorded type hash is not the
+installed type's (the bag was recorded before a field was added, say) would reach every
+subscriber as bytes it cannot deserialize, so the player refuses such a bag, unless asked to
+republish those topics decoded by the bag's own definitions and re-encoded as the installed
+type, field by field (`by_bag_schema`).
 """
 
 from __future__ import annotations
 
+import importlib
 import sys
 import time
 
 import yaml
 
 from gacc_ros.errors import BagError
-from gacc_ros.io.bag_reader import bag_info, iter_raw, message_class
+from gacc_ros.io.bag_reader import bag_info, iter_raw, message_class, type_change
 
 
 def qos_from_yaml(text: str):
@@ -49,14 +54,64 @@ def qos_from_yaml(text: str):
     )
 
 
+class _BagSchemaDecoder:
+    """Decodes a raw message by the definition in the bag (mcap_ros2), one decoder per schema."""
+
+    def __init__(self):
+        self._decoders: dict[bytes, object] = {}
+
+    def __call__(self, raw):
+        if raw.schema.data not in self._decoders:
+            from mcap_ros2.decoder import DecoderFactory
+
+            self._decoders[raw.schema.data] = DecoderFactory().decoder_for("cdr", raw.schema)
+        return self._decoders[raw.schema.data](raw.data)
+
+
 def due(t_ns: int, first_ns: int, rate: float) -> float:
     """Seconds after the first replayed message at which the message logged at t_ns goes out."""
     return (t_ns - first_ns) / 1e9 / rate
 
 
-def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, node_name="gacc_replay"):
+def converted(src, cls):
+    """A message of the installed class cls with the fields of src (a message decoded by the
+    bag's definition) that cls has; a field the bag lacks keeps its default."""
+    from rosidl_parser.definition import AbstractNestedType, NamespacedType
+
+    out = cls()
+    for name, slot in zip(cls.get_fields_and_field_types(), cls.SLOT_TYPES):
+        if not hasattr(src, name):
+            continue
+        value = getattr(src, name)
+        if isinstance(slot, NamespacedType):
+            value = converted(value, _class_of(slot))
+        elif isinstance(slot, AbstractNestedType) and isinstance(slot.value_type, NamespacedType):
+            value = [converted(v, _class_of(slot.value_type)) for v in value]
+        setattr(out, name, value)
+    return out
+
+
+def _class_of(t):
+    return getattr(importlib.import_module(".".join(t.namespaces)), t.name)
+
+
+def changed_topics(wanted) -> dict[str, str]:
+    """topic -> why its recorded type is not the installed one, for the topics to replay."""
+    return {name: why for name, t in wanted.items() if (why := type_change(t)) is not None}
+
+
+def refusal(bag, changed: dict[str, str]) -> str:
+    name = sorted(changed)[0]
+    more = f" (and {len(changed) - 1} more topic(s))" if len(changed) > 1 else ""
+    return (f"{bag}: {name}: {changed[name]}{more}: subscribers of the installed type could not decode it; "
+            "record the bag again, or replay with --by-bag-schema to republish it decoded by the bag's own definitions")
+
+
+def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, node_name="gacc_replay",
+           by_bag_schema=False):
     """Publish the bag's messages at their recorded spacing / ``rate``; returns
-    (messages published, topics, wall seconds)."""
+    (messages published, topics, wall seconds). A topic whose recorded type is not the
+    installed one is refused (BagError), or with by_bag_schema re-encoded as the installed type."""
     info = bag_info(bag)
     if topics:
         missing = sorted(set(topics) - set(info.topics))
@@ -65,6 +120,9 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
     wanted = {name: t for name, t in info.topics.items() if not topics or name in topics}
     if not wanted or info.start_ns is None:
         raise BagError(f"{bag}: nothing to replay (no messages on the selected topics)")
+    changed = changed_topics(wanted)
+    if changed and not by_bag_schema:
+        raise BagError(refusal(bag, changed))
 
     import rclpy
 
@@ -79,6 +137,7 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
                       "(source its install/setup.sh)", file=sys.stderr)
                 continue
             pubs[name] = node.create_publisher(cls, name, qos_from_yaml(t.qos))
+        decode = _BagSchemaDecoder()
         time.sleep(max(0.0, delay_s))
         t_from = info.start_ns + int(start_s * 1e9)
         count, first, wall0 = 0, None, time.monotonic()
@@ -90,7 +149,10 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
             wait = wall0 + due(raw.t_ns, first, rate) - time.monotonic()
             if wait > 0:
                 time.sleep(wait)
-            pubs[raw.topic].publish(raw.data)
+            if raw.topic in changed:
+                pubs[raw.topic].publish(converted(decode(raw), message_class(raw.type_name)))
+            else:
+                pubs[raw.topic].publish(raw.data)
             count += 1
         wall = time.monotonic() - wall0
         # DDS sends asynchronously: leaving at once would drop what is still in flight
