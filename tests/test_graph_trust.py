@@ -208,3 +208,33 @@ def test_by_bag_schema_republishes_an_old_bag_as_the_installed_type(tmp_path, pr
     assert proc.p.returncode == 0, proc.text()
     assert [(m.step, m.fitness, list(m.robot_placed), list(m.behaviour), list(m.robot_counts), m.header.stamp.sec)
             for m in got] == [(s["step"], s["fitness"], s["robot_placed"], [1, 2], [], s["step"]) for s in states]
+
+
+# ---------------------------------------------------------------- item 3: TF that tf2 accepts
+
+def test_no_frame_is_sent_twice_at_one_stamp_across_epoch_resets(tmp_path, probe, ros_subprocess_env):
+    """A looping world of 5-step epochs: its clock carries on across each reset, and every
+    (child frame, stamp) pair on /tf comes once (tf2 drops a repeat as TF_REPEATED_DATA)."""
+    from collections import Counter
+
+    from tf2_msgs.msg import TFMessage
+
+    from gacc_ros.interface import tf
+
+    node, ex = probe
+    params = tmp_path / "world.yaml"
+    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {
+        "env": "1", "robots": 3, "epochs": 2, "iterations": 5, "seed": 4, "mode": "free", "rate_hz": 100.0,
+        "autostart": True, "loop": True, "start_timeout": 0.0, "state_every": 1, "markers_every": 0}}}))
+    world = Proc([sys.executable, "-m", "gacc_ros.nodes.world_node", "--ros-args", "--params-file", str(params),
+                  "-r", "__ns:=/tf_reset"], ros_subprocess_env)
+    pairs = []
+    node.create_subscription(TFMessage, "/tf_reset" + tf.TF, lambda m: pairs.extend(
+        (t.child_frame_id, t.header.stamp.sec * 10**9 + t.header.stamp.nanosec) for t in m.transforms), tf.qos())
+    try:
+        assert spin_until(ex, lambda: max((s for _, s in pairs), default=0) >= 4 * 10**9, 120), world.text()[-2000:]
+    finally:
+        assert world.stop() == 0, world.text()[-2000:]
+    repeated = {p: k for p, k in Counter(pairs).items() if k > 1}
+    assert repeated == {}, sorted(repeated)[:5]
+    assert len({s for _, s in pairs}) >= 35  # 40 steps (8 resets) seen, give or take the first

@@ -89,6 +89,7 @@ class WorldNode(Node):
         self.phase = "idle"  # idle -> connecting -> waiting (for step t's commands) -> ... -> done
         self.t = 0
         self.total_steps = 0  # over all epochs: /clock never goes back
+        self.tf_sent_at = -1  # the total_steps of the last /tf sent
         self.outputs = np.zeros((self.n, 4))
         self.actions = np.zeros(self.n, dtype=np.int64)
         self.received = np.zeros(self.n, dtype=bool)
@@ -278,7 +279,12 @@ class WorldNode(Node):
 
     def _publish_state(self, force: bool = False) -> None:
         pose = self.state.rf[0][:, [layout.X, layout.Y, layout.HEADING]]
-        self.tf_pub.publish(self.tf_wire.encode(self.total_steps * self.dt, pose))  # every step: TF never goes stale
+        # every step, so TF never goes stale; but a reset keeps the clock where the last epoch
+        # ended, and a second transform at a stamp already sent is one that tf2 drops
+        # (TF_REPEATED_DATA): the new epoch's start poses wait for its first step's stamp
+        if self.total_steps != self.tf_sent_at:
+            self.tf_pub.publish(self.tf_wire.encode(self.total_steps * self.dt, pose))
+            self.tf_sent_at = self.total_steps
         k = self.v["state_every"]
         if force or (k and self.t % k == 0):
             self.state_pub.publish(self.state_msg())
