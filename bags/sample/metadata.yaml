@@ -533,7 +533,7 @@ rosbag2_bagfile_information:
           sec: 0
           nsec: 0
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_9d930aff39ecc3433bbab6105db17483f1f3d94e4a113cb980862157f8efe9c1
+      type_description_hash: RIHS01_32c855f8357235c2ca354266e2880dc1080147f1af3526d9f41f5f6613649859
     message_count: 802
   - topic_metadata:
       name: /clock
