@@ -480,6 +480,29 @@ def test_signal_sends_a_zero_twist_before_exit(world, tmp_path, signum):
     assert after and after[-1][1:] == (0.0, 0.0)
 
 
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_after_a_stop_signal_the_only_command_is_a_zero_twist(world, tmp_path, signum):
+    """The controller is frozen (SIGSTOP) while driving, so that what it sent before the signal
+    is all in; then the signal and SIGCONT: its next iteration is due at once, yet the one
+    command after the signal is the zero Twist, and nothing follows it."""
+    # readings stay fresh across the freeze: the iteration due at SIGCONT would drive
+    play = start_driving(world, tmp_path, control_rate_hz=20.0, command_timeout=30.0, sensor_timeout=30.0)
+    world.spin(1.0, play)
+    assert world.cmds and world.cmds[-1][1] > 0.0  # driving
+    proc = world.procs.procs[-1][0]
+    proc.send_signal(signal.SIGSTOP)
+    world.spin(1.0)  # in flight before the freeze: arrives now
+    before = len(world.cmds)
+    proc.send_signal(signum)
+    proc.send_signal(signal.SIGCONT)
+    end = world.now() + 10
+    while proc.poll() is None and world.now() < end:
+        world.spin(0.05)
+    assert proc.returncode == 0
+    world.spin(0.5)
+    assert [c[1:] for c in world.cmds[before:]] == [(0.0, 0.0)]
+
+
 def test_standin_stops_when_cmd_vel_stops(world):
     world.procs.start("gacc_ros.nodes.standin_robot", {"cmd_timeout": 0.4})
     pub = world.node.create_publisher(Twist, "cmd_vel", 10)

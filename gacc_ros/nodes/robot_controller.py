@@ -81,9 +81,10 @@ class RobotController(Node):
         self.light_pub = self.create_publisher(UInt8, self.cfg.light_setting_topic, 10)
         self.trace_pub = self.create_publisher(Float64MultiArray, self.cfg.trace_topic, TRACE_QOS)
         period = 1.0 / self.cfg.control_rate_hz
-        self.create_timer(period, self._tick)
-        # The watchdog runs faster than the network so a Twist never outlives command_timeout by much.
-        self.create_timer(min(period, self.cfg.command_timeout) / 4.0, self._watchdog)
+        self.stopping = False  # a stop signal came: no callback sends a command any more
+        self.control_timers = [self.create_timer(period, self._tick),
+                        # faster than the network, so a Twist never outlives command_timeout by much
+                        self.create_timer(min(period, self.cfg.command_timeout) / 4.0, self._watchdog)]
         self.get_logger().info(
             f"running {self.cfg.weights_file} (robot {self.cfg.robot}, {self.meta.get('method')} on "
             f"{self.meta.get('env')}, fitness {self.meta.get('fitness')}) at {self.cfg.control_rate_hz} Hz")
@@ -124,6 +125,8 @@ class RobotController(Node):
         self.last_command = now if (v or omega) else None
 
     def _tick(self) -> None:
+        if self.stopping:
+            return
         now = self._now()
         last_seen = {t: s[1] for t, s in zip(self.cfg.ir_topics, self.ir)}
         last_seen.update({t: s[1] for t, s in zip(self.cfg.light_topics, self.light)})
@@ -168,9 +171,15 @@ class RobotController(Node):
 
     def _watchdog(self) -> None:
         now = self._now()
-        if self.last_command is not None and safety.command_expired(self.last_command, now, self.cfg.command_timeout):
+        if not self.stopping and self.last_command is not None and safety.command_expired(self.last_command, now, self.cfg.command_timeout):
             self._send(0.0, 0.0, now)
 
+    def on_stop_signal(self) -> None:
+        """SIGINT/SIGTERM (nodes/entry.py, in the handler): from now on no iteration runs, so the
+        zero Twist close() sends is the last command and nothing follows it."""
+        self.stopping = True
+        for timer in self.control_timers:
+            timer.cancel()
 
     def close(self) -> None:
         try:
