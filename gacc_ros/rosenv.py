@@ -7,8 +7,8 @@
 
 `ros_env()` returns a copy of os.environ with the workspace's install/ in place (what
 sourcing install/setup.sh gives: PATH, AMENT_PREFIX_PATH, LD_LIBRARY_PATH, PYTHONPATH),
-DDS discovery kept on this machine (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST) and, when
-given, ROS_DOMAIN_ID. A child needs LD_LIBRARY_PATH set before it starts to load gacc_msgs,
+DDS discovery as the user exported it (ROS_AUTOMATIC_DISCOVERY_RANGE; LOCALHOST, this machine
+only, where nothing is exported) and, when given, ROS_DOMAIN_ID. A child needs LD_LIBRARY_PATH set before it starts to load gacc_msgs,
 which is why this is an environment for a new process, not something to apply in-process.
 """
 
@@ -36,6 +36,19 @@ def workspace_install() -> Path | None:
     return None
 
 
+def domain_id(text: str, what: str = "ROS_DOMAIN_ID") -> int:
+    """A domain id given as text (an exported ROS_DOMAIN_ID), checked: GaccError if it is none."""
+    from gacc_ros.errors import ConfigError
+
+    try:
+        value = int(str(text).strip())
+    except ValueError:
+        value = None
+    if value not in DOMAIN_ID_RANGE:
+        raise ConfigError(f"{what}: {text!r} is not a domain id in 0..{DOMAIN_ID_RANGE.stop - 1}")
+    return value
+
+
 def default_domain_id(pid: int | None = None) -> int:
     """A domain id in 1..100 derived from a PID (this process's by default)."""
     return 1 + (os.getpid() if pid is None else pid) % 100
@@ -56,8 +69,8 @@ def ros_env(domain_id: int | None = None, *, base: Mapping[str, str] | None = No
 
     domain_id: sets ROS_DOMAIN_ID (0..101); None keeps the one in `base`, if any.
     base: the environment to start from (default os.environ); it is not modified.
-    localhost: set ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST (False keeps base's value, for a
-        real robot network).
+    localhost: ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST where base exports no range (an
+        exported one, SUBNET for a robot network say, wins); False: leave it as base has it.
     install: the install/ prefix to put in place (default: workspace_install()).
     """
     env = dict(os.environ if base is None else base)
@@ -73,7 +86,7 @@ def ros_env(domain_id: int | None = None, *, base: Mapping[str, str] | None = No
         _prepend(env, "PYTHONPATH", prefix / "lib" / py / "site-packages")
         if (prefix / "setup.sh").is_file():
             env["GACC_ROS_WORKSPACE"] = str(prefix.parent)
-    if localhost:
+    if localhost and not env.get("ROS_AUTOMATIC_DISCOVERY_RANGE"):
         env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     if domain_id is not None:
         domain_id = int(domain_id)

@@ -238,3 +238,45 @@ def test_no_frame_is_sent_twice_at_one_stamp_across_epoch_resets(tmp_path, probe
     repeated = {p: k for p, k in Counter(pairs).items() if k > 1}
     assert repeated == {}, sorted(repeated)[:5]
     assert len({s for _, s in pairs}) >= 35  # 40 steps (8 resets) seen, give or take the first
+
+
+# ---------------------------------------------------------------- item 5: discovery and domain as set
+
+def _children(pid: int) -> list[int]:
+    try:
+        return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+def test_an_exported_discovery_range_reaches_the_nodes(ros_subprocess_env):
+    """`gacc graph` passes the user's ROS_AUTOMATIC_DISCOVERY_RANGE on instead of its own
+    LOCALHOST (OFF here, so this test still never reaches the network): the world node's
+    environment, read from /proc, has it, and the exported domain."""
+    env = {**ros_subprocess_env, "ROS_AUTOMATIC_DISCOVERY_RANGE": "OFF", "ROS_DOMAIN_ID": "37"}
+    graph = Proc([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(ROOT / "config" / "graph.yaml"),
+                  "--only", "world_node"], env)
+    try:
+        deadline = time.monotonic() + 60
+        while not _children(graph.p.pid) and time.monotonic() < deadline and graph.p.poll() is None:
+            time.sleep(0.05)
+        (child,) = _children(graph.p.pid)
+        environ = dict(kv.split("=", 1) for kv in Path(f"/proc/{child}/environ").read_text().split("\0") if "=" in kv)
+        assert graph.wait_for("world: env 1", 120), graph.text()[-2000:]  # the node runs under it
+    finally:
+        graph.stop()
+    assert (environ["ROS_AUTOMATIC_DISCOVERY_RANGE"], environ["ROS_DOMAIN_ID"]) == ("OFF", "37")
+
+
+@pytest.mark.parametrize("how", ["--domain", "ROS_DOMAIN_ID"])
+def test_a_domain_id_out_of_range_is_one_line_and_exit_2(how, ros_subprocess_env):
+    import subprocess
+
+    args, env = ["--domain", "150"] if how == "--domain" else [], {**ros_subprocess_env}
+    if how == "ROS_DOMAIN_ID":
+        env["ROS_DOMAIN_ID"] = "150"
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(ROOT / "config" / "graph.yaml"),
+                          *args], capture_output=True, text=True, env=env, timeout=60)
+    assert run.returncode == 2 and run.stdout == "", run
+    (line,) = run.stderr.splitlines()
+    assert line.startswith("gacc graph: error: ") and "150" in line and "0..101" in line.replace("[0, 101]", "0..101")

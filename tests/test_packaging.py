@@ -306,9 +306,11 @@ def test_setup_sh_puts_the_workspace_in_place(ros_workspace):
 
 
 def test_ros_env_for_subprocesses(ros_workspace):
-    env = ros_env(domain_id=42, base={"PATH": "/usr/bin", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})
+    env = ros_env(domain_id=42, base={"PATH": "/usr/bin"})
     assert env["ROS_DOMAIN_ID"] == "42"
-    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"
+    assert env["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "LOCALHOST"  # none exported: this machine only
+    exported = ros_env(domain_id=42, base={"PATH": "/usr/bin", "ROS_AUTOMATIC_DISCOVERY_RANGE": "SUBNET"})
+    assert exported["ROS_AUTOMATIC_DISCOVERY_RANGE"] == "SUBNET"  # what the user exported wins
     assert env["LD_LIBRARY_PATH"].split(":")[0] == str(ros_workspace / "lib")
     assert env["AMENT_PREFIX_PATH"].split(":")[0] == str(ros_workspace)
     assert env["PYTHONPATH"].split(":")[0] == str(ros_workspace / "lib" / PY / "site-packages")

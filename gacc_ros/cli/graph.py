@@ -7,9 +7,9 @@
 One subprocess per section of the params file, exactly as launch/gacc_graph.launch.py starts
 them on a ROS 2 install (gacc_ros.nodes.graph_plan): world* -> world_node, controller* ->
 controller_node, evolution_manager* -> evolution_manager, node name = the section's name
-(`/**/world_node` included), in --namespace if given. Every process gets
-ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST and the ROS_DOMAIN_ID (--domain, else $ROS_DOMAIN_ID,
-else one from the PID). It returns when the manager exits (or, without a manager, on Ctrl-C),
+(`/**/world_node` included), in --namespace if given. Every process gets the exported
+ROS_AUTOMATIC_DISCOVERY_RANGE (LOCALHOST if none is exported) and the ROS_DOMAIN_ID
+(--domain, else $ROS_DOMAIN_ID, else one from the PID). It returns when the manager exits (or, without a manager, on Ctrl-C),
 stopping the others with SIGINT, then SIGKILL after a grace period.
 """
 
@@ -23,6 +23,7 @@ import sys
 import time
 
 from gacc_ros.cli._args import integer, real
+from gacc_ros.rosenv import DOMAIN_ID_RANGE
 
 
 def command(exe: str, name: str, params_file: str, namespace: str = "", use_sim_time: bool = False) -> list[str]:
@@ -48,8 +49,9 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("graph", help="start the ROS 2 graph (world, controllers, manager) from a params file",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--params", required=True, metavar="FILE", help="ROS 2 params file (config/graph.yaml)")
-    p.add_argument("--domain", type=integer(0, 232), default=None, metavar="ID",
-                   help="ROS_DOMAIN_ID for every process, 0..232")
+    p.add_argument("--domain", type=integer(DOMAIN_ID_RANGE.start, DOMAIN_ID_RANGE.stop - 1), default=None, metavar="ID",
+                   help=f"ROS_DOMAIN_ID for every process, 0..{DOMAIN_ID_RANGE.stop - 1} (the ids whose DDS "
+                        "ports are safe on Linux)")
     p.add_argument("--namespace", default="", metavar="NS", help="ROS namespace of every process (e.g. /teamA)")
     p.add_argument("--use-sim-time", action="store_true", help="every node on the world's /clock (use_sim_time)")
     p.add_argument("--only", nargs="+", default=None, metavar="SECTION", help="start only these sections")
@@ -61,7 +63,7 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
     from gacc_ros.interface.parameters import check_params_file
     from gacc_ros.nodes.graph_plan import namespace, processes
-    from gacc_ros.rosenv import default_domain_id, ros_env
+    from gacc_ros.rosenv import default_domain_id, domain_id, ros_env
 
     data = check_params_file(args.params)
     namespace(args.namespace)  # a bad one: one line, before any process starts
@@ -74,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
         if unknown:
             raise ConfigError(f"{args.params}: no section {unknown[0]!r}")
         procs = [p for p in procs if p[0] in args.only]
-    domain = args.domain if args.domain is not None else int(os.environ.get("ROS_DOMAIN_ID") or default_domain_id())
+    exported = os.environ.get("ROS_DOMAIN_ID")
+    domain = args.domain if args.domain is not None else domain_id(exported) if exported else default_domain_id()
     env = ros_env(domain_id=domain)
     print(f"gacc graph: ROS_DOMAIN_ID={domain}, {', '.join(n for n, _ in procs)}", file=sys.stderr, flush=True)
     children = [(name, subprocess.Popen(command(exe, name, os.path.abspath(args.params), args.namespace,
