@@ -280,3 +280,85 @@ def test_a_domain_id_out_of_range_is_one_line_and_exit_2(how, ros_subprocess_env
     assert run.returncode == 2 and run.stdout == "", run
     (line,) = run.stderr.splitlines()
     assert line.startswith("gacc graph: error: ") and "150" in line and "0..101" in line.replace("[0, 101]", "0..101")
+
+
+# ---------------------------------------------------------------- item 6: parameters
+
+def _call(node, ex, srv_type, name, request):
+    client = node.create_client(srv_type, name)
+    assert client.wait_for_service(timeout_sec=60), name
+    future = client.call_async(request)
+    assert spin_until(ex, future.done, 30), name
+    node.destroy_client(client)
+    return future.result()
+
+
+def describe(node, ex, target: str) -> dict:
+    """name -> ParameterDescriptor of every parameter the node declares (ListParameters, then
+    DescribeParameters: what `ros2 param describe` shows)."""
+    from rcl_interfaces.srv import DescribeParameters, ListParameters
+
+    names = list(_call(node, ex, ListParameters, f"{target}/list_parameters", ListParameters.Request()).result.names)
+    res = _call(node, ex, DescribeParameters, f"{target}/describe_parameters", DescribeParameters.Request(names=names))
+    return {d.name: d for d in res.descriptors}
+
+
+def test_every_node_declares_what_it_uses_with_ranges_and_allowed_values(tmp_path, probe, ros_subprocess_env):
+    """The five nodes, each started as a user would (the graph's from the shipped params file,
+    whose shared section also holds the evolution's genotypes_per_population): every integer and
+    double parameter has a range, every parameter with a fixed set of values names them, and
+    the world declares no evolution parameter."""
+    from rcl_interfaces.msg import ParameterType
+
+    from gacc_ros.io import weights as weights_io
+
+    node, ex = probe
+    weights = tmp_path / "w.json"
+    import numpy as np
+
+    weights_io.save_team(weights, np.zeros((3, 4, 24)), {"method": "cone", "env": "1", "generation": 0, "seed": 0,
+                                                          "fitness": 0.0})
+    graph = ["--params-file", str(ROOT / "config" / "graph.yaml"), "-r", "__ns:=/params_test"]
+    runs = {
+        "world_node": ["gacc_ros.nodes.world_node", *graph],
+        "controller_0": ["gacc_ros.nodes.controller_node", *graph, "-r", "__node:=controller_0"],
+        "evolution_manager": ["gacc_ros.nodes.evolution_manager", *graph, "-p", "evaluator:=embedded",
+                              "-p", "generations:=1000", "-p", "iterations:=100000"],
+        "robot_controller": ["gacc_ros.nodes.robot_controller", "--params-file", str(ROOT / "config" / "epuck2.yaml"),
+                             "-r", "__ns:=/params_test", "-p", f"weights_file:={weights}"],
+        "standin_robot": ["gacc_ros.nodes.standin_robot", "-r", "__ns:=/params_test"],
+    }
+    procs = {name: Proc([sys.executable, "-m", args[0], "--ros-args", *args[1:]], ros_subprocess_env)
+             for name, args in runs.items()}
+    try:
+        described = {name: describe(node, ex, f"/params_test/{name}") for name in runs}
+    finally:
+        for p in procs.values():
+            p.stop()
+    numeric = (ParameterType.PARAMETER_INTEGER, ParameterType.PARAMETER_DOUBLE)
+    unranged = sorted(f"{n}.{k}" for n, ds in described.items() for k, d in ds.items()
+                      if d.type in numeric and not (d.integer_range or d.floating_point_range))
+    assert unranged == []
+    constraints = {f"{n}.{k}": described[n][k].additional_constraints for n, k in
+                   [("world_node", "mode"), ("evolution_manager", "evaluator"), ("evolution_manager", "method"),
+                    ("robot_controller", "carrying_type")]}
+    assert constraints["world_node.mode"] == "one of 'lockstep', 'free'"
+    assert constraints["evolution_manager.evaluator"] == "one of 'graph', 'embedded'"
+    assert "'cone'" in constraints["evolution_manager.method"] and "'ccga'" in constraints["evolution_manager.method"]
+    assert constraints["robot_controller.carrying_type"] == "one of 'bool', 'uint8'"
+    evolution = {"mutation_prob", "generations", "cauchy_scale", "genotypes_per_population", "elite_fraction"}
+    assert evolution & set(described["world_node"]) == set()
+    assert evolution <= set(described["evolution_manager"])
+    assert {"iterations", "iteration_dt", "arena_size", "mode"} <= set(described["world_node"])
+    assert set(described["controller_0"]) - {"use_sim_time", "start_type_description_service"} == \
+        {"robot_ids", "weights_file"}
+
+
+def test_a_zero_physics_rate_is_one_line_and_exit_2(ros_subprocess_env):
+    import subprocess
+
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.nodes.standin_robot", "--ros-args", "-p",
+                          "physics_rate_hz:=0.0"], capture_output=True, text=True, env=ros_subprocess_env, timeout=60)
+    assert run.returncode == 2, run
+    (line,) = run.stderr.splitlines()
+    assert line.startswith("standin_robot: error: parameter 'physics_rate_hz'"), line

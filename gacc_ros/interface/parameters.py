@@ -16,8 +16,15 @@ from gacc_ros.params import Spec
 from gacc_ros.validation.yamlfile import load_mapping
 
 # Table 1 parameters the world and the manager both read: one place, so the params file's
-# shared section (`/**:`) gives both the same values.
+# shared section (`/**:`) gives both the same values. The manager declares them all; the world
+# only those of the world and the lifetime (each node declares what it uses), not the
+# evolution's nor the batch world's contact passes.
 TABLE1 = P.SPECS
+EVOLUTION_ONLY = ("contact_iterations", "generations", "genotypes_per_population", "hidden", "elite_fraction",
+                  "mutation_prob", "cauchy_scale", "budget", "individual_credit", "gene_range", "stagnation_v",
+                  "stagnation_w", "stagnation_signal", "threshold_scale", "delta_gst", "delta_sst",
+                  "specialization_threshold", "shaping_generations", "shaping_epochs", "shaping_population")
+TABLE1_WORLD = {k: s for k, s in TABLE1.items() if k not in EVOLUTION_ONLY}
 
 SHARED = {
     "env": Spec("1", str, None, None, "environment name, 1-10 (Table 3) or a shaping task (gacc_ros.task registry)"),
@@ -76,10 +83,14 @@ def coerce(name: str, spec: Spec, value: Any) -> Any:
     return P.coerce(name, value, f"parameter '{name}'", spec)
 
 
-def _descriptor(name: str, spec: Spec, read_only: bool):
+def _descriptor(name: str, spec: Spec, read_only: bool, allowed: tuple | None = None):
+    """rcl_interfaces/ParameterDescriptor: description, range, and the allowed values of a
+    parameter with choices (in additional_constraints, the field ROS has for that)."""
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 
     d = ParameterDescriptor(name=name, description=spec.doc, read_only=read_only)
+    if allowed:
+        d.additional_constraints = f"one of {', '.join(repr(a) for a in allowed)}"
     if spec.low is not None and spec.kind is float:
         d.floating_point_range = [FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)]
     elif spec.low is not None and spec.kind is int and spec.high < 2**63:
@@ -102,11 +113,10 @@ def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, s
     Returns name -> value; a live change that passes the same checks updates it, a bad one is
     refused with the reason."""
     from rcl_interfaces.msg import SetParametersResult
-    from rclpy.parameter import Parameter
 
-    overrides = node._parameter_overrides
+    overrides = given(node)
     allowed = set(specs if known is None else known)
-    unknown = sorted(k for k in overrides if k not in allowed and not standard(k))
+    unknown = sorted(k for k in overrides if k not in allowed)
     gone = [k for k in unknown if k in (removed or {})]
     if gone:
         raise ConfigError(f"parameter '{gone[0]}' is no longer used: {removed[gone[0]]}")
@@ -114,14 +124,11 @@ def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, s
         raise ConfigError(f"unknown parameter '{unknown[0]}' for {node.get_name()}")
     out = {}
     for name, spec in specs.items():
-        given = overrides.get(name)
-        if given is not None:
-            value = coerce(name, spec, given.value)
-            typed = spec.default if spec.kind is list and spec.default else value  # the ROS type to declare
-            overrides[name] = Parameter(name, Parameter.Type.from_parameter_value(typed), value)
-        value = node.declare_parameter(name, spec.default, _descriptor(name, spec, name not in live)).value
+        value = coerce(name, spec, overrides[name]) if name in overrides else spec.default
+        _check_choice(name, value, choices or {})
+        descriptor = _descriptor(name, spec, name not in live, (choices or {}).get(name))
+        value = node.declare_parameter(name, value, descriptor, ignore_override=True).value
         out[name] = list(value) if spec.kind is list else value
-        _check_choice(name, out[name], choices or {})
 
     def on_set(changes):
         checked = {}
@@ -139,11 +146,30 @@ def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, s
     return out
 
 
-def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None, live=()):
-    """A graph node's parameters (Table 1, SHARED and its own section; any name of GRAPH may be
-    in its params file). choices: parameter -> its allowed values; live: see declare. Returns
-    (values, the gacc_ros.params dict)."""
-    values = declare(node, {**TABLE1, **SHARED, **section}, known=GRAPH, live=live, choices=choices)
+def given(node) -> dict[str, Any]:
+    """The values the command line and params files give the node, taken back from it.
+
+    Every node is made with automatically_declare_parameters_from_overrides=True, so rclpy has
+    declared each given value as it came (its type as written: `-p rate_hz:=50` an integer).
+    They are undeclared here, so that `declare` checks each one and declares it again with its
+    own type, range and description, and so that a value meant for another node of the same
+    params file (the shared `/**` section) is not left declared on this one. rclpy's own
+    parameters stay as rclpy declared them."""
+    out = {}
+    for name in node.list_parameters([], 0).names:
+        if standard(name):
+            continue
+        out[name] = node.get_parameter(name).value
+        node.undeclare_parameter(name)
+    return out
+
+
+def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None, live=(),
+                  table: Mapping[str, Spec] = TABLE1):
+    """A graph node's parameters (the Table 1 ones of `table`, SHARED and its own section; any
+    name of GRAPH may be in its params file). choices: parameter -> its allowed values; live:
+    see declare. Returns (values, the gacc_ros.params dict)."""
+    values = declare(node, {**table, **SHARED, **section}, known=GRAPH, live=live, choices=choices)
     return values, table1(values)
 
 

@@ -34,7 +34,7 @@ class ControllerNode(Node):
     KEY_PARAMETERS = ("robot_ids", "weights_file", "use_sim_time")
 
     def __init__(self, name: str = "controller_node"):
-        super().__init__(name)
+        super().__init__(name, automatically_declare_parameters_from_overrides=True)  # parameters.given
         from gacc_msgs.msg import ControllerWeights, MotorCommand, RobotSensors
         from gacc_msgs.srv import LoadController
 

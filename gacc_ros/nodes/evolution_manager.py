@@ -37,10 +37,13 @@ class EvolutionManager(Node):
     KEY_PARAMETERS = ("method", "generations", "evaluator", "out_dir", "bag", "env", "robots", "use_sim_time")
 
     def __init__(self, name: str = "evolution_manager"):
-        super().__init__(name)
+        super().__init__(name, automatically_declare_parameters_from_overrides=True)  # parameters.given
         from gacc_msgs.msg import GenerationSummary, LifetimeResult
 
-        self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded")})
+        from gacc_ros.evolution import registry
+
+        self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded"),
+                                                                                   "method": tuple(registry.names())})
         self.env, self.method = str(self.v["env"]), str(self.v["method"])
         self.n = environments.team_size(self.env, int(self.v["robots"]), "parameter 'robots'")
         self.summary_pub = self.create_publisher(GenerationSummary, topics.node_relative(topics.SUMMARY), topics.latched_qos())

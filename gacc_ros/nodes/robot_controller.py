@@ -53,7 +53,7 @@ class RobotController(Node):
     KEY_PARAMETERS = ("weights_file", "robot", "control_rate_hz")
 
     def __init__(self) -> None:
-        super().__init__("robot_controller")
+        super().__init__("robot_controller", automatically_declare_parameters_from_overrides=True)  # parameters.given
         self.cfg = self._declare_all()
         self.weights, self.meta = weights_io.load(self.cfg.weights_file, robot=self.cfg.robot)
         self.weights = self.weights[None]  # (1, 4, 24): network.step is batch-first
@@ -91,7 +91,8 @@ class RobotController(Node):
 
     # --- parameters ---
     def _declare_all(self) -> deploy_config.DeployConfig:
-        values = parameters.declare(self, deploy_config.SPECS, removed=deploy_config.REMOVED)
+        values = parameters.declare(self, deploy_config.SPECS, removed=deploy_config.REMOVED,
+                                    choices={"carrying_type": deploy_config.CARRYING_TYPES})
         return deploy_config.check(values)
 
     # --- sensor callbacks: store the mapped value and its receipt time ---

@@ -52,42 +52,43 @@ from gacc_ros.params import Spec
 _SIM = sim_params.defaults()
 
 
-def _spec(default, doc: str) -> Spec:
-    return Spec(default, type(default), None, None, doc)
+def _spec(default, doc: str, low=None, high=None) -> Spec:
+    """A parameter of the default's type; a number has its range [low, high]."""
+    return Spec(default, type(default), low, high, doc)
 
 
 PARAMS = {
-    "arena_size": _spec(1.0, "[m] side of the square arena [0, size]^2"),
-    "start_x": _spec(0.5, "[m] start position"),
-    "start_y": _spec(0.5, "[m]"),
-    "start_yaw": _spec(0.0, "[rad] start heading, CCW from +x"),
+    "arena_size": _spec(1.0, "[m] side of the square arena [0, size]^2", 0.1, 100.0),
+    "start_x": _spec(0.5, "[m] start position", 0.0, 100.0),
+    "start_y": _spec(0.5, "[m]", 0.0, 100.0),
+    "start_yaw": _spec(0.0, "[rad] start heading, CCW from +x", -2 * math.pi, 2 * math.pi),
     "blocks": _spec([0.0], "flat x, y, type (1 A, 2 B) lamp list; [0.0] for none"),
-    "robot_radius": _spec(0.037, "[m] e-puck2 body radius"),
-    "wheel_separation": _spec(0.053, "[m] e-puck2 axle length"),
-    "max_wheel_speed": _spec(0.154, "[m/s] e-puck2 wheel speed limit"),
+    "robot_radius": _spec(0.037, "[m] e-puck2 body radius", 0.001, 1.0),
+    "wheel_separation": _spec(0.053, "[m] e-puck2 axle length", 0.001, 2.0),
+    "max_wheel_speed": _spec(0.154, "[m/s] e-puck2 wheel speed limit", 0.0, 10.0),
     "sensor_bearings": _spec(list(EPUCK_BEARINGS), "[rad] bearing of ps_i / ls_i, CCW from the heading (as robot_controller's ir_bearings)"),
-    "ir_min_range": _spec(0.005, "[m] Range.min_range"),
-    "ir_max_range": _spec(0.07, "[m] Range.max_range"),
-    "ir_field_of_view": _spec(0.5, "[rad] IR beam width (3 rays)"),
-    "light_range": _spec(0.5, "[m] distance at which a lamp fades to ambient"),
-    "light_half_angle": _spec(math.pi / 6, "[rad] a light sensor sees lamps within this of its bearing"),
-    "light_lux_ambient": _spec(0.0, "[lux] reading with no lamp in view"),
-    "light_lux_full": _spec(1000.0, "[lux] reading of an intensity-1 lamp at contact"),
-    "light_intensity_a": _spec(_SIM["light_intensity_a"], "intensity of type A lamps (3.1)"),
-    "light_intensity_b": _spec(_SIM["light_intensity_b"], "intensity of type B lamps (3.1)"),
-    "physics_rate_hz": _spec(50.0, "pymunk steps per second"),
-    "sensor_rate_hz": _spec(20.0, "sensor and odometry messages per second"),
-    "cmd_timeout": _spec(0.5, "[s] wheels stop when cmd_vel is older than this"),
-    "grip_reach": _spec(_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped"),
-    "gripper_threshold": _spec(_SIM["gripper_threshold"], "gripper width below this grips type A, else type B"),
+    "ir_min_range": _spec(0.005, "[m] Range.min_range", 0.0, 10.0),
+    "ir_max_range": _spec(0.07, "[m] Range.max_range", 0.001, 10.0),
+    "ir_field_of_view": _spec(0.5, "[rad] IR beam width (3 rays)", 0.0, math.pi),
+    "light_range": _spec(0.5, "[m] distance at which a lamp fades to ambient", 0.001, 100.0),
+    "light_half_angle": _spec(math.pi / 6, "[rad] a light sensor sees lamps within this of its bearing", 0.0, math.pi),
+    "light_lux_ambient": _spec(0.0, "[lux] reading with no lamp in view", 0.0, 1e6),
+    "light_lux_full": _spec(1000.0, "[lux] reading of an intensity-1 lamp at contact", 0.0, 1e6),
+    "light_intensity_a": _spec(_SIM["light_intensity_a"], "intensity of type A lamps (3.1)", 0.0, 1.0),
+    "light_intensity_b": _spec(_SIM["light_intensity_b"], "intensity of type B lamps (3.1)", 0.0, 1.0),
+    "physics_rate_hz": _spec(50.0, "pymunk steps per second", 1.0, 10000.0),
+    "sensor_rate_hz": _spec(20.0, "sensor and odometry messages per second", 0.1, 1000.0),
+    "cmd_timeout": _spec(0.5, "[s] wheels stop when cmd_vel is older than this", 0.001, 600.0),
+    "grip_reach": _spec(_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped", 0.0, 1.0),
+    "gripper_threshold": _spec(_SIM["gripper_threshold"], "gripper width below this grips type A, else type B", 0.0, 1.0),
     "gripper_persistent": _spec(bool(_SIM["gripper_persistent"]), "the gripper keeps its width and grips a matching lamp it meets"),
-    "initial_gripper": _spec(min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)"),
+    "initial_gripper": _spec(min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)", 0, 2),
 }
 
 
 class StandinRobot(Node):
     def __init__(self) -> None:
-        super().__init__("standin_robot")
+        super().__init__("standin_robot", automatically_declare_parameters_from_overrides=True)  # parameters.given
         p = parameters.declare(self, PARAMS)
         self.p = p
         self.space = pymunk.Space()

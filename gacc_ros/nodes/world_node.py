@@ -48,7 +48,7 @@ class WorldNode(Node):
     KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "frame_prefix", "use_sim_time")
 
     def __init__(self, name: str = "world_node"):
-        super().__init__(name)
+        super().__init__(name, automatically_declare_parameters_from_overrides=True)  # parameters.given
         from gacc_msgs.msg import MotorCommand, RobotSensors, WorldState
         from gacc_msgs.srv import GetWorldState, ResetEpoch
         from rosgraph_msgs.msg import Clock
@@ -58,7 +58,8 @@ class WorldNode(Node):
         # frames default to the namespace's prefix, so two namespaced worlds on one /tf do not collide
         prefix = dataclasses.replace(parameters.WORLD["frame_prefix"], default=tf.prefix_of(self.get_namespace()))
         self.v, self.params = parameters.declare_graph(self, {**parameters.WORLD, "frame_prefix": prefix},
-                                                       {"mode": ("lockstep", "free")}, live=WORLD_LIVE)
+                                                       {"mode": ("lockstep", "free")}, live=WORLD_LIVE,
+                                                       table=parameters.TABLE1_WORLD)
         self.frame_prefix = str(self.v["frame_prefix"])
         self.world_frame = self.frame_prefix + tf.WORLD
         self.lockstep = self.v["mode"] == "lockstep"
