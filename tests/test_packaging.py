@@ -276,6 +276,13 @@ def test_colcon_style_install_puts_executables_where_ros2_run_looks(tmp_path, mo
     assert run.stdout.strip() == f"gacc_ros {gacc_ros.__version__}"
 
 
+def test_the_docs_tell_colcon_users_how_to_run_gacc():
+    """Under colcon the `gacc` command is in lib/gacc_ros, off PATH (the test above): the pages a
+    ROS user reads first say `ros2 run gacc_ros gacc`."""
+    for page in ("README.md", "docs/graph.md"):
+        assert "ros2 run gacc_ros gacc " in (ROOT / page).read_text(), page
+
+
 def test_make_setup_lays_out_install_like_colcon(ros_workspace):
     from ament_index_python.packages import get_package_share_directory
 
