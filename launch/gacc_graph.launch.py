@@ -5,7 +5,9 @@ the sections with gacc_ros.nodes.graph_plan): world* -> world_node, controller* 
 controller_node, evolution_manager* -> evolution_manager (also under `/**/`), node name = the
 section's name, every node in `namespace`; `/**` holds the shared parameters.
 use_sim_time puts every node on the world's clock (in a namespace, the namespace's /clock).
-When the evolution manager exits (its run is done, or it failed), the whole launch shuts down.
+When any of them exits, the whole launch shuts down, as `gacc graph` stops the rest: the
+manager when its run is done or failed, the world or a controller when it died (the graph
+cannot go on without it).
 Default params file: share/gacc_ros/config/graph.yaml.
 """
 
@@ -36,9 +38,7 @@ def _nodes(context):
         node = Node(package="gacc_ros", executable=exe, name=name, parameters=params, remappings=remaps,
                     output="screen", **({"namespace": ns} if ns else {}))
         out.append(node)
-        if exe == "evolution_manager":  # world and controllers serve the manager only
-            out.append(RegisterEventHandler(OnProcessExit(
-                target_action=node, on_exit=[Shutdown(reason=f"{name} exited")])))
+        out.append(RegisterEventHandler(OnProcessExit(target_action=node, on_exit=[Shutdown(reason=f"{name} exited")])))
     return out
 
 

@@ -276,6 +276,25 @@ def test_colcon_style_install_puts_executables_where_ros2_run_looks(tmp_path, mo
     assert run.stdout.strip() == f"gacc_ros {gacc_ros.__version__}"
 
 
+def test_the_launch_file_shuts_the_graph_down_when_any_process_exits():
+    """launch and launch_ros have no wheels here, so the launch file is read, not run: in the
+    loop that makes a Node per section of the params file, every Node gets an OnProcessExit ->
+    Shutdown handler, under no condition (world, controllers and manager alike)."""
+    import ast
+
+    tree = ast.parse((ROOT / "launch" / "gacc_graph.launch.py").read_text())
+    (loop,) = [n for n in ast.walk(tree) if isinstance(n, ast.For) and "processes" in ast.unparse(n.iter)]
+    called = lambda stmt, name: isinstance(stmt, ast.Expr) and name in ast.unparse(stmt)  # noqa: E731
+    assert any(called(stmt, "Node(") or "Node(" in ast.unparse(stmt) for stmt in loop.body)
+    handlers = [stmt for stmt in loop.body if called(stmt, "RegisterEventHandler(")]
+    assert len(handlers) == 1, ast.unparse(loop)
+    text = ast.unparse(handlers[0])
+    assert "OnProcessExit(target_action=node" in text and "Shutdown(" in text, text
+    args = {ast.literal_eval(c.args[0]) for c in ast.walk(tree) if isinstance(c, ast.Call)
+            and ast.unparse(c.func) == "DeclareLaunchArgument"}
+    assert args == {"params_file", "namespace", "use_sim_time"}
+
+
 def test_the_docs_tell_colcon_users_how_to_run_gacc():
     """Under colcon the `gacc` command is in lib/gacc_ros, off PATH (the test above): the pages a
     ROS user reads first say `ros2 run gacc_ros gacc`."""
