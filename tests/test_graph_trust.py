@@ -362,3 +362,57 @@ def test_a_zero_physics_rate_is_one_line_and_exit_2(ros_subprocess_env):
     assert run.returncode == 2, run
     (line,) = run.stderr.splitlines()
     assert line.startswith("standin_robot: error: parameter 'physics_rate_hz'"), line
+
+
+# ---------------------------------------------------------------- item 9: one time base per bag
+
+def _stamp_ns(stamp) -> int:
+    return stamp.sec * 10**9 + stamp.nanosec
+
+
+def test_a_gacc_evolve_bag_stamps_every_message_with_its_clock(tmp_path, ros_subprocess_env):
+    """`gacc evolve` records on sim time: in each recorded lifetime (the second starts where the
+    first ended) every header on /world/state, sensors, commands and /tf is the log time, which
+    is the /clock of that step."""
+    import subprocess
+
+    from gacc_ros.io.bag_reader import read_messages
+
+    out = tmp_path / "run"
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "evolve", "--method", "cone", "--env", "1", "--team", "3",
+                          "--generations", "2", "--epochs", "1", "--iterations", "20", "--genotypes-per-population",
+                          "2", "--record-every", "1", "--seed", "1", "--out", str(out), "--quiet"],
+                         capture_output=True, text=True, env=ros_subprocess_env, timeout=600)
+    assert run.returncode == 0, run.stderr[-3000:]
+    clock, off, lifetimes = None, [], 0
+    for topic, _, t, m in read_messages(out / "bag"):
+        if topic == "/clock":
+            clock = _stamp_ns(m.clock)
+            off += [] if clock == t else [(topic, t, clock)]
+            continue
+        if topic == "/world/state" and m.step == 0:
+            lifetimes += 1
+        stamps = [_stamp_ns(x.header.stamp) for x in m.transforms] if topic == "/tf" else \
+            [_stamp_ns(m.header.stamp)] if hasattr(m, "header") and topic != "/world/markers" else []
+        off += [(topic, t, s) for s in stamps if (s, s) != (t, clock)]
+    assert lifetimes == 2
+    assert off == [], off[:5]
+
+
+def test_the_managers_bag_logs_the_worlds_sim_time_under_use_sim_time(tmp_path, ros_workspace, ros_subprocess_env):
+    """The manager logs each message at receipt on its node's clock, as rosbag2 does: with
+    use_sim_time that is the world's /clock, so each recorded /world/state's log time is its
+    stamp (the clock tick and the state of a step may arrive in either order: one step apart)."""
+    import subprocess
+
+    from gacc_ros.io.bag_reader import read_messages
+    from tests.test_graph import write_params
+
+    bag = tmp_path / "bag"
+    params = write_params(tmp_path / "graph.yaml", iterations=20, manager={"bag": str(bag)})
+    run = subprocess.run([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(params), "--use-sim-time"],
+                         env=ros_subprocess_env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr[-3000:]
+    logged = [(t, _stamp_ns(m.header.stamp)) for _, _, t, m in read_messages(bag, topics=["/world/state"])]
+    assert len(logged) >= 40
+    assert max(abs(t - s) for t, s in logged) <= 10**8, logged[:5]  # iteration_dt 0.1 s

@@ -84,7 +84,9 @@ class EvolutionManager(Node):
 
     def _record(self, topic: str, msg) -> None:
         if self.bag is not None:
-            self.bag.write(topic, msg, time.time_ns())  # log time = receipt, as rosbag2
+            # log time = receipt on the node's clock, as rosbag2: wall time, or with
+            # use_sim_time the world's /clock, the time base of the stamps (docs/graph.md, "Time")
+            self.bag.write(topic, msg, self.get_clock().now().nanoseconds)
 
     def _make_evaluator(self, executor, stopped):
         if self.v["evaluator"] == "embedded":

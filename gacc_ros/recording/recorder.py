@@ -80,10 +80,11 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     per step /clock, /world/state, /world/markers, /tf, then each robot's sensors and command."""
     ns = np.round(seconds * 1e9).astype(np.int64)
     clocks = batch_encode.clock(seconds)
-    step_s = np.arange(I + 1) * dt  # world states, sensors and commands: stamped from the epoch's start
-    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, step_s)
+    # every header is stamped with the step's /clock and log time, as the world node stamps its
+    # messages: one time base in the whole bag (docs/graph.md, "Time")
+    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, seconds)
     drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
-    robots, robot_sizes = batch_encode.robot_steps(rec, 0, btype, step_s)
+    robots, robot_sizes = batch_encode.robot_steps(rec, 0, btype, seconds)
     robot_rows = cdr.split(robots)
     tf_wire = wire.RobotsTFWire(n)  # stamped as /clock, as the world node stamps it
     frames = [tf_wire.encode(seconds[t], rec.pose[0, t]) for t in range(I + 1)]
