@@ -206,7 +206,7 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
         now = float(seconds[t])
         ns = int(round(now * 1e9))
         bag.write(topics.CLOCK, Clock(clock=messages.time(now)), ns)
-        bag.write(topics.STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I), ns)
+        bag.write(topics.STATE, messages.recorded_world_state(rec, 0, t, btype, env, seed, e, dt, I, stamp=now), ns)
         bag.write(topics.MARKERS, markers.build(markers.state_at(rec, 0, t, btype), 0, cfg, messages.time(now)), ns)
         bag.write(tf.TF, tf.robots(messages.time(now), rec.pose[0, t]), ns)
         if t == I:
@@ -214,7 +214,7 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
         for i in range(n):
             k = int(rec.carrying[0, t, i])
             sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
-                                      messages.carried_type(k, btype), t * dt)  # stamped as the step's state
+                                      messages.carried_type(k, btype), now)  # stamped as the step's /clock
             bag.write(topics.sensors_topic(i), sensed, ns)
             bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
                                                                 answers=sensed), ns)

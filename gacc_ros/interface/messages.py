@@ -200,10 +200,12 @@ def world_state(seconds: float, env: str, seed: int, epoch: int, step: int, iter
     return ws
 
 
-def recorded_world_state(rec, b: int, t: int, btype, env: str, seed: int, epoch: int, dt: float, iterations: int):
-    """WorldState after t iterations of world b of a Recording (gacc_ros.world.batch)."""
+def recorded_world_state(rec, b: int, t: int, btype, env: str, seed: int, epoch: int, dt: float, iterations: int,
+                         stamp: float | None = None):
+    """WorldState after t iterations of world b of a Recording (gacc_ros.world.batch), stamped
+    `stamp` seconds (default t * dt: the epoch's own time)."""
     last = {} if t == 0 else {"actions": rec.actions[b, t - 1], "outputs": rec.outputs[b, t - 1]}
-    return world_state(t * dt, env, seed, epoch, t, iterations, t >= iterations, rec.pose[b, t], rec.setting[b, t],
+    return world_state(t * dt if stamp is None else stamp, env, seed, epoch, t, iterations, t >= iterations, rec.pose[b, t], rec.setting[b, t],
                        rec.carrying[b, t], rec.blocks[b, t], btype, recorded_structures(rec, b, t, btype),
                        rec.placed[b, t], **last)
 
