@@ -424,6 +424,7 @@ def test_the_committed_sample_is_rosbag2_v9_with_the_offered_qos_and_tf():
         for c in reader.connections:
             assert c.ext.offered_qos_profiles[0].durability.name.lower() == recorded[c.topic][0]["durability"]
     frames = [m for _, _, _, m in read_messages(sample, topics=["/tf"])]
-    assert {(t.header.frame_id, t.child_frame_id) for t in frames[0].transforms} == \
-        {("world", f"robot_{i}/base_link") for i in range(len(frames[0].transforms))}
+    n = len(frames[0].transforms) // 2  # world -> robot_i/odom, robot_i/odom -> robot_i/base_link (REP 105)
+    assert [(t.header.frame_id, t.child_frame_id) for t in frames[0].transforms] == \
+        [("world", f"robot_{i}/odom") for i in range(n)] + [(f"robot_{i}/odom", f"robot_{i}/base_link") for i in range(n)]
     assert sum(f.stat().st_size for f in sample.iterdir()) < 2_000_000  # it is committed: keep it small

@@ -68,18 +68,20 @@ def test_world_node_broadcasts_world_to_robot_frames(tmp_path, probe, ros_subpro
                              topics.state_qos())
     try:
         def paired():
-            return [s for s in states if (tf.WORLD, "robot_3/base_link", s) in transforms and states[s].step > 3]
+            return [s for s in states if ("robot_3/odom", "robot_3/base_link", s) in transforms and states[s].step > 3]
         assert spin_until(ex, lambda: len(paired()) >= 5, 180), world.text()[-2000:]
     finally:
         assert world.stop() == 0, world.text()[-2000:]
     for s in paired():
-        msg, t = states[s], transforms[(tf.WORLD, "robot_3/base_link", s)]
+        msg, t = states[s], transforms[("robot_3/odom", "robot_3/base_link", s)]
+        odom = transforms[(tf.WORLD, "robot_3/odom", s)]  # simulated odometry does not drift: identity
+        assert (odom.transform.translation.x, odom.transform.translation.y, odom.transform.rotation.w) == (0.0, 0.0, 1.0)
         assert msg.header.frame_id == tf.WORLD
         pose = msg.robots[3].pose
         assert (t.transform.translation.x, t.transform.translation.y, t.transform.translation.z) == (pose.x, pose.y, 0.0)
         yaw = 2.0 * math.atan2(t.transform.rotation.z, t.transform.rotation.w)
         assert math.remainder(yaw - pose.theta, 2 * math.pi) == pytest.approx(0.0, abs=1e-12)
-    assert {c for (_, c, _) in transforms} == {f"robot_{i}/base_link" for i in range(5)}
+    assert {c for (_, c, _) in transforms} == {f"robot_{i}/{f}" for i in range(5) for f in ("odom", "base_link")}
 
 
 def test_standin_robot_frames_are_prefixed_by_its_namespace(probe, ros_subprocess_env):
@@ -94,8 +96,8 @@ def test_standin_robot_frames_are_prefixed_by_its_namespace(probe, ros_subproces
     robot = Proc([sys.executable, "-m", "gacc_ros.nodes.standin_robot", "--ros-args", "-r", "__ns:=/epuck7"],
                  ros_subprocess_env)
     dynamic, static, odom, ranges = [], [], [], []
-    node.create_subscription(TFMessage, "/epuck7/tf", lambda m: dynamic.extend(m.transforms), tf.qos())
-    node.create_subscription(TFMessage, "/epuck7/tf_static", lambda m: static.extend(m.transforms), tf.static_qos())
+    node.create_subscription(TFMessage, "/tf", lambda m: dynamic.extend(m.transforms), tf.qos())  # global /tf
+    node.create_subscription(TFMessage, "/tf_static", lambda m: static.extend(m.transforms), tf.static_qos())
     node.create_subscription(Odometry, "/epuck7/odom", odom.append, qos_profile_sensor_data)
     node.create_subscription(Range, "/epuck7/ps2", ranges.append, qos_profile_sensor_data)
     try:

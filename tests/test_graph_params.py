@@ -137,7 +137,7 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     out = tmp_path / "run"
     states = _subscribe(node, WorldState, ["/teamC/world/state"], 100)
     commands = _subscribe(node, MotorCommand, [f"/teamC/robot_{i}/motor_cmd" for i in range(3)], 100)
-    frames = _subscribe(node, TFMessage, ["/teamC/tf"], 100)
+    frames = _subscribe(node, TFMessage, ["/tf"], 100)  # the default convention: one /tf, prefixed frames
     ros = [sys.executable, "-m"]
     procs = {
         "world": Proc(ros + ["gacc_ros.nodes.world_node", "--ros-args", "--params-file", GRAPH, "-r", "__ns:=/teamC",
@@ -150,8 +150,8 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
                                "-p", f"out_dir:={out}", "-p", "evaluator:=embedded"], ros_subprocess_env),
     }
     offered = {}  # topic -> the QoS its live publisher offers, as discovery reports it
-    live = [f"/teamC{t}" for t in ("/world/markers", "/world/state", "/clock", "/tf", "/robot_0/sensors",
-                                   "/robot_0/motor_cmd")] + ["/evolution/generation_summary", "/evolution/lifetime"]
+    live = [f"/teamC{t}" for t in ("/world/markers", "/world/state", "/clock", "/robot_0/sensors",
+                                   "/robot_0/motor_cmd")] + ["/tf", "/evolution/generation_summary", "/evolution/lifetime"]
     try:
         deadline = time.monotonic() + 180
         while time.monotonic() < deadline and not (all(len(c) > 20 for c in commands.values())
@@ -172,9 +172,10 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     assert f"weights_file='{team}' (-p weights_file:={team})" in text["controller"]
     assert all(len(c) > 20 for c in commands.values()), {k: len(v) for k, v in commands.items()}
     assert states["/teamC/world/state"][-1].header.frame_id == "teamC/world"
-    tf = frames["/teamC/tf"][-1].transforms
-    assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("teamC/world", f"teamC/robot_{i}/base_link")
-                                                                    for i in range(3)]
+    tf = [f for f in frames["/tf"] if f.transforms[0].child_frame_id == "teamC/world"][-1].transforms
+    assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("world", "teamC/world")] + \
+        [("teamC/world", f"teamC/robot_{i}/odom") for i in range(3)] + \
+        [(f"teamC/robot_{i}/odom", f"teamC/robot_{i}/base_link") for i in range(3)]
     # what a bag records for each topic (topics.offered_qos) is what its publisher offers
     assert set(offered) == set(live), sorted(offered)
     for name, qos in offered.items():

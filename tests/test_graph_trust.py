@@ -416,3 +416,47 @@ def test_the_managers_bag_logs_the_worlds_sim_time_under_use_sim_time(tmp_path, 
     logged = [(t, _stamp_ns(m.header.stamp)) for _, _, t, m in read_messages(bag, topics=["/world/state"])]
     assert len(logged) >= 40
     assert max(abs(t - s) for t, s in logged) <= 10**8, logged[:5]  # iteration_dt 0.1 s
+
+
+# ---------------------------------------------------------------- item 4: the TF conventions
+
+def test_both_tf_conventions_give_one_tree_with_odom_frames(tmp_path, probe, ros_subprocess_env):
+    """Default (global): a world in /teamT sends on the one /tf, frames prefixed, under the common
+    root `world`, and nothing on /teamT/tf. namespaced: a world in /teamN sends on /teamN/tf with
+    plain frames. Both: world -> robot_i/odom (identity) -> robot_i/base_link, and the world
+    state names the same fixed frame."""
+    from gacc_msgs.msg import WorldState
+    from tf2_msgs.msg import TFMessage
+
+    from gacc_ros.interface import tf, topics
+
+    node, ex = probe
+    params = tmp_path / "world.yaml"
+    params.write_text(yaml.safe_dump({"/**": {"ros__parameters": {
+        "env": "1", "robots": 2, "iterations": 100000, "mode": "free", "rate_hz": 50.0, "autostart": True,
+        "start_timeout": 0.0, "state_every": 1, "markers_every": 0}}}))
+    got = {name: [] for name in ("/tf", "/teamT/tf", "/teamN/tf")}
+    for name, msgs in got.items():
+        node.create_subscription(TFMessage, name, lambda m, msgs=msgs: msgs.append(
+            [(t.header.frame_id, t.child_frame_id, t.transform.translation.x) for t in m.transforms]), tf.qos())
+    states = {}
+    for ns in ("teamT", "teamN"):
+        node.create_subscription(WorldState, f"/{ns}/world/state", lambda m, ns=ns: states.setdefault(ns, m),
+                                 topics.state_qos())
+    worlds = [Proc([sys.executable, "-m", "gacc_ros.nodes.world_node", "--ros-args", "--params-file", str(params),
+                    "-r", f"__ns:=/{ns}", *extra], ros_subprocess_env)
+              for ns, extra in (("teamT", []), ("teamN", ["-p", "tf_convention:=namespaced"]))]
+    try:
+        assert spin_until(ex, lambda: len(got["/tf"]) > 5 and len(got["/teamN/tf"]) > 5 and len(states) == 2, 120), \
+            "".join(w.text()[-1500:] for w in worlds)
+    finally:
+        for w in worlds:
+            assert w.stop() == 0, w.text()[-2000:]
+    links = lambda msgs: [(p, c) for p, c, _ in msgs[-1]]  # noqa: E731
+    assert links(got["/tf"]) == [("world", "teamT/world")] + [("teamT/world", f"teamT/robot_{i}/odom") for i in (0, 1)] \
+        + [(f"teamT/robot_{i}/odom", f"teamT/robot_{i}/base_link") for i in (0, 1)]
+    assert got["/teamT/tf"] == []
+    assert links(got["/teamN/tf"]) == [("world", f"robot_{i}/odom") for i in (0, 1)] + \
+        [(f"robot_{i}/odom", f"robot_{i}/base_link") for i in (0, 1)]
+    assert [x for _, _, x in got["/teamN/tf"][-1][:2]] == [0.0, 0.0]  # odom is world: no drift in simulation
+    assert (states["teamT"].header.frame_id, states["teamN"].header.frame_id) == ("teamT/world", "world")

@@ -61,7 +61,8 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
         _stop(proc)
     assert client.channels["/tf"]["schemaName"] == "tf2_msgs/msg/TFMessage"
     tf = client.decode("/tf", got["/tf"][-1][1]).transforms  # the recorded frames, for a 3D panel by frame
-    assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("world", f"robot_{i}/base_link") for i in range(10)]
+    assert [(t.header.frame_id, t.child_frame_id) for t in tf] == [("world", f"robot_{i}/odom") for i in range(10)] + \
+        [(f"robot_{i}/odom", f"robot_{i}/base_link") for i in range(10)]
     assert all(0 <= t.transform.translation.x <= 10 and 0 <= t.transform.translation.y <= 10 for t in tf)
     positions = _robots(client, got["/world/scene"])
     assert all(p.shape == (10, 2) for p in positions)  # one entity per robot of the recorded team
@@ -133,7 +134,7 @@ def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
     s = client.decode("/robot_2/sensors", got["/robot_2/sensors"][-1][1])
     assert s.robot_id == 2 and len(s.ir) == 8
     tf = client.decode("/tf", got["/tf"][-1][1]).transforms
-    assert [t.child_frame_id for t in tf] == [f"robot_{i}/base_link" for i in range(3)]
+    assert [t.child_frame_id for t in tf] == [f"robot_{i}/{k}" for k in ("odom", "base_link") for i in range(3)]
     g = client.decode("/evolution/generation_summary", got["/evolution/generation_summary"][0][1])
     assert g.method == "cone" and g.env == "4" and 1 <= g.generation <= 3
 

@@ -101,6 +101,8 @@ def test_clock_and_tf_are_the_builders_messages(ros_workspace):
     pose = np.random.default_rng(2).uniform(-4, 4, (12, 3))
     pose[0, 2] = -0.0
     assert _same(wire.RobotsTFWire(12).encode(3.3, pose), tf.robots(messages.time(3.3), pose))
+    assert _same(wire.RobotsTFWire(12, "teamA/", root=True).encode(3.3, pose),
+                 tf.robots(messages.time(3.3), pose, "teamA/", root=True))
 
 
 def test_a_record_refuses_bytes_of_another_layout(ros_workspace):

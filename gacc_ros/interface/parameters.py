@@ -25,6 +25,9 @@ EVOLUTION_ONLY = ("contact_iterations", "generations", "genotypes_per_population
                   "stagnation_w", "stagnation_signal", "threshold_scale", "delta_gst", "delta_sst",
                   "specialization_threshold", "shaping_generations", "shaping_epochs", "shaping_population")
 TABLE1_WORLD = {k: s for k, s in TABLE1.items() if k not in EVOLUTION_ONLY}
+TF_CONVENTION = Spec("global", str, None, None, "global: one /tf for the domain, frames prefixed by the namespace, "
+                     "under a common root 'world'; namespaced: the namespace's tf topic (/teamA/tf), plain frames "
+                     "(gacc_ros/interface/tf.py)")
 
 SHARED = {
     "env": Spec("1", str, None, None, "environment name, 1-10 (Table 3) or a shaping task (gacc_ros.task registry)"),
@@ -45,7 +48,9 @@ WORLD = {
     "markers_every": Spec(10, int, 0, 1000000, "publish /world/markers every k steps (0: never)"),
     "exit_when_done": Spec(False, bool, None, None, "exit when an autostarted run (epoch, or loop) is done"),
     "frame_prefix": Spec("", str, None, None, "put before every frame the world names (/tf, headers, markers), "
-                         "e.g. 'teamA/'; not set: the node's namespace ('/teamA' -> 'teamA/', root -> '')"),
+                         "e.g. 'teamA/'; not set: the namespace's ('/teamA' -> 'teamA/', root -> '') with "
+                         "tf_convention global, none with namespaced"),
+    "tf_convention": TF_CONVENTION,
 }
 
 CONTROLLER = {
@@ -65,6 +70,7 @@ MANAGER = {
     "connect_timeout": Spec(30.0, float, 1.0, 600.0, "seconds to wait for the world and the controllers to appear"),
     "world_timeout": Spec(5.0, float, 0.5, 600.0, "seconds without a /clock tick from the world during an epoch "
                           "before the run fails (keep it above the world's command_timeout)"),
+    "tf_convention": TF_CONVENTION,  # where the world's /tf is, to record it
 }
 
 # every parameter a graph params file (config/graph.yaml) may set, in any section
@@ -105,16 +111,18 @@ def _check_choice(name: str, value: Any, choices: Mapping[str, tuple]) -> None:
 
 
 def declare(node, specs: Mapping[str, Spec], known=None, removed: Mapping[str, str] | None = None,
-            live=(), choices: Mapping[str, tuple] | None = None) -> dict[str, Any]:
+            live=(), choices: Mapping[str, tuple] | None = None, overrides: Mapping[str, Any] | None = None
+            ) -> dict[str, Any]:
     """Declare each parameter with its description and range; check the given value first.
     known: the names a params file may set for this node (default: specs); removed: names of
     earlier versions -> what replaced them; live: the names that may change while the node
     runs (the others, the structure, are read-only); choices: parameter -> its allowed values.
+    overrides: the node's given values (`given`), for a node that declares in several calls.
     Returns name -> value; a live change that passes the same checks updates it, a bad one is
     refused with the reason."""
     from rcl_interfaces.msg import SetParametersResult
 
-    overrides = given(node)
+    overrides = given(node) if overrides is None else overrides
     allowed = set(specs if known is None else known)
     unknown = sorted(k for k in overrides if k not in allowed)
     gone = [k for k in unknown if k in (removed or {})]
@@ -165,11 +173,12 @@ def given(node) -> dict[str, Any]:
 
 
 def declare_graph(node, section: Mapping[str, Spec], choices: Mapping[str, tuple] | None = None, live=(),
-                  table: Mapping[str, Spec] = TABLE1):
+                  table: Mapping[str, Spec] = TABLE1, overrides: Mapping[str, Any] | None = None):
     """A graph node's parameters (the Table 1 ones of `table`, SHARED and its own section; any
-    name of GRAPH may be in its params file). choices: parameter -> its allowed values; live:
-    see declare. Returns (values, the gacc_ros.params dict)."""
-    values = declare(node, {**table, **SHARED, **section}, known=GRAPH, live=live, choices=choices)
+    name of GRAPH may be in its params file). choices: parameter -> its allowed values; live,
+    overrides: see declare. Returns (values, the gacc_ros.params dict)."""
+    values = declare(node, {**table, **SHARED, **section}, known=GRAPH, live=live, choices=choices,
+                     overrides=overrides)
     return values, table1(values)
 
 

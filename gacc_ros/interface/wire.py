@@ -272,26 +272,30 @@ class ClockWire:
 
 
 class RobotsTFWire:
-    """tf2_msgs/TFMessage world -> robot_<i>/base_link of n robots (`tf.robots`), every frame
-    after frame_prefix (a namespaced world's, tf.py)."""
+    """The world's tf2_msgs/TFMessage of n robots (`tf.robots`: world -> robot_<i>/odom,
+    robot_<i>/odom -> robot_<i>/base_link, and with root the common root), every frame after
+    frame_prefix (tf.py's conventions)."""
 
-    def __init__(self, n: int, frame_prefix: str = ""):
-        world, robots = frame_prefix + tf.WORLD, [frame_prefix + tf.robot_frame(i) for i in range(n)]
-        frames = [{"header": {"frame_id": len(world)}, "child_frame_id": len(r)} for r in robots]
+    def __init__(self, n: int, frame_prefix: str = "", root: bool = False):
+        links = tf.robot_links(n, frame_prefix, root)
+        frames = [{"header": {"frame_id": len(parent)}, "child_frame_id": len(child)} for parent, child, _ in links]
         self._record = cdr.Record(cdr.Layout(tf.TYPE, {"transforms": frames}))
-        self._frames = {"transforms.header.frame_id": world.encode() * n,
-                        "transforms.child_frame_id": "".join(robots).encode()}
+        self._frames = {"transforms.header.frame_id": "".join(p for p, _, _ in links).encode(),
+                        "transforms.child_frame_id": "".join(c for _, c, _ in links).encode()}
+        self.fixed = len(links) - n  # identity transforms before the robots' poses
         self.n = n
 
     def encode(self, seconds: float, pose) -> bytes:
-        """pose (n, 3) x, y, heading; the bytes of tf.robots(messages.time(seconds), pose)."""
+        """pose (n, 3) x, y, heading; the bytes of tf.robots(messages.time(seconds), pose, ...)."""
         sec, nanosec = _stamp(seconds)
         z, w = tf.quaternions(pose[:, 2])
-        return self._record.pack({**self._frames, "transforms.header.stamp.sec": [sec] * self.n,
-                                  "transforms.header.stamp.nanosec": [nanosec] * self.n,
-                                  "transforms.transform.translation.x": [float(v) for v in pose[:, 0]],
-                                  "transforms.transform.translation.y": [float(v) for v in pose[:, 1]],
-                                  "transforms.transform.rotation.z": z, "transforms.transform.rotation.w": w})
+        k, zeros = self.fixed + self.n, [0.0] * self.fixed
+        return self._record.pack({**self._frames, "transforms.header.stamp.sec": [sec] * k,
+                                  "transforms.header.stamp.nanosec": [nanosec] * k,
+                                  "transforms.transform.translation.x": zeros + [float(v) for v in pose[:, 0]],
+                                  "transforms.transform.translation.y": zeros + [float(v) for v in pose[:, 1]],
+                                  "transforms.transform.rotation.z": zeros + z,
+                                  "transforms.transform.rotation.w": [1.0] * self.fixed + w})
 
 
 def _stamp(seconds: float) -> tuple[int, int]:

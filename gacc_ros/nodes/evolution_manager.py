@@ -43,7 +43,8 @@ class EvolutionManager(Node):
         from gacc_ros.evolution import registry
 
         self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded"),
-                                                                                   "method": tuple(registry.names())})
+                                                                                   "method": tuple(registry.names()),
+                                                                                   "tf_convention": tf.CONVENTIONS})
         self.env, self.method = str(self.v["env"]), str(self.v["method"])
         self.n = environments.team_size(self.env, int(self.v["robots"]), "parameter 'robots'")
         self.summary_pub = self.create_publisher(GenerationSummary, topics.node_relative(topics.SUMMARY), topics.latched_qos())
@@ -102,8 +103,11 @@ class EvolutionManager(Node):
             if self.bag is not None:  # the world's frames of every step, so the bag draws in 3D by frame
                 from tf2_msgs.msg import TFMessage
 
-                self.create_subscription(TFMessage, topics.node_relative(tf.TF), lambda m: self._record(tf.TF, m),
-                                         tf.qos(), raw=True)
+                convention = self.v["tf_convention"]
+                # the global /tf carries every team of the domain: this world's messages name its root
+                ours = (tf.default_prefix(convention, self.get_namespace()) + tf.WORLD).encode()
+                self.create_subscription(TFMessage, tf.topic(convention),
+                                         lambda m: self._record(tf.TF, m) if ours in m else None, tf.qos(), raw=True)
         return ev
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:

@@ -22,8 +22,10 @@ within reach is gripped on the next physics step; the width starts as initial_gr
 lamp moves with the robot and lights no sensor (the simulation's sensors see free blocks only).
 `carrying` (std_msgs/Bool) says whether a lamp is held, at the sensor rate and on every change.
 
-Frames (REP 105, gacc_ros.interface.tf), prefixed with the node's namespace (`/epuck1` ->
-`epuck1/`, none in the root namespace) so that several robots' trees do not collide:
+Frames (REP 105, gacc_ros.interface.tf), by `tf_convention`: global (the default) on the one
+/tf and /tf_static, prefixed with the node's namespace (`/epuck1` -> `epuck1/`, none in the root
+namespace) so that several robots' trees do not collide; namespaced on the namespace's tf
+topics with plain names:
 `odom -> base_link` on /tf with every odometry message, `base_link -> ps<k>` and
 `base_link -> ls<k>` (each sensor on the body's rim at its bearing, facing out) once on
 /tf_static. The Range, Illuminance and Odometry headers name the same frames.
@@ -45,7 +47,7 @@ from tf2_msgs.msg import TFMessage
 
 from gacc_ros import params as sim_params
 from gacc_ros.deploy.config import EPUCK_BEARINGS
-from gacc_ros.interface import parameters, tf, topics
+from gacc_ros.interface import parameters, tf
 from gacc_ros.nodes.entry import run_node
 from gacc_ros.params import Spec
 
@@ -82,6 +84,7 @@ PARAMS = {
     "grip_reach": _spec(_SIM["grip_reach"], "[m] robot centre to lamp distance within which a lamp can be gripped", 0.0, 1.0),
     "gripper_threshold": _spec(_SIM["gripper_threshold"], "gripper width below this grips type A, else type B", 0.0, 1.0),
     "gripper_persistent": _spec(bool(_SIM["gripper_persistent"]), "the gripper keeps its width and grips a matching lamp it meets"),
+    "tf_convention": parameters.TF_CONVENTION,
     "initial_gripper": _spec(min(int(_SIM["initial_gripper"]), 2), "gripper width at the start: 0 closed, 1 half (A), 2 full (B)", 0, 2),
 }
 
@@ -89,7 +92,7 @@ PARAMS = {
 class StandinRobot(Node):
     def __init__(self) -> None:
         super().__init__("standin_robot", automatically_declare_parameters_from_overrides=True)  # parameters.given
-        p = parameters.declare(self, PARAMS)
+        p = parameters.declare(self, PARAMS, choices={"tf_convention": tf.CONVENTIONS})
         self.p = p
         self.space = pymunk.Space()
         size = p["arena_size"]
@@ -123,9 +126,10 @@ class StandinRobot(Node):
         self.ls = [self.create_publisher(Illuminance, f"ls{i}", qos_profile_sensor_data) for i in range(8)]
         self.odom = self.create_publisher(Odometry, "odom", qos_profile_sensor_data)
         self.carrying_pub = self.create_publisher(Bool, "carrying", 10)
-        self.prefix = tf.prefix_of(self.get_namespace())
-        self.tf_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF), tf.qos())
-        self.tf_static_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF_STATIC), tf.static_qos())
+        convention = p["tf_convention"]
+        self.prefix = tf.default_prefix(convention, self.get_namespace())
+        self.tf_pub = self.create_publisher(TFMessage, tf.topic(convention), tf.qos())
+        self.tf_static_pub = self.create_publisher(TFMessage, tf.topic(convention, tf.TF_STATIC), tf.static_qos())
         self._publish_sensor_frames()
         self.dt = 1.0 / p["physics_rate_hz"]
         self.create_timer(self.dt, self._physics)

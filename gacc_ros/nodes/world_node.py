@@ -45,7 +45,7 @@ WORLD_LIVE = ("command_timeout", "start_timeout", "state_every", "markers_every"
 
 class WorldNode(Node):
     # logged at start with the file section or -p each value came from
-    KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "frame_prefix", "use_sim_time")
+    KEY_PARAMETERS = ("mode", "env", "robots", "seed", "iterations", "tf_convention", "frame_prefix", "use_sim_time")
 
     def __init__(self, name: str = "world_node"):
         super().__init__(name, automatically_declare_parameters_from_overrides=True)  # parameters.given
@@ -55,11 +55,17 @@ class WorldNode(Node):
         from tf2_msgs.msg import TFMessage
         from visualization_msgs.msg import MarkerArray
 
-        # frames default to the namespace's prefix, so two namespaced worlds on one /tf do not collide
-        prefix = dataclasses.replace(parameters.WORLD["frame_prefix"], default=tf.prefix_of(self.get_namespace()))
-        self.v, self.params = parameters.declare_graph(self, {**parameters.WORLD, "frame_prefix": prefix},
-                                                       {"mode": ("lockstep", "free")}, live=WORLD_LIVE,
-                                                       table=parameters.TABLE1_WORLD)
+        # on the global /tf, frames default to the namespace's prefix, so that two namespaced
+        # worlds do not collide; the convention decides the prefix's default, so it comes first
+        given = parameters.given(self)
+        convention = parameters.declare(self, {"tf_convention": parameters.TF_CONVENTION}, known=parameters.GRAPH,
+                                        choices={"tf_convention": tf.CONVENTIONS}, overrides=given)["tf_convention"]
+        prefix = dataclasses.replace(parameters.WORLD["frame_prefix"],
+                                     default=tf.default_prefix(convention, self.get_namespace()))
+        section = {**{k: s for k, s in parameters.WORLD.items() if k != "tf_convention"}, "frame_prefix": prefix}
+        self.v, self.params = parameters.declare_graph(self, section, {"mode": ("lockstep", "free")}, live=WORLD_LIVE,
+                                                       table=parameters.TABLE1_WORLD, overrides=given)
+        self.tf_convention = convention
         self.frame_prefix = str(self.v["frame_prefix"])
         self.world_frame = self.frame_prefix + tf.WORLD
         self.lockstep = self.v["mode"] == "lockstep"
@@ -71,7 +77,7 @@ class WorldNode(Node):
         self._WorldState, self._Clock = WorldState, Clock
         # the per-step topics go as CDR bytes (interface/wire.py): no Python message per robot and step
         self.sensors_wire, self.command_wire = wire.SensorsWire(self.frame_prefix), wire.CommandWire()
-        self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n, self.frame_prefix)
+        self.clock_wire, self.tf_wire = wire.ClockWire(), wire.RobotsTFWire(self.n, self.frame_prefix, root=convention == "global")
         self._warm_up()  # before any topic or service shows: a client that sees them finds the node ready
 
         self.sensor_pubs = [self.create_publisher(RobotSensors, topics.node_relative(topics.sensors_topic(i)), topics.sensors_qos())
@@ -83,7 +89,7 @@ class WorldNode(Node):
         self.state_pub = self.create_publisher(WorldState, topics.node_relative(topics.STATE), topics.state_qos())
         self.marker_pub = self.create_publisher(MarkerArray, topics.node_relative(topics.MARKERS), topics.markers_qos())
         self.clock_pub = self.create_publisher(Clock, topics.node_relative(topics.CLOCK), topics.clock_qos())
-        self.tf_pub = self.create_publisher(TFMessage, topics.node_relative(tf.TF), tf.qos())
+        self.tf_pub = self.create_publisher(TFMessage, tf.topic(convention), tf.qos())
         self.create_service(ResetEpoch, topics.node_relative(topics.RESET_SERVICE), self._on_reset)
         self.create_service(GetWorldState, topics.node_relative(topics.GET_STATE_SERVICE), self._on_get_state)
 
