@@ -193,7 +193,8 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
     assert len(frames) >= 0.9 * len(states) and all(  # the tf subscription may miss a first step or two
         [t.child_frame_id for t in f.transforms] == [f"robot_{i}/{k}" for k in ("odom", "base_link") for i in range(3)]
         for f in frames)
-    assert {(t.transform.translation.x, t.transform.translation.y) for t in frames[-1].transforms} <= poses
+    assert {(t.transform.translation.x, t.transform.translation.y) for t in frames[-1].transforms
+            if t.child_frame_id.endswith("base_link")} <= poses
     meta = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     durability = {t["topic_metadata"]["name"]: t["topic_metadata"]["offered_qos_profiles"][0]["durability"]
                   for t in meta["topics_with_message_count"]}

@@ -68,15 +68,21 @@ def test_a_signal_ends_the_embedded_manager_with_a_closed_bag(tmp_path, probe, r
     closed (the mcap library reads the summary), exit 130."""
     from tests.test_ros_package import get_param
 
+    from gacc_msgs.msg import ControllerWeights
+
+    from gacc_ros.interface import topics
+
     node, ex = probe
+    teams = []
+    node.create_subscription(ControllerWeights, "/stop_test" + topics.TEAM, teams.append, topics.latched_qos())
     proc, bag = _embedded_manager(tmp_path, ros_subprocess_env)
     try:
-        assert proc.wait_for("parameters:", 120), proc.text()[-3000:]
+        # the first team is sent just before its lifetime (3000 iterations) is evaluated
+        assert spin_until(ex, lambda: len(teams) >= 3 or proc.p.poll() is not None, 180), proc.text()[-3000:]
         assert get_param(node, ex, "/stop_test/evolution_manager", "evaluator") == "embedded"
-        time.sleep(1.0)  # well inside the first lifetime (3000 iterations)
         sent = time.monotonic()
         proc.p.send_signal(signum)
-        proc.p.wait(timeout=10)
+        proc.p.wait(timeout=60)  # a bound, not a speed goal: it never ended before (0.5-0.8 s on an idle machine)
         took = time.monotonic() - sent
     finally:
         proc.stop()
@@ -229,7 +235,7 @@ def test_no_frame_is_sent_twice_at_one_stamp_across_epoch_resets(tmp_path, probe
     world = Proc([sys.executable, "-m", "gacc_ros.nodes.world_node", "--ros-args", "--params-file", str(params),
                   "-r", "__ns:=/tf_reset"], ros_subprocess_env)
     pairs = []
-    node.create_subscription(TFMessage, "/tf_reset" + tf.TF, lambda m: pairs.extend(
+    node.create_subscription(TFMessage, tf.TF, lambda m: pairs.extend(  # the default convention: the one /tf
         (t.child_frame_id, t.header.stamp.sec * 10**9 + t.header.stamp.nanosec) for t in m.transforms), tf.qos())
     try:
         assert spin_until(ex, lambda: max((s for _, s in pairs), default=0) >= 4 * 10**9, 120), world.text()[-2000:]
@@ -238,6 +244,8 @@ def test_no_frame_is_sent_twice_at_one_stamp_across_epoch_resets(tmp_path, probe
     repeated = {p: k for p, k in Counter(pairs).items() if k > 1}
     assert repeated == {}, sorted(repeated)[:5]
     assert len({s for _, s in pairs}) >= 35  # 40 steps (8 resets) seen, give or take the first
+    assert {c for c, _ in pairs} == {"tf_reset/world"} | {f"tf_reset/robot_{i}/{f}" for i in range(3)
+                                                          for f in ("odom", "base_link")}
 
 
 # ---------------------------------------------------------------- item 5: discovery and domain as set
