@@ -76,23 +76,29 @@ def due(t_ns: int, first_ns: int, rate: float) -> float:
 def converted(src, cls):
     """A message of the installed class cls with the fields of src (a message decoded by the
     bag's definition) that cls has; a field the bag lacks keeps its default."""
-    from rosidl_parser.definition import AbstractNestedType, NamespacedType
-
     out = cls()
-    for name, slot in zip(cls.get_fields_and_field_types(), cls.SLOT_TYPES):
+    for name, kind in cls.get_fields_and_field_types().items():
         if not hasattr(src, name):
             continue
-        value = getattr(src, name)
-        if isinstance(slot, NamespacedType):
-            value = converted(value, _class_of(slot))
-        elif isinstance(slot, AbstractNestedType) and isinstance(slot.value_type, NamespacedType):
-            value = [converted(v, _class_of(slot.value_type)) for v in value]
+        value, nested = getattr(src, name), _message_class(kind)
+        if nested is not None:
+            value = [converted(v, nested) for v in value] if _is_array(kind) else converted(value, nested)
         setattr(out, name, value)
     return out
 
 
-def _class_of(t):
-    return getattr(importlib.import_module(".".join(t.namespaces)), t.name)
+def _is_array(kind: str) -> bool:
+    return kind.startswith("sequence<") or kind.endswith("]")
+
+
+def _message_class(kind: str):
+    """The class of a field type such as 'std_msgs/Header' or 'sequence<gacc_msgs/RobotState>'
+    (None for a primitive type)."""
+    base = kind.removeprefix("sequence<").split(">")[0].split(",")[0].split("[")[0].strip()
+    if "/" not in base:
+        return None
+    pkg, name = base.split("/")
+    return getattr(importlib.import_module(f"{pkg}.msg"), name)
 
 
 def changed_topics(wanted) -> dict[str, str]:
