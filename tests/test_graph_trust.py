@@ -410,7 +410,8 @@ def test_a_gacc_evolve_bag_stamps_every_message_with_its_clock(tmp_path, ros_sub
 def test_the_managers_bag_logs_the_worlds_sim_time_under_use_sim_time(tmp_path, ros_workspace, ros_subprocess_env):
     """The manager logs each message at receipt on its node's clock, as rosbag2 does: with
     use_sim_time that is the world's /clock, so each recorded /world/state's log time is its
-    stamp (the clock tick and the state of a step may arrive in either order: one step apart)."""
+    stamp, give or take the few steps by which the clock's and the state's callbacks may
+    overtake each other under load (wall time would be 56 years off)."""
     import subprocess
 
     from gacc_ros.io.bag_reader import read_messages
@@ -423,7 +424,8 @@ def test_the_managers_bag_logs_the_worlds_sim_time_under_use_sim_time(tmp_path, 
     assert run.returncode == 0, run.stderr[-3000:]
     logged = [(t, _stamp_ns(m.header.stamp)) for _, _, t, m in read_messages(bag, topics=["/world/state"])]
     assert len(logged) >= 40
-    assert max(abs(t - s) for t, s in logged) <= 10**8, logged[:5]  # iteration_dt 0.1 s
+    assert max(abs(t - s) for t, s in logged) <= 10**9, logged[:5]  # 10 steps of iteration_dt 0.1 s
+    assert [t for t, _ in logged] == sorted(t for t, _ in logged)  # receipt on one clock
 
 
 # ---------------------------------------------------------------- item 4: the TF conventions
