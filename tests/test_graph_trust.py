@@ -202,12 +202,17 @@ def test_the_player_refuses_a_bag_of_other_type_hashes_in_one_line(tmp_path, ros
 def test_by_bag_schema_republishes_an_old_bag_as_the_installed_type(tmp_path, probe, ros_subprocess_env):
     """--by-bag-schema: each message decoded by the bag's definition, sent as today's type: a
     subscriber of the installed WorldState gets every field the bag had, robot_counts empty."""
+    from gacc_msgs.msg import WorldState
+
+    from gacc_ros.interface import topics
+
     node, ex = probe
     bag = tmp_path / "old.mcap"
     states = _old_state_bag(bag)
+    got = []  # subscribed before the player starts: its three volatile messages all count
+    node.create_subscription(WorldState, topics.STATE, got.append, topics.state_qos())
     proc = _replay([bag, "--by-bag-schema", "--delay", "2.0"], ros_subprocess_env)
     try:
-        got = _late_subscribers(node, ex, proc, {"/world/state": "gacc_msgs/msg/WorldState"})["/world/state"]
         spin_until(ex, lambda: len(got) == 3 and proc.p.poll() is not None, 60)
     finally:
         proc.stop()
