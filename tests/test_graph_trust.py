@@ -211,7 +211,8 @@ def test_by_bag_schema_republishes_an_old_bag_as_the_installed_type(tmp_path, pr
     states = _old_state_bag(bag)
     got = []  # subscribed before the player starts: its three volatile messages all count
     node.create_subscription(WorldState, topics.STATE, got.append, topics.state_qos())
-    proc = _replay([bag, "--by-bag-schema", "--delay", "2.0"], ros_subprocess_env)
+    # two fresh participants can take a few seconds (the next discovery announcement) to meet
+    proc = _replay([bag, "--by-bag-schema", "--delay", "8.0"], ros_subprocess_env)
     try:
         spin_until(ex, lambda: len(got) == 3 and proc.p.poll() is not None, 60)
     finally:
