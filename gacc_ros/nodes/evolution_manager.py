@@ -19,6 +19,7 @@ LifetimeResult.faults.
 from __future__ import annotations
 
 import sys
+import threading
 import time
 
 import numpy as np
@@ -36,10 +37,14 @@ class EvolutionManager(Node):
     KEY_PARAMETERS = ("method", "generations", "evaluator", "out_dir", "bag", "env", "robots", "use_sim_time")
 
     def __init__(self, name: str = "evolution_manager"):
-        super().__init__(name)
+        super().__init__(name, automatically_declare_parameters_from_overrides=True)  # parameters.given
         from gacc_msgs.msg import GenerationSummary, LifetimeResult
 
-        self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded")})
+        from gacc_ros.evolution import registry
+
+        self.v, self.params = parameters.declare_graph(self, parameters.MANAGER, {"evaluator": ("graph", "embedded"),
+                                                                                   "method": tuple(registry.names()),
+                                                                                   "tf_convention": tf.CONVENTIONS})
         self.env, self.method = str(self.v["env"]), str(self.v["method"])
         self.n = environments.team_size(self.env, int(self.v["robots"]), "parameter 'robots'")
         self.summary_pub = self.create_publisher(GenerationSummary, topics.node_relative(topics.SUMMARY), topics.latched_qos())
@@ -80,7 +85,9 @@ class EvolutionManager(Node):
 
     def _record(self, topic: str, msg) -> None:
         if self.bag is not None:
-            self.bag.write(topic, msg, time.time_ns())  # log time = receipt, as rosbag2
+            # log time = receipt on the node's clock, as rosbag2: wall time, or with
+            # use_sim_time the world's /clock, the time base of the stamps (docs/graph.md, "Time")
+            self.bag.write(topic, msg, self.get_clock().now().nanoseconds)
 
     def _make_evaluator(self, executor, stopped):
         if self.v["evaluator"] == "embedded":
@@ -96,8 +103,11 @@ class EvolutionManager(Node):
             if self.bag is not None:  # the world's frames of every step, so the bag draws in 3D by frame
                 from tf2_msgs.msg import TFMessage
 
-                self.create_subscription(TFMessage, topics.node_relative(tf.TF), lambda m: self._record(tf.TF, m),
-                                         tf.qos(), raw=True)
+                convention = self.v["tf_convention"]
+                # the global /tf carries every team of the domain: this world's messages name its root
+                ours = (tf.default_prefix(convention, self.get_namespace()) + tf.WORLD).encode()
+                self.create_subscription(TFMessage, tf.topic(convention),
+                                         lambda m: self._record(tf.TF, m) if ours in m else None, tf.qos(), raw=True)
         return ev
 
     def evaluate(self, teams: np.ndarray, seeds: np.ndarray) -> EvalResult:
@@ -107,7 +117,11 @@ class EvolutionManager(Node):
             for team in teams:
                 for i, controller in enumerate(team):
                     self._team(messages.weights(self.method, i, self.generation, controller))
-        result = self.evaluator.evaluate(teams, seeds)
+        if self.v["evaluator"] == "embedded":  # a lifetime never returns to a loop: a signal ends it there
+            with self.stopped.interruptible():
+                result = self.evaluator.evaluate(teams, seeds)
+        else:
+            result = self.evaluator.evaluate(teams, seeds)
         faults = self.evaluator.faults if self.v["evaluator"] == "graph" else None  # only there can robots fail
         for k in range(len(result.fitness)):
             f = np.zeros(self.n, dtype=np.int64) if faults is None else faults[k]
@@ -129,7 +143,22 @@ class EvolutionManager(Node):
         self.generation, self.evaluations, self.t_generation = generation + 1, 0, time.monotonic()
 
     def run(self, executor, stopped) -> None:
-        """The evolution, through evolution.start; executor spins this node while it waits."""
+        """The evolution, through evolution.start. The graph evaluator spins this node while it
+        waits; beside the embedded one a thread spins it (parameter services, late subscribers)."""
+        self.stopped = stopped
+        if self.v["evaluator"] == "graph":
+            self._run(executor, stopped)
+            return
+        done = threading.Event()
+        spinner = threading.Thread(target=_spin_until, args=(executor, done), name="spin", daemon=True)
+        spinner.start()
+        try:
+            self._run(executor, stopped)
+        finally:
+            done.set()
+            spinner.join()
+
+    def _run(self, executor, stopped) -> None:
         from gacc_ros.evolution import start as boundary
 
         self.evaluator = self._make_evaluator(executor, stopped)
@@ -145,6 +174,11 @@ class EvolutionManager(Node):
         if self.bag is not None:
             self.bag.close()
             self.bag = None
+
+
+def _spin_until(executor, done: threading.Event) -> None:
+    while not done.is_set():
+        executor.spin_once(timeout_sec=0.1)
 
 
 class _Published(Closing):
