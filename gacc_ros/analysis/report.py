@@ -64,19 +64,22 @@ def _bool(v: str) -> bool:
 KEPT_ROWS = "runs/*/env*/team*/run*/rows.csv"  # a kept results folder (experiment.store)
 
 
-def load_results(path: str | Path) -> list[dict]:
+def load_results(path: str | Path, grid: dict | None = None) -> list[dict]:
     """A grid's results.csv (or its folder, or its kept results folder), every cell checked
-    (gacc_ros.analysis.tables)."""
+    (gacc_ros.analysis.tables). A kept folder is read run by run, each run's files checked as
+    `gacc experiment` checks a fresh run's (analysis.kept.check_run) against grid.json (`grid`)."""
+    from gacc_ros.analysis import kept
     from gacc_ros.analysis.tables import KEY, read_results
 
     path = Path(path)
     if path.is_dir() and not (path / "results.csv").exists():
-        files = sorted(f for f in path.glob(KEPT_ROWS) if (f.parent / "done.json").is_file())
-        if not files:
+        folders = kept.run_folders(path)
+        if not folders:
             raise ConfigError(f"{path}: holds neither results.csv nor finished runs ({KEPT_ROWS} with done.json)")
         rows, seen = [], {}
-        for f in files:
-            for r in read_results(f):
+        for d in folders:
+            f = d / "rows.csv"
+            for r in kept.check_run(d, kept.run_folder(d, path), grid):
                 key = tuple(r[k] for k in KEY)
                 if key in seen:
                     raise ConfigError(f"{f}: repeats the rows of {seen[key]}")
@@ -283,15 +286,11 @@ def label_table(rows: list[dict]) -> tuple[list[dict], str]:
 
 
 def _jsonl(path: Path) -> list[dict]:
-    out = []
-    for line in path.read_text(errors="replace").splitlines():
-        try:
-            rec = json.loads(line)
-        except ValueError:
-            continue  # a line a kill cut short says nothing
-        if isinstance(rec, dict):
-            out.append(rec)
-    return out
+    """A generation log, bounded and finite (analysis.kept.read_log); a line a kill cut short
+    says nothing and is left out."""
+    from gacc_ros.analysis.kept import read_log
+
+    return read_log(path, strict=False)
 
 
 def _summary(log: list[dict]) -> dict:
@@ -319,12 +318,14 @@ def dynamics_table(grid_dir: Path, runs: list[dict] | None = None) -> tuple[list
     specialised controllers among CONE's fittest, the blocks dropped per lifetime in training
     (where the log has them) and (from `runs`) by the fittest team in its test phase; means over
     runs. Empty when no run folders are beside results.csv (or in the kept results folder)."""
+    from gacc_ros.analysis.kept import run_folder
+
     per = defaultdict(list)
-    for path in sorted(Path(grid_dir).glob("runs/*/env*/team*/run*/generations.jsonl")):
+    for path in sorted(Path(grid_dir).glob("runs/*/*/*/*/generations.jsonl")):
+        where = run_folder(path.parent, grid_dir)  # a folder not named as gacc names them is refused
         log = [g for g in _jsonl(path) if all(isinstance(g.get(k), (int, float)) for k in ("best", "best_ever"))]
         if log:
-            method, env, team = path.parts[-5], path.parts[-4][3:], int(path.parts[-3][4:])
-            per[(method, env, team)].append(log)
+            per[(where["method"], where["env"], where["team"])].append(log)
     recs = []
     for (method, env, team), logs in sorted(per.items(), key=lambda kv: (kv[0][0], env_key(kv[0][1]), kv[0][2])):
         def mean(f):
@@ -475,11 +476,12 @@ def paired_view(sig: list[dict]) -> list[dict]:
 def incomplete_cells(runs: list[dict], grid_cfg: dict | None) -> list[tuple[str, str, int, int, int]]:
     """(method, env, team, runs there, runs planned) for every cell of grid.json's blocks that has
     fewer finished runs than planned (a grid still running, or one that lost runs)."""
+    from gacc_ros.analysis.kept import blocks
+
     if not grid_cfg:
         return []
-    blocks = grid_cfg.get("cells") or [[grid_cfg["methods"], grid_cfg["envs"], grid_cfg["teams"], grid_cfg["runs"]]]
     planned = defaultdict(set)
-    for methods, envs, teams, n in blocks:
+    for methods, envs, teams, n in blocks(grid_cfg):  # checked (kept.check_grid): at most MAX_GRID_RUNS runs
         for m in methods:
             for e in envs:
                 for t in teams:
@@ -628,16 +630,19 @@ def _json_input(path, what: str, kind: type):
 
 def make_report(results: str | Path, out: str | Path, paper_path: str | Path | None = None,
                 bench_path: str | Path | None = None, command: str | None = None) -> Path:
+    from gacc_ros.analysis.kept import check_grid
+
     results = Path(results)
     out = Path(out)
-    rows = load_results(results)  # every input is read and checked before anything is written
-    paper = load_yaml(paper_path or PAPER)
     grid_file = results.parent / "grid.json" if results.is_file() else results / "grid.json"
-    grid_cfg = _json_input(grid_file, "grid file", dict) if grid_file.exists() else None
+    grid_cfg = check_grid(_json_input(grid_file, "grid file", dict), str(grid_file)) if grid_file.exists() else None
+    rows = load_results(results, grid_cfg)  # every input is read and checked before anything is written
+    paper = load_yaml(paper_path or PAPER)
     bench = _json_input(bench_path, "benchmark file", list) if bench_path else None
     ref_path = (results.parent if results.is_file() else results) / reference_cells.FILE
     ref = reference_cells.load(ref_path) if ref_path.exists() else None
     runs = run_table(rows)
+    dyn, dyn_md = dynamics_table(results.parent if results.is_file() else results, runs)  # read before writing
     sig = significance(rows, runs)
     norm = normality(rows, runs)
     try:
@@ -743,7 +748,6 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
     md.append("\nThe label distribution: share of a fittest team's robots with each label in a test lifetime "
               "(mean over lifetimes and runs; `labels.csv`).\n")
     md.append(lab_md)
-    dyn, dyn_md = dynamics_table(results.parent if results.is_file() else results, runs)
     if dyn:
         write_csv(out / "dynamics.csv", dyn)
         md.append("\n## Evolution dynamics (2.3, 2.4)\n")

@@ -22,6 +22,7 @@ from gacc_ros.params import MAX_TEAM
 from gacc_ros.validation.files import read_text
 
 MAX_TABLE_BYTES = 512 << 20
+MAX_COLUMNS = 1000  # a results table has about 50; each column is a field of every row in memory
 REQUIRED = ("method", "env", "team", "run", "lifetime", "lesioned", "placed")
 COUNTS = {"team", "run", "lifetime", "seed", "test_seed", "generations", "population", "epochs", "iterations",
           "n_lesioned", "max_placeable", "drops", "n_specialised"}
@@ -102,24 +103,22 @@ def read_results(path) -> list[dict]:
         if fh.read(3) == b"\xef\xbb\xbf":
             raise ConfigError(f"{path}: starts with a UTF-8 byte-order mark (not a table gacc wrote; "
                               "save it without one)")
-    try:
-        table = list(csv.reader(io.StringIO(text, newline=""), strict=True))
-    except csv.Error as exc:
-        raise ConfigError(f"{path}: malformed CSV ({exc})") from None
-    if not table:
+    reader = _records(csv.reader(io.StringIO(text, newline=""), strict=True), path)
+    first = next(reader, None)
+    if first is None:
         raise ConfigError(f"{path}: empty results table")
-    header = [h.strip() for h in table[0]]
+    header = [h.strip() for h in first]
+    if len(header) > MAX_COLUMNS:
+        raise ConfigError(f"{path}: {len(header)} columns, more than the limit of {MAX_COLUMNS}")
     missing = [c for c in REQUIRED if c not in header]
     if missing:
         raise ConfigError(f"{path}: not a results table (needs columns {', '.join(REQUIRED)}; lacks {missing[0]})")
     if len(set(header)) != len(header):
         raise ConfigError(f"{path}: a column name appears twice in the header")
-    if len(table) < 2:
-        raise ConfigError(f"{path}: results table has a header but no rows")
     methods, env_ok = _names(str(path))
     kinds = [_kind(c) for c in header]
     rows, seen = [], {}
-    for line, cells in enumerate(table[1:], start=2):
+    for line, cells in enumerate(reader, start=2):  # row by row: a run-on row is refused before the next is parsed
         if len(cells) != len(header):
             raise ConfigError(f"{path}: line {line} has {len(cells)} fields, the header {len(header)} "
                               "(a row cut short or run on)")
@@ -153,4 +152,14 @@ def read_results(path) -> list[dict]:
                               f"{key[2]}, run {key[3]}, lifetime {key[4]}, lesioned {key[5]})")
         seen[key] = line
         rows.append(row)
+    if not rows:
+        raise ConfigError(f"{path}: results table has a header but no rows")
     return rows
+
+
+def _records(reader, path: Path):
+    """The CSV reader's rows, a malformed one as one ConfigError line."""
+    try:
+        yield from reader
+    except csv.Error as exc:
+        raise ConfigError(f"{path}: malformed CSV ({exc})") from None

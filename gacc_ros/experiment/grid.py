@@ -48,6 +48,7 @@ and the driver says so.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import dataclasses
 import hashlib
@@ -228,6 +229,16 @@ def _relative(raw: dict, key: str, where: str) -> str | None:
     return str(path)
 
 
+def _out(raw: dict, where: str) -> str | None:
+    """The config's default --out: one path as text (a list would name a folder "['a', 'b']")."""
+    value = raw.get("out")
+    if value is None:
+        return None
+    if not isinstance(value, str) or not value or not value.isprintable():
+        raise ConfigError(f"{where}: 'out' must be a folder path (printable text), got {value!r}")
+    return value
+
+
 def parse_config(raw: Any, where: str = "config") -> GridConfig:
     """Validate a grid config mapping; every problem raises one ConfigError line."""
     from gacc_ros.experiment.sizes import check_grid_sizes, check_grid_totals
@@ -277,7 +288,7 @@ def parse_config(raw: Any, where: str = "config") -> GridConfig:
                       seeding=seeding, shaped=shaped, results=_relative(raw, "results", where),
                       seed=_int(raw, "seed", where, 0, 0), test_lifetimes=_int(raw, "test_lifetimes", where, 100, 1),
                       lesion_methods=lesion, cpus_per_run=_int(raw, "cpus_per_run", where, 1, 1), shaping=shaping,
-                      params=params, out=str(raw["out"]) if raw.get("out") else None)
+                      params=params, out=_out(raw, where))
 
 
 def _block(raw: Any, where: str, base: dict | None) -> tuple:
@@ -333,14 +344,18 @@ def write_csv(path: Path, rows: list[dict], cols: list[str] | None = None) -> No
 
 
 def read_csv(path: str | os.PathLike) -> list[dict]:
-    with open(path, newline="", encoding="utf-8") as fh:
-        return list(csv.DictReader(fh))
+    from gacc_ros.analysis.tables import MAX_TABLE_BYTES
+    from gacc_ros.validation.files import read_text
+
+    return list(csv.DictReader(io.StringIO(read_text(path, "run rows", MAX_TABLE_BYTES), newline="")))
 
 
-def run_state(run_dir: Path, spec: "RunSpec | None" = None) -> tuple[bool, str | None]:
+def run_state(run_dir: Path, spec: "RunSpec | None" = None, grid: dict | None = None) -> tuple[bool, str | None]:
     """(done, why a marker that is there is not trusted). Done: done.json is a JSON mapping that
     records this run (its spec, when given) and rows.csv is UTF-8 text with the results table's
-    run columns. Anything else runs again: a corrupt marker must never count as a finished run."""
+    run columns; with `grid` (the fingerprint, grid.json's mapping), every file of the run also
+    passes the checks of a fresh run's files and belongs to that grid (analysis.kept.check_run).
+    Anything else runs again: a corrupt marker must never count as a finished run."""
     from gacc_ros.validation.files import read_text
 
     d = Path(run_dir)
@@ -361,18 +376,26 @@ def run_state(run_dir: Path, spec: "RunSpec | None" = None) -> tuple[bool, str |
     lacking = [c for c in RUN_COLUMNS[:5] + ["lifetime", "lesioned", "placed"] if c not in header]
     if lacking:
         return False, f"{d / ROWS}: not a run's rows (lacks column {lacking[0]})"
+    if grid is not None and spec is not None:
+        from gacc_ros.analysis.kept import check_run
+
+        try:
+            check_run(d, dataclasses.asdict(spec), grid)
+        except ConfigError as exc:
+            return False, str(exc)
     return True, None
 
 
-def is_done(run_dir: Path, spec: "RunSpec | None" = None) -> bool:
-    return run_state(run_dir, spec)[0]
+def is_done(run_dir: Path, spec: "RunSpec | None" = None, grid: dict | None = None) -> bool:
+    return run_state(run_dir, spec, grid)[0]
 
 
 # ---------------------------------------------------------------- one run
 
 def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion: bool, workers: int = 1,
-                init_controller: list | None = None) -> dict:
+                init_controller: list | None = None, grid: str | None = None) -> dict:
     """Evolve, test and (optionally) lesion one run; writes its files, returns {'rows', 'robots', ...}.
+    grid: the digest of the grid's fingerprint (analysis.kept.grid_digest), recorded in done.json.
 
     Pure function of its arguments (all randomness from spec['seed']). Runs in a Ray worker.
     """
@@ -422,7 +445,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     write_csv(d / ROBOTS, robots)
     summary = {"spec": spec, "node": _ray_node(), "best_fitness": common["best_fitness"], "evolve_seconds": evolve_s,
                "generations": len(log), "test_mean": float(np.mean([r["placed"] for r in rows if not r["lesioned"]])),
-               "resumed": resume}
+               "resumed": resume, **({"grid": grid} if grid else {})}
     _write_text_atomic(d / MARKER, json.dumps(summary, indent=1) + "\n")
     return {**summary, "rows_csv": csv_text(rows, cols), "robots_csv": csv_text(robots)}
 
@@ -501,14 +524,15 @@ def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarra
     return controller
 
 
-def assemble(cfg: GridConfig, out: Path, quiet: bool = True) -> tuple[Path, list[RunSpec]]:
+def assemble(cfg: GridConfig, out: Path, quiet: bool = True, grid: dict | None = None) -> tuple[Path, list[RunSpec]]:
     """Concatenate finished runs' rows (grid order) into OUT/results.csv; returns (path, missing runs).
     Runs whose rows carry other columns (another version's labels) keep theirs: the table has
-    this version's columns, then any others, blank where a run lacks one."""
+    this version's columns, then any others, blank where a run lacks one. With `grid` (the
+    fingerprint), only runs whose files pass analysis.kept.check_run are merged."""
     cols, tables, missing, other = columns(), [], [], 0
     for s in cfg.specs():
         d = s.directory(out)
-        if not is_done(d, s):
+        if not is_done(d, s, grid):
             missing.append(s)
             continue
         rows = read_csv(d / ROWS)
@@ -529,16 +553,66 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     """Run every unfinished run of the grid on Ray; returns {'results', 'ran', 'skipped', 'failed', 'missing'}.
 
     With `results` in the config, runs whose small files are kept there count as done (they are
-    copied into OUT), and each run that finishes is written there at once (experiment.store)."""
-    from gacc_ros.experiment import store
-
+    copied into OUT), and each run that finishes is written there at once (experiment.store).
+    Runs count as done only once their files pass a fresh run's checks (run_state with the
+    fingerprint); a second driver on the same OUT is refused while this one runs."""
     out = Path(out)
     want = fingerprint(cfg)  # a missing, unreadable or malformed shaped file is refused before anything is written
     shaped = ensure_shaping(cfg, out, quiet=True) if cfg.shaped else None
-    kept = Path(cfg.results) if cfg.results else None
-    if kept is not None and kept.resolve() == out.resolve():
-        raise ConfigError(f"{out}: is the grid's 'results' folder; --out must be another (it holds checkpoints)")
+    kept = _kept_folder(cfg, out)
     out.mkdir(parents=True, exist_ok=True)
+    with _driver_lock(out):
+        return _run_locked(cfg, out, want, shaped, kept, address, num_cpus, quiet)
+
+
+def _kept_folder(cfg: GridConfig, out: Path) -> Path | None:
+    """The grid's `results` folder, checked before anything is written: a folder (or none yet)
+    below no file, inside the working directory once symbolic links are followed, and neither
+    OUT nor holding OUT (OUT has checkpoints and bags, which the kept folder must not)."""
+    if not cfg.results:
+        return None
+    kept = Path(cfg.results)
+    probe = kept
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise ConfigError(f"'results' {kept}: {probe} is a file, not a folder")
+    here = Path.cwd().resolve()
+    if not kept.resolve().is_relative_to(here):
+        raise ConfigError(f"'results' {kept}: leads outside the repository ({kept.resolve()}, through a symbolic link)")
+    if kept.resolve() == out.resolve():
+        raise ConfigError(f"{out}: is the grid's 'results' folder; --out must be another (it holds checkpoints)")
+    if out.resolve().is_relative_to(kept.resolve()):
+        raise ConfigError(f"{out}: is inside the grid's 'results' folder {kept}; --out must be outside it "
+                          "(it holds checkpoints and bags)")
+    return kept
+
+
+LOCK_FILE = ".experiment.lock"
+
+
+@contextlib.contextmanager
+def _driver_lock(out: Path):
+    """One driver per OUT: an exclusive lock on OUT/.experiment.lock, held while the driver runs
+    (the system drops it when the process ends, however it ends); a second driver is refused."""
+    import fcntl
+
+    fd = os.open(out / LOCK_FILE, os.O_RDWR | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0), 0o666)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            raise ConfigError(f"{out}: another gacc experiment is running on this folder (it holds "
+                              f"{out / LOCK_FILE}); wait for it to end or use another --out") from None
+        yield
+    finally:
+        os.close(fd)
+
+
+def _run_locked(cfg: GridConfig, out: Path, want: dict, shaped, kept: Path | None, address, num_cpus,
+                quiet: bool) -> dict:
+    from gacc_ros.experiment import store
+
     _fingerprint_check(out, cfg, want)
     if kept is not None:
         kept.mkdir(parents=True, exist_ok=True)
@@ -546,15 +620,15 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     specs = cfg.specs()
     todo, restored = [], 0
     for s in specs:
-        done, why = run_state(s.directory(out), s)
+        done, why = run_state(s.directory(out), s, want)
         if not done and kept is not None:
-            done, kept_why = run_state(s.directory(kept), s)
+            done, kept_why = run_state(s.directory(kept), s, want)
             if done:
                 store.restore(s.directory(kept), s.directory(out))
                 restored += 1
             elif kept_why:
                 _log(f"{s.key}: {kept_why}; running it again", quiet)
-        elif done and kept is not None and not is_done(s.directory(kept), s):
+        elif done and kept is not None and not is_done(s.directory(kept), s, want):
             store.publish(s.directory(out), s.directory(kept))  # finished before the driver could keep it
         if not done:
             if why:
@@ -580,17 +654,19 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
                          configure_logging=False)
             started = True
         try:
-            failed = _dispatch(ray, cfg, out, todo, init, quiet, kept)
+            failed = _dispatch(ray, cfg, out, todo, init, quiet, kept, want)
         finally:
             if started:
                 ray.shutdown()
-    results, missing = assemble(cfg, out, quiet)
+    results, missing = assemble(cfg, out, quiet, want)
     _log(f"results: {results} ({len(specs) - len(missing)}/{len(specs)} runs)", quiet)
     return {"results": results, "ran": len(todo) - len(failed), "skipped": len(specs) - len(todo),
             "restored": restored, "failed": failed, "missing": missing}
 
 
-def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool, kept: Path | None = None) -> list:
+def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool, kept: Path | None = None,
+              want: dict | None = None) -> list:
+    from gacc_ros.analysis.kept import grid_digest
     from gacc_ros.experiment import store
 
     task = ray.remote(execute_run).options(num_cpus=cfg.cpus_per_run, max_retries=0)
@@ -598,7 +674,8 @@ def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet:
     refs = {}
     for s in todo:
         ref = task.remote(dataclasses.asdict(s), cfg.params, str(out.resolve()), cfg.test_lifetimes,
-                          s.method in cfg.lesion_methods, cfg.cpus_per_run, init_list)
+                          s.method in cfg.lesion_methods, cfg.cpus_per_run, init_list,
+                          grid_digest(want) if want is not None else None)
         refs[ref] = s
     t0, done, failed = time.monotonic(), 0, []
     pending = list(refs)

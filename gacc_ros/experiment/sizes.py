@@ -9,9 +9,8 @@ that each stay under a limit must not add up to a grid beyond it.
 from __future__ import annotations
 
 from gacc_ros import params as P
+from gacc_ros.analysis.kept import MAX_GRID_RUNS  # one limit for configs and the grid.json a report reads
 from gacc_ros.errors import ConfigError
-
-MAX_GRID_RUNS = 100_000  # methods x envs x team sizes x runs
 
 
 def _whole(value) -> bool:

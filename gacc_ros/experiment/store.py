@@ -27,9 +27,14 @@ PARTIAL = ".partial-"
 
 
 def _copy(src: Path, dst: Path) -> None:
+    """Each small file's bytes, read bounded and never through a symbolic link (a kept run's
+    files were checked by analysis.kept.check_run; a link swapped in since is not followed)."""
+    from gacc_ros.validation.files import read_bytes
+
     for name in SMALL + (MARKER,):
-        if (src / name).is_file():
-            write_atomic(dst / name, (src / name).read_bytes())
+        path = src / name
+        if path.is_file() and not path.is_symlink():
+            write_atomic(dst / name, read_bytes(path, "kept run file"))
 
 
 def publish(run_dir: Path, kept_dir: Path) -> Path:
