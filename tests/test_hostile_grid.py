@@ -21,6 +21,7 @@ from gacc_ros.cli import main
 from gacc_ros.experiment import grid
 # the same assertions as the older table: exit 2, one line naming the input, no traceback, sandbox unchanged
 from test_hostile_inputs import test_bad_input_is_refused_in_one_line as refused_in_one_line
+from test_hostile_kept import rows_text, write_run
 
 TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
 ALL_METHODS = ["cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"]
@@ -85,11 +86,11 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("t_placed_above_env.csv", "40.5 is above environment 4's most placeable"),
     ("t_non_utf8.csv", "t_non_utf8.csv: results table is not UTF-8"),
     ("kept_bad", "kept_bad/runs/cone/env4/team20/run00/rows.csv: results table is not UTF-8"),
-    ("kept_twice", "repeats the rows of"),
+    ("kept_twice", "kept_twice/runs/cone/env4/team20/run01/rows.csv: line 2, column 'run': 0 is not this run's 1"),
     ("kept_empty", "holds neither results.csv nor finished runs"),
     ("kept_ref_columns", "reference.csv: columns"),
     ("kept_ref_strategy", "reference.csv: line 2: unknown strategy 'H9 magic'"),
-    ("kept_ref_nan", "reference.csv: line 2: placed 'nan'"),
+    ("kept_ref_nan", "reference.csv: line 2, column 'placed': 'nan' is not a finite number"),
 )]
 
 REF_HEAD = "env,team,strategy,waiters,placed,placed_sd,drops,zone_grips,capacity,blocks\n"
@@ -101,12 +102,14 @@ REFERENCES = {
 
 
 def _kept(root: Path, runs: dict) -> None:
-    """A kept results folder: {(method, run): rows.csv bytes}, each with a done.json."""
+    """A kept results folder: {(method, run): rows.csv bytes, or None for the run's own good rows},
+    each run's other files good (test_hostile_kept.write_run)."""
     for (method, run), data in runs.items():
         d = root / "runs" / method / "env4" / "team20" / f"run{run:02d}"
-        d.mkdir(parents=True)
-        (d / "rows.csv").write_bytes(data)
-        (d / "done.json").write_text("{}")
+        write_run(d, {"method": method, "env": "4", "team": 20, "run": run, "seed": 100 + run},
+                  {"generations": 2, "epochs": 2, "iterations": 1000}, 2)
+        if data is not None:
+            (d / "rows.csv").write_bytes(data)
 
 
 @pytest.fixture(scope="module")
@@ -120,10 +123,12 @@ def sandbox(tmp_path_factory):
         (work / name).write_bytes(data)
     (work / "garbage_shaped.json").write_text("{not json")
     _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
-    _kept(work / "kept_twice", {("cone", 0): (HEAD + BODY).encode(), ("cone", 1): (HEAD + BODY).encode()})
+    run0 = rows_text({"method": "cone", "env": "4", "team": 20, "run": 0, "seed": 100},
+                     {"generations": 2, "epochs": 2, "iterations": 1000}, 2)
+    _kept(work / "kept_twice", {("cone", 0): None, ("cone", 1): run0.encode()})  # run 0's rows copied into run 1
     (work / "kept_empty" / "runs").mkdir(parents=True)
     for name, text in REFERENCES.items():  # a good kept folder whose reference table is not
-        _kept(work / name, {("cone", 0): (HEAD + BODY).encode()})
+        _kept(work / name, {("cone", 0): None})
         (work / name / "reference.csv").write_text(text)
     return s
 

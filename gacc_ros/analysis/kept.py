@@ -37,6 +37,8 @@ BEST = "best_team.json"
 FILES = (ROWS, ROBOTS, BEST, LOG, MARKER)
 SPEC_KEYS = ("method", "env", "team", "run", "seed")
 MAX_GRID_RUNS = 100_000  # runs of one grid, its cells summed (experiment/sizes.py applies it to configs too)
+SCALE = ("generations", "genotypes_per_population", "epochs", "iterations")
+CHOICES = ("budget", "individual_credit")  # two-valued parameters the report names
 MAX_GENERATIONS = 100_000  # lines of one generation log; Table 1 runs 100 (the bound of params.SPECS too)
 
 
@@ -83,8 +85,18 @@ def check_grid(grid, where: str) -> dict:
         total += len(parts["methods"]) * len(parts["envs"]) * len(parts["teams"]) * parts["runs"]
     if total > MAX_GRID_RUNS:
         raise ConfigError(f"{where}: plans {total} runs, more than the limit of {MAX_GRID_RUNS}")
-    if not isinstance(grid.get("params"), dict):
+    params = grid.get("params")
+    if not isinstance(params, dict):
         raise ConfigError(f"{where}: 'params' must be a mapping of parameter names to values")
+    for key in SCALE:  # what the report's scale paragraph prints
+        if not _whole(params.get(key), 0, 10**9):
+            raise ConfigError(f"{where}: params '{key}' must be a whole number >= 0, got {params.get(key)!r}")
+    for key in CHOICES:
+        if key in params and params[key] not in (0, 1):
+            raise ConfigError(f"{where}: params '{key}' must be 0 or 1, got {params[key]!r}")
+    if not isinstance(grid.get("name"), str) or not _whole(grid.get("seed"), 0, 2**63 - 1) \
+            or not isinstance(grid.get("shaping"), (dict, type(None))):
+        raise ConfigError(f"{where}: 'name' must be text, 'seed' a whole number and 'shaping' null or a mapping")
     if not _whole(grid.get("test_lifetimes"), 1, MAX_LIFETIMES):
         raise ConfigError(f"{where}: 'test_lifetimes' must be a whole number in [1, {MAX_LIFETIMES}]")
     lesion = grid.get("lesion_methods")

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 from pathlib import Path
 
 from gacc_ros.analysis.world_study import REFERENCE, REFERENCE_COLS
@@ -26,18 +25,42 @@ def load(path: Path) -> list[dict]:
     if reader.fieldnames != REFERENCE_COLS:
         raise ConfigError(f"{path}: columns {reader.fieldnames} are not a reference table's "
                           f"({', '.join(REFERENCE_COLS)}; made by gacc study --reference-only)")
+    from gacc_ros.analysis.tables import _amount, _count, most_placeable
+    from gacc_ros.params import MAX_TEAM
+
+    kinds = {"team": _count, "waiters": _count, "capacity": _count, "blocks": _count, "placed": _amount,
+             "placed_sd": _amount, "drops": _amount, "zone_grips": _amount}
     rows = []
     for k, r in enumerate(reader, 2):
+        if None in r or None in r.values():
+            raise ConfigError(f"{path}: line {k} has not the header's {len(REFERENCE_COLS)} fields")
         if r["strategy"] not in REFERENCE:
             raise ConfigError(f"{path}: line {k}: unknown strategy {r['strategy']!r} (one of {', '.join(REFERENCE)})")
-        try:
-            placed, team = float(r["placed"]), int(r["team"])
-        except (TypeError, ValueError):
-            raise ConfigError(f"{path}: line {k}: 'placed' and 'team' must be numbers") from None
-        if not math.isfinite(placed) or placed < 0 or team < 1:
-            raise ConfigError(f"{path}: line {k}: placed {r['placed']!r} or team {r['team']!r} out of range")
-        rows.append({**r, "placed": placed, "team": team, "placed_sd": float(r["placed_sd"] or 0.0)})
+        if not _env_known(r["env"]):
+            raise ConfigError(f"{path}: line {k}: unknown environment {r['env']!r}")
+        cells = {}
+        for col, kind in kinds.items():
+            try:
+                cells[col] = kind(r[col].strip())
+            except ValueError as exc:
+                raise ConfigError(f"{path}: line {k}, column '{col}': {r[col]!r} is not {exc}") from None
+        if not 1 <= cells["team"] <= MAX_TEAM:
+            raise ConfigError(f"{path}: line {k}, column 'team': {cells['team']} is outside [1, {MAX_TEAM}]")
+        if cells["placed"] > most_placeable(r["env"]):
+            raise ConfigError(f"{path}: line {k}, column 'placed': {cells['placed']!r} is above environment "
+                              f"{r['env']}'s most placeable blocks per epoch ({most_placeable(r['env'])})")
+        rows.append({**r, "placed": cells["placed"], "team": cells["team"], "placed_sd": cells["placed_sd"]})
     return rows
+
+
+def _env_known(name: str) -> bool:
+    from gacc_ros.errors import GaccError
+    from gacc_ros.task import environments
+
+    try:
+        return environments.get(name).robots is None
+    except GaccError:
+        return False
 
 
 def table(ref: list[dict], runs: list[dict], env_order) -> tuple[list[dict], list[str]]:
