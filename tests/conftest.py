@@ -35,7 +35,8 @@ ROS_FILES = {"test_bag.py", "test_deploy.py", "test_frames.py", "test_graph.py",
              "test_ros_package.py", "test_view.py"}
 # whole files of slow tests: ROS graphs and processes, colcon builds, Ray, kill-and-resume loops
 SLOW_FILES = {"test_cluster.py", "test_deploy.py", "test_graph.py", "test_graph_faults.py", "test_graph_params.py",
-              "test_hostile_controller.py", "test_hostile_grid.py", "test_hostile_inputs.py", "test_hostile_resume.py",
+              "test_hostile_controller.py", "test_hostile_grid.py", "test_hostile_inputs.py", "test_hostile_kept.py",
+              "test_hostile_nodes.py", "test_hostile_resume.py",
               "test_hostile_surfaces.py", "test_kill_resume.py", "test_packaging.py", "test_ros_package.py"}
 # single slow tests: file -> name prefixes (a parametrized test's id starts with its name)
 SLOW_TESTS = {

@@ -50,6 +50,11 @@ GRIDS = {
     "g_shaped_garbage.yaml": _grid(shaped="garbage_shaped.json"),
     "g_shaped_and_shaping.yaml": _grid(shaped="garbage_shaped.json", shaping={"generations": 1}),
     "g_seeding_unknown.yaml": _grid(seeding="by_method"),
+    "g_results_file.yaml": _grid(results="a_file.txt"),
+    "g_results_under_file.yaml": _grid(results="a_file.txt/kept"),
+    "g_results_symlink_out.yaml": _grid(results="link_out/kept"),
+    "g_out_in_results.yaml": _grid(results="kept_here"),
+    "g_out_list.yaml": _grid(out=["a", "b"]),
 }
 
 HEAD = "method,env,team,run,seed,lifetime,lesioned,n_lesioned,placed,max_placeable\n"
@@ -78,7 +83,12 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("g_shaped_garbage.yaml", "garbage_shaped.json"),
     ("g_shaped_and_shaping.yaml", "'shaping' must then be null"),
     ("g_seeding_unknown.yaml", "'seeding' must be one of paired, per_method"),
-)] + [(f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
+    ("g_results_file.yaml", "'results' a_file.txt: a_file.txt is a file, not a folder"),
+    ("g_results_under_file.yaml", "'results' a_file.txt/kept: a_file.txt is a file, not a folder"),
+    ("g_results_symlink_out.yaml", "'results' link_out/kept: leads outside the repository"),
+    ("g_out_list.yaml", "'out' must be a folder path (printable text), got ['a', 'b']"),
+)] + [("grid:g_out_in_results.yaml", ["experiment", "--config", "g_out_in_results.yaml", "--out", "kept_here/out"],
+       "kept_here/out: is inside the grid's 'results' folder kept_here")] + [(f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
     ("t_rows_three_times.csv", "line 14 repeats line 2"),
     ("t_one_row_twice.csv", "line 14 repeats line 6"),
     ("t_bom.csv", "byte-order mark"),
@@ -122,6 +132,9 @@ def sandbox(tmp_path_factory):
     for name, data in TABLES.items():
         (work / name).write_bytes(data)
     (work / "garbage_shaped.json").write_text("{not json")
+    (work / "a_file.txt").write_text("a file, not a folder")
+    (s / "outside").mkdir()
+    (work / "link_out").symlink_to(s / "outside")
     _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
     run0 = rows_text({"method": "cone", "env": "4", "team": 20, "run": 0, "seed": 100},
                      {"generations": 2, "epochs": 2, "iterations": 1000}, 2)
@@ -137,6 +150,27 @@ def sandbox(tmp_path_factory):
 def test_hostile_grid_input_is_refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, case, argv, needle):
     monkeypatch.chdir(sandbox / "work" / "repo")
     refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, *case.split(":"), argv, needle)
+
+
+def test_a_second_driver_on_one_out_is_refused(sandbox, capsys, monkeypatch, tmp_path):
+    """While one `gacc experiment` holds OUT's lock, a second on the same OUT is refused in one
+    line and writes nothing (the lock is the first driver's flock; here the test holds it)."""
+    import fcntl
+    import os
+
+    work = sandbox / "work" / "repo"
+    monkeypatch.chdir(work)
+    (work / "g_tiny.yaml").write_text(_grid())
+    held = work / "held_out"
+    held.mkdir()
+    fd = os.open(held / grid.LOCK_FILE, os.O_RDWR | os.O_CREAT)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, "grid", "lock",
+                            ["experiment", "--config", "g_tiny.yaml", "--out", "held_out", "--num-cpus", "1"],
+                            "held_out: another gacc experiment is running on this folder")
+    finally:
+        os.close(fd)
 
 
 def test_every_table_and_grid_file_is_a_case():

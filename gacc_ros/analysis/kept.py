@@ -25,6 +25,7 @@ import os
 import stat
 from pathlib import Path
 
+from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.params import MAX_LIFETIMES, MAX_RUNS, MAX_TEAM
 from gacc_ros.validation.files import MAX_TEXT_BYTES, read_text
@@ -38,7 +39,6 @@ FILES = (ROWS, ROBOTS, BEST, LOG, MARKER)
 SPEC_KEYS = ("method", "env", "team", "run", "seed")
 MAX_GRID_RUNS = 100_000  # runs of one grid, its cells summed (experiment/sizes.py applies it to configs too)
 SCALE = ("generations", "genotypes_per_population", "epochs", "iterations")
-CHOICES = ("budget", "individual_credit")  # two-valued parameters the report names
 MAX_GENERATIONS = 100_000  # lines of one generation log; Table 1 runs 100 (the bound of params.SPECS too)
 
 
@@ -91,9 +91,8 @@ def check_grid(grid, where: str) -> dict:
     for key in SCALE:  # what the report's scale paragraph prints
         if not _whole(params.get(key), 0, 10**9):
             raise ConfigError(f"{where}: params '{key}' must be a whole number >= 0, got {params.get(key)!r}")
-    for key in CHOICES:
-        if key in params and params[key] not in (0, 1):
-            raise ConfigError(f"{where}: params '{key}' must be 0 or 1, got {params[key]!r}")
+    # every value of a parameter this version knows (or knows by its old name) in its range
+    P.merge({}, {k: v for k, v in params.items() if k in P.SPECS or k in P.ALIASES}, f"{where}: params")
     if not isinstance(grid.get("name"), str) or not _whole(grid.get("seed"), 0, 2**63 - 1) \
             or not isinstance(grid.get("shaping"), (dict, type(None))):
         raise ConfigError(f"{where}: 'name' must be text, 'seed' a whole number and 'shaping' null or a mapping")
@@ -185,20 +184,42 @@ def _same(cell: str, value) -> bool:
         return False
 
 
+def _recorded_parameters(header: list[str], grid: dict | None) -> list[tuple]:
+    """(column, grid parameter, value map) for every column of a run's rows that records one of
+    the grid's parameters: by its name, or by an old name params.ALIASES maps to it."""
+    if grid is None:
+        return []
+    out = []
+    for col in header:
+        if col in grid["params"]:
+            out.append((col, col, lambda v: v))
+        elif col in P.ALIASES and P.ALIASES[col][0] in grid["params"]:
+            new, value_map = P.ALIASES[col]
+            out.append((col, new, lambda v, f=value_map: _mapped(v, f)))
+    return out
+
+
+def _mapped(cell: str, value_map):
+    try:
+        return value_map(int(cell))
+    except ValueError:
+        return cell
+
+
 def _rows(run_dir: Path, spec: dict, grid: dict | None) -> list[dict]:
     from gacc_ros.analysis.tables import read_results
 
     path = run_dir / ROWS
     rows = read_results(path)
-    shared = [k for k in rows[0] if grid is not None and k in grid["params"]]  # every parameter a row records
+    shared = _recorded_parameters(list(rows[0]), grid)
     for line, row in enumerate(rows, start=2):
         for key in SPEC_KEYS:
             if str(row.get(key, "")).strip() != str(spec[key]):
                 raise ConfigError(f"{path}: line {line}, column '{key}': {row.get(key)!r} is not this run's "
                                   f"{spec[key]!r}")
-        for key in shared:
-            if not _same(row[key].strip(), grid["params"][key]):
-                raise ConfigError(f"{path}: line {line}, column '{key}': {row[key]!r} is not the grid's "
+        for col, key, value_of in shared:
+            if not _same(value_of(row[col].strip()), grid["params"][key]):
+                raise ConfigError(f"{path}: line {line}, column '{col}': {row[col]!r} is not the grid's "
                                   f"{grid['params'][key]!r} (a run of another grid)")
     if grid is not None:
         want = list(range(grid["test_lifetimes"]))

@@ -9,6 +9,8 @@ and returns 2.
 
 from __future__ import annotations
 
+import contextlib
+import os
 import signal
 import sys
 from typing import Callable, Mapping
@@ -17,6 +19,85 @@ from gacc_ros.errors import GaccError
 from gacc_ros.interface import parameters
 from gacc_ros.nodes import param_sources
 from gacc_ros.params import Spec
+
+
+MAX_ERROR_CHARS = 300  # rcl echoes the argument it refused; a 10 kB one must not become a 10 kB line
+
+
+def _rcl_reason(exc: Exception) -> str:
+    """rcl's message without the C source locations it appends (`, at /project/src/...`)."""
+    text = " ".join(str(exc).split(", at ")[0].split())
+    return text if len(text) <= MAX_ERROR_CHARS else text[:MAX_ERROR_CHARS] + "..."
+
+
+def _start_ros(prog: str, argv: list[str]) -> int | None:
+    """rclpy.init on the command line, after the checks rcl does not make: None when ROS is up,
+    else 2 after one line naming what is wrong. rcl refuses a malformed `-p` value, remap or log
+    level with an RCLError (a traceback if uncaught); a `-p` value with a YAML tag
+    (`!!python/tuple`) passes rcl but is no plain value, so it is refused before rcl sees it."""
+    import rclpy
+    import yaml
+    from rclpy._rclpy_pybind11 import RCLError
+
+    args = param_sources._ros_args(argv)
+    for flag, value in zip(args, args[1:]):
+        if flag in ("-p", "--param") and ":=" in value:
+            try:
+                yaml.safe_load(value.split(":=", 1)[1])
+            except yaml.YAMLError:
+                shown = value if len(value) <= MAX_ERROR_CHARS else value[:MAX_ERROR_CHARS] + "..."
+                print(f"{prog}: error: {flag} {shown!r}: not a plain YAML value (tagged or malformed)",
+                      file=sys.stderr)
+                return 2
+    with _held_stderr() as held:  # rcl logs "Failed to parse global arguments" itself before raising
+        try:
+            rclpy.init(args=argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+        except RCLError as exc:
+            held["reason"] = _rcl_reason(exc)
+    if "reason" in held:
+        print(f"{prog}: error: --ros-args: {held['reason']}", file=sys.stderr)
+        return 2
+    return None
+
+
+@contextlib.contextmanager
+def _held_stderr():
+    """Hold what C code writes to file descriptor 2 inside the block; let it through afterwards
+    unless the block set "reason" (then the one-line refusal replaces it)."""
+    import tempfile
+
+    sys.stderr.flush()
+    saved = os.dup(2)
+    held: dict = {}
+    with tempfile.TemporaryFile() as tmp:
+        os.dup2(tmp.fileno(), 2)
+        try:
+            yield held
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            if "reason" not in held:
+                tmp.seek(0)
+                os.write(2, tmp.read())
+
+
+def _made(make_node: Callable):
+    """make_node(), with rcl's refusal of a remapped name or namespace (too long, not a valid
+    name) as a GaccError line instead of an RCLError traceback."""
+    import warnings
+
+    from rclpy._rclpy_pybind11 import RCLError
+
+    with warnings.catch_warnings(record=True) as caught:  # rclpy warns while it undoes a refused node
+        warnings.simplefilter("always")
+        try:
+            return make_node()
+        except RCLError as exc:
+            caught.clear()
+            raise GaccError(f"--ros-args: {_rcl_reason(exc)}") from None
+        finally:
+            for w in caught:
+                warnings.showwarning(w.message, w.category, w.filename, w.lineno)
 
 
 def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, executor: str = "single",
@@ -42,7 +123,9 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     except GaccError as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 2
-    rclpy.init(args=argv, signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    refused = _start_ros(prog, argv)
+    if refused is not None:
+        return refused
     stop = {"flag": False}
 
     def on_signal(signum, frame):
@@ -53,7 +136,7 @@ def run_node(prog: str, make_node: Callable, argv: list[str] | None = None, exec
     node = None
     code = 0
     try:
-        node = make_node()
+        node = _made(make_node)
         param_sources.log(node, argv, getattr(node, "KEY_PARAMETERS", ()))
         if executor == "events":
             from rclpy.experimental.events_executor import EventsExecutor
