@@ -30,14 +30,21 @@ if [[ ! -d "$dir" ]]; then
     exit 2
 fi
 
+# DIR is a folder name, never a pathspec: ':(literal)' keeps git from reading `k*` as a glob
+# (which would take kother/ too) or `:(top)` and `:!k` as magic (the whole tree). The
+# exclusion of .partial-* is a glob, so DIR's own glob characters are escaped in it.
+literal=":(literal)$dir"
+escaped=$(printf '%s' "$dir" | sed 's/[][*?\\]/\\&/g')
+partial=":(exclude,glob)$escaped/**/.partial-*/**"
+
 pass() {
-    git add -A -- "$dir" ":(exclude,glob)$dir/**/.partial-*/**"
-    if git diff --cached --quiet -- "$dir"; then
+    git add -A -- "$literal" "$partial"
+    if git diff --cached --quiet -- "$literal"; then
         return 0
     fi
     local runs
-    runs=$(git diff --cached --name-only -- "$dir" | grep -c '/done\.json$' || true)
-    git commit --quiet -m "grid results: $runs run(s) finished in $dir" -- "$dir"
+    runs=$(git diff --cached --name-only -- "$literal" | grep -c '/done\.json$' || true)
+    git commit --quiet -m "grid results: $runs run(s) finished in $dir" -- "$literal"
     echo "$(date '+%F %T') committed $runs run(s) of $dir"
 }
 

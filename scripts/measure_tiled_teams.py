@@ -52,16 +52,57 @@ def measure(results: Path, env: str, team_size: int, methods, params: dict, life
     return rows
 
 
+def check(args: argparse.Namespace) -> None:
+    """Every argument and every fittest-team file, before anything is printed, with the limits of
+    the gacc commands (docs/limits.md): one GaccError line otherwise."""
+    from gacc_ros.cli import _args as A
+    from gacc_ros.errors import ConfigError, GaccError
+    from gacc_ros.evolution import registry
+    from gacc_ros.task import environments
+
+    if not (args.results / "runs").is_dir():
+        raise ConfigError(f"{args.results}: no such results folder (a grid's kept results, with runs/)")
+    for n in args.teams:
+        if not 1 <= n <= P.MAX_TEAM:
+            raise ConfigError(f"--teams: {n} is not a team size in [1, {P.MAX_TEAM}]")
+        A.check_batch(n, args.lifetimes, "--lifetimes")  # the teams of one evaluation are held in memory at once
+    for e in args.env:
+        try:
+            known = environments.get(e).robots is None
+        except GaccError:
+            known = False
+        if not known:
+            raise ConfigError(f"--env: unknown environment {e!r}")
+    for m in args.methods:
+        if m not in registry.names():
+            raise ConfigError(f"--methods: unknown method {m!r} (one of {', '.join(registry.names())})")
+        files = [f for e in args.env for f in (args.results / "runs" / m / f"env{e}").glob("team*/run*/best_team.json")]
+        if not files:
+            raise ConfigError(f"--methods {m}: no best_team.json under {args.results / 'runs' / m} for env "
+                              f"{', '.join(args.env)}")
+        for f in files:
+            wio.load(f)  # bounded, a regular file, finite genes
+
+
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    from gacc_ros.cli import _args as A
+    from gacc_ros.errors import GaccError
+
+    ap = A.OneLineParser(description=__doc__.splitlines()[0])
     ap.add_argument("results", type=Path, help="a grid's kept results folder (runs/<method>/env<E>/...)")
     ap.add_argument("--env", nargs="+", default=["9"])
-    ap.add_argument("--teams", type=int, nargs="+", default=[20, 50])
+    ap.add_argument("--teams", type=A.integer(), nargs="+", default=[20, 50])
     ap.add_argument("--methods", nargs="+", default=["cone", "ccga"])
-    ap.add_argument("--lifetimes", type=int, default=10)
+    ap.add_argument("--lifetimes", type=A.lifetimes, default=10)
     ap.add_argument("--epochs", type=int, default=2, help="epochs of 1000 iterations per lifetime")
-    ap.add_argument("--seed", type=int, default=500)
+    ap.add_argument("--seed", type=A.seed, default=500)
     args = ap.parse_args()
+    try:
+        check(args)
+        P.merge(P.defaults(), {"epochs": args.epochs}, "--epochs")
+    except GaccError as exc:
+        print(f"{ap.prog}: error: {exc}", file=sys.stderr)
+        sys.exit(2)
     params = P.merge(P.defaults(), {"epochs": args.epochs, "iterations": 1000}, "measure")
     about = " ".join(__doc__.split("\n\n")[0].split())
     print("# The evolved teams' jam, and what dropping and fetching would pay them\n\n" + about + "\n\nMade by "
