@@ -199,6 +199,19 @@ GRAPH_FILES = {
     "r_no_ros_parameters.yaml": "world: {env: '1'}\n",
     "r_empty.yaml": "",
     "r_non_utf8.yaml": b"world:\n  ros__parameters: {env: '\xff'}\n",
+    # issue 40: a file that starts nothing, robots run twice or beyond the team, frame prefixes
+    # that would reach every frame id, node names rcl refuses in the child
+    "r_no_process.yaml": "/**:\n  ros__parameters: {env: '1'}\n",
+    "r_two_controllers.yaml": "world_node:\n  ros__parameters: {robots: 3}\ncontroller_0:\n  ros__parameters: "
+                              "{robot_ids: [0, 1]}\ncontroller_1:\n  ros__parameters: {robot_ids: [1, 2]}\n",
+    "r_robot_beyond.yaml": "world_node:\n  ros__parameters: {robots: 3}\ncontroller_0:\n  ros__parameters: "
+                           "{robot_ids: [0, 5]}\n",
+    "r_frame_tab.yaml": "world_node:\n  ros__parameters: {frame_prefix: \"a\\tb/\"}\n",
+    "r_frame_slash.yaml": "world_node:\n  ros__parameters: {frame_prefix: /teamA/}\n",
+    "r_frame_space.yaml": "world_node:\n  ros__parameters: {frame_prefix: 'team A/'}\n",
+    "r_frame_10kb.yaml": "world_node:\n  ros__parameters: {frame_prefix: " + "a" * 10_000 + "/}\n",
+    "r_section_space.yaml": "world node:\n  ros__parameters: {robots: 3}\n",
+    "r_section_slash.yaml": "world/x:\n  ros__parameters: {robots: 3}\n",
 }
 
 PAPER_FILES = {
@@ -368,6 +381,8 @@ ARGUMENT_CASES = [
     ("argument", "graph_grace_nan", ["graph", "--params", "config/graph.yaml", "--grace", "nan"], "--grace"),
     ("argument", "graph_params_missing", ["graph", "--params", "@/nothing.yaml"], "nothing.yaml"),
     ("argument", "graph_only_unknown", ["graph", "--params", "config/graph.yaml", "--only", "nope"], "nope"),
+    ("argument", "graph_namespace_10kb", ["graph", "--params", "config/graph.yaml", "--namespace", "a" * 10_000],
+     "namespace of 10000 characters"),
     ("argument", "experiment_num_cpus_zero", ["experiment", "--config", "config/experiment_tiny.yaml", "--num-cpus", "0"],
      "--num-cpus"),
     ("argument", "experiment_config_missing", ["experiment", "--config", "@/nothing.yaml"], "nothing.yaml"),

@@ -149,6 +149,15 @@ STUDY_CASES = [
      "--lifetimes"),
     ("study", "out_file", ["study", "--out", "%/afile"], "afile"),
     ("study", "env_unknown", ["study", "--out", "%/st", "--env", "99"], "99"),
+    # issue 40: what --reference-only does not read is refused, not ignored; a repeated row
+    ("study", "reference_only_team", ["study", "--out", "%/st", "--reference-only", "--team", "%/nan_team.json"],
+     "--team: not read with --reference-only"),
+    ("study", "reference_only_runs", ["study", "--out", "%/st", "--reference-only", "--runs", "a=%/log_random"],
+     "--runs: not read with --reference-only"),
+    ("study", "reference_envs_repeat", ["study", "--out", "%/st", "--reference-only", "--reference-envs", "4", "4"],
+     "--reference-envs: 4 4 repeats a value"),
+    ("study", "reference_teams_repeat", ["study", "--out", "%/st", "--reference-only", "--reference-teams", "20",
+                                         "20"], "--reference-teams: 20 20 repeats a value"),
 ] + [("study", name, ["study", "--out", "%/st", "--runs", f"a=%/{name}"], f"{name}/generations.jsonl")
      for name in ("log_random", "log_not_json", "log_list", "log_best_text", "log_generation_negative",
                   "log_best_nan")]

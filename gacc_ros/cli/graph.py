@@ -60,13 +60,14 @@ def register(subparsers) -> None:
 def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
     from gacc_ros.interface.parameters import check_params_file
-    from gacc_ros.nodes.graph_plan import namespace, processes
+    from gacc_ros.nodes.graph_plan import check_robots, namespace, processes
     from gacc_ros.rosenv import default_domain_id, ros_env
 
     data = check_params_file(args.params)
-    namespace(args.namespace)  # a bad one: one line, before any process starts
+    ns = namespace(args.namespace)  # a bad one: one line, before any process starts
     try:
         procs = processes(data)
+        check_robots(data, procs, ns)
     except ConfigError as exc:
         raise ConfigError(f"{args.params}: {exc}") from None
     if args.only:

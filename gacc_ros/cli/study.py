@@ -34,7 +34,7 @@ def register(subparsers) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, required=True, metavar="DIR")
     p.add_argument("--team", type=Path, default=None, metavar="FILE", help="a team whose mutants to test (weights file)")
-    p.add_argument("--runs", nargs="*", default=[], metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
+    p.add_argument("--runs", nargs="*", default=None, metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
     p.add_argument("--env", default="4")
     p.add_argument("--robots", type=A.team, default=20, metavar="N", help="team size [20; at most 1000]")
     p.add_argument("--lifetimes", type=A.lifetimes, default=20, metavar="L",
@@ -126,6 +126,14 @@ def _check_reference(args) -> None:
     from gacc_ros.task import environments
 
     known = environments.gacc_names()
+    for flag, values in (("--reference-envs", args.reference_envs), ("--reference-teams", args.reference_teams)):
+        if len(set(values)) != len(values):
+            raise ConfigError(f"{flag}: {' '.join(map(str, values))} repeats a value (each is one table row per strategy)")
+    if args.reference_only:  # the reference table reads neither: refuse rather than ignore them
+        for flag, given in (("--team", args.team is not None), ("--runs", args.runs is not None)):
+            if given:
+                raise ConfigError(f"{flag}: not read with --reference-only (the reference strategies are hand-written "
+                                  "teams); leave it out, or drop --reference-only")
     for env in args.reference_envs:
         if env not in known:
             raise ConfigError(f"--reference-envs: {env!r} is not a construction environment; known: {', '.join(known)}")
@@ -179,7 +187,7 @@ def run(args) -> int:
         _reference(args, write_atomic)
         print(f"study: {args.out / 'reference.md'}")
         return 0
-    runs = _runs(args.runs)
+    runs = _runs(args.runs or [])
     base = wio.load(args.team)[0] if args.team else None
     with writing(args.out):
         args.out.mkdir(parents=True, exist_ok=True)

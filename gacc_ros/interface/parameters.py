@@ -152,6 +152,22 @@ def table1(values: Mapping[str, Any]) -> dict[str, Any]:
     return P.merge(P.defaults(), {k: values[k] for k in TABLE1 if k in values}, "parameters")
 
 
+MAX_NAME = 100  # characters of a node name, a namespace or a frame prefix: every topic under them stays within ROS's 255
+
+
+def check_frame_prefix(value: str) -> None:
+    """A frame prefix is empty or ROS name tokens, each followed by '/' ('teamA/'): a tab, a
+    space, a leading '/' or 10 kB would reach every frame id of /tf."""
+    import re
+
+    if value and (len(value) > MAX_NAME or not re.fullmatch(r"([A-Za-z_][A-Za-z0-9_]*/)+", value)):
+        raise ConfigError(f"parameter 'frame_prefix' must be empty or names each ending in '/' (e.g. 'teamA/'), "
+                          f"at most {MAX_NAME} characters, got {value[:MAX_NAME]!r}")
+
+
+TEXT_CHECKS = {"frame_prefix": check_frame_prefix}  # text parameters with a form beyond their kind
+
+
 def check_params_file(path: str | Path, specs: Mapping[str, Spec] = GRAPH) -> dict:
     """A ROS 2 params file: a mapping of node names (or /**) to {ros__parameters: {...}}, each
     key one of `specs`. Any problem is one ConfigError line naming the file."""
@@ -169,6 +185,7 @@ def check_params_file(path: str | Path, specs: Mapping[str, Spec] = GRAPH) -> di
                 raise ConfigError(f"{path}: unknown parameter '{key}' in section '{node}'")
             try:
                 coerce(key, specs[key], value)
+                TEXT_CHECKS.get(key, lambda v: None)(value)
             except ConfigError as exc:
                 raise ConfigError(f"{path}: section '{node}': {exc}") from None
     return data

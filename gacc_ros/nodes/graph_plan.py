@@ -24,25 +24,67 @@ def node_name(section: str) -> str | None:
     return name
 
 
+MAX_NAME = 100  # characters of a node name or a namespace (interface.parameters.MAX_NAME)
+ROS_NAME = r"[A-Za-z_][A-Za-z0-9_]*"
+
+
 def processes(data: dict) -> list[tuple[str, str]]:
-    """(node name, executable) for each process section, in file order."""
+    """(node name, executable) for each process section, in file order; a node name that is no
+    ROS name (a space, a '/') is refused here rather than by rcl in the child."""
     out = []
     for section in data:
-        name = node_name(section)
+        name = node_name(str(section))
         if name is None:
             continue
+        if len(name) > MAX_NAME or not re.fullmatch(ROS_NAME, name):
+            raise ConfigError(f"section '{str(section)[:MAX_NAME]}': '{name[:MAX_NAME]}' is not a node name "
+                              f"(letters, digits, _; no leading digit; at most {MAX_NAME} characters)")
         exe = next((e for prefix, e in EXECUTABLES if name.startswith(prefix)), None)
         if exe is None:
             raise ConfigError(f"section '{section}' is not world*, controller* or evolution_manager*")
         out.append((name, exe))
+    if not out:
+        raise ConfigError("no process section (world*, controller* or evolution_manager*): nothing to start")
     return out
+
+
+def effective(data: dict, fqn: str, key: str, default):
+    """The value of `key` a node `fqn` gets from the file's sections (rcl applies the matching
+    sections in file order, a later one replacing an earlier one's value)."""
+    from gacc_ros.nodes.param_sources import pattern_matches
+
+    value = default
+    for section, body in data.items():
+        values = (body or {}).get("ros__parameters") or {}
+        if key in values and pattern_matches(str(section), fqn):
+            value = values[key]
+    return value
+
+
+def check_robots(data: dict, procs: list[tuple[str, str]], ns: str = "") -> None:
+    """Each robot of the team is run by one controller at most, and every controller's
+    robot_ids are robots of the team (0 .. robots - 1, the world's `robots`)."""
+    worlds = [n for n, exe in procs if exe == "world_node"]
+    robots = effective(data, f"{ns}/{worlds[0]}", "robots", 3) if worlds else None
+    owner: dict[int, str] = {}
+    for name, exe in procs:
+        if exe != "controller_node":
+            continue
+        for rid in effective(data, f"{ns}/{name}", "robot_ids", [0]):
+            if rid in owner:
+                raise ConfigError(f"robot {rid} is in the robot_ids of both {owner[rid]} and {name}")
+            if robots is not None and not 0 <= rid < robots:
+                raise ConfigError(f"{name}: robot_ids holds {rid}, beyond the team of {robots} robots (0-{robots - 1})")
+            owner[rid] = name
 
 
 def namespace(ns: str) -> str:
     """`teamA`, `/teamA/` -> `/teamA`; empty or `/` -> `` (the root namespace). ConfigError if a
     token is no ROS name (letters, digits, underscores, not starting with a digit)."""
     ns = ns.strip().strip("/")
-    bad = [t for t in ns.split("/") if not re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", t)] if ns else []
+    if len(ns) > MAX_NAME:
+        raise ConfigError(f"namespace of {len(ns)} characters, more than the limit of {MAX_NAME}")
+    bad = [t for t in ns.split("/") if not re.fullmatch(ROS_NAME, t)] if ns else []
     if bad:
         raise ConfigError(f"namespace '{ns}': '{bad[0]}' is not a ROS name (letters, digits, _; no leading digit)")
     return f"/{ns}" if ns else ""
