@@ -89,6 +89,15 @@ def _crafted(root: Path) -> None:
                                                    np.zeros((0, 4)), np.zeros(0, int), [], 0.0))
     _state_bag(root / "state_garbage", state[:4] + bytes(np.random.default_rng(3).integers(0, 256, 200, np.uint8)))
     _state_bag(root / "state_truncated", state[: len(state) // 2])
+    nan = serialize_message(messages.world_state(0.0, "1", 0, 0, 0, 10, False, np.full((2, 3), np.nan), [0, 0],
+                                                 [-1, -1], np.zeros((0, 4)), np.zeros(0, int), [], 0.0))
+    _state_bag(root / "state_nan_poses", nan)
+
+    def far(bag):  # one message 2^63 - 1 ns after the rest: the view would wait for ever
+        bag.add_topic("/chatter", "std_msgs/msg/String")
+        for t in (0, 1_000_000_000, 2**63 - 1):
+            bag.write("/chatter", String(data="x"), t)
+    _bag(root / "far_message", far)
     _schema_bag(root / "schema_bad_name", "not a type!", b"string data\n")
     _schema_bag(root / "schema_non_utf8", "std_msgs/msg/String", b"string \xff\xfe\n")
     _schema_bag(root / "schema_garbage", "std_msgs/msg/String", b"%%% nonsense [[[\n")
@@ -117,6 +126,8 @@ def hostile(sandbox, tmp_path_factory):  # noqa: F811 - the shared fixture
 VIEW_CASES = [
     ("view", "host_multicast", ["view", "@/run/bag", "--host", "224.0.0.1", *VIEW], "224.0.0.1"),
     ("view", "host_multicast_v6", ["view", "@/run/bag", "--host", "ff02::1", *VIEW], "ff02::1"),
+    ("view", "host_mapped_multicast", ["view", "@/run/bag", "--host", "::ffff:224.0.0.1", *VIEW],
+     "::ffff:224.0.0.1 (IPv4 224.0.0.1) is a multicast group"),
     ("view", "host_broadcast", ["view", "@/run/bag", "--host", "255.255.255.255", *VIEW], "255.255.255.255"),
     ("view", "host_not_an_address", ["view", "@/run/bag", "--host", "example.invalid", *VIEW], "--host"),
     ("view", "replay_host_multicast", ["replay", "--live", "@/run/bag", "--host", "239.1.2.3", *VIEW], "239.1.2.3"),
@@ -127,7 +138,9 @@ for _name, _needle in (("run_arena_1e308", "arena_size"), ("run_zone_negative", 
                        ("run_radius_nan", "robot_radius"), ("run_zone_too_big", "zone_size"),
                        ("backwards", "backwards"), ("state_garbage", "/world/state"),
                        ("state_truncated", "/world/state"), ("schema_bad_name", "not a type!"),
-                       ("schema_non_utf8", "UTF-8"), ("schema_garbage", "does not parse")):
+                       ("schema_non_utf8", "UTF-8"), ("schema_garbage", "does not parse"),
+                       ("state_nan_poses", "robot 0's pose (nan, nan) is not finite"),
+                       ("far_message", "more than the limit of 1e+07 s")):
     VIEW_CASES.append(("bag", f"view_{_name}", ["view", f"%/{_name}", *VIEW], _needle))
     VIEW_CASES.append(("bag", f"replay_live_{_name}", ["replay", "--live", f"%/{_name}", *VIEW], _needle))
 

@@ -87,6 +87,9 @@ def bag_topics(bag) -> list[tuple[str, str, str]]:
     return sorted(out.values())
 
 
+MAX_SPAN_S = 1e7  # simulated seconds one bag may span: 10 000 lifetimes of 10 x 1000 x 0.1 s
+
+
 def check_playback(bag, topics: list[str] | None, start_s: float) -> None:
     """What playing a bag trusts, checked before any port is taken: each topic's log times never
     go back in the order they were written, --start lies within the bag, and the run settings
@@ -106,6 +109,9 @@ def check_playback(bag, topics: list[str] | None, start_s: float) -> None:
         if raw.topic == T.RUN:
             _check_run(bag, raw)
     length = 0.0 if first is None else (end - first) / 1e9
+    if length > MAX_SPAN_S:
+        raise BagError(f"{Path(bag)}: its messages span {length:.3g} s of simulated time, more than the limit of "
+                       f"{MAX_SPAN_S:g} s (a message far after the rest would keep the view waiting)")
     if start_s > length:
         raise BagError(f"--start {start_s:g}: {Path(bag)} lasts {length:.3f} s"
                        f"{' on the topics asked for' if topics else ''}; nothing would be played")

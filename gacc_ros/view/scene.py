@@ -68,11 +68,23 @@ def _timestamp(m, t_ns: int):
     return m.Timestamp(sec=int(t_ns // 1_000_000_000), nsec=int(t_ns % 1_000_000_000))
 
 
+def _check_finite(state) -> None:
+    """Every pose a number: a NaN or infinite one is no state the world gives (ValueError)."""
+    import math
+
+    for kind, items in (("robot", state.robots), ("block", state.blocks)):
+        for k, item in enumerate(items):
+            pose = item.pose
+            if not all(math.isfinite(v) for v in (pose.x, pose.y, getattr(pose, "theta", 0.0))):
+                raise ValueError(f"{kind} {k}'s pose ({pose.x}, {pose.y}) is not finite")
+
+
 def scene_update(state, geometry: Geometry, t_ns: int):
     """The SceneUpdate of one decoded WorldState (any object with its field names) at t_ns."""
     m = _fx()
     stamp = _timestamp(m, t_ns)
     g = geometry
+    _check_finite(state)
 
     def entity(eid: str, **primitives):
         return m.SceneEntity(timestamp=stamp, frame_id=FRAME, id=eid, **primitives)
