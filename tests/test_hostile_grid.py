@@ -88,7 +88,8 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("g_results_symlink_out.yaml", "'results' link_out/kept: leads outside the repository"),
     ("g_out_list.yaml", "'out' must be a folder path (printable text), got ['a', 'b']"),
 )] + [("grid:g_out_in_results.yaml", ["experiment", "--config", "g_out_in_results.yaml", "--out", "kept_here/out"],
-       "kept_here/out: is inside the grid's 'results' folder kept_here")] + [(f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
+       "kept_here/out: is inside the grid's 'results' folder kept_here")] + [
+    (f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
     ("t_rows_three_times.csv", "line 14 repeats line 2"),
     ("t_one_row_twice.csv", "line 14 repeats line 6"),
     ("t_bom.csv", "byte-order mark"),

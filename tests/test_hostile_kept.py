@@ -107,7 +107,8 @@ DAMAGES = {
                       f"{RUN1}/done.json: records another run"),
     "rows_other_run": (lambda r: (r / RUN0 / "rows.csv").write_bytes((r / RUN1 / "rows.csv").read_bytes()),
                        f"{RUN0}/rows.csv: line 2, column 'run': 1 is not this run's 0"),
-    "env_renamed": (lambda r: (r / "runs/cone/env4").rename(r / "runs/cone/env9"), "runs/cone/env9/team20/run00/done.json: records another run"),
+    "env_renamed": (lambda r: (r / "runs/cone/env4").rename(r / "runs/cone/env9"),
+                    "runs/cone/env9/team20/run00/done.json: records another run"),
     "rows_other_grid": (lambda r: (r / RUN0 / "rows.csv").write_text((r / RUN0 / "rows.csv").read_text()
                                                                     .replace(",1000,", ",40,")),
                         "column 'iterations': '40' is not the grid's 1000 (a run of another grid)"),

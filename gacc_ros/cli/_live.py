@@ -25,8 +25,8 @@ def _host(text: str) -> str:
         ip4 = ip.ipv4_mapped  # ::ffff:224.0.0.1 is the IPv4 group 224.0.0.1
         if ip4.is_multicast or ip4.is_reserved:
             kind = "a multicast group" if ip4.is_multicast else "a reserved or broadcast address"
-            raise argparse.ArgumentTypeError(f"{text.strip()} (IPv4 {ip4}) is {kind}, not an address a server can listen on "
-                                             f"(e.g. {LOCALHOST}, or 0.0.0.0 for every interface)")
+            raise argparse.ArgumentTypeError(f"{text.strip()} (IPv4 {ip4}) is {kind}, not an address a server can "
+                                             f"listen on (e.g. {LOCALHOST}, or 0.0.0.0 for every interface)")
     if ip.is_multicast or (ip.version == 4 and ip.is_reserved):
         kind = "a multicast group" if ip.is_multicast else "a reserved or broadcast address"
         raise argparse.ArgumentTypeError(f"{ip} is {kind}, not an address a server can listen on "

@@ -128,7 +128,8 @@ def _check_reference(args) -> None:
     known = environments.gacc_names()
     for flag, values in (("--reference-envs", args.reference_envs), ("--reference-teams", args.reference_teams)):
         if len(set(values)) != len(values):
-            raise ConfigError(f"{flag}: {' '.join(map(str, values))} repeats a value (each is one table row per strategy)")
+            raise ConfigError(f"{flag}: {' '.join(map(str, values))} repeats a value "
+                              "(each is one table row per strategy)")
     if args.reference_only:  # the reference table reads neither: refuse rather than ignore them
         for flag, given in (("--team", args.team is not None), ("--runs", args.runs is not None)):
             if given:

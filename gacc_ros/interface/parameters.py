@@ -152,7 +152,7 @@ def table1(values: Mapping[str, Any]) -> dict[str, Any]:
     return P.merge(P.defaults(), {k: values[k] for k in TABLE1 if k in values}, "parameters")
 
 
-MAX_NAME = 100  # characters of a node name, a namespace or a frame prefix: every topic under them stays within ROS's 255
+MAX_NAME = 100  # characters of a node name, a namespace or a frame prefix (topics under them stay within ROS's 255)
 
 
 def check_frame_prefix(value: str) -> None:
