@@ -55,6 +55,7 @@ GRIDS = {
     "g_results_symlink_out.yaml": _grid(results="link_out/kept"),
     "g_out_in_results.yaml": _grid(results="kept_here"),
     "g_out_list.yaml": _grid(out=["a", "b"]),
+    "g_tiny.yaml": _grid(),  # a good grid, for the flags that are not
 }
 
 HEAD = "method,env,team,run,seed,lifetime,lesioned,n_lesioned,placed,max_placeable\n"
@@ -88,7 +89,8 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("g_results_symlink_out.yaml", "'results' link_out/kept: leads outside the repository"),
     ("g_out_list.yaml", "'out' must be a folder path (printable text), got ['a', 'b']"),
 )] + [("grid:g_out_in_results.yaml", ["experiment", "--config", "g_out_in_results.yaml", "--out", "kept_here/out"],
-       "kept_here/out: is inside the grid's 'results' folder kept_here")] + [
+       "kept_here/out: is inside the grid's 'results' folder kept_here"),
+    ("grid:out_newline", ["experiment", "--config", "g_tiny.yaml", "--out", "runs/a\nb"], "--out 'runs/a\\nb': a folder name with a newline")] + [
     (f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
     ("t_rows_three_times.csv", "line 14 repeats line 2"),
     ("t_one_row_twice.csv", "line 14 repeats line 6"),
@@ -161,7 +163,6 @@ def test_a_second_driver_on_one_out_is_refused(sandbox, capsys, monkeypatch, tmp
 
     work = sandbox / "work" / "repo"
     monkeypatch.chdir(work)
-    (work / "g_tiny.yaml").write_text(_grid())
     held = work / "held_out"
     held.mkdir()
     fd = os.open(held / grid.LOCK_FILE, os.O_RDWR | os.O_CREAT)

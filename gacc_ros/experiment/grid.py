@@ -557,6 +557,8 @@ def run_grid(cfg: GridConfig, out: str | os.PathLike, address: str | None = None
     Runs count as done only once their files pass a fresh run's checks (run_state with the
     fingerprint); a second driver on the same OUT is refused while this one runs."""
     out = Path(out)
+    if not str(out).isprintable():
+        raise ConfigError(f"--out {str(out)!r}: a folder name with a newline or another control character")
     want = fingerprint(cfg)  # a missing, unreadable or malformed shaped file is refused before anything is written
     shaped = ensure_shaping(cfg, out, quiet=True) if cfg.shaped else None
     kept = _kept_folder(cfg, out)
