@@ -21,6 +21,7 @@ from gacc_ros.cli import main
 from gacc_ros.experiment import grid
 # the same assertions as the older table: exit 2, one line naming the input, no traceback, sandbox unchanged
 from test_hostile_inputs import test_bad_input_is_refused_in_one_line as refused_in_one_line
+from test_hostile_kept import rows_text, write_run
 
 TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
 ALL_METHODS = ["cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"]
@@ -49,6 +50,12 @@ GRIDS = {
     "g_shaped_garbage.yaml": _grid(shaped="garbage_shaped.json"),
     "g_shaped_and_shaping.yaml": _grid(shaped="garbage_shaped.json", shaping={"generations": 1}),
     "g_seeding_unknown.yaml": _grid(seeding="by_method"),
+    "g_results_file.yaml": _grid(results="a_file.txt"),
+    "g_results_under_file.yaml": _grid(results="a_file.txt/kept"),
+    "g_results_symlink_out.yaml": _grid(results="link_out/kept"),
+    "g_out_in_results.yaml": _grid(results="kept_here"),
+    "g_out_list.yaml": _grid(out=["a", "b"]),
+    "g_tiny.yaml": _grid(),  # a good grid, for the flags that are not
 }
 
 HEAD = "method,env,team,run,seed,lifetime,lesioned,n_lesioned,placed,max_placeable\n"
@@ -77,7 +84,14 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("g_shaped_garbage.yaml", "garbage_shaped.json"),
     ("g_shaped_and_shaping.yaml", "'shaping' must then be null"),
     ("g_seeding_unknown.yaml", "'seeding' must be one of paired, per_method"),
-)] + [(f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
+    ("g_results_file.yaml", "'results' a_file.txt: a_file.txt is a file, not a folder"),
+    ("g_results_under_file.yaml", "'results' a_file.txt/kept: a_file.txt is a file, not a folder"),
+    ("g_results_symlink_out.yaml", "'results' link_out/kept: leads outside the repository"),
+    ("g_out_list.yaml", "'out' must be a folder path (printable text), got ['a', 'b']"),
+)] + [("grid:g_out_in_results.yaml", ["experiment", "--config", "g_out_in_results.yaml", "--out", "kept_here/out"],
+       "kept_here/out: is inside the grid's 'results' folder kept_here"),
+    ("grid:out_newline", ["experiment", "--config", "g_tiny.yaml", "--out", "runs/a\nb"], "--out 'runs/a\\nb': a folder name with a newline")] + [
+    (f"report:{name}", ["report", name, "--out", "report_out"], needle) for name, needle in (
     ("t_rows_three_times.csv", "line 14 repeats line 2"),
     ("t_one_row_twice.csv", "line 14 repeats line 6"),
     ("t_bom.csv", "byte-order mark"),
@@ -85,11 +99,11 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("t_placed_above_env.csv", "40.5 is above environment 4's most placeable"),
     ("t_non_utf8.csv", "t_non_utf8.csv: results table is not UTF-8"),
     ("kept_bad", "kept_bad/runs/cone/env4/team20/run00/rows.csv: results table is not UTF-8"),
-    ("kept_twice", "repeats the rows of"),
+    ("kept_twice", "kept_twice/runs/cone/env4/team20/run01/rows.csv: line 2, column 'run': 0 is not this run's 1"),
     ("kept_empty", "holds neither results.csv nor finished runs"),
     ("kept_ref_columns", "reference.csv: columns"),
     ("kept_ref_strategy", "reference.csv: line 2: unknown strategy 'H9 magic'"),
-    ("kept_ref_nan", "reference.csv: line 2: placed 'nan'"),
+    ("kept_ref_nan", "reference.csv: line 2, column 'placed': 'nan' is not a finite number"),
 )]
 
 REF_HEAD = "env,team,strategy,waiters,placed,placed_sd,drops,zone_grips,capacity,blocks\n"
@@ -101,12 +115,14 @@ REFERENCES = {
 
 
 def _kept(root: Path, runs: dict) -> None:
-    """A kept results folder: {(method, run): rows.csv bytes}, each with a done.json."""
+    """A kept results folder: {(method, run): rows.csv bytes, or None for the run's own good rows},
+    each run's other files good (test_hostile_kept.write_run)."""
     for (method, run), data in runs.items():
         d = root / "runs" / method / "env4" / "team20" / f"run{run:02d}"
-        d.mkdir(parents=True)
-        (d / "rows.csv").write_bytes(data)
-        (d / "done.json").write_text("{}")
+        write_run(d, {"method": method, "env": "4", "team": 20, "run": run, "seed": 100 + run},
+                  {"generations": 2, "epochs": 2, "iterations": 1000}, 2)
+        if data is not None:
+            (d / "rows.csv").write_bytes(data)
 
 
 @pytest.fixture(scope="module")
@@ -119,11 +135,16 @@ def sandbox(tmp_path_factory):
     for name, data in TABLES.items():
         (work / name).write_bytes(data)
     (work / "garbage_shaped.json").write_text("{not json")
+    (work / "a_file.txt").write_text("a file, not a folder")
+    (s / "outside").mkdir()
+    (work / "link_out").symlink_to(s / "outside")
     _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
-    _kept(work / "kept_twice", {("cone", 0): (HEAD + BODY).encode(), ("cone", 1): (HEAD + BODY).encode()})
+    run0 = rows_text({"method": "cone", "env": "4", "team": 20, "run": 0, "seed": 100},
+                     {"generations": 2, "epochs": 2, "iterations": 1000}, 2)
+    _kept(work / "kept_twice", {("cone", 0): None, ("cone", 1): run0.encode()})  # run 0's rows copied into run 1
     (work / "kept_empty" / "runs").mkdir(parents=True)
     for name, text in REFERENCES.items():  # a good kept folder whose reference table is not
-        _kept(work / name, {("cone", 0): (HEAD + BODY).encode()})
+        _kept(work / name, {("cone", 0): None})
         (work / name / "reference.csv").write_text(text)
     return s
 
@@ -132,6 +153,26 @@ def sandbox(tmp_path_factory):
 def test_hostile_grid_input_is_refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, case, argv, needle):
     monkeypatch.chdir(sandbox / "work" / "repo")
     refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, *case.split(":"), argv, needle)
+
+
+def test_a_second_driver_on_one_out_is_refused(sandbox, capsys, monkeypatch, tmp_path):
+    """While one `gacc experiment` holds OUT's lock, a second on the same OUT is refused in one
+    line and writes nothing (the lock is the first driver's flock; here the test holds it)."""
+    import fcntl
+    import os
+
+    work = sandbox / "work" / "repo"
+    monkeypatch.chdir(work)
+    held = work / "held_out"
+    held.mkdir()
+    fd = os.open(held / grid.LOCK_FILE, os.O_RDWR | os.O_CREAT)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        refused_in_one_line(sandbox, capsys, monkeypatch, tmp_path, "grid", "lock",
+                            ["experiment", "--config", "g_tiny.yaml", "--out", "held_out", "--num-cpus", "1"],
+                            "held_out: another gacc experiment is running on this folder")
+    finally:
+        os.close(fd)
 
 
 def test_every_table_and_grid_file_is_a_case():
