@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from gacc_ros import params as P
 from gacc_ros.experiment import grid
 from gacc_ros.cli import main
 from gacc_ros.task.capacity import max_placeable
@@ -449,3 +450,17 @@ def test_report_sets_the_reference_strategies_beside_each_cell(tmp_path):
     cone = np.mean([r["placed"] for r in rows if r["dataset"] == "cone" and r["env"] == "4"])
     assert cell[0]["best_strategy"] == "H3 fetcher"
     assert float(cell[0]["best_over_evolved"]) == pytest.approx(36.0 / cone)  # CONE is the best evolved there
+
+
+def test_committed_grids_still_match_their_configs_after_parameters_were_added():
+    """grid.json files written before credit, drop_reading, regrip_delay, shaping_restarts, ...
+    existed: their configs still resume them (the new parameters read as recorded), and a real
+    difference is still refused."""
+    import dataclasses
+
+    for name in ("paper_length", "ten_epochs"):
+        cfg = grid.load_config(ROOT / "config" / f"experiment_{name}.yaml")
+        grid._fingerprint_check(ROOT / "docs" / "results" / name, cfg)  # raises if it differs
+        other = dataclasses.replace(cfg, params=P.merge(cfg.params, {"drop_reading": 1}))
+        with pytest.raises(grid.ConfigError, match="differs in params"):
+            grid._fingerprint_check(ROOT / "docs" / "results" / name, other)
