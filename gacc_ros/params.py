@@ -94,7 +94,7 @@ SPECS: dict[str, Spec] = {
     "shaping_generations": Spec(20, int, 1, 100000, "CONE generations per shaping task (4.2 gives none; our choice)"),
     "shaping_epochs": Spec(4, int, 0, 1000, "epochs per lifetime in the shaping tasks (4.2 gives none); 0 = epochs. A lone robot's fitness over 2 epochs is too noisy to select on, and its lifetimes are cheap"),
     "shaping_tasks": Spec(7, int, 7, 8, "shaping tasks run in order (4.2): 7 the paper's seven; 8 adds task 8, the whole task of environment 4 for one robot with both types and a random light setting (I-11b)"),
-    "shaping_restarts": Spec(8, int, 1, 1000, "times the shaping chain is run, each from its own seed; the shaped controller is the chain's result that places most blocks cloned over a validation team (I-11a: 20 robots in environment 4, 5 lifetimes of 2 x 1000 iterations on seeds no test uses). 1: one chain, as before"),
+    "shaping_restarts": Spec(16, int, 1, 1000, "times the shaping chain is run, each from its own seed; the shaped controller is the chain's result that places most blocks cloned over a validation team (I-11a: 20 robots in environment 4, 5 lifetimes of 2 x 1000 iterations on seeds no test uses). 1: one chain, as before"),
     "shaping_population": Spec(200, int, 2, 100000, "genotypes per population in a shaping task unless genotypes_per_population is set (4.2 gives none; Table 1's size for 50 robots)"),
 }
 
