@@ -6,12 +6,12 @@
 #   gacc experiment --config config/experiment_paper_scale.yaml --out runs/paper_scale --num-cpus 2
 #   gacc report runs/paper_scale --out runs/paper_scale/report
 #
-# Time per run: not measured yet. An estimate from the 10-epoch grid (config/experiment_ten_epochs.yaml,
-# team 20: 11-13 minutes a run on both cores): with the lifetimes budget a generation runs
-# the same robot-lifetimes at team 50 as at team 20 (Table 1's 10000 genotypes / team
-# populations), so a run should take a similar time, more where 50 robots crowd each other's
-# sensors. 1200 runs of about 12 minutes: about 240 hours on two cores; a machine with more
-# cores (--num-cpus, or a Ray cluster with --address) divides that.
+# Time per run, measured on the team-50 grid (config/experiment_team50.yaml, environment 9,
+# docs/results/team50/runs/*/done.json): 660-847 s of evolution a run on both cores of this
+# 2-core machine under a load of about 8 from other work; about 4.5 minutes on an idle one
+# (`python benchmarks/run.py generation` measures one generation). 1200 runs of 5-14 minutes:
+# about 100-280 hours on two cores; a machine with more cores (--num-cpus, or a Ray cluster
+# with --address) divides that.
 name: paper_scale
 methods: [cone, mesp, ccga, cone-1, cone-2, cone-3]
 envs: ["1", "2", "3", "4", "5", "6", "7", "8", "9", "10"]
