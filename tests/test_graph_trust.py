@@ -13,26 +13,12 @@ import time
 from pathlib import Path
 
 import pytest
-import rclpy
 import yaml
-from rclpy.executors import SingleThreadedExecutor
 
+from tests.test_frames import probe  # noqa: F401  (a fixture: a probe node and its executor)
 from tests.test_graph import Proc, spin_until
 
 ROOT = Path(__file__).resolve().parent.parent
-
-
-@pytest.fixture
-def probe(ros_workspace):
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx)
-    node = rclpy.create_node("trust_probe", context=ctx)
-    ex = SingleThreadedExecutor(context=ctx)
-    ex.add_node(node)
-    yield node, ex
-    ex.shutdown()
-    node.destroy_node()
-    rclpy.shutdown(context=ctx)
 
 
 def mcap_topics(bag: Path) -> dict[str, int]:
