@@ -21,9 +21,13 @@ BAD = {
     "namespace_10kb": (["-r", "__ns:=/" + "a" * 10_000], "--ros-args: error creating node: invalid node namespace"),
     "log_level": (["--log-level", "bogus"], "--ros-args: failed to initialize rcl: Couldn't parse log level"),
 }
+# the world's own parameter with a form: a -p value is checked as a params file's is
+WORLD_ONLY = {"frame_prefix_slash": (["-p", "frame_prefix:=/teamA/"], "parameter 'frame_prefix' must be empty or names")}
 # every case on two nodes; the first and the last on every node (all share nodes/entry.py)
 CASES = [(n, c) for n in ("world_node", "standin_robot") for c in BAD] + [
-    (n, c) for n in NODES if n not in ("world_node", "standin_robot") for c in ("unclosed_list", "namespace_10kb")]
+    (n, c) for n in NODES if n not in ("world_node", "standin_robot") for c in ("unclosed_list", "namespace_10kb")] + [
+    ("world_node", c) for c in WORLD_ONLY]
+BAD.update(WORLD_ONLY)
 
 
 @pytest.mark.parametrize("node, case", CASES, ids=[f"{n}-{c}" for n, c in CASES])

@@ -67,6 +67,7 @@ class WorldNode(Node):
                                                        table=parameters.TABLE1_WORLD, overrides=given)
         self.tf_convention = convention
         self.frame_prefix = str(self.v["frame_prefix"])
+        parameters.check_frame_prefix(self.frame_prefix)  # a -p value, as a params file's is checked
         self.world_frame = self.frame_prefix + tf.WORLD
         self.lockstep = self.v["mode"] == "lockstep"
         self.spec = environments.get(self.v["env"])
