@@ -101,9 +101,9 @@ def _complete(out: Path, params: dict, seed: int) -> bool:
 def _held(out: Path) -> list[Path]:
     """The files of a shaping run in `out` (what --force deletes): any task folder, restart
     folder and record a run of any settings writes."""
-    from gacc_ros.evolution.shaping import SHAPED_FILENAME, TASKS
+    from gacc_ros.evolution.shaping import SHAPED_FILENAME, TASKS, task_dir
 
-    tasks = [out / f"task{k + 1}-{task}" for k, task in enumerate(TASKS)]
+    tasks = [task_dir(out, k, task) for k, task in enumerate(TASKS)]
     paths = [out / RECORD, *tasks, *sorted(out.glob("restart[0-9]*")), out / SHAPED_FILENAME]
     return [p for p in paths if p.exists() or p.is_symlink()]
 

@@ -66,9 +66,14 @@ def chains(out: Path, params: dict, seed: int) -> list[tuple[Path, int]]:
             for r in range(int(params.get("shaping_restarts", 1)))]
 
 
+def task_dir(chain_folder: Path, k: int, task: str) -> Path:
+    """Task k's folder (from 0) in a chain's folder: task<k+1>-<task>."""
+    return chain_folder / f"task{k + 1}-{task}"
+
+
 def task_folders(out: Path, params: dict, seed: int) -> list[tuple[Path, str, int]]:
     """(folder, task, seed) of every task of every restart: what a shaping run in `out` writes."""
-    return [(folder / f"task{k + 1}-{task}", task, sub_seed(chain_seed, k))
+    return [(task_dir(folder, k, task), task, sub_seed(chain_seed, k))
             for folder, chain_seed in chains(Path(out), params, seed) for k, task in enumerate(tasks_of(params))]
 
 
@@ -117,7 +122,7 @@ def _chain(out: Path, params: dict, seed: int, tasks, workers: int, resume: bool
         spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), sub_seed(seed, k),
                                 p["shaping_generations"], controller, source=f"shaping {task}")
         go = boundary.start_or_resume if resume else boundary.start
-        res = go(spec, out / f"task{k + 1}-{task}", workers=workers, progress=progress)
+        res = go(spec, task_dir(out, k, task), workers=workers, progress=progress)
         controller, fitness = res["best_team"][0].copy(), res["best_fitness"]
         if progress:
             print(f"shaping {task}: fittest controller fitness {fitness:.3f}", file=sys.stderr)
