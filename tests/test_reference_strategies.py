@@ -219,12 +219,27 @@ def test_study_reference_only_writes_the_four_strategies_per_environment_and_tea
     assert not (tmp_path / "world_study.md").exists()
 
 
+def test_study_reference_drop_reading_is_the_one_the_strategies_run_under(tmp_path):
+    """A grid under the open drop (I-9b) sets its references beside it under that reading."""
+    base = ["study", "--reference-only", "--reference-envs", "9", "--reference-teams", "20", "--reference-lifetimes",
+            "1", "--reference-epochs", "1", "--reference-iterations", "1000"]
+    tables = {}
+    for reading in ("0", "1"):
+        out = tmp_path / reading
+        assert main(base + ["--out", str(out), "--reference-drop-reading", reading]) == 0
+        assert f"drop reading {reading})" in (out / "reference.md").read_text()
+        tables[reading] = list(csv.DictReader((out / "reference.csv").open()))
+    assert tables["0"][0] == tables["1"][0]  # the heuristic never drops: no reading of a drop reaches it
+    assert [r["drops"] for r in tables["0"][1:]] != [r["drops"] for r in tables["1"][1:]]
+
+
 @pytest.mark.parametrize("argv,needle", [
     (["--reference-envs", "shape-1"], "--reference-envs"),
     (["--reference-envs", "11"], "--reference-envs"),
     (["--reference-teams", "0"], "--reference-teams"),
     (["--reference-lifetimes", "0"], "--reference-lifetimes"),
     (["--waiters", "0"], "--waiters"),
+    (["--reference-drop-reading", "2"], "--reference-drop-reading"),
 ])
 def test_bad_reference_options_are_refused_in_one_line(tmp_path, capsys, argv, needle):
     assert main(["study", "--out", str(tmp_path), "--reference-only"] + argv) == 2

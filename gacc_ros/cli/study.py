@@ -48,6 +48,9 @@ def register(subparsers) -> None:
     p.add_argument("--reference-epochs", type=A.param("epochs"), default=10, metavar="E", help="epochs a lifetime [10]")
     p.add_argument("--reference-iterations", type=A.param("iterations"), default=1000, metavar="I",
                    help="iterations an epoch [1000]")
+    p.add_argument("--reference-drop-reading", type=A.param("drop_reading"), default=0, metavar="R",
+                   help="what a drop leaves (I-9b): 0 a closed gripper, 1 an open one [0]; a grid's reading, to set "
+                        "its references beside it")
     p.add_argument("--waiters", type=A.real(0.0, 1.0, open_low=True), default=0.1, metavar="SHARE",
                    help="the share of an H2 team that waits in the zone, at least one robot [0.1]")
     p.set_defaults(func=run)
@@ -155,7 +158,8 @@ def _reference(args, write_atomic) -> str:
     from gacc_ros import params as P
     from gacc_ros.analysis import world_study as ws
 
-    params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations}, "study")
+    params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations,
+                                    "drop_reading": args.reference_drop_reading}, "study")
     print("study: reference strategies ...", file=sys.stderr, flush=True)
     rows = ws.reference(params, args.reference_envs, args.reference_teams, args.reference_lifetimes,
                         share=args.waiters)
@@ -165,12 +169,13 @@ def _reference(args, write_atomic) -> str:
     writer.writerows(rows)
     write_atomic(args.out / "reference.csv", buf.getvalue().encode())
     md = [f"## Reference strategies ({args.reference_lifetimes} lifetimes of {args.reference_epochs} x "
-          f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1})", "",
+          f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1}, drop reading "
+          f"{args.reference_drop_reading})", "",
           "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops and grips inside the zone "
           "per epoch; capacity: the most a perfect team can place).", ""]
     md += [f"- {name}: {what}" for name, what in ws.REFERENCE.items()] + [""]
     md += [_table(rows, ws.REFERENCE_COLS), ""]
-    write_atomic(args.out / "reference.md", "\n".join(["# Reference strategies", ""] + md[1:]).encode())
+    write_atomic(args.out / "reference.md", "\n".join([md[0].replace("## ", "# ", 1)] + md[1:]).encode())
     return "\n".join(md)
 
 
