@@ -58,11 +58,13 @@ def main() -> None:
     ap.add_argument("--team", type=int, default=20, help="robots a controller file is cloned over")
     ap.add_argument("--lifetimes", type=int, default=5)
     ap.add_argument("--seed", type=int, default=700)
+    ap.add_argument("--drop-reading", type=int, choices=(0, 1), default=0, help="I-9b: the reading of a grid's runs")
     args = ap.parse_args()
-    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 1000}, "measure")
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": 1000, "drop_reading": args.drop_reading}, "measure")
     print("# Which action the networks choose, and by how much\n\n" + " ".join(__doc__.split("\n\n")[0].split())
           + f"\n\nMade by `python scripts/measure_actions.py {' '.join(sys.argv[1:])}` ({args.lifetimes} lifetimes "
-          f"of 1 x 1000 iterations in environment {args.env}, seeds {args.seed}..{args.seed + args.lifetimes - 1}).\n")
+          f"of 1 x 1000 iterations in environment {args.env}, seeds {args.seed}..{args.seed + args.lifetimes - 1}, "
+          f"drop reading {args.drop_reading}).\n")
     print("| controller | MO-0 wins | MO-1 wins | MO-2 wins | MO-3 wins | mean MO-0..3 | median margin | "
           "margin < 0.05 | holding in the zone | median margin there | mean abs output weight |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|")
