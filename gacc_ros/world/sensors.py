@@ -86,6 +86,110 @@ def near_zone(x, y, rng, cfg):
     return lo <= x <= hi and lo <= y <= hi
 
 
+@numba.njit(cache=True, inline="always")
+def _walls(ir, x, y, L, hc, hs, rng, delta):
+    """The four walls: the perpendicular foot on each, at bearings 0, pi/2, pi, -pi/2; True if
+    one is in range."""
+    seen = False
+    for w in range(4):
+        if w == 0:
+            d, wx, wy = L - x, 1.0, 0.0
+        elif w == 1:
+            d, wx, wy = L - y, 0.0, 1.0
+        elif w == 2:
+            d, wx, wy = x, -1.0, 0.0
+        else:
+            d, wx, wy = y, 0.0, -1.0
+        seen |= _see(ir, d, wx, wy, hc, hs, rng, delta)
+    return seen
+
+
+@numba.njit(cache=True, inline="always")
+def _light(light, dx, dy, d2, hc, hs, rng, delta, intensity):
+    """A lit block at (dx, dy), d2 its squared distance within range: raise its quadrant's light."""
+    q = _rel_octant(dx, dy, hc, hs)
+    v = reading(math.sqrt(d2), rng, delta) * intensity
+    if v > light[q]:
+        light[q] = v
+
+
+@numba.njit(cache=True, inline="always")
+def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, intensity, hc, hs):
+    """The robots (IR) and free blocks of the light setting's type (light) in robot i's 3x3
+    cells; whether a robot is in IR range, and the squared distance to the closest robot."""
+    rng, delta, R = cfg[C_RANGE], cfg[C_DELTA], cfg[C_R]
+    grid = int(cfg[C_GRID])
+    reach_r2 = (rng + R) * (rng + R)
+    rng2 = rng * rng
+    x, y = rf[i, X], rf[i, Y]
+    seen = False
+    nearest2 = np.inf
+    cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+    for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+        for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+            j = rhead[gx * grid + gy]
+            while j >= 0:
+                if j != i:
+                    dx = rf[j, X] - x
+                    dy = rf[j, Y] - y
+                    d2 = dx * dx + dy * dy
+                    if d2 < nearest2:
+                        nearest2 = d2
+                    if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
+                        seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
+                j = rnext[j]
+            if setting != SETTING_OFF:
+                k = bhead[gx * grid + gy]
+                while k >= 0:
+                    if bi[k, BSTATE] == FREE and btype[k] == setting - 1:
+                        dx = bf[k, 0] - x
+                        dy = bf[k, 1] - y
+                        d2 = dx * dx + dy * dy
+                        if d2 <= rng2:
+                            _light(light, dx, dy, d2, hc, hs, rng, delta, intensity)
+                    k = bnext[k]
+    return seen, nearest2
+
+
+@numba.njit(cache=True, inline="always")
+def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, light, setting, intensity, hc, hs):
+    """The structures' lights near the zone and the held block's light (I-7b)."""
+    rng, delta = cfg[C_RANGE], cfg[C_DELTA]
+    x, y = rf[i, X], rf[i, Y]
+    if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
+        # placed blocks keep their lights: a robot in or near the zone sees the structures
+        rng2 = rng * rng
+        for k in range(bf.shape[0]):
+            if bi[k, BSTATE] == PLACED and btype[k] == setting - 1:
+                dx = bf[k, 0] - x
+                dy = bf[k, 1] - y
+                d2 = dx * dx + dy * dy
+                if d2 <= rng2:
+                    _light(light, dx, dy, d2, hc, hs, rng, delta, intensity)
+    carried = ri[i, CARRY]
+    if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
+        # the held block's light, at contact: in the front quadrant, where the gripper holds
+        # it (carry_light 1), or over every sensor (2): a robot senses what it holds
+        for q in range(8 if cfg[C_CARRY_LIGHT] > 1.0 else 1):
+            light[q] = intensity
+
+
+@numba.njit(cache=True, inline="always")
+def _keep(i, rf, ir, light, seen):
+    """The readings into rf; SI-0..7 are the IR readings the robot holds (3.3.5; I-2): with
+    nothing in range now, the last ones once it has met an obstacle."""
+    if seen or rf[i, IR_SEEN] > 0.0:
+        for q in range(8):
+            rf[i, IR + q] = ir[q]
+    else:
+        for q in range(8):
+            ir[q] = rf[i, IR + q]
+    if seen:
+        rf[i, IR_SEEN] = 1.0
+    for q in range(8):
+        rf[i, LIGHT + q] = light[q]
+
+
 @kernel
 def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
@@ -94,18 +198,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     readings are maxima and NEAREST2 a minimum, so the order of a list does not matter, and a
     listed block that is no longer free is skipped.
     """
-    n = rf.shape[0]
-    rng = cfg[C_RANGE]
-    delta = cfg[C_DELTA]
-    L = cfg[C_L]
-    R = cfg[C_R]
-    cell = cfg[C_CELL]
-    grid = int(cfg[C_GRID])
-    reach_r2 = (rng + R) * (rng + R)
-    rng2 = rng * rng
-    for i in range(n):
-        x = rf[i, X]
-        y = rf[i, Y]
+    for i in range(rf.shape[0]):
         h = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]
         hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
         if h != 0.0:  # the robot's own heading: keep its cos and sin for the move (actuators.act)
@@ -114,75 +207,12 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         light = inputs[i, 8:16]
         ir[:] = 0.0
         light[:] = 0.0
-        seen = False
-        nearest2 = np.inf
-        # walls: the perpendicular foot on each wall, at bearings 0, pi/2, pi, -pi/2
-        for w in range(4):
-            if w == 0:
-                d, wx, wy = L - x, 1.0, 0.0
-            elif w == 1:
-                d, wx, wy = L - y, 0.0, 1.0
-            elif w == 2:
-                d, wx, wy = x, -1.0, 0.0
-            else:
-                d, wx, wy = y, 0.0, -1.0
-            seen |= _see(ir, d, wx, wy, hc, hs, rng, delta)
+        seen = _walls(ir, rf[i, X], rf[i, Y], cfg[C_L], hc, hs, cfg[C_RANGE], cfg[C_DELTA])
         setting = ri[i, SETTING]
         intensity = cfg[C_INT_A] if setting == 1 else cfg[C_INT_B]
-        cx, cy = cell_of(x, y, cell, grid)
-        for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
-            for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
-                j = rhead[gx * grid + gy]
-                while j >= 0:
-                    if j != i:
-                        dx = rf[j, X] - x
-                        dy = rf[j, Y] - y
-                        d2 = dx * dx + dy * dy
-                        if d2 < nearest2:
-                            nearest2 = d2
-                        if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
-                            seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
-                    j = rnext[j]
-                if setting != SETTING_OFF:
-                    k = bhead[gx * grid + gy]
-                    while k >= 0:
-                        if bi[k, BSTATE] == FREE and btype[k] == setting - 1:
-                            dx = bf[k, 0] - x
-                            dy = bf[k, 1] - y
-                            d2 = dx * dx + dy * dy
-                            if d2 <= rng2:
-                                d = math.sqrt(d2)
-                                q = _rel_octant(dx, dy, hc, hs)
-                                v = reading(d, rng, delta) * intensity
-                                if v > light[q]:
-                                    light[q] = v
-                        k = bnext[k]
-        if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
-            # placed blocks keep their lights: a robot in or near the zone sees the structures (I-7b)
-            for k in range(bf.shape[0]):
-                if bi[k, BSTATE] == PLACED and btype[k] == setting - 1:
-                    dx = bf[k, 0] - x
-                    dy = bf[k, 1] - y
-                    d2 = dx * dx + dy * dy
-                    if d2 <= rng2:
-                        q = _rel_octant(dx, dy, hc, hs)
-                        v = reading(math.sqrt(d2), rng, delta) * intensity
-                        if v > light[q]:
-                            light[q] = v
-        carried = ri[i, CARRY]
-        if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
-            # the held block's light, at contact: in the front quadrant, where the gripper holds
-            # it (carry_light 1), or over every sensor (2): a robot senses what it holds (I-7b)
-            for q in range(8 if cfg[C_CARRY_LIGHT] > 1.0 else 1):
-                light[q] = intensity
+        near_seen, nearest2 = _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting,
+                                          intensity, hc, hs)
+        seen |= near_seen
+        _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, light, setting, intensity, hc, hs)
         rf[i, NEAREST2] = nearest2
-        if seen or rf[i, IR_SEEN] > 0.0:
-            for q in range(8):
-                rf[i, IR + q] = ir[q]
-        else:  # SI-0..7 are the IR readings the robot holds (3.3.5; interpretation I-2)
-            for q in range(8):
-                ir[q] = rf[i, IR + q]
-        if seen:
-            rf[i, IR_SEEN] = 1.0
-        for q in range(8):
-            rf[i, LIGHT + q] = light[q]
+        _keep(i, rf, ir, light, seen)
