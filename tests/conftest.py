@@ -13,13 +13,19 @@ Fixtures:
   this session's domain); pass it as `env=` to subprocess.Popen.
 - compiled_kernels: the simulation kernels compiled into this session's numba cache (`gacc
   compile`, in this process, with no deadline), so that processes a test starts load them
-  instead of compiling; a test in COMPILING_FILES gets it first without asking. On a machine that
-  has not compiled them yet this takes a minute or more, once.
+  instead of compiling. A file whose tests start processes that evaluate and wait on them with a
+  deadline (ROS nodes, Ray workers, forked sessions) asks for it in its `pytestmark` with
+  `pytest.mark.usefixtures("compiled_kernels")`; it is set up first. On a machine that has not
+  compiled them yet this takes a minute or more, once.
 
-Markers (setup.cfg registers them), assigned here so that a new test needs no decorator:
-- ros: the test uses one of the fixtures above, or its file starts ROS itself (ROS_FILES);
-- slow: its file is in SLOW_FILES, or its name starts with an entry of SLOW_TESTS for its file.
-  `make test-fast` runs the rest (every package is in it); `make test` runs everything.
+Markers (setup.cfg registers them) are declared in each test file, so they move with it:
+- fast or slow, the tier: every test file declares exactly one in its module-level `pytestmark`
+  (tests/test_markers.py checks). A single slow test in a fast file carries `@pytest.mark.slow`:
+  the test's own tier wins over its file's, and each test ends up with exactly one tier marker,
+  so `-m fast` and `-m "not slow"` select the same tests. `make test-fast` runs the tests not
+  marked slow (every package is in it); `make test` runs everything.
+- ros: the test uses one of the fixtures above (added here), or its file starts ROS itself
+  (`pytest.mark.ros` in its `pytestmark`).
 """
 
 from __future__ import annotations
@@ -33,49 +39,37 @@ from gacc_ros.rosenv import default_domain_id, ros_env, workspace_install
 
 
 ROS_FIXTURES = {"ros_workspace", "ros_subprocess_env", "ros_domain_id"}
-# files whose tests start rclpy or ROS processes without those fixtures
-ROS_FILES = {"test_bag.py", "test_deploy.py", "test_frames.py", "test_graph.py", "test_graph_faults.py",
-             "test_graph_params.py", "test_graph_trust.py", "test_hostile_controller.py", "test_msgs_exchange.py", "test_packaging.py",
-             "test_ros_package.py", "test_view.py"}
-# whole files of slow tests: ROS graphs and processes, colcon builds, Ray, kill-and-resume loops
-SLOW_FILES = {"test_cluster.py", "test_deploy.py", "test_graph.py", "test_graph_faults.py", "test_graph_params.py",
-              "test_graph_trust.py",
-              "test_hostile_controller.py", "test_hostile_grid.py", "test_hostile_inputs.py", "test_hostile_kept.py",
-              "test_hostile_nodes.py", "test_hostile_resume.py",
-              "test_hostile_surfaces.py", "test_kill_resume.py", "test_packaging.py", "test_ros_package.py"}
-# files whose tests start processes that evaluate (ROS nodes, Ray workers, forked sessions) and
-# wait on them with a deadline: a process that compiled the kernels first would miss it
-COMPILING_FILES = {"test_bag.py", "test_cluster.py", "test_deploy.py", "test_frames.py", "test_graph.py",
-                   "test_graph_faults.py", "test_graph_params.py", "test_grid.py", "test_hostile_controller.py",
-                   "test_hostile_grid.py", "test_kill_resume.py", "test_msgs_exchange.py", "test_render.py",
-                   "test_resume.py", "test_ros_package.py", "test_view.py"}
-# single slow tests: file -> name prefixes (a parametrized test's id starts with its name)
-SLOW_TESTS = {
-    "test_bag.py": ("test_bad_bags_give_one_line_and_exit_2", "test_killed_recorder_leaves_a_readable_partial_bag"),
-    "test_budget.py": ("test_budget_flag",),
-    "test_frames.py": ("test_world_node_broadcasts_world_to_robot_frames",),
-    "test_grid.py": ("test_killed_grid_resumes_without_redoing_finished_runs", "test_tiny_grid_on_local_ray",
-                     "test_kept_results_resume_a_grid_on_a_fresh_clone"),
-    "test_numba_cache.py": ("test_a_second_clone_loads_what_the_first_compiled",
-                            "test_gacc_compile_leaves_nothing_to_compile"),
-    "test_render.py": ("test_render_draws_the_fittest_recorded_lifetime_unless_asked",),
-    "test_kernels.py": ("test_the_plain_njit_fallback_gives_the_same_bits",),
-    "test_resume.py": ("test_kill9_then_resume_is_bit_identical",),
-    "test_sim2sim.py": ("test_batch_and_pymunk_distributions_agree",),
-    "test_view.py": ("test_a_running_evolution_streams_its_fittest_teams_lifetimes",
-                     "test_a_viewer_that_unsubscribes_and_disconnects_leaves_no_errors"),
-}
+TIERS = ("fast", "slow")
 
 
+def _tiers(node) -> set[str]:
+    return {mark.name for mark in node.own_markers if mark.name in TIERS}
+
+
+def _tier(item: pytest.Item) -> str:
+    """The tier of the nearest node that declares one: the test's own marker wins over its file's."""
+    for node in reversed(item.listchain()):
+        declared = _tiers(node)
+        if len(declared) > 1:
+            raise pytest.UsageError(f"{item.nodeid}: marked both fast and slow; keep one")
+        if declared:
+            return declared.pop()
+    raise pytest.UsageError(f"{item.path.name} declares no tier: add `pytestmark = [pytest.mark.fast]` "
+                            f"(or slow) below its imports")
+
+
+@pytest.hookimpl(tryfirst=True)  # before `-m` deselects by these markers
 def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
-    for item in items:
-        name = item.path.name
-        if name in ROS_FILES or ROS_FIXTURES & set(getattr(item, "fixturenames", ())):
+    tiers = [_tier(item) for item in items]
+    for item, tier in zip(items, tiers):
+        for node in item.listchain():  # each test ends up with exactly one tier marker: its own
+            node.own_markers[:] = [mark for mark in node.own_markers if mark.name not in TIERS]
+        item.add_marker(tier)
+        if ROS_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.ros)
-        if name in COMPILING_FILES and "compiled_kernels" not in item.fixturenames:
-            item.fixturenames.insert(0, "compiled_kernels")  # first: before the module's own fixtures
-        if name in SLOW_FILES or item.name.startswith(SLOW_TESTS.get(name, ("\0",))):
-            item.add_marker(pytest.mark.slow)
+        if "compiled_kernels" in item.fixturenames:  # first: before the module's own fixtures
+            item.fixturenames.remove("compiled_kernels")
+            item.fixturenames.insert(0, "compiled_kernels")
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -7,6 +7,8 @@ from gacc_ros.errors import ConfigError
 from gacc_ros.task import capacity, environments, schema
 from gacc_ros.task.assembly import LOCAL, SEQUENCE, Structures
 
+pytestmark = [pytest.mark.fast]
+
 A, B = 0, 1
 E, N, W, S = 0, 1, 2, 3
 FIGURE_3 = "A(East), B(North, South, East), A(End), A(End), B(East), A(North, South, East), A(End), A(End), A(East), B(End)"

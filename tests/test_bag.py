@@ -28,6 +28,8 @@ from gacc_ros.io.bag_writer import BagWriter
 
 from tests.generated_msgs import GACC_CLI, ROOT, gm  # noqa: F401
 
+pytestmark = [pytest.mark.fast, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 
 def ros_env() -> dict:
     """Environment for child processes: local-only DDS, a domain of this test session's own."""
@@ -269,6 +271,7 @@ RECORDER = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_killed_recorder_leaves_a_readable_partial_bag(tmp_path):
     bag = tmp_path / "killed"
     proc = subprocess.Popen([sys.executable, "-c", RECORDER, str(bag)], env=ros_env(),
@@ -318,6 +321,7 @@ def make_bad(kind: str, tmp_path: Path) -> Path:
     return path
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", ["truncated", "empty file", "empty directory", "not mcap", "missing"])
 def test_bad_bags_give_one_line_and_exit_2(tmp_path, kind):
     path = make_bad(kind, tmp_path)

@@ -15,6 +15,8 @@ from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
 from gacc_ros.evaluation.synthetic import SyntheticEvaluator
 
+pytestmark = [pytest.mark.fast]
+
 N = 5
 
 
@@ -78,6 +80,7 @@ def test_budget_takes_names_and_numbers_and_refuses_others():
         P.merge(P.defaults(), {"budget": 2})
 
 
+@pytest.mark.slow
 def test_budget_flag(tmp_path, capsys):
     from gacc_ros.cli import main
 

@@ -15,6 +15,8 @@ import pytest
 
 from tests.generated_msgs import ROOT, gm  # noqa: F401
 
+pytestmark = [pytest.mark.fast]
+
 MSG_TYPES = sorted(p.stem for p in (ROOT / "msg_defs" / "gacc_msgs" / "msg").glob("*.msg"))
 OTHER_TYPES = ["rosgraph_msgs/msg/Clock", "std_msgs/msg/String", "visualization_msgs/msg/MarkerArray"]
 EDGE_FLOATS = [math.nan, math.inf, -math.inf, -0.0, 0.0, 5e-324, 1.7976931348623157e308]

@@ -12,6 +12,8 @@ import pytest
 from gacc_ros.cli import main
 from tests.generated_msgs import ROOT
 
+pytestmark = [pytest.mark.fast]
+
 SAMPLE = ROOT / "bags" / "sample"
 
 

@@ -21,6 +21,8 @@ import yaml
 from gacc_ros.experiment import grid
 from test_grid import TIMING, TINY, finish, gacc, kill_session, read
 
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("compiled_kernels")]
+
 RAY = Path(sys.executable).with_name("ray")
 
 

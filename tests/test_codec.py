@@ -14,6 +14,8 @@ import pytest
 
 from tests.generated_msgs import ROOT, gm  # noqa: F401
 
+pytestmark = [pytest.mark.fast]
+
 SENSORS, COMMAND, STATE = (f"gacc_msgs/msg/{t}" for t in ("RobotSensors", "MotorCommand", "WorldState"))
 
 

@@ -10,6 +10,8 @@ from gacc_ros.evolution.adaptation import Adaptation, gst_direction, sst_directi
 from gacc_ros.evolution.selection import gdm_differences, sdm_similar, select_partners
 from gacc_ros.evaluation.synthetic import SyntheticEvaluator
 
+pytestmark = [pytest.mark.fast]
+
 RNG = np.random.default_rng(0)
 
 

@@ -16,6 +16,8 @@ from gacc_ros.evaluation import REGISTRY, SYNTHETIC, TARGET, EvalResult, make_ev
 from gacc_ros.evolution import registry
 from gacc_ros.evolution.base import run_generation
 
+pytestmark = [pytest.mark.fast]
+
 PARAMS = P.load(epochs=2, iterations=15, genotypes_per_population=12)
 N = 3
 METRICS = {"generation", "best", "mean", "best_ever", "gst", "sst", "inter", "intra"}

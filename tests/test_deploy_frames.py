@@ -24,6 +24,8 @@ from gacc_ros.core import layout as F
 from gacc_ros.world.sensors import quadrant as sim_quadrant
 from tests.worlds import Bench
 
+pytestmark = [pytest.mark.fast]
+
 QUARTER = math.pi / 4
 
 

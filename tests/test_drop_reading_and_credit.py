@@ -11,6 +11,8 @@ from gacc_ros.core import layout as F
 from gacc_ros.evaluation.base import EvalResult
 from tests.worlds import Bench
 
+pytestmark = [pytest.mark.fast]
+
 IDLE, GRIP, LIGHT_B = [0.5, 0.5, 0, 0], [0, 0, 0.9, 0], [0, 0, 0, 0.9]
 
 

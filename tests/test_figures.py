@@ -14,6 +14,8 @@ from gacc_ros.analysis import world_study as ws
 from gacc_ros.analysis.report import make_report
 from gacc_ros.cli.study import _plot_metrics
 
+pytestmark = [pytest.mark.fast]
+
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "paper_length"
 
 

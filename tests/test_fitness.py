@@ -7,6 +7,8 @@ from gacc_ros import params as P
 from gacc_ros.task.fitness import lifetime_fitness
 from gacc_ros.core import layout as F
 
+pytestmark = [pytest.mark.fast]
+
 CFG = F.make_cfg(P.defaults())
 
 

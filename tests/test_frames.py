@@ -18,6 +18,8 @@ import yaml
 
 from tests.test_graph import Proc
 
+pytestmark = [pytest.mark.fast, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -48,6 +50,7 @@ def stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+@pytest.mark.slow
 def test_world_node_broadcasts_world_to_robot_frames(tmp_path, probe, ros_subprocess_env):
     from gacc_msgs.msg import WorldState
     from tf2_msgs.msg import TFMessage

@@ -30,6 +30,8 @@ from gacc_ros.core import layout
 from gacc_ros.world.pymunk_world import PymunkWorld
 from gacc_ros.world.state import new_epoch
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

@@ -23,6 +23,8 @@ from gacc_ros.control.network import robot_step
 from gacc_ros.io import weights as wio
 from test_graph import Proc, node_cmd, spin_until, write_params
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 
 def _children(pid: int) -> dict[str, int]:
     """Node module name -> pid of the direct children of `pid`."""

@@ -26,6 +26,8 @@ from gacc_ros.nodes import param_sources
 from tests.test_frames import probe  # noqa: F401 - the probe node fixture
 from tests.test_graph import Proc
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 ROOT = Path(__file__).resolve().parent.parent
 GRAPH = str(ROOT / "config" / "graph.yaml")
 EPUCK = str(ROOT / "config" / "epuck2.yaml")

@@ -18,6 +18,8 @@ import yaml
 from tests.test_frames import probe  # noqa: F401  (a fixture: a probe node and its executor)
 from tests.test_graph import Proc, spin_until
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros]
+
 ROOT = Path(__file__).resolve().parent.parent
 
 

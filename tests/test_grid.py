@@ -21,6 +21,8 @@ from gacc_ros.experiment import grid
 from gacc_ros.cli import main
 from gacc_ros.task.capacity import max_placeable
 
+pytestmark = [pytest.mark.fast, pytest.mark.usefixtures("compiled_kernels")]
+
 ROOT = Path(__file__).resolve().parents[1]
 TINY = ROOT / "config" / "experiment_tiny.yaml"
 TIMING = {"evolve_seconds", "seconds_per_generation", "test_seconds"}
@@ -70,6 +72,7 @@ def kill_session(sid: int) -> None:
         time.sleep(0.1)
 
 
+@pytest.mark.slow
 def test_tiny_grid_on_local_ray(tmp_path):
     out = tmp_path / "tiny"
     rc, log = finish(gacc("experiment", "--config", TINY, "--out", out, "--num-cpus", 2))
@@ -106,6 +109,7 @@ def test_tiny_grid_on_local_ray(tmp_path):
     assert rc == 0 and "0 runs ran, 4 skipped" in log, log
 
 
+@pytest.mark.slow
 def test_killed_grid_resumes_without_redoing_finished_runs(tmp_path):
     config = tmp_path / "kill.yaml"
     config.write_text(yaml.safe_dump({
@@ -369,6 +373,7 @@ def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
     assert "paper constructor" in spec_md
 
 
+@pytest.mark.slow
 def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     """A grid with `results` and `shaped` keeps each finished run's small files in the
     repository; a fresh clone (the kept folder and the config, no runs/) skips them, runs again

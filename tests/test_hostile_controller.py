@@ -16,9 +16,12 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from gacc_ros import params as P
 from test_graph import Proc, node_cmd, spin_until, write_params
+
+pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
 
 HERE = Path(__file__).resolve().parent
 STEPS = 30

@@ -23,6 +23,8 @@ from gacc_ros.experiment import grid
 from test_hostile_inputs import test_bad_input_is_refused_in_one_line as refused_in_one_line
 from test_hostile_kept import rows_text, write_run
 
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("compiled_kernels")]
+
 TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
 ALL_METHODS = ["cone", "mesp", "ccga", "cone-1", "cone-2", "cone-3"]
 ALL_ENVS = [str(e) for e in range(1, 11)]

@@ -22,6 +22,8 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.cli import main
 
+pytestmark = [pytest.mark.slow]
+
 # The finished run every case may read: a shaping task, tiny, with a bag of full lifetimes.
 RUN_ARGS = ["--method", "cone", "--env", "shape-1", "--team", "2", "--generations", "2", "--epochs", "1",
             "--iterations", "20", "--population", "4", "--seed", "3", "--quiet"]

@@ -24,6 +24,8 @@ from gacc_ros.experiment import grid
 from gacc_ros.io import weights as wio
 from test_hostile_inputs import test_bad_input_is_refused_in_one_line as refused_in_one_line
 
+pytestmark = [pytest.mark.slow]
+
 TINY = yaml.safe_load((Path(__file__).resolve().parents[1] / "config" / "experiment_tiny.yaml").read_text())
 RUN_HEAD = ["method", "env", "team", "run", "seed", "generations", "epochs", "iterations", "lifetime", "lesioned",
             "n_lesioned", "placed", "max_placeable"]

@@ -12,6 +12,8 @@ import sys
 
 import pytest
 
+pytestmark = [pytest.mark.slow]
+
 NODES = ("world_node", "controller_node", "evolution_manager", "robot_controller", "standin_robot")
 BAD = {
     "unclosed_list": (["-p", "robot_ids:=[0,"], "-p 'robot_ids:=[0,': not a plain YAML value"),

@@ -20,6 +20,8 @@ from gacc_ros.cli import main
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.interface.topics import LIFETIME
 
+pytestmark = [pytest.mark.slow]
+
 RUN = ["--env", "shape-1", "--team", "2", "--generations", "2", "--epochs", "1", "--iterations", "20",
        "--population", "4", "--seed", "3", "--quiet"]
 

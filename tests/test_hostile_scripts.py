@@ -18,6 +18,8 @@ import pytest
 
 from gacc_ros.io import weights as wio
 
+pytestmark = [pytest.mark.fast]
+
 ROOT = Path(__file__).resolve().parents[1]
 COMMIT = ROOT / "scripts" / "commit_grid_results.sh"
 MEASURE = ROOT / "scripts" / "measure_tiled_teams.py"

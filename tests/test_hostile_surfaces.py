@@ -26,6 +26,8 @@ import pytest
 from gacc_ros.cli import main
 from test_hostile_inputs import sandbox, snapshot  # noqa: F401 - sandbox is a fixture
 
+pytestmark = [pytest.mark.slow]
+
 SHAPE = ["--shaping-generations", "1", "--shaping-population", "2", "--epochs", "1", "--iterations", "5", "--quiet"]
 VIEW = ["--no-wait", "--port", "0", "--rate", "1e6"]
 

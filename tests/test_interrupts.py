@@ -14,9 +14,12 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 from gacc_ros.cli import main
 from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+
+pytestmark = [pytest.mark.fast]
 
 # first generation long enough (a second or more) for an interrupt to land inside it
 RUN = ["evolve", "--method", "cone", "--env", "1", "--team", "3", "--generations", "4", "--epochs", "1",

@@ -19,6 +19,8 @@ from gacc_ros.task import environments
 from gacc_ros.world import actuators, contacts, grid, sensors
 from gacc_ros.world.state import Tally, new_epoch
 
+pytestmark = [pytest.mark.fast]
+
 
 def _reference(kernel):
     return numba.njit(kernel.py_func)
@@ -141,6 +143,7 @@ def _digest(plain: bool) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+@pytest.mark.slow
 def test_the_plain_njit_fallback_gives_the_same_bits():
     """jit.py's tricks (no reference counting, libm's exp called directly) switched off, as
     where a feature check fails: a batch-world lifetime and the network give the same bits."""

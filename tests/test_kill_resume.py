@@ -29,6 +29,8 @@ from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.recording.bag_resume import bag_dirs
 from gacc_ros.interface.topics import RUN, SUMMARY
 
+pytestmark = [pytest.mark.slow, pytest.mark.usefixtures("compiled_kernels")]
+
 GENS = 48
 FRESH = ["evolve", "--method", "cone", "--env", "shape-1", "--team", "2", "--generations", str(GENS),
          "--epochs", "1", "--iterations", "40", "--population", "8", "--seed", "5", "--record-every", "2", "--quiet"]

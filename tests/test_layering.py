@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+pytestmark = [pytest.mark.fast]
+
 ROOT = Path(__file__).resolve().parent.parent
 PACKAGE = ROOT / "gacc_ros"
 DOC = ROOT / "docs" / "architecture.md"

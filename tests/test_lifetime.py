@@ -10,6 +10,8 @@ from gacc_ros.core import layout as F
 from gacc_ros.world import batch, pymunk_world
 from gacc_ros.world.state import new_epoch
 
+pytestmark = [pytest.mark.fast]
+
 
 def short(**kw):
     return P.merge(P.defaults(), {"epochs": 2, "iterations": 60, **kw})

@@ -11,6 +11,8 @@ import pytest
 
 from tests.generated_msgs import ROOT
 
+pytestmark = [pytest.mark.fast]
+
 
 def _domains(target: str, **env: str) -> set[str]:
     base = {k: v for k, v in os.environ.items() if k not in ("ROS_DOMAIN_ID", "GACC_DOMAIN_ID", "MAKEFLAGS")}

@@ -10,6 +10,8 @@ from mcap.reader import make_reader
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.io.message_batch import MessageBatch
 
+pytestmark = [pytest.mark.fast]
+
 
 def _messages(n: int):
     rng = np.random.default_rng(3)

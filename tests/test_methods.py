@@ -9,6 +9,8 @@ from gacc_ros.errors import ConfigError
 from gacc_ros.evolution import registry
 from gacc_ros.evaluation.synthetic import SyntheticEvaluator
 
+pytestmark = [pytest.mark.fast]
+
 PARAMS = P.load(epochs=1, iterations=20, genotypes_per_population=24)
 N = 4
 

@@ -22,6 +22,9 @@ import zlib
 from pathlib import Path
 
 import numpy as np
+import pytest
+
+pytestmark = [pytest.mark.fast, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
 
 REQUIRED_MSGS = {"RobotSensors", "MotorCommand", "Pose2D", "RobotState", "BlockState", "Structure",
                  "WorldState", "ControllerWeights", "LifetimeResult", "GenerationSummary"}

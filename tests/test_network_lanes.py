@@ -24,6 +24,8 @@ from gacc_ros.world import batch, contacts
 from gacc_ros.world.state import Tally, new_epoch
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, WANTED, act_only, after_contacts, before_contacts, scratch_shape, sense_only
 
+pytestmark = [pytest.mark.fast]
+
 
 @numba.njit
 def _exps(x, numba_exp, libm_exp):

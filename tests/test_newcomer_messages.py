@@ -10,6 +10,8 @@ import pytest
 
 from gacc_ros.cli import main
 
+pytestmark = [pytest.mark.fast]
+
 ROOT = Path(__file__).resolve().parents[1]
 SAMPLE = ROOT / "bags" / "sample"
 COMMITTED_RUN = ROOT / "docs" / "results" / "ten_epochs" / "runs" / "cone" / "env9" / "team20" / "run00"

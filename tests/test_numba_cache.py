@@ -9,7 +9,11 @@ import shutil
 import subprocess
 import sys
 
+import pytest
+
 from tests.generated_msgs import ROOT
+
+pytestmark = [pytest.mark.slow]
 
 CALL = ("import json, gacc_ros, gacc_ros.control.rng as r; r.uniform(3, 4); "
         "s = r.uniform.stats; print(json.dumps([sum(s.cache_hits.values()), sum(s.cache_misses.values())]))")

@@ -6,7 +6,11 @@ from __future__ import annotations
 import json
 import re
 
+import pytest
+
 from gacc_ros.cli import main
+
+pytestmark = [pytest.mark.fast]
 
 
 def test_console_info_render_and_export_count_generations_alike(tmp_path, capsys):

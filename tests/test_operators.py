@@ -7,6 +7,8 @@ import pytest
 
 from gacc_ros.evolution import operators as ops
 
+pytestmark = [pytest.mark.fast]
+
 
 def test_burst_mutation_zero_and_one_probability():
     genes = np.linspace(-0.5, 0.5, 96).reshape(4, 24)

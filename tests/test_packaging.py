@@ -17,6 +17,8 @@ from catkin_pkg.package import parse_package
 import gacc_ros
 from gacc_ros.rosenv import ros_env
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros]
+
 ROOT = Path(__file__).resolve().parent.parent
 PY = f"python{sys.version_info.major}.{sys.version_info.minor}"
 EXECUTABLES = {"gacc", "world_node", "controller_node", "evolution_manager", "robot_controller", "standin_robot"}

@@ -13,6 +13,8 @@ from gacc_ros.cli import build_parser
 from gacc_ros.cli.evolve import SKIP, params_from_args
 from gacc_ros.errors import ConfigError
 
+pytestmark = [pytest.mark.fast]
+
 
 def _kinds_hold(table: dict) -> None:
     assert set(table) == set(P.SPECS)

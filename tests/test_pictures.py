@@ -10,6 +10,7 @@ from pathlib import Path
 
 import matplotlib.pyplot as plt
 import numpy as np
+import pytest
 from matplotlib.colors import to_hex
 
 from gacc_ros import params as P
@@ -17,6 +18,8 @@ from gacc_ros.analysis import render
 from gacc_ros.core import layout
 from gacc_ros.task import environments
 from gacc_ros.task.assembly import Structures
+
+pytestmark = [pytest.mark.fast]
 
 SAMPLE = Path(__file__).resolve().parents[1] / "bags" / "sample"
 

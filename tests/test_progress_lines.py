@@ -6,7 +6,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from gacc_ros.cli import main
+
+pytestmark = [pytest.mark.fast]
 
 SAMPLE = Path(__file__).resolve().parents[1] / "bags" / "sample"
 TINY = ["--epochs", "1", "--iterations", "20"]

@@ -13,6 +13,8 @@ from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.recording.recorder import CLOCK, LIFETIME, MARKERS, STATE, SUMMARY, EvolutionRecorder
 from gacc_ros.recording.verify import verify_bag
 
+pytestmark = [pytest.mark.fast]
+
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 30, "genotypes_per_population": 8})
 
 

@@ -17,6 +17,8 @@ from gacc_ros.world.state import Assembly, Tally
 from gacc_ros.world.step import after_contacts, before_contacts, scratch_shape
 from worlds import Bench
 
+pytestmark = [pytest.mark.fast]
+
 CENTRE = 5.0  # the zone is [4.5, 5.5] in both axes with the default arena
 
 

@@ -9,12 +9,15 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 from PIL import Image
 
 from gacc_ros.analysis.render import TYPE_COLOURS, normalise, render_gif, render_png, world_state_from_msg
 from gacc_ros.io.bag_writer import BagWriter
 
 from tests.generated_msgs import GACC_CLI, ROOT, gm  # noqa: F401
+
+pytestmark = [pytest.mark.fast, pytest.mark.usefixtures("compiled_kernels")]
 
 
 def state(step: int = 0) -> dict:
@@ -102,6 +105,7 @@ def _bag_of_lifetimes(path, finals):
                 t += 1_000_000
 
 
+@pytest.mark.slow
 def test_render_draws_the_fittest_recorded_lifetime_unless_asked(tmp_path):
     bag = tmp_path / "three"
     _bag_of_lifetimes(bag, [1.0, 5.0, 2.0])

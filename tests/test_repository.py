@@ -5,7 +5,11 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
+import pytest
+
 from gacc_ros.experiment import grid
+
+pytestmark = [pytest.mark.fast]
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -16,6 +16,8 @@ from gacc_ros import params as P
 from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
 from gacc_ros.evolution.start import RunSpec, open_run, resume, start
 
+pytestmark = [pytest.mark.fast, pytest.mark.usefixtures("compiled_kernels")]
+
 GENS = 30
 OVERRIDES = dict(epochs=1, iterations=1500, genotypes_per_population=24, generations=GENS)
 TEAM = 6
@@ -42,6 +44,7 @@ def assert_same_checkpoint(a, b):
         assert np.array_equal(ca[k], cb[k]), k
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", ["cone", "ccga"])
 def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     ref = tmp_path / "ref"

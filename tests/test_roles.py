@@ -13,6 +13,8 @@ from gacc_ros.evolution.selection import quantile_thresholds, select_partners
 from gacc_ros.task.fitness import lifetime_fitness
 from tests.worlds import Bench
 
+pytestmark = [pytest.mark.fast]
+
 RANGE, DELTA = 0.5, 0.01
 
 

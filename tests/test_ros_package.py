@@ -18,6 +18,8 @@ from rclpy.parameter import Parameter, parameter_value_to_python
 
 from tests.test_graph import Proc
 
+pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 SEEDS = {"teamA": 11, "teamB": 22}
 EXTRA = {"teamA": ["-p", "use_sim_time:=true", "-r", "/clock:=/teamA/clock"],
          "teamB": ["-p", "start_type_description_service:=false",

@@ -7,6 +7,8 @@ from gacc_ros import params as P
 from gacc_ros.analysis.sim2sim import compare, samples
 from gacc_ros.core import layout as F
 
+pytestmark = [pytest.mark.fast]
+
 SEEDS = np.arange(50)
 TEAM = 50
 PARAMS = P.merge(P.defaults(), {"epochs": 1, "iterations": 200})
@@ -16,6 +18,7 @@ METRIC = {"heuristic": "fitness", "random": "near_obstacle", "sensed": "moved", 
 CASES = [(env, ctrl, METRIC[ctrl]) for env in ("1", "4", "10") for ctrl in F.CONTROLLER_KINDS]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("env,controller,metric", CASES)
 def test_batch_and_pymunk_distributions_agree(env, controller, metric):
     a = samples("batch", env, controller, TEAM, SEEDS, PARAMS, metric)

@@ -3,11 +3,14 @@
 import re
 
 import numpy as np
+import pytest
 
 from gacc_ros import params as P
 from gacc_ros.cli import main
 from gacc_ros.evaluation import BatchEvaluator
 from gacc_ros.core import layout as F
+
+pytestmark = [pytest.mark.fast]
 
 
 def test_lifetimes_report_the_mean_over_consecutive_seeds(capsys):

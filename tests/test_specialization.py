@@ -1,9 +1,12 @@
 """Specialization metric S = A/N (equation 1) and labels (2.2, 3.4)."""
 
 import numpy as np
+import pytest
 
 from gacc_ros.core import specialization as sp
 from gacc_ros.core.actions import Behaviour
+
+pytestmark = [pytest.mark.fast]
 
 
 def counts(**kw):

@@ -10,6 +10,8 @@ from scipy import stats as st
 
 from gacc_ros.analysis import stats
 
+pytestmark = [pytest.mark.fast]
+
 
 def test_ttest_is_scipys_student_t():
     a = [8.0, 9.0, 7.0, 8.5, 9.5, 7.5]

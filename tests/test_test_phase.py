@@ -17,6 +17,8 @@ from gacc_ros.evaluation import make_evaluator
 from gacc_ros.core import layout
 from gacc_ros.core.actions import Behaviour
 
+pytestmark = [pytest.mark.fast]
+
 PARAMS = P.load(epochs=2, iterations=60, specialization_period=10)  # 6 activity periods an epoch
 N = 4
 

@@ -12,6 +12,10 @@ import json
 import subprocess
 import sys
 
+import pytest
+
+pytestmark = [pytest.mark.fast]
+
 CHILD = r'''
 import io, json, resource, sys, time, contextlib
 from pathlib import Path

@@ -16,6 +16,8 @@ from gacc_ros.cli import main
 from tests.foxglove_client import Client, addresses, read_url, rest_of_output
 from tests.generated_msgs import GACC_CLI, ROOT
 
+pytestmark = [pytest.mark.fast, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
+
 SAMPLE = ROOT / "bags" / "sample"  # 10 robots, 2 recorded lifetimes of 400 steps
 
 
@@ -82,6 +84,7 @@ def test_a_bag_plays_to_a_websocket_client_as_scenes_and_ros2msg_channels():
     assert times == sorted(times) and times[-1] > times[0]  # simulated time, as recorded
 
 
+@pytest.mark.slow
 def test_a_viewer_that_unsubscribes_and_disconnects_leaves_no_errors():
     """Unsubscribing and disconnecting are ordinary events: no 'Callback failed' per channel."""
     proc = _gacc("view", str(SAMPLE), "--port", "0", "--rate", "20", "--loop")
@@ -110,6 +113,7 @@ def test_a_viewer_that_unsubscribes_and_disconnects_leaves_no_errors():
     assert "Callback failed" not in err and "AttributeError" not in err, err
 
 
+@pytest.mark.slow
 def test_a_running_evolution_streams_its_fittest_teams_lifetimes(tmp_path):
     proc = _gacc("evolve", "--method", "cone", "--env", "4", "--team", "3", "--generations", "3", "--seed", "1",
                  "--population", "6", "--epochs", "1", "--iterations", "100", "--no-bag", "--quiet",

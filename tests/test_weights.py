@@ -12,6 +12,8 @@ from gacc_ros import __version__
 from gacc_ros.errors import WeightsError
 from gacc_ros.io import weights as wio
 
+pytestmark = [pytest.mark.fast]
+
 META = {"method": "cone", "env": 3, "generation": 42, "seed": 7, "fitness": 2.25}
 
 

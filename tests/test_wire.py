@@ -11,6 +11,8 @@ import pytest
 
 from tests.generated_msgs import gm  # noqa: F401
 
+pytestmark = [pytest.mark.fast]
+
 
 def _same(data: bytes, msg) -> bool:
     """data equals rclpy's bytes of msg wherever CDR defines them (rclpy leaves padding as found)."""

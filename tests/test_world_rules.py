@@ -8,6 +8,8 @@ import pytest
 from gacc_ros.core import layout as F
 from tests.worlds import Bench
 
+pytestmark = [pytest.mark.fast]
+
 RANGE, DELTA = 0.5, 0.01  # 0.05 x 10 m; equation 2's bound
 
 

@@ -1,10 +1,13 @@
 """The measurements behind I-3b, I-9a and I-17 (gacc_ros.analysis.world_study)."""
 
 import numpy as np
+import pytest
 
 from gacc_ros import params as P
 from gacc_ros.analysis import world_study as ws
 from gacc_ros.core.actions import Behaviour
+
+pytestmark = [pytest.mark.fast]
 
 
 def test_reached_b_needs_one_action_under_one_type_choice_and_two_otherwise():
