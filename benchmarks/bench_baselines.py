@@ -1,4 +1,4 @@
-"""The baseline teams of issue 3: heuristic (6.2) and random controllers, 50 robots, full
+"""The baseline teams: heuristic (6.2) and random controllers, 50 robots, full
 Table 1 lifetimes (10 epochs x 1000 iterations), 20 seeds, environments 1, 4 and 10, in the
 batch world. Values are blocks placed per epoch (mean over seeds), with the standard deviation."""
 

@@ -1,4 +1,4 @@
-"""The batch evaluator's speed against the pymunk world, measured in the same run (issue 4).
+"""The batch evaluator's speed against the pymunk world, measured in the same run.
 
 Environment 10, random-weight network teams, one epoch of ITERATIONS iterations per world;
 20 robots (the evolution runs' team), 50 and 100 (the paper's). Each record carries the

@@ -1,4 +1,4 @@
-"""A whole evolution generation at the paper's scale against the kernel alone (issue 36).
+"""A whole evolution generation at the paper's scale against the kernel alone.
 
 CONE, environment 9, team 50, lifetimes of 10 x 1000 iterations, Table 1's population (200
 genotypes per population: 50 + 10 lifetimes a generation), the process pool over every core,

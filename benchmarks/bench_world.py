@@ -1,4 +1,4 @@
-"""The pymunk reference world's speed (issue 3): environment 10, 50 and 100 robots."""
+"""The pymunk reference world's speed: environment 10, 50 and 100 robots."""
 
 from __future__ import annotations
 

@@ -2,7 +2,7 @@
 #   gacc experiment --config config/experiment_comparison.yaml --out runs/comparison --num-cpus 2
 #   gacc report runs/comparison/results.csv --out docs/results/comparison
 # Resumable: run the same command again after an interruption. Scale against the paper
-# (4.4, 4.5, Table 1) and against the specialization issue's evidence runs (docs/results/README.md):
+# (4.4, 4.5, Table 1) and against the specialization evidence runs (docs/results/README.md):
 #   CONE, MESP, CCGA: envs 1, 4, 9 (where the sequence rule binds hardest), 10 at team 20 and
 #   env 4 at team 50, 8 runs each; CONE-1/2/3: envs 4 and 9 at team 20, 4 runs each.
 #   Table 1's population (10000 / team: 500 at team 20, 200 at team 50) for CONE, MESP and the

@@ -1,4 +1,4 @@
-# The largest grid that fits one 2-core machine in a few minutes (202 s on 2026-12-13; docs/experiments.md).
+# The largest grid that fits one 2-core machine in a few minutes (202 s on this project's machine; docs/experiments.md).
 #   gacc experiment --config config/experiment_local.yaml --out runs/local --num-cpus 2
 #   gacc report runs/local/results.csv --out docs/results --bench benchmarks/out/experiment.json
 # Scale against the paper (sections 4.4, 4.5, Table 1):

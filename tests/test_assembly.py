@@ -111,7 +111,7 @@ def test_sequence_rule_builds_the_schema_in_order():
 
 def test_the_local_reading_accepts_what_the_sequence_refuses():
     """Three As on schema 4 with one structure: the sequence wants a B third; the LOCAL
-    reading (I-3, the default until 2026-12-16) lets an A join any A on its east face."""
+    reading (I-3, the earlier default) lets an A join any A on its east face."""
     rule = schema.rule_table(schema.parse(SCHEMA_4))
     seq = Structures(rule, 1, 10, counts=(6, 4), substitution=False, mode=SEQUENCE)
     local = Structures(rule, 1, 10, counts=(6, 4), substitution=False, mode=LOCAL)

@@ -1,4 +1,4 @@
-"""The numpy CDR codec (issue 17) against rclpy's serializer, and the recorder's batch encoders
+"""The numpy CDR codec against rclpy's serializer, and the recorder's batch encoders
 against the per-message builders they replace.
 
 rclpy (Fast CDR) leaves alignment padding as it found the buffer, so bytes are compared where

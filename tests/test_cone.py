@@ -234,7 +234,7 @@ def test_cone_and_its_ablations_log_different_metrics_from_one_seed():
 def test_one_stagnant_controller_adapts_gst_while_the_team_still_progresses():
     """E-10a: population 1's fittest controller stalls for V = 3 generations while population 0
     (and the team) keep progressing: GST adapts once with the per-controller signal, never
-    with the team signal (the reading until 2026-12-16)."""
+    with the team signal (the earlier reading)."""
     fit = [1.0, 2.0, 3.0, 4.0]
     ctrl = [[1.0, 5.0], [2.0, 4.0], [3.0, 4.0], [4.0, 3.0]]
     inter = [0, 0, 0, 0]

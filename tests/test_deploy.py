@@ -1,4 +1,4 @@
-"""Deploying an evolved controller (issue 9): mapping, robot_controller, standin_robot, safety.
+"""Deploying an evolved controller: mapping, robot_controller, standin_robot, safety.
 
 The ROS tests are real: robot_controller and standin_robot run as separate processes, talking
 over Fast DDS on loopback (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, a ROS_DOMAIN_ID of this

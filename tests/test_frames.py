@@ -1,4 +1,4 @@
-"""Frames (issue 16): std_msgs/Header in the gacc_msgs messages with a place or a time, TF
+"""Frames: std_msgs/Header in the gacc_msgs messages with a place or a time, TF
 from the world node and the stand-in robot, and bags of the old definitions still read.
 
 A subscriber on /tf stands in for a tf2 listener (tf2_ros has no wheel): it must see

@@ -1,4 +1,4 @@
-"""The ROS 2 graph (issue 6): world_node, controller_node(s) and evolution_manager in separate
+"""The ROS 2 graph: world_node, controller_node(s) and evolution_manager in separate
 processes on real DDS (loopback, this session's ROS_DOMAIN_ID).
 
 - a lifetime through the graph equals the embedded pymunk evaluator step for step (poses,
@@ -177,7 +177,7 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
         assert list(life.switches) == res.switches[0].tolist() and list(life.faults) == [0, 0, 0]
     # the lifetimes really did something: robots moved
     assert any(np.any(np.asarray(life.behaviour).reshape(3, 8)[:, 0] > 0) for life in lifetimes)
-    # one naming (issue 16): the graph's bag has a `gacc evolve` bag's topics, and the same
+    # one naming: the graph's bag has a `gacc evolve` bag's topics, and the same
     # verify re-simulates it (in the pymunk world its settings name)
     from gacc_ros.interface import topics
     from gacc_ros.recording.verify import verify_bag

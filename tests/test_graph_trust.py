@@ -1,4 +1,4 @@
-"""The ROS 2 graph as a ROS user meets it (issue 38): nodes that stop on a signal, bags that
+"""The ROS 2 graph as a ROS user meets it: nodes that stop on a signal, bags that
 replay, TF that tf2 accepts, discovery and parameters as the user sets them.
 
 Real processes on real DDS (loopback, this session's ROS_DOMAIN_ID), MCAP read back with the

@@ -201,7 +201,7 @@ GRAPH_FILES = {
     "r_no_ros_parameters.yaml": "world: {env: '1'}\n",
     "r_empty.yaml": "",
     "r_non_utf8.yaml": b"world:\n  ros__parameters: {env: '\xff'}\n",
-    # issue 40: a file that starts nothing, robots run twice or beyond the team, frame prefixes
+    # a file that starts nothing, robots run twice or beyond the team, frame prefixes
     # that would reach every frame id, node names rcl refuses in the child
     "r_no_process.yaml": "/**:\n  ros__parameters: {env: '1'}\n",
     "r_two_controllers.yaml": "world_node:\n  ros__parameters: {robots: 3}\ncontroller_0:\n  ros__parameters: "

@@ -164,7 +164,7 @@ STUDY_CASES = [
      "--lifetimes"),
     ("study", "out_file", ["study", "--out", "%/afile"], "afile"),
     ("study", "env_unknown", ["study", "--out", "%/st", "--env", "99"], "99"),
-    # issue 40: what --reference-only does not read is refused, not ignored; a repeated row
+    # what --reference-only does not read is refused, not ignored; a repeated row
     ("study", "reference_only_team", ["study", "--out", "%/st", "--reference-only", "--team", "%/nan_team.json"],
      "--team: not read with --reference-only"),
     ("study", "reference_only_runs", ["study", "--out", "%/st", "--reference-only", "--runs", "a=%/log_random"],

@@ -1,4 +1,4 @@
-"""Whole lifetimes: determinism, the heuristic baseline, and batch vs pymunk worlds (issues 3, 4)."""
+"""Whole lifetimes: determinism, the heuristic baseline, and batch vs pymunk worlds."""
 
 import numpy as np
 import pytest

@@ -1,4 +1,4 @@
-"""MessageBatch (issue 17): many messages as arrays, and BagWriter.write_batch writing them as
+"""MessageBatch: many messages as arrays, and BagWriter.write_batch writing them as
 BagWriter.write writes them one by one."""
 
 from __future__ import annotations

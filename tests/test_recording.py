@@ -1,4 +1,4 @@
-"""Recording an embedded evolution to MCAP and `gacc replay --verify` (issue 7)."""
+"""Recording an embedded evolution to MCAP and `gacc replay --verify`."""
 
 import subprocess
 import sys
@@ -89,7 +89,7 @@ def test_the_committed_sample_bag_re_simulates_exactly(ros_workspace):
 
 
 def test_parameters_a_recorded_run_lacks_take_the_readings_it_ran_under():
-    """A bag written before 2026-12-16 has no type_choice, assembly_rule, ...: it re-simulates
+    """A bag of an older version has no type_choice, assembly_rule, ...: it re-simulates
     with the readings of its day (params.RECORDED_BEFORE), not with today's defaults."""
     from gacc_ros import params as P
 

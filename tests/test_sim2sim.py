@@ -1,4 +1,4 @@
-"""Batch world vs pymunk world with contacts: same distributions over 50 seeds (issue 4)."""
+"""Batch world vs pymunk world with contacts: same distributions over 50 seeds."""
 
 import numpy as np
 import pytest

@@ -177,7 +177,7 @@ def test_carrier_outside_the_zone_keeps_its_block():
 
 
 def test_action_switches_count_changes_between_move_gripper_light():
-    bench = Bench([(3.0, 3.0)], switch_categories=0, specialization_period=1)  # the reading until 2026-12-16
+    bench = Bench([(3.0, 3.0)], switch_categories=0, specialization_period=1)  # the earlier reading
     for out in ([0.9, 0, 0, 0], [0, 0.9, 0, 0], [0, 0, 0.9, 0], [0, 0, 0, 0.9], [0, 0, 0, 0.9]):
         bench.step([out])
     assert bench.switches[0] == 2  # move, move, gripper, light, light
@@ -321,7 +321,7 @@ def test_placed_blocks_take_their_cells_of_the_structure_face_to_face():
 
 
 def test_the_old_move_frame_key_is_read_with_its_old_polarity():
-    """move_frame (1 = the robot's frame, until 2026-12-16) became move_world_frame (1 = world axes)."""
+    """The older key move_frame (1 = the robot's frame) reads as move_world_frame (1 = world axes)."""
     from gacc_ros import params as P
 
     assert P.merge(P.defaults(), {"move_frame": 1})["move_world_frame"] == 0

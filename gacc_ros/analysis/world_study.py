@@ -8,7 +8,7 @@ Four studies, each a pure function of its seeds (`gacc study` writes them as a p
   most a perfect team can place and Table 6's lesioned column;
 - `s_distribution`: S (equation 1) and the labels (2.2, 3.4) of random networks, the two
   hand-written controllers and any given team, under the old and the new reading of S;
-- `metric_log`: a CONE run's generations.jsonl as the metrics that the issue asks to watch;
+- `metric_log`: a CONE run's generations.jsonl as the metrics that show whether it specialises;
 - `reference`: per environment and team, what the hand-written reference strategies place
   (the heuristic of 6.2, and the division of labour of 5.1 and 6.1 written in), the rows an
   evolved team is read against.
@@ -138,7 +138,7 @@ def s_distribution(params: dict, env: str = "4", team_size: int = 20, lifetimes:
 
 
 def metric_log(path: str | Path) -> list[dict]:
-    """A CONE run's generations.jsonl, reduced to the metrics of the issue: GDM/SDM fractions,
+    """A CONE run's generations.jsonl, reduced to the specialization metrics: GDM/SDM fractions,
     inter-population recombinations, GST, SST, mean S and the fittest team's fitness."""
     keys = ("generation", "best", "mean", "gst", "sst", "inter", "sdm_similar", "gdm_similar", "mean_S", "labels")
     rows = [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]

@@ -7,7 +7,7 @@ Bookkeeping (a paper gap, docs/evolution.md):
   the fittest team it was evaluated in); population i *progresses* in g iff f_i(g) is above
   every earlier f_i. Each population counts its generations without progress; when one of
   them reaches V (W) the threshold adapts once and every population's V (W) count restarts;
-- `stagnation_signal: 0` (the reading until 2026-12-16): one signal, F(g), the fitness of the
+- `stagnation_signal: 0` (the earlier default): one signal, F(g), the fitness of the
   fittest elite team; the counters restart on its progress and after each adaptation;
 - either way "not progressed in V generations" fires at most once every V generations
   (V = 5 for GST, W = 10 for SST);

@@ -15,7 +15,7 @@ Structures live on an abstract grid inside the construction zone. World b holds
   block type in a sequence is to be connected"). So each structure wants one type at a time.
 - EITHER_END (2): the same positions, grown at either end (the predecessor's listed side
   faces the first block), so each structure wants up to two types.
-- LOCAL (0, I-3, the reading until 2026-12-16): every schema pair is a local attachment rule
+- LOCAL (0, I-3, the earlier default): every schema pair is a local attachment rule
   in either direction, on any free face of any placed block.
 Substitution (all modes): once no block of the wanted type is left unplaced in the world,
 a block of the other type may take its place, so that A-rich environments with B-rich schemas
