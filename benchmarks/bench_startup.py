@@ -24,10 +24,10 @@ COMMANDS = {
     "help": ["--help"],
     "evolve_help": ["evolve", "--help"],
     "mistyped_flag": ["evolve", "--generatons", "5"],
-    "unknown_env": ["simulate", "--env", "99", "--team", "2", "--controller", "heuristic"],
+    "unknown_env": ["simulate", "--env", "99", "--team-size", "2", "--controller", "heuristic"],
     "missing_bag": ["info", "/nonexistent/bag"],
-    "evolve_unknown_env": ["evolve", "--method", "cone", "--env", "99", "--team", "2", "--out", "/tmp/gacc-bench-none"],
-    "bad_out_dir": ["simulate", "--env", "1", "--team", "2", "--controller", "heuristic", "--png", "/nonexistent/a.png"],
+    "evolve_unknown_env": ["evolve", "--method", "cone", "--env", "99", "--team-size", "2", "--out", "/tmp/gacc-bench-none"],
+    "bad_out_dir": ["simulate", "--env", "1", "--team-size", "2", "--controller", "heuristic", "--png", "/nonexistent/a.png"],
 }
 
 

@@ -156,23 +156,23 @@ SHAPE_CASES = [
 ]
 
 STUDY_CASES = [
-    ("study", "robots_100000", ["study", "--out", "%/st", "--robots", "100000"], "--robots"),
-    ("study", "robots_zero", ["study", "--out", "%/st", "--robots", "0"], "--robots"),
+    ("study", "robots_100000", ["study", "--out", "%/st", "--team-size", "100000"], "--team-size"),
+    ("study", "robots_zero", ["study", "--out", "%/st", "--team-size", "0"], "--team-size"),
     ("study", "lifetimes_1e9", ["study", "--out", "%/st", "--lifetimes", "1000000000"], "--lifetimes"),
     ("study", "lifetimes_float", ["study", "--out", "%/st", "--lifetimes", "1e9"], "--lifetimes"),
-    ("study", "robot_lifetimes", ["study", "--out", "%/st", "--robots", "1000", "--lifetimes", "10000"],
+    ("study", "robot_lifetimes", ["study", "--out", "%/st", "--team-size", "1000", "--lifetimes", "10000"],
      "--lifetimes"),
     ("study", "out_file", ["study", "--out", "%/afile"], "afile"),
     ("study", "env_unknown", ["study", "--out", "%/st", "--env", "99"], "99"),
     # what --reference-only does not read is refused, not ignored; a repeated row
-    ("study", "reference_only_team", ["study", "--out", "%/st", "--reference-only", "--team", "%/nan_team.json"],
-     "--team: not read with --reference-only"),
+    ("study", "reference_only_team", ["study", "--out", "%/st", "--reference-only", "--weights", "%/nan_team.json"],
+     "--weights: not read with --reference-only"),
     ("study", "reference_only_runs", ["study", "--out", "%/st", "--reference-only", "--runs", "a=%/log_random"],
      "--runs: not read with --reference-only"),
     ("study", "reference_envs_repeat", ["study", "--out", "%/st", "--reference-only", "--reference-envs", "4", "4"],
      "--reference-envs: 4 4 repeats a value"),
-    ("study", "reference_teams_repeat", ["study", "--out", "%/st", "--reference-only", "--reference-teams", "20",
-                                         "20"], "--reference-teams: 20 20 repeats a value"),
+    ("study", "reference_teams_repeat", ["study", "--out", "%/st", "--reference-only", "--reference-team-sizes", "20",
+                                         "20"], "--reference-team-sizes: 20 20 repeats a value"),
 ] + [("study", name, ["study", "--out", "%/st", "--runs", f"a=%/{name}"], f"{name}/generations.jsonl")
      for name in ("log_random", "log_not_json", "log_list", "log_best_text", "log_generation_negative",
                   "log_best_nan")]

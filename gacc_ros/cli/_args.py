@@ -58,7 +58,7 @@ class OneLineParser(argparse.ArgumentParser):
 
     def suggest(self, extras: list[str]) -> str:
         """'; did you mean --generations?' for the first unknown flag that is close to a known one."""
-        known = [o for a in self._actions for o in a.option_strings]
+        known = [o for a in self._actions if a.help is not argparse.SUPPRESS for o in a.option_strings]
         for word in extras:
             if word.startswith("-"):
                 close = difflib.get_close_matches(word.split("=")[0], known, n=1, cutoff=0.6)
@@ -151,6 +151,15 @@ def check_batch(team_size: int, lifetimes: int, flag: str) -> None:
     if team_size * lifetimes > P.MAX_GENOTYPES:
         raise ConfigError(f"{flag} {lifetimes}: {lifetimes} lifetimes x {team_size} robots = "
                           f"{lifetimes * team_size} robot-lifetimes, more than the limit of {P.MAX_GENOTYPES}")
+
+
+def add_renamed(parser, flag: str, *older: str, **kwargs) -> None:
+    """`flag`, shown in --help, and its older spellings: they still parse into the same dest,
+    so no earlier command breaks, but --help and the close-match hint show only `flag`."""
+    action = parser.add_argument(flag, **kwargs)
+    same = {k: v for k, v in kwargs.items() if k in ("type", "nargs", "metavar", "choices")}
+    for name in older:
+        parser.add_argument(name, dest=action.dest, default=argparse.SUPPRESS, help=argparse.SUPPRESS, **same)
 
 
 def add_force(parser) -> None:

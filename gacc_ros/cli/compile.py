@@ -34,14 +34,14 @@ def steps(folder: Path) -> list[tuple[str, list[str] | None]]:
     """(what, gacc arguments) of each step; None: the robot step, called directly."""
     run = folder / "run"
     return [
-        ("the batch world (a recorded evolution)", ["evolve", "--method", "cone", "--env", "1", "--team", "2",
+        ("the batch world (a recorded evolution)", ["evolve", "--method", "cone", "--env", "1", "--team-size", "2",
                                                      "--generations", "1", "--population", "4", *TINY,
                                                      "--out", str(run), "--quiet"]),
         ("the bag's re-simulation", ["replay", "--verify", str(run / "bag")]),
-        ("the pymunk world, heuristic controller", ["simulate", "--env", "1", "--team", "2", *TINY]),
+        ("the pymunk world, heuristic controller", ["simulate", "--env", "1", "--team-size", "2", *TINY]),
         ("the pymunk world, evolved network", ["simulate", "--env", "1", "--controller",
                                                 str(run / "best_team.json"), *TINY]),
-        ("the batch world, reference strategies", ["simulate", "--env", "1", "--team", "2", "--world", "batch",
+        ("the batch world, reference strategies", ["simulate", "--env", "1", "--team-size", "2", "--world", "batch",
                                                     "--controller", "dropper", *TINY]),
         ("one robot's network step (controller node)", None),
     ]

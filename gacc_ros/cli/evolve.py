@@ -1,6 +1,6 @@
 """`gacc evolve`: evolve a team with CONE, MESP, CCGA or a CONE ablation (sections 2.4, 4.4, 6.3).
 
-    gacc evolve --method cone --env 4 --team 20 --generations 10 --seed 1 --out runs/cone
+    gacc evolve --method cone --env 4 --team-size 20 --generations 10 --seed 1 --out runs/cone
     gacc evolve --resume runs/cone          # continue a killed run, bit-identical
 
 Every Table 1 parameter has a flag (--mutation-prob 0.05, ...); --params FILE reads YAML
@@ -71,7 +71,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--method", choices=A.METHODS, default=None)
     p.add_argument("--env", default=None, help="environment 1-10 (Table 3) or a shaping task shape-1..7")
-    p.add_argument("--team", type=A.team, default=None, metavar="N", help=f"team size (robots = populations; at most {P.MAX_TEAM})")
+    A.add_renamed(p, "--team-size", "--team", dest="team", type=A.team, default=None, metavar="N",
+                  help=f"team size (robots = populations; at most {P.MAX_TEAM})")
     p.add_argument("--generations", type=A.generations, default=None, metavar="G", help="generations [Table 1: 100]")
     p.add_argument("--seed", type=A.seed, default=None, metavar="S", help="run seed: fixes the whole run [0]")
     p.add_argument("--out", type=Path, default=None, metavar="DIR", help="run directory")
@@ -145,9 +146,10 @@ def _check_fresh(args):
     from gacc_ros.evolution.start import RunSpec
     from gacc_ros.recording import session
 
-    missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
+    flags = {"method": "--method", "env": "--env", "team": "--team-size", "out": "--out"}
+    missing = [flag for dest, flag in flags.items() if getattr(args, dest) is None]
     if missing:
-        raise ConfigError("missing " + ", ".join("--" + f for f in missing) + " (or give --resume DIR)")
+        raise ConfigError("missing " + ", ".join(missing) + " (or give --resume DIR)")
     params = params_from_args(args)
     init = None
     if args.shaped:
@@ -189,7 +191,7 @@ def _check_resume(args):
         raise ConfigError(f"{where}: the run there stopped before its first checkpoint, so there is nothing to "
                           f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)
-    given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
+    given = {"method": args.method, "env": args.env, "team_size": args.team, "seed": args.seed,
              "record_every": args.record_every, "record_epochs": args.record_epochs,
              "generations": args.generations, "params": given_params(args)}
     session.check_given(resumable, given, where)

@@ -1,8 +1,8 @@
 """`gacc simulate`: run team lifetimes and report fitness, S and labels (sections 3, 2.2, 3.4).
 
-    gacc simulate --env 1 --team 50 --controller heuristic --seed 3 --png arena.png
-    gacc simulate --env 4 --team 20 --controller runs/demo/best_team.json
-    gacc simulate --env 4 --team 20 --controller heuristic --world batch --lifetimes 20
+    gacc simulate --env 1 --team-size 50 --controller heuristic --seed 3 --png arena.png
+    gacc simulate --env 4 --team-size 20 --controller runs/demo/best_team.json
+    gacc simulate --env 4 --team-size 20 --controller heuristic --world batch --lifetimes 20
 
 With --lifetimes L, seeds S .. S+L-1 are run and the mean and standard deviation of the
 fitness are reported (a reference for evolved teams' test phases).
@@ -26,7 +26,8 @@ def register(subparsers) -> None:
     p = subparsers.add_parser("simulate", help="run one team lifetime", description=__doc__,
                               formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--env", required=True, help="environment 1-10 or shape-1..7")
-    p.add_argument("--team", type=A.team, default=None, metavar="N", help="robots (default: the weights file's team)")
+    A.add_renamed(p, "--team-size", "--team", dest="team", type=A.team, default=None, metavar="N",
+                  help="team size (default: the weights file's team)")
     p.add_argument("--controller", default="heuristic", help="heuristic, sensed (the heuristic with the robot's own sensors), random, "
                    "dropper, fetcher, waiter (the reference strategies, gacc study --reference-only), or a weights file")
     p.add_argument("--seed", type=A.seed, default=0)
@@ -46,7 +47,7 @@ def _team(args) -> tuple[np.ndarray, int]:
 
     if args.controller in layout.CONTROLLER_KINDS:
         if not args.team or args.team < 1:
-            raise ConfigError(f"--team N (at least 1) is needed with the {args.controller} controller")
+            raise ConfigError(f"--team-size N (at least 1) is needed with the {args.controller} controller")
         return np.zeros((args.team, 4, 24)), layout.CONTROLLER_KINDS[args.controller]
     from gacc_ros.io import weights as wio
 
@@ -59,7 +60,7 @@ def _team(args) -> tuple[np.ndarray, int]:
     team = team[None] if team.ndim == 2 else team
     if args.team and args.team != len(team):
         if len(team) != 1:
-            raise ConfigError(f"{args.controller}: holds {len(team)} controllers, not --team {args.team}")
+            raise ConfigError(f"{args.controller}: holds {len(team)} controllers, not --team-size {args.team}")
         team = np.repeat(team, args.team, axis=0)  # one controller cloned over the team
     return team, layout.KIND_NETWORK
 

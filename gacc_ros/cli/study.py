@@ -1,18 +1,18 @@
 """`gacc study --out DIR`: can specialization emerge in this world? (docs/interpretations.md
 I-3b, I-9a, I-17). Writes DIR/world_study.md with its CSV/JSON and pictures:
 
-    gacc study --out docs/results/world --team runs/a_only/best_team.json \\
+    gacc study --out docs/results/world --weights runs/a_only/best_team.json \\
         --runs cone=runs/cone cone-1=runs/cone1 cone-2=runs/cone2 cone-3=runs/cone3
 
-- reachability of the type B settings, random networks and mutants of --team, both readings;
+- reachability of the type B settings, random networks and mutants of --weights, both readings;
 - the heuristic team's placements and refused attempts per environment, both rules;
-- S and label distributions of random, hand-written and --team/--runs teams, both readings;
+- S and label distributions of random, hand-written and --weights/--runs teams, both readings;
 - the CONE metric logs of --runs (GDM/SDM fractions, inter-population recombinations, GST, SST);
 - the reference strategies (the 6.2 heuristic and the division of labour of 5.1 and 6.1 written
   in) per environment and team, as DIR/reference.csv and DIR/reference.md. On their own:
 
     gacc study --out docs/results/reference --reference-only --reference-envs 4 9 \\
-        --reference-teams 20 50 --reference-lifetimes 5
+        --reference-team-sizes 20 50 --reference-lifetimes 5
 """
 
 from __future__ import annotations
@@ -34,15 +34,18 @@ def register(subparsers) -> None:
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, required=True, metavar="DIR")
     A.add_force(p)
-    p.add_argument("--team", type=Path, default=None, metavar="FILE", help="a team whose mutants to test (weights file)")
+    A.add_renamed(p, "--weights", "--team", dest="team", type=Path, default=None, metavar="FILE",
+                  help="a team whose mutants to test (weights file)")
     p.add_argument("--runs", nargs="*", default=None, metavar="NAME=DIR", help="run directories (generations.jsonl, best_team.json)")
     p.add_argument("--env", default="4")
-    p.add_argument("--robots", type=A.team, default=20, metavar="N", help="team size [20; at most 1000]")
+    A.add_renamed(p, "--team-size", "--robots", dest="robots", type=A.team, default=20, metavar="N",
+                  help="team size [20; at most 1000]")
     p.add_argument("--lifetimes", type=A.lifetimes, default=20, metavar="L",
                    help="lifetimes per S distribution and reachability [20; at most 10000]")
     p.add_argument("--reference-only", action="store_true", help="only the reference strategies' table")
     p.add_argument("--reference-envs", nargs="+", default=["4", "9"], metavar="ENV", help="environments [4 9]")
-    p.add_argument("--reference-teams", nargs="+", type=A.team, default=[20, 50], metavar="N", help="team sizes [20 50]")
+    A.add_renamed(p, "--reference-team-sizes", "--reference-teams", dest="reference_teams", nargs="+", type=A.team,
+                  default=[20, 50], metavar="N", help="team sizes [20 50]")
     p.add_argument("--reference-lifetimes", type=A.lifetimes, default=5, metavar="L",
                    help="lifetimes per row, seeds 0..L-1 [5]")
     p.add_argument("--reference-epochs", type=A.param("epochs"), default=10, metavar="E", help="epochs a lifetime [10]")
@@ -131,12 +134,12 @@ def _check_reference(args) -> None:
     from gacc_ros.task import environments
 
     known = environments.gacc_names()
-    for flag, values in (("--reference-envs", args.reference_envs), ("--reference-teams", args.reference_teams)):
+    for flag, values in (("--reference-envs", args.reference_envs), ("--reference-team-sizes", args.reference_teams)):
         if len(set(values)) != len(values):
             raise ConfigError(f"{flag}: {' '.join(map(str, values))} repeats a value "
                               "(each is one table row per strategy)")
     if args.reference_only:  # the reference table reads neither: refuse rather than ignore them
-        for flag, given in (("--team", args.team is not None), ("--runs", args.runs is not None)):
+        for flag, given in (("--weights", args.team is not None), ("--runs", args.runs is not None)):
             if given:
                 raise ConfigError(f"{flag}: not read with --reference-only (the reference strategies are hand-written "
                                   "teams); leave it out, or drop --reference-only")

@@ -117,10 +117,10 @@ def open_resume(run_dir) -> Resumable:
 
 
 def check_given(res: Resumable, given: dict, where: str) -> None:
-    """Refuse settings (method, env, team, seed, parameters, record_every, record_epochs;
+    """Refuse settings (method, env, team_size, seed, parameters, record_every, record_epochs;
     None: not given) that contradict the run being resumed; generations may only grow."""
     run = res.run
-    stored = {"method": run["method"], "env": run["env"], "team": run["team_size"], "seed": run["seed"],
+    stored = {"method": run["method"], "env": run["env"], "team_size": run["team_size"], "seed": run["seed"],
               "record_every": res.recording.record_every, "record_epochs": res.recording.record_epochs}
     for key, value in stored.items():
         mine = given.get(key)
