@@ -7,6 +7,8 @@ from gacc_ros.errors import ConfigError
 from gacc_ros.task import capacity, environments, schema
 from gacc_ros.task.assembly import LOCAL, SEQUENCE, Structures
 
+pytestmark = [pytest.mark.fast]
+
 A, B = 0, 1
 E, N, W, S = 0, 1, 2, 3
 FIGURE_3 = "A(East), B(North, South, East), A(End), A(End), B(East), A(North, South, East), A(End), A(End), A(East), B(End)"
@@ -109,7 +111,7 @@ def test_sequence_rule_builds_the_schema_in_order():
 
 def test_the_local_reading_accepts_what_the_sequence_refuses():
     """Three As on schema 4 with one structure: the sequence wants a B third; the LOCAL
-    reading (I-3, the default until 2026-12-16) lets an A join any A on its east face."""
+    reading (I-3, the earlier default) lets an A join any A on its east face."""
     rule = schema.rule_table(schema.parse(SCHEMA_4))
     seq = Structures(rule, 1, 10, counts=(6, 4), substitution=False, mode=SEQUENCE)
     local = Structures(rule, 1, 10, counts=(6, 4), substitution=False, mode=LOCAL)

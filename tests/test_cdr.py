@@ -1,4 +1,4 @@
-"""The numpy CDR codec (issue 17) against rclpy's serializer, and the recorder's batch encoders
+"""The numpy CDR codec against rclpy's serializer, and the recorder's batch encoders
 against the per-message builders they replace.
 
 rclpy (Fast CDR) leaves alignment padding as it found the buffer, so bytes are compared where
@@ -14,6 +14,8 @@ import numpy as np
 import pytest
 
 from tests.generated_msgs import ROOT, gm  # noqa: F401
+
+pytestmark = [pytest.mark.fast]
 
 MSG_TYPES = sorted(p.stem for p in (ROOT / "msg_defs" / "gacc_msgs" / "msg").glob("*.msg"))
 OTHER_TYPES = ["rosgraph_msgs/msg/Clock", "std_msgs/msg/String", "visualization_msgs/msg/MarkerArray"]

@@ -1,4 +1,4 @@
-"""Frames (issue 16): std_msgs/Header in the gacc_msgs messages with a place or a time, TF
+"""Frames: std_msgs/Header in the gacc_msgs messages with a place or a time, TF
 from the world node and the stand-in robot, and bags of the old definitions still read.
 
 A subscriber on /tf stands in for a tf2 listener (tf2_ros has no wheel): it must see
@@ -17,6 +17,8 @@ import pytest
 import yaml
 
 from tests.test_graph import Proc
+
+pytestmark = [pytest.mark.fast, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -48,6 +50,7 @@ def stamp_ns(stamp) -> int:
     return stamp.sec * 1_000_000_000 + stamp.nanosec
 
 
+@pytest.mark.slow
 def test_world_node_broadcasts_world_to_robot_frames(tmp_path, probe, ros_subprocess_env):
     from gacc_msgs.msg import WorldState
     from tf2_msgs.msg import TFMessage

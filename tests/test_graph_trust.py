@@ -1,4 +1,4 @@
-"""The ROS 2 graph as a ROS user meets it (issue 38): nodes that stop on a signal, bags that
+"""The ROS 2 graph as a ROS user meets it: nodes that stop on a signal, bags that
 replay, TF that tf2 accepts, discovery and parameters as the user sets them.
 
 Real processes on real DDS (loopback, this session's ROS_DOMAIN_ID), MCAP read back with the
@@ -17,6 +17,8 @@ import yaml
 
 from tests.test_frames import probe  # noqa: F401  (a fixture: a probe node and its executor)
 from tests.test_graph import Proc, spin_until
+
+pytestmark = [pytest.mark.slow, pytest.mark.ros]
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -22,6 +22,8 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.cli import main
 
+pytestmark = [pytest.mark.slow]
+
 # The finished run every case may read: a shaping task, tiny, with a bag of full lifetimes.
 RUN_ARGS = ["--method", "cone", "--env", "shape-1", "--team", "2", "--generations", "2", "--epochs", "1",
             "--iterations", "20", "--population", "4", "--seed", "3", "--quiet"]
@@ -199,7 +201,7 @@ GRAPH_FILES = {
     "r_no_ros_parameters.yaml": "world: {env: '1'}\n",
     "r_empty.yaml": "",
     "r_non_utf8.yaml": b"world:\n  ros__parameters: {env: '\xff'}\n",
-    # issue 40: a file that starts nothing, robots run twice or beyond the team, frame prefixes
+    # a file that starts nothing, robots run twice or beyond the team, frame prefixes
     # that would reach every frame id, node names rcl refuses in the child
     "r_no_process.yaml": "/**:\n  ros__parameters: {env: '1'}\n",
     "r_two_controllers.yaml": "world_node:\n  ros__parameters: {robots: 3}\ncontroller_0:\n  ros__parameters: "

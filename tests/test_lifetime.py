@@ -1,4 +1,4 @@
-"""Whole lifetimes: determinism, the heuristic baseline, and batch vs pymunk worlds (issues 3, 4)."""
+"""Whole lifetimes: determinism, the heuristic baseline, and batch vs pymunk worlds."""
 
 import numpy as np
 import pytest
@@ -9,6 +9,8 @@ from gacc_ros.task import environments
 from gacc_ros.core import layout as F
 from gacc_ros.world import batch, pymunk_world
 from gacc_ros.world.state import new_epoch
+
+pytestmark = [pytest.mark.fast]
 
 
 def short(**kw):

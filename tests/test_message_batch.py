@@ -1,4 +1,4 @@
-"""MessageBatch (issue 17): many messages as arrays, and BagWriter.write_batch writing them as
+"""MessageBatch: many messages as arrays, and BagWriter.write_batch writing them as
 BagWriter.write writes them one by one."""
 
 from __future__ import annotations
@@ -9,6 +9,8 @@ from mcap.reader import make_reader
 
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.io.message_batch import MessageBatch
+
+pytestmark = [pytest.mark.fast]
 
 
 def _messages(n: int):

@@ -1,4 +1,4 @@
-"""Batch world vs pymunk world with contacts: same distributions over 50 seeds (issue 4)."""
+"""Batch world vs pymunk world with contacts: same distributions over 50 seeds."""
 
 import numpy as np
 import pytest
@@ -6,6 +6,8 @@ import pytest
 from gacc_ros import params as P
 from gacc_ros.analysis.sim2sim import compare, samples
 from gacc_ros.core import layout as F
+
+pytestmark = [pytest.mark.fast]
 
 SEEDS = np.arange(50)
 TEAM = 50
@@ -16,6 +18,7 @@ METRIC = {"heuristic": "fitness", "random": "near_obstacle", "sensed": "moved", 
 CASES = [(env, ctrl, METRIC[ctrl]) for env in ("1", "4", "10") for ctrl in F.CONTROLLER_KINDS]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("env,controller,metric", CASES)
 def test_batch_and_pymunk_distributions_agree(env, controller, metric):
     a = samples("batch", env, controller, TEAM, SEEDS, PARAMS, metric)
