@@ -31,6 +31,7 @@ from rclpy.qos import qos_profile_sensor_data  # noqa: E402
 from sensor_msgs.msg import Illuminance, Range  # noqa: E402
 from std_msgs.msg import Bool, Float64, Float64MultiArray  # noqa: E402
 
+from gacc_ros.evolution.rundir import BEST_TEAM
 from gacc_ros import __version__  # noqa: E402
 from gacc_ros.control import network  # noqa: E402
 from gacc_ros.deploy import commands, sensors  # noqa: E402
@@ -104,7 +105,7 @@ def move_weights(mo0=0.9, mo1=0.0):
 def export_controller(tmp_path, team, robot):
     """save_team into a run directory, then the real `gacc export` command."""
     run = tmp_path / "run"
-    wio.save_team(run / wio.BEST_TEAM_FILENAME, team, META)
+    wio.save_team(run / BEST_TEAM, team, META)
     out = tmp_path / f"robot_{robot}.json"
     res = gacc("export", str(run), "--robot", str(robot), "--out", str(out))
     assert res.returncode == 0, res.stderr
@@ -560,7 +561,7 @@ def test_stale_sensor_stops_the_robot(world, tmp_path, topic):
 # ---------------------------------------------------------------- rejected weights files
 
 def _bad_file(tmp_path, case):
-    path = wio.save_team(tmp_path / "run" / wio.BEST_TEAM_FILENAME, np.zeros((2, 4, 24)), META)
+    path = wio.save_team(tmp_path / "run" / BEST_TEAM, np.zeros((2, 4, 24)), META)
     import json
     doc = json.loads(path.read_text())
     if case == "wrong shape":

@@ -4,6 +4,7 @@ exact state round trip, and progress on the synthetic evaluator."""
 import numpy as np
 import pytest
 
+from gacc_ros.evolution.rundir import BEST_TEAM
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.evolution import registry
@@ -103,8 +104,8 @@ def test_shaping_chains_tasks_and_writes_the_shaped_controller(tmp_path):
     ctrl = run_shaping(tmp_path, params, 4, tasks=[("synthetic", 2), ("synthetic", 1)], progress=False)
     saved, meta = wio.load(tmp_path / SHAPED_FILENAME)
     assert np.array_equal(saved, ctrl) and meta["kind"] == "controller"
-    first, _ = wio.load(tmp_path / "task1-synthetic" / wio.BEST_TEAM_FILENAME)
-    second, _ = wio.load(tmp_path / "task2-synthetic" / wio.BEST_TEAM_FILENAME)
+    first, _ = wio.load(tmp_path / "task1-synthetic" / BEST_TEAM)
+    second, _ = wio.load(tmp_path / "task2-synthetic" / BEST_TEAM)
     assert np.array_equal(second[0], ctrl)
     # task 2 started from burst-mutated copies of task 1's fittest controller (robot 0)
     start = registry.create("cone", 1, {**params, "genotypes_per_population": 16}, 0, init_controller=first[0])
@@ -141,8 +142,8 @@ def test_shaping_restarts_keep_the_chain_that_validates_best(tmp_path):
     single = run_shaping(tmp_path / "one", P.merge(params, {"shaping_restarts": 1}), 3, tasks=tasks, progress=False)
     both = run_shaping(tmp_path / "two", P.merge(params, {"shaping_restarts": 2}), 3, tasks=tasks, progress=False,
                        validation=validation)
-    first, _ = wio.load(tmp_path / "two" / "task1-synthetic" / wio.BEST_TEAM_FILENAME)
-    second, _ = wio.load(tmp_path / "two" / "restart1" / "task1-synthetic" / wio.BEST_TEAM_FILENAME)
+    first, _ = wio.load(tmp_path / "two" / "task1-synthetic" / BEST_TEAM)
+    second, _ = wio.load(tmp_path / "two" / "restart1" / "task1-synthetic" / BEST_TEAM)
     assert np.array_equal(first[0], single) and not np.array_equal(first[0], second[0])
     scores = [validate(c[0], params, validation) for c in (first, second)]
     _, meta = wio.load(tmp_path / "two" / SHAPED_FILENAME)

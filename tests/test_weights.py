@@ -8,6 +8,7 @@ import pickle
 import numpy as np
 import pytest
 
+from gacc_ros.evolution.rundir import BEST_TEAM
 from gacc_ros import __version__
 from gacc_ros.errors import WeightsError
 from gacc_ros.io import weights as wio
@@ -21,7 +22,7 @@ def team(n=3, seed=0):
 
 def test_team_round_trip_is_exact_and_records_header(tmp_path):
     w = team()
-    path = wio.save_team(tmp_path / wio.BEST_TEAM_FILENAME, w, META)
+    path = wio.save_team(tmp_path / BEST_TEAM, w, META)
     got, meta = wio.load(path)
     assert got.shape == (3, 4, 24) and np.array_equal(got, w)  # bit-exact, not just close
     assert meta["team_size"] == 3 and meta["kind"] == "team"

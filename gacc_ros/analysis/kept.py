@@ -27,14 +27,10 @@ from pathlib import Path
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.evolution.rundir import BEST_TEAM as BEST, DONE as MARKER, LOG, ROBOTS, ROWS
 from gacc_ros.params import MAX_LIFETIMES, MAX_RUNS, MAX_TEAM
 from gacc_ros.validation.files import MAX_TEXT_BYTES, read_text
 
-MARKER = "done.json"
-ROWS = "rows.csv"
-ROBOTS = "robots.csv"
-LOG = "generations.jsonl"
-BEST = "best_team.json"
 FILES = (ROWS, ROBOTS, BEST, LOG, MARKER)
 SPEC_KEYS = ("method", "env", "team", "run", "seed")
 MAX_GRID_RUNS = 100_000  # runs of one grid, its cells summed (experiment/sizes.py applies it to configs too)

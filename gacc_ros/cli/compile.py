@@ -20,6 +20,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from gacc_ros.evolution.rundir import BEST_TEAM
+
 TINY = ["--epochs", "1", "--iterations", "20"]
 
 
@@ -40,7 +42,7 @@ def steps(folder: Path) -> list[tuple[str, list[str] | None]]:
         ("the bag's re-simulation", ["replay", "--verify", str(run / "bag")]),
         ("the pymunk world, heuristic controller", ["simulate", "--env", "1", "--team", "2", *TINY]),
         ("the pymunk world, evolved network", ["simulate", "--env", "1", "--controller",
-                                                str(run / "best_team.json"), *TINY]),
+                                                str(run / BEST_TEAM), *TINY]),
         ("the batch world, reference strategies", ["simulate", "--env", "1", "--team", "2", "--world", "batch",
                                                     "--controller", "dropper", *TINY]),
         ("one robot's network step (controller node)", None),

@@ -107,6 +107,7 @@ def arena_title(found: int, fitness: float, placed: float) -> str:
 def run(args) -> int:
     from gacc_ros.analysis.render import render_png
     from gacc_ros.evolution.run import found_in
+    from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, LOG
     from gacc_ros.evolution.start import RunSpec
     from gacc_ros.recording import session
     from gacc_ros.recording.verify import verify_bag
@@ -127,7 +128,7 @@ def run(args) -> int:
     print("gacc demo: verifying the bag by re-simulating its recorded lifetimes ...", flush=True)
     ok, message = verify_bag(out / "bag")
     print("gacc demo: drawing fitness.png and arena.png ...", flush=True)
-    _fitness_plot(out / "generations.jsonl", out / "fitness.png")
+    _fitness_plot(out / LOG, out / "fitness.png")
     found = found_in(res["log"], res["best_fitness"])
     state, placed = recorded_state(out / "bag", len(res["log"]))
     state["assembly_rule"] = params["assembly_rule"]  # how the structure panel reads the bag's structures
@@ -139,7 +140,7 @@ def run(args) -> int:
     print(f"bag verified by re-simulation: {'yes' if ok else 'NO'} ({message})")
     print("outputs:")
     for name, what in (("fitness.png", "fitness per generation"), ("arena.png", "the fittest team's arena at the end of a recorded lifetime"),
-                       ("bag", "MCAP bag: gacc info / gacc replay / gacc render"), ("best_team.json", "fittest team's weights"),
-                       ("generations.jsonl", "one line per generation"), ("checkpoint.npz", "resume with gacc evolve --resume")):
+                       ("bag", "MCAP bag: gacc info / gacc replay / gacc render"), (BEST_TEAM, "fittest team's weights"),
+                       (LOG, "one line per generation"), (CHECKPOINT, "resume with gacc evolve --resume")):
         print(f"  {out / name}  ({what})")
     return 0 if ok else 1

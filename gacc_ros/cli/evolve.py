@@ -31,6 +31,7 @@ from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.cli import _args as A
 from gacc_ros.cli import _live
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 from gacc_ros.validation.files import check_out_dir
 
 SKIP = {"generations"}  # has its own flag below
@@ -97,7 +98,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def interrupted(args: argparse.Namespace) -> str | None:
     """After Ctrl-C: the command that continues the run, and its fittest team so far."""
     out = getattr(args, "resume", None) or args.out
-    if out is None or not (Path(out) / "checkpoint.npz").exists():
+    if out is None or not (Path(out) / CHECKPOINT).exists():
         return None
     from gacc_ros.evolution.run import best_team_path
 
@@ -134,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
         res = session.start(spec, out, recording, workers=args.workers, progress=not args.quiet, live=live)
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
-    print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
+    print(f"outputs: {best_team_path(out)}, {Path(out) / LOG}, {Path(out) / CHECKPOINT}")
     if res["bag_dir"] is not None:
         print(f"bag: {res['bag_dir']}")
     return 0
@@ -158,7 +159,7 @@ def _check_fresh(args):
                    source="command line")
     check_out_dir(args.out)
     held = session.held(args.out)
-    if held and not (args.out / "checkpoint.npz").exists():  # stopped before its run began: nothing to keep
+    if held and not (args.out / CHECKPOINT).exists():  # stopped before its run began: nothing to keep
         if not args.force:
             print(f"--out {args.out}: an earlier start stopped before its first checkpoint; starting afresh",
                   file=sys.stderr)
@@ -185,7 +186,7 @@ def _check_resume(args):
     where = f"--resume {args.resume}"
     if args.shaped:
         raise ConfigError(f"--shaped starts a new run; it cannot change the run being resumed ({where})")
-    if not (args.resume / "checkpoint.npz").exists() and session.held(args.resume):
+    if not (args.resume / CHECKPOINT).exists() and session.held(args.resume):
         raise ConfigError(f"{where}: the run there stopped before its first checkpoint, so there is nothing to "
                           f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)

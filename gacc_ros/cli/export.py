@@ -11,6 +11,7 @@ import argparse
 from pathlib import Path
 
 from gacc_ros.errors import WeightsError
+from gacc_ros.evolution.rundir import BEST_TEAM
 from gacc_ros.io import weights as wio
 from gacc_ros.params import MAX_TEAM
 from gacc_ros.cli._args import add_force, check_replacing, integer
@@ -23,7 +24,7 @@ _HEADER_FIELDS = ("kind", "format_version", "gacc_ros_version", "network")
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("export", help="export an evolved team or one robot's controller as a weights file",
                               description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("run_dir", metavar="RUN_DIR", help=f"run directory (holding {wio.BEST_TEAM_FILENAME}) or a team weights file")
+    p.add_argument("run_dir", metavar="RUN_DIR", help=f"run directory (holding {BEST_TEAM}) or a team weights file")
     p.add_argument("--robot", type=integer(0, MAX_TEAM - 1), default=None, metavar="I", help="export only robot I's controller (0-based)")
     p.add_argument("--out", type=Path, default=None, metavar="FILE",
                    help="output file (default: RUN_DIR/robot_I.json, or RUN_DIR/team.json without --robot)")
@@ -33,9 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     source = Path(args.run_dir)
-    team_file = source / wio.BEST_TEAM_FILENAME if source.is_dir() else source
+    team_file = source / BEST_TEAM if source.is_dir() else source
     if source.is_dir() and not team_file.exists():
-        raise WeightsError(f"{source}: run directory has no {wio.BEST_TEAM_FILENAME}")
+        raise WeightsError(f"{source}: run directory has no {BEST_TEAM}")
     folder = source if source.is_dir() else source.parent
     weights, meta = wio.load(team_file, robot=args.robot)
     if meta["kind"] != "team":

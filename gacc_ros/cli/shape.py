@@ -21,9 +21,9 @@ from gacc_ros import params as P
 from gacc_ros.cli import _args as A
 from gacc_ros.cli.evolve import add_param_flags, given_params, params_from_args
 from gacc_ros.errors import ConfigError
+from gacc_ros.evolution.rundir import SHAPING as RECORD
 from gacc_ros.validation.files import check_out_dir, read_text
 
-RECORD = "shaping.json"
 FORMAT_VERSION = 1
 
 

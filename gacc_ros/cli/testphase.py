@@ -18,6 +18,7 @@ import argparse
 from pathlib import Path
 
 from gacc_ros.errors import ConfigError, GaccError
+from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, DONE, SHAPED, SHAPING
 from gacc_ros.cli import _args as A
 from gacc_ros.validation.files import check_out_dir
 
@@ -35,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-WANTED = "test-phase takes a gacc evolve run directory (checkpoint.npz, best_team.json) or one run of an experiment"
+WANTED = f"test-phase takes a gacc evolve run directory ({CHECKPOINT}, {BEST_TEAM}) or one run of an experiment"
 
 
 def _run_record(run_dir: Path) -> dict:
@@ -45,9 +46,9 @@ def _run_record(run_dir: Path) -> dict:
 
     if not run_dir.is_dir():
         raise ConfigError(f"{run_dir}: no such run directory")
-    if (run_dir / "checkpoint.npz").exists():
+    if (run_dir / CHECKPOINT).exists():
         return read_checkpoint(run_dir)[0]
-    if (run_dir / "done.json").exists() and (run_dir / "best_team.json").exists():
+    if (run_dir / DONE).exists() and (run_dir / BEST_TEAM).exists():
         return _experiment_run(run_dir)
     raise ConfigError(f"{run_dir}: {_kind_of(run_dir)}; {WANTED}")
 
@@ -56,14 +57,14 @@ def _kind_of(folder: Path) -> str:
     """What a folder that is no run directory holds, and where its runs are if it has any."""
     if (folder / "metadata.yaml").exists() or any(folder.glob("*.mcap")):
         return f"a bag, not a run directory (the run that recorded it is the folder above it, {folder.parent})"
-    if (folder / "shaping.json").exists():
-        return (f"a shaping run (gacc shape), not an evolution; its controller {folder / 'shaped_controller.json'} "
+    if (folder / SHAPING).exists():
+        return (f"a shaping run (gacc shape), not an evolution; its controller {folder / SHAPED} "
                 f"starts one with gacc evolve --shaped")
     runs = sorted(folder.glob("runs/*/env*/team*/run*"))
     if (folder / "grid.json").exists() or runs:
         example = f", e.g. {runs[0]}" if runs else ""
         return f"an experiment folder; give one of its runs{example}"
-    return "not a run directory (no checkpoint.npz, no best_team.json with done.json)"
+    return f"not a run directory (no {CHECKPOINT}, no {BEST_TEAM} with {DONE})"
 
 
 def _experiment_run(run_dir: Path) -> dict:
@@ -79,12 +80,12 @@ def _experiment_run(run_dir: Path) -> dict:
         raise ConfigError(f"{run_dir}: an experiment run whose experiment's {GRID_FILE} is missing "
                           f"(looked for {grid_file}); {WANTED}")
     try:
-        done = json.loads(read_text(run_dir / "done.json", "run marker"))
+        done = json.loads(read_text(run_dir / DONE, "run marker"))
         spec = done["spec"]
         run = {"method": spec["method"], "env": str(spec["env"]), "team_size": int(spec["team"]),
                "seed": int(spec["seed"]), "log": [{}] * int(done.get("generations", 0))}
     except (ValueError, KeyError, TypeError):
-        raise ConfigError(f"{run_dir / 'done.json'}: not an experiment run's marker (spec, generations)") from None
+        raise ConfigError(f"{run_dir / DONE}: not an experiment run's marker (spec, generations)") from None
     try:
         params = json.loads(read_text(grid_file, "grid file"))["params"]
     except (ValueError, KeyError, TypeError):

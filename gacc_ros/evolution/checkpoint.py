@@ -21,6 +21,7 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.evaluation import SYNTHETIC
+from gacc_ros.evolution.rundir import CHECKPOINT
 
 MAX_CHECKPOINT_BYTES = 4 << 30
 KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
@@ -34,7 +35,7 @@ def load(path) -> dict[str, np.ndarray]:
     """Every array of a checkpoint file (allow_pickle=False); any failure is one line."""
     path = Path(path)
     if path.is_dir():
-        path = path / "checkpoint.npz"
+        path = path / CHECKPOINT
     if not path.exists():
         raise ConfigError(f"{path}: no checkpoint to resume from")
     st = os.stat(path)
@@ -174,7 +175,7 @@ def renumber(run: dict) -> int:
 def read(path) -> tuple[dict, dict[str, np.ndarray]]:
     """(run record, algorithm state) of a checked checkpoint file or run directory."""
     path = Path(path)
-    where = str(path / "checkpoint.npz" if path.is_dir() else path)
+    where = str(path / CHECKPOINT if path.is_dir() else path)
     ck = load(path)
     if "run" not in ck:
         raise ConfigError(f"{where}: missing entry 'run'")

@@ -31,9 +31,7 @@ from gacc_ros.evaluation import Evaluator, make_evaluator
 from gacc_ros.io.atomic import remove_stale_temps, write_atomic, writing
 from gacc_ros.evolution import checkpoint as checkpoint_check
 from gacc_ros.evolution.base import run_generation
-from gacc_ros.evolution.rundir import LOG
-
-CHECKPOINT = "checkpoint.npz"
+from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, LOG
 
 
 def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
@@ -43,9 +41,7 @@ def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
 
 
 def best_team_path(out_dir: str | os.PathLike) -> Path:
-    from gacc_ros.io.weights import BEST_TEAM_FILENAME
-
-    return Path(out_dir) / BEST_TEAM_FILENAME
+    return Path(out_dir) / BEST_TEAM
 
 
 def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:

@@ -1,4 +1,11 @@
-"""The files of a run directory other than the checkpoint, checked against it before use.
+"""The files of a run directory: every file name, spelled here once, and the checks of the
+files other than the checkpoint against it before use.
+
+A run folder of `gacc evolve` holds CHECKPOINT, LOG and BEST_TEAM (evolution/run.py writes
+them) and RECORDING (recording/bag_resume.py); a task folder of a shaping run the same three,
+its chain folder SHAPING and SHAPED (evolution/shaping_dir.py); an experiment run ROWS, ROBOTS
+and DONE (experiment/grid.py writes them, analysis/kept.py checks them). Each file is read and
+written by the module named beside it; the names live here, below them all.
 
 generations.jsonl holds one line per finished generation, each the checkpoint log's summary
 of that generation plus the seconds it took (and the caller's extra fields). A kill can only
@@ -16,7 +23,17 @@ from pathlib import Path
 from gacc_ros.errors import ConfigError
 from gacc_ros.validation.files import read_bytes
 
-LOG = "generations.jsonl"
+CHECKPOINT = "checkpoint.npz"  # the algorithm's state and the run record
+LOG = "generations.jsonl"  # one line per generation
+BEST_TEAM = "best_team.json"  # the fittest team so far (io/weights.py's team file)
+RECORDING = "recording.json"  # how a recorded run records
+SHAPING = "shaping.json"  # a shaping run's seed and parameters
+SHAPED = "shaped_controller.json"  # a shaping run's result (io/weights.py's controller file)
+DONE = "done.json"  # an experiment run's marker, written last
+ROWS = "rows.csv"  # an experiment run's test lifetimes
+ROBOTS = "robots.csv"  # ... and their robots
+RUN_FILES = (CHECKPOINT, LOG, BEST_TEAM, RECORDING)  # a recorded run's files besides its bags
+
 MAX_LOG_BYTES = 1 << 30
 
 

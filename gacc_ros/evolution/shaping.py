@@ -22,9 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros.evolution import start as boundary
+from gacc_ros.evolution.rundir import SHAPED as SHAPED_FILENAME
 from gacc_ros.seeds import sub_seed, sub_seeds
 
-SHAPED_FILENAME = "shaped_controller.json"
 TASKS = tuple(f"shape-{k}" for k in range(1, 9))  # the first shaping_tasks of them run (I-11b)
 # I-11a: what a restart's shaped controller is judged on: environment 4 (the schema binds, both
 # types matter), 20 robots, 5 lifetimes of 2 x 1000 iterations, on seeds from a word no test

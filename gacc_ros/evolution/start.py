@@ -23,7 +23,8 @@ from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.evaluation import SYNTHETIC, Evaluator
 from gacc_ros.evolution import checkpoint, registry, rundir
-from gacc_ros.evolution.run import CHECKPOINT, LOG, best_team_path, loop, new_record
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
+from gacc_ros.evolution.run import best_team_path, loop, new_record
 
 
 @dataclasses.dataclass(frozen=True)

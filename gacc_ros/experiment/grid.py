@@ -65,11 +65,9 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
+from gacc_ros.evolution.rundir import DONE as MARKER, ROBOTS, ROWS
 from gacc_ros.seeds import sub_seed
 
-MARKER = "done.json"
-ROWS = "rows.csv"
-ROBOTS = "robots.csv"
 RESULTS = "results.csv"
 GRID_FILE = "grid.json"
 SHAPING_DIR = "shaping"
@@ -404,7 +402,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution import start as boundary
-    from gacc_ros.evolution.run import CHECKPOINT, LOG
+    from gacc_ros.evolution.rundir import CHECKPOINT, LOG
     from gacc_ros.task.capacity import max_placeable
 
     s = RunSpec(**spec)

@@ -17,12 +17,10 @@ import os
 import shutil
 from pathlib import Path
 
-from gacc_ros.evolution.run import LOG
-from gacc_ros.experiment.grid import MARKER, ROBOTS, ROWS
+from gacc_ros.evolution.rundir import BEST_TEAM, DONE as MARKER, LOG, ROBOTS, ROWS
 from gacc_ros.io.atomic import write_atomic
-from gacc_ros.io.weights import BEST_TEAM_FILENAME
 
-SMALL = (ROWS, ROBOTS, BEST_TEAM_FILENAME, LOG)  # then MARKER
+SMALL = (ROWS, ROBOTS, BEST_TEAM, LOG)  # then MARKER
 PARTIAL = ".partial-"
 
 

@@ -35,8 +35,7 @@ from gacc_ros.validation.files import read_bytes
 FORMAT = "gacc_ros.weights"
 FORMAT_VERSION = 1
 SUPPORTED_VERSIONS = (1,)
-# The evolution run loop writes RUN_DIR/BEST_TEAM_FILENAME with save_team.
-BEST_TEAM_FILENAME = "best_team.json"
+# The evolution run loop writes RUN_DIR/best_team.json (evolution/rundir.py) with save_team.
 NETWORK = {"inputs": 16, "recurrent": 4, "hidden": 4, "outputs": 4, "genes_per_neuron": 24}
 GENE_RANGE = 1.0  # Table 1: genes are clipped to [-1, 1]; a run with another gene_range records it in meta
 MAX_GENE_RANGE = 100.0  # the params.SPECS bound of gene_range

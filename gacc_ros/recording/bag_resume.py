@@ -15,11 +15,11 @@ import math
 from pathlib import Path
 
 from gacc_ros.errors import GaccError
+from gacc_ros.evolution.rundir import RECORDING
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.interface.topics import LIFETIME, SUMMARY
 
-SETTINGS = "recording.json"  # what a fresh `gacc evolve` recorded with; resume records the same way
 
 
 def bag_dirs(run_dir) -> list[Path]:
@@ -59,13 +59,13 @@ OPTIONAL_KEYS = ("record_last",)  # written only when set, so earlier files read
 def save_settings(run_dir, settings: dict) -> None:
     doc = {"format_version": SETTINGS_VERSION, **{k: settings[k] for k in SETTINGS_KEYS},
            **{k: settings[k] for k in OPTIONAL_KEYS if settings.get(k)}}
-    write_atomic(Path(run_dir) / SETTINGS, json.dumps(doc, sort_keys=True) + "\n")
+    write_atomic(Path(run_dir) / RECORDING, json.dumps(doc, sort_keys=True) + "\n")
 
 
 def load_settings(run_dir) -> dict | None:
     """The recording settings of DIR/recording.json (bag, record_every, record_epochs), None
     if there is none; a damaged file or another version is refused in one line."""
-    path = Path(run_dir) / SETTINGS
+    path = Path(run_dir) / RECORDING
     if not path.exists():
         return None
     try:

@@ -15,9 +15,9 @@ from pathlib import Path
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.evolution import start as boundary
+from gacc_ros.evolution.rundir import RUN_FILES
 from gacc_ros.recording import bag_resume
 
-RUN_FILES = ("checkpoint.npz", "generations.jsonl", "best_team.json", bag_resume.SETTINGS)
 
 
 @dataclasses.dataclass(frozen=True)
