@@ -16,7 +16,8 @@ import time
 import numpy as np
 
 from gacc_ros.cli import main
-from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+from gacc_ros.evolution.run import load_checkpoint
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 
 # first generation long enough (a second or more) for an interrupt to land inside it
 RUN = ["evolve", "--method", "cone", "--env", "1", "--team", "3", "--generations", "4", "--epochs", "1",

@@ -24,7 +24,8 @@ import pytest
 
 from gacc_ros.cli import main
 from gacc_ros.errors import BagError
-from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+from gacc_ros.evolution.run import load_checkpoint
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.recording.bag_resume import bag_dirs
 from gacc_ros.interface.topics import RUN, SUMMARY
@@ -44,8 +45,9 @@ def _die():
 
 def _inject(kind: str, at: int) -> None:
     """In the child: SIGKILL itself at the at-th occurrence of the point `kind` names."""
-    import gacc_ros.evolution.run as run
+    import gacc_ros.evolution.rundir as rundir
     import gacc_ros.io.atomic as atomic
+    from gacc_ros.evolution.rundir import RunDir
     from gacc_ros.io.bag_writer import BagWriter
 
     count = {"n": 0}
@@ -63,7 +65,7 @@ def _inject(kind: str, at: int) -> None:
             real(src, dst)
         atomic.os.replace = replace
     elif kind in ("checkpoint_half", "log_repair"):
-        real_write = run.write_atomic
+        real_write = atomic.write_atomic
         target = CHECKPOINT if kind == "checkpoint_half" else LOG
 
         def write_atomic(path, content):
@@ -77,15 +79,15 @@ def _inject(kind: str, at: int) -> None:
                     _die()
                 return real_write(path, half)
             return real_write(path, content)
-        run.write_atomic = write_atomic
+        atomic.write_atomic = write_atomic
     elif kind == "before_checkpoint":
-        real_save = run.save_checkpoint
+        real_save = RunDir.write_checkpoint
 
-        def save_checkpoint(path, arrays):
+        def write_checkpoint(self, run, state):
             if hit():
                 _die()  # the generation is in the bag, not in the checkpoint
-            real_save(path, arrays)
-        run.save_checkpoint = save_checkpoint
+            real_save(self, run, state)
+        RunDir.write_checkpoint = write_checkpoint
     elif kind == "bag_half":
         real_flush = BagWriter.flush
 
@@ -111,7 +113,7 @@ def _inject(kind: str, at: int) -> None:
                     _die()
                 fh.write = write
             return fh
-        run.open = open_
+        rundir.open = open_  # the module that appends the log line
 
 
 def _session(argv, kind, at):

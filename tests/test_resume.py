@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+from gacc_ros.evolution.run import load_checkpoint
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 from gacc_ros.evolution.start import RunSpec, open_run, resume, start
 
 GENS = 30
@@ -101,5 +102,5 @@ def test_start_or_resume_continues_its_own_run_and_refuses_another(tmp_path):
     assert (part / LOG).read_text().count("\n") == 3
     ref, got = load_checkpoint(whole / CHECKPOINT), load_checkpoint(part / CHECKPOINT)
     assert all(np.array_equal(ref[k], got[k]) for k in ref if k != "run")
-    with pytest.raises(ConfigError, match="holds a run with seed 9, not 10"):
+    with pytest.raises(ConfigError, match="seed 10 contradicts .*: it holds a run with seed 9"):
         start_or_resume(RunSpec("cone", "1", TEAM, params, 10, 4), part, progress=False)

@@ -191,9 +191,8 @@ def _check_resume(args):
                           f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)
     given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
-             "record_every": args.record_every, "record_epochs": args.record_epochs,
              "generations": args.generations, "params": given_params(args)}
-    session.check_given(resumable, given, where)
+    session.check_given(resumable, given, args.record_every, args.record_epochs)
     return resumable
 
 

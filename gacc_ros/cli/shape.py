@@ -85,15 +85,14 @@ def run(args: argparse.Namespace) -> int:
 
 def _complete(out: Path, params: dict, seed: int) -> bool:
     """Whether every task of every restart has run its generations and the shaped controller is written."""
-    from gacc_ros.evolution.checkpoint import read
-    from gacc_ros.evolution.run import CHECKPOINT
+    from gacc_ros.evolution.rundir import RunDir
     from gacc_ros.evolution.shaping import SHAPED_FILENAME, shaping_params, task_folders
 
     if not (out / SHAPED_FILENAME).exists():
         return False
     want = shaping_params(params)["shaping_generations"]
     for sub, _, _ in task_folders(out, params, seed):
-        if not (sub / CHECKPOINT).exists() or len(read(sub)[0]["log"]) < want:
+        if not RunDir(sub).checkpoint.exists() or RunDir(sub).record().done < want:
             return False
     return True
 
@@ -132,10 +131,6 @@ def _record(out: Path) -> tuple[int, dict] | None:
 def _check_resume(args) -> tuple[int, dict]:
     """The seed and parameters to continue with; refused where the flags or a task's checkpoint
     contradict the run in --out."""
-    from gacc_ros.evolution.checkpoint import read
-    from gacc_ros.evolution.run import CHECKPOINT
-    from gacc_ros.evolution.shaping import shaping_params
-
     where = f"--resume (the shaping run in {args.out})"
     stored = _record(args.out)
     if stored is None:  # no record: the flags must say what the checkpoints hold
@@ -147,18 +142,10 @@ def _check_resume(args) -> tuple[int, dict]:
         for key, value in given_params(args).items():
             if value != params[key]:
                 raise ConfigError(f"parameter '{key}' = {value} contradicts {where}: it has {params[key]}")
-    from gacc_ros.evolution.shaping import task_folders
+    from gacc_ros.evolution.rundir import RunDir
+    from gacc_ros.evolution.shaping import task_folders, task_robots, task_spec
 
     for sub, task, task_seed in task_folders(args.out, params, seed):
-        if not (sub / CHECKPOINT).exists():
-            continue
-        want = shaping_params(params, task)  # a task's own settings (its light) included
-        run_info, _ = read(sub)
-        if run_info["seed"] != task_seed:
-            raise ConfigError(f"{sub / CHECKPOINT}: its seed is not {task}'s of shaping seed {seed}; "
-                              "give the --seed the run was started with")
-        for key, value in want.items():
-            if key != "generations" and run_info["params"].get(key) != value:
-                raise ConfigError(f"parameter '{key}' = {value} contradicts {sub / CHECKPOINT} "
-                                  f"(it has {run_info['params'].get(key)})")
+        if RunDir(sub).checkpoint.exists():
+            RunDir(sub).record().compatible_with(task_spec(params, task, task_robots(task), task_seed))
     return seed, params

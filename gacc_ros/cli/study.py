@@ -54,39 +54,21 @@ def register(subparsers) -> None:
 
 
 def _runs(specs: list[str]) -> dict[str, Path]:
+    from gacc_ros.evolution.rundir import LOG, read_log
+
     out = {}
     for item in specs:
         name, sep, path = item.partition("=")
         if not sep or not name:
             raise ConfigError(f"--runs: expected NAME=DIR, got {item!r}")
-        if not (Path(path) / "generations.jsonl").is_file():
-            raise ConfigError(f"--runs {name}: {path} has no generations.jsonl")
-        _check_log(Path(path) / "generations.jsonl", f"--runs {name}")
+        if not (Path(path) / LOG).is_file():
+            raise ConfigError(f"--runs {name}: {path} has no {LOG}")
+        try:
+            read_log(Path(path) / LOG, METRICS)
+        except ConfigError as exc:
+            raise ConfigError(f"--runs {name}: {exc}") from None
         out[name] = Path(path)
     return out
-
-
-def _check_log(path: Path, flag: str) -> None:
-    """A run's generations.jsonl as the study reads it: bounded UTF-8 text, one JSON object per
-    line with a whole generation number and numbers (or null) for the metrics it plots."""
-    from gacc_ros.validation.files import read_text
-
-    for k, line in enumerate(read_text(path, "generation log").splitlines(), 1):
-        if not line.strip():
-            continue
-        try:
-            row = json.loads(line)
-        except ValueError:
-            raise ConfigError(f"{flag}: {path}: line {k} is not JSON") from None
-        if not isinstance(row, dict):
-            raise ConfigError(f"{flag}: {path}: line {k} is not a JSON object")
-        g = row.get("generation")
-        if isinstance(g, bool) or not isinstance(g, int) or g < 0:
-            raise ConfigError(f"{flag}: {path}: line {k}: 'generation' must be a whole number >= 0, got {g!r}")
-        for key in METRICS:
-            v = row.get(key)
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or v != v or abs(v) == float("inf")):
-                raise ConfigError(f"{flag}: {path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
 
 
 def _table(rows: list[dict], cols: list[str], fmt=lambda v: f"{v:.3f}" if isinstance(v, float) else str(v)) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
 from gacc_ros.evaluation import SYNTHETIC
-from gacc_ros.evolution.rundir import CHECKPOINT
+from gacc_ros.evolution.rundir import CHECKPOINT, check_version
 
 MAX_CHECKPOINT_BYTES = 4 << 30
 KIND_NAMES = {str: "text", int: "a whole number", dict: "a mapping", list: "a list"}
@@ -83,10 +83,7 @@ def check_run(run, where: str) -> dict:
 
     if not isinstance(run, dict):
         raise ConfigError(f"{where}: entry 'run' is not a mapping")
-    version = run.get("format_version", 1)
-    if isinstance(version, bool) or version not in READS:
-        raise ConfigError(f"{where}: run record has format_version {version!r}; this gacc_ros reads "
-                          f"{' and '.join(map(str, READS))}")
+    check_version(run, where, "run record", READS)
     extra = sorted(set(run) - set(RUN_KEYS) - {"format_version"})
     if extra:
         raise ConfigError(f"{where}: run record has unexpected field '{extra[0]}'")

@@ -18,7 +18,6 @@ bit-identical to an uninterrupted one.
 from __future__ import annotations
 
 import contextlib
-import json
 import os
 import sys
 import time
@@ -28,24 +27,14 @@ from typing import Callable
 import numpy as np
 
 from gacc_ros.evaluation import Evaluator, make_evaluator
-from gacc_ros.io.atomic import remove_stale_temps, write_atomic, writing
+from gacc_ros.io.atomic import remove_stale_temps
 from gacc_ros.evolution import checkpoint as checkpoint_check
 from gacc_ros.evolution.base import run_generation
-from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, LOG
-
-
-def export_team(path: Path, weights: np.ndarray, meta: dict) -> Path:
-    from gacc_ros.io import weights as wio
-
-    return wio.save_team(path, weights, meta)
+from gacc_ros.evolution.rundir import BEST_TEAM, RunDir
 
 
 def best_team_path(out_dir: str | os.PathLike) -> Path:
     return Path(out_dir) / BEST_TEAM
-
-
-def save_checkpoint(path: Path, arrays: dict[str, np.ndarray]) -> None:
-    write_atomic(path, lambda fh: np.savez(fh, **arrays))
 
 
 def load_checkpoint(path: str | os.PathLike) -> dict[str, np.ndarray]:
@@ -87,16 +76,11 @@ def found_in(log: list[dict], fitness: float) -> int:
     return len(log)
 
 
-def _save(out: Path, run: dict, algo) -> None:
-    state = {f"a_{k}": v for k, v in algo.state().items()}
-    save_checkpoint(out / CHECKPOINT, {"run": np.array(json.dumps(run)), **state})
-
-
-def _export_best(out: Path, run: dict, algo) -> None:
+def _export_best(out: RunDir, run: dict, algo) -> None:
     meta = {"method": run["method"], "env": run["env"], "generation": algo.generation, "seed": run["seed"],
             "fitness": float(algo.best_fitness), "gene_range": run["params"]["gene_range"],
             "found_in_generation": found_in(run["log"], algo.best_fitness)}
-    export_team(best_team_path(out), algo.best_team, meta)
+    out.write_best_team(algo.best_team, meta)
 
 
 def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_generation: Callable | None = None,
@@ -110,17 +94,17 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
     line (a kill between them leaves a bag ahead of the checkpoint, never behind); log_extra()
     adds fields to that line. out_dir None: no files.
     """
-    out = Path(out_dir) if out_dir else None
+    out = RunDir(out_dir) if out_dir else None
     params = run["params"]
     if out is not None:
-        out.mkdir(parents=True, exist_ok=True)
-        remove_stale_temps(out)  # what a kill during an atomic write left
-        write_atomic(out / LOG, log_text)
+        out.path.mkdir(parents=True, exist_ok=True)
+        remove_stale_temps(out.path)  # what a kill during an atomic write left
+        out.write_log(log_text)
         if not run["log"]:
-            _save(out, run, algo)  # generation 0: resumable before the first generation ends
+            out.write_checkpoint(run, algo.state())  # generation 0: resumable before the first generation ends
     if progress:
         print(f"{run['method']} on env {run['env']}, {run['team_size']} robots: generation {algo.generation + 1} "
-              f"to {run['generations']}" + (f", into {out}" if out is not None else ""), file=sys.stderr, flush=True)
+              f"to {run['generations']}" + (f", into {out.path}" if out is not None else ""), file=sys.stderr, flush=True)
     start, timing = algo.generation, [time.monotonic()]
     with contextlib.ExitStack() as owned:
         if evaluator is None:
@@ -132,10 +116,9 @@ def loop(run: dict, algo, out_dir, log_text: str, *, workers: int = 1, on_genera
             if on_generation is not None:  # before the checkpoint: a kill between them leaves the bag ahead,
                 on_generation(summary["generation"], summary, algo.best_team.copy(), result)  # never behind
             if out is not None:
-                _save(out, run, algo)
-                line = {**summary, "seconds": round(time.monotonic() - t, 3), **(log_extra() if log_extra else {})}
-                with writing(out / LOG), open(out / LOG, "a") as fh:  # a cut line: rebuilt on resume (rundir.check_log)
-                    fh.write(json.dumps(line) + "\n")
+                out.write_checkpoint(run, algo.state())
+                out.append_log({**summary, "seconds": round(time.monotonic() - t, 3),
+                                **(log_extra() if log_extra else {})})
                 _export_best(out, run, algo)
             if progress:
                 _progress(summary, run["generations"], start, timing)

@@ -17,8 +17,10 @@ the middle) in one line naming the file. best_team.json must be a team of this v
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
+from typing import Mapping
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.validation.files import read_bytes
@@ -35,6 +37,58 @@ ROBOTS = "robots.csv"  # ... and their robots
 RUN_FILES = (CHECKPOINT, LOG, BEST_TEAM, RECORDING)  # a recorded run's files besides its bags
 
 MAX_LOG_BYTES = 1 << 30
+
+
+def check_version(doc: dict, where: str, what: str, reads: tuple[int, ...] = (1,), default: int | None = 1) -> int:
+    """The format version of a run file's JSON mapping, the one scheme of every file here: an
+    integer field 'format_version', absent in files written before it (read as `default`;
+    None: required), refused in one line where this gacc_ros does not read it."""
+    version = doc.get("format_version", default)
+    if isinstance(version, bool) or version not in reads:
+        raise ConfigError(f"{where}: {what} has format_version {version!r}; this gacc_ros reads "
+                          f"{' and '.join(map(str, reads))}")
+    return version
+
+
+@dataclasses.dataclass(frozen=True)
+class RunRecord:
+    """What a checkpoint says its run is (its run record, checked by evolution/checkpoint.py):
+    the one place a run in a folder is compared with the run a caller asks for."""
+
+    method: str
+    env: str
+    team: int
+    seed: int
+    params: dict
+    done: int  # generations finished
+    where: str  # the checkpoint file, named in refusals
+
+    @classmethod
+    def of(cls, run: dict, where) -> "RunRecord":
+        return cls(run["method"], run["env"], run["team_size"], run["seed"], dict(run["params"]), len(run["log"]),
+                   str(where))
+
+    def compatible_with(self, spec) -> None:
+        """Refuse in one line a run that is not this one: `spec` is an evolution.start.RunSpec,
+        or a mapping of what a command line gives (method, env, team, seed, params,
+        generations, None where not given; named as flags). The parameters must agree but for
+        generations, which may only be at least those done."""
+        flags = isinstance(spec, Mapping)
+        given = dict(spec) if flags else {"method": spec.method, "env": spec.env, "team": spec.team,
+                                          "seed": spec.seed, "params": spec.params, "generations": spec.generations}
+        for key in ("method", "env", "team", "seed"):
+            mine = given.get(key)
+            if mine is not None and str(mine) != str(getattr(self, key)):
+                raise ConfigError(f"{'--' * flags}{key} {mine} contradicts {self.where}: it holds a run with "
+                                  f"{key} {getattr(self, key)}")
+        for key, value in (given.get("params") or {}).items():
+            if key != "generations" and value != self.params.get(key):
+                raise ConfigError(f"parameter '{key}' = {value} contradicts {self.where}: it holds "
+                                  f"{self.params.get(key)}")
+        generations = given.get("generations")
+        if generations is not None and generations < self.done:
+            raise ConfigError(f"{'--' * flags}generations {generations}: {self.where} holds a run that has already "
+                              f"done {self.done}")
 
 
 def _same(a, b) -> bool:
@@ -78,6 +132,34 @@ def check_log(path: Path, log: list[dict], shift: int = 0) -> str:
     return kept + "".join(json.dumps(s) + "\n" for s in log[len(lines):])
 
 
+def read_log(path: Path, numbers: tuple[str, ...] = ()) -> list[dict]:
+    """The lines of a finished run's generations.jsonl without its checkpoint (a kept or
+    copied run): bounded UTF-8 text, one JSON object per line with a whole generation number
+    >= 0 and, for each key of `numbers`, a finite number or null; else one ConfigError line."""
+    from gacc_ros.validation.files import read_text
+
+    rows = []
+    for k, line in enumerate(read_text(path, "generation log").splitlines(), 1):
+        if not line.strip():
+            continue
+        try:
+            row = json.loads(line)
+        except (ValueError, RecursionError):
+            raise ConfigError(f"{path}: line {k} is not JSON") from None
+        if not isinstance(row, dict):
+            raise ConfigError(f"{path}: line {k} is not a JSON object")
+        g = row.get("generation")
+        if isinstance(g, bool) or not isinstance(g, int) or g < 0:
+            raise ConfigError(f"{path}: line {k}: 'generation' must be a whole number >= 0, got {g!r}")
+        for key in numbers:
+            v = row.get(key)
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or v != v
+                                  or abs(v) == float("inf")):
+                raise ConfigError(f"{path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
+        rows.append(row)
+    return rows
+
+
 def _cut_short(cut: str, pending: list[dict]) -> bool:
     """Whether `cut` is the start of the line of pending[0] (its summary's fields come first)."""
     if not pending:
@@ -98,3 +180,58 @@ def check_best_team(path: Path, run: dict):
             raise ConfigError(f"{path}: its team is of a run with {key} {have!r}, the checkpoint's run has "
                               f"{want!r}; it is not this run's best team")
     return team, meta
+
+
+@dataclasses.dataclass(frozen=True)
+class RunDir:
+    """A run folder of evolution/run.py: where each of its files is, and its reads (checked)
+    and writes. Writes are atomic but the log's, whose cut last line check_log rebuilds."""
+
+    path: Path
+
+    def __post_init__(self):
+        object.__setattr__(self, "path", Path(self.path))
+
+    checkpoint = property(lambda self: self.path / CHECKPOINT)
+    log = property(lambda self: self.path / LOG)
+    best_team = property(lambda self: self.path / BEST_TEAM)
+    recording = property(lambda self: self.path / RECORDING)
+
+    def read_checkpoint(self) -> tuple[dict, dict]:
+        """(run record, algorithm state), checked (evolution/checkpoint.py)."""
+        from gacc_ros.evolution import checkpoint
+
+        return checkpoint.read(self.checkpoint)
+
+    def record(self) -> RunRecord:
+        return RunRecord.of(self.read_checkpoint()[0], self.checkpoint)
+
+    def write_checkpoint(self, run: dict, state: dict) -> None:
+        import numpy as np
+
+        from gacc_ros.io.atomic import write_atomic
+
+        arrays = {"run": np.array(json.dumps(run)), **{f"a_{k}": v for k, v in state.items()}}
+        write_atomic(self.checkpoint, lambda fh: np.savez(fh, **arrays))
+
+    def check_log(self, log: list[dict], shift: int = 0) -> str:
+        return check_log(self.log, log, shift)
+
+    def write_log(self, text: str) -> None:
+        from gacc_ros.io.atomic import write_atomic
+
+        write_atomic(self.log, text)
+
+    def append_log(self, line: dict) -> None:
+        from gacc_ros.io.atomic import writing
+
+        with writing(self.log), open(self.log, "a") as fh:  # a cut line: rebuilt on resume (check_log)
+            fh.write(json.dumps(line) + "\n")
+
+    def read_best_team(self, run: dict):
+        return check_best_team(self.best_team, run)
+
+    def write_best_team(self, team, meta: dict) -> Path:
+        from gacc_ros.io import weights as wio
+
+        return wio.save_team(self.best_team, team, meta)

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.evolution import start as boundary
+from gacc_ros.evolution.start import RunSpec, start, start_or_resume
 from gacc_ros.evolution.rundir import SHAPED as SHAPED_FILENAME
 from gacc_ros.seeds import sub_seed, sub_seeds
 
@@ -77,6 +77,12 @@ def task_folders(out: Path, params: dict, seed: int) -> list[tuple[Path, str, in
             for folder, chain_seed in chains(Path(out), params, seed) for k, task in enumerate(tasks_of(params))]
 
 
+def task_spec(params: dict, task: str, robots: int, seed: int, controller=None, method: str = "cone"):
+    """The run of one shaping task: its parameters, seed and starting controller."""
+    return RunSpec(method, task, robots, shaping_params(params, task), seed, shaping_params(params)["shaping_generations"],
+                   controller, source=f"shaping {task}")
+
+
 def run_shaping(out_dir, params: dict, seed: int, tasks=None, workers: int = 1, resume: bool = False,
                 progress: bool = True, method: str = "cone", validation: dict | None = None) -> np.ndarray:
     """Run the tasks (default TASKS; (name, robots) pairs may be given for tests) in order,
@@ -116,12 +122,10 @@ def _chain(out: Path, params: dict, seed: int, tasks, workers: int, resume: bool
     """One shaping chain in `out`: (its last task's fittest controller (4, 24), its fitness)."""
     import sys
 
-    p = shaping_params(params)
     controller, fitness = None, float("nan")
     for k, (task, robots) in enumerate(tasks):
-        spec = boundary.RunSpec(method, task, robots, shaping_params(params, task), sub_seed(seed, k),
-                                p["shaping_generations"], controller, source=f"shaping {task}")
-        go = boundary.start_or_resume if resume else boundary.start
+        spec = task_spec(params, task, robots, sub_seed(seed, k), controller, method)
+        go = start_or_resume if resume else start
         res = go(spec, task_dir(out, k, task), workers=workers, progress=progress)
         controller, fitness = res["best_team"][0].copy(), res["best_fitness"]
         if progress:

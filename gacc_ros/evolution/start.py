@@ -22,9 +22,9 @@ import numpy as np
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.evaluation import SYNTHETIC, Evaluator
-from gacc_ros.evolution import checkpoint, registry, rundir
-from gacc_ros.evolution.rundir import CHECKPOINT, LOG
-from gacc_ros.evolution.run import best_team_path, loop, new_record
+from gacc_ros.evolution import checkpoint, registry
+from gacc_ros.evolution.rundir import RunDir, RunRecord
+from gacc_ros.evolution.run import loop, new_record
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,6 +77,10 @@ class OpenRun:
     renumbered: int = 0  # added to the generation numbers of a run written numbering from 0
 
     @property
+    def record(self) -> RunRecord:
+        return RunRecord.of(self.run, RunDir(self.out).checkpoint)
+
+    @property
     def done(self) -> int:
         return len(self.run["log"])
 
@@ -86,19 +90,19 @@ class OpenRun:
 
 def open_run(run_dir) -> OpenRun:
     """Everything resume reads, checked before use; one ConfigError line naming the file."""
-    out = Path(run_dir)
-    if not out.is_dir():
-        raise ConfigError(f"{out}: no such run directory")
-    run, state = checkpoint.read(out / CHECKPOINT)
+    d = RunDir(run_dir)
+    if not d.path.is_dir():
+        raise ConfigError(f"{d.path}: no such run directory")
+    run, state = d.read_checkpoint()
     shift = checkpoint.renumber(run)
     robots = team_of(run["env"])
     if robots is not None and robots != run["team_size"]:
-        raise ConfigError(f"{out / CHECKPOINT}: environment '{run['env']}' is a shaping task for {robots} robot(s), "
+        raise ConfigError(f"{d.checkpoint}: environment '{run['env']}' is a shaping task for {robots} robot(s), "
                           f"not {run['team_size']}")
-    text = rundir.check_log(out / LOG, run["log"], shift)
-    if best_team_path(out).exists():
-        rundir.check_best_team(best_team_path(out), run)
-    return OpenRun(out, run, state, text, shift)
+    text = d.check_log(run["log"], shift)
+    if d.best_team.exists():
+        d.read_best_team(run)
+    return OpenRun(d.path, run, state, text, shift)
 
 
 def start(spec: RunSpec, out_dir, *, workers: int = 1, progress: bool = True, on_generation: Callable | None = None,
@@ -123,17 +127,12 @@ def resume(opened: OpenRun, generations: int | None = None, *, workers: int = 1,
 
 
 def start_or_resume(spec: RunSpec, out_dir, **opts) -> dict:
-    """Resume out_dir if it holds a checkpoint of this very run (method, environment, team,
-    seed), else start `spec` there: for the experiment grid and shaping, which keep one run
-    directory per run. `opts`: those of start and resume."""
+    """Resume out_dir if it holds a checkpoint of this very run (RunRecord.compatible_with),
+    else start `spec` there: for the experiment grid and shaping, which keep one run directory
+    per run. `opts`: those of start and resume."""
     out = Path(out_dir)
-    if not (out / CHECKPOINT).exists():
+    if not RunDir(out).checkpoint.exists():
         return start(spec, out, **opts)
     opened = open_run(out)
-    stored = {"method": opened.run["method"], "env": opened.run["env"], "team_size": opened.run["team_size"],
-              "seed": opened.run["seed"]}
-    for key, want in {"method": spec.method, "env": spec.env, "team_size": spec.team, "seed": spec.seed}.items():
-        if str(stored[key]) != str(want):
-            raise ConfigError(f"{out / CHECKPOINT}: holds a run with {key.replace('_', ' ')} {stored[key]}, "
-                              f"not {want}; it is another run's directory")
+    opened.record.compatible_with(spec)
     return resume(opened, spec.generations, **opts)

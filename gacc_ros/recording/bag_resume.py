@@ -15,7 +15,7 @@ import math
 from pathlib import Path
 
 from gacc_ros.errors import GaccError
-from gacc_ros.evolution.rundir import RECORDING
+from gacc_ros.evolution.rundir import RECORDING, check_version
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.io.bag_reader import read_messages
 from gacc_ros.interface.topics import LIFETIME, SUMMARY
@@ -74,10 +74,8 @@ def load_settings(run_dir) -> dict | None:
         data = None
     if not isinstance(data, dict):
         raise GaccError(f"{path}: damaged recording settings (not a JSON object)")
-    version = data.pop("format_version", SETTINGS_VERSION)
-    if isinstance(version, bool) or version != SETTINGS_VERSION:
-        raise GaccError(f"{path}: recording settings have format_version {version!r}; this gacc_ros reads "
-                        f"{SETTINGS_VERSION}")
+    check_version(data, str(path), "recording settings", (SETTINGS_VERSION,))
+    data.pop("format_version", None)
     ok = set(data) - set(OPTIONAL_KEYS) == set(SETTINGS_KEYS) and isinstance(data["bag"], bool) and all(
         isinstance(data.get(k, False), bool) for k in OPTIONAL_KEYS) and all(
         isinstance(data[k], int) and not isinstance(data[k], bool) and data[k] >= 0

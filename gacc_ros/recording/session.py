@@ -15,7 +15,7 @@ from pathlib import Path
 
 from gacc_ros.errors import ConfigError
 from gacc_ros.evolution import start as boundary
-from gacc_ros.evolution.rundir import RUN_FILES
+from gacc_ros.evolution.rundir import RECORDING, RUN_FILES
 from gacc_ros.recording import bag_resume
 
 
@@ -116,25 +116,15 @@ def open_resume(run_dir) -> Resumable:
     return Resumable(opened, Recording(**stored) if stored else Recording())
 
 
-def check_given(res: Resumable, given: dict, where: str) -> None:
-    """Refuse settings (method, env, team, seed, parameters, record_every, record_epochs;
-    None: not given) that contradict the run being resumed; generations may only grow."""
-    run = res.run
-    stored = {"method": run["method"], "env": run["env"], "team": run["team_size"], "seed": run["seed"],
-              "record_every": res.recording.record_every, "record_epochs": res.recording.record_epochs}
-    for key, value in stored.items():
-        mine = given.get(key)
-        if mine is not None and str(mine) != str(value):
-            raise ConfigError(f"--{key.replace('_', '-')} {mine} contradicts the run being resumed "
-                              f"({where} has {key.replace('_', ' ')} {value})")
-    for key, value in given.get("params", {}).items():
-        if key != "generations" and value != run["params"][key]:
-            raise ConfigError(f"parameter '{key}' = {value} contradicts the run being resumed "
-                              f"({where} has {run['params'][key]})")
-    generations = given.get("generations")
-    if generations is not None and generations < res.opened.done:
-        raise ConfigError(f"--generations {generations}: the run in {res.opened.out} has already done "
-                          f"{res.opened.done}")
+def check_given(res: Resumable, given: dict, record_every: int | None, record_epochs: int | None) -> None:
+    """Refuse what a command line gives (`given`: RunRecord.compatible_with's mapping; the
+    recording flags; None: not given) where it contradicts the run being resumed."""
+    res.opened.record.compatible_with(given)
+    where = res.opened.out / RECORDING
+    for key, mine in (("record_every", record_every), ("record_epochs", record_epochs)):
+        if mine is not None and mine != getattr(res.recording, key):
+            raise ConfigError(f"--{key.replace('_', '-')} {mine} contradicts {where}: it holds a run recorded with "
+                              f"{key.replace('_', ' ')} {getattr(res.recording, key)}")
 
 
 def resume(res: Resumable, generations: int | None = None, *, bag: bool = True, workers: int = 1,
