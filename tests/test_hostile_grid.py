@@ -182,11 +182,11 @@ def test_every_table_and_grid_file_is_a_case():
 
 # ---------------------------------------------------------------- not refusals: run again
 
-def _spec() -> grid.RunSpec:
-    return grid.RunSpec("cone", "1", 4, 0, grid.paired_seed(0, "1", 4, 0))
+def _spec() -> grid.GridRun:
+    return grid.GridRun("cone", "1", 4, 0, grid.paired_seed(0, "1", 4, 0))
 
 
-def _finished(d: Path, spec: grid.RunSpec) -> None:
+def _finished(d: Path, spec: grid.GridRun) -> None:
     d.mkdir(parents=True, exist_ok=True)
     grid.write_csv(d / grid.ROWS, [{c: 0 for c in grid.columns()}], grid.columns())
     (d / grid.MARKER).write_text(json.dumps({"spec": {"method": spec.method, "env": spec.env, "team": spec.team,

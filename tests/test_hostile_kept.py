@@ -182,7 +182,7 @@ def _tiny(**over) -> grid.GridConfig:
     return grid.parse_config({**TINY, "lesion_methods": [], "test_lifetimes": 2, **over}, "tiny.yaml")
 
 
-def _kept_run(tmp_path: Path, cfg: grid.GridConfig) -> tuple[Path, grid.RunSpec, dict]:
+def _kept_run(tmp_path: Path, cfg: grid.GridConfig) -> tuple[Path, grid.GridRun, dict]:
     want = grid.fingerprint(cfg)
     s = cfg.specs()[0]
     d = s.directory(tmp_path / "kept")

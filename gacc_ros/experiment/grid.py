@@ -131,7 +131,7 @@ class GridConfig:
             return paired_seed(self.seed, env, team, run)
         return run_seed(self.seed, method, env, team, run)
 
-    def specs(self) -> list["RunSpec"]:
+    def specs(self) -> list["GridRun"]:
         """Every run, block by block in config order; a run two blocks share is listed once.
         Within a block, a paired grid lists run by run (run 0 of every method, then run 1, ...),
         so that the pairs finish together; a per-method grid lists method by method, as before."""
@@ -144,12 +144,15 @@ class GridConfig:
             for m, e, n, r in keys:
                 if (m, e, n, r) not in seen:
                     seen.add((m, e, n, r))
-                    out.append(RunSpec(m, e, n, r, self.run_seed(m, e, n, r)))
+                    out.append(GridRun(m, e, n, r, self.run_seed(m, e, n, r)))
         return out
 
 
 @dataclasses.dataclass(frozen=True)
-class RunSpec:
+class GridRun:
+    """One run of the grid: its cell (method, env, team), its number in the cell and its seed;
+    `execute_run` turns it into the evolution's evolution.start.RunSpec."""
+
     method: str
     env: str
     team: int
@@ -348,7 +351,7 @@ def read_csv(path: str | os.PathLike) -> list[dict]:
     return list(csv.DictReader(io.StringIO(read_text(path, "run rows", MAX_TABLE_BYTES), newline="")))
 
 
-def run_state(run_dir: Path, spec: "RunSpec | None" = None, grid: dict | None = None) -> tuple[bool, str | None]:
+def run_state(run_dir: Path, spec: "GridRun | None" = None, grid: dict | None = None) -> tuple[bool, str | None]:
     """(done, why a marker that is there is not trusted). Done: done.json is a JSON mapping that
     records this run (its spec, when given) and rows.csv is UTF-8 text with the results table's
     run columns; with `grid` (the fingerprint, grid.json's mapping), every file of the run also
@@ -384,7 +387,7 @@ def run_state(run_dir: Path, spec: "RunSpec | None" = None, grid: dict | None = 
     return True, None
 
 
-def is_done(run_dir: Path, spec: "RunSpec | None" = None, grid: dict | None = None) -> bool:
+def is_done(run_dir: Path, spec: "GridRun | None" = None, grid: dict | None = None) -> bool:
     return run_state(run_dir, spec, grid)[0]
 
 
@@ -401,17 +404,17 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     from gacc_ros.analysis.lesion import run_lesion
     from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
-    from gacc_ros.evolution import start as boundary
+    from gacc_ros.evolution.start import RunSpec, start_or_resume
     from gacc_ros.evolution.rundir import CHECKPOINT, LOG
     from gacc_ros.task.capacity import max_placeable
 
-    s = RunSpec(**spec)
+    s = GridRun(**spec)
     d = s.directory(Path(out))
     d.mkdir(parents=True, exist_ok=True)
     resume = (d / CHECKPOINT).exists()  # reported in the results row
     init = None if init_controller is None else np.asarray(init_controller, dtype=np.float64)
-    run = boundary.RunSpec(s.method, s.env, s.team, params, s.seed, params["generations"], init, source=str(d))
-    res = boundary.start_or_resume(run, d, workers=workers, progress=False)
+    run = RunSpec(s.method, s.env, s.team, params, s.seed, params["generations"], init, source=str(d))
+    res = start_or_resume(run, d, workers=workers, progress=False)
     log = [json.loads(line) for line in (d / LOG).read_text().splitlines() if line.strip()]
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)
@@ -539,7 +542,7 @@ def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarra
     return controller
 
 
-def assemble(cfg: GridConfig, out: Path, quiet: bool = True, grid: dict | None = None) -> tuple[Path, list[RunSpec]]:
+def assemble(cfg: GridConfig, out: Path, quiet: bool = True, grid: dict | None = None) -> tuple[Path, list[GridRun]]:
     """Concatenate finished runs' rows (grid order) into OUT/results.csv; returns (path, missing runs).
     Runs whose rows carry other columns (another version's labels) keep theirs: the table has
     this version's columns, then any others, blank where a run lacks one. With `grid` (the
@@ -655,7 +658,7 @@ def _run_locked(cfg: GridConfig, out: Path, want: dict, shaped, kept: Path | Non
                        for m, e, n, r in cfg.blocks())
     _log(f"grid '{cfg.name}': {len(specs)} runs ({shape}), {len(specs) - len(todo)} already done"
          f"{f' ({restored} from {kept})' if restored else ''}, {len(todo)} to run", quiet)
-    failed: list[tuple[RunSpec, str]] = []
+    failed: list[tuple[GridRun, str]] = []
     if todo:
         init = shaped if cfg.shaped else ensure_shaping(cfg, out, quiet)
         if cfg.shaped:
@@ -686,7 +689,7 @@ def _run_locked(cfg: GridConfig, out: Path, want: dict, shaped, kept: Path | Non
             "restored": restored, "failed": failed, "missing": missing}
 
 
-def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[RunSpec], init, quiet: bool, kept: Path | None = None,
+def _dispatch(ray, cfg: GridConfig, out: Path, todo: list[GridRun], init, quiet: bool, kept: Path | None = None,
               want: dict | None = None) -> list:
     from gacc_ros.analysis.kept import grid_digest
     from gacc_ros.experiment import store

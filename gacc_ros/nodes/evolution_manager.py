@@ -159,14 +159,14 @@ class EvolutionManager(Node):
             spinner.join()
 
     def _run(self, executor, stopped) -> None:
-        from gacc_ros.evolution import start as boundary
+        from gacc_ros.evolution.start import RunSpec, start
 
         self.evaluator = self._make_evaluator(executor, stopped)
         self.t_generation = time.monotonic()
         with self.evaluator:
-            spec = boundary.RunSpec(self.method, self.env, self.n, self.params, int(self.v["run_seed"]),
-                                    int(self.v["generations"]), source="evolution_manager")
-            res = boundary.start(spec, self.v["out_dir"] or None, progress=False, on_generation=self.on_generation,
+            spec = RunSpec(self.method, self.env, self.n, self.params, int(self.v["run_seed"]),
+                           int(self.v["generations"]), source="evolution_manager")
+            res = start(spec, self.v["out_dir"] or None, progress=False, on_generation=self.on_generation,
                                  evaluator=_Published(self), log_extra=lambda: {"faults": self.faults_total})
         self.get_logger().info(f"done: best fitness {res['best_fitness']:.3f}, {self.faults_total} faults")
 

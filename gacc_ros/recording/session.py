@@ -14,7 +14,7 @@ import shutil
 from pathlib import Path
 
 from gacc_ros.errors import ConfigError
-from gacc_ros.evolution import start as boundary
+from gacc_ros.evolution.start import OpenRun, RunSpec, open_run, resume as resume_run, start as start_run
 from gacc_ros.evolution.rundir import RECORDING, RUN_FILES
 from gacc_ros.recording import bag_resume
 
@@ -85,7 +85,7 @@ def _run(recorder, live, body):
     return res
 
 
-def start(spec: boundary.RunSpec, out: Path, recording: Recording, *, workers: int = 1, progress: bool = True,
+def start(spec: RunSpec, out: Path, recording: Recording, *, workers: int = 1, progress: bool = True,
           live=None) -> dict:
     """A new recorded run of `spec` in `out`; the final run record plus 'bag_dir'."""
     out = Path(out)
@@ -93,15 +93,15 @@ def start(spec: boundary.RunSpec, out: Path, recording: Recording, *, workers: i
     bag_resume.save_settings(out, recording.as_dict())
     run = {"method": spec.method, "env": spec.env, "team_size": spec.team, "params": spec.params, "seed": spec.seed}
     recorder = _recorder(out, run, recording, recording.bag, live, spec.generations)
-    return _run(recorder, live, lambda hook: boundary.start(spec, out, workers=workers, progress=progress,
-                                                            on_generation=hook))
+    return _run(recorder, live, lambda hook: start_run(spec, out, workers=workers, progress=progress,
+                                                     on_generation=hook))
 
 
 @dataclasses.dataclass
 class Resumable:
     """A run directory checked for resuming (evolution.start.open_run) and its recording settings."""
 
-    opened: boundary.OpenRun
+    opened: OpenRun
     recording: Recording
 
     @property
@@ -111,7 +111,7 @@ class Resumable:
 
 def open_resume(run_dir) -> Resumable:
     """Everything a recorded resume reads, checked once before any work."""
-    opened = boundary.open_run(run_dir)
+    opened = open_run(run_dir)
     stored = bag_resume.load_settings(opened.out)
     return Resumable(opened, Recording(**stored) if stored else Recording())
 
@@ -138,7 +138,7 @@ def resume(res: Resumable, generations: int | None = None, *, bag: bool = True, 
         recorder = _recorder(opened.out, opened.run, recording, bag and recording.bag, live,
                              generations or opened.run["generations"])
     hook = None if recorder is None else bag_resume.resumed_hook(recorder, opened.out, opened.run["log"], opened.renumbered)
-    out = _run(recorder, live, lambda _: boundary.resume(opened, generations, workers=workers, progress=progress,
-                                                         on_generation=hook))
+    out = _run(recorder, live, lambda _: resume_run(opened, generations, workers=workers, progress=progress,
+                                                   on_generation=hook))
     out["already_complete"] = complete
     return out
