@@ -16,6 +16,7 @@ so `from_state` continues the same stream bit for bit.
 from __future__ import annotations
 
 import abc
+import dataclasses
 import json
 from typing import Callable
 
@@ -39,6 +40,51 @@ def rng_from_state(text: np.ndarray) -> np.random.Generator:
     return rng
 
 
+@dataclasses.dataclass(frozen=True)
+class Field:
+    """One entry of the state every method keeps: the array `state()` writes, how `from_state`
+    sets it back (None: the constructor sets it), and a new algorithm's array, which the
+    constructor sets the same way (None: the constructor sets the attribute itself)."""
+
+    key: str
+    write: Callable[["Algorithm"], np.ndarray]
+    read: Callable[["Algorithm", np.ndarray], None] | None = None
+    fresh: Callable[["Algorithm"], np.ndarray] | None = None
+
+
+def _into(attr: str, convert: Callable) -> Callable:
+    return lambda algo, arr: setattr(algo, attr, convert(arr))
+
+
+def _history(key: str, dtype, convert: Callable) -> Field:
+    """One of the per-generation histories (the fittest team's fitness, inter, intra children)."""
+    return Field(f"hist_{key}", lambda a: np.array(a.history[key], dtype=dtype),
+                 lambda a, arr: a.history.__setitem__(key, [convert(x) for x in arr]), lambda a: np.zeros(0, dtype))
+
+
+def _floats(arr) -> np.ndarray:
+    return np.array(arr, dtype=np.float64)
+
+
+# The common state, in checkpoint order; a method adds its own entries after these (CONE's
+# S history and adaptation). The genes (`pop`) are the method's to create.
+STATE = (
+    Field("name", lambda a: np.array(a.name)),
+    Field("team_size", lambda a: np.int64(a.n)),
+    Field("generation", lambda a: np.int64(a.generation), _into("generation", int), lambda a: np.int64(0)),
+    Field("rng", lambda a: rng_state(a.rng), _into("rng", rng_from_state)),
+    Field("best_fitness", lambda a: np.float64(a.best_fitness), _into("best_fitness", float),
+          lambda a: np.float64(-np.inf)),
+    Field("best_team", lambda a: a.best_team.copy(), _into("best_team", _floats), lambda a: np.zeros((a.n, 4, 24))),
+    _history("fitness", np.float64, float),
+    _history("inter", np.int64, int),
+    _history("intra", np.int64, int),
+    Field("summary", lambda a: np.array(json.dumps(a.summary)), _into("summary", lambda x: json.loads(str(x))),
+          lambda a: np.array("{}")),
+    Field("pop", lambda a: a.pop.copy(), _into("pop", _floats)),
+)
+
+
 class Algorithm(abc.ABC):
     """Base of the ask/tell algorithms. Subclasses set `name` and implement `ask` and one
     round of `tell` (`_tell`); the public `tell` adds the generation's metrics."""
@@ -50,12 +96,11 @@ class Algorithm(abc.ABC):
         self.params = dict(params)
         self.rng = np.random.Generator(np.random.PCG64(int(seed)))
         self.pop_size = self.population(params, self.n)  # P, genotypes per population (Table 1)
-        self.generation = 0
         self.round = 0  # 0: evaluate all genotypes next; 1: evaluate the elite next
-        self.best_fitness = -np.inf
-        self.best_team = np.zeros((self.n, 4, 24))
-        self.history: dict[str, list] = {"fitness": [], "inter": [], "intra": []}
-        self.summary: dict = {}
+        self.history: dict[str, list] = {}
+        for field in STATE:  # generation, best_fitness, best_team, history, summary
+            if field.fresh is not None:
+                field.read(self, field.fresh(self))
         self.generation_seed = 0
 
     @classmethod
@@ -118,16 +163,7 @@ class Algorithm(abc.ABC):
     def _base_state(self) -> dict[str, np.ndarray]:
         if not self.done_generation:
             raise RuntimeError("state() is only defined between generations")
-        return {
-            "name": np.array(self.name), "team_size": np.int64(self.n), "generation": np.int64(self.generation),
-            "rng": rng_state(self.rng), "best_fitness": np.float64(self.best_fitness),
-            "best_team": self.best_team.copy(),
-            "hist_fitness": np.array(self.history["fitness"], dtype=np.float64),
-            "hist_inter": np.array(self.history["inter"], dtype=np.int64),
-            "hist_intra": np.array(self.history["intra"], dtype=np.int64),
-            "summary": np.array(json.dumps(self.summary)),
-            "pop": self.pop.copy(),
-        }
+        return {field.key: field.write(self) for field in STATE}
 
     def state(self) -> dict[str, np.ndarray]:
         """Plain arrays that from_state() restores exactly (between generations only)."""
@@ -137,24 +173,14 @@ class Algorithm(abc.ABC):
     def from_state(cls, state: dict[str, np.ndarray], params: dict) -> "Algorithm":
         """The algorithm exactly as state() left it (checkpoint resume)."""
         algo = cls(int(state["team_size"]), params, 0)
-        algo._load_base(state)
-        algo.pop = np.array(state["pop"], dtype=np.float64)
+        for field in STATE:
+            if field.read is not None:
+                field.read(algo, state[field.key])
         algo._load_extra(state)
         return algo
 
     def _load_extra(self, state: dict[str, np.ndarray]) -> None:
         """What a method keeps beyond the common state (CONE: S history, GST/SST)."""
-
-    def _load_base(self, state: dict[str, np.ndarray]) -> None:
-        self.generation = int(state["generation"])
-        self.rng = rng_from_state(state["rng"])
-        self.best_fitness = float(state["best_fitness"])
-        self.best_team = np.array(state["best_team"], dtype=np.float64)
-        self.history = {"fitness": [float(x) for x in state["hist_fitness"]],
-                        "inter": [int(x) for x in state["hist_inter"]],
-                        "intra": [int(x) for x in state["hist_intra"]]}
-        self.summary = json.loads(str(state["summary"]))
-        self.round = 0
 
 
 def run_generation(algo: Algorithm, evaluate: Callable[[np.ndarray, np.ndarray], EvalResult]):
