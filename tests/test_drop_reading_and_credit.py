@@ -89,7 +89,7 @@ def test_credit_takes_its_names_from_files_and_flags_and_the_old_key_still_loads
 
 def test_gacc_evolve_takes_credit_and_the_drop_reading_as_flags():
     from gacc_ros.cli import build_parser
-    from gacc_ros.cli.evolve import params_from_args
+    from gacc_ros.cli._args import params_from_args
 
     args = build_parser().parse_args(["evolve", "--method", "cone", "--env", "9", "--team", "3", "--out", "x",
                                       "--credit", "provenance", "--drop-reading", "1", "--provenance-weight", "0.25"])

@@ -10,7 +10,7 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.cli import build_parser
-from gacc_ros.cli.evolve import SKIP, params_from_args
+from gacc_ros.cli._args import SKIP, params_from_args
 from gacc_ros.errors import ConfigError
 
 

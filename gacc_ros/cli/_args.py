@@ -167,3 +167,37 @@ def check_replacing(paths, force: bool, flag: str = "--out") -> None:
     if held and not force:
         raise ConfigError(f"{flag} {held[0].parent}: holds earlier outputs ({', '.join(p.name for p in held)}); "
                           f"replace them with --force or choose another {flag}")
+
+
+# ---------------------------------------------------------------- Table 1 flags
+
+SKIP = {"generations"}  # a flag of its own in each command
+
+
+def add_param_flags(parser: argparse.ArgumentParser) -> None:
+    """One flag per params.SPECS entry, e.g. --mutation-prob; None means 'not given'."""
+    group = parser.add_argument_group("parameters (Table 1; defaults in gacc_ros/params.py)")
+    for key, spec in P.SPECS.items():
+        if key in SKIP:
+            continue
+        flag = "--" + key.replace("_", "-")
+        names = [flag, "--population"] if key == "genotypes_per_population" else [flag]
+        group.add_argument(*names, dest=f"p_{key}", type=param(key), default=None, metavar=spec.kind.__name__.upper(),
+                           help=f"{spec.doc} [{spec.default}; {spec.low}..{spec.high}]".replace("%", "%%"))
+
+
+def _flag_params(args: argparse.Namespace) -> dict:
+    overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
+    if getattr(args, "generations", None) is not None:
+        overrides["generations"] = args.generations
+    return overrides
+
+
+def given_params(args: argparse.Namespace) -> dict:
+    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
+    given = P.merge({}, P.load_section(args.params), str(args.params)) if args.params else {}
+    return {**given, **_flag_params(args)}
+
+
+def params_from_args(args: argparse.Namespace) -> dict:
+    return P.load(args.params, **_flag_params(args))

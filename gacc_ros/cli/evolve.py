@@ -34,37 +34,7 @@ from gacc_ros.cli import _live
 from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 from gacc_ros.validation.files import check_out_dir
 
-SKIP = {"generations"}  # has its own flag below
 LIVE_RATE = 10.0  # a 100 s lifetime (1000 iterations of 0.1 s) in 10 s
-
-
-def add_param_flags(parser: argparse.ArgumentParser) -> None:
-    """One flag per params.SPECS entry, e.g. --mutation-prob; None means 'not given'."""
-    group = parser.add_argument_group("parameters (Table 1; defaults in gacc_ros/params.py)")
-    for key, spec in P.SPECS.items():
-        if key in SKIP:
-            continue
-        flag = "--" + key.replace("_", "-")
-        names = [flag, "--population"] if key == "genotypes_per_population" else [flag]
-        group.add_argument(*names, dest=f"p_{key}", type=A.param(key), default=None, metavar=spec.kind.__name__.upper(),
-                           help=f"{spec.doc} [{spec.default}; {spec.low}..{spec.high}]".replace("%", "%%"))
-
-
-def _flag_params(args: argparse.Namespace) -> dict:
-    overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
-    if getattr(args, "generations", None) is not None:
-        overrides["generations"] = args.generations
-    return overrides
-
-
-def given_params(args: argparse.Namespace) -> dict:
-    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
-    given = P.merge({}, P.load_section(args.params), str(args.params)) if args.params else {}
-    return {**given, **_flag_params(args)}
-
-
-def params_from_args(args: argparse.Namespace) -> dict:
-    return P.load(args.params, **_flag_params(args))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -91,7 +61,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--live-rate", type=A.real(0.0, 1e6, open_low=True), default=None, metavar="R",
                    help=f"with --live: play recorded lifetimes at R x simulated time [{LIVE_RATE:g}]")
     _live.add_flags(p)
-    add_param_flags(p)
+    A.add_param_flags(p)
     p.set_defaults(func=run, on_interrupt=interrupted)
 
 
@@ -149,7 +119,7 @@ def _check_fresh(args):
     missing = [f for f in ("method", "env", "team", "out") if getattr(args, f) is None]
     if missing:
         raise ConfigError("missing " + ", ".join("--" + f for f in missing) + " (or give --resume DIR)")
-    params = params_from_args(args)
+    params = A.params_from_args(args)
     init = None
     if args.shaped:
         from gacc_ros.io import weights as wio
@@ -191,7 +161,7 @@ def _check_resume(args):
                           f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)
     given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
-             "generations": args.generations, "params": given_params(args)}
+             "generations": args.generations, "params": A.given_params(args)}
     session.check_given(resumable, given, args.record_every, args.record_epochs)
     return resumable
 

@@ -50,6 +50,14 @@ def check_version(doc: dict, where: str, what: str, reads: tuple[int, ...] = (1,
     return version
 
 
+def check_params(given: dict, stored: dict, where) -> None:
+    """Refuse a parameter in `given` that differs from the run's `stored` ones; generations
+    may differ (a run may be continued further)."""
+    for key, value in given.items():
+        if key != "generations" and value != stored.get(key):
+            raise ConfigError(f"parameter '{key}' = {value} contradicts {where}: it holds {stored.get(key)}")
+
+
 @dataclasses.dataclass(frozen=True)
 class RunRecord:
     """What a checkpoint says its run is (its run record, checked by evolution/checkpoint.py):
@@ -81,10 +89,7 @@ class RunRecord:
             if mine is not None and str(mine) != str(getattr(self, key)):
                 raise ConfigError(f"{'--' * flags}{key} {mine} contradicts {self.where}: it holds a run with "
                                   f"{key} {getattr(self, key)}")
-        for key, value in (given.get("params") or {}).items():
-            if key != "generations" and value != self.params.get(key):
-                raise ConfigError(f"parameter '{key}' = {value} contradicts {self.where}: it holds "
-                                  f"{self.params.get(key)}")
+        check_params(given.get("params") or {}, self.params, self.where)
         generations = given.get("generations")
         if generations is not None and generations < self.done:
             raise ConfigError(f"{'--' * flags}generations {generations}: {self.where} holds a run that has already "
