@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 from gacc_ros.cli import main
-from gacc_ros.evolution.run import CHECKPOINT, LOG, load_checkpoint
+from gacc_ros.evolution.run import load_checkpoint
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 
 pytestmark = [pytest.mark.fast]
 

@@ -31,39 +31,10 @@ from gacc_ros import params as P
 from gacc_ros.errors import ConfigError
 from gacc_ros.cli import _args as A
 from gacc_ros.cli import _live
+from gacc_ros.evolution.rundir import CHECKPOINT, LOG
 from gacc_ros.validation.files import check_out_dir
 
-SKIP = {"generations"}  # has its own flag below
 LIVE_RATE = 10.0  # a 100 s lifetime (1000 iterations of 0.1 s) in 10 s
-
-
-def add_param_flags(parser: argparse.ArgumentParser) -> None:
-    """One flag per params.SPECS entry, e.g. --mutation-prob; None means 'not given'."""
-    group = parser.add_argument_group("parameters (Table 1; defaults in gacc_ros/params.py)")
-    for key, spec in P.SPECS.items():
-        if key in SKIP:
-            continue
-        flag = "--" + key.replace("_", "-")
-        names = [flag, "--population"] if key == "genotypes_per_population" else [flag]
-        group.add_argument(*names, dest=f"p_{key}", type=A.param(key), default=None, metavar=spec.kind.__name__.upper(),
-                           help=f"{spec.doc} [{spec.default}; {spec.low}..{spec.high}]".replace("%", "%%"))
-
-
-def _flag_params(args: argparse.Namespace) -> dict:
-    overrides = {k[2:]: v for k, v in vars(args).items() if k.startswith("p_") and v is not None}
-    if getattr(args, "generations", None) is not None:
-        overrides["generations"] = args.generations
-    return overrides
-
-
-def given_params(args: argparse.Namespace) -> dict:
-    """The parameters the command line sets: its flags and --params FILE (not the defaults)."""
-    given = P.merge({}, P.load_section(args.params), str(args.params)) if args.params else {}
-    return {**given, **_flag_params(args)}
-
-
-def params_from_args(args: argparse.Namespace) -> dict:
-    return P.load(args.params, **_flag_params(args))
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -91,14 +62,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--live-rate", type=A.real(0.0, 1e6, open_low=True), default=None, metavar="R",
                    help=f"with --live: play recorded lifetimes at R x simulated time [{LIVE_RATE:g}]")
     _live.add_flags(p)
-    add_param_flags(p)
+    A.add_param_flags(p)
     p.set_defaults(func=run, on_interrupt=interrupted)
 
 
 def interrupted(args: argparse.Namespace) -> str | None:
     """After Ctrl-C: the command that continues the run, and its fittest team so far."""
     out = getattr(args, "resume", None) or args.out
-    if out is None or not (Path(out) / "checkpoint.npz").exists():
+    if out is None or not (Path(out) / CHECKPOINT).exists():
         return None
     from gacc_ros.evolution.run import best_team_path
 
@@ -135,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
         res = session.start(spec, out, recording, workers=args.workers, progress=not args.quiet, live=live)
     print(f"{res['method']} on env {res['env']}, {res['team_size']} robots, {len(res['log'])} generations: "
           f"fittest team fitness {res['best_fitness']:.4f}")
-    print(f"outputs: {best_team_path(out)}, {Path(out) / 'generations.jsonl'}, {Path(out) / 'checkpoint.npz'}")
+    print(f"outputs: {best_team_path(out)}, {Path(out) / LOG}, {Path(out) / CHECKPOINT}")
     if res["bag_dir"] is not None:
         print(f"bag: {res['bag_dir']}")
     return 0
@@ -150,7 +121,7 @@ def _check_fresh(args):
     missing = [flag for dest, flag in flags.items() if getattr(args, dest) is None]
     if missing:
         raise ConfigError("missing " + ", ".join(missing) + " (or give --resume DIR)")
-    params = params_from_args(args)
+    params = A.params_from_args(args)
     init = None
     if args.shaped:
         from gacc_ros.io import weights as wio
@@ -160,7 +131,7 @@ def _check_fresh(args):
                    source="command line")
     check_out_dir(args.out)
     held = session.held(args.out)
-    if held and not (args.out / "checkpoint.npz").exists():  # stopped before its run began: nothing to keep
+    if held and not (args.out / CHECKPOINT).exists():  # stopped before its run began: nothing to keep
         if not args.force:
             print(f"--out {args.out}: an earlier start stopped before its first checkpoint; starting afresh",
                   file=sys.stderr)
@@ -187,14 +158,13 @@ def _check_resume(args):
     where = f"--resume {args.resume}"
     if args.shaped:
         raise ConfigError(f"--shaped starts a new run; it cannot change the run being resumed ({where})")
-    if not (args.resume / "checkpoint.npz").exists() and session.held(args.resume):
+    if not (args.resume / CHECKPOINT).exists() and session.held(args.resume):
         raise ConfigError(f"{where}: the run there stopped before its first checkpoint, so there is nothing to "
                           f"resume; start it again (the same command with --out {args.resume})")
     resumable = session.open_resume(args.resume)
-    given = {"method": args.method, "env": args.env, "team_size": args.team, "seed": args.seed,
-             "record_every": args.record_every, "record_epochs": args.record_epochs,
-             "generations": args.generations, "params": given_params(args)}
-    session.check_given(resumable, given, where)
+    given = {"method": args.method, "env": args.env, "team": args.team, "seed": args.seed,
+             "generations": args.generations, "params": A.given_params(args)}
+    session.check_given(resumable, given, args.record_every, args.record_epochs)
     return resumable
 
 
