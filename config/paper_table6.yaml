@@ -1,4 +1,4 @@
-# The paper's results as data, for gacc report (gacc_ros/analysis/report.py).
+# The paper's results as data, for gacc report (gacc_ros/analysis/report/).
 # Source: the paper, Table 6 (Nitschke, Schut, Eiben).
 table6:
   source: "Table 6 (section 6.3): average number of blocks placed; A / B = team sizes 50 / 100"

@@ -1,7 +1,7 @@
 """Before/after of a robot sensing what it holds and the structures' lights (carry_light,
 placed_light; interpretation I-7b): the fractions of random networks and of mutants of an
 evolved team that drop a refused block in the zone and that grip a dropped block there
-(gacc_ros.analysis.roles). Prints a markdown table and writes JSON.
+(gacc_ros.analysis.studies.roles). Prints a markdown table and writes JSON.
 
     python scripts/measure_roles.py --team docs/results/world/a_only_team.json --out roles.json \
         --configs carry_light=0,placed_light=0 carry_light=1,placed_light=1
@@ -15,7 +15,7 @@ import json
 import numpy as np
 
 from gacc_ros import params as P
-from gacc_ros.analysis.roles import mutant_teams, random_teams, role_fractions
+from gacc_ros.analysis.studies.roles import mutant_teams, random_teams, role_fractions
 from gacc_ros.evaluation.batch import PoolEvaluator
 from gacc_ros.io import weights as wio
 

@@ -1,6 +1,6 @@
 """Summarise `gacc evolve` + `gacc test-phase` run folders: test-phase blocks placed per epoch,
 drops and grips in the zone, the robots' roles (I-21), the lesion, and CONE's dynamics
-(gacc_ros.analysis.dynamics). Prints markdown tables and writes one CSV row per run.
+(gacc_ros.analysis.studies.dynamics). Prints markdown tables and writes one CSV row per run.
 
     python scripts/summarise_runs.py RUN_DIR [RUN_DIR ...] --csv runs.csv
 """
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.analysis.dynamics import read_log, summarise
+from gacc_ros.analysis.studies.dynamics import read_log, summarise
 
 
 def _rows(path: Path) -> list[dict]:

@@ -10,8 +10,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import pytest
 
-from gacc_ros.analysis import world_study as ws
-from gacc_ros.analysis.report import make_report
+from gacc_ros.analysis.studies import world_study as ws
+from gacc_ros.analysis.report.make import make_report
 from gacc_ros.cli.study import _plot_metrics
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "paper_length"

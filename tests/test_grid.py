@@ -268,14 +268,15 @@ def _synthetic_results(path: Path, env4: dict | None = None) -> None:
 
 
 def test_report_on_a_synthetic_table(tmp_path):
-    from gacc_ros.analysis import report
+    from gacc_ros.analysis.report import findings, make, results
+    from gacc_ros.params import load_yaml
 
     _synthetic_results(tmp_path / "results.csv")
-    md = report.make_report(tmp_path / "results.csv", tmp_path / "rep", command="gacc report x --out y").read_text()
-    rows = report.load_results(tmp_path / "results.csv")
-    runs = report.run_table(rows)
-    found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),
-                                              report.load_yaml(report.PAPER))}
+    md = make.make_report(tmp_path / "results.csv", tmp_path / "rep", command="gacc report x --out y").read_text()
+    rows = results.load_results(tmp_path / "results.csv")
+    runs = results.run_table(rows)
+    found = {f[0]: f for f in findings.findings(runs, results.significance(rows, runs),
+                                                results.normality(rows, runs), load_yaml(results.PAPER))}
     assert found["CONE vs CCGA/MESP, environments 4-10"][3] == "reproduced"
     assert found["CONE vs CCGA/MESP, environments 1-3"][3] == "reproduced"
     assert found["Lesion drop"][3] == "reproduced"
@@ -292,8 +293,8 @@ def test_report_on_a_synthetic_table(tmp_path):
     # paired by seed: every method's run r has seed 100 + r, so each comparison has 6 pairs
     assert all(r["n_pairs"] == "6" and float(r["p_paired"]) < 0.05 / 3 for r in methods_env4 if "cone" in (r["a"], r["b"]))
     assert "verdict, paired by seed" in md and "paired by seed (6 pairs) p " in md
-    paired = {f[0]: f[3] for f in report.findings(runs, report.paired_view(report.significance(rows, runs)),
-                                                  report.normality(rows, runs), report.load_yaml(report.PAPER))}
+    paired = {f[0]: f[3] for f in findings.findings(runs, findings.paired_view(results.significance(rows, runs)),
+                                                    results.normality(rows, runs), load_yaml(results.PAPER))}
     assert paired["CONE vs CCGA/MESP, environments 4-10"] == "reproduced"
     lesion4 = next(r for r in sig if r["unit"] == "run" and r["family"] == "lesion" and r["env"] == "4")
     assert lesion4["n_pairs"] == "6" and lesion4["significant_paired"] == "True"  # a run and its lesioned team
@@ -347,23 +348,24 @@ def test_bad_cells_are_refused(cells, needle):
 
 
 def test_report_says_reversed_and_gives_p_values_and_label_shares(tmp_path):
-    from gacc_ros.analysis import report
+    from gacc_ros.analysis.report import findings, results, summaries
+    from gacc_ros.params import load_yaml
 
     _synthetic_results(tmp_path / "results.csv", env4={"ccga": 36.0, "mesp": 36.0, "cone-1": 36.0, "cone-2": 36.0,
                                                        "cone-3": 36.0})
-    rows = report.load_results(tmp_path / "results.csv")
-    runs = report.run_table(rows)
-    found = {f[0]: f for f in report.findings(runs, report.significance(rows, runs), report.normality(rows, runs),
-                                              report.load_yaml(report.PAPER))}
+    rows = results.load_results(tmp_path / "results.csv")
+    runs = results.run_table(rows)
+    found = {f[0]: f for f in findings.findings(runs, results.significance(rows, runs),
+                                                results.normality(rows, runs), load_yaml(results.PAPER))}
     name, _, ours, verdict = found["CONE vs CCGA/MESP, environments 4-10"]
     assert verdict == "reversed"
     assert "CONE 30." in ours and "vs CCGA" in ours and ", p " in ours and "significant" in ours
     assert found["Ablation collapse (CONE-1/2/3)"][3] == "reversed"
-    labels, md = report.label_table(rows)
+    labels, md = summaries.label_table(rows)
     cone4 = next(r for r in labels if r["dataset"] == "cone" and r["envs"] == "4-10")
     ccga4 = next(r for r in labels if r["dataset"] == "ccga" and r["envs"] == "4-10")
     assert cone4["mover"] == 0.75 and cone4["constructor_a"] == 0.25 and ccga4["mover"] == 1.0
-    spec, spec_md = report.spec_table(runs, report.load_yaml(report.PAPER))
+    spec, spec_md = summaries.spec_table(runs, load_yaml(results.PAPER))
     cone_spec = next(r for r in spec if r["dataset"] == "cone" and r["envs"] == "4-10")
     assert cone_spec["constructor"] == 1.0 and cone_spec["paper_constructor"] == 0.4
     assert "paper constructor" in spec_md
@@ -378,7 +380,7 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
 
     import numpy as np
 
-    from gacc_ros.analysis import report
+    from gacc_ros.analysis.report import make
     from gacc_ros.io import weights as wio
 
     first = tmp_path / "clone1"
@@ -421,7 +423,7 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     assert grid.is_done(specs[0].directory(ckept), specs[0]) and grid.is_done(specs[3].directory(ckept), specs[3])
 
     # the report over the kept folder itself; then over a partial one
-    md = report.make_report(ckept, tmp_path / "rep").read_text()
+    md = make.make_report(ckept, tmp_path / "rep").read_text()
     assert "Incomplete grid" not in md and "2 generations of 1 x 40-iteration lifetimes" in md
     runs_csv = read(tmp_path / "rep" / "runs.csv")
     dyn = {r["method"]: r for r in read(tmp_path / "rep" / "dynamics.csv")}  # from the kept generation logs
@@ -429,24 +431,24 @@ def test_kept_results_resume_a_grid_on_a_fresh_clone(tmp_path):
     assert dyn["cone"]["generations"] == "2" and float(dyn["cone"]["test_drops"]) >= 0
     assert {(r["generations"], r["epochs"], r["iterations"]) for r in runs_csv} == {("2", "1", "40")}
     shutil.rmtree(specs[3].directory(ckept))
-    md = report.make_report(ckept, tmp_path / "rep2").read_text()
+    md = make.make_report(ckept, tmp_path / "rep2").read_text()
     assert "Incomplete grid**: 1 cell(s)" in md and f"{specs[3].method} env 1 team 4: 1 of 2" in md, md
 
 
 def test_report_sets_the_reference_strategies_beside_each_cell(tmp_path):
     import numpy as np
 
-    from gacc_ros.analysis import report
+    from gacc_ros.analysis.report import make, results
 
     _synthetic_results(tmp_path / "results.csv")
     head = "env,team,strategy,waiters,placed,placed_sd,drops,zone_grips,capacity,blocks\n"
     (tmp_path / "reference.csv").write_text(head + "4,20,H0 heuristic,0,10.0,1.0,0,0,40,40\n"
                                             "4,20,H3 fetcher,0,36.0,2.0,9,8,40,40\n")
-    md = report.make_report(tmp_path / "results.csv", tmp_path / "rep").read_text()
+    md = make.make_report(tmp_path / "results.csv", tmp_path / "rep").read_text()
     assert "## The hand-written reference strategies beside each cell" in md
     cell = read(tmp_path / "rep" / "reference_cells.csv")
     assert [c["env"] for c in cell] == ["4"]  # env 1 has no reference rows
-    rows = report.run_table(report.load_results(tmp_path / "results.csv"))
+    rows = results.run_table(results.load_results(tmp_path / "results.csv"))
     cone = np.mean([r["placed"] for r in rows if r["dataset"] == "cone" and r["env"] == "4"])
     assert cell[0]["best_strategy"] == "H3 fetcher"
     assert float(cell[0]["best_over_evolved"]) == pytest.approx(36.0 / cone)  # CONE is the best evolved there

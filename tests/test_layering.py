@@ -35,37 +35,50 @@ def layers(doc: Path = DOC) -> dict[str, int]:
     return out
 
 
-def package_of(path: Path, root: Path) -> str | None:
-    """The top-level package (or module) of gacc_ros a file belongs to; None for __init__.py."""
+def within(name: str, order: dict[str, int]) -> str:
+    """The package of the table a dotted module name (below gacc_ros) belongs to: the longest
+    prefix the table names (analysis.report.make -> analysis.report), else its first part."""
+    parts = name.split(".")
+    for k in range(len(parts), 0, -1):
+        if ".".join(parts[:k]) in order:
+            return ".".join(parts[:k])
+    return parts[0]
+
+
+def package_of(path: Path, root: Path, order: dict[str, int] | None = None) -> str | None:
+    """The package of the layer table a file belongs to (a subpackage where the table names
+    one, as analysis.protocol); None for gacc_ros/__init__.py."""
     rel = path.relative_to(root)
     if len(rel.parts) == 1:
         return None if rel.stem == "__init__" else rel.stem
-    return rel.parts[0]
+    return within(".".join(rel.parts[:-1]), layers() if order is None else order)
 
 
-def imported_packages(tree: ast.AST):
-    """(line, top-level gacc_ros package) of every import in a module."""
+def imported_modules(tree: ast.AST):
+    """(line, dotted name below gacc_ros) of every import in a module; for `from X import y`,
+    X.y (y may be a module or a name in X)."""
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             names = [a.name for a in node.names]
         elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
-            names = [node.module] if node.module != "gacc_ros" else [f"gacc_ros.{a.name}" for a in node.names]
+            names = [f"{node.module}.{a.name}" for a in node.names]
         else:
             continue
         for name in names:
             parts = name.split(".")
             if parts[0] == "gacc_ros" and len(parts) > 1:
-                yield node.lineno, parts[1]
+                yield node.lineno, ".".join(parts[1:])
 
 
 def upward_imports(root: Path, order: dict[str, int]) -> list[tuple[str, int, str]]:
     """(file relative to root, line, imported package) of every import that does not run down."""
     bad = []
     for path in sorted(root.rglob("*.py")):
-        own = package_of(path, root)
+        own = package_of(path, root, order)
         if own is None:
             continue
-        for line, target in imported_packages(ast.parse(path.read_text(), str(path))):
+        for line, name in imported_modules(ast.parse(path.read_text(), str(path))):
+            target = within(name, order)
             if target == own or target not in order:
                 continue  # its own package; a name that is no package (__version__)
             if order[target] >= order[own]:
@@ -88,6 +101,10 @@ def test_imports_run_down():
     ("from gacc_ros.evolution import registry", "world/state.py", "evolution"),  # world -> evolution
     ("    from gacc_ros.nodes.entry import run_node", "evaluation/batch.py", "nodes"),  # inside a function
     ("import gacc_ros.interface.topics", "io/atomic.py", "interface"),  # same layer
+    ("from gacc_ros.analysis.report import make", "analysis/studies/roles.py", "analysis.report"),  # a subpackage above
+    ("from gacc_ros.analysis.studies.roles import role_fractions", "analysis/protocol/lesion.py",
+     "analysis.studies"),  # a subpackage of the same layer
+    ("from gacc_ros.analysis import protocol", "analysis/stats.py", "analysis.protocol"),  # named in its parent
 ])
 def test_an_added_upward_import_fails(tmp_path, line, where, target):
     copy = tmp_path / "gacc_ros"
@@ -124,8 +141,8 @@ def test_only_the_live_view_imports_the_foxglove_sdk():
 def test_the_readme_layout_and_documentation_tables_match_the_tree():
     readme = (ROOT / "README.md").read_text()
     layout = readme[readme.index("## Layout"):]
-    listed = set(re.findall(r"gacc_ros/(\w+)/", layout)) | set(re.findall(r"(?:^|, )(\w+)/", layout, re.M))
-    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
+    listed = set(re.findall(r"gacc_ros/([\w/]+)/", layout)) | set(re.findall(r"(?:^|, )(\w+)/", layout, re.M))
+    packages = {p.parent.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("__init__.py")} - {"."}
     assert sorted(packages - listed) == [], "packages the README's Layout does not list"
     assert sorted(listed - packages) == [], "the README's Layout lists packages that do not exist"
     docs = {p.relative_to(ROOT).as_posix() for p in (ROOT / "docs").glob("*.md")}

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.analysis import world_study as ws
+from gacc_ros.analysis.studies import world_study as ws
 from gacc_ros.cli import main
 from gacc_ros.core import layout as F
 from gacc_ros.task import assembly

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from gacc_ros import params as P
-from gacc_ros.analysis.sim2sim import compare, samples
+from gacc_ros.analysis.studies.sim2sim import compare, samples
 from gacc_ros.core import layout as F
 
 SEEDS = np.arange(50)

@@ -10,8 +10,8 @@ import pytest
 
 from gacc_ros import params as P
 from gacc_ros.core import specialization as spec
-from gacc_ros.analysis import testing as tp
-from gacc_ros.analysis.lesion import lesion_kinds, run_lesion
+from gacc_ros.analysis.protocol import test_phase as tp
+from gacc_ros.analysis.protocol.lesion import lesion_kinds, run_lesion
 from gacc_ros.cli import main
 from gacc_ros.evaluation import make_evaluator
 from gacc_ros.core import layout

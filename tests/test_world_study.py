@@ -1,9 +1,9 @@
-"""The measurements behind I-3b, I-9a and I-17 (gacc_ros.analysis.world_study)."""
+"""The measurements behind I-3b, I-9a and I-17 (gacc_ros.analysis.studies.world_study)."""
 
 import numpy as np
 
 from gacc_ros import params as P
-from gacc_ros.analysis import world_study as ws
+from gacc_ros.analysis.studies import world_study as ws
 from gacc_ros.core.actions import Behaviour
 
 

@@ -30,7 +30,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from gacc_ros.analysis.report import make_report
+    from gacc_ros.analysis.report.make import make_report
     from gacc_ros.errors import ConfigError
 
     from gacc_ros.validation.files import check_out_dir

@@ -153,7 +153,7 @@ def _reference(args, write_atomic) -> str:
     import io
 
     from gacc_ros import params as P
-    from gacc_ros.analysis import world_study as ws
+    from gacc_ros.analysis.studies import world_study as ws
 
     params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations}, "study")
     print("study: reference strategies ...", file=sys.stderr, flush=True)
@@ -176,7 +176,7 @@ def _reference(args, write_atomic) -> str:
 
 def run(args) -> int:
     from gacc_ros import params as P
-    from gacc_ros.analysis import world_study as ws
+    from gacc_ros.analysis.studies import world_study as ws
     from gacc_ros.io import weights as wio
     from gacc_ros.io.atomic import write_atomic, writing
 

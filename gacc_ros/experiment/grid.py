@@ -39,7 +39,7 @@ Determinism: a run's seed is a pure function of (grid seed, env, team, run) with
 paired` (`paired_seed`: the methods of a cell share run seeds and test layouts), of (grid seed,
 method, env, team, run) with `seeding: per_method` (`run_seed`, the grids before pairing);
 evolution depends only on its seed, and test lifetimes on the run seed
-(analysis.testing.testing_seeds), so a task gives the same rows on any worker, in any order.
+(analysis.protocol.test_phase.testing_seeds), so a task gives the same rows on any worker, in any order.
 Resuming: a run with a done.json that records this run is skipped (its files are not touched);
 one with a checkpoint continues from it (start_or_resume); the rest start fresh. A
 done.json that cannot be read, or that records another run, is not trusted: the run runs again,
@@ -85,7 +85,7 @@ RUN_COLUMNS = ["method", "env", "team", "run", "seed", "generations", "populatio
 
 
 def columns() -> list[str]:
-    from gacc_ros.analysis.testing import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
+    from gacc_ros.analysis.protocol.test_phase import CONSTRUCTOR_IDLE, GROUPS, LABEL_KEYS
 
     return (RUN_COLUMNS + ["lifetime", "test_seed", "lesioned", "n_lesioned", "placed", "placed_total", "drops",
                            "zone_drops", "zone_grips", "mean_S", "n_specialised"]
@@ -181,7 +181,7 @@ def run_seed(grid_seed: int, method: str, env: str, team: int, run: int) -> int:
 def paired_seed(grid_seed: int, env: str, team: int, run: int) -> int:
     """A run's seed with `seeding: paired`: the same for every method of an (env, team) cell, so
     run r of CONE and run r of CCGA evolve from one seed and meet the same test layouts
-    (analysis.testing.testing_seeds) - the pairs of report's paired t-tests."""
+    (analysis.protocol.test_phase.testing_seeds) - the pairs of report's paired t-tests."""
     return _hashed_seed(grid_seed, f"paired|{env}|{int(team)}|{int(run)}")
 
 
@@ -400,8 +400,8 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     Pure function of its arguments (all randomness from spec['seed']). Runs in a Ray worker.
     """
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    from gacc_ros.analysis.lesion import run_lesion
-    from gacc_ros.analysis.testing import lifetime_rows, robot_rows, run_test_phase
+    from gacc_ros.analysis.protocol.lesion import run_lesion
+    from gacc_ros.analysis.protocol.test_phase import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution import start as boundary
     from gacc_ros.evolution.run import CHECKPOINT, LOG

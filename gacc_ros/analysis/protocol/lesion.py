@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gacc_ros.analysis.testing import PhaseResult, run_test_phase
+from gacc_ros.analysis.protocol.test_phase import PhaseResult, run_test_phase
 from gacc_ros.core import layout
 
 

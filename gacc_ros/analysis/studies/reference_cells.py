@@ -10,7 +10,7 @@ import csv
 import io
 from pathlib import Path
 
-from gacc_ros.analysis.world_study import REFERENCE, REFERENCE_COLS
+from gacc_ros.analysis.studies.world_study import REFERENCE, REFERENCE_COLS
 from gacc_ros.errors import ConfigError
 from gacc_ros.validation.files import read_text
 
