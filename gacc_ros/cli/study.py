@@ -89,11 +89,14 @@ def _check_log(path: Path, flag: str) -> None:
                 raise ConfigError(f"{flag}: {path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
 
 
-def _table(rows: list[dict], cols: list[str], fmt=lambda v: f"{v:.3f}" if isinstance(v, float) else str(v)) -> str:
-    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
-    for r in rows:
-        lines.append("| " + " | ".join(fmt(r[c]) if r.get(c) is not None else "-" for c in cols) + " |")
-    return "\n".join(lines)
+def _table(rows: list[dict], cols: list[str]) -> str:
+    from gacc_ros.analysis.writers import md_table
+
+    return md_table(cols, [[r.get(c) for c in cols] for r in rows], fmt=_three)[:-1]
+
+
+def _three(v) -> str:
+    return "-" if v is None else f"{v:.3f}" if isinstance(v, float) else str(v)
 
 
 def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
@@ -149,21 +152,15 @@ def _check_reference(args) -> None:
 
 def _reference(args, write_atomic) -> str:
     """Write DIR/reference.csv and DIR/reference.md; return the markdown section."""
-    import csv
-    import io
-
     from gacc_ros import params as P
     from gacc_ros.analysis.studies import world_study as ws
+    from gacc_ros.analysis.writers import csv_text
 
     params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations}, "study")
     print("study: reference strategies ...", file=sys.stderr, flush=True)
     rows = ws.reference(params, args.reference_envs, args.reference_teams, args.reference_lifetimes,
                         share=args.waiters)
-    buf = io.StringIO()
-    writer = csv.DictWriter(buf, fieldnames=ws.REFERENCE_COLS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    write_atomic(args.out / "reference.csv", buf.getvalue().encode())
+    write_atomic(args.out / "reference.csv", csv_text(rows, ws.REFERENCE_COLS).encode())
     md = [f"## Reference strategies ({args.reference_lifetimes} lifetimes of {args.reference_epochs} x "
           f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1})", "",
           "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops and grips inside the zone "

@@ -96,7 +96,8 @@ def _experiment_run(run_dir: Path) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     from gacc_ros import params as P
-    from gacc_ros.experiment.grid import columns, write_csv
+    from gacc_ros.analysis.writers import write_csv
+    from gacc_ros.experiment.grid import columns
     from gacc_ros.analysis.protocol.lesion import run_lesion
     from gacc_ros.analysis.protocol.test_phase import LABEL_KEYS, lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator

@@ -63,6 +63,7 @@ from typing import Any
 import numpy as np
 
 from gacc_ros import params as P
+from gacc_ros.analysis.writers import csv_text, write_csv
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
 from gacc_ros.seeds import sub_seed
@@ -327,20 +328,6 @@ def load_config(path: str | os.PathLike) -> GridConfig:
 
 def _write_text_atomic(path: Path, text: str) -> None:
     write_atomic(path, text)
-
-
-def csv_text(rows: list[dict], cols: list[str] | None = None) -> str:
-    buf = io.StringIO()
-    cols = cols or (list(rows[0]) if rows else [])
-    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
-    w.writeheader()
-    for r in rows:
-        w.writerow({k: r.get(k, "") for k in cols})
-    return buf.getvalue()
-
-
-def write_csv(path: Path, rows: list[dict], cols: list[str] | None = None) -> None:
-    _write_text_atomic(Path(path), csv_text(rows, cols))
 
 
 def read_csv(path: str | os.PathLike) -> list[dict]:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.analysis.report.results import ABLATIONS, ENV_GROUPS, LESIONED, SHOWN_GROUPS, _mean, env_key
+from gacc_ros.analysis.report.results import ABLATIONS, ENV_GROUPS, LESIONED, SHOWN_GROUPS, placed_mean, env_key
 from gacc_ros.analysis.report.summaries import spec_table
 from gacc_ros.io.atomic import write_atomic
 
@@ -19,7 +19,7 @@ def _bars(ax, runs, envs, team, names, paper_rows=None, paper_idx=None):
     width = 0.8 / max(1, len(names))
     x = np.arange(len(envs))
     for k, ds in enumerate(names):
-        ms = [_mean(runs, ds, e, team) for e in envs]
+        ms = [placed_mean(runs, ds, e, team) for e in envs]
         mean = [m[0] if m else np.nan for m in ms]
         sd = [m[1] if m else 0 for m in ms]
         ax.bar(x + (k - (len(names) - 1) / 2) * width, mean, width, yerr=sd, capsize=2, color=COLORS.get(ds),

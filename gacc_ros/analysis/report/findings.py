@@ -4,7 +4,8 @@ for each, by unpaired tests and by tests paired by run seed."""
 from __future__ import annotations
 
 from gacc_ros.analysis.report.results import ABLATIONS, LESIONED, MAIN, env_key
-from gacc_ros.analysis.report.summaries import _fmt, spec_table
+from gacc_ros.analysis.report.summaries import spec_table
+from gacc_ros.analysis.writers import cell
 
 FLOOR = 0.01  # below 1% of the placeable blocks a comparison of methods says nothing
 
@@ -26,11 +27,11 @@ def _pair(r: dict | None) -> str:
     """'CONE 14.2 vs CCGA 9.1, p 0.003 (Bonferroni 0.009)' for one comparison."""
     if r is None:
         return "-"
-    text = (f"{r['b'].upper()} {r['mean_b']:.2f} vs {r['a'].upper()} {r['mean_a']:.2f}, p {_fmt(r['p'], 3)}"
-            f" (Bonferroni {_fmt(r['p_bonferroni'], 3)}{', significant' if r['significant'] else ''})")
+    text = (f"{r['b'].upper()} {r['mean_b']:.2f} vs {r['a'].upper()} {r['mean_a']:.2f}, p {cell(r['p'], 3)}"
+            f" (Bonferroni {cell(r['p_bonferroni'], 3)}{', significant' if r['significant'] else ''})")
     if r.get("n_pairs", 0) >= 2:
-        text += (f", paired by seed ({r['n_pairs']} pairs) p {_fmt(r['p_paired'], 3)} (Bonferroni "
-                 f"{_fmt(r['p_paired_bonferroni'], 3)}{', significant' if r['significant_paired'] else ''})")
+        text += (f", paired by seed ({r['n_pairs']} pairs) p {cell(r['p_paired'], 3)} (Bonferroni "
+                 f"{cell(r['p_paired_bonferroni'], 3)}{', significant' if r['significant_paired'] else ''})")
     return text
 
 

@@ -13,10 +13,10 @@ from gacc_ros.analysis.report.figures import figures
 from gacc_ros.analysis.report.findings import findings, paired_view
 from gacc_ros.analysis.report.results import (ABLATIONS, MAIN, PAPER, env_key, incomplete_cells, load_results,
                                               normality, run_table, significance)
-from gacc_ros.analysis.report.summaries import (dynamics_table, label_table, md_table, projection_md, spec_table,
-                                                table6, write_csv)
+from gacc_ros.analysis.report.summaries import dynamics_table, label_table, projection_md, spec_table, table6
 from gacc_ros.analysis.studies import reference_cells
 from gacc_ros.analysis.studies.world_study import REFERENCE
+from gacc_ros.analysis.writers import md_table, write_csv
 from gacc_ros.errors import ConfigError
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.params import load_yaml
@@ -141,7 +141,7 @@ def make_report(results: str | Path, out: str | Path, paper_path: str | Path | N
                   f"above 1 says the world rewards a behaviour that evolution did not find.\n")
         md += [f"- {name}: {what}" for name, what in REFERENCE.items()]
         md.append("")
-        md += ref_md
+        md.append(ref_md.rstrip("\n"))  # the next section brings its own blank line
     md.append("\n## Figures\n")
     md += [f"![{f}]({f})\n" for f in figs]
     md.append("\n## Significance (run level)\n")

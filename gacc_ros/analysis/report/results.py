@@ -140,7 +140,7 @@ def normality(rows, runs) -> list[dict]:
     return out
 
 
-def _mean(runs, ds, env, team):
+def placed_mean(runs, ds, env, team):
     v = [r["placed"] for r in runs if r["dataset"] == ds and r["env"] == env and r["team"] == team]
     return (float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else 0.0, len(v)) if v else None
 

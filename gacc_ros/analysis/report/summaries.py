@@ -4,45 +4,13 @@ each as records (for CSV) and markdown."""
 
 from __future__ import annotations
 
-import csv
-import io
-import math
 from collections import defaultdict
 from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.analysis.report.results import ABLATIONS, ENV_GROUPS, LESIONED, SHOWN_GROUPS, _mean, env_key
-from gacc_ros.io.atomic import write_atomic
-
-
-def _fmt(x, digits=2) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "-"
-    if isinstance(x, float):
-        return f"{x:.{digits}f}" if abs(x) >= 1e-3 or x == 0 else f"{x:.1e}"
-    return str(x)
-
-
-def md_table(headers: list[str], body: list[list]) -> str:
-    lines = ["| " + " | ".join(headers) + " |", "|" + "|".join("---" for _ in headers) + "|"]
-    lines += ["| " + " | ".join(_fmt(c) for c in row) + " |" for row in body]
-    return "\n".join(lines) + "\n"
-
-
-def write_csv(path: Path, recs: list[dict]) -> None:
-    """recs as CSV (every key of any record a column), written whole or not at all."""
-    if not recs:
-        write_atomic(path, "")
-        return
-    cols = list(recs[0])
-    for r in recs:
-        cols += [k for k in r if k not in cols]
-    buf = io.StringIO()
-    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
-    w.writeheader()
-    w.writerows(recs)
-    write_atomic(path, buf.getvalue())
+from gacc_ros.analysis.report.results import ABLATIONS, ENV_GROUPS, LESIONED, SHOWN_GROUPS, placed_mean, env_key
+from gacc_ros.analysis.writers import md_table
 
 
 def table6(runs: list[dict], paper: dict) -> tuple[list[dict], str]:
@@ -56,7 +24,7 @@ def table6(runs: list[dict], paper: dict) -> tuple[list[dict], str]:
         rec = {"env": e, "max_placeable": cap}
         line = [e, cap]
         for c in cols:
-            ours = [_mean(runs, c, e, n) for n in teams]
+            ours = [placed_mean(runs, c, e, n) for n in teams]
             for n, m in zip(teams, ours):
                 rec[f"{c}_team{n}"] = None if m is None else round(m[0], 3)
             line.append(" / ".join("-" if m is None else f"{m[0]:.2f}" for m in ours))

@@ -63,11 +63,13 @@ def _env_known(name: str) -> bool:
         return False
 
 
-def table(ref: list[dict], runs: list[dict], env_order) -> tuple[list[dict], list[str]]:
+def table(ref: list[dict], runs: list[dict], env_order) -> tuple[list[dict], str]:
     """One record per (env, team) cell of `runs` that the reference table covers: the evolved
-    methods' mean test-phase placed per epoch, then each strategy's; and the markdown rows.
+    methods' mean test-phase placed per epoch, then each strategy's; and the markdown table.
     env_order: the sort key of environment names (the report's)."""
     import numpy as np
+
+    from gacc_ros.analysis.writers import md_table
 
     cells = sorted({(r["env"], r["team"]) for r in runs}, key=lambda c: (env_order(c[0]), c[1]))
     recs = []
@@ -88,8 +90,6 @@ def table(ref: list[dict], runs: list[dict], env_order) -> tuple[list[dict], lis
         recs.append(rec)
     heads = ["env", "team", *(m.upper() for m in EVOLVED), *REFERENCE, "best hand-written / best evolved"]
     fmt = lambda v: "-" if v is None else f"{v:.2f}"  # noqa: E731
-    lines = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
-    for rec in recs:
-        lines.append("| " + " | ".join([rec["env"], str(rec["team"]), *(fmt(rec[m]) for m in EVOLVED),
-                                        *(fmt(rec.get(s)) for s in REFERENCE), fmt(rec["best_over_evolved"])]) + " |")
-    return recs, lines
+    body = [[rec["env"], str(rec["team"]), *(fmt(rec[m]) for m in EVOLVED), *(fmt(rec.get(s)) for s in REFERENCE),
+             fmt(rec["best_over_evolved"])] for rec in recs]
+    return recs, md_table(heads, body, fmt=str)
