@@ -12,7 +12,7 @@ import pytest
 
 from gacc_ros.analysis.studies import world_study as ws
 from gacc_ros.analysis.report.make import make_report
-from gacc_ros.cli.study import _plot_metrics
+from gacc_ros.analysis.run_pictures import metrics_figure
 
 RESULTS = Path(__file__).resolve().parents[1] / "docs" / "results" / "paper_length"
 
@@ -51,7 +51,7 @@ def test_the_report_figures_show_only_what_ran(kept, tmp_path):
 
 def test_cone_metrics_labels_its_axes_and_spells_out_its_acronyms(kept, tmp_path):
     log = ws.metric_log(RESULTS / "runs" / "cone" / "env9" / "team20" / "run00" / "generations.jsonl")
-    _plot_metrics({"cone": log}, tmp_path / "cone_metrics.png")
+    metrics_figure({"cone": log}, tmp_path / "cone_metrics.png")
     (fig,) = kept()
     assert all(ax.get_ylabel() for ax in fig.axes)
     titles = " ".join(ax.get_title() for ax in fig.axes)

@@ -67,6 +67,7 @@ def test_a_run_written_numbering_from_zero_resumes_renumbered(tmp_path):
 
 
 def test_the_demo_names_the_generations_as_the_log_counts_them(tmp_path, capsys, monkeypatch):
+    from gacc_ros.analysis.run_pictures import arena_title
     from gacc_ros.cli import demo
     from gacc_ros.interface.topics import LIFETIME
     from gacc_ros.io.bag_reader import read_messages
@@ -80,5 +81,5 @@ def test_the_demo_names_the_generations_as_the_log_counts_them(tmp_path, capsys,
     recorded = sorted({int(m.generation) for *_, m in read_messages(out / "bag", topics=[LIFETIME])})
     assert recorded == [1, 3, 5, 7, 8]  # every 8 // 4 = 2 generations from the first, and the last
     assert json.loads((out / "best_team.json").read_text())["meta"]["found_in_generation"] == best["generation"]
-    assert demo.arena_title(best["generation"], 1.0, 2).startswith(f"the run's fittest team (found in generation "
+    assert arena_title(best["generation"], 1.0, 2).startswith(f"the run's fittest team (found in generation "
                                                                    f"{best['generation']}")

@@ -12,7 +12,6 @@ ten to fit the budget; the fittest team's climb is in fitness.png.
 from __future__ import annotations
 
 import argparse
-import json
 import shutil
 from pathlib import Path
 
@@ -52,60 +51,8 @@ def _fresh(out: Path) -> None:
     (out / MARKER).write_text("made by gacc demo; the next demo replaces this directory\n")
 
 
-def _fitness_plot(log_path: Path, png: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    rows = [json.loads(line) for line in log_path.read_text().splitlines() if line.strip()]
-    gens = [r["generation"] for r in rows]
-    fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
-    ax.plot(gens, [r["best"] for r in rows], "o-", label="the generation's fittest team")
-    ax.plot(gens, [r["mean"] for r in rows], "s--", label="the generation's mean team")
-    top = max(rows, key=lambda r: r["best"])  # the first of equals: where the run's fittest team was found
-    ax.plot([top["generation"]], [top["best"]], "*", color="k", ms=12, label="the run's fittest (arena.png)")
-    ax.set_xlabel("generation")
-    ax.xaxis.set_major_locator(plt.MaxNLocator(integer=True))
-    ax.set_ylabel("blocks placed per epoch")
-    from gacc_ros.task import capacity
-
-    most, _ = capacity.max_placeable(DEFAULT["env"])
-    ax.axhline(most, color="k", ls=":", lw=1, label=f"most a team can place ({most})")
-    ax.set_ylim(0, most * 1.08)
-    ax.set_title(f"CONE on environment {DEFAULT['env']}")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(png)
-    plt.close(fig)
-
-
-def recorded_state(bag: Path, generation: int) -> tuple[dict, float]:
-    """The last world state of the lifetime recorded in generation `generation`, and its fitness."""
-    from gacc_ros.analysis.render import world_state_from_msg
-    from gacc_ros.io.bag_reader import read_messages
-    from gacc_ros.interface.topics import LIFETIME, STATE
-
-    last, chosen = {}, None
-    for topic, _, _, msg in read_messages(bag, topics=[STATE, LIFETIME]):
-        if topic == STATE:
-            last[msg.seed] = msg
-        elif int(msg.generation) == generation:
-            chosen = msg
-    if chosen is None:
-        raise ConfigError(f"{bag}: no lifetime recorded in generation {generation}")
-    return world_state_from_msg(last[chosen.seed]), float(chosen.fitness)
-
-
-def arena_title(found: int, fitness: float, placed: float) -> str:
-    """arena.png's title: the run's fittest team (the generation that found it) in one recorded lifetime."""
-    return (f"the run's fittest team (found in generation {found}, {fitness:.2f} blocks per epoch there): "
-            f"a recorded lifetime of it, {placed:g} placed")
-
-
 def run(args) -> int:
-    from gacc_ros.analysis.render import render_png
+    from gacc_ros.analysis.run_pictures import arena_figure, fitness_figure
     from gacc_ros.evolution.run import found_in
     from gacc_ros.evolution.start import RunSpec
     from gacc_ros.recording import session
@@ -127,11 +74,9 @@ def run(args) -> int:
     print("gacc demo: verifying the bag by re-simulating its recorded lifetimes ...", flush=True)
     ok, message = verify_bag(out / "bag")
     print("gacc demo: drawing fitness.png and arena.png ...", flush=True)
-    _fitness_plot(out / "generations.jsonl", out / "fitness.png")
+    fitness_figure(out / "generations.jsonl", out / "fitness.png", env)
     found = found_in(res["log"], res["best_fitness"])
-    state, placed = recorded_state(out / "bag", len(res["log"]))
-    state["assembly_rule"] = params["assembly_rule"]  # how the structure panel reads the bag's structures
-    render_png(state, out / "arena.png", title=arena_title(found, res["best_fitness"], placed))
+    arena_figure(out / "bag", out / "arena.png", len(res["log"]), found, res["best_fitness"], params["assembly_rule"])
     cap, _ = capacity.max_placeable(env)
     print()
     print(f"fittest team: {res['best_fitness']:.2f} blocks placed per epoch (found in generation {found}; "

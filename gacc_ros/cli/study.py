@@ -89,47 +89,6 @@ def _check_log(path: Path, flag: str) -> None:
                 raise ConfigError(f"{flag}: {path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
 
 
-def _table(rows: list[dict], cols: list[str]) -> str:
-    from gacc_ros.analysis.writers import md_table
-
-    return md_table(cols, [[r.get(c) for c in cols] for r in rows], fmt=_three)[:-1]
-
-
-def _three(v) -> str:
-    return "-" if v is None else f"{v:.3f}" if isinstance(v, float) else str(v)
-
-
-def _plot_metrics(logs: dict[str, list[dict]], path: Path) -> None:
-    import matplotlib
-
-    from gacc_ros.io.atomic import write_atomic
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 4, figsize=(16, 3.6))
-    for name, rows in logs.items():
-        g = [r["generation"] for r in rows]
-        for ax, key in zip(axes, ("best", "sdm_similar", "gdm_similar", "inter")):
-            ax.plot(g, [r[key] if r[key] is not None else float("nan") for r in rows], label=name)
-        axes[1].plot(g, [r["sst"] for r in rows], ":", color=axes[1].lines[-1].get_color())
-        axes[2].plot(g, [r["gst"] for r in rows], ":", color=axes[2].lines[-1].get_color())
-    titles = ("the fittest team of each generation",
-              "specialization distance metric (SDM, 2.3):\nsimilar population pairs (solid), threshold SST (dotted)",
-              "genotype distance metric (GDM, 2.3):\nsimilar population pairs (solid), threshold GST (dotted)",
-              "children bred between populations")
-    ylabels = ("blocks placed per epoch", "share of pairs; threshold", "share of pairs; threshold", "children")
-    for ax, title, ylabel in zip(axes, titles, ylabels):
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("generation")
-        ax.set_ylabel(ylabel, fontsize=9)
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    write_atomic(path, lambda fh: fig.savefig(fh, format="png"))
-    plt.close(fig)
-
-
 def _check_reference(args) -> None:
     from gacc_ros.task import environments
 
@@ -150,32 +109,26 @@ def _check_reference(args) -> None:
         A.check_batch(n, args.reference_lifetimes, "--reference-lifetimes")
 
 
-def _reference(args, write_atomic) -> str:
-    """Write DIR/reference.csv and DIR/reference.md; return the markdown section."""
+def _reference(args) -> str:
+    """The reference strategies measured, DIR/reference.csv and .md written; the markdown section."""
     from gacc_ros import params as P
+    from gacc_ros.analysis.studies import world_page
     from gacc_ros.analysis.studies import world_study as ws
-    from gacc_ros.analysis.writers import csv_text
 
     params = P.merge(P.defaults(), {"epochs": args.reference_epochs, "iterations": args.reference_iterations}, "study")
     print("study: reference strategies ...", file=sys.stderr, flush=True)
     rows = ws.reference(params, args.reference_envs, args.reference_teams, args.reference_lifetimes,
                         share=args.waiters)
-    write_atomic(args.out / "reference.csv", csv_text(rows, ws.REFERENCE_COLS).encode())
-    md = [f"## Reference strategies ({args.reference_lifetimes} lifetimes of {args.reference_epochs} x "
-          f"{args.reference_iterations} iterations, seeds 0-{args.reference_lifetimes - 1})", "",
-          "Blocks placed per epoch by hand-written teams (placed_sd: over lifetimes; drops and grips inside the zone "
-          "per epoch; capacity: the most a perfect team can place).", ""]
-    md += [f"- {name}: {what}" for name, what in ws.REFERENCE.items()] + [""]
-    md += [_table(rows, ws.REFERENCE_COLS), ""]
-    write_atomic(args.out / "reference.md", "\n".join(["# Reference strategies", ""] + md[1:]).encode())
-    return "\n".join(md)
+    return world_page.write_reference(args.out, rows, args.reference_lifetimes, args.reference_epochs,
+                                      args.reference_iterations)
 
 
 def run(args) -> int:
     from gacc_ros import params as P
+    from gacc_ros.analysis.studies import world_page
     from gacc_ros.analysis.studies import world_study as ws
     from gacc_ros.io import weights as wio
-    from gacc_ros.io.atomic import write_atomic, writing
+    from gacc_ros.io.atomic import writing
 
     from gacc_ros.task import environments
     from gacc_ros.validation.files import check_out_dir
@@ -189,7 +142,7 @@ def run(args) -> int:
     if args.reference_only:
         with writing(args.out):
             args.out.mkdir(parents=True, exist_ok=True)
-        _reference(args, write_atomic)
+        _reference(args)
         print(f"study: {args.out / 'reference.md'}")
         return 0
     runs = _runs(args.runs or [])
@@ -209,37 +162,7 @@ def run(args) -> int:
     dist = ws.s_distribution(params, args.env, args.robots, args.lifetimes, teams=teams)
     logs = {name: ws.metric_log(path / "generations.jsonl") for name, path in runs.items()}
     data = {"reachability": reach, "rule_binding": binding, "s_distribution": dist, "metric_logs": logs}
-    write_atomic(args.out / "world_study.json", json.dumps(data, indent=1).encode())
-    if logs:
-        _plot_metrics(logs, args.out / "cone_metrics.png")
     command = "gacc " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if Path(sys.argv[0]).name == "gacc" else "gacc study"
-    md = [f"# Can specialization emerge? (env {args.env}, {args.robots} robots, 2 x 1000 iterations)", "",
-          f"Made by `{command}`; numbers in world_study.json.", "",
-          "## Reaching type B (I-9a)", "",
-          "reached_b: the share of robots that reach both B settings of Table 4 by their own actions "
-          "(type_choice 1: one B light action; 0: a B light action and a B gripper action); initial_light 1: "
-          "every robot starts on A, 3: on A or B at random (today's default, I-7a); carried_b: robots that "
-          "ever carried a B block.", "",
-          _table(reach, ["source", "type_choice", "initial_light", "robots", "reached_b", "light_action_a", "carried_b",
-                         "fitness"]), "",
-          "## Does the assembly rule bind? (I-3b)", "",
-          "The heuristic team of 6.2 (it retries a refused block every iteration), blocks placed per epoch and "
-          "refused placement attempts per epoch; rule 0 = local pairs (the old reading), 1 = sequence.", "",
-          _table(binding, ["env", "rule", "controller", "placed", "placed_sd", "refused_per_epoch", "refused_share", "capacity",
-                           "blocks", "table6_lesioned_50"]), "",
-          "## S and labels (I-17)", "",
-          _table([{**r, "labels": ", ".join(f"{k} {v:.2f}" for k, v in sorted(r["labels"].items(), key=lambda kv: -kv[1]))}
-                  for r in dist], ["controller", "reading", "S_mean", "S_q10", "S_median", "S_q90", "specialised",
-                                   "labels"]), ""]
-    if logs:
-        md += ["## CONE's metrics per generation", "", "![CONE metrics](cone_metrics.png)", ""]
-        summary = [{"run": name, "generations": len(rows), "GST moves": ws.moves([r["gst"] for r in rows]),
-                    "SST moves": ws.moves([r["sst"] for r in rows]),
-                    "SDM fraction in (0, 1)": sum(1 for r in rows if r["sdm_similar"] not in (None, 0.0, 1.0)),
-                    "inter children (mean)": sum(r["inter"] for r in rows) / max(len(rows), 1)}
-                   for name, rows in logs.items()]
-        md += [_table(summary, list(summary[0])), ""]
-    md += [_reference(args, write_atomic), ""]
-    write_atomic(args.out / "world_study.md", "\n".join(md).encode())
+    world_page.write_world_study(args.out, data, args.env, args.robots, command, _reference(args))
     print(f"study: {args.out / 'world_study.md'}")
     return 0
