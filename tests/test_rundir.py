@@ -46,7 +46,7 @@ def test_the_same_run_is_compatible_and_may_run_further():
     (RunSpec("ccga", "synthetic", 3, PARAMS, 1, 10), "method ccga contradicts"),
     (RunSpec("cone", "synthetic", 3, {**PARAMS, "mutation_prob": 0.5}, 1, 10), "parameter 'mutation_prob' = 0.5"),
     (RunSpec("cone", "synthetic", 3, PARAMS, 1, 2), "generations 2"),
-    ({"team": 4}, "--team 4 contradicts"),
+    ({"team": 4}, "--team-size 4 contradicts"),  # named as the flag that gives it
     ({"env": "2"}, "--env 2 contradicts"),
     ({"generations": 1}, "--generations 1"),
 ])
