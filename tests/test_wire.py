@@ -105,6 +105,17 @@ def test_clock_and_tf_are_the_builders_messages(ros_workspace):
                  tf.robots(messages.time(3.3), pose, "teamA/", root=True))
 
 
+def test_tf_batch_is_the_one_message_encoding_per_step(ros_workspace):
+    from gacc_ros.interface import cdr, wire
+
+    poses = np.random.default_rng(3).uniform(-4, 4, (5, 11, 3))
+    poses[2, 4, 2] = -0.0
+    seconds = np.array([0.0, 0.1, 0.7, 99.95, 123456.789])
+    for args in ((11,), (11, "teamA/", True)):
+        w = wire.RobotsTFWire(*args)
+        assert cdr.split(w.encode_batch(seconds, poses)) == [w.encode(s, p) for s, p in zip(seconds, poses)]
+
+
 def test_a_record_refuses_bytes_of_another_layout(ros_workspace):
     from rclpy.serialization import serialize_message
 

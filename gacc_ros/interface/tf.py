@@ -26,6 +26,8 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 WORLD = "world"
 TF = "/tf"
 TF_STATIC = "/tf_static"
@@ -82,7 +84,8 @@ def transform(stamp, parent: str, child: str, x: float, y: float, yaw: float, z:
 
 def quaternions(yaws) -> tuple[list, list]:
     """The z and w of the unit quaternions of rotations by yaws [rad] about +z."""
-    return [math.sin(float(y) / 2.0) for y in yaws], [math.cos(float(y) / 2.0) for y in yaws]
+    halves = (np.asarray(yaws, np.float64) / 2.0).tolist()  # one C loop each; libm's sin and cos, as before
+    return list(map(math.sin, halves)), list(map(math.cos, halves))
 
 
 def message(transforms):

@@ -274,16 +274,21 @@ class ClockWire:
 class RobotsTFWire:
     """The world's tf2_msgs/TFMessage of n robots (`tf.robots`: world -> robot_<i>/odom,
     robot_<i>/odom -> robot_<i>/base_link, and with root the common root), every frame after
-    frame_prefix (tf.py's conventions)."""
+    frame_prefix (tf.py's conventions): one message with one struct call (`encode`), or a batch
+    of steps with numpy (`encode_batch`), the same bytes."""
 
     def __init__(self, n: int, frame_prefix: str = "", root: bool = False):
         links = tf.robot_links(n, frame_prefix, root)
         frames = [{"header": {"frame_id": len(parent)}, "child_frame_id": len(child)} for parent, child, _ in links]
-        self._record = cdr.Record(cdr.Layout(tf.TYPE, {"transforms": frames}))
+        self.layout = layout(tf.TYPE, {"transforms": frames})
         self._frames = {"transforms.header.frame_id": "".join(p for p, _, _ in links).encode(),
                         "transforms.child_frame_id": "".join(c for _, c, _ in links).encode()}
         self.fixed = len(links) - n  # identity transforms before the robots' poses
         self.n = n
+
+    @functools.cached_property
+    def _record(self) -> cdr.Record:
+        return cdr.Record(self.layout)
 
     def encode(self, seconds: float, pose) -> bytes:
         """pose (n, 3) x, y, heading; the bytes of tf.robots(messages.time(seconds), pose, ...)."""
@@ -296,6 +301,22 @@ class RobotsTFWire:
                                   "transforms.transform.translation.y": zeros + [float(v) for v in pose[:, 1]],
                                   "transforms.transform.rotation.z": zeros + z,
                                   "transforms.transform.rotation.w": [1.0] * self.fixed + w})
+
+    def encode_batch(self, seconds, pose) -> np.ndarray:
+        """(T, size) uint8: `encode(seconds[t], pose[t])` for each of T steps; seconds (T,), pose (T, n, 3)."""
+        seconds, pose = np.asarray(seconds, np.float64), np.asarray(pose, np.float64)
+        T, k = len(seconds), self.fixed + self.n
+        sec, nanosec = messages.stamps(seconds)
+        z, w = (np.array(q, np.float64).reshape(T, self.n) for q in tf.quaternions(pose[:, :, 2].ravel()))
+
+        def robots(v, fill: float) -> np.ndarray:  # the fixed transforms first, then the robots'
+            return np.concatenate([np.full((T, self.fixed), fill), v], axis=1)
+        return self.layout.encode({**self._frames, "transforms.header.stamp.sec": np.repeat(sec[:, None], k, 1),
+                                   "transforms.header.stamp.nanosec": np.repeat(nanosec[:, None], k, 1),
+                                   "transforms.transform.translation.x": robots(pose[:, :, 0], 0.0),
+                                   "transforms.transform.translation.y": robots(pose[:, :, 1], 0.0),
+                                   "transforms.transform.rotation.z": robots(z, 0.0),
+                                   "transforms.transform.rotation.w": robots(w, 1.0)}, T)
 
 
 def _stamp(seconds: float) -> tuple[int, int]:
