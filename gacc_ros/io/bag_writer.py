@@ -264,7 +264,7 @@ class BagWriter:
             buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
             _lay_records(buf, headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
                          payload_at[k:j + 1])
-            chunk.record_writer.write(buf.tobytes())
+            chunk.record_writer.write(memoryview(buf))
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
             chunk.message_end_time = max(chunk.message_end_time, hi)

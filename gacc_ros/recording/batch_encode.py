@@ -21,9 +21,41 @@ from gacc_ros.io import markers
 
 def clock(seconds: np.ndarray) -> list[bytes]:
     """rosgraph_msgs/Clock at each time (T,) [s]."""
+    return messages_of(clock_groups(seconds), len(seconds))
+
+
+def clock_groups(seconds: np.ndarray) -> list:
+    """`clock` as groups (one: every step)."""
     sec, nsec = messages.stamps(seconds)
-    return cdr.split(wire.layout("rosgraph_msgs/msg/Clock").encode({"clock.sec": sec[:, None],
-                                                                   "clock.nanosec": nsec[:, None]}, len(seconds)))
+    return [(np.arange(len(seconds)), wire.layout("rosgraph_msgs/msg/Clock").encode(
+        {"clock.sec": sec[:, None], "clock.nanosec": nsec[:, None]}, len(seconds)))]
+
+
+def messages_of(groups: list, T: int) -> list[bytes]:
+    """The messages of groups ((steps, (G, size) uint8) each) as one bytes object per step."""
+    out: list = [None] * T
+    for steps, buf in groups:
+        for t, data in zip(steps.tolist(), cdr.split(buf)):
+            out[t] = data
+    return out
+
+
+def interleave(columns: list, T: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per step, the message of each column after the one before, as one payload (bag order):
+    columns each a list of (steps, (G, size) uint8) groups; a step a column has no group for
+    holds nothing of it. Returns (payload uint8, (T, columns) int64 sizes)."""
+    sizes = np.zeros((T, len(columns)), np.int64)
+    for c, groups in enumerate(columns):
+        for steps, rows in groups:
+            sizes[steps, c] = rows.shape[1]
+    starts = np.cumsum(sizes.reshape(-1)).reshape(sizes.shape) - sizes
+    payload = np.empty(int(sizes.sum()), np.uint8)
+    for c, groups in enumerate(columns):
+        for steps, rows in groups:  # a slice copy a message: a few thousand an epoch
+            size = rows.shape[1]
+            for at, row in zip(starts[steps, c].tolist(), rows):
+                payload[at:at + size] = row
+    return payload, sizes
 
 
 def _per_robot_step(fields: dict, I: int, n: int) -> dict:
@@ -67,10 +99,16 @@ def robot_steps(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> tuple[np
 
 
 def _groups(keys: np.ndarray):
-    """Steps grouped by equal rows of keys (T, m): (representative step, steps) per group."""
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    for g, t in enumerate(first):
-        yield int(t), np.flatnonzero(inverse.reshape(-1) == g)
+    """Steps grouped by equal rows of keys (T, m): (representative step, steps) per group. Rows
+    change only at a few steps, so runs of equal rows are found first and only those compared."""
+    keys = np.ascontiguousarray(keys)
+    starts = np.concatenate([[0], np.flatnonzero((keys[1:] != keys[:-1]).any(axis=1)) + 1])
+    found: dict = {}
+    run_group = np.array([found.setdefault(keys[t].tobytes(), len(found)) for t in starts.tolist()], np.int64)
+    group = np.repeat(run_group, np.diff(np.append(starts, len(keys))))
+    order = np.argsort(group, kind="stable")
+    for steps in np.split(order, np.flatnonzero(np.diff(group[order])) + 1):
+        yield int(steps[0]), steps
 
 
 def _merge(values: dict, extra: dict, prefix: str) -> None:
@@ -81,6 +119,12 @@ def _merge(values: dict, extra: dict, prefix: str) -> None:
 def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int, dt: float,
                  iterations: int, seconds: np.ndarray) -> list[bytes]:
     """WorldState after each of the I+1 steps, as messages.recorded_world_state; seconds (I+1,) the stamps."""
+    return messages_of(world_state_groups(rec, b, btype, env, seed, epoch, dt, iterations, seconds), len(seconds))
+
+
+def world_state_groups(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int, dt: float,
+                       iterations: int, seconds: np.ndarray) -> list:
+    """`world_states` as groups of steps of one shape: (steps, (G, size) uint8) each."""
     T, n, Q = rec.pose.shape[1], rec.pose.shape[2], rec.blocks.shape[2]
     blocks = rec.blocks[b]
     placed_at = blocks[:, :, 2] == F.PLACED  # (T, Q)
@@ -98,7 +142,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
                      "done": (t_all >= iterations)[:, None]})
     fixed = {"header.frame_id": tf.WORLD, "env": str(env), "seed": int(seed), "epoch": int(epoch),
              "iterations": int(iterations)}
-    out: list = [None] * T
+    out = []
     for t, steps in _groups(keys):
         structures = messages.recorded_structures(rec, b, t, btype)
         values = dict(fixed)
@@ -108,8 +152,7 @@ def world_states(rec, b: int, btype: np.ndarray, env: str, seed: int, epoch: int
                                                          "env": len(str(env).encode()), "robots": n, "blocks": Q,
                                                          "structures": [cdr.shape_of(s) for s in structures]})
         values.update({k: np.asarray(v)[steps].reshape(len(steps), -1) for k, v in per_step.items()})
-        for t_, data in zip(steps, cdr.split(layout.encode(values, len(steps)))):
-            out[t_] = data
+        out.append((steps, layout.encode(values, len(steps))))
     return out
 
 
@@ -121,6 +164,12 @@ def _first(mask: np.ndarray, count: int) -> np.ndarray:
 def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.ndarray,
                   block_size: float = 0.01) -> list[bytes]:
     """MarkerArray after each of the I+1 steps, as markers.build(markers.state_at(...)) draws it."""
+    return messages_of(marker_groups(rec, b, btype, cfg, seconds, block_size), len(seconds))
+
+
+def marker_groups(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.ndarray,
+                  block_size: float = 0.01) -> list:
+    """`marker_arrays` as groups of steps of one shape: (steps, (G, size) uint8) each."""
     T, n = rec.pose.shape[1], rec.pose.shape[2]
     blocks, pose, carry = rec.blocks[b], rec.pose[b], rec.carrying[b]
     state = blocks[:, :, 2].astype(np.int64)
@@ -131,10 +180,11 @@ def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
     keys = np.stack([free_a.sum(1), free_b.sum(1), holding.sum(1), placed.sum(1)], axis=1)
     sec, nsec = messages.stamps(seconds)
     R = cfg[F.C_R]
-    cos = np.fromiter(map(math.cos, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)  # math, as build
-    sin = np.fromiter(map(math.sin, pose[:, :, 2].ravel()), float, T * n).reshape(T, n)
+    heading = pose[:, :, 2].ravel().tolist()
+    cos = np.fromiter(map(math.cos, heading), float, T * n).reshape(T, n)  # math, as build
+    sin = np.fromiter(map(math.sin, heading), float, T * n).reshape(T, n)
     rgba = np.array([markers.COLOR_A, markers.COLOR_B])
-    out: list = [None] * T
+    out = []
     for t, steps in _groups(keys):
         ref = markers.build(markers.state_at(rec, b, t, btype), 0, cfg, messages.time(0.0), block_size=block_size)
         layout = wire.layout("visualization_msgs/msg/MarkerArray", cdr.shape_of(ref))
@@ -170,6 +220,5 @@ def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
         for c, name in enumerate("rgba"):
             values[f"markers.colors.{name}"] = np.concatenate(
                 [np.broadcast_to(values[f"markers.colors.{name}"][:n], (G, len(robot_colors))), rgba[kind, c]], axis=1)
-        for t_, data in zip(steps, cdr.split(layout.encode(values, G))):
-            out[t_] = data
+        out.append((steps, layout.encode(values, G)))
     return out

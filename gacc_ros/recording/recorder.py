@@ -17,7 +17,7 @@ import numpy as np
 
 from gacc_ros import __version__
 from gacc_ros.evaluation import BatchEvaluator
-from gacc_ros.interface import cdr, messages, tf, topics, wire
+from gacc_ros.interface import messages, tf, topics, wire
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.io.message_batch import MessageBatch
@@ -79,27 +79,24 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     """One recorded epoch, every topic encoded in batches, written in bag order:
     per step /clock, /world/state, /world/markers, /tf, then each robot's sensors and command."""
     ns = np.round(seconds * 1e9).astype(np.int64)
-    clocks = batch_encode.clock(seconds)
     # every header is stamped with the step's /clock and log time, as the world node stamps its
     # messages: one time base in the whole bag (docs/graph.md, "Time")
-    states = batch_encode.world_states(rec, 0, btype, env, seed, e, dt, I, seconds)
-    drawn = batch_encode.marker_arrays(rec, 0, btype, cfg, seconds)
+    steps = np.arange(I + 1)
     robots, robot_sizes = batch_encode.robot_steps(rec, 0, btype, seconds)
-    robot_rows = cdr.split(robots)
-    tf_wire = wire.RobotsTFWire(n)  # stamped as /clock, as the world node stamps it
-    frames = [tf_wire.encode(seconds[t], rec.pose[0, t]) for t in range(I + 1)]
+    payload, sizes = batch_encode.interleave([
+        batch_encode.clock_groups(seconds),
+        batch_encode.world_state_groups(rec, 0, btype, env, seed, e, dt, I, seconds),
+        batch_encode.marker_groups(rec, 0, btype, cfg, seconds),
+        [(steps, wire.RobotsTFWire(n).encode_batch(seconds, rec.pose[0]))],  # stamped as /clock, as the world node
+        [(steps[:I], robots)]], I + 1)
     names = [CLOCK, STATE, MARKERS, tf.TF] + [name for i in range(n) for name in (topics.sensors_topic(i), topics.command_topic(i))]
     per_step = 4 + 2 * n  # messages of a step but the last (which has no sensors or commands)
-    sizes = np.empty((I + 1, per_step), np.int64)
-    sizes[:, 0] = [len(c) for c in clocks]
-    sizes[:, 1] = [len(s) for s in states]
-    sizes[:, 2] = [len(d) for d in drawn]
-    sizes[:, 3] = [len(f) for f in frames]
-    sizes[:, 4:] = robot_sizes
+    message_sizes = np.empty((I + 1, per_step), np.int64)
+    message_sizes[:, :4] = sizes[:, :4]
+    message_sizes[:, 4:] = robot_sizes
     full = np.arange((I + 1) * per_step) < I * per_step + 4
-    parts = [part for t in range(I + 1) for part in (clocks[t], states[t], drawn[t], frames[t], *robot_rows[t:t + 1])]
     bag.write_batch(MessageBatch(names, np.tile(np.arange(per_step), I + 1)[full], np.repeat(ns, per_step)[full],
-                                 sizes.reshape(-1)[full], b"".join(parts)))
+                                 message_sizes.reshape(-1)[full], payload.tobytes()))
 
 
 class Fanout:
