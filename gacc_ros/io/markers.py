@@ -13,12 +13,7 @@ import math
 import numpy as np
 
 from gacc_ros.core import layout
-
-FRAME = "world"
-COLOR_A = (1.0, 0.55, 0.0, 1.0)
-COLOR_B = (1.0, 0.95, 0.2, 1.0)
-COLOR_ROBOT = (0.2, 0.45, 0.9, 0.9)
-COLOR_FAULT = (0.9, 0.1, 0.1, 0.9)
+from gacc_ros.io import drawing as D
 
 
 def _color(rgba):
@@ -42,30 +37,30 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
 
     def marker(ns, kind, mid=0):
         m = Marker(ns=ns, id=mid, type=kind, action=Marker.ADD)
-        m.header.frame_id = FRAME
+        m.header.frame_id = D.FRAME
         m.header.stamp = stamp
         m.pose.orientation.w = 1.0
         return m
 
     m = marker("arena", Marker.LINE_STRIP)
-    m.scale.x = 0.02
+    m.scale.x = D.ARENA_LINE
     m.points = [_point(0, 0), _point(L, 0), _point(L, L), _point(0, L), _point(0, 0)]
-    m.color = _color((0.8, 0.8, 0.8, 1.0))
+    m.color = _color(D.COLOR_ARENA)
     arr.markers.append(m)
 
     m = marker("zone", Marker.CUBE)
-    m.pose.position = _point((lo + hi) / 2, (lo + hi) / 2, -0.001)
+    m.pose.position = _point((lo + hi) / 2, (lo + hi) / 2, D.ZONE_Z)
     m.scale.x = m.scale.y = float(hi - lo)
-    m.scale.z = 0.001
-    m.color = _color((0.3, 0.8, 0.3, 0.35))
+    m.scale.z = D.ZONE_THICKNESS
+    m.color = _color(D.COLOR_ZONE)
     arr.markers.append(m)
 
     bf, bi, btype = state.bf[b], state.bi[b], state.btype
-    for ns, t, col in (("blocks_a", 0, COLOR_A), ("blocks_b", 1, COLOR_B)):
+    for ns, t, col in (("blocks_a", 0, D.COLOR_A), ("blocks_b", 1, D.COLOR_B)):
         m = marker(ns, Marker.CUBE_LIST)
-        m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4  # drawn larger than 1 cm to be seen
+        m.scale.x = m.scale.y = m.scale.z = float(block_size) * D.SHOWN_BLOCK
         m.color = _color(col)
-        m.points = [_point(bf[k, 0], bf[k, 1], block_size * 2) for k in range(len(btype))
+        m.points = [_point(bf[k, 0], bf[k, 1], D.block_z(block_size)) for k in range(len(btype))
                     if btype[k] == t and bi[k, layout.BSTATE] == layout.FREE]
         arr.markers.append(m)
 
@@ -73,34 +68,35 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     n = rf.shape[0]
     m = marker("robots", Marker.SPHERE_LIST)
     m.scale.x = m.scale.y = 2 * float(R)
-    m.scale.z = 0.01
-    m.points = [_point(rf[i, layout.X], rf[i, layout.Y], 0.005) for i in range(n)]
-    m.colors = [_color(COLOR_FAULT if faults is not None and faults[i] else COLOR_ROBOT) for i in range(n)]
+    m.scale.z = D.ROBOT_HEIGHT
+    m.points = [_point(rf[i, layout.X], rf[i, layout.Y], D.ROBOT_Z) for i in range(n)]
+    m.colors = [_color(D.COLOR_FAULT if faults is not None and faults[i] else D.COLOR_ROBOT) for i in range(n)]
     arr.markers.append(m)
 
     m = marker("headings", Marker.LINE_LIST)
-    m.scale.x = 0.005
-    m.color = _color((0.0, 0.0, 0.0, 1.0))
+    m.scale.x = D.HEADING_LINE
+    m.color = _color(D.COLOR_HEADING)
     for i in range(n):
         x, y, h = rf[i, layout.X], rf[i, layout.Y], rf[i, layout.HEADING]
-        m.points += [_point(x, y, 0.012), _point(x + 1.5 * R * math.cos(h), y + 1.5 * R * math.sin(h), 0.012)]
+        m.points += [_point(x, y, D.HEADING_Z), _point(x + D.HEADING_LENGTH * R * math.cos(h),
+                                                       y + D.HEADING_LENGTH * R * math.sin(h), D.HEADING_Z)]
     arr.markers.append(m)
 
     m = marker("carried", Marker.CUBE_LIST)
-    m.scale.x = m.scale.y = m.scale.z = float(block_size) * 4
+    m.scale.x = m.scale.y = m.scale.z = float(block_size) * D.SHOWN_BLOCK
     for i in range(n):
         k = ri[i, layout.CARRY]
         if k >= 0:
-            m.points.append(_point(rf[i, layout.X], rf[i, layout.Y], 0.03))
-            m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
+            m.points.append(_point(rf[i, layout.X], rf[i, layout.Y], D.CARRIED_Z))
+            m.colors.append(_color(D.COLOR_A if btype[k] == 0 else D.COLOR_B))
     arr.markers.append(m)
 
     m = marker("structures", Marker.CUBE_LIST)
     m.scale.x = m.scale.y = m.scale.z = float(block_size)  # to scale: placed blocks sit on their grid, face to face
     for k in range(len(btype)):
         if bi[k, layout.BSTATE] == layout.PLACED:
-            m.points.append(_point(bf[k, 0], bf[k, 1], block_size * 2))
-            m.colors.append(_color(COLOR_A if btype[k] == 0 else COLOR_B))
+            m.points.append(_point(bf[k, 0], bf[k, 1], D.block_z(block_size)))
+            m.colors.append(_color(D.COLOR_A if btype[k] == 0 else D.COLOR_B))
     arr.markers.append(m)
     return arr
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from gacc_ros.core import layout as F
 from gacc_ros.interface import cdr, messages, tf, wire
+from gacc_ros.io import drawing as D
 from gacc_ros.io import markers
 
 
@@ -183,7 +184,7 @@ def marker_groups(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
     heading = pose[:, :, 2].ravel().tolist()
     cos = np.fromiter(map(math.cos, heading), float, T * n).reshape(T, n)  # math, as build
     sin = np.fromiter(map(math.sin, heading), float, T * n).reshape(T, n)
-    rgba = np.array([markers.COLOR_A, markers.COLOR_B])
+    rgba = np.array([D.COLOR_A, D.COLOR_B])
     out = []
     for t, steps in _groups(keys):
         ref = markers.build(markers.state_at(rec, b, t, btype), 0, cfg, messages.time(0.0), block_size=block_size)
@@ -200,13 +201,14 @@ def marker_groups(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
         ip = _first(placed[steps], int(keys[t, 3]))
         rows = np.arange(G)[:, None]
         bx, by = blocks[steps, :, 0], blocks[steps, :, 1]
-        hx = x + 1.5 * R * h_cos
-        hy = y + 1.5 * R * h_sin
+        hx = x + D.HEADING_LENGTH * R * h_cos
+        hy = y + D.HEADING_LENGTH * R * h_sin
         head = [np.stack(pair, axis=2).reshape(G, -1) for pair in ((x, hx), (y, hy))]
         cx, cy = x[rows, ic], y[rows, ic]
+        bz = D.block_z(block_size)
         points = [  # (x, y, z) per marker, in build's order: arena, zone, blocks_a, blocks_b, robots, ...
-            None, (bx[rows, ia], by[rows, ia], block_size * 2), (bx[rows, ib], by[rows, ib], block_size * 2),
-            (x, y, 0.005), (head[0], head[1], 0.012), (cx, cy, 0.03), (bx[rows, ip], by[rows, ip], block_size * 2)]
+            None, (bx[rows, ia], by[rows, ia], bz), (bx[rows, ib], by[rows, ib], bz), (x, y, D.ROBOT_Z),
+            (head[0], head[1], D.HEADING_Z), (cx, cy, D.CARRIED_Z), (bx[rows, ip], by[rows, ip], bz)]
         arena = values["markers.points.x"][:5]
         for axis, k in (("x", 0), ("y", 1), ("z", 2)):
             parts = [np.broadcast_to(values[f"markers.points.{axis}"][:5], (G, len(arena)))]

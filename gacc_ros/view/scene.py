@@ -15,11 +15,10 @@ from dataclasses import dataclass
 
 from gacc_ros import params as P
 from gacc_ros.core import layout
-from gacc_ros.io import markers
+from gacc_ros.io import drawing as D
 
-FRAME = markers.FRAME
+FRAME = D.FRAME
 TYPE_A, TYPE_B = 1, 2  # BlockState.TYPE_*
-SHOWN_BLOCK = 4.0  # free and carried blocks drawn this many times their side
 
 
 @dataclass(frozen=True)
@@ -61,7 +60,7 @@ def _cube(m, x, y, z, side, rgba):
 
 
 def _block_color(block_type: int):
-    return markers.COLOR_A if block_type == TYPE_A else markers.COLOR_B
+    return D.COLOR_A if block_type == TYPE_A else D.COLOR_B
 
 
 def _timestamp(m, t_ns: int):
@@ -92,21 +91,21 @@ def scene_update(state, geometry: Geometry, t_ns: int):
     L = g.arena
     corners = [m.Point3(x=float(x), y=float(y), z=0.0) for x, y in ((0, 0), (L, 0), (L, L), (0, L))]
     arena = entity("arena", lines=[m.LinePrimitive(type=m.LinePrimitiveLineType.LineLoop, points=corners,
-                                                   thickness=0.02, color=_color(m, (0.8, 0.8, 0.8, 1.0)))])
+                                                   thickness=D.ARENA_LINE, color=_color(m, D.COLOR_ARENA))])
     side = g.zone_hi - g.zone_lo
     centre = (g.zone_lo + g.zone_hi) / 2
-    zone = entity("zone", cubes=[m.CubePrimitive(pose=_pose(m, centre, centre, -0.001),
-                                                 size=m.Vector3(x=side, y=side, z=0.001),
-                                                 color=_color(m, (0.3, 0.8, 0.3, 0.35)))])
+    zone = entity("zone", cubes=[m.CubePrimitive(pose=_pose(m, centre, centre, D.ZONE_Z),
+                                                 size=m.Vector3(x=side, y=side, z=D.ZONE_THICKNESS),
+                                                 color=_color(m, D.COLOR_ZONE))])
     types = {b.block_id: int(b.type) for b in state.blocks}
-    shown = g.block_size * SHOWN_BLOCK
+    shown, block_z = g.block_size * D.SHOWN_BLOCK, D.block_z(g.block_size)
     free = {TYPE_A: [], TYPE_B: []}
     placed = []
     for b in state.blocks:
         if b.placed:
-            placed.append(_cube(m, b.pose.x, b.pose.y, 2 * g.block_size, g.block_size, _block_color(b.type)))
+            placed.append(_cube(m, b.pose.x, b.pose.y, block_z, g.block_size, _block_color(b.type)))
         elif b.carried_by < 0:
-            free.setdefault(int(b.type), []).append(_cube(m, b.pose.x, b.pose.y, 2 * g.block_size, shown,
+            free.setdefault(int(b.type), []).append(_cube(m, b.pose.x, b.pose.y, block_z, shown,
                                                           _block_color(b.type)))
     entities = [arena, zone,
                 entity("blocks_a", cubes=free[TYPE_A]), entity("blocks_b", cubes=free[TYPE_B]),
@@ -114,12 +113,13 @@ def scene_update(state, geometry: Geometry, t_ns: int):
     R = g.robot_radius
     for r in state.robots:
         x, y, h = r.pose.x, r.pose.y, r.pose.theta
-        body = m.CylinderPrimitive(pose=_pose(m, x, y, 0.005, h), size=m.Vector3(x=2 * R, y=2 * R, z=0.01),
+        body = m.CylinderPrimitive(pose=_pose(m, x, y, D.ROBOT_Z, h), size=m.Vector3(x=2 * R, y=2 * R, z=D.ROBOT_HEIGHT),
                                    bottom_scale=1.0, top_scale=1.0,  # a disc: the defaults (0) draw nothing
-                                   color=_color(m, markers.COLOR_FAULT if r.fault else markers.COLOR_ROBOT))
-        heading = m.ArrowPrimitive(pose=_pose(m, x, y, 0.012, h), shaft_length=1.5 * R, shaft_diameter=0.2 * R,
-                                   head_length=0.5 * R, head_diameter=0.5 * R, color=_color(m, (0, 0, 0, 1)))
-        carried = ([_cube(m, x, y, 0.03, shown, _block_color(types.get(r.carried_block, TYPE_A)))]
+                                   color=_color(m, D.COLOR_FAULT if r.fault else D.COLOR_ROBOT))
+        heading = m.ArrowPrimitive(pose=_pose(m, x, y, D.HEADING_Z, h), shaft_length=D.HEADING_LENGTH * R,
+                                   shaft_diameter=0.2 * R,
+                                   head_length=0.5 * R, head_diameter=0.5 * R, color=_color(m, D.COLOR_HEADING))
+        carried = ([_cube(m, x, y, D.CARRIED_Z, shown, _block_color(types.get(r.carried_block, TYPE_A)))]
                    if r.carried_block >= 0 else [])
         entities.append(entity(f"robot_{r.robot_id}", cylinders=[body], arrows=[heading], cubes=carried,
                                metadata=[m.KeyValuePair(key="carried_block", value=str(r.carried_block)),
