@@ -184,6 +184,29 @@ def test_two_independent_readers_read_back_every_message(tmp_path, compression):
         assert back == msg
 
 
+def test_mcap_internals_are_those_of_the_locked_mcap(tmp_path):
+    """write_batch reaches mcap's privates through bag_writer.mcap_internals only, by the names of
+    the mcap version requirements.lock pins: a new mcap fails here first, by name."""
+    import importlib.metadata
+
+    from mcap.writer import Writer
+
+    from gacc_ros.io import bag_writer
+
+    locked = [line.split("==")[1].strip() for line in (ROOT / "requirements.lock").read_text().splitlines()
+              if line.startswith("mcap==")]
+    assert locked == [bag_writer.MCAP_VERSION] == [importlib.metadata.version("mcap")]
+    with open(tmp_path / "x.mcap", "wb") as f:
+        writer = Writer(f, chunk_size=1234)
+        writer.start()
+        stats, limit, chunk, finalize = bag_writer.mcap_internals(writer)
+        assert limit == 1234 and stats.message_count == 0 and chunk().num_messages == 0 and callable(finalize)
+        writer.finish()
+    reached = [p.relative_to(ROOT).as_posix() for p in (ROOT / "gacc_ros").rglob("*.py") if "_Writer__" in p.read_text()]
+    assert reached == ["gacc_ros/io/bag_writer.py"]
+    assert (ROOT / "gacc_ros/io/bag_writer.py").read_text().count("_Writer__") == 4  # in mcap_internals only
+
+
 def test_schema_holds_nested_definitions_and_metadata_is_v9(tmp_path):
     bag = tmp_path / "meta"
     written = write_bag(bag, n=3)

@@ -119,6 +119,18 @@ def _lay_records(buf, headers, payload, record_at, payload_at):
         buf[r + 31:r + 31 + b - a] = payload[a:b]
 
 
+MCAP_VERSION = "1.6.0"  # the mcap whose internals mcap_internals reaches (requirements.lock pins it)
+
+
+def mcap_internals(writer: Writer) -> tuple:
+    """The one place that reaches into mcap's Writer, by the private names of MCAP_VERSION
+    (tests/test_bag.py checks the installed version is that one and the names exist): its
+    Statistics, its chunk size, the chunk in progress (a function: a finished chunk is
+    replaced) and the function that finishes the chunk once it is full."""
+    return (writer._Writer__statistics, writer._Writer__chunk_size, lambda: writer._Writer__chunk_builder,
+            writer._Writer__maybe_finalize_chunk)
+
+
 class _PackedMessageIndex(MessageIndex):
     """A message index written in one piece (mcap writes it two integers at a time). Its
     records are (log time, offset) tuples, as mcap appends them, or (m, 2) arrays of them, as
@@ -217,11 +229,10 @@ class BagWriter:
 
         Builds the MCAP message records itself and hands them to the writer's chunk builder a
         chunk at a time, doing the bookkeeping mcap's add_message does per message (message
-        indexes, statistics). It relies on the internals of the mcap version requirements.lock
-        pins (1.6); tests/test_bag.py reads its bags back with two independent readers.
+        indexes, statistics). mcap has no public call for that: `mcap_internals` is where its
+        internals are reached; tests/test_bag.py reads its bags back with two independent readers.
         """
-        writer = self._mcap
-        stats, limit = writer._Writer__statistics, writer._Writer__chunk_size
+        stats, limit, current_chunk, maybe_finalize_chunk = mcap_internals(self._mcap)
         missing = [t for t in batch.topics if t not in self._topics]
         if missing:
             raise BagError(f"{self.dir}: topic {missing[0]} was not added (call add_topic first)")
@@ -248,7 +259,7 @@ class BagWriter:
         payload_at = np.concatenate([[0], np.cumsum(sizes)])
         k = 0
         while k < n:
-            chunk = writer._Writer__chunk_builder
+            chunk = current_chunk()
             ends = chunk.count + np.cumsum(records[k:])
             starts = ends - records[k:]
             j = k + max(1, int(np.searchsorted(starts, limit, side="right")))  # at least one: a chunk may hold only channels
@@ -274,7 +285,7 @@ class BagWriter:
             stats.message_count += j - k
             self._start = lo if self._start is None else min(self._start, lo)
             self._end = hi if self._end is None else max(self._end, hi)
-            writer._Writer__maybe_finalize_chunk()
+            maybe_finalize_chunk()
             k = j
         if self._flush_interval is not None and time.monotonic() - self._last_flush > self._flush_interval:
             self.flush()
