@@ -105,12 +105,18 @@ def _walls(ir, x, y, L, hc, hs, rng, delta):
 
 
 @numba.njit(cache=True, inline="always")
-def _light(light, dx, dy, d2, hc, hs, rng, delta, intensity):
-    """A lit block at (dx, dy), d2 its squared distance within range: raise its quadrant's light."""
-    q = _rel_octant(dx, dy, hc, hs)
-    v = reading(math.sqrt(d2), rng, delta) * intensity
-    if v > light[q]:
-        light[q] = v
+def _light(light, k, state, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity):
+    """Block k, if it is in `state` and of the light setting's type and within range of (x, y):
+    raise its quadrant's light."""
+    if bi[k, BSTATE] == state and btype[k] == setting - 1:
+        dx = bf[k, 0] - x
+        dy = bf[k, 1] - y
+        d2 = dx * dx + dy * dy
+        if d2 <= rng * rng:
+            q = _rel_octant(dx, dy, hc, hs)
+            v = reading(math.sqrt(d2), rng, delta) * intensity
+            if v > light[q]:
+                light[q] = v
 
 
 @numba.njit(cache=True, inline="always")
@@ -120,7 +126,6 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
     rng, delta, R = cfg[C_RANGE], cfg[C_DELTA], cfg[C_R]
     grid = int(cfg[C_GRID])
     reach_r2 = (rng + R) * (rng + R)
-    rng2 = rng * rng
     x, y = rf[i, X], rf[i, Y]
     seen = False
     nearest2 = np.inf
@@ -141,12 +146,7 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
             if setting != SETTING_OFF:
                 k = bhead[gx * grid + gy]
                 while k >= 0:
-                    if bi[k, BSTATE] == FREE and btype[k] == setting - 1:
-                        dx = bf[k, 0] - x
-                        dy = bf[k, 1] - y
-                        d2 = dx * dx + dy * dy
-                        if d2 <= rng2:
-                            _light(light, dx, dy, d2, hc, hs, rng, delta, intensity)
+                    _light(light, k, FREE, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
                     k = bnext[k]
     return seen, nearest2
 
@@ -158,14 +158,8 @@ def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, light, setting, intens
     x, y = rf[i, X], rf[i, Y]
     if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
         # placed blocks keep their lights: a robot in or near the zone sees the structures
-        rng2 = rng * rng
         for k in range(bf.shape[0]):
-            if bi[k, BSTATE] == PLACED and btype[k] == setting - 1:
-                dx = bf[k, 0] - x
-                dy = bf[k, 1] - y
-                d2 = dx * dx + dy * dy
-                if d2 <= rng2:
-                    _light(light, dx, dy, d2, hc, hs, rng, delta, intensity)
+            _light(light, k, PLACED, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
     carried = ri[i, CARRY]
     if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
         # the held block's light, at contact: in the front quadrant, where the gripper holds
