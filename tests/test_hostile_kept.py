@@ -11,6 +11,7 @@ say why (and a good run must pass, so each damage is what fails).
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from pathlib import Path
@@ -240,3 +241,19 @@ def test_the_fingerprint_digest_covers_every_parameter():
     for key, value in cfg.params.items():
         changed = {**grid.fingerprint(cfg), "params": {**cfg.params, key: f"not {value!r}"}}
         assert kept.grid_digest(changed) != base, key
+
+
+def test_a_shaping_default_a_grid_never_ran_leaves_it_the_same_grid():
+    """A grid from a shaped file never runs the shaping parameters: a default of theirs that
+    changes between the grid's start and a resume (or its report) must not disown its runs,
+    while a parameter it runs still does."""
+    fp = grid.fingerprint(_tiny())
+    assert fp["shaping"] is None
+    older = {**fp, "params": {**{k: v for k, v in fp["params"].items() if k != "shaping_tasks"},
+                              "shaping_restarts": 8}}
+    assert kept.grid_digest(older) == kept.grid_digest(fp)
+    assert kept.same_grid(kept.grid_digest(fp), older)
+    raw = hashlib.sha256(json.dumps(fp, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+    assert kept.same_grid(raw, fp)  # what runs recorded before the comparable form
+    other = {**fp, "params": {**fp["params"], "mutation_prob": 0.5}}
+    assert not kept.same_grid(kept.grid_digest(fp), other)

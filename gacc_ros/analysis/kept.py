@@ -38,10 +38,39 @@ SCALE = ("generations", "genotypes_per_population", "epochs", "iterations")
 MAX_GENERATIONS = 100_000  # lines of one generation log; Table 1 runs 100 (the bound of params.SPECS too)
 
 
-def grid_digest(grid: dict) -> str:
-    """The SHA-256 of a grid fingerprint (grid.json's mapping), keys sorted: what done.json records."""
+def comparable(grid: dict) -> dict:
+    """A grid fingerprint (grid.json's mapping) as two are compared: its parameters read as
+    recorded (a parameter added since takes the value that reproduces what the grid ran,
+    params.RECORDED_BEFORE, and old names their new ones), without the shaping parameters where
+    the grid does not shape. So a default that changes in code the grid never ran leaves it the
+    same grid."""
+    out = dict(grid)
+    if isinstance(out.get("params"), dict):
+        try:
+            params = P.recorded(out["params"], "grid file")
+        except ConfigError:
+            return out  # a malformed one compares as it is, and so differs
+        if out.get("shaping") is None:
+            params = {k: v for k, v in params.items() if not k.startswith("shaping_")}
+        out["params"] = params
+    return out
+
+
+def _sha256(grid: dict) -> str:
     text = json.dumps(grid, sort_keys=True, separators=(",", ":"), allow_nan=False)
     return hashlib.sha256(text.encode()).hexdigest()
+
+
+def grid_digest(grid: dict) -> str:
+    """The SHA-256 of a grid fingerprint in its comparable form, keys sorted: what done.json
+    records."""
+    return _sha256(comparable(grid))
+
+
+def same_grid(recorded: str, grid: dict) -> bool:
+    """Whether a done.json's digest names this grid: the comparable form's, or (what runs made
+    before that form recorded) the fingerprint's own."""
+    return recorded in (grid_digest(grid), _sha256(grid))
 
 
 # ---------------------------------------------------------------- grid.json as a report reads it
@@ -163,7 +192,7 @@ def _marker(run_dir: Path, expect: dict, grid: dict | None) -> dict:
     if set(spec) != set(SPEC_KEYS) or any(spec[k] != v for k, v in expect.items()) \
             or not _whole(spec["seed"], 0, 2**63 - 1):
         raise ConfigError(f"{path}: records another run ({spec!r})")
-    if grid is not None and "grid" in marker and marker["grid"] != grid_digest(grid):
+    if grid is not None and "grid" in marker and not same_grid(marker["grid"], grid):
         raise ConfigError(f"{path}: records another grid (its digest is not that of grid.json)")
     generations = grid["params"].get("generations") if grid is not None else None
     if generations is not None and marker.get("generations") != generations:

@@ -470,28 +470,14 @@ def _fingerprint_check(out: Path, cfg: GridConfig, want: dict | None = None) -> 
             raise ConfigError(f"{path}: unreadable grid file") from None
         if not isinstance(have, dict):
             raise ConfigError(f"{path}: unreadable grid file")
-        have_c, want_c = _comparable(have), _comparable(want)
+        from gacc_ros.analysis.kept import comparable
+
+        have_c, want_c = comparable(have), comparable(want)
         if have_c != want_c:
             diff = sorted(k for k in set(have_c) | set(want_c) if have_c.get(k) != want_c.get(k))
             raise ConfigError(f"{out} holds a different grid (differs in {', '.join(diff)}); use another --out")
     else:
         _write_text_atomic(path, json.dumps(want, indent=1) + "\n")
-
-
-def _comparable(grid: dict) -> dict:
-    """A grid.json as a fingerprint compares it: its parameters read as recorded (a parameter
-    added since takes the value that reproduces what the grid ran, params.RECORDED_BEFORE, and
-    old names their new ones), without the shaping parameters where the grid does not shape."""
-    out = dict(grid)
-    if isinstance(out.get("params"), dict):
-        try:
-            params = P.recorded(out["params"], "grid file")
-        except ConfigError:
-            return out  # a malformed one compares as it is, and so differs
-        if out.get("shaping") is None:
-            params = {k: v for k, v in params.items() if not k.startswith("shaping_")}
-        out["params"] = params
-    return out
 
 
 def _log(msg: str, quiet: bool) -> None:
