@@ -176,6 +176,9 @@ def test_twenty_kills_resume_bit_identical_bags_included(reference, tmp_path):
     out = tmp_path / "killed"
     ctx = multiprocessing.get_context("fork")
     rng = np.random.default_rng()
+    # a random kill lands within one generation of a new log line: a longer wait may let a
+    # session run to the end when generations are fast, and then nothing is killed
+    per_generation = float(np.median([json.loads(x)["seconds"] for x in (reference / LOG).read_text().splitlines()]))
     sessions = []
     for i, kind in enumerate(KILLS):
         argv = FRESH + ["--out", str(out)] if i == 0 else ["evolve", "--resume", str(out), "--quiet"]
@@ -187,7 +190,7 @@ def test_twenty_kills_resume_bit_identical_bags_included(reference, tmp_path):
             deadline = time.monotonic() + 60
             while _lines(out) <= before and child.is_alive() and time.monotonic() < deadline:
                 time.sleep(0.005)
-            time.sleep(float(rng.uniform(0.0, 0.12)))
+            time.sleep(float(rng.uniform(0.0, per_generation)))
             os.kill(child.pid, signal.SIGKILL)
         child.join(60)
         assert child.exitcode == -signal.SIGKILL, f"session {i} ({kind}): ended with {child.exitcode}, not killed"
