@@ -52,16 +52,19 @@ def test_kill9_then_resume_is_bit_identical(tmp_path, method):
     start(RunSpec(method, "1", TEAM, P.load(**OVERRIDES), 9, GENS), ref, progress=False)
     out = tmp_path / "killed"
     child = subprocess.Popen(gacc(*CLI, "--method", method, "--out", str(out)))
-    deadline = time.monotonic() + 60
-    while not (out / LOG).exists() or not (out / LOG).read_text():  # a first generation done
-        assert child.poll() is None and time.monotonic() < deadline, "child ended before its first generation"
-        time.sleep(0.01)
-    delay = float(np.random.default_rng().uniform(0.0, 0.5))  # a random point in the run
+    # a random point in the run: after a random generation in the first half, a random
+    # fraction of a millisecond-scale wait later (a fast machine runs a generation in ~15 ms)
+    rng = np.random.default_rng()
+    target, delay = int(rng.integers(1, GENS // 2 + 1)), float(rng.uniform(0.0, 0.005))
+    deadline = time.monotonic() + 120
+    while not (out / LOG).exists() or (out / LOG).read_text().count("\n") < target:
+        assert child.poll() is None and time.monotonic() < deadline, f"child ended before generation {target}"
+        time.sleep(0.001)
     time.sleep(delay)
     os.kill(child.pid, signal.SIGKILL)
     child.wait()
     done = int(load_checkpoint(out)["a_generation"])
-    assert 0 < done < GENS, f"kill after {delay:.3f} s did not land mid-run ({done} generations)"
+    assert 0 < done < GENS, f"kill after generation {target} + {delay:.4f} s did not land mid-run ({done} generations)"
     rc = subprocess.run(gacc("evolve", "--resume", str(out), "--quiet", "--record-every", "0"),
                         capture_output=True, text=True)
     assert rc.returncode == 0, rc.stderr
