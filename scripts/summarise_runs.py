@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from gacc_ros.analysis.studies.dynamics import read_log, summarise
+from gacc_ros.analysis.writers import cell, md_table, write_csv
 
 
 def _rows(path: Path) -> list[dict]:
@@ -54,17 +55,9 @@ def main() -> None:
     cols = ["run", "test_mean", "test_sd", "lesion_mean", "n_lesioned", "lifetimes_with_zone_drop",
             "lifetimes_with_zone_grip", "zone_drops_per_lifetime", "zone_grips_per_lifetime", "best_ever",
             "climb_last_10", "gdm_in_band", "sdm_in_band", "gst_up", "gst_down", "sst_up", "sst_down", "labels"]
-    print("| " + " | ".join(cols) + " |")
-    print("|---" * len(cols) + "|")
-    for s in summaries:
-        cells = [f"{s[c]:.3g}" if isinstance(s[c], float) else ("-" if s[c] is None else str(s[c])) for c in cols]
-        print("| " + " | ".join(cells) + " |")
+    print(md_table(cols, ([s[c] for c in cols] for s in summaries), fmt=lambda x: cell(x, 3)), end="")
     if a.csv and summaries:
-        with open(a.csv, "w", newline="", encoding="utf-8") as f:
-            w = csv.DictWriter(f, fieldnames=list(summaries[0]))
-            w.writeheader()
-            w.writerows(summaries)
-
+        write_csv(a.csv, summaries)
 
 if __name__ == "__main__":
     main()
