@@ -15,8 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gacc_ros.analysis.studies.dynamics import read_log, summarise
+from gacc_ros.analysis.studies.dynamics import summarise
 from gacc_ros.analysis.writers import cell, md_table, write_csv
+from gacc_ros.evolution.rundir import read_log
 
 
 def _rows(path: Path) -> list[dict]:

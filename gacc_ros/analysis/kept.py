@@ -27,15 +27,14 @@ from pathlib import Path
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
-from gacc_ros.evolution.rundir import BEST_TEAM as BEST, DONE as MARKER, LOG, ROBOTS, ROWS
+from gacc_ros.evolution.rundir import BEST_TEAM as BEST, DONE as MARKER, LOG, ROBOTS, ROWS, json_strict, read_log
 from gacc_ros.params import MAX_LIFETIMES, MAX_RUNS, MAX_TEAM
-from gacc_ros.validation.files import MAX_TEXT_BYTES, read_text
+from gacc_ros.validation.files import read_text
 
 FILES = (ROWS, ROBOTS, BEST, LOG, MARKER)
 SPEC_KEYS = ("method", "env", "team", "run", "seed")
 MAX_GRID_RUNS = 100_000  # runs of one grid, its cells summed (experiment/sizes.py applies it to configs too)
 SCALE = ("generations", "genotypes_per_population", "epochs", "iterations")
-MAX_GENERATIONS = 100_000  # lines of one generation log; Table 1 runs 100 (the bound of params.SPECS too)
 
 
 def comparable(grid: dict) -> dict:
@@ -172,18 +171,10 @@ def _plain_files(run_dir: Path) -> None:
             raise ConfigError(f"{path}: not a plain file (a symbolic link, folder, FIFO or device)")
 
 
-def _json_strict(text: str):
-    """JSON without NaN or infinities (json.loads takes them; a gacc file never holds them)."""
-    def refuse(const):
-        raise ValueError(f"{const} is not a finite number")
-
-    return json.loads(text, parse_constant=refuse)
-
-
 def _marker(run_dir: Path, expect: dict, grid: dict | None) -> dict:
     path = run_dir / MARKER
     try:
-        marker = _json_strict(read_text(path, "run marker", 1 << 20))
+        marker = json_strict(read_text(path, "run marker", 1 << 20))
     except (ValueError, RecursionError):
         marker = None
     if not isinstance(marker, dict) or not isinstance(marker.get("spec"), dict):
@@ -255,38 +246,6 @@ def _rows(run_dir: Path, spec: dict, grid: dict | None) -> list[dict]:
                 raise ConfigError(f"{path}: holds {len(got)} {'lesioned' if lesioned else 'unlesioned'} test "
                                   f"lifetimes, the grid's run {len(expected)} (numbered 0 to {len(expected) - 1})")
     return rows
-
-
-def read_log(path: Path, strict: bool = True) -> list[dict]:
-    """A run's generations.jsonl: bounded UTF-8 text, one JSON object per line, without NaN or
-    infinities. strict: every line whole, the generations numbered one after another; else (a run still going,
-    in OUT) a line that a kill cut short is left out."""
-    out = []
-    text = read_text(path, "generation log", MAX_TEXT_BYTES)
-    for k, line in enumerate(text.splitlines(), 1):
-        if k > MAX_GENERATIONS:
-            raise ConfigError(f"{path}: more than {MAX_GENERATIONS} generations")
-        try:
-            rec = _json_strict(line)
-        except ValueError as exc:
-            if "finite" in str(exc):
-                raise ConfigError(f"{path}: line {k}: {exc}") from None
-            if strict:
-                raise ConfigError(f"{path}: line {k} is not JSON") from None
-            continue
-        except RecursionError:
-            raise ConfigError(f"{path}: line {k} is nested too deeply") from None
-        if not isinstance(rec, dict):
-            if strict:
-                raise ConfigError(f"{path}: line {k} is not a JSON object")
-            continue
-        first = out[0]["generation"] if out else None
-        want = (0, 1) if first is None else (first + k - 1,)  # CCGA and MESP number their first generation 1
-        if strict and (rec.get("generation") not in want or isinstance(rec.get("generation"), bool)):
-            raise ConfigError(f"{path}: line {k}: 'generation' is {rec.get('generation')!r}, expected "
-                              f"{' or '.join(map(str, want))}")
-        out.append(rec)
-    return out
 
 
 def _robots(path: Path) -> None:

@@ -70,7 +70,7 @@ def _runs(specs: list[str]) -> dict[str, Path]:
         if not (Path(path) / LOG).is_file():
             raise ConfigError(f"--runs {name}: {path} has no {LOG}")
         try:
-            read_log(Path(path) / LOG, METRICS)
+            read_log(Path(path) / LOG, numbers=METRICS)
         except ConfigError as exc:
             raise ConfigError(f"--runs {name}: {exc}") from None
         out[name] = Path(path)

@@ -139,32 +139,61 @@ def check_log(path: Path, log: list[dict], shift: int = 0) -> str:
     return kept + "".join(json.dumps(s) + "\n" for s in log[len(lines):])
 
 
-def read_log(path: Path, numbers: tuple[str, ...] = ()) -> list[dict]:
-    """The lines of a finished run's generations.jsonl without its checkpoint (a kept or
-    copied run): bounded UTF-8 text, one JSON object per line with a whole generation number
-    >= 0 and, for each key of `numbers`, a finite number or null; else one ConfigError line."""
+MAX_GENERATIONS = 100_000  # lines of one generation log; Table 1 runs 100 (the bound of params.SPECS too)
+
+
+def json_strict(text: str):
+    """JSON without NaN or infinities (json.loads takes them; a gacc file never holds them)."""
+    def refuse(const):
+        raise ValueError(f"{const} is not a finite number")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def read_log(path: Path, strict: bool = True, numbers: tuple[str, ...] = ()) -> list[dict]:
+    """The one reader of a finished run's generations.jsonl without its checkpoint (a kept or
+    copied run): bounded UTF-8 text, one JSON object per line without NaN or infinities, for
+    each key of `numbers` a finite number or null. strict: every line whole and the generations
+    numbered one after another from 0 or 1 (CCGA and MESP number their first generation 1);
+    else (a run still going) a line that a kill cut short is left out. Else one ConfigError line."""
     from gacc_ros.validation.files import read_text
 
     rows = []
     for k, line in enumerate(read_text(path, "generation log").splitlines(), 1):
-        if not line.strip():
+        if k > MAX_GENERATIONS:
+            raise ConfigError(f"{path}: more than {MAX_GENERATIONS} generations")
+        row = _log_line(path, k, line, strict)
+        if row is None:
             continue
-        try:
-            row = json.loads(line)
-        except (ValueError, RecursionError):
-            raise ConfigError(f"{path}: line {k} is not JSON") from None
-        if not isinstance(row, dict):
-            raise ConfigError(f"{path}: line {k} is not a JSON object")
+        want = (0, 1) if not rows else (rows[0]["generation"] + len(rows),)
         g = row.get("generation")
-        if isinstance(g, bool) or not isinstance(g, int) or g < 0:
-            raise ConfigError(f"{path}: line {k}: 'generation' must be a whole number >= 0, got {g!r}")
+        if strict and (isinstance(g, bool) or g not in want):
+            raise ConfigError(f"{path}: line {k}: 'generation' is {g!r}, expected {' or '.join(map(str, want))}")
         for key in numbers:
             v = row.get(key)
-            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or v != v
-                                  or abs(v) == float("inf")):
+            if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)) or abs(v) == float("inf")):
                 raise ConfigError(f"{path}: line {k}: '{key}' must be a finite number or null, got {v!r}")
         rows.append(row)
     return rows
+
+
+def _log_line(path: Path, k: int, line: str, strict: bool) -> dict | None:
+    """Line k of a generation log as a mapping; None for a line a kill cut short (not strict)."""
+    try:
+        row = json_strict(line)
+    except ValueError as exc:
+        if "finite" in str(exc):
+            raise ConfigError(f"{path}: line {k}: {exc}") from None
+        if strict:
+            raise ConfigError(f"{path}: line {k} is not JSON") from None
+        return None
+    except RecursionError:
+        raise ConfigError(f"{path}: line {k} is nested too deeply") from None
+    if not isinstance(row, dict):
+        if strict:
+            raise ConfigError(f"{path}: line {k} is not a JSON object")
+        return None
+    return row
 
 
 def _cut_short(cut: str, pending: list[dict]) -> bool:

@@ -91,9 +91,9 @@ def label_table(rows: list[dict]) -> tuple[list[dict], str]:
 
 
 def _jsonl(path: Path) -> list[dict]:
-    """A generation log, bounded and finite (analysis.kept.read_log); a line a kill cut short
+    """A generation log, bounded and finite (evolution.rundir.read_log); a line a kill cut short
     says nothing and is left out."""
-    from gacc_ros.analysis.kept import read_log
+    from gacc_ros.evolution.rundir import read_log
 
     return read_log(path, strict=False)
 

@@ -5,18 +5,9 @@ climb over the last generations.
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import numpy as np
 
 BAND = (0.1, 0.9)  # a metric that passes some pairs and refuses others (E-10b)
-
-
-def read_log(path: str | Path) -> list[dict]:
-    """The JSON lines of a run's generations.jsonl."""
-    with open(path, encoding="utf-8") as f:
-        return [json.loads(line) for line in f if line.strip()]
 
 
 def _moves(values: list) -> tuple[int, int]:
