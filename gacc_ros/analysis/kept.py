@@ -27,7 +27,7 @@ from pathlib import Path
 
 from gacc_ros import params as P
 from gacc_ros.errors import ConfigError, GaccError
-from gacc_ros.evolution.rundir import BEST_TEAM as BEST, DONE as MARKER, LOG, ROBOTS, ROWS, json_strict, read_log
+from gacc_ros.evolution.rundir import BEST_TEAM as BEST, DONE as MARKER, LOG, ROBOTS, ROWS, read_done, read_log
 from gacc_ros.params import MAX_LIFETIMES, MAX_RUNS, MAX_TEAM
 from gacc_ros.validation.files import read_text
 
@@ -173,12 +173,7 @@ def _plain_files(run_dir: Path) -> None:
 
 def _marker(run_dir: Path, expect: dict, grid: dict | None) -> dict:
     path = run_dir / MARKER
-    try:
-        marker = json_strict(read_text(path, "run marker", 1 << 20))
-    except (ValueError, RecursionError):
-        marker = None
-    if not isinstance(marker, dict) or not isinstance(marker.get("spec"), dict):
-        raise ConfigError(f"{path}: not a readable run marker")
+    marker = read_done(path)
     spec = marker["spec"]
     if set(spec) != set(SPEC_KEYS) or any(spec[k] != v for k, v in expect.items()) \
             or not _whole(spec["seed"], 0, 2**63 - 1):

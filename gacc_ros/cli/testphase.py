@@ -18,7 +18,7 @@ import argparse
 from pathlib import Path
 
 from gacc_ros.errors import ConfigError, GaccError
-from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, DONE, SHAPED, SHAPING
+from gacc_ros.evolution.rundir import BEST_TEAM, CHECKPOINT, DONE, SHAPED, SHAPING, read_done
 from gacc_ros.cli import _args as A
 from gacc_ros.validation.files import check_out_dir
 
@@ -79,8 +79,8 @@ def _experiment_run(run_dir: Path) -> dict:
     if grid_file is None or not grid_file.exists():
         raise ConfigError(f"{run_dir}: an experiment run whose experiment's {GRID_FILE} is missing "
                           f"(looked for {grid_file}); {WANTED}")
+    done = read_done(run_dir / DONE)
     try:
-        done = json.loads(read_text(run_dir / DONE, "run marker"))
         spec = done["spec"]
         run = {"method": spec["method"], "env": str(spec["env"]), "team_size": int(spec["team"]),
                "seed": int(spec["seed"]), "log": [{}] * int(done.get("generations", 0))}

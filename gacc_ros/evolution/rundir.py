@@ -5,7 +5,9 @@ A run folder of `gacc evolve` holds CHECKPOINT, LOG and BEST_TEAM (evolution/run
 them) and RECORDING (recording/bag_resume.py); a task folder of a shaping run the same three,
 its chain folder SHAPING and SHAPED (evolution/shaping_dir.py); an experiment run ROWS, ROBOTS
 and DONE (experiment/grid.py writes them, analysis/kept.py checks them). Each file is read and
-written by the module named beside it; the names live here, below them all.
+written by the module named beside it; the names live here, below them all, with the one reader
+of the files that several layers read: read_log (generations.jsonl of a finished run) and
+read_done (done.json).
 
 generations.jsonl holds one line per finished generation, each the checkpoint log's summary
 of that generation plus the seconds it took (and the caller's extra fields). A kill can only
@@ -148,6 +150,20 @@ def json_strict(text: str):
         raise ValueError(f"{const} is not a finite number")
 
     return json.loads(text, parse_constant=refuse)
+
+
+def read_done(path: Path) -> dict:
+    """An experiment run's marker, done.json: a bounded JSON mapping without NaN or infinities
+    whose 'spec' is a mapping (the run it records); else one ConfigError line."""
+    from gacc_ros.validation.files import read_text
+
+    try:
+        marker = json_strict(read_text(path, "run marker", 1 << 20))
+    except (ValueError, RecursionError):
+        marker = None
+    if not isinstance(marker, dict) or not isinstance(marker.get("spec"), dict):
+        raise ConfigError(f"{path}: not a readable run marker")
+    return marker
 
 
 def read_log(path: Path, strict: bool = True, numbers: tuple[str, ...] = ()) -> list[dict]:

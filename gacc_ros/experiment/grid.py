@@ -66,7 +66,7 @@ from gacc_ros import params as P
 from gacc_ros.analysis.writers import csv_text, write_csv
 from gacc_ros.io.atomic import write_atomic
 from gacc_ros.errors import ConfigError
-from gacc_ros.evolution.rundir import DONE as MARKER, ROBOTS, ROWS
+from gacc_ros.evolution.rundir import DONE as MARKER, ROBOTS, ROWS, read_done
 from gacc_ros.seeds import sub_seed
 
 RESULTS = "results.csv"
@@ -350,10 +350,8 @@ def run_state(run_dir: Path, spec: "GridRun | None" = None, grid: dict | None = 
     if not (d / MARKER).exists():
         return False, None
     try:
-        marker = json.loads(read_text(d / MARKER, "run marker"))
-    except (ConfigError, ValueError, RecursionError):
-        return False, f"{d / MARKER}: not a readable run marker"
-    if not isinstance(marker, dict):
+        marker = read_done(d / MARKER)
+    except ConfigError:  # unreadable in any way (bytes, JSON, shape): the run runs again
         return False, f"{d / MARKER}: not a readable run marker"
     if spec is not None and marker.get("spec") != dataclasses.asdict(spec):
         return False, f"{d / MARKER}: records another run ({marker.get('spec')!r})"
