@@ -118,6 +118,7 @@ def run(args) -> int:
     from gacc_ros import params as P
     from gacc_ros.analysis.studies import world_page
     from gacc_ros.analysis.studies import world_study as ws
+    from gacc_ros.evolution.rundir import BEST_TEAM, LOG
     from gacc_ros.io import weights as wio
     from gacc_ros.io.atomic import writing
 
@@ -143,15 +144,15 @@ def run(args) -> int:
     params = P.merge(P.defaults(), {"epochs": 2, "iterations": 1000}, "study")
     teams = {f"team {args.team.name}": base} if base is not None else {}
     for name, path in runs.items():
-        if (path / "best_team.json").is_file():
-            teams[f"fittest {name} team"] = wio.load(path / "best_team.json")[0]
+        if (path / BEST_TEAM).is_file():
+            teams[f"fittest {name} team"] = wio.load(path / BEST_TEAM)[0]
     print("study: reachability ...", file=sys.stderr, flush=True)
     reach = ws.reachability(params, args.env, args.robots, args.lifetimes, base_team=base)
     print("study: assembly rule ...", file=sys.stderr, flush=True)
     binding = ws.rule_binding(params)
     print("study: S and labels ...", file=sys.stderr, flush=True)
     dist = ws.s_distribution(params, args.env, args.robots, args.lifetimes, teams=teams)
-    logs = {name: ws.metric_log(path / "generations.jsonl") for name, path in runs.items()}
+    logs = {name: ws.metric_log(path / LOG) for name, path in runs.items()}
     data = {"reachability": reach, "rule_binding": binding, "s_distribution": dist, "metric_logs": logs}
     command = "gacc " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if Path(sys.argv[0]).name == "gacc" else "gacc study"
     world_page.write_world_study(args.out, data, args.env, args.robots, command, _reference(args))

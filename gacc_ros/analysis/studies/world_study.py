@@ -16,7 +16,6 @@ Four studies, each a pure function of its seeds (`gacc study` writes them as a p
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -141,8 +140,9 @@ def metric_log(path: str | Path) -> list[dict]:
     """A CONE run's generations.jsonl, reduced to the specialization metrics: GDM/SDM fractions,
     inter-population recombinations, GST, SST, mean S and the fittest team's fitness."""
     keys = ("generation", "best", "mean", "gst", "sst", "inter", "sdm_similar", "gdm_similar", "mean_S", "labels")
-    rows = [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
-    return [{k: row.get(k) for k in keys} for row in rows]
+    from gacc_ros.evolution.rundir import read_log
+
+    return [{k: row.get(k) for k in keys} for row in read_log(Path(path))]
 
 
 def moves(values: list) -> int:
