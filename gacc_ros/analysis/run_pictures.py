@@ -4,7 +4,6 @@ its bag (`gacc demo`'s arena.png)."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from gacc_ros.errors import ConfigError
@@ -50,9 +49,10 @@ def fitness_figure(log_path: Path, png: Path, env: str, method: str = "CONE") ->
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from gacc_ros.evolution.rundir import read_log
     from gacc_ros.task import capacity
 
-    rows = [json.loads(line) for line in Path(log_path).read_text().splitlines() if line.strip()]
+    rows = read_log(Path(log_path))
     gens = [r["generation"] for r in rows]
     fig, ax = plt.subplots(figsize=(6, 3.5), dpi=100)
     ax.plot(gens, [r["best"] for r in rows], "o-", label="the generation's fittest team")

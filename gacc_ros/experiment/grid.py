@@ -390,7 +390,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     from gacc_ros.analysis.protocol.test_phase import lifetime_rows, robot_rows, run_test_phase
     from gacc_ros.evaluation import make_evaluator
     from gacc_ros.evolution.start import RunSpec, start_or_resume
-    from gacc_ros.evolution.rundir import CHECKPOINT, LOG
+    from gacc_ros.evolution.rundir import CHECKPOINT, LOG, read_log
     from gacc_ros.task.capacity import max_placeable
 
     s = GridRun(**spec)
@@ -400,7 +400,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     init = None if init_controller is None else np.asarray(init_controller, dtype=np.float64)
     run = RunSpec(s.method, s.env, s.team, params, s.seed, params["generations"], init, source=str(d))
     res = start_or_resume(run, d, workers=workers, progress=False)
-    log = [json.loads(line) for line in (d / LOG).read_text().splitlines() if line.strip()]
+    log = read_log(d / LOG)
     evolve_s = float(sum(g.get("seconds", 0.0) for g in log))
     mp, exact = max_placeable(s.env)
     common = {"method": s.method, "env": s.env, "team": s.team, "run": s.run, "seed": s.seed,
