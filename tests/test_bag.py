@@ -186,6 +186,24 @@ def test_two_independent_readers_read_back_every_message(tmp_path, compression):
         assert back == msg
 
 
+def test_the_one_schema_decoder_reads_every_message_by_the_bags_own_definitions(tmp_path):
+    """bag_reader.schema_decoder, which the reader, the live view and the player share: one
+    decoder per definition, reading what was written without the installed types."""
+    from gacc_ros.io import bag_reader
+
+    bag = tmp_path / "run"
+    written = write_bag(bag)
+    raws = list(bag_reader.iter_raw(bag))
+    assert len(raws) == len(written)
+    for (topic, type_name, t_ns, msg), raw in zip(written, raws):
+        assert (raw.topic, raw.type_name, raw.t_ns) == (topic, type_name, t_ns)
+        assert_same(msg, bag_reader.decode_by_schema(raw.schema, raw.data), topic)
+        assert bag_reader.schema_decoder(raw.schema.name, raw.schema.data) is \
+            bag_reader.schema_decoder(type_name, msgdef.full_definition(type_name).encode())
+    with pytest.raises(BagError, match="no ros2msg schema"):
+        bag_reader.decode_by_schema(None, raws[0].data)
+
+
 def test_mcap_internals_are_those_of_the_locked_mcap(tmp_path):
     """write_batch reaches mcap's privates through bag_writer.mcap_internals only, by the names of
     the mcap version requirements.lock pins: a new mcap fails here first, by name."""

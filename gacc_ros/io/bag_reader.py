@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import importlib
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Iterable, Iterator
 
@@ -198,48 +199,56 @@ def _installed_matches(schema: Schema | None, type_name: str) -> bool:
     from gacc_ros.io.msgdef import full_definition
 
     try:
-        return schema.data.decode() == full_definition(type_name)
+        installed = full_definition(type_name)  # cached until msgdef.clear_caches
     except Exception:  # noqa: BLE001 - an installed type without its .msg files: use the bag's
+        return False
+    return _same_text(bytes(schema.data), installed)
+
+
+@lru_cache(maxsize=64)
+def _same_text(definition: bytes, installed: str) -> bool:
+    """definition == installed, once per pair (bytes and str keep their hashes)."""
+    try:
+        return definition.decode() == installed
+    except UnicodeDecodeError:
         return False
 
 
-class _Decoder:
-    """rclpy deserialization when the type is installed with the bag's definition; otherwise
-    mcap_ros2's decoder built from the definition in the bag (objects with the same field
-    names), so a bag can be read on a machine without our interface packages, and a bag
-    written with older definitions still reads as it was written."""
+@lru_cache(maxsize=64)
+def schema_decoder(type_name: str, definition: bytes):
+    """The one decoder of CDR messages by a ros2msg definition (a bag's schema, a channel's):
+    bytes -> an object with the definition's field names, built by mcap_ros2 once per process
+    and definition. It needs no rclpy and no installed type, so it reads a bag of types not
+    installed here and a bag written with older definitions as it was written. A definition
+    that does not parse raises mcap_ros2's error."""
+    from mcap_ros2.decoder import DecoderFactory
 
-    def __init__(self):
-        # keyed by the schema's name and text (bytes cache their hash): files of one bag may
-        # number their schemas differently
-        self._dynamic: dict[tuple[str, bytes], object] = {}
-        self._same: dict[tuple[str, bytes, str], bool] = {}
+    return DecoderFactory().decoder_for("cdr", Schema(id=0, name=type_name, encoding="ros2msg", data=definition))
 
-    def __call__(self, raw: RawMessage):
-        cls = message_class(raw.type_name) if raw.type_name else None
-        if cls is not None and raw.schema is not None:
-            key = (raw.schema.name, raw.schema.data, raw.type_name)
-            if key not in self._same:
-                self._same[key] = _installed_matches(raw.schema, raw.type_name)
-            cls = cls if self._same[key] else None
-        if cls is not None:
-            from rclpy.serialization import deserialize_message
 
-            return deserialize_message(raw.data, cls)
-        if raw.schema is None:
-            raise BagError(f"topic {raw.topic} has no schema; cannot decode it")
-        key = (raw.schema.name, raw.schema.data)
-        if key not in self._dynamic:
-            from mcap_ros2.decoder import DecoderFactory
+def decode_by_schema(schema: Schema | None, data):
+    """A message decoded by its own schema (`schema_decoder`); BagError without a ros2msg one."""
+    if schema is None or schema.encoding != "ros2msg":
+        raise BagError(f"no ros2msg schema to decode a message by ({schema.encoding if schema else 'none'})")
+    return schema_decoder(schema.name, bytes(schema.data))(bytes(data))
 
-            self._dynamic[key] = DecoderFactory().decoder_for("cdr", raw.schema)
-        return self._dynamic[key](raw.data)
+
+def decode(raw: RawMessage):
+    """A bag's message: rclpy's deserialization when the type is installed with the bag's
+    definition, else decoded by the bag's own schema (`schema_decoder`, the same field names)."""
+    cls = message_class(raw.type_name) if raw.type_name else None
+    if cls is not None and _installed_matches(raw.schema, raw.type_name):
+        from rclpy.serialization import deserialize_message
+
+        return deserialize_message(raw.data, cls)
+    if raw.schema is None:
+        raise BagError(f"topic {raw.topic} has no schema; cannot decode it")
+    return decode_by_schema(raw.schema, raw.data)
 
 
 def read_messages(bag_path, topics: Iterable[str] | None = None,
                   allow_truncated: bool = False) -> Iterator[tuple[str, str, int, object]]:
     """Yield (topic, type_name, t_ns, message) for every message of the bag."""
-    decode = _Decoder()
     for raw in iter_raw(bag_path, topics, allow_truncated):
         try:
             msg = decode(raw)

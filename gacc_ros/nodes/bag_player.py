@@ -17,7 +17,7 @@ import time
 import yaml
 
 from gacc_ros.errors import BagError
-from gacc_ros.io.bag_reader import bag_info, iter_raw, message_class, type_change
+from gacc_ros.io.bag_reader import bag_info, decode_by_schema, iter_raw, message_class, type_change
 
 
 def qos_from_yaml(text: str):
@@ -52,20 +52,6 @@ def qos_from_yaml(text: str):
         liveliness_lease_duration=dur(p.get("liveliness_lease_duration")),
         avoid_ros_namespace_conventions=bool(p.get("avoid_ros_namespace_conventions", False)),
     )
-
-
-class _BagSchemaDecoder:
-    """Decodes a raw message by the definition in the bag (mcap_ros2), one decoder per schema."""
-
-    def __init__(self):
-        self._decoders: dict[bytes, object] = {}
-
-    def __call__(self, raw):
-        if raw.schema.data not in self._decoders:
-            from mcap_ros2.decoder import DecoderFactory
-
-            self._decoders[raw.schema.data] = DecoderFactory().decoder_for("cdr", raw.schema)
-        return self._decoders[raw.schema.data](raw.data)
 
 
 def due(t_ns: int, first_ns: int, rate: float) -> float:
@@ -143,7 +129,6 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
                       "(source its install/setup.sh)", file=sys.stderr)
                 continue
             pubs[name] = node.create_publisher(cls, name, qos_from_yaml(t.qos))
-        decode = _BagSchemaDecoder()
         time.sleep(max(0.0, delay_s))
         t_from = info.start_ns + int(start_s * 1e9)
         count, first, wall0 = 0, None, time.monotonic()
@@ -156,7 +141,7 @@ def replay(bag, rate=1.0, start_s=0.0, topics=None, delay_s=0.5, linger_s=1.0, n
             if wait > 0:
                 time.sleep(wait)
             if raw.topic in changed:
-                pubs[raw.topic].publish(converted(decode(raw), message_class(raw.type_name)))
+                pubs[raw.topic].publish(converted(decode_by_schema(raw.schema, raw.data), message_class(raw.type_name)))
             else:
                 pubs[raw.topic].publish(raw.data)
             count += 1

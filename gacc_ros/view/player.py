@@ -52,7 +52,6 @@ def bag_topics(bag) -> list[tuple[str, str, str]]:
     """(topic, type, schema text) of every channel of a complete bag, from its summaries; each
     schema a ROS type name with UTF-8 text that parses (the view decodes states with it)."""
     from mcap.reader import SeekingReader
-    from mcap_ros2.decoder import DecoderFactory
 
     out = {}
     for path in bag_reader.bag_files(bag):
@@ -73,8 +72,9 @@ def bag_topics(bag) -> list[tuple[str, str, str]]:
                 raise BagError(f"{where}: schema name {schema.name!r} is not a ROS type (package/msg/Type)")
             try:
                 text = schema.data.decode("utf-8")
-                with contextlib.redirect_stderr(io.StringIO()):  # its parser prints the bad line, then raises
-                    DecoderFactory().decoder_for(channel.message_encoding, schema)
+                if channel.message_encoding == "cdr":
+                    with contextlib.redirect_stderr(io.StringIO()):  # its parser prints the bad line, then raises
+                        bag_reader.schema_decoder(schema.name, schema.data)
             except UnicodeDecodeError as exc:
                 raise BagError(f"{where}: schema {schema.name} is not UTF-8 text (bad byte at offset {exc.start})") \
                     from None
@@ -121,14 +121,12 @@ def _check_run(bag, raw) -> None:
     """A /gacc/run message: JSON whose 'params' are a run's parameters, within range."""
     import json
 
-    from mcap_ros2.decoder import DecoderFactory
-
     from gacc_ros import params as P
     from gacc_ros.errors import GaccError
 
     where = f"{Path(bag)}: /gacc/run at {raw.t_ns} ns"
     try:
-        info = json.loads(DecoderFactory().decoder_for("cdr", raw.schema)(raw.data).data)
+        info = json.loads(bag_reader.decode_by_schema(raw.schema, raw.data).data)
     except Exception as exc:  # noqa: BLE001 - a payload that is no std_msgs/String of JSON
         raise BagError(f"{where}: not a std_msgs/String of JSON ({type(exc).__name__})") from None
     params = info.get("params", {}) if isinstance(info, dict) else None

@@ -18,7 +18,7 @@ import time
 
 from gacc_ros.errors import BagError, GaccError
 from gacc_ros.interface import topics
-from gacc_ros.io import msgdef
+from gacc_ros.io import bag_reader, msgdef
 from gacc_ros.view.scene import Geometry, scene_update
 
 SCENE = "/world/scene"
@@ -87,7 +87,7 @@ class LiveView:
 
         self._scene = SceneUpdateChannel(SCENE, context=self._ctx)
         self._channels: dict[str, object] = {}
-        self._decoders: dict[str, object] = {}
+        self._schemas: dict[str, tuple[str, bytes]] = {}  # topic -> (type, definition), to decode by
         self._lock = threading.Lock()  # the player thread and the evolution thread both publish
         self.geometry = Geometry.of(params)
         self._last_scene = -1.0
@@ -108,7 +108,7 @@ class LiveView:
             schema = self._fox.Schema(name=type_name, encoding="ros2msg", data=text.encode("utf-8"))
             channel = self._channels[topic] = self._fox.Channel(topic, schema=schema, message_encoding="cdr",
                                                                 context=self._ctx)
-            self._decoders[topic] = (type_name, text)
+            self._schemas[topic] = (type_name, text.encode("utf-8"))
         return channel
 
     # -- messages ---------------------------------------------------------------------------
@@ -146,15 +146,7 @@ class LiveView:
 
     def _decode(self, topic: str, data: bytes):
         """A message as an object with its field names, from the channel's schema (mcap_ros2; no rclpy)."""
-        entry = self._decoders[topic]
-        if isinstance(entry, tuple):
-            from mcap.records import Schema
-            from mcap_ros2.decoder import DecoderFactory
-
-            type_name, text = entry
-            schema = Schema(id=1, name=type_name, encoding="ros2msg", data=text.encode("utf-8"))
-            entry = self._decoders[topic] = DecoderFactory().decoder_for("cdr", schema)
-        return entry(bytes(data))
+        return bag_reader.schema_decoder(*self._schemas[topic])(bytes(data))
 
     def _read_run(self, data: bytes) -> None:
         """A run's settings (/gacc/run, std_msgs/String of JSON) fix the arena the scene draws."""
