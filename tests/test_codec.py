@@ -164,24 +164,47 @@ std_msgs/Header header
 
 
 def test_a_value_for_an_added_field_is_one_edit(definitions, monkeypatch):
-    """The field's value is stated once, in messages.<type>_fields (the edit is simulated here:
-    half the robot index, the step plus a quarter): the graph's per-step bytes and the batch
-    recorder carry it (rclpy's builder would too once `make setup` rebuilt gacc_msgs)."""
+    """A RobotSensors field's value is stated once, in messages.sensors_fields (the edit is
+    simulated here: half the robot index): the graph's per-step bytes and the batch recorder
+    carry it (rclpy's builder would too once `make setup` rebuilt gacc_msgs)."""
     from gacc_ros.interface import messages
 
     definitions("RobotSensors", "uint32 robot_id", "float64 throwaway")
-    definitions("MotorCommand", "uint8 action", "float64 throwaway")
-    sensors_fields, command_fields = messages.sensors_fields, messages.command_fields
+    sensors_fields = messages.sensors_fields
     monkeypatch.setattr(messages, "sensors_fields", lambda step, robot, *rest: {
         **sensors_fields(step, robot, *rest), "throwaway": np.asarray(robot) * 0.5})
-    monkeypatch.setattr(messages, "command_fields", lambda step, *rest: {
-        **command_fields(step, *rest), "throwaway": np.asarray(step) + 0.25})
-    store = _typestore(SENSORS, COMMAND)
+    store = _typestore(SENSORS)
     encoded = _encoded()
     for data in encoded[SENSORS]:
         got = store.deserialize_cdr(data, SENSORS)
         assert got.throwaway == got.robot_id * 0.5
-    for data in encoded[COMMAND]:
-        got = store.deserialize_cdr(data, COMMAND)
-        assert got.throwaway == got.step + 0.25
     assert len({store.deserialize_cdr(d, SENSORS).throwaway for d in encoded[SENSORS]}) > 5
+
+
+def _msg_defs_fields(type_name: str) -> list[str]:
+    """The fields of a gacc_msgs type in msg_defs/ (the source the package is built from), but its header."""
+    from gacc_ros.io import msgdef
+
+    pkg, _, name = type_name.split("/")
+    text = (ROOT / "msg_defs" / pkg / "msg" / f"{name}.msg").read_text()
+    return [f.name for f in msgdef.parse(text, pkg) if f.name != "header"]
+
+
+def test_the_command_arguments_name_every_field_of_the_definition():
+    """messages.COMMAND_ARGUMENTS, the data the per-step command packer is laid out from: one
+    argument of command_fields per field, each field of msg_defs' MotorCommand once."""
+    import inspect
+
+    from gacc_ros.interface import messages
+
+    stated = messages.COMMAND_ARGUMENTS
+    assert sorted(stated) == sorted(_msg_defs_fields(COMMAND)) and len(set(stated)) == len(stated)
+    assert len(inspect.signature(messages.command_fields).parameters) == len(stated)
+    assert list(messages.command_fields(1, 2, 3, 4).items()) == list(zip(stated, (1, 2, 3, 4)))
+
+
+def test_the_sensors_fields_name_every_field_of_the_definition():
+    from gacc_ros.interface import messages
+
+    stated = messages.sensors_fields(0, 0, np.zeros(16), 0, 0, -1, 0)
+    assert sorted(stated) == sorted(_msg_defs_fields(SENSORS))

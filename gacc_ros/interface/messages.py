@@ -89,10 +89,18 @@ def sensor_inputs(msg) -> np.ndarray:
     return out
 
 
+# The MotorCommand field each argument of `command_fields` fills, in argument order, each
+# argument one field as given: the per-step packer (wire.CommandWire) is laid out from this
+# tuple, and tests/test_codec.py checks it names every field of msg_defs' MotorCommand but
+# the header (a field added there needs its line here).
+COMMAND_ARGUMENTS = ("step", "robot_id", "outputs", "action")
+
+
 def command_fields(step, robot, outputs, action) -> dict:
-    """MotorCommand's fields but its header (read by `command`, wire.CommandWire and
-    recording/batch_encode): outputs (..., 4) MO-0..MO-3, action their argmax (paper 3.3.5)."""
-    return {"step": step, "robot_id": robot, "action": action, "outputs": outputs}
+    """MotorCommand's fields but its header (`COMMAND_ARGUMENTS`; read by `command`,
+    wire.CommandWire and recording/batch_encode): outputs (..., 4) MO-0..MO-3, action their
+    argmax (paper 3.3.5)."""
+    return dict(zip(COMMAND_ARGUMENTS, (step, robot, outputs, action)))
 
 
 def command(step: int, robot: int, outputs_row, action: int, answers=None, seconds: float = 0.0):

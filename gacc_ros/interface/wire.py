@@ -204,18 +204,6 @@ def _columns(values, n: int) -> list:
     return out
 
 
-def _argument_paths(fields, arity: int) -> tuple | None:
-    """The field each argument of `fields` (messages.<type>_fields) goes to, in argument order,
-    when each argument is one field as given (none computed, none left out); else None."""
-    probes = [object() for _ in range(arity)]
-    try:
-        found = {id(v): path for path, v in fields(*probes).items()}
-    except TypeError:  # a value computed from an argument
-        return None
-    paths = tuple(found.get(id(p)) for p in probes)
-    return paths if None not in paths and len(found) == arity else None
-
-
 class SensorsWire(_Codec):
     """gacc_msgs/RobotSensors."""
 
@@ -244,20 +232,15 @@ class CommandWire(_Codec):
 
     def __init__(self):
         super().__init__("gacc_msgs/msg/MotorCommand", CommandView, {"outputs": 4})
-        # one command a robot and step: a packer in messages.command_fields' argument order, read
-        # once, spares a dict a message
-        paths = _argument_paths(messages.command_fields, 4)
-        self._direct = None if paths is None else self.packers(paths)
+        # one command a robot and step: a packer in the arguments' order spares a dict a message
+        self._direct = self.packers(messages.COMMAND_ARGUMENTS)
 
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
         """The bytes of messages.command(...) answering the decoded sensors `answers`."""
         frame, outputs = answers.frame, (outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
                                          else [float(v) for v in outputs_row])
-        if self._direct is not None:
-            return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,
-                                            int(action))
-        fields = messages.command_fields(int(step), int(robot), outputs, int(action))
-        return self.packers(tuple(fields))[len(frame)](answers.sec, answers.nanosec, frame, *fields.values())
+        return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,
+                                        int(action))
 
 
 class ClockWire:
