@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from tests.generated_msgs import ROOT, gm  # noqa: F401
+from tests.generated_msgs import ROOT, command_msg, gm, sensors_msg  # noqa: F401
 
 pytestmark = [pytest.mark.fast]
 
@@ -189,10 +189,10 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
         if t < I:
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                want = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                want = sensors_msg(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
                                         messages.carried_type(k, btype), float(step_s[t]))
                 same(robot_message(t, 2 * i), want)
-                same(robot_message(t, 2 * i + 1), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
+                same(robot_message(t, 2 * i + 1), command_msg(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
     assert len(shapes) > 5  # the groups by shape were exercised
 
 
@@ -215,10 +215,10 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
             break
         for i in range(n):
             k = int(rec.carrying[0, t, i])
-            sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+            sensed = sensors_msg(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
                                       messages.carried_type(k, btype), now)  # stamped as the step's /clock
             bag.write(topics.sensors_topic(i), sensed, ns)
-            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
+            bag.write(topics.command_topic(i), command_msg(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
                                                                 answers=sensed), ns)
 
 

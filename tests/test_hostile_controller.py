@@ -33,10 +33,10 @@ def malformed(robot: int) -> dict[str, bytes]:
     processes before any subscriber sees it (83 bytes never arrived; 80 do)."""
     from rclpy.serialization import serialize_message
 
-    from gacc_ros.interface import messages
+    from tests.generated_msgs import command_msg
 
-    good = serialize_message(messages.command(0, robot, [0.9, 0.1, 0.1, 0.1], 0))
-    five = serialize_message(messages.command(0, robot, [0.9, 0.1, 0.1, 0.1, 0.1], 0))
+    good = serialize_message(command_msg(0, robot, [0.9, 0.1, 0.1, 0.1], 0))
+    five = serialize_message(command_msg(0, robot, [0.9, 0.1, 0.1, 0.1, 0.1], 0))
     outputs_len = len(good) - 4 * 8 - 4  # the outputs sequence's length field
 
     def put(fmt: str, at: int, value: int) -> bytes:

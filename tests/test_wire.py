@@ -1,6 +1,7 @@
-"""The graph's per-step messages as bytes (interface/wire.py) against the message builders and
-rclpy's serializer: what world_node and controller_node publish raw is what they published as
-messages, and what they take raw decodes to the fields rclpy would give."""
+"""The graph's per-step messages as bytes (interface/wire.py) against rclpy's own serializer of
+messages whose fields are set by name (tests/generated_msgs.py): what world_node and
+controller_node publish raw is what rclpy would publish, and what they take raw decodes to the
+fields rclpy would give."""
 
 from __future__ import annotations
 
@@ -9,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from tests.generated_msgs import gm  # noqa: F401
+from tests.generated_msgs import command_msg, gm, sensors_msg  # noqa: F401
 
 pytestmark = [pytest.mark.fast]
 
@@ -26,7 +27,7 @@ def _same(data: bytes, msg) -> bool:
     return got.size == ref.size and np.array_equal(got[layout.defined], ref[layout.defined])
 
 
-def test_sensors_of_a_step_are_the_messages_the_builder_makes(ros_workspace):
+def test_sensors_of_a_step_are_rclpys_messages_of_those_values(ros_workspace):
     from gacc_ros.interface import messages, wire
 
     rng = np.random.default_rng(5)
@@ -38,7 +39,7 @@ def test_sensors_of_a_step_are_the_messages_the_builder_makes(ros_workspace):
     datas = wire.SensorsWire().encode(17, inputs, light, grip, carried, btype, 2**31 + 0.3)
     assert len(datas) == n
     for i, data in enumerate(datas):
-        want = messages.sensors(17, i, inputs[i], light[i], grip[i], carried[i], messages.carried_type(carried[i], btype),
+        want = sensors_msg(17, i, inputs[i], light[i], grip[i], carried[i], messages.carried_type(carried[i], btype),
                                 2**31 + 0.3)
         assert _same(data, want), i
 
@@ -46,11 +47,11 @@ def test_sensors_of_a_step_are_the_messages_the_builder_makes(ros_workspace):
 def test_sensors_decode_to_rclpys_fields_from_any_sender(ros_workspace):
     from rclpy.serialization import serialize_message
 
-    from gacc_ros.interface import messages, wire
+    from gacc_ros.interface import wire
 
     codec = wire.SensorsWire()
     for frame in ("robot_3/base_link", "", "epuck1/base_link"):  # another sender's frame: another layout
-        m = messages.sensors(4, 3, np.linspace(0, 1, 16), 2, 1, 7, 1, 0.5)
+        m = sensors_msg(4, 3, np.linspace(0, 1, 16), 2, 1, 7, 1, 0.5)
         m.header.frame_id = frame
         v = codec.decode(serialize_message(m))
         assert (v.step, v.robot_id, v.light_setting, v.gripper_setting, v.carried_type, v.carried_block) == (4, 3, 2, 1, 1, 7)
@@ -61,16 +62,16 @@ def test_sensors_decode_to_rclpys_fields_from_any_sender(ros_workspace):
 def test_a_command_answers_the_sensors_it_decoded(ros_workspace):
     from rclpy.serialization import serialize_message
 
-    from gacc_ros.interface import messages, wire
+    from gacc_ros.interface import wire
 
-    sensors = messages.sensors(9, 11, np.zeros(16), 1, 1, -1, 0, 12.25)
+    sensors = sensors_msg(9, 11, np.zeros(16), 1, 1, -1, 0, 12.25)
     answers = wire.SensorsWire().decode(serialize_message(sensors))
     outputs = [0.1, math.nan, 1.0, 5e-324]
     data = wire.CommandWire().encode(9, 11, outputs, 2, answers)
-    assert _same(data, messages.command(9, 11, outputs, 2, answers=sensors))
+    assert _same(data, command_msg(9, 11, outputs, 2, answers=sensors))
     sensors.header.frame_id = ""  # a sender without frames: an empty string has no bytes to write
     unframed = wire.CommandWire().encode(9, 11, outputs, 2, wire.SensorsWire().decode(serialize_message(sensors)))
-    assert _same(unframed, messages.command(9, 11, outputs, 2, answers=sensors))
+    assert _same(unframed, command_msg(9, 11, outputs, 2, answers=sensors))
     back = wire.CommandWire().decode(data)
     assert (back.step, back.robot_id, back.action) == (9, 11, 2)
     assert np.array_equal(back.outputs, outputs, equal_nan=True)
@@ -85,10 +86,10 @@ def test_a_command_of_another_layout_falls_back_to_rclpy_and_is_refused(ros_work
 
     for outputs, why in (([0.2, 0.3, 0.4], "outputs has 3 values"), ([0.1] * 5, "outputs has 5 values"),
                          ([0.1, 0.2, math.inf, 0.0], "NaN or infinity")):
-        v = wire.CommandWire().decode(serialize_message(messages.command(2, 0, outputs, 1)))
+        v = wire.CommandWire().decode(serialize_message(command_msg(2, 0, outputs, 1)))
         assert list(v.outputs) == outputs
         assert why in messages.check_command(v, 0)
-    good = wire.CommandWire().decode(serialize_message(messages.command(2, 0, [0.1, 0.2, 0.3, 0.4], 3)))
+    good = wire.CommandWire().decode(serialize_message(command_msg(2, 0, [0.1, 0.2, 0.3, 0.4], 3)))
     assert messages.check_command(good, 0) is None
     assert "robot_id 0 on robot 1's topic" in messages.check_command(good, 1)
 
@@ -121,15 +122,15 @@ def test_tf_batch_is_the_one_message_encoding_per_step(ros_workspace):
 def test_a_record_refuses_bytes_of_another_layout(ros_workspace):
     from rclpy.serialization import serialize_message
 
-    from gacc_ros.interface import cdr, messages
+    from gacc_ros.interface import cdr
 
     record = cdr.Record(cdr.Layout(gm.MotorCommand, {"header": {"frame_id": 17}, "outputs": 4}))
-    ok = serialize_message(messages.command(1, 0, [0.1] * 4, 0))
+    ok = serialize_message(command_msg(1, 0, [0.1] * 4, 0))
     assert record.unpack(ok)["outputs"] == (0.1,) * 4
     with pytest.raises(ValueError, match="bytes, this layout has"):
         record.unpack(ok[:-8])
     # same size, other lengths: a frame_id 8 bytes longer and 1 output fewer
-    other = messages.command(1, 0, [0.1] * 3, 0)
+    other = command_msg(1, 0, [0.1] * 3, 0)
     other.header.frame_id = "robot_0/base_link_extra_"
     data = serialize_message(other)
     assert len(data) == record.size
@@ -159,12 +160,47 @@ def test_a_frame_length_the_message_cannot_hold_goes_to_rclpy(ros_workspace):
     builds no layout (rclpy's deserializer gets it and refuses it)."""
     from rclpy.serialization import serialize_message
 
-    from gacc_ros.interface import messages, wire
+    from gacc_ros.interface import wire
 
-    data = bytearray(serialize_message(messages.sensors(1, 0, np.zeros(16), 0, 0, -1, 0)))
+    data = bytearray(serialize_message(sensors_msg(1, 0, np.zeros(16), 0, 0, -1, 0)))
     data[12:16] = (2**31).to_bytes(4, "little")
     codec = wire.SensorsWire()
     assert codec.values(bytes(data)) is None
     with pytest.raises(ValueError, match="bytes that are no RobotSensors"):
         codec.decode(bytes(data))
     assert not codec._unpackers  # no layout was built for it
+
+
+def test_one_message_is_the_batch_of_steps_message(ros_workspace):
+    """Each codec's one-message encoder (struct) writes its batch encoder's (numpy) bytes of
+    that robot and step, frame prefixes and both frame_id lengths included."""
+    from gacc_ros.interface import messages, wire
+    from gacc_ros.recording.batch_encode import _per_robot_step
+
+    rng = np.random.default_rng(11)
+    I, n = 3, 12
+    inputs, light, grip = rng.random((I, n, 16)), rng.integers(0, 3, (I, n)), rng.integers(0, 3, (I, n))
+    carried, btype = rng.integers(-1, 6, (I, n)), rng.integers(0, 2, 6)
+    outputs, actions = rng.random((I, n, 4)), rng.integers(0, 4, (I, n))
+    seconds = np.array([0.0, 0.1, 2**31 + 0.3])
+    steps, robots = np.arange(I)[:, None], np.arange(n)[None, :]
+
+    def flat(fields: dict) -> dict:  # as the recorder flattens them: (I * n, k), step-major
+        return _per_robot_step(fields, I, n)
+
+    for prefix in ("", "teamA/"):
+        sensors = wire.SensorsWire(prefix)
+        batch = sensors.encode_steps(flat(messages.sensors_fields(steps, robots, inputs, light, grip, carried,
+                                                                  messages.carried_types(carried, btype))),
+                                     I, n, seconds)
+        assert len(batch) == 2  # robot_9 and robot_10: two frame_id lengths
+        for t in range(I):
+            one = sensors.encode(t, inputs[t], light[t], grip[t], carried[t], btype, seconds[t])
+            assert [row.tobytes() for group, data in batch for row in data[t]] == one
+    commands = wire.CommandWire()
+    batch = commands.encode_steps(flat(messages.command_fields(steps, robots, outputs, actions)), I, n, seconds)
+    for t in range(I):
+        answers = [wire.SensorsWire().decode(d) for d in wire.SensorsWire().encode(t, inputs[t], light[t], grip[t],
+                                                                                   carried[t], btype, seconds[t])]
+        one = [commands.encode(t, i, outputs[t, i], int(actions[t, i]), answers[i]) for i in range(n)]
+        assert [row.tobytes() for group, data in batch for row in data[t]] == one

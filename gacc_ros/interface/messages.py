@@ -51,22 +51,13 @@ def header(seconds: float, frame_id: str):
 
 def sensors_fields(step, robot, inputs, light_setting, gripper_setting, carried_block, carried_type) -> dict:
     """RobotSensors' fields but its header: the one statement of which value goes where, read by
-    `sensors`, wire.SensorsWire and recording/batch_encode. Scalars for one robot, or arrays
+    wire.SensorsWire and recording/batch_encode. Scalars for one robot, or arrays
     with leading axes for many at once; inputs (..., 16): 8 IR then 8 light readings (paper
     3.3.1, 3.3.2); carried_type 0 none, 1 A, 2 B."""
     inputs = np.asarray(inputs)
     return {"step": step, "robot_id": robot, "ir": inputs[..., :8], "light": inputs[..., 8:16],
             "light_setting": light_setting, "gripper_setting": gripper_setting, "carried_type": carried_type,
             "carried_block": carried_block}
-
-
-def sensors(step: int, robot: int, inputs_row, light_setting: int, gripper_setting: int, carried_block: int,
-            carried_type: int, seconds: float = 0.0):
-    """RobotSensors (`sensors_fields`) of one robot, stamped with the step's simulated time [s]
-    in the robot's frame."""
-    m = _msgs().RobotSensors(header=header(seconds, tf.robot_frame(robot)))
-    return fill(m, sensors_fields(step, robot, inputs_row, light_setting, gripper_setting, carried_block,
-                                  carried_type))
 
 
 def carried_type(block: int, btype) -> int:
@@ -97,17 +88,9 @@ COMMAND_ARGUMENTS = ("step", "robot_id", "outputs", "action")
 
 
 def command_fields(step, robot, outputs, action) -> dict:
-    """MotorCommand's fields but its header (`COMMAND_ARGUMENTS`; read by `command`,
-    wire.CommandWire and recording/batch_encode): outputs (..., 4) MO-0..MO-3, action their
-    argmax (paper 3.3.5)."""
+    """MotorCommand's fields but its header (`COMMAND_ARGUMENTS`; read by wire.CommandWire and
+    recording/batch_encode): outputs (..., 4) MO-0..MO-3, action their argmax (paper 3.3.5)."""
     return dict(zip(COMMAND_ARGUMENTS, (step, robot, outputs, action)))
-
-
-def command(step: int, robot: int, outputs_row, action: int, answers=None, seconds: float = 0.0):
-    """MotorCommand for a step; its header is that of the RobotSensors it answers (`answers`),
-    else robot's frame at `seconds`."""
-    m = _msgs().MotorCommand(header=header(seconds, tf.robot_frame(robot)) if answers is None else answers.header)
-    return fill(m, command_fields(step, robot, outputs_row, action))
 
 
 def command_fault(msg, robot: int) -> tuple[str, str] | None:

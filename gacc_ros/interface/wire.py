@@ -1,10 +1,11 @@
-"""The graph's per-step messages as CDR bytes: what world_node, controller_node and
+"""The per-robot and per-step messages as CDR bytes: what world_node, controller_node and
 the graph evaluator publish and take with rclpy's raw publish/subscribe, so that no Python
-message is built or converted per robot and step.
+message is built or converted per robot and step, and what the recorder writes of a recorded
+epoch's sensors and commands. RobotSensors and MotorCommand have one codec each
+(`SensorsWire`, `CommandWire`): a batch of steps and one message, from the same layouts.
 
-Each codec gives the bytes `rclpy.serialization.serialize_message` gives for the message
-`gacc_ros.interface.messages` builds from the same values, on every byte CDR defines (padding is
-zero; tests/test_wire.py), and decodes to
+Each codec gives the bytes `rclpy.serialization.serialize_message` gives for a message of the
+same values, on every byte CDR defines (padding is zero; tests/test_wire.py), and decodes to
 a view with the message's field names (`msg.step`, `msg.ir`, ...), so the validators
 (`messages.check_command`, `validation.sensors`) read either. A message of another layout (a
 MotorCommand with a wrong number of outputs, say) falls back to rclpy's deserializer.
@@ -29,24 +30,6 @@ _FRAME_LEN = slice(12, 16)  # CDR header (4), stamp (8), then frame_id's length 
 layout = cdr.layout  # recording/batch_encode.py takes its layouts from here too
 
 
-def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
-    """A per-robot message (RobotSensors, MotorCommand) of every (step, robot), stamped seconds[t]
-    in robot i's frame, as (robots, (I, k, size) uint8) per group of robots whose frame_ids
-    have one length (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1.
-    vals: path -> (I * n, k) values, step-major."""
-    sec, nsec = messages.stamps(np.asarray(seconds)[:I])
-    out = []
-    for size, robots, frames in _frame_groups(n):
-        lay = layout(msg_type, {**shape, "header": {"frame_id": size}})
-        k = len(frames)
-        values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
-        values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
-        values["header.stamp.nanosec"] = np.repeat(nsec, k)[:, None]
-        values["header.frame_id"] = np.tile(frames, (I, 1))
-        out.append((robots, lay.encode(values, I * k).reshape(I, k, -1)))
-    return out
-
-
 @functools.lru_cache(maxsize=16)
 def _robot_ids(n: int) -> list[int]:
     return list(range(n))
@@ -58,9 +41,9 @@ def _robot_frames(n: int, prefix: str = "") -> list[bytes]:
 
 
 @functools.lru_cache(maxsize=16)
-def _frame_groups(n: int) -> list:
+def _frame_groups(n: int, prefix: str = "") -> list:
     """(frame_id length, its robots, their frame_ids (k, length) uint8) per length, n robots."""
-    frames = _robot_frames(n)
+    frames = _robot_frames(n, prefix)
     out = []
     for size in sorted({len(f) for f in frames}):
         ids = [i for i in range(n) if len(frames[i]) == size]
@@ -83,14 +66,16 @@ class _Packers(dict):
 
 
 class _Codec:
-    """One message type's per-step codec, laid out from its definition (interface/codec.py):
-    packers of the header and the fields messages.<type>_fields gives, and an unpacker of
-    every leaf into a view, per frame_id length (and fixed sequence lengths), built on first
-    use."""
+    """One per-robot message type's codec, laid out from its definition (interface/codec.py)
+    once per frame_id length (and fixed sequence lengths): the robots' messages of many steps
+    at once with numpy (`encode_steps`, `cdr.Layout`: the recorder), and one message with one
+    struct call (`cdr.Record` of the same layout: the graph's per-step packers and the
+    unpacker of every leaf into a view), byte for byte the batch's message. Built on first use."""
+
+    frame_prefix = ""  # before each robot's frame (a namespaced world's, tf.py)
 
     def __init__(self, type_name: str, view_base: type, sequences: dict | None = None):
         self.type_name = type_name
-        self.cls = cdr.message_class(type_name)  # rclpy's, for messages of other layouts
         self.sequences = dict(sequences or {})
         self.FIELDS = tuple(self._layout(0).leaves)  # every leaf, in message order
         self.View = _view(view_base, self.FIELDS)
@@ -102,6 +87,27 @@ class _Codec:
 
     def record(self, frame_len: int) -> cdr.Record:
         return cdr.Record(self._layout(frame_len))
+
+    @functools.cached_property
+    def cls(self):
+        """rclpy's class, for messages of other layouts (read only when one comes)."""
+        return cdr.message_class(self.type_name)
+
+    def encode_steps(self, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
+        """Every robot's message of I steps, step t stamped seconds[t] in robot i's frame, as
+        (robots, (I, k, size) uint8) per group of robots whose frame_ids have one length
+        (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1. vals: path -> (I * n,
+        k) values, step-major (messages.<type>_fields of the steps)."""
+        sec, nsec = messages.stamps(np.asarray(seconds)[:I])
+        out = []
+        for size, robots, frames in _frame_groups(n, self.frame_prefix):
+            k = len(frames)
+            values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
+            values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
+            values["header.stamp.nanosec"] = np.repeat(nsec, k)[:, None]
+            values["header.frame_id"] = np.tile(frames, (I, 1))
+            out.append((robots, self._layout(size).encode(values, I * k).reshape(I, k, -1)))
+        return out
 
     def packers(self, paths: tuple) -> _Packers:
         """frame_id length -> pack(sec, nanosec, frame, *values of paths) -> bytes."""
@@ -209,12 +215,12 @@ class SensorsWire(_Codec):
 
     def __init__(self, frame_prefix: str = ""):
         super().__init__("gacc_msgs/msg/RobotSensors", SensorsView)
-        self.frame_prefix = frame_prefix  # before each robot's frame (a namespaced world's, tf.py)
+        self.frame_prefix = frame_prefix
 
     def encode(self, step: int, inputs, light_setting, gripper_setting, carried_block, btype,
                seconds: float) -> list[bytes]:
-        """Every robot's message of one step, robot i's as messages.sensors(step, i, inputs[i],
-        light_setting[i], ...) gives it: inputs (n, 16), the settings and carried blocks (n,),
+        """Every robot's message of one step (messages.sensors_fields of robot i's values),
+        `encode_steps`' bytes of that step: inputs (n, 16), the settings and carried blocks (n,),
         btype (Q,) the block types. One struct call per robot (for one step that beats numpy's
         per-call overhead)."""
         sec, nanosec = _stamp(seconds)
@@ -236,7 +242,8 @@ class CommandWire(_Codec):
         self._direct = self.packers(messages.COMMAND_ARGUMENTS)
 
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
-        """The bytes of messages.command(...) answering the decoded sensors `answers`."""
+        """One robot's command (messages.command_fields) answering the decoded sensors
+        `answers` (their stamp and frame), `encode_steps`' bytes of that robot and step."""
         frame, outputs = answers.frame, (outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
                                          else [float(v) for v in outputs_row])
         return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,

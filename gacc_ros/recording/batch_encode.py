@@ -86,12 +86,11 @@ def _command_values(rec, b: int) -> dict:
 def robot_steps(rec, b: int, btype: np.ndarray, seconds: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Each step's sensors and commands of robots 0..n-1 in bag order (robot 0's RobotSensors,
     its MotorCommand, robot 1's, ...): ((I, m) uint8, the (2n,) message sizes of a row). The
-    sensors as messages.sensors with gripper 0 (a Recording keeps no gripper width), step t
+    sensors with gripper 0 (a Recording keeps no gripper width), step t
     stamped seconds[t]; each command with the header of the sensors it answers."""
     I, n = rec.actions.shape[1:3]
-    sensed = wire.per_robot_groups("gacc_msgs/msg/RobotSensors", {}, _sensor_values(rec, b, btype), I, n, seconds)
-    commanded = wire.per_robot_groups("gacc_msgs/msg/MotorCommand", {"outputs": 4}, _command_values(rec, b), I, n,
-                                      seconds)
+    sensed = wire.SensorsWire().encode_steps(_sensor_values(rec, b, btype), I, n, seconds)
+    commanded = wire.CommandWire().encode_steps(_command_values(rec, b), I, n, seconds)
     rows, sizes = [], []
     for (_, s), (_, c) in zip(sensed, commanded):
         rows.append(np.concatenate([s, c], axis=2).reshape(I, -1))
