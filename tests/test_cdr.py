@@ -86,6 +86,9 @@ def _check(msg):
         got = np.frombuffer(fields[path], np.uint8) if path in layout.strings else np.asarray(fields[path], want.dtype)
         assert np.array_equal(got.reshape(want.shape), want, equal_nan=True), path
     assert record.pack(fields) == ours.tobytes()
+    read = cdr.Layout(type(msg), cdr.read_shape(type(msg), ref.tobytes()))  # the shape its bytes give
+    assert np.array_equal(read.template, layout.template) and read.leaves.keys() == layout.leaves.keys()
+    assert all(np.array_equal(read.leaves[p][0], offs) for p, (offs, _) in layout.leaves.items())
 
 
 @pytest.mark.parametrize("type_name", [f"gacc_msgs/msg/{t}" for t in MSG_TYPES] + OTHER_TYPES)

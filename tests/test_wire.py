@@ -77,18 +77,26 @@ def test_a_command_answers_the_sensors_it_decoded(ros_workspace):
     assert np.array_equal(back.outputs, outputs, equal_nan=True)
 
 
-def test_a_command_of_another_layout_falls_back_to_rclpy_and_is_refused(ros_workspace):
-    """A wrong number of outputs is another CDR layout: it decodes through rclpy, and the world's
-    check refuses it with the reason."""
-    from rclpy.serialization import serialize_message
+def test_a_command_of_another_layout_is_read_by_its_own_layout_and_refused(ros_workspace):
+    """A wrong number of outputs is another CDR layout: it decodes by the layout its lengths give
+    (each field as rclpy reads it), and the world's check refuses it with the reason."""
+    from rclpy.serialization import deserialize_message, serialize_message
 
     from gacc_ros.interface import messages, wire
 
     for outputs, why in (([0.2, 0.3, 0.4], "outputs has 3 values"), ([0.1] * 5, "outputs has 5 values"),
+                         ([0.5], "outputs has 1 values"), ([], "outputs has 0 values"),
                          ([0.1, 0.2, math.inf, 0.0], "NaN or infinity")):
-        v = wire.CommandWire().decode(serialize_message(command_msg(2, 0, outputs, 1)))
-        assert list(v.outputs) == outputs
-        assert why in messages.check_command(v, 0)
+        sent = command_msg(2, 0, outputs, 1)
+        sent.header.frame_id = "epuck/base_link"
+        for pad in (b"", b"\0" * 3):  # CDR's end padding
+            v = wire.CommandWire().decode(serialize_message(sent) + pad)
+            assert v.outputs == tuple(outputs) and why in messages.check_command(v, 0)
+            back = deserialize_message(serialize_message(sent), type(sent))
+            assert (v.step, v.robot_id, v.action, v.frame_id, v.stamp) == \
+                (back.step, back.robot_id, back.action, back.header.frame_id, (0, 0))
+        with pytest.raises(ValueError, match="4 bytes past the end"):
+            wire.CommandWire().decode(serialize_message(sent) + bytes(4))
     good = wire.CommandWire().decode(serialize_message(command_msg(2, 0, [0.1, 0.2, 0.3, 0.4], 3)))
     assert messages.check_command(good, 0) is None
     assert "robot_id 0 on robot 1's topic" in messages.check_command(good, 1)
@@ -155,9 +163,9 @@ def test_the_head_of_a_world_state_is_read_without_decoding_it(ros_workspace):
         wire.world_state_head(b"\x00\x01\x00\x00" + bytes(8))
 
 
-def test_a_frame_length_the_message_cannot_hold_goes_to_rclpy(ros_workspace):
+def test_a_frame_length_the_message_cannot_hold_is_refused(ros_workspace):
     """A sender's declared frame_id length is read from its bytes: one larger than the message
-    builds no layout (rclpy's deserializer gets it and refuses it)."""
+    builds no layout, and the message is refused."""
     from rclpy.serialization import serialize_message
 
     from gacc_ros.interface import wire

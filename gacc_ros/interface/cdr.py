@@ -16,6 +16,7 @@ every other type (sequences, strings, a std_msgs/Header's frame_id: RobotSensors
 WorldState, Structure, ControllerWeights, GenerationSummary, LifetimeResult, MarkerArray, String)
 has one layout per shape, so a batch is
 encoded in one go per shape (`Layout(type, shape)`), and callers group their samples by shape.
+A message received from elsewhere gives its shape by its own lengths (`read_shape`).
 The services' request/response types and anything with wide strings are not handled: use rclpy.
 
 Padding: the codec writes zeros; rclpy (Fast CDR) may leave padding bytes as it found them, so
@@ -31,6 +32,7 @@ in message order.
 
 from __future__ import annotations
 
+import functools
 import operator
 import struct
 
@@ -73,6 +75,8 @@ class Layout:
         self.name = self.type_name.rsplit("/", 1)[-1]
         self.leaves: dict[str, tuple[list, np.dtype]] = {}
         self.strings: set[str] = set()  # leaves that are strings (their values are UTF-8 bytes)
+        self.arrays: set[str] = set()  # leaves in an array or sequence (values a tuple, one or not)
+        self._elements = 0  # > 0 while laying out the elements of an array or sequence of messages
         self._const: list[tuple[int, bytes]] = [(0, HEADER)]
         self._pos = 0  # where the next byte goes
         self._end = 0  # where Fast CDR's size computation has got to (see _leaf)
@@ -102,8 +106,10 @@ class Layout:
         self._pos += n
         self._end += n
 
-    def _leaf(self, path: str, dt: np.dtype, count: int, sequence: bool = False) -> None:
+    def _leaf(self, path: str, dt: np.dtype, count: int, sequence: bool = False, array: bool = False) -> None:
         offs = self.leaves.setdefault(path, ([], dt))[0]
+        if array or self._elements:
+            self.arrays.add(path)
         if sequence and count == 0:
             # Fast CDR writes no padding for the elements of an empty sequence, but its size
             # computation counts it: the message ends with that many undefined bytes.
@@ -133,10 +139,12 @@ class Layout:
             elements = [{}] * f.size if not isinstance(shape, list) else shape
         if f.type in codec.DTYPES:
             self._leaf(path, np.dtype(codec.DTYPES[f.type]), len(elements) if isinstance(elements, list)
-                       else elements, sequence=f.sequence)
+                       else elements, sequence=f.sequence, array=True)
             return
+        self._elements += 1
         for element in elements if isinstance(elements, list) else [{}] * elements:
             self._value(f.type, element, path)
+        self._elements -= 1
 
     def _value(self, kind: str, shape, path: str) -> None:
         if kind in codec.DTYPES:
@@ -150,6 +158,11 @@ class Layout:
             self._advance(1)
         else:
             self._struct(kind, shape or {}, path + ".")
+
+    @functools.cached_property
+    def record(self) -> "Record":
+        """This layout's one-message codec (`Record`), built on first use."""
+        return Record(self)
 
     # -- encoding ------------------------------------------------------------------------------
     def encode(self, values: dict, n: int) -> np.ndarray:
@@ -289,14 +302,14 @@ class Record:
             at = self._slot_of.get(path)
             if not isinstance(at, slice) or self._string_runs.get(path):
                 raise ValueError(f"{self.layout.name}: {path} is not one run of values in this layout")
-            one = at.stop - at.start == 1 and (path in self._string_runs or len(self.layout.leaves[path][0]) == 1)
+            one = at.stop - at.start == 1 and (path in self._string_runs or path not in self.layout.arrays)
             spans.append(at.start if one else at)
         return spans
 
     def packer(self, *paths: str):
         """`pack` of these leaves only, values given in this order: f(v1, v2, ...) -> bytes, a
-        one-value leaf as a scalar (a string as bytes), longer ones as a list of k values; the
-        rest zero or empty. No dict per message: for the per-step topics."""
+        leaf of one value as a scalar (a string as bytes), an array or sequence as a list of its
+        k values; the rest zero or empty. No dict per message: for the per-step topics."""
         spans, defaults, pack = self._spans(paths), self._defaults, self._struct.pack
 
         def packed(*values) -> bytes:
@@ -308,8 +321,9 @@ class Record:
         return packed
 
     def unpacker(self, *paths: str):
-        """`unpack` of these leaves only: f(data) -> their values in this order (a one-value leaf
-        as a scalar, a string as bytes, longer ones as tuples); ValueError as unpack."""
+        """`unpack` of these leaves only: f(data) -> their values in this order (a leaf of one
+        value as a scalar, a string as bytes, an array or sequence as a tuple, one value long
+        or not); ValueError as unpack."""
         spans, consts, unpack, size, name = self._spans(paths), self._consts, self._struct.unpack, self.size, \
             self.layout.name
         empties = [self._empty.get(path) for path in paths]
@@ -335,6 +349,82 @@ class Record:
                 out = tuple(out)
             return out
         return unpacked
+
+
+class _ShapeReader:
+    """The shape of one message read from its bytes: the lengths of its strings and sequences,
+    walked as `Layout` lays them out (Fast CDR's empty sequences included). ValueError for a
+    length the bytes cannot hold."""
+
+    def __init__(self, data):
+        self.data, self.pos = memoryview(data), 0  # pos counts from the end of the CDR header
+
+    def _take(self, n: int) -> None:
+        self.pos += n
+        if 4 + self.pos > len(self.data):
+            raise ValueError(f"{len(self.data)} bytes: a length runs past the end")
+
+    def _count(self) -> int:
+        self.pos += -self.pos % 4
+        at = 4 + self.pos
+        self._take(4)
+        return int.from_bytes(self.data[at:at + 4], "little")
+
+    def struct(self, type_name: str) -> dict:
+        shape = {}
+        for f in codec.fields(type_name):
+            value = self._field(f)
+            if value:
+                shape[f.name] = value
+        return shape
+
+    def _field(self, f):
+        if f.size is None and not f.sequence:
+            return self._value(f.type)
+        n = self._count() if f.sequence else f.size
+        if f.type in codec.DTYPES:
+            width = np.dtype(codec.DTYPES[f.type]).itemsize
+            if n:  # no alignment for an empty sequence's elements (Layout._leaf)
+                self.pos += -self.pos % width
+                self._take(width * n)
+            return n if f.sequence else None
+        if n > len(self.data):  # every element takes a byte at least
+            raise ValueError(f"{len(self.data)} bytes: a sequence of {n} elements")
+        elements = [self._value(f.type) for _ in range(n)]
+        return elements if f.sequence or any(elements) else None
+
+    def _value(self, kind: str):
+        if kind in codec.DTYPES:
+            width = np.dtype(codec.DTYPES[kind]).itemsize
+            self.pos += -self.pos % width
+            self._take(width)
+            return None
+        if kind == "string":
+            n = self._count()
+            if n < 1:
+                raise ValueError("a string without its NUL")
+            self._take(n)
+            return n - 1
+        return self.struct(kind) or None
+
+
+def read_shape(msg_type, data) -> dict:
+    """The shape of a message of msg_type from its bytes (`Layout`'s shape): for a message of
+    a layout not known in advance. ValueError: bytes whose lengths run past their end."""
+    return _ShapeReader(data).struct(codec.type_name(msg_type))
+
+
+def unpacker_of(data, msg_type, *paths: str):
+    """(`Record.unpacker` of these leaves at the shape data has, the bytes it reads): the
+    decoder of one message of any shape. A message may end short of its layout's size by the
+    bytes Fast CDR leaves undefined after an empty sequence (they read as zero), or run up to
+    3 zero bytes past it (CDR's end padding); ValueError for anything else."""
+    shape = read_shape(msg_type, data)
+    lay = layout(msg_type, shape)
+    extra = bytes(data[lay.size:])
+    if len(extra) > 3 or extra.strip(b"\0"):
+        raise ValueError(f"{len(data)} bytes: {len(extra)} bytes past the end of its {lay.size}")
+    return lay.record.unpacker(*paths), bytes(data[:lay.size]).ljust(lay.size, b"\0")
 
 
 def _runs(offsets) -> list:

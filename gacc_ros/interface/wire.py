@@ -8,7 +8,7 @@ Each codec gives the bytes `rclpy.serialization.serialize_message` gives for a m
 same values, on every byte CDR defines (padding is zero; tests/test_wire.py), and decodes to
 a view with the message's field names (`msg.step`, `msg.ir`, ...), so the validators
 (`messages.check_command`, `validation.sensors`) read either. A message of another layout (a
-MotorCommand with a wrong number of outputs, say) falls back to rclpy's deserializer.
+MotorCommand with a wrong number of outputs, say) is read by the layout its own lengths give.
 
 Every message here starts with a std_msgs/Header: its frame_id's length sits at bytes 12..15
 (after the CDR header and the stamp), and it is the only string, so one Record per frame_id
@@ -88,11 +88,6 @@ class _Codec:
     def record(self, frame_len: int) -> cdr.Record:
         return cdr.Record(self._layout(frame_len))
 
-    @functools.cached_property
-    def cls(self):
-        """rclpy's class, for messages of other layouts (read only when one comes)."""
-        return cdr.message_class(self.type_name)
-
     def encode_steps(self, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
         """Every robot's message of I steps, step t stamped seconds[t] in robot i's frame, as
         (robots, (I, k, size) uint8) per group of robots whose frame_ids have one length
@@ -117,7 +112,7 @@ class _Codec:
         return found
 
     def values(self, data: bytes) -> tuple | None:
-        """FIELDS of a message of this codec's layout, or None (another layout: use rclpy)."""
+        """FIELDS of a message of this codec's layout, or None (another layout)."""
         frame_len = int.from_bytes(data[_FRAME_LEN], "little") - 1
         if not 0 <= frame_len <= len(data) - 16:  # a length the data cannot hold: not ours to build a layout for
             return None
@@ -131,34 +126,17 @@ class _Codec:
 
     def decode(self, data: bytes):
         """A view of every field of the message (the header as sec, nanosec, frame (bytes); a
-        nested field's name with _ for .); a message of another layout through rclpy."""
+        nested field's name with _ for .); a message of another layout (a sender's other
+        sequence lengths) by the layout its bytes give (`cdr.unpacker_of`). ValueError: bytes
+        that are no such message."""
         v = self.values(data)
-        return self.View._make(self.rclpy_values(data) if v is None else v)
-
-    def rclpy_values(self, data: bytes) -> tuple:
-        """FIELDS of rclpy's decoding of data (`rclpy_message`), as `values` gives them."""
-        msg, out = self.rclpy_message(data), []
-        for path in self.FIELDS:
-            value = functools.reduce(getattr, path.split("."), msg)
-            out.append(value.encode() if isinstance(value, str) else value if isinstance(value, (int, float))
-                       else tuple(value))
-        return tuple(out)
-
-    def rclpy_message(self, data: bytes):
-        """rclpy's decoding of data; ValueError for bytes that are no such message. rclpy's
-        deserializer stops where the message ends, so bytes past that are refused here: a
-        message re-encodes to its own length, plus at most CDR's 3 zero bytes of end padding."""
-        from rclpy.serialization import deserialize_message, serialize_message
-
-        try:
-            msg = deserialize_message(bytes(data), self.cls)
-            size = len(serialize_message(msg))
-        except Exception as exc:  # noqa: BLE001 - rclpy raises its own error types
-            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({exc})") from None
-        extra = bytes(data[size:])
-        if len(extra) > 3 or extra.strip(b"\0"):
-            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({len(extra)} bytes past its end)")
-        return msg
+        if v is None:
+            try:
+                unpack, body = cdr.unpacker_of(data, self.type_name, *self.FIELDS)
+                v = unpack(body)
+            except ValueError as exc:
+                raise ValueError(f"{len(data)} bytes that are no {codec.short_name(self.type_name)} ({exc})") from None
+        return self.View._make(v)
 
 
 _HEADER_NAMES = {"header.stamp.sec": "sec", "header.stamp.nanosec": "nanosec", "header.frame_id": "frame"}
@@ -234,7 +212,7 @@ class SensorsWire(_Codec):
 
 
 class CommandWire(_Codec):
-    """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode through rclpy)."""
+    """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode by their own layout)."""
 
     def __init__(self):
         super().__init__("gacc_msgs/msg/MotorCommand", CommandView, {"outputs": 4})
