@@ -140,6 +140,13 @@ def test_only_the_live_view_imports_the_foxglove_sdk():
     assert not [p.name for p in (PACKAGE / "view").glob("*.py") if "rclpy" in top_level_imports(p)]
 
 
+def test_only_the_bag_reader_decodes_by_a_schema():
+    # one decoder of a message by its ros2msg schema (bag_reader.schema_decoder), not a copy per user
+    users = sorted(p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")
+                   if "mcap_ros2" in top_level_imports(p))
+    assert users == ["io/bag_reader.py"]
+
+
 def test_the_readme_layout_and_documentation_tables_match_the_tree():
     readme = (ROOT / "README.md").read_text()
     layout = readme[readme.index("## Layout"):]
