@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from tests.generated_msgs import ROOT, gm  # noqa: F401
+from tests.generated_msgs import ROOT, command_msg, gm, sensors_msg  # noqa: F401
 
 pytestmark = [pytest.mark.fast]
 
@@ -86,6 +86,9 @@ def _check(msg):
         got = np.frombuffer(fields[path], np.uint8) if path in layout.strings else np.asarray(fields[path], want.dtype)
         assert np.array_equal(got.reshape(want.shape), want, equal_nan=True), path
     assert record.pack(fields) == ours.tobytes()
+    read = cdr.Layout(type(msg), cdr.read_shape(type(msg), ref.tobytes()))  # the shape its bytes give
+    assert np.array_equal(read.template, layout.template) and read.leaves.keys() == layout.leaves.keys()
+    assert all(np.array_equal(read.leaves[p][0], offs) for p, (offs, _) in layout.leaves.items())
 
 
 @pytest.mark.parametrize("type_name", [f"gacc_msgs/msg/{t}" for t in MSG_TYPES] + OTHER_TYPES)
@@ -189,10 +192,10 @@ def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
         if t < I:
             for i in range(n):
                 k = int(rec.carrying[0, t, i])
-                want = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+                want = sensors_msg(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
                                         messages.carried_type(k, btype), float(step_s[t]))
                 same(robot_message(t, 2 * i), want)
-                same(robot_message(t, 2 * i + 1), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
+                same(robot_message(t, 2 * i + 1), command_msg(t, i, rec.outputs[0, t, i], rec.actions[0, t, i], answers=want))
     assert len(shapes) > 5  # the groups by shape were exercised
 
 
@@ -215,10 +218,10 @@ def _write_epoch_per_message(bag, rec, e, seconds, btype, cfg, env, seed, dt, I,
             break
         for i in range(n):
             k = int(rec.carrying[0, t, i])
-            sensed = messages.sensors(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
+            sensed = sensors_msg(t, i, rec.inputs[0, t, i], rec.setting[0, t, i], 0, k,
                                       messages.carried_type(k, btype), now)  # stamped as the step's /clock
             bag.write(topics.sensors_topic(i), sensed, ns)
-            bag.write(topics.command_topic(i), messages.command(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
+            bag.write(topics.command_topic(i), command_msg(t, i, rec.outputs[0, t, i], rec.actions[0, t, i],
                                                                 answers=sensed), ns)
 
 

@@ -1,13 +1,14 @@
-"""The graph's per-step messages as CDR bytes: what world_node, controller_node and
+"""The per-robot and per-step messages as CDR bytes: what world_node, controller_node and
 the graph evaluator publish and take with rclpy's raw publish/subscribe, so that no Python
-message is built or converted per robot and step.
+message is built or converted per robot and step, and what the recorder writes of a recorded
+epoch's sensors and commands. RobotSensors and MotorCommand have one codec each
+(`SensorsWire`, `CommandWire`): a batch of steps and one message, from the same layouts.
 
-Each codec gives the bytes `rclpy.serialization.serialize_message` gives for the message
-`gacc_ros.interface.messages` builds from the same values, on every byte CDR defines (padding is
-zero; tests/test_wire.py), and decodes to
+Each codec gives the bytes `rclpy.serialization.serialize_message` gives for a message of the
+same values, on every byte CDR defines (padding is zero; tests/test_wire.py), and decodes to
 a view with the message's field names (`msg.step`, `msg.ir`, ...), so the validators
 (`messages.check_command`, `validation.sensors`) read either. A message of another layout (a
-MotorCommand with a wrong number of outputs, say) falls back to rclpy's deserializer.
+MotorCommand with a wrong number of outputs, say) is read by the layout its own lengths give.
 
 Every message here starts with a std_msgs/Header: its frame_id's length sits at bytes 12..15
 (after the CDR header and the stamp), and it is the only string, so one Record per frame_id
@@ -29,24 +30,6 @@ _FRAME_LEN = slice(12, 16)  # CDR header (4), stamp (8), then frame_id's length 
 layout = cdr.layout  # recording/batch_encode.py takes its layouts from here too
 
 
-def per_robot_groups(msg_type, shape: dict, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
-    """A per-robot message (RobotSensors, MotorCommand) of every (step, robot), stamped seconds[t]
-    in robot i's frame, as (robots, (I, k, size) uint8) per group of robots whose frame_ids
-    have one length (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1.
-    vals: path -> (I * n, k) values, step-major."""
-    sec, nsec = messages.stamps(np.asarray(seconds)[:I])
-    out = []
-    for size, robots, frames in _frame_groups(n):
-        lay = layout(msg_type, {**shape, "header": {"frame_id": size}})
-        k = len(frames)
-        values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
-        values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
-        values["header.stamp.nanosec"] = np.repeat(nsec, k)[:, None]
-        values["header.frame_id"] = np.tile(frames, (I, 1))
-        out.append((robots, lay.encode(values, I * k).reshape(I, k, -1)))
-    return out
-
-
 @functools.lru_cache(maxsize=16)
 def _robot_ids(n: int) -> list[int]:
     return list(range(n))
@@ -58,9 +41,9 @@ def _robot_frames(n: int, prefix: str = "") -> list[bytes]:
 
 
 @functools.lru_cache(maxsize=16)
-def _frame_groups(n: int) -> list:
+def _frame_groups(n: int, prefix: str = "") -> list:
     """(frame_id length, its robots, their frame_ids (k, length) uint8) per length, n robots."""
-    frames = _robot_frames(n)
+    frames = _robot_frames(n, prefix)
     out = []
     for size in sorted({len(f) for f in frames}):
         ids = [i for i in range(n) if len(frames[i]) == size]
@@ -83,14 +66,16 @@ class _Packers(dict):
 
 
 class _Codec:
-    """One message type's per-step codec, laid out from its definition (interface/codec.py):
-    packers of the header and the fields messages.<type>_fields gives, and an unpacker of
-    every leaf into a view, per frame_id length (and fixed sequence lengths), built on first
-    use."""
+    """One per-robot message type's codec, laid out from its definition (interface/codec.py)
+    once per frame_id length (and fixed sequence lengths): the robots' messages of many steps
+    at once with numpy (`encode_steps`, `cdr.Layout`: the recorder), and one message with one
+    struct call (`cdr.Record` of the same layout: the graph's per-step packers and the
+    unpacker of every leaf into a view), byte for byte the batch's message. Built on first use."""
+
+    frame_prefix = ""  # before each robot's frame (a namespaced world's, tf.py)
 
     def __init__(self, type_name: str, view_base: type, sequences: dict | None = None):
         self.type_name = type_name
-        self.cls = cdr.message_class(type_name)  # rclpy's, for messages of other layouts
         self.sequences = dict(sequences or {})
         self.FIELDS = tuple(self._layout(0).leaves)  # every leaf, in message order
         self.View = _view(view_base, self.FIELDS)
@@ -103,6 +88,22 @@ class _Codec:
     def record(self, frame_len: int) -> cdr.Record:
         return cdr.Record(self._layout(frame_len))
 
+    def encode_steps(self, vals: dict, I: int, n: int, seconds: np.ndarray) -> list:
+        """Every robot's message of I steps, step t stamped seconds[t] in robot i's frame, as
+        (robots, (I, k, size) uint8) per group of robots whose frame_ids have one length
+        (robot_9 and robot_10 differ in shape), robots a slice of 0..n-1. vals: path -> (I * n,
+        k) values, step-major (messages.<type>_fields of the steps)."""
+        sec, nsec = messages.stamps(np.asarray(seconds)[:I])
+        out = []
+        for size, robots, frames in _frame_groups(n, self.frame_prefix):
+            k = len(frames)
+            values = {path: np.asarray(v).reshape(I, n, -1)[:, robots].reshape(I * k, -1) for path, v in vals.items()}
+            values["header.stamp.sec"] = np.repeat(sec, k)[:, None]
+            values["header.stamp.nanosec"] = np.repeat(nsec, k)[:, None]
+            values["header.frame_id"] = np.tile(frames, (I, 1))
+            out.append((robots, self._layout(size).encode(values, I * k).reshape(I, k, -1)))
+        return out
+
     def packers(self, paths: tuple) -> _Packers:
         """frame_id length -> pack(sec, nanosec, frame, *values of paths) -> bytes."""
         found = self._packers.get(paths)
@@ -111,7 +112,7 @@ class _Codec:
         return found
 
     def values(self, data: bytes) -> tuple | None:
-        """FIELDS of a message of this codec's layout, or None (another layout: use rclpy)."""
+        """FIELDS of a message of this codec's layout, or None (another layout)."""
         frame_len = int.from_bytes(data[_FRAME_LEN], "little") - 1
         if not 0 <= frame_len <= len(data) - 16:  # a length the data cannot hold: not ours to build a layout for
             return None
@@ -125,34 +126,17 @@ class _Codec:
 
     def decode(self, data: bytes):
         """A view of every field of the message (the header as sec, nanosec, frame (bytes); a
-        nested field's name with _ for .); a message of another layout through rclpy."""
+        nested field's name with _ for .); a message of another layout (a sender's other
+        sequence lengths) by the layout its bytes give (`cdr.unpacker_of`). ValueError: bytes
+        that are no such message."""
         v = self.values(data)
-        return self.View._make(self.rclpy_values(data) if v is None else v)
-
-    def rclpy_values(self, data: bytes) -> tuple:
-        """FIELDS of rclpy's decoding of data (`rclpy_message`), as `values` gives them."""
-        msg, out = self.rclpy_message(data), []
-        for path in self.FIELDS:
-            value = functools.reduce(getattr, path.split("."), msg)
-            out.append(value.encode() if isinstance(value, str) else value if isinstance(value, (int, float))
-                       else tuple(value))
-        return tuple(out)
-
-    def rclpy_message(self, data: bytes):
-        """rclpy's decoding of data; ValueError for bytes that are no such message. rclpy's
-        deserializer stops where the message ends, so bytes past that are refused here: a
-        message re-encodes to its own length, plus at most CDR's 3 zero bytes of end padding."""
-        from rclpy.serialization import deserialize_message, serialize_message
-
-        try:
-            msg = deserialize_message(bytes(data), self.cls)
-            size = len(serialize_message(msg))
-        except Exception as exc:  # noqa: BLE001 - rclpy raises its own error types
-            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({exc})") from None
-        extra = bytes(data[size:])
-        if len(extra) > 3 or extra.strip(b"\0"):
-            raise ValueError(f"{len(data)} bytes that are no {self.cls.__name__} ({len(extra)} bytes past its end)")
-        return msg
+        if v is None:
+            try:
+                unpack, body = cdr.unpacker_of(data, self.type_name, *self.FIELDS)
+                v = unpack(body)
+            except ValueError as exc:
+                raise ValueError(f"{len(data)} bytes that are no {codec.short_name(self.type_name)} ({exc})") from None
+        return self.View._make(v)
 
 
 _HEADER_NAMES = {"header.stamp.sec": "sec", "header.stamp.nanosec": "nanosec", "header.frame_id": "frame"}
@@ -204,29 +188,17 @@ def _columns(values, n: int) -> list:
     return out
 
 
-def _argument_paths(fields, arity: int) -> tuple | None:
-    """The field each argument of `fields` (messages.<type>_fields) goes to, in argument order,
-    when each argument is one field as given (none computed, none left out); else None."""
-    probes = [object() for _ in range(arity)]
-    try:
-        found = {id(v): path for path, v in fields(*probes).items()}
-    except TypeError:  # a value computed from an argument
-        return None
-    paths = tuple(found.get(id(p)) for p in probes)
-    return paths if None not in paths and len(found) == arity else None
-
-
 class SensorsWire(_Codec):
     """gacc_msgs/RobotSensors."""
 
     def __init__(self, frame_prefix: str = ""):
         super().__init__("gacc_msgs/msg/RobotSensors", SensorsView)
-        self.frame_prefix = frame_prefix  # before each robot's frame (a namespaced world's, tf.py)
+        self.frame_prefix = frame_prefix
 
     def encode(self, step: int, inputs, light_setting, gripper_setting, carried_block, btype,
                seconds: float) -> list[bytes]:
-        """Every robot's message of one step, robot i's as messages.sensors(step, i, inputs[i],
-        light_setting[i], ...) gives it: inputs (n, 16), the settings and carried blocks (n,),
+        """Every robot's message of one step (messages.sensors_fields of robot i's values),
+        `encode_steps`' bytes of that step: inputs (n, 16), the settings and carried blocks (n,),
         btype (Q,) the block types. One struct call per robot (for one step that beats numpy's
         per-call overhead)."""
         sec, nanosec = _stamp(seconds)
@@ -240,24 +212,20 @@ class SensorsWire(_Codec):
 
 
 class CommandWire(_Codec):
-    """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode through rclpy)."""
+    """gacc_msgs/MotorCommand with its 4 outputs (other lengths decode by their own layout)."""
 
     def __init__(self):
         super().__init__("gacc_msgs/msg/MotorCommand", CommandView, {"outputs": 4})
-        # one command a robot and step: a packer in messages.command_fields' argument order, read
-        # once, spares a dict a message
-        paths = _argument_paths(messages.command_fields, 4)
-        self._direct = None if paths is None else self.packers(paths)
+        # one command a robot and step: a packer in the arguments' order spares a dict a message
+        self._direct = self.packers(messages.COMMAND_ARGUMENTS)
 
     def encode(self, step: int, robot: int, outputs_row, action: int, answers) -> bytes:
-        """The bytes of messages.command(...) answering the decoded sensors `answers`."""
+        """One robot's command (messages.command_fields) answering the decoded sensors
+        `answers` (their stamp and frame), `encode_steps`' bytes of that robot and step."""
         frame, outputs = answers.frame, (outputs_row.tolist() if isinstance(outputs_row, np.ndarray)
                                          else [float(v) for v in outputs_row])
-        if self._direct is not None:
-            return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,
-                                            int(action))
-        fields = messages.command_fields(int(step), int(robot), outputs, int(action))
-        return self.packers(tuple(fields))[len(frame)](answers.sec, answers.nanosec, frame, *fields.values())
+        return self._direct[len(frame)](answers.sec, answers.nanosec, frame, int(step), int(robot), outputs,
+                                        int(action))
 
 
 class ClockWire:
