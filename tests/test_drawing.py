@@ -5,6 +5,7 @@ and block at the same place, size and colour."""
 from __future__ import annotations
 
 import base64
+import json
 from types import SimpleNamespace as NS
 
 import numpy as np
@@ -77,3 +78,104 @@ def test_the_markers_and_the_scene_draw_one_world_alike(ros_workspace):
     zone = seen["zone"].cubes[0]
     assert (zone.pose.position.z, zone.size.z) == pytest.approx((drawn["zone"].pose.position.z, drawn["zone"].scale.z))
     assert rgba(zone.color) == (lambda c: (c.r, c.g, c.b, c.a))(drawn["zone"].color)
+
+
+def test_the_parts_are_the_marker_namespaces_and_scene_entities_with_rviz_types(ros_workspace):
+    from visualization_msgs.msg import Marker
+
+    from gacc_ros import params as P
+    from gacc_ros.core import layout as F
+    from gacc_ros.interface import messages
+    from gacc_ros.io import drawing as D
+    from gacc_ros.io import markers
+    from gacc_ros.view import scene
+
+    params = P.defaults()
+    g = D.Geometry.of(params)
+    names = [p.name for p in D.parts(g)]
+    assert (D.CUBE, D.LINE_STRIP, D.LINE_LIST, D.CUBE_LIST, D.SPHERE_LIST) == (
+        Marker.CUBE, Marker.LINE_STRIP, Marker.LINE_LIST, Marker.CUBE_LIST, Marker.SPHERE_LIST)
+    arrays, decoded = _world()
+    drawn = markers.build(arrays, 0, F.make_cfg(params), messages.time(0.0), block_size=params["block_size"])
+    assert [m.ns for m in drawn.markers] == names
+    assert [m.type for m in drawn.markers] == [p.marker for p in D.parts(g)]
+    update = scene.scene_update(decoded, g, 0)
+    schema = update.get_schema()
+    ids = [e.id for e in _protobuf_class(schema.name, base64.b64encode(schema.data).decode()).FromString(
+        update.encode()).entities]
+    per_robot = {"robots", "headings", "carried"}  # the scene draws them inside each robot's entity
+    assert sorted(ids) == sorted([n for n in names if n not in per_robot] + ["robot_0", "robot_1"])
+
+
+def test_one_world_drawn_by_hand(ros_workspace):
+    """_world's robots, headings, free, carried and placed blocks where and as they should be."""
+    from gacc_ros import params as P
+    from gacc_ros.core import layout as F
+    from gacc_ros.interface import messages
+    from gacc_ros.io import drawing as D
+    from gacc_ros.io import markers
+
+    params = P.defaults()
+    cfg, side = F.make_cfg(params), 0.02
+    arrays, _ = _world()
+    drawn = {m.ns: m for m in markers.build(arrays, 0, cfg, messages.time(0.0), faults=np.array([True, False]),
+                                            block_size=side).markers}
+
+    def xyz(m):
+        return [(p.x, p.y, p.z) for p in m.points]
+
+    def rgba(colors):
+        return [pytest.approx(c) for c in colors]
+    R = float(cfg[F.C_R])
+    assert xyz(drawn["robots"]) == [(1.0, 2.0, D.ROBOT_Z), (4.0, 1.5, D.ROBOT_Z)]
+    assert [(c.r, c.g, c.b, c.a) for c in drawn["robots"].colors] == rgba([D.COLOR_FAULT, D.COLOR_ROBOT])
+    assert xyz(drawn["headings"])[3] == pytest.approx((4.0 + 1.5 * R * np.cos(-2.0), 1.5 + 1.5 * R * np.sin(-2.0),
+                                                       D.HEADING_Z))
+    assert xyz(drawn["blocks_a"]) == [(3.0, 3.0, 2 * side)] and xyz(drawn["blocks_b"]) == []
+    assert drawn["blocks_a"].scale.x == pytest.approx(D.SHOWN_BLOCK * side)
+    assert xyz(drawn["carried"]) == [(4.0, 1.5, D.CARRIED_Z)]  # robot 1 carries block 2, of type A
+    assert [(c.r, c.g, c.b, c.a) for c in drawn["carried"].colors] == rgba([D.COLOR_A])
+    assert xyz(drawn["structures"]) == [(5.0, 5.0, 2 * side)] and drawn["structures"].scale.z == pytest.approx(side)
+    assert [(c.r, c.g, c.b, c.a) for c in drawn["structures"].colors] == rgba([D.COLOR_B])
+    L = float(cfg[F.C_L])
+    assert xyz(drawn["arena"]) == [(0, 0, 0), (L, 0, 0), (L, L, 0), (0, L, 0), (0, 0, 0)]
+
+
+def test_the_committed_sample_bag_markers_are_drawn_again_byte_for_byte(ros_workspace):
+    """Each recorded lifetime of bags/sample re-simulated and its markers encoded again: the
+    bytes of the bag's /world/markers, message for message."""
+    from pathlib import Path
+
+    from mcap.reader import make_reader
+    from rclpy.serialization import deserialize_message
+
+    from gacc_ros import params as P
+    from gacc_ros.evaluation import make_evaluator
+    from gacc_ros.interface import codec
+    from gacc_ros.recording import batch_encode
+
+    path = Path(__file__).resolve().parents[1] / "bags" / "sample" / "sample_0.mcap"
+    wanted = ("/gacc/run", "/evolution/team", "/evolution/lifetime", "/world/markers")
+    got = {topic: [] for topic in wanted}
+    with open(path, "rb") as f:
+        for schema, channel, message in make_reader(f).iter_messages(topics=list(wanted)):
+            data = message.data if channel.topic == "/world/markers" else \
+                deserialize_message(message.data, codec.message_class(schema.name))
+            got[channel.topic].append((message.log_time, data))
+    params = P.recorded(json.loads(got["/gacc/run"][0][1].data)["lifetime_params"], "the sample bag")
+    drawn = got["/world/markers"]
+    assert len(got["/evolution/lifetime"]) == 2
+    for _, life in got["/evolution/lifetime"]:
+        team = np.stack([np.asarray(w.data).reshape(w.shape) for _, w in got["/evolution/team"]
+                         if w.generation == life.generation])
+        evaluator = make_evaluator(life.env, life.robots, params, kind="batch")
+        recs = []
+        evaluator.evaluate(team[None], np.array([life.seed]), on_epoch=lambda e, s, rec: recs.append(rec))
+        for rec in recs:
+            T = rec.pose.shape[1]
+            seconds = np.array([t for t, _ in drawn[:T]]) / 1e9
+            again = batch_encode.marker_arrays(rec, 0, evaluator.environment.block_types(), evaluator.cfg, seconds,
+                                               params["block_size"])
+            assert again == [data for _, data in drawn[:T]]
+            drawn = drawn[T:]
+    assert drawn == []

@@ -1,14 +1,11 @@
-"""The world as a visualization_msgs/MarkerArray for RViz and Foxglove (frame `world`, metres).
-
-Namespaces: arena (wall outline), zone (construction zone), blocks_a / blocks_b (free blocks by
-type: A dim orange, B bright yellow), robots (discs, red when the last step was a fault),
-headings (a line per robot), carried (blocks in grippers, drawn above their robot) and
-structures (placed blocks in the zone, coloured by type).
+"""The world as a visualization_msgs/MarkerArray for RViz and Foxglove (frame `world`, metres),
+drawn from the scene description (io/drawing.py): one marker per part, its namespace the part's
+name: arena (wall outline), zone (construction zone), blocks_a / blocks_b (free blocks by
+type), robots (discs, red when the last step was a fault), headings (a line per robot), carried
+(blocks in grippers, drawn above their robot) and structures (placed blocks in the zone).
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -22,82 +19,37 @@ def _color(rgba):
     return ColorRGBA(r=float(rgba[0]), g=float(rgba[1]), b=float(rgba[2]), a=float(rgba[3]))
 
 
-def _point(x, y, z=0.0):
-    from geometry_msgs.msg import Point
-
-    return Point(x=float(x), y=float(y), z=float(z))
+def _world(state, b: int) -> tuple:
+    """(pose (1, n, 3), carrying (1, n), blocks (1, Q, 3)) of world b of a WorldState, as D.draw takes them."""
+    rf, bf = state.rf[b], state.bf[b]
+    pose = rf[None, :, [layout.X, layout.Y, layout.HEADING]]
+    blocks = np.concatenate([bf[None, :, :2], state.bi[b][None, :, layout.BSTATE, None]], axis=2)
+    return pose, state.ri[b][None, :, layout.CARRY], blocks
 
 
 def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = None, block_size: float = 0.01):
     """MarkerArray of world b of a WorldState at time `stamp` (builtin_interfaces/Time)."""
+    from geometry_msgs.msg import Point
     from visualization_msgs.msg import Marker, MarkerArray
 
-    L, lo, hi, R = cfg[layout.C_L], cfg[layout.C_ZONE_LO], cfg[layout.C_ZONE_HI], cfg[layout.C_R]
+    g = D.Geometry.of_cfg(cfg, block_size)
+    pose, carrying, blocks = _world(state, b)
+    drawn = D.draw(g, pose, carrying, blocks, state.btype, None if faults is None else np.asarray(faults)[None])
     arr = MarkerArray()
-
-    def marker(ns, kind, mid=0):
-        m = Marker(ns=ns, id=mid, type=kind, action=Marker.ADD)
+    for part in D.parts(g):
+        points, colors = drawn[part.name]
+        m = Marker(ns=part.name, id=0, type=part.marker, action=Marker.ADD)
         m.header.frame_id = D.FRAME
         m.header.stamp = stamp
+        m.pose.position.x, m.pose.position.y, m.pose.position.z = part.position
         m.pose.orientation.w = 1.0
-        return m
-
-    m = marker("arena", Marker.LINE_STRIP)
-    m.scale.x = D.ARENA_LINE
-    m.points = [_point(0, 0), _point(L, 0), _point(L, L), _point(0, L), _point(0, 0)]
-    m.color = _color(D.COLOR_ARENA)
-    arr.markers.append(m)
-
-    m = marker("zone", Marker.CUBE)
-    m.pose.position = _point((lo + hi) / 2, (lo + hi) / 2, D.ZONE_Z)
-    m.scale.x = m.scale.y = float(hi - lo)
-    m.scale.z = D.ZONE_THICKNESS
-    m.color = _color(D.COLOR_ZONE)
-    arr.markers.append(m)
-
-    bf, bi, btype = state.bf[b], state.bi[b], state.btype
-    for ns, t, col in (("blocks_a", 0, D.COLOR_A), ("blocks_b", 1, D.COLOR_B)):
-        m = marker(ns, Marker.CUBE_LIST)
-        m.scale.x = m.scale.y = m.scale.z = float(block_size) * D.SHOWN_BLOCK
-        m.color = _color(col)
-        m.points = [_point(bf[k, 0], bf[k, 1], D.block_z(block_size)) for k in range(len(btype))
-                    if btype[k] == t and bi[k, layout.BSTATE] == layout.FREE]
+        m.scale.x, m.scale.y, m.scale.z = part.scale
+        if part.color is not None:
+            m.color = _color(part.color)
+        m.points = [Point(x=x, y=y, z=z) for x, y, z in points[0].tolist()]
+        if colors is not None:
+            m.colors = [_color(c) for c in colors[0].tolist()]
         arr.markers.append(m)
-
-    rf, ri = state.rf[b], state.ri[b]
-    n = rf.shape[0]
-    m = marker("robots", Marker.SPHERE_LIST)
-    m.scale.x = m.scale.y = 2 * float(R)
-    m.scale.z = D.ROBOT_HEIGHT
-    m.points = [_point(rf[i, layout.X], rf[i, layout.Y], D.ROBOT_Z) for i in range(n)]
-    m.colors = [_color(D.COLOR_FAULT if faults is not None and faults[i] else D.COLOR_ROBOT) for i in range(n)]
-    arr.markers.append(m)
-
-    m = marker("headings", Marker.LINE_LIST)
-    m.scale.x = D.HEADING_LINE
-    m.color = _color(D.COLOR_HEADING)
-    for i in range(n):
-        x, y, h = rf[i, layout.X], rf[i, layout.Y], rf[i, layout.HEADING]
-        m.points += [_point(x, y, D.HEADING_Z), _point(x + D.HEADING_LENGTH * R * math.cos(h),
-                                                       y + D.HEADING_LENGTH * R * math.sin(h), D.HEADING_Z)]
-    arr.markers.append(m)
-
-    m = marker("carried", Marker.CUBE_LIST)
-    m.scale.x = m.scale.y = m.scale.z = float(block_size) * D.SHOWN_BLOCK
-    for i in range(n):
-        k = ri[i, layout.CARRY]
-        if k >= 0:
-            m.points.append(_point(rf[i, layout.X], rf[i, layout.Y], D.CARRIED_Z))
-            m.colors.append(_color(D.COLOR_A if btype[k] == 0 else D.COLOR_B))
-    arr.markers.append(m)
-
-    m = marker("structures", Marker.CUBE_LIST)
-    m.scale.x = m.scale.y = m.scale.z = float(block_size)  # to scale: placed blocks sit on their grid, face to face
-    for k in range(len(btype)):
-        if bi[k, layout.BSTATE] == layout.PLACED:
-            m.points.append(_point(bf[k, 0], bf[k, 1], D.block_z(block_size)))
-            m.colors.append(_color(D.COLOR_A if btype[k] == 0 else D.COLOR_B))
-    arr.markers.append(m)
     return arr
 
 

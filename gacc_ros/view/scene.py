@@ -1,43 +1,23 @@
 """A gacc_msgs/WorldState as a Foxglove SceneUpdate: what the 3D panel draws (paper 3.1, 3.2).
 
-Entities, all in frame `world` (metres, REP 103), replaced whole by every update:
-`arena` (the wall outline), `zone` (the construction zone), `robot_<i>` (a disc of the robot's
-radius with a heading arrow, red after a step without a valid command, with the block it
-carries drawn above it), `blocks_a` / `blocks_b` (free blocks by type, the colours of
-io/markers.py) and `structures` (placed blocks, to scale). Free and carried blocks are drawn
-four times their side, as the markers do, or a 1 cm block would not be seen in a 10 m arena.
+Drawn from the scene description (io/drawing.py), as the markers are: an entity per part,
+all in frame `world` (metres, REP 103), replaced whole by every update: `arena`, `zone`,
+`blocks_a` / `blocks_b` (free blocks by type) and `structures` (placed blocks), and one
+entity `robot_<i>` per robot: a disc of its radius with a heading arrow, red after a step
+without a valid command, with the block it carries drawn above it.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
-from gacc_ros import params as P
-from gacc_ros.core import layout
 from gacc_ros.io import drawing as D
+from gacc_ros.io.drawing import Geometry
+
+__all__ = ["FRAME", "Geometry", "scene_update"]
 
 FRAME = D.FRAME
 TYPE_A, TYPE_B = 1, 2  # BlockState.TYPE_*
-
-
-@dataclass(frozen=True)
-class Geometry:
-    """The fixed parts of the arena [m], from the run's parameters (Table 1)."""
-
-    arena: float
-    zone_lo: float
-    zone_hi: float
-    robot_radius: float
-    block_size: float
-
-    @classmethod
-    def of(cls, params: dict | None) -> "Geometry":
-        """From a run's parameters (a bag's /gacc/run, an evolve command); defaults where absent."""
-        full = P.recorded(params or {}, "the run's parameters")
-        cfg = layout.make_cfg(full)
-        return cls(float(cfg[layout.C_L]), float(cfg[layout.C_ZONE_LO]), float(cfg[layout.C_ZONE_HI]),
-                   float(cfg[layout.C_R]), float(full["block_size"]))
 
 
 def _fx():
@@ -60,7 +40,7 @@ def _cube(m, x, y, z, side, rgba):
 
 
 def _block_color(block_type: int):
-    return D.COLOR_A if block_type == TYPE_A else D.COLOR_B
+    return D.type_color(0 if block_type == TYPE_A else 1)
 
 
 def _timestamp(m, t_ns: int):
@@ -83,46 +63,51 @@ def scene_update(state, geometry: Geometry, t_ns: int):
     m = _fx()
     stamp = _timestamp(m, t_ns)
     g = geometry
+    look = {p.name: p for p in D.parts(g)}
     _check_finite(state)
 
     def entity(eid: str, **primitives):
         return m.SceneEntity(timestamp=stamp, frame_id=FRAME, id=eid, **primitives)
 
-    L = g.arena
-    corners = [m.Point3(x=float(x), y=float(y), z=0.0) for x, y in ((0, 0), (L, 0), (L, L), (0, L))]
+    wall = look["arena"]
+    corners = [m.Point3(x=float(x), y=float(y), z=wall.z) for x, y in D.arena_corners(g.arena)]
     arena = entity("arena", lines=[m.LinePrimitive(type=m.LinePrimitiveLineType.LineLoop, points=corners,
-                                                   thickness=D.ARENA_LINE, color=_color(m, D.COLOR_ARENA))])
-    side = g.zone_hi - g.zone_lo
-    centre = (g.zone_lo + g.zone_hi) / 2
-    zone = entity("zone", cubes=[m.CubePrimitive(pose=_pose(m, centre, centre, D.ZONE_Z),
-                                                 size=m.Vector3(x=side, y=side, z=D.ZONE_THICKNESS),
-                                                 color=_color(m, D.COLOR_ZONE))])
-    types = {b.block_id: int(b.type) for b in state.blocks}
-    shown, block_z = g.block_size * D.SHOWN_BLOCK, D.block_z(g.block_size)
+                                                   thickness=wall.scale[0], color=_color(m, wall.color))])
+    zone = look["zone"]
+    zone = entity("zone", cubes=[m.CubePrimitive(pose=_pose(m, *zone.position),
+                                                 size=m.Vector3(x=zone.scale[0], y=zone.scale[1], z=zone.scale[2]),
+                                                 color=_color(m, zone.color))])
     free = {TYPE_A: [], TYPE_B: []}
     placed = []
     for b in state.blocks:
         if b.placed:
-            placed.append(_cube(m, b.pose.x, b.pose.y, block_z, g.block_size, _block_color(b.type)))
+            p = look["structures"]
+            placed.append(_cube(m, b.pose.x, b.pose.y, p.z, p.scale[0], _block_color(b.type)))
         elif b.carried_by < 0:
-            free.setdefault(int(b.type), []).append(_cube(m, b.pose.x, b.pose.y, block_z, shown,
+            p = look["blocks_a" if b.type == TYPE_A else "blocks_b"]
+            free.setdefault(int(b.type), []).append(_cube(m, b.pose.x, b.pose.y, p.z, p.scale[0],
                                                           _block_color(b.type)))
-    entities = [arena, zone,
-                entity("blocks_a", cubes=free[TYPE_A]), entity("blocks_b", cubes=free[TYPE_B]),
+    entities = [arena, zone, entity("blocks_a", cubes=free[TYPE_A]), entity("blocks_b", cubes=free[TYPE_B]),
                 entity("structures", cubes=placed)]
-    R = g.robot_radius
+    types = {b.block_id: int(b.type) for b in state.blocks}
     for r in state.robots:
-        x, y, h = r.pose.x, r.pose.y, r.pose.theta
-        body = m.CylinderPrimitive(pose=_pose(m, x, y, D.ROBOT_Z, h), size=m.Vector3(x=2 * R, y=2 * R, z=D.ROBOT_HEIGHT),
-                                   bottom_scale=1.0, top_scale=1.0,  # a disc: the defaults (0) draw nothing
-                                   color=_color(m, D.COLOR_FAULT if r.fault else D.COLOR_ROBOT))
-        heading = m.ArrowPrimitive(pose=_pose(m, x, y, D.HEADING_Z, h), shaft_length=D.HEADING_LENGTH * R,
-                                   shaft_diameter=0.2 * R,
-                                   head_length=0.5 * R, head_diameter=0.5 * R, color=_color(m, D.COLOR_HEADING))
-        carried = ([_cube(m, x, y, D.CARRIED_Z, shown, _block_color(types.get(r.carried_block, TYPE_A)))]
-                   if r.carried_block >= 0 else [])
-        entities.append(entity(f"robot_{r.robot_id}", cylinders=[body], arrows=[heading], cubes=carried,
-                               metadata=[m.KeyValuePair(key="carried_block", value=str(r.carried_block)),
-                                         m.KeyValuePair(key="last_action", value=str(r.last_action))]))
+        entities.append(entity(f"robot_{r.robot_id}", **_robot(m, r, g, look, types)))
     return m.SceneUpdate(entities=entities)
 
+
+def _robot(m, r, g: Geometry, look: dict, types: dict) -> dict:
+    """A robot's primitives (its disc, heading arrow and carried block) and metadata."""
+    x, y, h = r.pose.x, r.pose.y, r.pose.theta
+    R, disc, line, held = g.robot_radius, look["robots"], look["headings"], look["carried"]
+    body = m.CylinderPrimitive(pose=_pose(m, x, y, disc.z, h), size=m.Vector3(x=disc.scale[0], y=disc.scale[1],
+                                                                               z=disc.scale[2]),
+                               bottom_scale=1.0, top_scale=1.0,  # a disc: the defaults (0) draw nothing
+                               color=_color(m, D.robot_color(r.fault)))
+    heading = m.ArrowPrimitive(pose=_pose(m, x, y, line.z, h), shaft_length=D.HEADING_LENGTH * R,
+                               shaft_diameter=D.ARROW_SHAFT * R, head_length=D.ARROW_HEAD * R,
+                               head_diameter=D.ARROW_HEAD * R, color=_color(m, line.color))
+    carried = ([_cube(m, x, y, held.z, held.scale[0], _block_color(types.get(r.carried_block, TYPE_A)))]
+               if r.carried_block >= 0 else [])
+    return {"cylinders": [body], "arrows": [heading], "cubes": carried,
+            "metadata": [m.KeyValuePair(key="carried_block", value=str(r.carried_block)),
+                         m.KeyValuePair(key="last_action", value=str(r.last_action))]}
