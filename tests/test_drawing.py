@@ -141,6 +141,50 @@ def test_one_world_drawn_by_hand(ros_workspace):
     assert xyz(drawn["arena"]) == [(0, 0, 0), (L, 0, 0), (L, L, 0), (0, L, 0), (0, 0, 0)]
 
 
+def test_a_batch_of_drawn_worlds_encodes_as_rclpy_serialises_each(ros_workspace):
+    """markers.array_fields laid out by cdr.Layout: each row the bytes rclpy gives `build`'s
+    message of that world (faults and a block size the recorder does not use included)."""
+    from rclpy.serialization import serialize_message
+
+    from gacc_ros import params as P
+    from gacc_ros.core import layout as F
+    from gacc_ros.interface import cdr, messages
+    from gacc_ros.io import drawing as D
+    from gacc_ros.io import markers
+
+    rng = np.random.default_rng(5)
+    cfg, side, G, n, Q = F.make_cfg(P.defaults()), 0.03, 6, 5, 7
+    btype = np.array([0, 1, 1, 0, 0, 1, 0])
+    pose = rng.uniform(0, 10, (G, n, 3))
+    blocks = np.concatenate([rng.uniform(0, 10, (G, Q, 2)), np.zeros((G, Q, 1))], axis=2)
+    blocks[:, :, 2] = [rng.permutation([F.FREE] * 3 + [F.CARRIED] * 2 + [F.PLACED] * 2) for _ in range(G)]
+    carrying = np.full((G, n), -1)
+    for t in range(G):  # the carried blocks, each by a robot of its own
+        carrying[t, rng.permutation(n)[:2]] = np.flatnonzero(blocks[t, :, 2] == F.CARRIED)
+    keys = D.counts(carrying, blocks[:, :, 2].astype(int), btype)
+    same = (keys == keys[0]).all(axis=1)
+    assert same.sum() > 1  # rows of one shape, their blocks in different places
+    faults = rng.random((G, n)) < 0.5
+    g = D.Geometry.of_cfg(cfg, side)
+    rows = np.flatnonzero(same)
+    sec, nsec = np.arange(len(rows)) + 7, np.arange(len(rows)) * 1000
+    shape, values = markers.array_fields(g, D.draw(g, pose[rows], carrying[rows], blocks[rows], btype, faults[rows]),
+                                         sec, nsec)
+    layout = cdr.Layout("visualization_msgs/msg/MarkerArray", shape)
+    for k, (t, row) in enumerate(zip(rows, layout.encode(values, len(rows)))):
+        rf = np.zeros((1, n, F.RF))
+        rf[0, :, [F.X, F.Y, F.HEADING]] = pose[t].T
+        ri = np.zeros((1, n, F.RI), np.int64)
+        ri[0, :, F.CARRY] = carrying[t]
+        bi = np.zeros((1, Q, F.BI), np.int64)
+        bi[0, :, F.BSTATE] = blocks[t, :, 2]
+        state = NS(rf=rf, ri=ri, bf=blocks[None, t, :, :2], bi=bi, btype=btype)
+        stamp = messages.time(0.0)
+        stamp.sec, stamp.nanosec = int(sec[k]), int(nsec[k])
+        ref = np.frombuffer(serialize_message(markers.build(state, 0, cfg, stamp, faults[t], side)), np.uint8)
+        assert ref.size == layout.size and np.array_equal(row[layout.defined], ref[layout.defined])
+
+
 def test_the_committed_sample_bag_markers_are_drawn_again_byte_for_byte(ros_workspace):
     """Each recorded lifetime of bags/sample re-simulated and its markers encoded again: the
     bytes of the bag's /world/markers, message for message."""

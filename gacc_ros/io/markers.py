@@ -3,6 +3,10 @@ drawn from the scene description (io/drawing.py): one marker per part, its names
 name: arena (wall outline), zone (construction zone), blocks_a / blocks_b (free blocks by
 type), robots (discs, red when the last step was a fault), headings (a line per robot), carried
 (blocks in grippers, drawn above their robot) and structures (placed blocks in the zone).
+
+`build` makes the rclpy message of one world state; `array_fields` states the same messages
+for a batch of world states as a cdr.Layout shape and its values, which the recorder encodes
+without a Python message (recording/batch_encode.py).
 """
 
 from __future__ import annotations
@@ -51,6 +55,27 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
             m.colors = [_color(c) for c in colors[0].tolist()]
         arr.markers.append(m)
     return arr
+
+
+def array_fields(g: D.Geometry, drawn: dict, sec: np.ndarray, nanosec: np.ndarray) -> tuple[dict, dict]:
+    """The MarkerArrays `build` makes of G world states drawn by D.draw (one `counts`), stamped
+    sec, nanosec (G,): (their shape, {leaf path: values}) as interface.cdr.Layout takes them."""
+    look = D.parts(g)
+    shape = {"markers": [{"header": {"frame_id": len(D.FRAME)}, "ns": len(p.name),
+                          "points": drawn[p.name][0].shape[1],
+                          "colors": 0 if drawn[p.name][1] is None else drawn[p.name][1].shape[1]} for p in look]}
+    values = {"markers.header.stamp.sec": sec[:, None], "markers.header.stamp.nanosec": nanosec[:, None],
+              "markers.header.frame_id": D.FRAME * len(look), "markers.ns": "".join(p.name for p in look),
+              "markers.type": [p.marker for p in look], "markers.pose.orientation.w": 1.0}
+    for k, axis in enumerate("xyz"):
+        values[f"markers.pose.position.{axis}"] = [p.position[k] for p in look]
+        values[f"markers.scale.{axis}"] = [p.scale[k] for p in look]
+        values[f"markers.points.{axis}"] = np.concatenate([drawn[p.name][0][..., k] for p in look], axis=1)
+    colored = [drawn[p.name][1] for p in look if drawn[p.name][1] is not None]
+    for k, channel in enumerate("rgba"):
+        values[f"markers.color.{channel}"] = [(p.color or D.NO_COLOR)[k] for p in look]
+        values[f"markers.colors.{channel}"] = np.concatenate([c[..., k] for c in colored], axis=1)
+    return shape, values
 
 
 def state_at(rec, b: int, t: int, btype: np.ndarray):

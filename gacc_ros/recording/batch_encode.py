@@ -4,13 +4,11 @@ The same messages, byte for byte, as building each with gacc_ros.interface.messa
 io.markers and serializing it with rclpy (tests/test_cdr.py checks this), without a Python
 message per sample: every topic is encoded with interface.cdr from the recording's arrays.
 World states and markers change shape when blocks are picked up or placed; their steps are
-grouped by shape, and the parts that stay the same within a group (structures, marker
-namespaces, ...) come from the one builder of one sample of the group.
+grouped by shape. A world state's structures come from the one builder of one sample of its
+group; the markers are drawn from the arrays by the scene description (io/drawing.py).
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 
@@ -157,11 +155,6 @@ def world_state_groups(rec, b: int, btype: np.ndarray, env: str, seed: int, epoc
     return out
 
 
-def _first(mask: np.ndarray, count: int) -> np.ndarray:
-    """Per row of mask (G, m), the indices of its first `count` True entries, in order."""
-    return np.argsort(~mask, axis=1, kind="stable")[:, :count]
-
-
 def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.ndarray,
                   block_size: float = 0.01) -> list[bytes]:
     """MarkerArray after each of the I+1 steps, as markers.build(markers.state_at(...)) draws it."""
@@ -170,57 +163,15 @@ def marker_arrays(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.n
 
 def marker_groups(rec, b: int, btype: np.ndarray, cfg: np.ndarray, seconds: np.ndarray,
                   block_size: float = 0.01) -> list:
-    """`marker_arrays` as groups of steps of one shape: (steps, (G, size) uint8) each."""
-    T, n = rec.pose.shape[1], rec.pose.shape[2]
+    """`marker_arrays` as groups of steps of one shape (the scene's element counts): (steps,
+    (G, size) uint8) each, drawn by io/drawing.py's `draw` and laid out by markers.array_fields."""
+    g = D.Geometry.of_cfg(cfg, block_size)
     blocks, pose, carry = rec.blocks[b], rec.pose[b], rec.carrying[b]
-    state = blocks[:, :, 2].astype(np.int64)
-    free_a = (state == F.FREE) & (btype == 0)
-    free_b = (state == F.FREE) & (btype == 1)
-    placed = state == F.PLACED
-    holding = carry >= 0
-    keys = np.stack([free_a.sum(1), free_b.sum(1), holding.sum(1), placed.sum(1)], axis=1)
+    keys = D.counts(carry, blocks[:, :, 2].astype(np.int64), btype)
     sec, nsec = messages.stamps(seconds)
-    R = cfg[F.C_R]
-    heading = pose[:, :, 2].ravel().tolist()
-    cos = np.fromiter(map(math.cos, heading), float, T * n).reshape(T, n)  # math, as build
-    sin = np.fromiter(map(math.sin, heading), float, T * n).reshape(T, n)
-    rgba = np.array([D.COLOR_A, D.COLOR_B])
     out = []
-    for t, steps in _groups(keys):
-        ref = markers.build(markers.state_at(rec, b, t, btype), 0, cfg, messages.time(0.0), block_size=block_size)
-        layout = wire.layout("visualization_msgs/msg/MarkerArray", cdr.shape_of(ref))
-        values = {k: np.asarray(v) for k, v in cdr.values_of(ref).items()}
-        G = len(steps)
-        n_markers = len(ref.markers)
-        values["markers.header.stamp.sec"] = np.repeat(sec[steps, None], n_markers, 1)
-        values["markers.header.stamp.nanosec"] = np.repeat(nsec[steps, None], n_markers, 1)
-        x, y, h_cos, h_sin = pose[steps, :, 0], pose[steps, :, 1], cos[steps], sin[steps]
-        z = lambda v, like: np.full(like.shape, float(v))  # noqa: E731
-        ia, ib = (_first(m[steps], int(keys[t, j])) for j, m in enumerate((free_a, free_b)))
-        ic = _first(holding[steps], int(keys[t, 2]))
-        ip = _first(placed[steps], int(keys[t, 3]))
-        rows = np.arange(G)[:, None]
-        bx, by = blocks[steps, :, 0], blocks[steps, :, 1]
-        hx = x + D.HEADING_LENGTH * R * h_cos
-        hy = y + D.HEADING_LENGTH * R * h_sin
-        head = [np.stack(pair, axis=2).reshape(G, -1) for pair in ((x, hx), (y, hy))]
-        cx, cy = x[rows, ic], y[rows, ic]
-        bz = D.block_z(block_size)
-        points = [  # (x, y, z) per marker, in build's order: arena, zone, blocks_a, blocks_b, robots, ...
-            None, (bx[rows, ia], by[rows, ia], bz), (bx[rows, ib], by[rows, ib], bz), (x, y, D.ROBOT_Z),
-            (head[0], head[1], D.HEADING_Z), (cx, cy, D.CARRIED_Z), (bx[rows, ip], by[rows, ip], bz)]
-        arena = values["markers.points.x"][:5]
-        for axis, k in (("x", 0), ("y", 1), ("z", 2)):
-            parts = [np.broadcast_to(values[f"markers.points.{axis}"][:5], (G, len(arena)))]
-            for p in points[1:]:
-                parts.append(p[k] if k < 2 else z(p[2], p[0]))
-            values[f"markers.points.{axis}"] = np.concatenate(parts, axis=1)
-        carried_type = btype[np.maximum(carry[steps][rows, ic], 0)]
-        placed_type = btype[ip]
-        kind = np.concatenate([carried_type, placed_type], axis=1)
-        robot_colors = values["markers.colors.r"][:n]
-        for c, name in enumerate("rgba"):
-            values[f"markers.colors.{name}"] = np.concatenate(
-                [np.broadcast_to(values[f"markers.colors.{name}"][:n], (G, len(robot_colors))), rgba[kind, c]], axis=1)
-        out.append((steps, layout.encode(values, G)))
+    for _, steps in _groups(keys):
+        drawn = D.draw(g, pose[steps], carry[steps], blocks[steps, :, :3], btype)
+        shape, values = markers.array_fields(g, drawn, sec[steps], nsec[steps])
+        out.append((steps, wire.layout("visualization_msgs/msg/MarkerArray", shape).encode(values, len(steps))))
     return out
