@@ -131,41 +131,38 @@ def counts(carrying: np.ndarray, state: np.ndarray, btype: np.ndarray) -> np.nda
 
 def draw(g: Geometry, pose: np.ndarray, carrying: np.ndarray, blocks: np.ndarray, btype: np.ndarray,
          faults: np.ndarray | None = None) -> dict:
-    """The elements of each part (by name) in G world states of equal `counts`: (points (G, k, 3),
-    colours (G, k, 4) or None where the part has one colour). pose (G, n, 3) x, y, heading;
-    carrying (G, n) the block each robot carries (-1: none); blocks (G, Q, 3) x, y, state
-    (core.layout FREE, CARRIED, PLACED); btype (Q,) 0 or 1; faults (G, n) bool or None."""
+    """The elements of each part (by name) in G world states of equal `counts`: (x (G, k), y (G, k),
+    colours (G, k, 4) or None where the part has one colour), drawn at the part's z. pose (G, n,
+    3) x, y, heading; carrying (G, n) the block each robot carries (-1: none); blocks (G, Q, 3)
+    x, y, state (core.layout FREE, CARRIED, PLACED); btype (Q,) 0 or 1; faults (G, n) bool or None."""
     G, n = pose.shape[:2]
     state = blocks[:, :, 2].astype(np.int64)
     free_a, free_b, held, placed = counts(carrying, state, btype)[0].tolist() if G else (0, 0, 0, 0)
     rows = np.arange(G)[:, None]
-    look = {p.name: p for p in parts(g)}
-
-    def at(x, y, name):
-        return np.stack([x, y, np.full(np.shape(x), look[name].z)], axis=2)
-
-    def blocks_of(mask, count, name):
-        k = _first(mask, count)
-        return at(blocks[rows, k, 0], blocks[rows, k, 1], name), k
     free = state == layout.FREE
+
+    def blocks_of(mask, count):
+        k = _first(mask, count)
+        return blocks[rows, k, 0], blocks[rows, k, 1], k
     x, y = pose[:, :, 0], pose[:, :, 1]
-    R = g.robot_radius
     heading = pose[:, :, 2].ravel().tolist()  # math's, as the markers were always drawn
     cos = np.fromiter(map(math.cos, heading), float, len(heading)).reshape(G, n)
     sin = np.fromiter(map(math.sin, heading), float, len(heading)).reshape(G, n)
-    ends = np.stack([x + HEADING_LENGTH * R * cos, y + HEADING_LENGTH * R * sin], axis=2)
-    lines = np.stack([np.stack([x, y], axis=2), ends], axis=2).reshape(G, 2 * n, 2)
+    lines = np.empty((2, G, n, 2))  # x, y of each robot's line: from its centre ahead
+    lines[0, :, :, 0], lines[1, :, :, 0] = x, y
+    lines[0, :, :, 1] = x + HEADING_LENGTH * g.robot_radius * cos
+    lines[1, :, :, 1] = y + HEADING_LENGTH * g.robot_radius * sin
     carrier = _first(carrying >= 0, held)
     colors = np.array([COLOR_A, COLOR_B])
-    structures, ip = blocks_of(state == layout.PLACED, placed, "structures")
+    sx, sy, ip = blocks_of(state == layout.PLACED, placed)
     corners = np.array(arena_corners(g.arena) + arena_corners(g.arena)[:1])
     fault = np.zeros((G, n), bool) if faults is None else np.broadcast_to(faults, (G, n))
-    return {"arena": (np.broadcast_to(at(corners[None, :, 0], corners[None, :, 1], "arena"), (G, 5, 3)), None),
-            "zone": (np.zeros((G, 0, 3)), None),
-            "blocks_a": (blocks_of(free & (btype == 0), free_a, "blocks_a")[0], None),
-            "blocks_b": (blocks_of(free & (btype == 1), free_b, "blocks_b")[0], None),
-            "robots": (at(x, y, "robots"), np.where(fault[..., None], COLOR_FAULT, COLOR_ROBOT)),
-            "headings": (at(lines[..., 0], lines[..., 1], "headings"), None),
-            "carried": (at(x[rows, carrier], y[rows, carrier], "carried"),
+    return {"arena": (np.broadcast_to(corners[:, 0], (G, 5)), np.broadcast_to(corners[:, 1], (G, 5)), None),
+            "zone": (np.zeros((G, 0)), np.zeros((G, 0)), None),
+            "blocks_a": blocks_of(free & (btype == 0), free_a)[:2] + (None,),
+            "blocks_b": blocks_of(free & (btype == 1), free_b)[:2] + (None,),
+            "robots": (x, y, np.where(fault[..., None], COLOR_FAULT, COLOR_ROBOT)),
+            "headings": (lines[0].reshape(G, 2 * n), lines[1].reshape(G, 2 * n), None),
+            "carried": (x[rows, carrier], y[rows, carrier],
                         colors[(btype[np.maximum(carrying[rows, carrier], 0)] != 0).astype(int)]),
-            "structures": (structures, colors[(btype[ip] != 0).astype(int)])}
+            "structures": (sx, sy, colors[(btype[ip] != 0).astype(int)])}

@@ -41,7 +41,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
     drawn = D.draw(g, pose, carrying, blocks, state.btype, None if faults is None else np.asarray(faults)[None])
     arr = MarkerArray()
     for part in D.parts(g):
-        points, colors = drawn[part.name]
+        x, y, colors = drawn[part.name]
         m = Marker(ns=part.name, id=0, type=part.marker, action=Marker.ADD)
         m.header.frame_id = D.FRAME
         m.header.stamp = stamp
@@ -50,7 +50,7 @@ def build(state, b: int, cfg: np.ndarray, stamp, faults: np.ndarray | None = Non
         m.scale.x, m.scale.y, m.scale.z = part.scale
         if part.color is not None:
             m.color = _color(part.color)
-        m.points = [Point(x=x, y=y, z=z) for x, y, z in points[0].tolist()]
+        m.points = [Point(x=px, y=py, z=part.z) for px, py in zip(x[0].tolist(), y[0].tolist())]
         if colors is not None:
             m.colors = [_color(c) for c in colors[0].tolist()]
         arr.markers.append(m)
@@ -61,20 +61,22 @@ def array_fields(g: D.Geometry, drawn: dict, sec: np.ndarray, nanosec: np.ndarra
     """The MarkerArrays `build` makes of G world states drawn by D.draw (one `counts`), stamped
     sec, nanosec (G,): (their shape, {leaf path: values}) as interface.cdr.Layout takes them."""
     look = D.parts(g)
-    shape = {"markers": [{"header": {"frame_id": len(D.FRAME)}, "ns": len(p.name),
-                          "points": drawn[p.name][0].shape[1],
-                          "colors": 0 if drawn[p.name][1] is None else drawn[p.name][1].shape[1]} for p in look]}
+    elements = [drawn[p.name] for p in look]
+    shape = {"markers": [{"header": {"frame_id": len(D.FRAME)}, "ns": len(p.name), "points": x.shape[1],
+                          "colors": 0 if c is None else c.shape[1]} for p, (x, _, c) in zip(look, elements)]}
     values = {"markers.header.stamp.sec": sec[:, None], "markers.header.stamp.nanosec": nanosec[:, None],
               "markers.header.frame_id": D.FRAME * len(look), "markers.ns": "".join(p.name for p in look),
-              "markers.type": [p.marker for p in look], "markers.pose.orientation.w": 1.0}
+              "markers.type": [p.marker for p in look], "markers.pose.orientation.w": 1.0,
+              "markers.points.x": np.concatenate([x for x, _, _ in elements], axis=1),
+              "markers.points.y": np.concatenate([y for _, y, _ in elements], axis=1),
+              "markers.points.z": np.repeat([p.z for p in look], [x.shape[1] for x, _, _ in elements])}
     for k, axis in enumerate("xyz"):
         values[f"markers.pose.position.{axis}"] = [p.position[k] for p in look]
         values[f"markers.scale.{axis}"] = [p.scale[k] for p in look]
-        values[f"markers.points.{axis}"] = np.concatenate([drawn[p.name][0][..., k] for p in look], axis=1)
-    colored = [drawn[p.name][1] for p in look if drawn[p.name][1] is not None]
+    colored = np.concatenate([c for _, _, c in elements if c is not None], axis=1)
     for k, channel in enumerate("rgba"):
         values[f"markers.color.{channel}"] = [(p.color or D.NO_COLOR)[k] for p in look]
-        values[f"markers.colors.{channel}"] = np.concatenate([c[..., k] for c in colored], axis=1)
+        values[f"markers.colors.{channel}"] = colored[..., k]
     return shape, values
 
 
