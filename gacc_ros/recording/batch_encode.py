@@ -39,22 +39,20 @@ def messages_of(groups: list, T: int) -> list[bytes]:
     return out
 
 
-def interleave(columns: list, T: int) -> tuple[np.ndarray, np.ndarray]:
+def interleave(columns: list, T: int) -> tuple[bytes, np.ndarray]:
     """Per step, the message of each column after the one before, as one payload (bag order):
     columns each a list of (steps, (G, size) uint8) groups; a step a column has no group for
-    holds nothing of it. Returns (payload uint8, (T, columns) int64 sizes)."""
+    holds nothing of it. Returns (payload, (T, columns) int64 sizes)."""
     sizes = np.zeros((T, len(columns)), np.int64)
+    pieces = [b""] * (T * len(columns))  # in bag order: step-major, then column
     for c, groups in enumerate(columns):
         for steps, rows in groups:
-            sizes[steps, c] = rows.shape[1]
-    starts = np.cumsum(sizes.reshape(-1)).reshape(sizes.shape) - sizes
-    payload = np.empty(int(sizes.sum()), np.uint8)
-    for c, groups in enumerate(columns):
-        for steps, rows in groups:  # a slice copy a message: a few thousand an epoch
             size = rows.shape[1]
-            for at, row in zip(starts[steps, c].tolist(), rows):
-                payload[at:at + size] = row
-    return payload, sizes
+            sizes[steps, c] = size
+            flat = memoryview(np.ascontiguousarray(rows)).cast("B")
+            for j, at in enumerate((steps * len(columns) + c).tolist()):
+                pieces[at] = flat[j * size:(j + 1) * size]
+    return b"".join(pieces), sizes  # one copy, no zeroed buffer filled row by row
 
 
 def _per_robot_step(fields: dict, I: int, n: int) -> dict:

@@ -96,7 +96,7 @@ def _write_epoch(bag, rec, e, seconds, btype, cfg, env, seed, dt, I, n) -> None:
     message_sizes[:, 4:] = robot_sizes
     full = np.arange((I + 1) * per_step) < I * per_step + 4
     bag.write_batch(MessageBatch(names, np.tile(np.arange(per_step), I + 1)[full], np.repeat(ns, per_step)[full],
-                                 message_sizes.reshape(-1)[full], payload.tobytes()))
+                                 message_sizes.reshape(-1)[full], payload))
 
 
 class Fanout:
