@@ -73,6 +73,7 @@ SPECS: dict[str, Spec] = {
     "epochs": Spec(10, int, 1, 1000, "epochs per lifetime (Table 1)"),
     "iterations": Spec(1000, int, 1, 100000, "iterations per epoch (Table 1)"),
     "contact_iterations": Spec(2, int, 0, 16, "relaxation passes of the batch world's contact resolution"),
+    "kernel": Spec(1, int, 1, 1, "the world kernel's version (world/versions.py): 1 the reference arithmetic; a run never resumes across versions"),
     # --- neuro-evolution (sections 2, 4.4, Table 1) ---
     "generations": Spec(100, int, 1, 100000, "generations per run (Table 1)"),
     "genotypes_per_population": Spec(0, int, 0, 100000, "genotypes per population; 0 = Table 1 (10000 / team size)"),
@@ -103,7 +104,7 @@ SPECS: dict[str, Spec] = {
 # file's run did: a bag or checkpoint without them is read with these, not today's defaults.
 RECORDED_BEFORE = {"type_choice": 0, "assembly_rule": 0, "specialization_period": 1, "switch_categories": 0,
                    "stagnation_signal": 0, "carry_light": 0, "placed_light": 0, "threshold_scale": 0,
-                   "drop_reading": 0, "shaping_restarts": 1}
+                   "drop_reading": 0, "shaping_restarts": 1, "kernel": 1}
 
 
 def recorded(values: Mapping[str, Any], source: str = "recorded parameters") -> dict[str, Any]:

@@ -42,8 +42,8 @@ def comparable(grid: dict) -> dict:
     """A grid fingerprint (grid.json's mapping) as two are compared: its parameters read as
     recorded (a parameter added since takes the value that reproduces what the grid ran,
     params.RECORDED_BEFORE, and old names their new ones), without the shaping parameters where
-    the grid does not shape. So a default that changes in code the grid never ran leaves it the
-    same grid."""
+    the grid does not shape, and without the kernel version where it is 1. So a default that
+    changes in code the grid never ran leaves it the same grid."""
     out = dict(grid)
     if isinstance(out.get("params"), dict):
         try:
@@ -52,8 +52,16 @@ def comparable(grid: dict) -> dict:
             return out  # a malformed one compares as it is, and so differs
         if out.get("shaping") is None:
             params = {k: v for k, v in params.items() if not k.startswith("shaping_")}
+        if params.get("kernel") == P.RECORDED_BEFORE["kernel"]:
+            del params["kernel"]  # the version of every grid before versioning: their digests stay
         out["params"] = params
     return out
+
+
+def kernel_of(grid: dict) -> int:
+    """The kernel version (world/versions.py) a grid fingerprint names: 1 where it names none."""
+    params = grid.get("params") if isinstance(grid.get("params"), dict) else {}
+    return params.get("kernel", P.RECORDED_BEFORE["kernel"])
 
 
 def _sha256(grid: dict) -> str:
@@ -194,6 +202,9 @@ def _marker(run_dir: Path, expect: dict, grid: dict | None) -> dict:
         raise ConfigError(f"{path}: records another run ({spec!r})")
     if grid is not None and "grid" in marker and not same_grid(marker["grid"], grid):
         raise ConfigError(f"{path}: records another grid (its digest is not that of grid.json)")
+    kernel = marker.get("kernel", P.RECORDED_BEFORE["kernel"])  # absent: a run made before versioning
+    if grid is not None and kernel != kernel_of(grid):
+        raise ConfigError(f"{path}: records kernel version {kernel!r}, the grid {kernel_of(grid)}")
     generations = grid["params"].get("generations") if grid is not None else None
     if generations is not None and marker.get("generations") != generations:
         raise ConfigError(f"{path}: records {marker.get('generations')!r} generations, the grid {generations}")

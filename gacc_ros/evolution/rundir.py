@@ -55,6 +55,9 @@ def check_params(given: dict, stored: dict, where) -> None:
     """Refuse a parameter in `given` that differs from the run's `stored` ones; generations
     may differ (a run may be continued further)."""
     for key, value in given.items():
+        if key == "kernel" and value != stored.get(key):  # the checkpoint's reading: 1 if it names none
+            raise ConfigError(f"parameter 'kernel' = {value} contradicts {where}: it holds a run of kernel version "
+                              f"{stored.get(key)}, and a run never resumes across kernel versions")
         if key != "generations" and value != stored.get(key):
             raise ConfigError(f"parameter '{key}' = {value} contradicts {where}: it holds {stored.get(key)}")
 

@@ -433,7 +433,7 @@ def execute_run(spec: dict, params: dict, out: str, test_lifetimes: int, lesion:
     write_csv(d / ROBOTS, robots)
     summary = {"spec": spec, "node": _ray_node(), "best_fitness": common["best_fitness"], "evolve_seconds": evolve_s,
                "generations": len(log), "test_mean": float(np.mean([r["placed"] for r in rows if not r["lesioned"]])),
-               "resumed": resume, **({"grid": grid} if grid else {})}
+               "resumed": resume, "kernel": params["kernel"], **({"grid": grid} if grid else {})}
     _write_text_atomic(d / MARKER, json.dumps(summary, indent=1) + "\n")
     return {**summary, "rows_csv": csv_text(rows, cols), "robots_csv": csv_text(robots)}
 
@@ -473,11 +473,21 @@ def _fingerprint_check(out: Path, cfg: GridConfig, want: dict | None = None) -> 
         from gacc_ros.analysis.kept import comparable
 
         have_c, want_c = comparable(have), comparable(want)
+        _same_kernel(out, have_c, want_c)
         if have_c != want_c:
             diff = sorted(k for k in set(have_c) | set(want_c) if have_c.get(k) != want_c.get(k))
             raise ConfigError(f"{out} holds a different grid (differs in {', '.join(diff)}); use another --out")
     else:
         _write_text_atomic(path, json.dumps(want, indent=1) + "\n")
+
+
+def _same_kernel(out: Path, have: dict, want: dict) -> None:
+    """A grid never resumes across kernel versions: its runs would mix two arithmetics."""
+    from gacc_ros.analysis.kept import kernel_of
+
+    if kernel_of(have) != kernel_of(want):
+        raise ConfigError(f"{out} holds a grid of kernel version {kernel_of(have)}, this config asks for "
+                          f"version {kernel_of(want)}; a grid never resumes across kernel versions: use another --out")
 
 
 def _log(msg: str, quiet: bool) -> None:
