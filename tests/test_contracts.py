@@ -43,10 +43,11 @@ def _same(a: EvalResult, b: EvalResult) -> bool:
             and (a.robot_fitness is None or np.array_equal(a.robot_fitness, b.robot_fitness)))
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("name, workers", EVALUATORS)
-def test_evaluator_contract(name, workers):
+def test_evaluator_contract(name, workers, kernel):
     teams, seeds = _teams(4), np.array([5, 6, 5, 9])
-    with make_evaluator(_env(name), N, PARAMS, workers=workers, kind=name) as ev:
+    with make_evaluator(_env(name), N, {**PARAMS, "kernel": kernel}, workers=workers, kind=name) as ev:
         whole = ev.evaluate(teams, seeds)
         again = ev.evaluate(teams, seeds)
         parts = EvalResult.concatenate([ev.evaluate(teams[:1], seeds[:1]), ev.evaluate(teams[1:], seeds[1:])])

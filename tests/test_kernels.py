@@ -63,8 +63,8 @@ def test_grid_lists_are_the_python_loops_lists():
     np.testing.assert_array_equal(nxt, ref_nxt)
 
 
-def _world(n, seed):
-    params = P.defaults()
+def _world(n, seed, kernel=1):
+    params = P.merge(P.defaults(), {"kernel": kernel})
     env = environments.get("10")
     cfg = F.make_cfg(params)
     state = new_epoch(env, n, cfg, [seed], 0, np.zeros((1, n), dtype=np.int64))
@@ -97,9 +97,10 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     return trace
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("n", [20, 100])
-def test_kernels_are_their_reference_counted_compilation_bit_for_bit(n):
-    env, cfg, state, weights = _world(n, 11)
+def test_kernels_are_their_reference_counted_compilation_bit_for_bit(n, kernel):
+    env, cfg, state, weights = _world(n, 11, kernel)
     fast = _iterate(sensors.sense, actuators.act, network.forward_robot_minor, state.copy(), cfg, weights, 300)
     ref = _iterate(_reference(sensors.sense), _reference(actuators.act), _reference(network.forward_robot_minor),
                    state.copy(), cfg, weights, 300)

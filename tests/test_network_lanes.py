@@ -89,8 +89,8 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
     return np.array(trace), behaviour, switches, stats
 
 
-def _start(n, seed):
-    params = P.defaults()
+def _start(n, seed, kernel=1):
+    params = P.merge(P.defaults(), {"kernel": kernel})
     env = environments.get("10")
     cfg = F.make_cfg(params)
     state = new_epoch(env, n, cfg, [seed], 0, np.zeros((1, n), dtype=np.int64))
@@ -98,11 +98,14 @@ def _start(n, seed):
     return env, cfg, state, weights
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("seed", [3, 12, 23])
-def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed):
+def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed, kernel):
     """Seeds 12 and 23 drop blocks: the batch world rebuilds its free-block grid only after a
-    drop (step.sense_kept_blocks), the halves every iteration."""
-    env, cfg, state, weights = _start(20, seed)
+    drop (step.sense_kept_blocks), the halves every iteration. Under kernel 2 the batch world
+    writes the headings' angles only at the epoch's end (world/heading.py), the halves at every
+    move."""
+    env, cfg, state, weights = _start(20, seed, kernel)
     ref_state = state.copy()
     ref = _epoch_by_halves(ref_state, cfg, env.rule, weights, 150, 2)
     behaviour, switches = np.zeros((1, 20, 8), dtype=np.int64), np.zeros((1, 20), dtype=np.int64)

@@ -91,8 +91,8 @@ C_L, C_ZONE_LO, C_ZONE_HI, C_R, C_RANGE, C_DMAX, C_DELTA, C_REACH = range(8)
 C_INT_A, C_INT_B, C_LIGHT_THR, C_GRIP_THR, C_IDLE_EPS, C_CELL, C_GRID, C_SUBST = range(8, 16)
 C_SENSOR_WORLD_FRAME, C_HOMING, C_INITIAL_LIGHT, C_GRIP_PERSIST, C_INITIAL_GRIP, C_MOVE_WORLD_FRAME = 16, 17, 18, 19, 20, 21
 C_RULE, C_TYPE_CHOICE, C_PERIOD, C_SWITCH_KIND, C_BLOCK, C_CARRY_LIGHT, C_PLACED_LIGHT = 22, 23, 24, 25, 26, 27, 28
-C_DROP_READING, C_REGRIP_DELAY = 29, 30
-NCFG = 31
+C_DROP_READING, C_REGRIP_DELAY, C_KERNEL = 29, 30, 31
+NCFG = 32
 
 
 # cfg entries that are a Table 1 parameter as it is
@@ -103,7 +103,7 @@ _COPIED = ((C_R, "robot_radius"), (C_REACH, "grip_reach"), (C_INT_A, "light_inte
            (C_INITIAL_GRIP, "initial_gripper"), (C_MOVE_WORLD_FRAME, "move_world_frame"), (C_RULE, "assembly_rule"),
            (C_TYPE_CHOICE, "type_choice"), (C_PERIOD, "specialization_period"),
            (C_SWITCH_KIND, "switch_categories"), (C_BLOCK, "block_size"), (C_CARRY_LIGHT, "carry_light"), (C_PLACED_LIGHT, "placed_light"),
-           (C_DROP_READING, "drop_reading"), (C_REGRIP_DELAY, "regrip_delay"))
+           (C_DROP_READING, "drop_reading"), (C_REGRIP_DELAY, "regrip_delay"), (C_KERNEL, "kernel"))
 
 
 def make_cfg(params: dict, substitution: bool = True) -> np.ndarray:

@@ -33,8 +33,9 @@ import numba
 from gacc_ros.control.policies import in_zone
 from gacc_ros.jit import kernel
 from gacc_ros.task.assembly import try_place
+from gacc_ros.world import heading
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (BDROPPER, C_DROP_READING, C_REGRIP_DELAY, N_ASSISTS, RELEASED, RELEASED_AT, BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
+from gacc_ros.core.layout import (C_KERNEL, BDROPPER, C_DROP_READING, C_REGRIP_DELAY, N_ASSISTS, RELEASED, RELEASED_AT, BSTATE, BSTRUCT, C_BLOCK, C_PERIOD, C_RULE, C_SWITCH_KIND, C_TYPE_CHOICE, N_SWITCH_CATEGORIES, PERIOD_COUNTS, PERIOD_LAST, C_MOVE_WORLD_FRAME, C_CELL, C_DMAX, C_GRID, C_GRIP_THR, C_HOMING, C_IDLE_EPS, C_L, C_LIGHT_THR, C_REACH, C_SUBST,
                                    C_GRIP_PERSIST, HEADING_COS, HEADING_SIN, HEADING_TRIG, C_ZONE_HI, C_ZONE_LO, CARRIED, CARRY, FREE, GRIP, GRIP_A, GRIP_B, GRIP_CLOSED, HEADING, LAST_ACTION, N_PLACED, PLACED,
                                    N_DROPS, N_REFUSED, N_ZONE_DROPS, N_ZONE_GRIPS, ST_HOME_DIST, ST_ZONE_DROPS, ST_ZONE_GRIPS, SETTING, SETTING_A, SETTING_B, ST_ATTEMPTS, ST_DROPS, ST_GRIPS_A, ST_LIGHT_A, ST_LIGHT_B, ST_MIN_DIST, ST_MOVED, ST_NEAR, ST_PLACED, ST_SET_A, ST_SET_B, IR, LIGHT, X, Y)
 
@@ -152,18 +153,53 @@ def _release(i, carried, rf, ri, bf, bi, cfg, stats, t):
         bi[carried, BDROPPER] = i
 
 
+@numba.njit(cache=True, inline="always")
+def _move(i, carried, rf, btype, cfg, outputs, stats, vector, angles):
+    """Robot i's move (MO-0, MO-1; I-8, I-13) written to rf as its proposed position; its
+    behaviour category. vector: kernel 2's heading (world/heading.py)."""
+    dmax = cfg[C_DMAX]
+    dx = dmax * (_unit(outputs[i, 0]) - 0.5)
+    dy = dmax * (_unit(outputs[i, 1]) - 0.5)
+    if carried >= 0 and cfg[C_HOMING] > 0.0:
+        # a priori zone knowledge (3, I-13): the carrying frame's +x points at the zone
+        if vector:
+            c, s = heading.towards(0.5 * cfg[C_L] - rf[i, X], 0.5 * cfg[C_L] - rf[i, Y])
+        else:
+            phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
+            c, s = math.cos(phi), math.sin(phi)
+        dx, dy = c * dx - s * dy, s * dx + c * dy
+    elif cfg[C_MOVE_WORLD_FRAME] == 0.0:  # the robot's own frame: +x is its heading (I-8)
+        c, s = heading.vector(rf, i) if vector else heading_cos_sin(rf, i)
+        dx, dy = c * dx - s * dy, s * dx + c * dy
+    dist = math.sqrt(dx * dx + dy * dy)
+    if dist < cfg[C_IDLE_EPS]:
+        return B_IDLE
+    rf[i, X] += dx
+    rf[i, Y] += dy
+    if vector:
+        heading.turn(rf, i, dx, dy, dist, angles)
+    else:
+        rf[i, HEADING] = math.atan2(dy, dx)
+    stats[ST_MOVED] += dist
+    if carried < 0:
+        return B_MOVE
+    return B_CARRY_A if btype[carried] == 0 else B_CARRY_B
+
+
 @kernel
-def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
+def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext, angles=True):
     """Apply each robot's action; moves are written to rf as proposed positions, and the
     behaviour, switches and statistics counted in tally (world.state.Tally).
 
     bhead/bnext: the grid of free blocks (grid.build), so a grip looks at 3x3 cells only.
+    angles: whether a kernel-2 move writes the heading's angle too (world/heading.py; version
+    1 always does).
     """
     behaviour, switches, stats = tally
     n = rf.shape[0]
-    dmax = cfg[C_DMAX]
     one_type = cfg[C_TYPE_CHOICE] > 0.0
     period_end = (t + 1) % int(cfg[C_PERIOD]) == 0  # once per iteration, not per robot
+    vector = cfg[C_KERNEL] > 1.0
     for i in range(n):
         a = actions[i]
         cls = 0 if a <= 1 else a - 1  # move, gripper, light: the actions of equation 1 (switch_categories 0)
@@ -171,28 +207,7 @@ def act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext):
         if carried < 0 and cfg[C_GRIP_PERSIST] > 0.0 and ri[i, GRIP] != GRIP_CLOSED:
             carried = _grip(i, ri[i, GRIP] - 1, rf, ri, bf, bi, btype, cfg, stats, bhead, bnext, t)
         if a <= 1:
-            dx = dmax * (_unit(outputs[i, 0]) - 0.5)
-            dy = dmax * (_unit(outputs[i, 1]) - 0.5)
-            if carried >= 0 and cfg[C_HOMING] > 0.0:
-                # a priori zone knowledge (3, I-13): the carrying frame's +x points at the zone
-                phi = math.atan2(0.5 * cfg[C_L] - rf[i, Y], 0.5 * cfg[C_L] - rf[i, X])
-                c, s = math.cos(phi), math.sin(phi)
-                dx, dy = c * dx - s * dy, s * dx + c * dy
-            elif cfg[C_MOVE_WORLD_FRAME] == 0.0:  # the robot's own frame: +x is its heading (I-8)
-                c, s = heading_cos_sin(rf, i)
-                dx, dy = c * dx - s * dy, s * dx + c * dy
-            dist = math.sqrt(dx * dx + dy * dy)
-            if dist < cfg[C_IDLE_EPS]:
-                beh = B_IDLE
-            else:
-                rf[i, X] += dx
-                rf[i, Y] += dy
-                rf[i, HEADING] = math.atan2(dy, dx)
-                stats[ST_MOVED] += dist
-                if carried < 0:
-                    beh = B_MOVE
-                else:
-                    beh = B_CARRY_A if btype[carried] == 0 else B_CARRY_B
+            beh = _move(i, carried, rf, btype, cfg, outputs, stats, vector, angles)
         elif a == 2 and one_type:
             # I-9a: the gripper works at the type's width; it drops what it holds, else grips
             width = GRIP_A - 1 if ri[i, SETTING] != SETTING_B else GRIP_B - 1

@@ -14,8 +14,8 @@ import numpy as np
 
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import all_networks, decide_lanes, hidden_lanes
-from gacc_ros.world import contacts
-from gacc_ros.core.layout import BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, ST_DROPS, ST_PLACED, X, Y, empty_stats
+from gacc_ros.world import contacts, heading
+from gacc_ros.core.layout import C_KERNEL, BSTATE, BSTRUCT, C_GRID, CARRY, SETTING, HEADING, ST_DROPS, ST_PLACED, X, Y, empty_stats
 from gacc_ros.world.state import Assembly, Tally, WorldState
 from gacc_ros.world.step import (R_CELL, R_HEAD, R_NEXT, act_only, after_contacts, before_contacts, block_grid,
                                  scratch_shape, sense_kept_blocks)
@@ -102,6 +102,7 @@ def _run_epoch(world, team, tally, track, epoch):
     cfg, iterations, passes = epoch
     B, n = rf.shape[0], rf.shape[1]
     record = track.pose.shape[0] > 0
+    lazy = cfg[C_KERNEL] > 1.0  # version 2: the networks' moves leave the angles to heading.angles
     rec_actions, rec_outputs, rec_inputs = track.actions, track.outputs, track.inputs
     si = np.zeros(scratch_shape(cfg, n, bf.shape[1]), dtype=np.int64)
     sf = np.zeros((n, 16))
@@ -133,19 +134,23 @@ def _run_epoch(world, team, tally, track, epoch):
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
                 decide_lanes(w_weights_t, xin, hid, out, actions)
-                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_tally, t)
+                act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_tally, t, not lazy)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, outputs, actions,
                                 w_tally, w_assembly)
             contacts.resolve(w_rf, cfg, passes, rhead, rnext, rcell)
             after_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_assembly, w_stats)
             if record:
+                if networks and lazy:
+                    heading.angles(w_rf)
                 rec_actions[b, t] = actions
                 rec_outputs[b, t] = out_t if networks else outputs
                 rec_inputs[b, t] = xin_t[:, :16] if networks else sf
                 _snapshot(track, b, t + 1, w_rf, w_ri, w_bf, w_bi, int(w_stats[ST_PLACED]))
         if networks:
             hidden_lanes(w_rf, xin, False)
+            if lazy:
+                heading.angles(w_rf)
 
 
 def run_epoch(state: WorldState, cfg, rule, weights, iterations: int, passes: int,

@@ -21,8 +21,9 @@ import numba
 import numpy as np
 
 from gacc_ros.jit import kernel
+from gacc_ros.world import heading
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (C_CARRY_LIGHT, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, PLACED, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
+from gacc_ros.core.layout import (C_CARRY_LIGHT, C_KERNEL, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, PLACED, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
@@ -192,11 +193,15 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
     readings are maxima and NEAREST2 a minimum, so the order of a list does not matter, and a
     listed block that is no longer free is skipped.
     """
+    vector = cfg[C_KERNEL] > 1.0  # version 2: the heading is kept as its vector (world/heading.py)
     for i in range(rf.shape[0]):
-        h = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]
-        hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
-        if h != 0.0:  # the robot's own heading: keep its cos and sin for the move (actuators.act)
-            rf[i, HEADING_TRIG], rf[i, HEADING_COS], rf[i, HEADING_SIN] = h, hc, hs
+        if vector:
+            hc, hs = (1.0, 0.0) if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else heading.vector(rf, i)
+        else:
+            h = 0.0 if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else rf[i, HEADING]
+            hc, hs = math.cos(h), math.sin(h)  # once per robot: every reading below is turned by it
+            if h != 0.0:  # the robot's own heading: keep its cos and sin for the move (actuators.act)
+                rf[i, HEADING_TRIG], rf[i, HEADING_COS], rf[i, HEADING_SIN] = h, hc, hs
         ir = inputs[i, :8]  # the readings are gathered in the robot's input row (SI-0..7, SI-8..15)
         light = inputs[i, 8:16]
         ir[:] = 0.0

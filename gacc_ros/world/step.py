@@ -63,13 +63,13 @@ def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
 
 
 @kernel
-def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, tally, t):
+def act_only(rf, ri, bf, bi, btype, cfg, scratch_i, outputs, actions, tally, t, angles=True):
     """The actions, after sense_only (whose block grid scratch_i still holds), counted in
-    tally (world.state.Tally)."""
+    tally (world.state.Tally); angles: actuators.act's."""
     g = int(cfg[C_GRID])
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
-    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext)
+    actuators.act(rf, ri, bf, bi, btype, cfg, outputs, actions, tally, t, bhead, bnext, angles)
 
 
 @numba.njit(cache=True)

@@ -12,5 +12,6 @@ from __future__ import annotations
 
 VERSIONS = {
     1: "the reference: the heading an angle, its cos and sin and every exponential from libm",
+    2: "the heading a unit vector turned by each move (world/heading.py): no cos, sin or atan2 in a robot-step",
 }
 DEFAULT = 1  # the version of every result committed before versioning
