@@ -11,7 +11,7 @@ import os
 import time
 
 import numpy as np
-from common import ENV, conditions, peak_rss_mb, setup
+from common import ENV, KERNELS, conditions, peak_rss_mb, setup
 
 from gacc_ros import params as P
 from gacc_ros.evaluation import PoolEvaluator
@@ -20,16 +20,16 @@ from gacc_ros.world import batch, pymunk_world
 ITERATIONS = 500
 
 
-def batch_rate(robots: int, worlds: int) -> float:
-    params, env, cfg, weights, state, (beh, sw) = setup(robots, worlds)
+def batch_rate(robots: int, worlds: int, kernel: int = 1) -> float:
+    params, env, cfg, weights, state, (beh, sw) = setup(robots, worlds, kernel=kernel)
     batch.run_epoch(state.copy(), cfg, env.rule, weights, 5, 2, beh.copy(), sw.copy())  # compile, warm up
     t = time.perf_counter()
     batch.run_epoch(state, cfg, env.rule, weights, ITERATIONS, int(params["contact_iterations"]), beh, sw)
     return worlds * robots * ITERATIONS / (time.perf_counter() - t)
 
 
-def pool_rate(robots: int, worlds: int, workers: int) -> float:
-    params = P.merge(P.defaults(), {"epochs": 1, "iterations": ITERATIONS})
+def pool_rate(robots: int, worlds: int, workers: int, kernel: int = 1) -> float:
+    params = P.merge(P.defaults(), {"epochs": 1, "iterations": ITERATIONS, "kernel": kernel})
     teams = np.random.default_rng(0).uniform(-1, 1, (worlds, robots, 4, 24))
     with PoolEvaluator(ENV, robots, params, workers=workers) as pool:
         pool.evaluate(teams[:workers], np.arange(workers))  # start and compile in the workers
@@ -54,15 +54,17 @@ def run() -> list[dict]:
         out.append({"name": "pymunk world", "value": round(reference), "unit": "robot-steps/s", "robots": robots,
                     "processes": 1, **cond})
         for worlds in (1, 8, 32, 64):
-            r = batch_rate(robots, worlds)
-            out.append({"name": "batch world", "value": round(r), "unit": "robot-steps/s", "robots": robots,
-                        "batch": worlds, "processes": 1, **cond})
+            for kernel in KERNELS:  # interleaved: the versions share the machine's load
+                r = batch_rate(robots, worlds, kernel)
+                out.append({"name": "batch world", "value": round(r), "unit": "robot-steps/s", "robots": robots,
+                            "batch": worlds, "processes": 1, "kernel": kernel, **cond})
         workers = os.cpu_count() or 1
-        r = pool_rate(robots, 64, workers)
-        out.append({"name": "batch world, process pool", "value": round(r), "unit": "robot-steps/s",
-                    "robots": robots, "batch": 64, "processes": workers, **cond})
-        out.append({"name": "pool speed-up over pymunk", "value": round(r / reference, 1), "unit": "x",
-                    "robots": robots, "batch": 64, "processes": workers, **cond})
+        for kernel in KERNELS:
+            r = pool_rate(robots, 64, workers, kernel)
+            out.append({"name": "batch world, process pool", "value": round(r), "unit": "robot-steps/s",
+                        "robots": robots, "batch": 64, "processes": workers, "kernel": kernel, **cond})
+            out.append({"name": "pool speed-up over pymunk", "value": round(r / reference, 1), "unit": "x",
+                        "robots": robots, "batch": 64, "processes": workers, "kernel": kernel, **cond})
     out.append({"name": "peak memory (this process, all of the above)", "value": round(peak_rss_mb(), 1),
                 "unit": "MB", "batch": 64, "robots": 100, **cond, **conditions()})
     return out

@@ -5,7 +5,8 @@ genotypes per population: 50 + 10 lifetimes a generation), the process pool over
 from a random start. The generation's robot-steps per second count everything `run_generation`
 does (ask, evaluation, tell: selection, recombination, mutation, GST/SST); the evaluation's
 count only the pool's evaluate calls inside it. Their gap is the share outside the kernel, so a
-regression in the algorithm's bookkeeping shows. Each record carries the machine's load.
+regression in the algorithm's bookkeeping shows. Each kernel version (common.KERNELS) runs its
+own algorithm and pool, their generations interleaved. Each record carries the machine's load.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ import os
 import time
 
 import numpy as np
-from common import conditions
+from common import KERNELS, conditions
 
 from gacc_ros import params as P
 from gacc_ros.evaluation import PoolEvaluator
@@ -24,33 +25,56 @@ from gacc_ros.evolution.base import run_generation
 ENV, TEAM, GENERATIONS = "9", 50, 2
 
 
-def run() -> list[dict]:
-    params = P.merge(P.defaults(), {"epochs": 10, "iterations": 1000})
-    workers = os.cpu_count() or 1
-    algo = registry.create("cone", TEAM, params, 0)
-    spent = {"evaluate": 0.0, "steps": 0}
-    with PoolEvaluator(ENV, TEAM, params, workers=workers) as pool:
-        def evaluate(teams, seeds):
-            t = time.perf_counter()
-            result = pool.evaluate(teams, seeds)
-            spent["evaluate"] += time.perf_counter() - t
-            spent["steps"] += len(seeds) * TEAM * params["epochs"] * params["iterations"]
-            return result
+class _Timed:
+    """One kernel version's algorithm and pool, with the time its evaluations took."""
 
-        run_generation(algo, evaluate)  # starts and compiles the workers
-        spent.update(evaluate=0.0, steps=0)
+    def __init__(self, kernel: int, workers: int):
+        self.params = P.merge(P.defaults(), {"epochs": 10, "iterations": 1000, "kernel": kernel})
+        self.algo = registry.create("cone", TEAM, self.params, 0)
+        self.pool = PoolEvaluator(ENV, TEAM, self.params, workers=workers)
+        self.evaluate_s = self.whole_s = 0.0
+        self.steps = 0
+
+    def evaluate(self, teams, seeds):
         t = time.perf_counter()
+        result = self.pool.evaluate(teams, seeds)
+        self.evaluate_s += time.perf_counter() - t
+        self.steps += len(seeds) * TEAM * self.params["epochs"] * self.params["iterations"]
+        return result
+
+    def generation(self) -> None:
+        t = time.perf_counter()
+        run_generation(self.algo, self.evaluate)
+        self.whole_s += time.perf_counter() - t
+
+
+def run() -> list[dict]:
+    workers = os.cpu_count() or 1
+    timed = {kernel: _Timed(kernel, workers) for kernel in KERNELS}
+    try:
+        for one in timed.values():
+            one.generation()  # starts and compiles the workers
+            one.evaluate_s = one.whole_s = one.steps = 0
         for _ in range(GENERATIONS):
-            run_generation(algo, evaluate)
-        whole = time.perf_counter() - t
+            for one in timed.values():  # interleaved: the versions share the machine's load
+                one.generation()
+    finally:
+        for one in timed.values():
+            one.pool.close()
+    return [r for kernel, one in timed.items() for r in _records(one, kernel, workers)]
+
+
+def _records(one: _Timed, kernel: int, workers: int) -> list[dict]:
+    whole, params = one.whole_s, one.params
     cond = {"env": ENV, "robots": TEAM, "epochs": params["epochs"], "iterations": params["iterations"],
-            "population": int(algo.pop_size), "processes": workers, "generations": GENERATIONS, **conditions()}
+            "population": int(one.algo.pop_size), "processes": workers, "generations": GENERATIONS,
+            "kernel": kernel, **conditions()}
     return [
         {"name": "paper-scale generation", "value": round(whole / GENERATIONS, 3), "unit": "s", **cond},
-        {"name": "paper-scale generation, whole", "value": round(spent["steps"] / whole), "unit": "robot-steps/s", **cond},
-        {"name": "paper-scale generation, evaluation only", "value": round(spent["steps"] / spent["evaluate"]),
+        {"name": "paper-scale generation, whole", "value": round(one.steps / whole), "unit": "robot-steps/s", **cond},
+        {"name": "paper-scale generation, evaluation only", "value": round(one.steps / one.evaluate_s),
          "unit": "robot-steps/s", **cond},
-        {"name": "share of the generation outside the evaluation", "value": round(1 - spent["evaluate"] / whole, 4),
+        {"name": "share of the generation outside the evaluation", "value": round(1 - one.evaluate_s / whole, 4),
          "unit": "fraction", **cond},
         {"name": "projected 100-generation run", "value": round(100 * whole / GENERATIONS / 60, 2), "unit": "min", **cond},
     ]

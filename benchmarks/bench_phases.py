@@ -9,7 +9,7 @@ import time
 
 import numba
 import numpy as np
-from common import ENV, conditions, setup
+from common import ENV, KERNELS, conditions, setup
 
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import decide, decide_networks
@@ -20,6 +20,7 @@ from gacc_ros.world.state import Tally
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, scratch_shape, sense_only
 
 ITERATIONS = 2000
+REPEATS = 5  # the fastest of five slices: on a loaded machine the least disturbed one
 
 
 @numba.njit
@@ -55,11 +56,16 @@ def _settle(rf, ri, bf, bi, btype, cfg, assembly, stats, its):
 
 
 def run() -> list[dict]:
-    return _phases(20) + _phases(100)
+    out = []
+    for robots in (20, 100):
+        for _ in range(2):  # the kernels interleaved, twice, so a change of the machine's load shows
+            for kernel in KERNELS:
+                out += _phases(robots, kernel)
+    return out
 
 
-def _phases(robots: int) -> list[dict]:
-    params, env, cfg, w, st, (beh, sw) = setup(robots, 1)
+def _phases(robots: int, kernel: int) -> list[dict]:
+    params, env, cfg, w, st, (beh, sw) = setup(robots, 1, kernel=kernel)
     rf, ri, bf, bi = st.rf[0], st.ri[0], st.bf[0], st.bi[0]
     g = int(cfg[F.C_GRID])
     si, sf = np.zeros(scratch_shape(cfg, robots, bf.shape[0]), dtype=np.int64), np.zeros((robots, 16))
@@ -75,9 +81,12 @@ def _phases(robots: int) -> list[dict]:
     records = []
     for name, fn in phases.items():
         fn(2)  # compile
-        t = time.perf_counter()
-        fn(ITERATIONS)
-        ns = (time.perf_counter() - t) / (ITERATIONS * robots) * 1e9
+        times = []
+        for _ in range(REPEATS):
+            t = time.perf_counter()
+            fn(ITERATIONS // REPEATS)
+            times.append(time.perf_counter() - t)
+        ns = min(times) / (ITERATIONS // REPEATS * robots) * 1e9
         records.append({"name": name, "value": round(ns, 1), "unit": "ns/robot-step", "robots": robots, "env": ENV,
-                        **conditions()})
+                        "kernel": kernel, **conditions()})
     return records

@@ -13,10 +13,13 @@ from gacc_ros.core import layout as F
 from gacc_ros.world.state import new_epoch
 
 ENV = "10"
+# the kernel versions each benchmark measures side by side, interleaved (world/versions.py);
+# GACC_BENCH_KERNELS=1 measures only the reference
+KERNELS = tuple(int(k) for k in os.environ.get("GACC_BENCH_KERNELS", "1,2").split(","))
 
 
-def setup(robots: int, worlds: int, seed: int = 0):
-    params = P.defaults()
+def setup(robots: int, worlds: int, seed: int = 0, kernel: int = 1):
+    params = P.merge(P.defaults(), {"kernel": kernel})
     env = environments.get(ENV)
     cfg = F.make_cfg(params)
     weights = np.random.default_rng(seed).uniform(-1, 1, (worlds, robots, 4, 24))
