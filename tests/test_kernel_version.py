@@ -83,3 +83,21 @@ def test_a_kept_run_of_another_version_is_not_this_grids(tmp_path):
     with pytest.raises(ConfigError, match="records kernel version 2, the grid 1"):
         kept._marker(tmp_path, spec, fp)
 
+
+
+def test_a_kernel_2_run_records_its_version_verifies_and_resumes_only_as_itself(tmp_path, capsys, ros_workspace):
+    from gacc_ros.evolution.start import open_run
+    from gacc_ros.recording.verify import verify_bag
+
+    out = tmp_path / "run"
+    base = ["evolve", "--method", "cone", "--env", "1", "--team-size", "3", "--population", "4", "--epochs", "1",
+            "--iterations", "30", "--quiet"]
+    assert main(base + ["--generations", "1", "--kernel", "2", "--out", str(out)]) == 0
+    assert open_run(out).run["params"]["kernel"] == 2  # the checkpoint records it
+    ok, message = verify_bag(out / "bag")  # the bag's angles are those the re-simulation writes
+    assert ok, message
+    capsys.readouterr()
+    assert main(["evolve", "--resume", str(out), "--generations", "2", "--kernel", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "kernel version 2" in err, err
+    assert main(["evolve", "--resume", str(out), "--generations", "2", "--quiet"]) == 0
