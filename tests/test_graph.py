@@ -35,9 +35,10 @@ pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compil
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def write_params(path: Path, iterations=30, timeout=2.0, controllers=((0, 1), (2,)), manager=None, world=None) -> Path:
+def write_params(path: Path, iterations=30, timeout=2.0, controllers=((0, 1), (2,)), manager=None, world=None,
+                 shared=None) -> Path:
     data = {"/**": {"ros__parameters": {"env": "1", "robots": 3, "epochs": 1, "iterations": iterations,
-                                        "genotypes_per_population": 2}},
+                                        "genotypes_per_population": 2, **(shared or {})}},
             "world_node": {"ros__parameters": {"mode": "lockstep", "command_timeout": timeout, "start_timeout": 20.0,
                                                "state_every": 1, "markers_every": 10, **(world or {})}}}
     for k, ids in enumerate(controllers):
@@ -111,9 +112,11 @@ def read_bag(bag: Path) -> dict[str, list]:
     return out
 
 
-def test_split_step_equals_step():
-    """PymunkWorld.sense + robot_step + apply is the embedded iteration, bit for bit (no ROS)."""
-    p = P.load(epochs=1, iterations=60)
+@pytest.mark.parametrize("kernel", [1, 2])
+def test_split_step_equals_step(kernel):
+    """PymunkWorld.sense + robot_step + apply is the embedded iteration, bit for bit (no ROS),
+    in either kernel version (the world node's split step)."""
+    p = P.load(epochs=1, iterations=60, kernel=kernel)
     n, seed = 4, 11
     team = np.random.default_rng(5).uniform(-1, 1, (1, n, 4, 24))
     recs = []
@@ -144,16 +147,17 @@ def test_world_state_carries_every_epoch_statistic(ros_workspace):
     assert len(WorldState().stats) == layout.NSTAT == len(layout.STAT_NAMES)
 
 
-def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_subprocess_env):
+@pytest.mark.parametrize("kernel", [1, 2])
+def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_subprocess_env, kernel):
     bag = tmp_path / "bag"
-    params = write_params(tmp_path / "graph.yaml", iterations=30, manager={"bag": str(bag)})
+    params = write_params(tmp_path / "graph.yaml", iterations=30, manager={"bag": str(bag)}, shared={"kernel": kernel})
     run = subprocess.run([sys.executable, "-c", "import sys; from gacc_ros.cli import main; sys.exit(main())", "graph", "--params", str(params)],
                          env=ros_subprocess_env, capture_output=True, text=True, timeout=90)
     assert run.returncode == 0, run.stderr[-3000:]
     msgs = read_bag(bag)
     weights, states, lifetimes = msgs["/evolution/team"], msgs["/world/state"], msgs["/evolution/lifetime"]
     assert len(lifetimes) >= 2 and len(weights) == 3 * len(lifetimes)
-    p = P.load(epochs=1, iterations=30, genotypes_per_population=2)
+    p = P.load(epochs=1, iterations=30, genotypes_per_population=2, kernel=kernel)
     ev = make_evaluator("1", 3, p, kind="pymunk")
     for k, life in enumerate(lifetimes):
         team = np.array([np.asarray(w.data).reshape(4, 24) for w in weights[3 * k: 3 * k + 3]])[None]
@@ -161,6 +165,11 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
         recs = []
         res = ev.evaluate(team, np.array([life.seed], dtype=np.int64), on_epoch=lambda e, s, r: recs.append(r))
         rec = recs[0]
+        if kernel == 2 and k == 0:  # the versions differ in these poses' bits: the graph really ran version 2
+            other = []
+            make_evaluator("1", 3, {**p, "kernel": 1}, kind="pymunk").evaluate(
+                team, np.array([life.seed], dtype=np.int64), on_epoch=lambda e, s, r: other.append(r))
+            assert not np.array_equal(other[0].pose, rec.pose)
         steps = [s for s in states[31 * k: 31 * k + 31]]
         assert [s.step for s in steps] == list(range(31)) and all(s.seed == life.seed for s in steps)
         for s in steps:
