@@ -22,6 +22,7 @@ import math
 import os
 
 import numba
+import numpy as np
 
 PLAIN = os.environ.get("GACC_PLAIN_NJIT", "") not in ("", "0")  # the fallback, forced (tests, debugging)
 
@@ -116,3 +117,46 @@ def _math_exp(x):
 
 DIRECT_EXP = None if PLAIN else _direct_exp()
 exp = _math_exp if DIRECT_EXP is None else DIRECT_EXP  # exp(x) of a float64 in compiled code
+
+
+def _bit_intrinsics():
+    """LLVM's bitcast of an int64 to a float64 and its plain fdiv: numba guards every `/` with a
+    zero check that raises, which keeps a loop of divisions out of SIMD lanes."""
+    from llvmlite import ir
+    from numba.core import types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def as_float(typingctx, i):
+        if not isinstance(i, types.Integer):
+            return None
+        return types.float64(types.int64), lambda context, builder, sig, args: builder.bitcast(args[0], ir.DoubleType())
+
+    @intrinsic
+    def fdiv(typingctx, a, b):
+        if a != types.float64 or b != types.float64:
+            return None
+        return types.float64(types.float64, types.float64), lambda context, builder, sig, args: builder.fdiv(*args)
+
+    return as_float, fdiv
+
+
+as_float, fdiv = _bit_intrinsics()
+_LOG2E = 1.4426950408889634
+_LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10  # ln 2 = HI + LO, HI with 32 bits
+_TAYLOR = tuple(1.0 / math.factorial(k) for k in range(13, -1, -1))  # 1/13!, ..., 1/1!, 1/0!
+
+
+@numba.njit(cache=True, inline="always")
+def lane_exp(y):
+    """exp(y) within an ulp of libm's for y in [-708, 709] (clamped there), with no call and no
+    branch, so that a loop of them runs in SIMD lanes (kernel 2's logistic, world/versions.py):
+    y = k ln 2 + r with |r| <= ln 2 / 2, e^r by its Taylor series to r^13 (the rest below
+    1e-17 of it), times 2^k built from its bits."""
+    y = min(max(y, -708.0), 709.0)
+    k = np.floor(y * _LOG2E + 0.5)
+    r = (y - k * _LN2_HI) - k * _LN2_LO
+    p = 0.0
+    for c in _TAYLOR:  # Horner's rule; a loop of constant length, unrolled by the compiler
+        p = p * r + c
+    return p * as_float((np.int64(k) + 1023) * 4503599627370496)  # 2^k: the exponent field k + 1023

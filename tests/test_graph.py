@@ -132,7 +132,7 @@ def test_split_step_equals_step(kernel):
         out, act = np.zeros((n, 4)), np.zeros(n, dtype=np.int64)
         for i in range(n):
             nh = np.empty(4)
-            robot_step(np.ascontiguousarray(team[0, i]), inputs[i], hidden[i], out[i], nh)
+            robot_step(np.ascontiguousarray(team[0, i]), inputs[i], hidden[i], out[i], nh, kernel)
             hidden[i], act[i] = nh, int(np.argmax(out[i]))
         w.apply(t, out, act, beh, sw, stats)
         assert np.array_equal(out, recs[0].outputs[0, t]) and np.array_equal(act, recs[0].actions[0, t])

@@ -353,7 +353,7 @@ def test_every_node_declares_what_it_uses_with_ranges_and_allowed_values(tmp_pat
     assert evolution <= set(described["evolution_manager"])
     assert {"iterations", "iteration_dt", "arena_size", "mode"} <= set(described["world_node"])
     assert set(described["controller_0"]) - {"use_sim_time", "start_type_description_service"} == \
-        {"robot_ids", "weights_file"}
+        {"robot_ids", "weights_file", "kernel"}  # kernel: whose logistic the network computes
 
 
 def test_a_zero_physics_rate_is_one_line_and_exit_2(ros_subprocess_env):

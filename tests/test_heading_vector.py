@@ -1,4 +1,5 @@
-"""Kernel version 2 (world/versions.py, world/heading.py): the heading kept as a unit vector.
+"""Kernel version 2 (world/versions.py, world/heading.py): the heading kept as a unit vector,
+the network's logistic from an exponential in SIMD lanes (jit.lane_exp).
 
 It simulates the worlds version 1 does up to rounding, keeps its vector the vector of the
 angle it writes, and gives the same bits recorded or not (the batch world writes the angles
@@ -10,10 +11,12 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 import pytest
 
-from gacc_ros import params as P
+from gacc_ros import jit, params as P
+from gacc_ros.control import network
 from gacc_ros.core import layout as F
 from gacc_ros.task import environments
 from gacc_ros.world import batch, heading
@@ -77,3 +80,33 @@ def test_a_heading_set_from_outside_is_turned_into_its_vector():
         assert (c, s) == (math.cos(rf[i, F.HEADING]), math.sin(rf[i, F.HEADING]))
     rf[1, F.HEADING] = 0.5  # changed: the kept vector is not of it any more
     assert heading.vector(rf, 1) == (math.cos(0.5), math.sin(0.5))
+
+
+@numba.njit
+def _lane_exps(x, out):
+    for i in range(x.shape[0]):
+        out[i] = jit.lane_exp(x[i])
+
+
+def test_kernel_2s_exponential_is_within_an_ulp_of_libms():
+    """jit.lane_exp, the exponential of kernel 2's logistic, over the logistic's working range
+    and out to the clamps."""
+    rng = np.random.default_rng(2)
+    x = np.concatenate([rng.uniform(-50.0, 50.0, 300_000), rng.uniform(-708.0, 709.0, 300_000),
+                        [0.0, -0.0, 1e-300, -1e-300, 709.0, -708.0, 0.5 * math.log(2.0)]])
+    got = np.empty_like(x)
+    _lane_exps(x, got)
+    np.testing.assert_allclose(got, np.exp(x), rtol=2.3e-16, atol=0)  # 1.04 ulp at worst
+    clamped = np.empty(4)
+    _lane_exps(np.array([800.0, -800.0, 709.0, -708.0]), clamped)
+    assert clamped[0] == clamped[2] and clamped[1] == clamped[3] and np.isfinite(clamped).all()
+
+
+def test_kernel_2s_logistic_is_kernel_1s_up_to_rounding():
+    x = np.random.default_rng(3).uniform(-40.0, 40.0, 20_000)
+    one, two = np.empty_like(x), np.empty_like(x)
+    for i, v in enumerate(x):
+        one[i], two[i] = network.sigmoid(v, False), network.sigmoid(v, True)
+    assert not np.array_equal(one, two)
+    np.testing.assert_allclose(two, one, rtol=1e-15, atol=0)  # a few ulp: both round twice
+    assert network.sigmoid(800.0, True) == 1.0 and 0.0 <= network.sigmoid(-800.0, True) < 1e-300

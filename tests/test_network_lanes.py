@@ -47,20 +47,26 @@ def test_libm_exp_is_math_exp_bit_for_bit():
     np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("n", [1, 7, 20, 100])
-def test_network_across_robots_is_forward_bit_for_bit(n):
+def test_network_across_robots_is_forward_bit_for_bit(n, kernel):
     rng = np.random.default_rng(n)
     weights = rng.uniform(-1, 1, (n, 4, 24))
     weights[0, 0, :] = 1.0  # the largest sums the genes allow
     sensors = rng.uniform(0, 1, (n, 16))
     sensors[0] = 1.0
     hidden = rng.uniform(0, 1, (n, 4))
-    outputs, new_hidden = network.step(weights, sensors, hidden)
+    outputs, new_hidden = network.step(weights, sensors, hidden, kernel)
     xin = np.vstack([sensors.T, hidden.T])
     hid, out = np.empty((4, n)), np.empty((4, n))
-    network.forward_robot_minor(network.robot_minor(weights), xin, hid, out)
+    network.forward_robot_minor(network.robot_minor(weights), xin, hid, out, kernel > 1)
     np.testing.assert_array_equal(out.T, outputs)
     np.testing.assert_array_equal(hid.T, new_hidden)
+    one = np.empty(4), np.empty(4)  # the controller node's kernel, robot by robot
+    for r in range(n):
+        network.robot_step(np.ascontiguousarray(weights[r]), sensors[r].copy(), hidden[r].copy(), *one, kernel)
+        np.testing.assert_array_equal(one[0], outputs[r])
+        np.testing.assert_array_equal(one[1], new_hidden[r])
 
 
 def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=False):

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from gacc_ros.jit import exp, kernel
+from gacc_ros.jit import exp, fdiv, kernel, lane_exp
 
 N_SENSORS = 16
 N_OUTPUTS = 4
@@ -25,10 +25,24 @@ def _sigmoid(x):
 
 
 @numba.njit(cache=True, inline="always")
-def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
+def _lane_sigmoid(x):
+    """The same logistic in kernel 2 (world/versions.py): jit.lane_exp, within an ulp of libm's
+    exp, and an unguarded division (1 + e is never 0), so that the lanes below run in SIMD."""
+    return fdiv(1.0, 1.0 + lane_exp(-x))
+
+
+@numba.njit(cache=True, inline="always")
+def sigmoid(x, lanes):
+    """The logistic of kernel 1 (lanes False) or kernel 2 (True)."""
+    return _lane_sigmoid(x) if lanes else _sigmoid(x)
+
+
+@numba.njit(cache=True, inline="always")
+def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol, lanes=False):
     """The network of robot rows without array views (which cost reference counting in the
     hot loop): weights W[w] (4, 24), sensors X[x, :16], hidden H[h, hcol:hcol+4] -> outputs
     O[o, :4], new hidden NH[nh, nhcol:nhcol+4] (may be the same cells as the old hidden).
+    lanes: kernel 2's logistic (sigmoid).
 
     The four neurons are summed side by side (independent chains run in parallel on the CPU),
     each still over its inputs in order, so the result is the plain sequential sum.
@@ -46,18 +60,18 @@ def forward(W, w, X, x, H, h, hcol, O, o, NH, nh, nhcol):
         a1 += W[w, 1, N_SENSORS + i] * v
         a2 += W[w, 2, N_SENSORS + i] * v
         a3 += W[w, 3, N_SENSORS + i] * v
-    h0, h1, h2, h3 = _sigmoid(a0), _sigmoid(a1), _sigmoid(a2), _sigmoid(a3)
+    h0, h1, h2, h3 = sigmoid(a0, lanes), sigmoid(a1, lanes), sigmoid(a2, lanes), sigmoid(a3, lanes)
     NH[nh, nhcol], NH[nh, nhcol + 1], NH[nh, nhcol + 2], NH[nh, nhcol + 3] = h0, h1, h2, h3
     for k in range(N_OUTPUTS):
         acc = W[w, 0, 20 + k] * h0
         acc += W[w, 1, 20 + k] * h1
         acc += W[w, 2, 20 + k] * h2
         acc += W[w, 3, 20 + k] * h3
-        O[o, k] = _sigmoid(acc)
+        O[o, k] = sigmoid(acc, lanes)
 
 
 @kernel
-def forward_robot_minor(Wt, xin, hid, out):
+def forward_robot_minor(Wt, xin, hid, out, lanes=False):
     """The same network for all n robots of a world at once, the robot index innermost so that
     the multiply-adds run across robots in SIMD lanes: weights Wt (24, 4, n) with
     Wt[g, k, r] = robot r's gene g of neuron k, inputs xin (20, n) (16 sensors, then the 4
@@ -65,8 +79,8 @@ def forward_robot_minor(Wt, xin, hid, out):
 
     Each robot still gets exactly forward's operations in forward's order: neuron k's sum
     starts at 0.0 and adds input 0, 1, ..., 19; output k's starts with hidden neuron 0's term.
-    Only the exponentials stay scalar (libm's exp, as in forward), so the results are bit for
-    bit forward's.
+    Kernel 1's exponentials stay scalar (libm's exp, as in forward), so the results are bit for
+    bit forward's; kernel 2's (lanes) run in SIMD lanes too, bit for bit forward's with lanes.
     """
     n = xin.shape[1]
     for k in range(4):
@@ -76,9 +90,7 @@ def forward_robot_minor(Wt, xin, hid, out):
         for k in range(4):
             for r in range(n):
                 hid[k, r] += Wt[i, k, r] * xin[i, r]
-    for k in range(4):
-        for r in range(n):
-            hid[k, r] = _sigmoid(hid[k, r])
+    _logistic(hid, lanes)
     for k in range(N_OUTPUTS):
         for r in range(n):
             acc = Wt[20 + k, 0, r] * hid[0, r]
@@ -86,9 +98,21 @@ def forward_robot_minor(Wt, xin, hid, out):
             acc += Wt[20 + k, 2, r] * hid[2, r]
             acc += Wt[20 + k, 3, r] * hid[3, r]
             out[k, r] = acc
-    for k in range(N_OUTPUTS):
-        for r in range(n):
-            out[k, r] = _sigmoid(out[k, r])
+    _logistic(out, lanes)
+
+
+@numba.njit(cache=True, inline="always")
+def _logistic(a, lanes):
+    """a (4, n) in place through the logistic; a loop for each kernel, so that kernel 2's is
+    one SIMD loop."""
+    if lanes:
+        for k in range(a.shape[0]):
+            for r in range(a.shape[1]):
+                a[k, r] = _lane_sigmoid(a[k, r])
+    else:
+        for k in range(a.shape[0]):
+            for r in range(a.shape[1]):
+                a[k, r] = _sigmoid(a[k, r])
 
 
 def robot_minor(weights: np.ndarray) -> np.ndarray:
@@ -98,23 +122,25 @@ def robot_minor(weights: np.ndarray) -> np.ndarray:
 
 
 @numba.njit(cache=True)
-def robot_step(weights, sensors, hidden, out_outputs, out_hidden):
-    """One robot: weights (4, 24), sensors (16,), hidden (4,) -> writes outputs (4,), hidden (4,)."""
+def robot_step(weights, sensors, hidden, out_outputs, out_hidden, kernel=1):
+    """One robot: weights (4, 24), sensors (16,), hidden (4,) -> writes outputs (4,), hidden (4,);
+    kernel: the world kernel's version (world/versions.py), whose logistic it computes."""
     forward(weights.reshape((1, 4, 24)), 0, sensors.reshape((1, N_SENSORS)), 0, hidden.reshape((1, 4)), 0, 0,
-            out_outputs.reshape((1, N_OUTPUTS)), 0, out_hidden.reshape((1, 4)), 0, 0)
+            out_outputs.reshape((1, N_OUTPUTS)), 0, out_hidden.reshape((1, 4)), 0, 0, kernel > 1)
 
 
 @numba.njit(cache=True)
-def _batch_step(weights, sensors, hidden, outputs, new_hidden):
+def _batch_step(weights, sensors, hidden, outputs, new_hidden, lanes):
     for b in range(weights.shape[0]):
-        forward(weights, b, sensors, b, hidden, b, 0, outputs, b, new_hidden, b, 0)
+        forward(weights, b, sensors, b, hidden, b, 0, outputs, b, new_hidden, b, 0, lanes)
 
 
-def step(weights: np.ndarray, sensors: np.ndarray, hidden: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def step(weights: np.ndarray, sensors: np.ndarray, hidden: np.ndarray, kernel: int = 1) -> tuple[np.ndarray, np.ndarray]:
     """Batch-first forward pass.
 
     weights (B, H, 24), sensors (B, 16) in [0, 1], hidden (B, H) -> outputs (B, 4), hidden (B, H).
     The recurrent inputs 16-19 are the previous hidden activations, so H must be 4 (Table 1).
+    kernel: the world kernel's version (world/versions.py), whose logistic it computes.
     """
     weights = np.ascontiguousarray(weights, dtype=np.float64)
     sensors = np.ascontiguousarray(sensors, dtype=np.float64)
@@ -125,7 +151,7 @@ def step(weights: np.ndarray, sensors: np.ndarray, hidden: np.ndarray) -> tuple[
         raise ValueError(f"sensors (B, 16) and hidden (B, 4) expected, got {sensors.shape}, {hidden.shape}")
     outputs = np.empty((weights.shape[0], N_OUTPUTS))
     new_hidden = np.empty_like(hidden)
-    _batch_step(weights, sensors, hidden, outputs, new_hidden)
+    _batch_step(weights, sensors, hidden, outputs, new_hidden, kernel > 1)
     return outputs, new_hidden
 
 

@@ -33,7 +33,7 @@ import numba
 from gacc_ros.control.network import forward, forward_robot_minor
 from gacc_ros.control.rng import uniform
 from gacc_ros.jit import kernel
-from gacc_ros.core.layout import (BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
+from gacc_ros.core.layout import (C_KERNEL, BSTATE, C_LIGHT_THR, C_TYPE_CHOICE, SETTING, C_MOVE_WORLD_FRAME, C_DMAX, C_GRIP_THR, C_HOMING, C_L, C_RANGE, C_REACH, C_SENSOR_WORLD_FRAME, C_ZONE_HI, C_ZONE_LO, CARRY, FREE, HEADING, HIDDEN, KIND, KIND_DROPPER, KIND_FETCHER, KIND_HEURISTIC,
                                    KIND_NETWORK, KIND_NETWORK_DROPPER, KIND_NETWORK_FETCHER, KIND_SENSED, KIND_WAITER,
                                    WANDER, X, Y)
 
@@ -238,10 +238,11 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
     """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind.
     wanted (2,): 1 where a block of that type may be placed now (world/actuators.wanted_types)."""
     n = rf.shape[0]
+    lanes = cfg[C_KERNEL] > 1.0  # kernel 2's logistic (network.sigmoid)
     for i in range(n):
         kind = ri[i, KIND]
         if kind == KIND_NETWORK or kind == KIND_NETWORK_DROPPER or kind == KIND_NETWORK_FETCHER:
-            forward(weights, i, inputs, i, rf, i, HIDDEN, outputs, i, rf, i, HIDDEN)  # hidden state in place
+            forward(weights, i, inputs, i, rf, i, HIDDEN, outputs, i, rf, i, HIDDEN, lanes)  # hidden state in place
             actions[i] = _argmax4(outputs, i)
             if kind != KIND_NETWORK:
                 actions[i] = _zone_reflex(i, rf, ri, bf, bi, btype, cfg, outputs[i], actions[i], wanted,
@@ -269,17 +270,18 @@ def all_networks(ri):
 
 
 @kernel
-def decide_lanes(weights_t, xin, hid, out, actions):
+def decide_lanes(weights_t, xin, hid, out, actions, lanes=False):
     """decide() for a world whose robots are all networks, with the network run across robots
     (network.forward_robot_minor), in its layout: xin (20, n) holds the sensor inputs in rows
     0..15 (the sensing writes them there through xin.T) and the hidden state in rows 16..19,
     which it updates (the caller keeps rf HIDDEN, see hidden_lanes); the outputs are left in
     out (4, n). The same outputs, actions and hidden state as decide, bit for bit.
 
-    weights_t (24, 4, n) robot-minor (network.robot_minor); hid (4, n) is scratch.
+    weights_t (24, 4, n) robot-minor (network.robot_minor); hid (4, n) is scratch; lanes:
+    kernel 2's logistic (network.sigmoid).
     """
     n = xin.shape[1]
-    forward_robot_minor(weights_t, xin, hid, out)
+    forward_robot_minor(weights_t, xin, hid, out, lanes)
     for k in range(4):
         for r in range(n):
             xin[16 + k, r] = hid[k, r]
@@ -301,7 +303,7 @@ def hidden_lanes(rf, xin, to_lanes):
 
 
 @kernel
-def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
+def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out, lanes=False):
     """decide_lanes with inputs (n, 16) and outputs (n, 4) in decide's layout; xin (20, n),
     hid (4, n), out (4, n) are scratch arrays."""
     n = rf.shape[0]
@@ -309,7 +311,7 @@ def decide_networks(rf, weights_t, inputs, outputs, actions, xin, hid, out):
         for q in range(16):
             xin[q, r] = inputs[r, q]
     hidden_lanes(rf, xin, True)
-    decide_lanes(weights_t, xin, hid, out, actions)
+    decide_lanes(weights_t, xin, hid, out, actions, lanes)
     hidden_lanes(rf, xin, False)
     for r in range(n):
         for k in range(4):

@@ -38,7 +38,9 @@ class ControllerNode(Node):
         from gacc_msgs.msg import ControllerWeights, MotorCommand, RobotSensors
         from gacc_msgs.srv import LoadController
 
-        self.v = parameters.declare(self, parameters.CONTROLLER, known=parameters.GRAPH)
+        # the world kernel's version (world/versions.py), whose logistic the network computes
+        self.v = parameters.declare(self, {**parameters.CONTROLLER, "kernel": parameters.TABLE1["kernel"]},
+                                    known=parameters.GRAPH)
         ids = [int(i) for i in self.v["robot_ids"]]
         if not ids or min(ids) < 0 or len(set(ids)) != len(ids):
             raise ConfigError(f"parameter 'robot_ids' must be distinct non-negative robot indices, got {ids}")
@@ -58,7 +60,7 @@ class ControllerNode(Node):
                     raise ConfigError(f"{self.v['weights_file']}: team has {arr.shape[0]} robots; robot {i} does not exist")
         self._out = np.zeros(4)
         self._new_hidden = np.zeros(4)
-        robot_step(np.zeros((4, 24)), np.zeros(16), np.zeros(4), self._out, self._new_hidden)  # compile now
+        robot_step(np.zeros((4, 24)), np.zeros(16), np.zeros(4), self._out, self._new_hidden, self.v["kernel"])  # compile now
         self.pubs = {i: self.create_publisher(MotorCommand, topics.node_relative(topics.command_topic(i)), topics.commands_qos()) for i in ids}
         # sensors in and commands out as CDR bytes (interface/wire.py): no Python message per robot and step
         self.sensors_wire, self.command_wire = wire.SensorsWire(), wire.CommandWire()
@@ -126,7 +128,7 @@ class ControllerNode(Node):
             self.hidden[robot] = np.zeros(4)  # a new epoch: the recurrent inputs start at zero
         inputs = messages.sensor_inputs(msg)
         out, new_hidden = np.empty(4), np.empty(4)
-        robot_step(weights, inputs, self.hidden[robot], out, new_hidden)
+        robot_step(weights, inputs, self.hidden[robot], out, new_hidden, self.v["kernel"])
         self.hidden[robot] = new_hidden
         outputs = out.tolist()  # sigmoids of finite sums: never NaN, so index(max) is argmax, first of equal maxima
         self.pubs[robot].publish(self.command_wire.encode(msg.step, robot, outputs, outputs.index(max(outputs)),

@@ -102,7 +102,7 @@ def _run_epoch(world, team, tally, track, epoch):
     cfg, iterations, passes = epoch
     B, n = rf.shape[0], rf.shape[1]
     record = track.pose.shape[0] > 0
-    lazy = cfg[C_KERNEL] > 1.0  # version 2: the networks' moves leave the angles to heading.angles
+    lazy = cfg[C_KERNEL] > 1.0  # version 2: its logistic, and the networks' moves leave the angles to heading.angles
     rec_actions, rec_outputs, rec_inputs = track.actions, track.outputs, track.inputs
     si = np.zeros(scratch_shape(cfg, n, bf.shape[1]), dtype=np.int64)
     sf = np.zeros((n, 16))
@@ -133,7 +133,7 @@ def _run_epoch(world, team, tally, track, epoch):
                     drops = w_stats[ST_DROPS]
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
-                decide_lanes(w_weights_t, xin, hid, out, actions)
+                decide_lanes(w_weights_t, xin, hid, out, actions, lazy)
                 act_only(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, out_t, actions, w_tally, t, not lazy)
             else:
                 before_contacts(w_rf, w_ri, w_bf, w_bi, btype, cfg, w_weights, keys[b], t, si, sf, outputs, actions,

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 VERSIONS = {
     1: "the reference: the heading an angle, its cos and sin and every exponential from libm",
-    2: "the heading a unit vector turned by each move (world/heading.py): no cos, sin or atan2 in a robot-step",
+    2: "the heading a unit vector turned by each move (world/heading.py): no cos, sin or atan2 in a robot-step; "
+       "the network's logistic from an exponential in SIMD lanes (jit.lane_exp, within an ulp of libm's)",
 }
 DEFAULT = 1  # the version of every result committed before versioning
