@@ -36,9 +36,9 @@ def _decide(rf, ri, bf, bi, btype, cfg, w, sf, key, outputs, actions, its):
 
 
 @numba.njit
-def _decide_lanes(rf, wt, sf, outputs, actions, xin, hid, out, its):
+def _decide_lanes(rf, wt, sf, outputs, actions, xin, hid, out, lanes, its):
     for _ in range(its):
-        decide_networks(rf, wt, sf, outputs, actions, xin, hid, out)
+        decide_networks(rf, wt, sf, outputs, actions, xin, hid, out, lanes)
 
 
 @numba.njit
@@ -74,7 +74,7 @@ def _phases(robots: int, kernel: int) -> list[dict]:
     phases = {
         "sensing (grids + IR + light)": lambda k: _sense(rf, ri, bf, bi, st.btype, cfg, si, sf, k),
         "controllers (the network, per robot)": lambda k: _decide(rf, ri, bf, bi, st.btype, cfg, w[0], sf, st.keys[0], out, act, k),
-        "controllers (the network, across robots)": lambda k: _decide_lanes(rf, wt, sf, out, act, *lanes, k),
+        "controllers (the network, across robots)": lambda k: _decide_lanes(rf, wt, sf, out, act, *lanes, kernel > 1, k),
         "actions and contacts": lambda k: _act(rf, ri, bf, bi, st.btype, cfg, si, out, act, beh[0], sw[0], stats, k),
         "carrying and placement": lambda k: _settle(rf, ri, bf, bi, st.btype, cfg, st.assembly(env.rule, 0), stats, k),
     }
