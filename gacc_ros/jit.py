@@ -12,6 +12,10 @@ counting (numba's private `_nrt` option). That changes no arithmetic (the same f
 operations in the same order, no fastmath), only bookkeeping; a kernel cannot allocate an
 array (numba refuses to compile one that does) and must not return or keep a view beyond its
 call.
+
+Kernel 2 (world/versions.py) takes the logistic's exponential from `lane_exp`, a polynomial
+with no call and no branch, so that a loop of them runs in SIMD lanes; `as_float` and `fdiv`
+are the two LLVM instructions it needs that numba's own operators wrap.
 """
 
 from __future__ import annotations
