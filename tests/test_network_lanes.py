@@ -47,20 +47,26 @@ def test_libm_exp_is_math_exp_bit_for_bit():
     np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("n", [1, 7, 20, 100])
-def test_network_across_robots_is_forward_bit_for_bit(n):
+def test_network_across_robots_is_forward_bit_for_bit(n, kernel):
     rng = np.random.default_rng(n)
     weights = rng.uniform(-1, 1, (n, 4, 24))
     weights[0, 0, :] = 1.0  # the largest sums the genes allow
     sensors = rng.uniform(0, 1, (n, 16))
     sensors[0] = 1.0
     hidden = rng.uniform(0, 1, (n, 4))
-    outputs, new_hidden = network.step(weights, sensors, hidden)
+    outputs, new_hidden = network.step(weights, sensors, hidden, kernel)
     xin = np.vstack([sensors.T, hidden.T])
     hid, out = np.empty((4, n)), np.empty((4, n))
-    network.forward_robot_minor(network.robot_minor(weights), xin, hid, out)
+    network.forward_robot_minor(network.robot_minor(weights), xin, hid, out, kernel > 1)
     np.testing.assert_array_equal(out.T, outputs)
     np.testing.assert_array_equal(hid.T, new_hidden)
+    one = np.empty(4), np.empty(4)  # the controller node's kernel, robot by robot
+    for r in range(n):
+        network.robot_step(np.ascontiguousarray(weights[r]), sensors[r].copy(), hidden[r].copy(), *one, kernel)
+        np.testing.assert_array_equal(one[0], outputs[r])
+        np.testing.assert_array_equal(one[1], new_hidden[r])
 
 
 def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=False):
@@ -89,8 +95,8 @@ def _epoch_by_halves(state, cfg, rule, weights, iterations, passes, forget_trig=
     return np.array(trace), behaviour, switches, stats
 
 
-def _start(n, seed):
-    params = P.defaults()
+def _start(n, seed, kernel=1):
+    params = P.merge(P.defaults(), {"kernel": kernel})
     env = environments.get("10")
     cfg = F.make_cfg(params)
     state = new_epoch(env, n, cfg, [seed], 0, np.zeros((1, n), dtype=np.int64))
@@ -98,11 +104,14 @@ def _start(n, seed):
     return env, cfg, state, weights
 
 
+@pytest.mark.parametrize("kernel", [1, 2])
 @pytest.mark.parametrize("seed", [3, 12, 23])
-def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed):
+def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed, kernel):
     """Seeds 12 and 23 drop blocks: the batch world rebuilds its free-block grid only after a
-    drop (step.sense_kept_blocks), the halves every iteration."""
-    env, cfg, state, weights = _start(20, seed)
+    drop (step.sense_kept_blocks), the halves every iteration. Under kernel 2 the batch world
+    writes the headings' angles only at the epoch's end (world/heading.py), the halves at every
+    move."""
+    env, cfg, state, weights = _start(20, seed, kernel)
     ref_state = state.copy()
     ref = _epoch_by_halves(ref_state, cfg, env.rule, weights, 150, 2)
     behaviour, switches = np.zeros((1, 20, 8), dtype=np.int64), np.zeros((1, 20), dtype=np.int64)
