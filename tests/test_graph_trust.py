@@ -231,13 +231,14 @@ def test_no_frame_is_sent_twice_at_one_stamp_across_epoch_resets(tmp_path, probe
     pairs = []
     node.create_subscription(TFMessage, tf.TF, lambda m: pairs.extend(  # the default convention: the one /tf
         (t.child_frame_id, t.header.stamp.sec * 10**9 + t.header.stamp.nanosec) for t in m.transforms), tf.qos())
-    try:
-        assert spin_until(ex, lambda: max((s for _, s in pairs), default=0) >= 4 * 10**9, 120), world.text()[-2000:]
+    try:  # 41 stamps seen: 8 resets crossed, however late the probe joined a world already looping
+        assert spin_until(ex, lambda: len({s for _, s in pairs}) >= 41, 120), world.text()[-2000:]
     finally:
         assert world.stop() == 0, world.text()[-2000:]
     repeated = {p: k for p, k in Counter(pairs).items() if k > 1}
     assert repeated == {}, sorted(repeated)[:5]
-    assert len({s for _, s in pairs}) >= 35  # 40 steps (8 resets) seen, give or take the first
+    arrived = [s for c, s in pairs if c == "tf_reset/robot_0/base_link"]
+    assert arrived == sorted(arrived) and len(arrived) >= 40  # the clock never went back at a reset
     assert {c for c, _ in pairs} == {"tf_reset/world"} | {f"tf_reset/robot_{i}/{f}" for i in range(3)
                                                           for f in ("odom", "base_link")}
 
