@@ -227,6 +227,33 @@ def test_mcap_internals_are_those_of_the_locked_mcap(tmp_path):
     assert (ROOT / "gacc_ros/io/bag_writer.py").read_text().count("_Writer__") == 4  # in mcap_internals only
 
 
+def test_chunks_are_compressed_by_bag_writers_zstd(tmp_path):
+    """bag_writer compresses mcap's chunks itself (its _ChunkZstd in place of mcap.writer's
+    zstandard) and lays records straight into the chunk's buffer (RecordBuilder._buffer): both
+    by mcap's names, and the chunks decode with zstandard as any reader decodes them."""
+    import io
+
+    import mcap.writer
+    import zstandard
+    from mcap.data_stream import RecordBuilder
+    from mcap.reader import make_reader
+
+    from gacc_ros.io import bag_writer
+
+    assert isinstance(mcap.writer.zstandard, bag_writer._ChunkZstd)
+    assert mcap.writer.zstandard.level == bag_writer.ZSTD_LEVEL
+    assert isinstance(RecordBuilder()._buffer, io.BytesIO)
+    write_bag(tmp_path / "z", n=30)
+    data = (tmp_path / "z" / "z_0.mcap").read_bytes()
+    with open(tmp_path / "z" / "z_0.mcap", "rb") as f:
+        chunks = list(make_reader(f).get_summary().chunk_indexes)
+    assert chunks and all(c.compression == "zstd" for c in chunks)
+    for c in chunks:  # a Chunk record: opcode, length, 3 x u64, crc, compression, records' length
+        at = c.chunk_start_offset + 9 + 8 * 3 + 4 + 4 + len("zstd") + 8
+        raw = zstandard.ZstdDecompressor().decompress(data[at:at + c.compressed_size])
+        assert len(raw) == c.uncompressed_size
+
+
 def test_schema_holds_nested_definitions_and_metadata_is_v9(tmp_path):
     bag = tmp_path / "meta"
     written = write_bag(bag, n=3)

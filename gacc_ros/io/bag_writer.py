@@ -12,9 +12,11 @@ as a kill leaves it (readable up to its last complete chunk), and closing it wri
 from __future__ import annotations
 
 import os
+import threading
 import time
 from pathlib import Path
 
+import mcap.writer
 import numpy as np
 import yaml
 from mcap.opcode import Opcode
@@ -119,6 +121,20 @@ def _lay_records(buf, headers, payload, record_at, payload_at):
         buf[r + 31:r + 31 + b - a] = payload[a:b]
 
 
+def _lay_in_place(record_writer, nbytes: int, headers, payload, record_at, payload_at) -> None:
+    """`_lay_records` straight into the next nbytes of mcap's chunk buffer (a RecordBuilder):
+    laying them beside it and writing them in would copy every byte once more."""
+    stream = record_writer._buffer  # a BytesIO at its end (mcap_internals: MCAP_VERSION's name)
+    at = stream.tell()
+    stream.seek(at + nbytes - 1)
+    stream.write(b"\0")  # grows it to hold them
+    view = stream.getbuffer()
+    try:
+        _lay_records(np.frombuffer(view, np.uint8, nbytes, at), headers, payload, record_at, payload_at)
+    finally:
+        view.release()  # the buffer can grow again
+
+
 MCAP_VERSION = "1.6.0"  # the mcap whose internals mcap_internals reaches (requirements.lock pins it)
 
 
@@ -129,6 +145,30 @@ def mcap_internals(writer: Writer) -> tuple:
     replaced) and the function that finishes the chunk once it is full."""
     return (writer._Writer__statistics, writer._Writer__chunk_size, lambda: writer._Writer__chunk_builder,
             writer._Writer__maybe_finalize_chunk)
+
+
+ZSTD_LEVEL = -1  # a fast level: on a recorded lifetime's chunk as small as level 3, in 60% of the time
+
+
+class _ChunkZstd:
+    """What mcap's writer calls to compress a chunk (`zstandard.compress(data)`, level 3, a new
+    compressor each chunk), at ZSTD_LEVEL with one compressor per thread. Any zstd reader
+    decodes every level. Installed in place of the zstandard module in mcap.writer for the
+    whole process: only BagWriter writes MCAP here."""
+
+    def __init__(self, level: int):
+        self.level = level
+        self._local = threading.local()  # a ZstdCompressor must not be used by two threads at once
+
+    def compress(self, data) -> bytes:
+        compressor = getattr(self._local, "compressor", None)
+        if compressor is None:
+            compressor = self._local.compressor = _ZSTANDARD.ZstdCompressor(level=self.level)
+        return compressor.compress(data)
+
+
+_ZSTANDARD = mcap.writer.zstandard  # the zstandard module mcap imports (its dependency, not one of ours)
+mcap.writer.zstandard = _ChunkZstd(ZSTD_LEVEL)
 
 
 class _PackedMessageIndex(MessageIndex):
@@ -272,10 +312,9 @@ class BagWriter:
                         index = chunk.message_indices[ch] = _PackedMessageIndex(
                             channel_id=ch, records=[] if index is None else list(index.records))
                     index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
-            buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
-            _lay_records(buf, headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
-                         payload_at[k:j + 1])
-            chunk.record_writer.write(memoryview(buf))
+            _lay_in_place(chunk.record_writer, int(ends[j - k - 1] - starts[0]),
+                          headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
+                          payload_at[k:j + 1])
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
             chunk.message_end_time = max(chunk.message_end_time, hi)
