@@ -3,10 +3,11 @@ recording run uses it. `run()` returns records {"name", "value", "unit", ...cond
 
 Recording overhead: one lifetime of a 20-robot team on environment 4 (1 epoch x 400
 iterations) run bare, then run and recorded at full resolution (batches encoded from the arrays:
-sensors and commands of every robot, world state, markers, /tf and /clock every iteration), as
-gacc_ros.recording.recorder does for each generation's showcase lifetime; and that overhead
-spread over one evolution generation, which records one such lifetime beside the lifetimes it
-evaluates. (The per-message recorder this was once compared with is gone: tests/test_cdr.py
+sensors and commands of every robot, world state, markers, /tf and /clock every iteration) into
+one chunk flushed at the end, as gacc_ros.recording.recorder does for each generation's
+showcase lifetime; bare and recorded alternate over the repetitions and both are reported by
+their min and median. And that overhead spread over one evolution generation, which records
+one such lifetime beside the lifetimes it evaluates. (The per-message recorder this was once compared with is gone: tests/test_cdr.py
 keeps it as the batch recorder's oracle.)
 """
 
@@ -67,43 +68,61 @@ def _one(kind: str, compression: str, n: int) -> list[dict]:
     ]
 
 
-def _recording_overhead() -> list[dict]:
-    """The recorder's batch path (gacc_ros.interface.cdr) records one lifetime, three times."""
+REPETITIONS = 40
+
+
+def _recorded(bag_dir: Path, team, params) -> float:
+    """One showcase lifetime recorded as EvolutionRecorder records it: into a bag of one chunk
+    per generation, flushed whole at the generation's end. Seconds, topics added beforehand (a
+    run adds them once, at its first recorded lifetime) and closing the bag left out."""
+    from gacc_ros.io.bag_writer import BagWriter
+    from gacc_ros.recording.recorder import add_lifetime_topics, record_lifetime
+
+    with BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None) as bag:  # the recorder's settings
+        add_lifetime_topics(bag, 20)
+        t = time.perf_counter()
+        record_lifetime(bag, "4", team, 1, params, 0, 0.0)
+        bag.flush()
+        return time.perf_counter() - t
+
+
+def _recording_overhead(repetitions: int = REPETITIONS) -> list[dict]:
+    """A lifetime bare and the same lifetime recorded, one after the other in each of
+    `repetitions` rounds, so that both see the same load; the min and the median of each."""
     import numpy as np
 
     from gacc_ros import params as P
     from gacc_ros.evaluation import BatchEvaluator
-    from gacc_ros.io.bag_writer import BagWriter
-    from gacc_ros.recording.recorder import add_lifetime_topics, record_lifetime
 
     params = P.merge(P.defaults(), {"epochs": 1, "iterations": 400, "genotypes_per_population": 40})
     team = np.random.default_rng(0).uniform(-1, 1, (20, 4, 24))
     ev = BatchEvaluator("4", 20, params)
-    ev.evaluate(team[None], np.array([1]))  # compile
-    t = time.perf_counter()
-    ev.evaluate(team[None], np.array([1]))
-    bare = time.perf_counter() - t
     tmp = Path(tempfile.mkdtemp())
-    cost, size = np.inf, 0
+    bare, recorded = [], []
     try:
-        for k in range(3):  # the fastest counts
-            with BagWriter(tmp / f"bag{k}") as bag:
-                add_lifetime_topics(bag, 20)  # a run adds them once, at its first recorded lifetime
-                t = time.perf_counter()
-                record_lifetime(bag, "4", team, 1, params, 0, 0.0)
-                took = time.perf_counter() - t
-            cost = min(cost, took - bare)
-            size = sum(f.stat().st_size for f in (tmp / f"bag{k}").iterdir())
+        ev.evaluate(team[None], np.array([1]))  # compile
+        _recorded(tmp / "warm", team, params)
+        for k in range(repetitions):
+            t = time.perf_counter()
+            ev.evaluate(team[None], np.array([1]))
+            bare.append(time.perf_counter() - t)
+            recorded.append(_recorded(tmp / f"bag{k}", team, params))
+        size = sum(f.stat().st_size for f in (tmp / "bag0").iterdir())
     finally:
         shutil.rmtree(tmp)
+    lo, mid = (min(bare), min(recorded)), (float(np.median(bare)), float(np.median(recorded)))
     lifetimes_per_generation = 40 // 4 + 2  # CONE: m + e lifetimes (docs/interpretations.md, I-20)
     cond = {"env": "4", "robots": 20, "iterations": 400, "epochs": 1, "messages": 401 * 4 + 400 * 40 + 1,
-            "simulation_s": round(bare, 4), **conditions()}
+            "repetitions": repetitions, "simulation_s_min": round(lo[0], 5), "simulation_s_median": round(mid[0], 5),
+            "recorded_s_min": round(lo[1], 5), "recorded_s_median": round(mid[1], 5), **conditions()}
     return [
-        {"name": "recording one lifetime", "value": round(cost, 4), "unit": "s", "bag_bytes": size, **cond},
-        {"name": "recording one lifetime / its simulation", "value": round(cost / bare, 1), "unit": "x", **cond},
-        {"name": "recording overhead, one CONE generation", "value": round(100 * cost / (bare * lifetimes_per_generation), 1),
-         "unit": "%", "lifetimes_per_generation": lifetimes_per_generation, **cond},
+        {"name": "recording one lifetime", "value": round(lo[1] - lo[0], 5), "unit": "s",
+         "median": round(mid[1] - mid[0], 5), "bag_bytes": size, **cond},
+        {"name": "recorded lifetime / its simulation", "value": round(lo[1] / lo[0], 1), "unit": "x",
+         "median": round(mid[1] / mid[0], 1), **cond},
+        {"name": "recording overhead, one CONE generation",
+         "value": round(100 * (lo[1] - lo[0]) / (lo[0] * lifetimes_per_generation), 1), "unit": "%",
+         "lifetimes_per_generation": lifetimes_per_generation, **cond},
     ]
 
 

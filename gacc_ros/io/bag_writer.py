@@ -22,6 +22,8 @@ import yaml
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from gacc_ros.jit import counted
 from gacc_ros.errors import BagError
@@ -110,15 +112,33 @@ _RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2
                            ("log_time", "<u8"), ("publish_time", "<u8")])
 
 
-@counted  # one call a chunk: reference counting costs nothing here, slice copies need it
+@intrinsic
+def _copy_bytes(typingctx, dst, dst_at, src, src_at, count):
+    """count bytes of src from src_at into dst from dst_at (both contiguous uint8), as one
+    memcpy: numba copies a slice byte by byte, ten times slower. Offsets are not checked."""
+    if not all(isinstance(a, types.Array) and a.dtype == types.uint8 and a.layout == "C" and a.ndim == 1
+               for a in (dst, src)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        d, d_at, s, s_at, n = args
+        to = builder.gep(context.make_array(signature.args[0])(context, builder, d).data, [d_at])
+        frm = builder.gep(context.make_array(signature.args[2])(context, builder, s).data, [s_at])
+        cgutils.raw_memcpy(builder, to, frm, n, 1)
+        return context.get_dummy_value()
+
+    return types.void(dst, dst_at, src, src_at, count), codegen
+
+
+@counted  # one call a chunk
 def _lay_records(buf, headers, payload, record_at, payload_at):
-    """Message m's record into buf at record_at[m]: its header headers[m] (31 bytes), then its
-    payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
-    about 3 ms a megabyte)."""
+    """Message m's record into buf at record_at[m]: its header headers[31 m:31 (m + 1)], then
+    its payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
+    about 3 ms a megabyte). The caller sizes buf to hold every record."""
     for m in range(len(record_at)):
-        r, a, b = record_at[m], payload_at[m], payload_at[m + 1]
-        buf[r:r + 31] = headers[m]
-        buf[r + 31:r + 31 + b - a] = payload[a:b]
+        r, a = record_at[m], payload_at[m]
+        _copy_bytes(buf, r, headers, 31 * m, 31)
+        _copy_bytes(buf, r + 31, payload, a, payload_at[m + 1] - a)
 
 
 def _lay_in_place(record_writer, nbytes: int, headers, payload, record_at, payload_at) -> None:
@@ -313,7 +333,7 @@ class BagWriter:
                             channel_id=ch, records=[] if index is None else list(index.records))
                     index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
             _lay_in_place(chunk.record_writer, int(ends[j - k - 1] - starts[0]),
-                          headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
+                          headers[k:j].view(np.uint8).reshape(-1), payload, starts - starts[0],
                           payload_at[k:j + 1])
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
