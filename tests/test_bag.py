@@ -229,20 +229,25 @@ def test_mcap_internals_are_those_of_the_locked_mcap(tmp_path):
 
 def test_chunks_are_compressed_by_bag_writers_zstd(tmp_path):
     """bag_writer compresses mcap's chunks itself (its _ChunkZstd in place of mcap.writer's
-    zstandard) and lays records straight into the chunk's buffer (RecordBuilder._buffer): both
-    by mcap's names, and the chunks decode with zstandard as any reader decodes them."""
-    import io
-
+    zstandard) and keeps the chunk's records in its own buffer (a _ChunkRecords as the chunk
+    builder's record_writer, from the first chunk to the last): both by mcap's names, and the
+    chunks decode with zstandard as any reader decodes them."""
     import mcap.writer
     import zstandard
-    from mcap.data_stream import RecordBuilder
     from mcap.reader import make_reader
 
     from gacc_ros.io import bag_writer
 
     assert isinstance(mcap.writer.zstandard, bag_writer._ChunkZstd)
     assert mcap.writer.zstandard.level == bag_writer.ZSTD_LEVEL
-    assert isinstance(RecordBuilder()._buffer, io.BytesIO)
+    with BagWriter(tmp_path / "c") as bag:
+        bag.add_topic("/n", "std_msgs/msg/String")
+        chunk = bag_writer.mcap_internals(bag._mcap)[2]
+        for k in range(3):
+            bag.write("/n", b"\0\1\0\0\2\0\0\0" + bytes([48 + k, 0]), k)  # a CDR std_msgs/String
+            bag.flush()
+            assert isinstance(chunk().record_writer, bag_writer._ChunkRecords)
+    assert [(t, msg.data) for _, _, t, msg in read_messages(tmp_path / "c")] == [(0, "0"), (1, "1"), (2, "2")]
     write_bag(tmp_path / "z", n=30)
     data = (tmp_path / "z" / "z_0.mcap").read_bytes()
     with open(tmp_path / "z" / "z_0.mcap", "rb") as f:

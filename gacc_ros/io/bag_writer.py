@@ -19,6 +19,7 @@ from pathlib import Path
 import mcap.writer
 import numpy as np
 import yaml
+from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
@@ -141,18 +142,57 @@ def _lay_records(buf, headers, payload, record_at, payload_at):
         _copy_bytes(buf, r + 31, payload, a, payload_at[m + 1] - a)
 
 
-def _lay_in_place(record_writer, nbytes: int, headers, payload, record_at, payload_at) -> None:
-    """`_lay_records` straight into the next nbytes of mcap's chunk buffer (a RecordBuilder):
-    laying them beside it and writing them in would copy every byte once more."""
-    stream = record_writer._buffer  # a BytesIO at its end (mcap_internals: MCAP_VERSION's name)
-    at = stream.tell()
-    stream.seek(at + nbytes - 1)
-    stream.write(b"\0")  # grows it to hold them
-    view = stream.getbuffer()
-    try:
-        _lay_records(np.frombuffer(view, np.uint8, nbytes, at), headers, payload, record_at, payload_at)
-    finally:
-        view.release()  # the buffer can grow again
+class _ReusedStream:
+    """What mcap's RecordBuilder writes through (in place of its BytesIO), in one bytearray kept
+    from chunk to chunk: a fresh BytesIO a chunk costs a page fault every 4 kB, about 4 ms for
+    a recorded lifetime's 8 MB chunk here."""
+
+    def __init__(self):
+        self._data = bytearray(1 << 16)
+        self._pos = self._end = 0
+
+    def tell(self) -> int:
+        return self._pos
+
+    def seek(self, pos: int) -> None:
+        self._pos = pos
+
+    def _room(self, nbytes: int) -> int:
+        """Make room for nbytes at the current position; returns it."""
+        at = self._pos
+        if at + nbytes > len(self._data):
+            self._data.extend(bytes(max(at + nbytes, 2 * len(self._data)) - len(self._data)))
+        self._pos = at + nbytes
+        self._end = max(self._end, self._pos)
+        return at
+
+    def write(self, data) -> None:
+        data = memoryview(data).cast("B")
+        at = self._room(data.nbytes)
+        self._data[at:at + data.nbytes] = data
+
+    def reserve(self, nbytes: int) -> np.ndarray:
+        """The next nbytes, as a writable array (release it before the next write)."""
+        at = self._room(nbytes)
+        return np.frombuffer(self._data, np.uint8, nbytes, at)
+
+    def take(self) -> memoryview:
+        """Everything written, as a view valid until the next write; then start again, empty."""
+        view = memoryview(self._data)[:self._end]
+        self._pos = self._end = 0
+        return view
+
+
+class _ChunkRecords(RecordBuilder):
+    """The records of mcap's chunk in progress (ChunkBuilder.record_writer) in a _ReusedStream.
+    mcap reads a finished chunk's bytes (end) to compress them and checksum them, then ends it
+    again to reset it, before anything is written to the next chunk."""
+
+    def __init__(self):
+        self._buffer = _ReusedStream()
+
+    def end(self) -> memoryview:
+        return self._buffer.take()
 
 
 MCAP_VERSION = "1.6.0"  # the mcap whose internals mcap_internals reaches (requirements.lock pins it)
@@ -230,6 +270,7 @@ class BagWriter:
         try:
             self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
             self._mcap.start(profile="ros2", library="gacc_ros bag_writer (mcap python)")
+            mcap_internals(self._mcap)[2]().record_writer = _ChunkRecords()  # before any record is in it
         except BaseException:  # a full disk at once: no writer to close later
             self._file.close()
             raise
@@ -332,9 +373,8 @@ class BagWriter:
                         index = chunk.message_indices[ch] = _PackedMessageIndex(
                             channel_id=ch, records=[] if index is None else list(index.records))
                     index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
-            _lay_in_place(chunk.record_writer, int(ends[j - k - 1] - starts[0]),
-                          headers[k:j].view(np.uint8).reshape(-1), payload, starts - starts[0],
-                          payload_at[k:j + 1])
+            _lay_records(chunk.record_writer._buffer.reserve(int(ends[j - k - 1] - starts[0])),
+                         headers[k:j].view(np.uint8).reshape(-1), payload, starts - starts[0], payload_at[k:j + 1])
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
             chunk.message_end_time = max(chunk.message_end_time, hi)
