@@ -146,6 +146,26 @@ def _synthetic_recording(rng, I=25, n=4, Q=9):
     return rec
 
 
+def test_a_value_for_every_message_encodes_as_that_value_repeated(ros_workspace):
+    """Layout.encode writes a leaf's one value for all messages into its template once: the
+    bytes are those of the value given once per message, whatever the leaf's spacing."""
+    from gacc_ros.interface import cdr
+
+    rng = np.random.default_rng(5)
+    msg = random_message(gm.RobotSensors, rng)
+    layout = cdr.Layout(gm.RobotSensors, cdr.shape_of(msg))
+    one = {p: np.asarray(v) for p, v in cdr.values_of(msg).items() if p in layout.leaves}
+    n = 7
+    each = {p: np.repeat(np.atleast_1d(v)[None], n, axis=0) for p, v in one.items()}
+    want = layout.encode(each, n)
+    assert np.array_equal(layout.encode(one, n), want)
+    assert np.array_equal(layout.encode({p: v[:1] for p, v in each.items()}, n), want)  # (1, k): one for all
+    ir = rng.uniform(size=(n, len(layout.leaves["ir"][0])))  # one leaf per message, the rest for all
+    mixed = layout.encode({**one, "ir": ir}, n)
+    assert np.array_equal(layout.decode(mixed)["ir"], ir)
+    assert np.array_equal(mixed[:, layout.const_mask], want[:, layout.const_mask])
+
+
 def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock

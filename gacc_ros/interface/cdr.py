@@ -62,6 +62,22 @@ def reload() -> None:
     _LAYOUTS.clear()
 
 
+def _put(buf: np.ndarray, offs: np.ndarray, values: np.ndarray) -> None:
+    """values (n, k) of one leaf into the rows of buf (n, size) at offsets offs (k,)."""
+    if not len(offs):
+        return
+    w = values.dtype.itemsize
+    raw = np.ascontiguousarray(values).view(np.uint8).reshape(len(buf), -1)
+    if offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
+        buf[:, offs[0]:offs[0] + raw.shape[1]] = raw
+    elif len(offs) > 1 and (np.diff(offs) == offs[1] - offs[0]).all():  # evenly spaced: a strided view
+        step = int(offs[1] - offs[0])
+        view = np.lib.stride_tricks.as_strided(buf[:, offs[0]:], (len(buf), len(offs), w), (buf.strides[0], step, 1))
+        view[...] = raw.reshape(len(buf), len(offs), w)
+    else:
+        buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw
+
+
 class Layout:
     """The byte layout of one message type at one shape.
 
@@ -169,7 +185,7 @@ class Layout:
         """(n, size) uint8: n messages of this shape. values: path -> array broadcastable to
         (n, k) (k values of the leaf per message); missing leaves are zero; strings as bytes.
         A path inside a sequence this shape has empty (no leaf) must hold no values."""
-        buf = np.tile(self.template, (n, 1))
+        template, varying = self.template.copy(), []
         for path, value in values.items():
             if path not in self.leaves:
                 if np.size(value) and not isinstance(value, (bytes, str)):
@@ -178,17 +194,14 @@ class Layout:
             offs, dt = self.leaves[path]
             if isinstance(value, (bytes, str)):
                 value = np.frombuffer(value.encode() if isinstance(value, str) else value, np.uint8)
-            arr = np.ascontiguousarray(np.broadcast_to(np.asarray(value, dtype=dt), (n, len(offs))))
-            raw = arr.view(np.uint8).reshape(n, -1)
-            w = dt.itemsize
-            if len(offs) and offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
-                buf[:, offs[0]:offs[0] + raw.shape[1]] = raw
-            elif len(offs) > 1 and (np.diff(offs) == offs[1] - offs[0]).all():  # evenly spaced: a strided view
-                step = int(offs[1] - offs[0])
-                view = np.lib.stride_tricks.as_strided(buf[:, offs[0]:], (n, len(offs), w), (buf.strides[0], step, 1))
-                view[...] = raw.reshape(n, len(offs), w)
-            elif len(offs):
-                buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw
+            value = np.asarray(value, dtype=dt)
+            if value.ndim < 2 or value.shape[0] == 1:  # one value for every message: into the template once
+                _put(template[None], offs, np.broadcast_to(value, (1, len(offs))))
+            else:
+                varying.append((offs, value))
+        buf = np.tile(template, (n, 1))
+        for offs, value in varying:
+            _put(buf, offs, np.broadcast_to(value, (n, len(offs))))
         return buf
 
     def decode(self, buf) -> dict:
