@@ -71,19 +71,15 @@ def _one(kind: str, compression: str, n: int) -> list[dict]:
 REPETITIONS = 40
 
 
-def _recorded(bag_dir: Path, team, params) -> float:
-    """One showcase lifetime recorded as EvolutionRecorder records it: into a bag of one chunk
-    per generation, flushed whole at the generation's end. Seconds, topics added beforehand (a
-    run adds them once, at its first recorded lifetime) and closing the bag left out."""
-    from gacc_ros.io.bag_writer import BagWriter
-    from gacc_ros.recording.recorder import add_lifetime_topics, record_lifetime
+def _recorded(bag, team, params) -> float:
+    """One showcase lifetime recorded as EvolutionRecorder records a generation's: into its run's
+    bag (one chunk per generation), flushed whole at the generation's end. Seconds."""
+    from gacc_ros.recording.recorder import record_lifetime
 
-    with BagWriter(bag_dir, chunk_size=1 << 62, flush_interval_s=None) as bag:  # the recorder's settings
-        add_lifetime_topics(bag, 20)
-        t = time.perf_counter()
-        record_lifetime(bag, "4", team, 1, params, 0, 0.0)
-        bag.flush()
-        return time.perf_counter() - t
+    t = time.perf_counter()
+    record_lifetime(bag, "4", team, 1, params, 0, 0.0)
+    bag.flush()
+    return time.perf_counter() - t
 
 
 def _recording_overhead(repetitions: int = REPETITIONS) -> list[dict]:
@@ -93,6 +89,8 @@ def _recording_overhead(repetitions: int = REPETITIONS) -> list[dict]:
 
     from gacc_ros import params as P
     from gacc_ros.evaluation import BatchEvaluator
+    from gacc_ros.io.bag_writer import BagWriter
+    from gacc_ros.recording.recorder import add_lifetime_topics
 
     params = P.merge(P.defaults(), {"epochs": 1, "iterations": 400, "genotypes_per_population": 40})
     team = np.random.default_rng(0).uniform(-1, 1, (20, 4, 24))
@@ -100,14 +98,16 @@ def _recording_overhead(repetitions: int = REPETITIONS) -> list[dict]:
     tmp = Path(tempfile.mkdtemp())
     bare, recorded = [], []
     try:
-        ev.evaluate(team[None], np.array([1]))  # compile
-        _recorded(tmp / "warm", team, params)
-        for k in range(repetitions):
-            t = time.perf_counter()
-            ev.evaluate(team[None], np.array([1]))
-            bare.append(time.perf_counter() - t)
-            recorded.append(_recorded(tmp / f"bag{k}", team, params))
-        size = sum(f.stat().st_size for f in (tmp / "bag0").iterdir())
+        with BagWriter(tmp / "bag", chunk_size=1 << 62, flush_interval_s=None) as bag:  # the recorder's settings
+            add_lifetime_topics(bag, 20)  # a run adds them once, at its first recorded lifetime
+            ev.evaluate(team[None], np.array([1]))  # compile
+            _recorded(bag, team, params)
+            for _ in range(repetitions):
+                t = time.perf_counter()
+                ev.evaluate(team[None], np.array([1]))
+                bare.append(time.perf_counter() - t)
+                recorded.append(_recorded(bag, team, params))
+        size = sum(f.stat().st_size for f in (tmp / "bag").iterdir()) // (repetitions + 1)
     finally:
         shutil.rmtree(tmp)
     lo, mid = (min(bare), min(recorded)), (float(np.median(bare)), float(np.median(recorded)))
@@ -117,7 +117,7 @@ def _recording_overhead(repetitions: int = REPETITIONS) -> list[dict]:
             "recorded_s_min": round(lo[1], 5), "recorded_s_median": round(mid[1], 5), **conditions()}
     return [
         {"name": "recording one lifetime", "value": round(lo[1] - lo[0], 5), "unit": "s",
-         "median": round(mid[1] - mid[0], 5), "bag_bytes": size, **cond},
+         "median": round(mid[1] - mid[0], 5), "bag_bytes_per_lifetime": size, **cond},
         {"name": "recorded lifetime / its simulation", "value": round(lo[1] / lo[0], 1), "unit": "x",
          "median": round(mid[1] / mid[0], 1), **cond},
         {"name": "recording overhead, one CONE generation",
