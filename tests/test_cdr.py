@@ -166,6 +166,23 @@ def test_a_value_for_every_message_encodes_as_that_value_repeated(ros_workspace)
     assert np.array_equal(mixed[:, layout.const_mask], want[:, layout.const_mask])
 
 
+@pytest.mark.parametrize("offs", [[4], [4, 8], [8, 16, 24], [4, 8, 12, 20, 28, 36, 38, 40, 50], list(range(0, 90, 3)) + [100],
+                                  [1, 5, 7, 20, 22, 24, 40, 45, 60]])
+def test_a_leaf_is_put_where_its_offsets_say(offs):
+    """cdr._put's strided runs, contiguous copy and gather each put value k of message m at
+    offs[k] of row m, and nothing elsewhere."""
+    from gacc_ros.interface import cdr
+
+    rng = np.random.default_rng(len(offs))
+    offs = np.array(offs, np.int64)
+    values = rng.integers(0, 1 << 16, (5, len(offs))).astype("<u2")
+    buf = np.zeros((5, 128), np.uint8)
+    cdr._put(buf, offs, values)
+    want = np.zeros((5, 128), np.uint8)
+    want[:, (offs[:, None] + np.arange(2)).ravel()] = values.view(np.uint8)
+    assert np.array_equal(buf, want)
+
+
 def test_recorded_epoch_encoders_match_the_message_builders(ros_workspace):
     from rclpy.serialization import serialize_message
     from rosgraph_msgs.msg import Clock

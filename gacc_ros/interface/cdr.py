@@ -62,20 +62,38 @@ def reload() -> None:
     _LAYOUTS.clear()
 
 
+def _spaced_runs(offs: np.ndarray) -> list[tuple[int, int]]:
+    """offs split into runs of one spacing each, greedily: (start, end) index pairs."""
+    runs, i, steps = [], 0, np.diff(offs).tolist()
+    while i < len(offs):
+        j = i + 1
+        while j < len(steps) and steps[j] == steps[i]:
+            j += 1
+        runs.append((i, min(j, len(offs) - 1) + 1))
+        i = runs[-1][1]
+    return runs
+
+
 def _put(buf: np.ndarray, offs: np.ndarray, values: np.ndarray) -> None:
-    """values (n, k) of one leaf into the rows of buf (n, size) at offsets offs (k,)."""
+    """values (n, k) of one leaf into the rows of buf (n, size) at offsets offs (k,): a
+    strided copy for each run of evenly spaced offsets (a leaf in a sequence of messages is a
+    few such runs), a gather where there are many."""
     if not len(offs):
         return
-    w = values.dtype.itemsize
-    raw = np.ascontiguousarray(values).view(np.uint8).reshape(len(buf), -1)
+    n, w = len(buf), values.dtype.itemsize
+    raw = np.ascontiguousarray(values).view(np.uint8).reshape(n, len(offs), w)
     if offs[-1] - offs[0] == w * (len(offs) - 1):  # contiguous
-        buf[:, offs[0]:offs[0] + raw.shape[1]] = raw
-    elif len(offs) > 1 and (np.diff(offs) == offs[1] - offs[0]).all():  # evenly spaced: a strided view
-        step = int(offs[1] - offs[0])
-        view = np.lib.stride_tricks.as_strided(buf[:, offs[0]:], (len(buf), len(offs), w), (buf.strides[0], step, 1))
-        view[...] = raw.reshape(len(buf), len(offs), w)
-    else:
-        buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw
+        buf[:, offs[0]:offs[0] + len(offs) * w] = raw.reshape(n, -1)
+        return
+    even = len(offs) > 1 and (np.diff(offs) == offs[1] - offs[0]).all()
+    runs = [(0, len(offs))] if even else _spaced_runs(offs)
+    if len(runs) > 1 + len(offs) // 4:
+        buf[:, (offs[:, None] + np.arange(w)).ravel()] = raw.reshape(n, -1)
+        return
+    for i, j in runs:
+        step = int(offs[i + 1] - offs[i]) if j - i > 1 else w
+        view = np.lib.stride_tricks.as_strided(buf[:, offs[i]:], (n, j - i, w), (buf.strides[0], step, 1))
+        view[...] = raw[:, i:j]
 
 
 class Layout:
