@@ -188,7 +188,7 @@ class _ChunkRecords(RecordBuilder):
     mcap reads a finished chunk's bytes (end) to compress them and checksum them, then ends it
     again to reset it, before anything is written to the next chunk."""
 
-    def __init__(self):
+    def __init__(self):  # RecordBuilder's own makes a BytesIO, its only state
         self._buffer = _ReusedStream()
 
     def end(self) -> memoryview:
@@ -207,7 +207,8 @@ def mcap_internals(writer: Writer) -> tuple:
             writer._Writer__maybe_finalize_chunk)
 
 
-ZSTD_LEVEL = -1  # a fast level: on a recorded lifetime's chunk as small as level 3, in 60% of the time
+ZSTD_LEVEL = -1  # a fast level: on a recorded lifetime's chunk smaller than level 3, in 60% of its time
+_ZSTANDARD = mcap.writer.zstandard  # the zstandard module mcap imports (its dependency, not one of ours)
 
 
 class _ChunkZstd:
@@ -227,7 +228,6 @@ class _ChunkZstd:
         return compressor.compress(data)
 
 
-_ZSTANDARD = mcap.writer.zstandard  # the zstandard module mcap imports (its dependency, not one of ours)
 mcap.writer.zstandard = _ChunkZstd(ZSTD_LEVEL)
 
 
