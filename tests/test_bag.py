@@ -227,6 +227,38 @@ def test_mcap_internals_are_those_of_the_locked_mcap(tmp_path):
     assert (ROOT / "gacc_ros/io/bag_writer.py").read_text().count("_Writer__") == 4  # in mcap_internals only
 
 
+def test_chunks_are_compressed_by_bag_writers_zstd(tmp_path):
+    """bag_writer compresses mcap's chunks itself (its _ChunkZstd in place of mcap.writer's
+    zstandard) and keeps the chunk's records in its own buffer (a _ChunkRecords as the chunk
+    builder's record_writer, from the first chunk to the last): both by mcap's names, and the
+    chunks decode with zstandard as any reader decodes them."""
+    import mcap.writer
+    import zstandard
+    from mcap.reader import make_reader
+
+    from gacc_ros.io import bag_writer
+
+    assert isinstance(mcap.writer.zstandard, bag_writer._ChunkZstd)
+    assert mcap.writer.zstandard.level == bag_writer.ZSTD_LEVEL
+    with BagWriter(tmp_path / "c") as bag:
+        bag.add_topic("/n", "std_msgs/msg/String")
+        chunk = bag_writer.mcap_internals(bag._mcap)[2]
+        for k in range(3):
+            bag.write("/n", b"\0\1\0\0\2\0\0\0" + bytes([48 + k, 0]), k)  # a CDR std_msgs/String
+            bag.flush()
+            assert isinstance(chunk().record_writer, bag_writer._ChunkRecords)
+    assert [(t, msg.data) for _, _, t, msg in read_messages(tmp_path / "c")] == [(0, "0"), (1, "1"), (2, "2")]
+    write_bag(tmp_path / "z", n=30)
+    data = (tmp_path / "z" / "z_0.mcap").read_bytes()
+    with open(tmp_path / "z" / "z_0.mcap", "rb") as f:
+        chunks = list(make_reader(f).get_summary().chunk_indexes)
+    assert chunks and all(c.compression == "zstd" for c in chunks)
+    for c in chunks:  # a Chunk record: opcode, length, 3 x u64, crc, compression, records' length
+        at = c.chunk_start_offset + 9 + 8 * 3 + 4 + 4 + len("zstd") + 8
+        raw = zstandard.ZstdDecompressor().decompress(data[at:at + c.compressed_size])
+        assert len(raw) == c.uncompressed_size
+
+
 def test_schema_holds_nested_definitions_and_metadata_is_v9(tmp_path):
     bag = tmp_path / "meta"
     written = write_bag(bag, n=3)

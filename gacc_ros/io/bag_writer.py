@@ -12,14 +12,19 @@ as a kill leaves it (readable up to its last complete chunk), and closing it wri
 from __future__ import annotations
 
 import os
+import threading
 import time
 from pathlib import Path
 
+import mcap.writer
 import numpy as np
 import yaml
+from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from gacc_ros.jit import counted
 from gacc_ros.errors import BagError
@@ -108,15 +113,86 @@ _RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2
                            ("log_time", "<u8"), ("publish_time", "<u8")])
 
 
-@counted  # one call a chunk: reference counting costs nothing here, slice copies need it
+@intrinsic
+def _copy_bytes(typingctx, dst, dst_at, src, src_at, count):
+    """count bytes of src from src_at into dst from dst_at (both contiguous uint8), as one
+    memcpy: numba copies a slice byte by byte, ten times slower. Offsets are not checked."""
+    if not all(isinstance(a, types.Array) and a.dtype == types.uint8 and a.layout == "C" and a.ndim == 1
+               for a in (dst, src)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        d, d_at, s, s_at, n = args
+        to = builder.gep(context.make_array(signature.args[0])(context, builder, d).data, [d_at])
+        frm = builder.gep(context.make_array(signature.args[2])(context, builder, s).data, [s_at])
+        cgutils.raw_memcpy(builder, to, frm, n, 1)
+        return context.get_dummy_value()
+
+    return types.void(dst, dst_at, src, src_at, count), codegen
+
+
+@counted  # one call a chunk
 def _lay_records(buf, headers, payload, record_at, payload_at):
-    """Message m's record into buf at record_at[m]: its header headers[m] (31 bytes), then its
-    payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
-    about 3 ms a megabyte)."""
+    """Message m's record into buf at record_at[m]: its header headers[31 m:31 (m + 1)], then
+    its payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
+    about 3 ms a megabyte). The caller sizes buf to hold every record."""
     for m in range(len(record_at)):
-        r, a, b = record_at[m], payload_at[m], payload_at[m + 1]
-        buf[r:r + 31] = headers[m]
-        buf[r + 31:r + 31 + b - a] = payload[a:b]
+        r, a = record_at[m], payload_at[m]
+        _copy_bytes(buf, r, headers, 31 * m, 31)
+        _copy_bytes(buf, r + 31, payload, a, payload_at[m + 1] - a)
+
+
+class _ReusedStream:
+    """What mcap's RecordBuilder writes through (in place of its BytesIO), in one bytearray kept
+    from chunk to chunk: a fresh BytesIO a chunk costs a page fault every 4 kB, about 4 ms for
+    a recorded lifetime's 8 MB chunk here."""
+
+    def __init__(self):
+        self._data = bytearray(1 << 16)
+        self._pos = self._end = 0
+
+    def tell(self) -> int:
+        return self._pos
+
+    def seek(self, pos: int) -> None:
+        self._pos = pos
+
+    def _room(self, nbytes: int) -> int:
+        """Make room for nbytes at the current position; returns it."""
+        at = self._pos
+        if at + nbytes > len(self._data):
+            self._data.extend(bytes(max(at + nbytes, 2 * len(self._data)) - len(self._data)))
+        self._pos = at + nbytes
+        self._end = max(self._end, self._pos)
+        return at
+
+    def write(self, data) -> None:
+        data = memoryview(data).cast("B")
+        at = self._room(data.nbytes)
+        self._data[at:at + data.nbytes] = data
+
+    def reserve(self, nbytes: int) -> np.ndarray:
+        """The next nbytes, as a writable array (release it before the next write)."""
+        at = self._room(nbytes)
+        return np.frombuffer(self._data, np.uint8, nbytes, at)
+
+    def take(self) -> memoryview:
+        """Everything written, as a view valid until the next write; then start again, empty."""
+        view = memoryview(self._data)[:self._end]
+        self._pos = self._end = 0
+        return view
+
+
+class _ChunkRecords(RecordBuilder):
+    """The records of mcap's chunk in progress (ChunkBuilder.record_writer) in a _ReusedStream.
+    mcap reads a finished chunk's bytes (end) to compress them and checksum them, then ends it
+    again to reset it, before anything is written to the next chunk."""
+
+    def __init__(self):  # RecordBuilder's own makes a BytesIO, its only state
+        self._buffer = _ReusedStream()
+
+    def end(self) -> memoryview:
+        return self._buffer.take()
 
 
 MCAP_VERSION = "1.6.0"  # the mcap whose internals mcap_internals reaches (requirements.lock pins it)
@@ -129,6 +205,30 @@ def mcap_internals(writer: Writer) -> tuple:
     replaced) and the function that finishes the chunk once it is full."""
     return (writer._Writer__statistics, writer._Writer__chunk_size, lambda: writer._Writer__chunk_builder,
             writer._Writer__maybe_finalize_chunk)
+
+
+ZSTD_LEVEL = -1  # a fast level: on a recorded lifetime's chunk smaller than level 3, in 60% of its time
+_ZSTANDARD = mcap.writer.zstandard  # the zstandard module mcap imports (its dependency, not one of ours)
+
+
+class _ChunkZstd:
+    """What mcap's writer calls to compress a chunk (`zstandard.compress(data)`, level 3, a new
+    compressor each chunk), at ZSTD_LEVEL with one compressor per thread. Any zstd reader
+    decodes every level. Installed in place of the zstandard module in mcap.writer for the
+    whole process: only BagWriter writes MCAP here."""
+
+    def __init__(self, level: int):
+        self.level = level
+        self._local = threading.local()  # a ZstdCompressor must not be used by two threads at once
+
+    def compress(self, data) -> bytes:
+        compressor = getattr(self._local, "compressor", None)
+        if compressor is None:
+            compressor = self._local.compressor = _ZSTANDARD.ZstdCompressor(level=self.level)
+        return compressor.compress(data)
+
+
+mcap.writer.zstandard = _ChunkZstd(ZSTD_LEVEL)
 
 
 class _PackedMessageIndex(MessageIndex):
@@ -170,6 +270,7 @@ class BagWriter:
         try:
             self._mcap = Writer(self._file, chunk_size=chunk_size, compression=_COMPRESSION[compression])
             self._mcap.start(profile="ros2", library="gacc_ros bag_writer (mcap python)")
+            mcap_internals(self._mcap)[2]().record_writer = _ChunkRecords()  # before any record is in it
         except BaseException:  # a full disk at once: no writer to close later
             self._file.close()
             raise
@@ -272,10 +373,8 @@ class BagWriter:
                         index = chunk.message_indices[ch] = _PackedMessageIndex(
                             channel_id=ch, records=[] if index is None else list(index.records))
                     index.records.append(np.stack([times[mine], starts[mine - k].astype(np.uint64)], axis=1))
-            buf = np.empty(int(ends[j - k - 1] - starts[0]), np.uint8)
-            _lay_records(buf, headers[k:j].view(np.uint8).reshape(j - k, 31), payload, starts - starts[0],
-                         payload_at[k:j + 1])
-            chunk.record_writer.write(memoryview(buf))
+            _lay_records(chunk.record_writer._buffer.reserve(int(ends[j - k - 1] - starts[0])),
+                         headers[k:j].view(np.uint8).reshape(-1), payload, starts - starts[0], payload_at[k:j + 1])
             lo, hi = int(times[k:j].min()), int(times[k:j].max())
             chunk.message_start_time = lo if chunk.num_messages == 0 else min(chunk.message_start_time, lo)
             chunk.message_end_time = max(chunk.message_end_time, hi)
