@@ -146,6 +146,34 @@ def _bit_intrinsics():
 
 
 as_float, fdiv = _bit_intrinsics()
+
+
+def _copy_intrinsic():
+    """memcpy of count bytes between two contiguous uint8 arrays, from src[src_at] to
+    dst[dst_at], checking no bounds (its caller does): numba copies a slice byte by byte, about
+    ten times slower. The bag writer lays its chunk records with it."""
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    @intrinsic
+    def copy_bytes(typingctx, dst, dst_at, src, src_at, count):
+        if not all(isinstance(a, types.Array) and a.dtype == types.uint8 and a.layout == "C" and a.ndim == 1
+                   for a in (dst, src)):
+            return None
+
+        def codegen(context, builder, signature, args):
+            d, d_at, s, s_at, n = args
+            to = builder.gep(context.make_array(signature.args[0])(context, builder, d).data, [d_at])
+            frm = builder.gep(context.make_array(signature.args[2])(context, builder, s).data, [s_at])
+            cgutils.raw_memcpy(builder, to, frm, n, 1)
+            return context.get_dummy_value()
+
+        return types.void(dst, dst_at, src, src_at, count), codegen
+
+    return copy_bytes
+
+
+copy_bytes = _copy_intrinsic()
 _LOG2E = 1.4426950408889634
 _LN2_HI, _LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10  # ln 2 = HI + LO, HI with 32 bits
 _TAYLOR = tuple(1.0 / math.factorial(k) for k in range(13, -1, -1))  # 1/13!, ..., 1/1!, 1/0!

@@ -505,3 +505,20 @@ def test_the_committed_sample_is_rosbag2_v9_with_the_offered_qos_and_tf():
     assert [(t.header.frame_id, t.child_frame_id) for t in frames[0].transforms] == \
         [("world", f"robot_{i}/odom") for i in range(n)] + [(f"robot_{i}/odom", f"robot_{i}/base_link") for i in range(n)]
     assert sum(f.stat().st_size for f in sample.iterdir()) < 2_000_000  # it is committed: keep it small
+
+
+def test_chunk_records_are_laid_by_their_offsets_and_never_past_the_buffer():
+    """The records of a chunk are copied by memcpy (jit.copy_bytes checks nothing), so the
+    writer's layer checks every record's bounds and refuses rather than writes past them."""
+    from gacc_ros.io.bag_writer import _lay_records
+
+    headers = np.arange(62, dtype=np.uint8)  # two 31-byte record headers
+    payload = np.frombuffer(b"abcdefg", dtype=np.uint8)
+    record_at, payload_at = np.array([0, 34]), np.array([0, 3, 7])
+    buf = np.zeros(34 + 31 + 4, dtype=np.uint8)
+    _lay_records(buf, headers, payload, record_at, payload_at)
+    assert bytes(buf) == bytes(range(31)) + b"abc" + bytes(range(31, 62)) + b"defg"
+    with pytest.raises(ValueError, match="out of its chunk buffer's bounds"):
+        _lay_records(np.zeros(len(buf) - 1, dtype=np.uint8), headers, payload, record_at, payload_at)
+    with pytest.raises(ValueError, match="out of its chunk buffer's bounds"):
+        _lay_records(buf, headers, payload[:6], record_at, payload_at)

@@ -23,10 +23,8 @@ from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
-from numba.core import cgutils, types
-from numba.extending import intrinsic
 
-from gacc_ros.jit import counted
+from gacc_ros.jit import copy_bytes, counted
 from gacc_ros.errors import BagError
 from gacc_ros.io import msgdef
 from gacc_ros.io.atomic import writing
@@ -113,33 +111,19 @@ _RECORD_HEADER = np.dtype([("opcode", "u1"), ("length", "<u8"), ("channel", "<u2
                            ("log_time", "<u8"), ("publish_time", "<u8")])
 
 
-@intrinsic
-def _copy_bytes(typingctx, dst, dst_at, src, src_at, count):
-    """count bytes of src from src_at into dst from dst_at (both contiguous uint8), as one
-    memcpy: numba copies a slice byte by byte, ten times slower. Offsets are not checked."""
-    if not all(isinstance(a, types.Array) and a.dtype == types.uint8 and a.layout == "C" and a.ndim == 1
-               for a in (dst, src)):
-        return None
-
-    def codegen(context, builder, signature, args):
-        d, d_at, s, s_at, n = args
-        to = builder.gep(context.make_array(signature.args[0])(context, builder, d).data, [d_at])
-        frm = builder.gep(context.make_array(signature.args[2])(context, builder, s).data, [s_at])
-        cgutils.raw_memcpy(builder, to, frm, n, 1)
-        return context.get_dummy_value()
-
-    return types.void(dst, dst_at, src, src_at, count), codegen
-
-
 @counted  # one call a chunk
 def _lay_records(buf, headers, payload, record_at, payload_at):
     """Message m's record into buf at record_at[m]: its header headers[31 m:31 (m + 1)], then
     its payload payload[payload_at[m]:payload_at[m + 1]] (one pass; numpy's masked copies took
-    about 3 ms a megabyte). The caller sizes buf to hold every record."""
+    about 3 ms a megabyte). The caller sizes buf to hold every record; a record that would not
+    fit, or a payload range outside payload, raises instead of writing (copy_bytes checks nothing)."""
     for m in range(len(record_at)):
-        r, a = record_at[m], payload_at[m]
-        _copy_bytes(buf, r, headers, 31 * m, 31)
-        _copy_bytes(buf, r + 31, payload, a, payload_at[m + 1] - a)
+        r, a, size = record_at[m], payload_at[m], payload_at[m + 1] - payload_at[m]
+        if r < 0 or r + 31 + size > len(buf) or a < 0 or size < 0 or a + size > len(payload) \
+                or 31 * (m + 1) > len(headers):
+            raise ValueError("a message record out of its chunk buffer's bounds")
+        copy_bytes(buf, r, headers, 31 * m, 31)
+        copy_bytes(buf, r + 31, payload, a, size)
 
 
 class _ReusedStream:
