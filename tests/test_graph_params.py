@@ -149,7 +149,8 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
                                   "-r", "__node:=controller_0", "-r", "__ns:=/teamC", "-p", f"weights_file:={team}"],
                            ros_subprocess_env),
         "manager": Proc(ros + ["gacc_ros.nodes.evolution_manager", "--ros-args", "--params-file", GRAPH,
-                               "-p", f"out_dir:={out}", "-p", "evaluator:=embedded"], ros_subprocess_env),
+                               "-p", f"out_dir:={out}", "-p", "evaluator:=embedded",
+                               "-p", "generations:=100000"], ros_subprocess_env),  # alive until discovered, then stopped
     }
     offered = {}  # topic -> the QoS its live publisher offers, as discovery reports it
     live = [f"/teamC{t}" for t in ("/world/markers", "/world/state", "/clock", "/robot_0/sensors",
@@ -157,16 +158,16 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
     try:
         deadline = time.monotonic() + 180
         while time.monotonic() < deadline and not (all(len(c) > 20 for c in commands.values())
-                                                   and procs["manager"].p.poll() is not None):
+                                                   and len(offered) == len(live)):
+            assert procs["manager"].p.poll() is None, procs["manager"].text()[-3000:]
             ex.spin_once(timeout_sec=0.05)
             for name in live:
                 infos = node.get_publishers_info_by_topic(name)
                 if infos and name not in offered:
                     offered[name] = infos[0].qos_profile
-        assert procs["manager"].p.wait(timeout=60) == 0, procs["manager"].text()[-3000:]
     finally:
-        for p in procs.values():
-            p.stop()
+        codes = {k: p.stop() for k, p in procs.items()}
+    assert codes["manager"] == 130, procs["manager"].text()[-3000:]  # stopped by SIGINT, as a user would
     text = {k: p.text() for k, p in procs.items()}
     assert "world: env 1, 3 robots, 100 iterations, free mode" in text["world"], text["world"][-3000:]
     assert "mode='free' (-p mode:=free)" in text["world"]
@@ -185,7 +186,7 @@ def test_documented_overrides_beat_the_shipped_file(probe, ros_subprocess_env, t
         assert (qos.durability, qos.reliability) == (want.durability, want.reliability), name
     assert offered["/teamC/world/markers"].durability.name == "TRANSIENT_LOCAL"
     lines = (out / "generations.jsonl").read_text().splitlines()
-    assert len(lines) == 2 and json.loads(lines[-1])  # the file's generations, in the -p out_dir
+    assert lines and all(json.loads(line) for line in lines)  # the -p out_dir, readable after the stop
 
 
 def test_the_launch_file_and_gacc_graph_read_the_shipped_file_alike(capsys):
