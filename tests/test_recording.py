@@ -97,3 +97,35 @@ def test_parameters_a_recorded_run_lacks_take_the_readings_it_ran_under():
     full = P.recorded(old)
     assert {k: full[k] for k in P.RECORDED_BEFORE} == P.RECORDED_BEFORE
     assert P.recorded({**old, "assembly_rule": 1})["assembly_rule"] == 1  # a recorded value wins
+
+
+_FAULTS = """
+import resource, sys, tempfile
+from pathlib import Path
+import numpy as np
+from gacc_ros import params as P
+from gacc_ros.io.bag_writer import BagWriter
+from gacc_ros.recording.heap import keep_freed_memory
+from gacc_ros.recording.recorder import record_lifetime
+params = P.merge(P.defaults(), {"epochs": 1, "iterations": 400})
+team = np.random.default_rng(0).uniform(-1, 1, (20, 4, 24))
+faults = []
+with BagWriter(Path(tempfile.mkdtemp()) / "bag", chunk_size=1 << 62, flush_interval_s=None) as bag:
+    for _ in range(3):
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+        record_lifetime(bag, "4", team, 1, params, 0, 0.0)
+        bag.flush()
+        faults.append(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+print(keep_freed_memory(), *faults)
+"""
+
+
+def test_a_recorded_lifetime_reuses_the_memory_of_the_one_before(ros_subprocess_env):
+    """recording/heap.py: without it, each lifetime of this size page-faults in about 4000 fresh
+    pages (16 MB: its batches and its chunk); with it, the third faults in almost none."""
+    out = subprocess.run([sys.executable, "-c", _FAULTS], env=ros_subprocess_env, capture_output=True, text=True,
+                         timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    kept, *faults = out.stdout.split()
+    assert kept == "True"  # this machine's C library is glibc
+    assert int(faults[-1]) < 400, faults

@@ -21,7 +21,7 @@ from gacc_ros.interface import messages, tf, topics, wire
 from gacc_ros.interface.topics import CLOCK, LIFETIME, MARKERS, RUN, STATE, SUMMARY, TEAM
 from gacc_ros.io.bag_writer import BagWriter
 from gacc_ros.io.message_batch import MessageBatch
-from gacc_ros.recording import batch_encode
+from gacc_ros.recording import batch_encode, heap
 from gacc_ros.seeds import sub_seed
 
 __all__ = ["CLOCK", "LIFETIME", "MARKERS", "RUN", "STATE", "SUMMARY", "TEAM", "EvolutionRecorder", "record_lifetime"]
@@ -59,6 +59,7 @@ def record_lifetime(bag: BagWriter, env: str, team: np.ndarray, seed: int, param
     sample (`_write_epoch`'s arguments) to check that.
     """
     n = team.shape[0]
+    heap.keep_freed_memory()  # the next lifetime reuses this one's buffers (recording/heap.py)
     add_lifetime_topics(bag, n)
     ev = BatchEvaluator(env, n, params)
     btype = ev.environment.block_types()

@@ -1,0 +1,82 @@
+"""This checkout's code against an older revision's, interleaved round by round so that both
+share the machine's load.
+
+    python benchmarks/against.py REV generation [--rounds 2]
+    python benchmarks/against.py REV recording [--rounds 3]
+
+generation: a paper-scale CONE generation (environment 9, team 50, 10 x 1000 iterations,
+Table 1's population, 2 workers) under each kernel version of this checkout and under REV's
+code; each process compiles or loads its kernels, runs a warm-up generation and prints the
+seconds of 3 more. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
+on each revision's package); prints the recorded lifetime's multiple of its simulation, min
+and median of 40 rounds. REV is checked out into a temporary git worktree, removed at the end.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GENERATION = """
+import sys, time
+from gacc_ros import params as P
+from gacc_ros.evaluation import PoolEvaluator
+from gacc_ros.evolution import registry
+from gacc_ros.evolution.base import run_generation
+extra = {"epochs": 10, "iterations": 1000, **({"kernel": int(sys.argv[1])} if len(sys.argv) > 1 else {})}
+params = P.merge(P.defaults(), extra)
+algo, pool = registry.create("cone", 50, params, 0), PoolEvaluator("9", 50, params, workers=2)
+run_generation(algo, pool.evaluate)
+times = []
+for _ in range(3):
+    t = time.perf_counter()
+    run_generation(algo, pool.evaluate)
+    times.append(time.perf_counter() - t)
+pool.close()
+print(" ".join(f"{t:.3f}" for t in times))
+"""
+RECORDING = f"""
+import sys
+sys.path.insert(0, {str(ROOT / "benchmarks")!r})
+import bench_bag
+r = bench_bag._recording_overhead(40)[1]
+print(f"{{r['value']}}x (median {{r['median']}}x)")
+"""
+
+
+def _time(script: str, code: Path, *kernel: str) -> str:
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [str(code), os.environ.get("PYTHONPATH")]))}
+    out = subprocess.run([sys.executable, "-c", script, *kernel], env=env, cwd=code, capture_output=True, text=True)
+    if out.returncode:
+        raise SystemExit(f"against: {code}: {out.stderr.strip().splitlines()[-1] if out.stderr.strip() else out.returncode}")
+    return out.stdout.strip()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("rev")
+    ap.add_argument("what", choices=("generation", "recording"))
+    ap.add_argument("--rounds", type=int, default=2)
+    a = ap.parse_args()
+    old = Path(tempfile.mkdtemp(prefix="gacc-rev-")) / "tree"
+    subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(old), a.rev], check=True,
+                   capture_output=True)
+    try:
+        for r in range(a.rounds):
+            if a.what == "generation":
+                line = f"{a.rev} {_time(GENERATION, old)} | kernel 1 {_time(GENERATION, ROOT, '1')} | " \
+                       f"kernel 2 {_time(GENERATION, ROOT, '2')}"
+            else:
+                line = f"{a.rev} {_time(RECORDING, old)} | this checkout {_time(RECORDING, ROOT)}"
+            print(f"round {r + 1}: {line}", flush=True)
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
+
+
+if __name__ == "__main__":
+    main()
