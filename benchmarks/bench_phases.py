@@ -1,5 +1,6 @@
 """Where a batch-world robot-step goes: each compiled phase timed alone (one world of 20 or
-100 robots, environment 10, random-weight networks), in nanoseconds per robot-step. The
+100 robots, environment 10, random-weight networks; and the team-50 grid's evolved CONE team
+in environment 9, halfway through an epoch), in nanoseconds per robot-step. The
 network is timed both ways the worlds run it: per robot (decide, as the pymunk world and the
 nodes do) and across robots (decide_networks, the batch world's path)."""
 
@@ -9,7 +10,7 @@ import time
 
 import numba
 import numpy as np
-from common import ENV, KERNELS, conditions, setup
+from common import KERNELS, conditions, setup
 
 from gacc_ros.control.network import robot_minor
 from gacc_ros.control.policies import decide, decide_networks
@@ -20,6 +21,7 @@ from gacc_ros.world.state import Tally
 from gacc_ros.world.step import R_CELL, R_HEAD, R_NEXT, act_only, scratch_shape, sense_only
 
 ITERATIONS = 2000
+EVOLVED_AFTER = 500  # iterations: the evolved team has gathered at the zone (placed about 57 blocks)
 REPEATS = 5  # the fastest of five slices: on a loaded machine the least disturbed one
 
 
@@ -57,15 +59,15 @@ def _settle(rf, ri, bf, bi, btype, cfg, assembly, stats, its):
 
 def run() -> list[dict]:
     out = []
-    for robots in (20, 100):
+    for robots, evolved in ((20, None), (100, None), (50, EVOLVED_AFTER)):
         for _ in range(2):  # the kernels interleaved, twice, so a change of the machine's load shows
             for kernel in KERNELS:
-                out += _phases(robots, kernel)
+                out += _phases(robots, kernel, evolved)
     return out
 
 
-def _phases(robots: int, kernel: int) -> list[dict]:
-    params, env, cfg, w, st, (beh, sw) = setup(robots, 1, kernel=kernel)
+def _phases(robots: int, kernel: int, evolved_after: int | None) -> list[dict]:
+    params, env, cfg, w, st, (beh, sw) = setup(robots, 1, kernel=kernel, evolved_after=evolved_after)
     rf, ri, bf, bi = st.rf[0], st.ri[0], st.bf[0], st.bi[0]
     g = int(cfg[F.C_GRID])
     si, sf = np.zeros(scratch_shape(cfg, robots, bf.shape[0]), dtype=np.int64), np.zeros((robots, 16))
@@ -87,6 +89,7 @@ def _phases(robots: int, kernel: int) -> list[dict]:
             fn(ITERATIONS // REPEATS)
             times.append(time.perf_counter() - t)
         ns = min(times) / (ITERATIONS // REPEATS * robots) * 1e9
-        records.append({"name": name, "value": round(ns, 1), "unit": "ns/robot-step", "robots": robots, "env": ENV,
+        records.append({"name": name, "value": round(ns, 1), "unit": "ns/robot-step", "robots": robots,
+                        "env": env.name, "team": "random" if evolved_after is None else f"evolved, after {evolved_after}",
                         "kernel": kernel, **conditions()})
     return records
