@@ -94,3 +94,25 @@ def ros_env(domain_id: int | None = None, *, base: Mapping[str, str] | None = No
             raise ValueError(f"ROS_DOMAIN_ID must be in 0..{DOMAIN_ID_RANGE.stop - 1}, got {domain_id}")
         env["ROS_DOMAIN_ID"] = str(domain_id)
     return env
+
+
+_PR_SET_PDEATHSIG = 1  # linux/prctl.h
+
+
+def stopped_with_parent():
+    """A preexec_fn for subprocess.Popen: the child gets SIGTERM when the process that started
+    it dies, however it dies (Linux's PR_SET_PDEATHSIG), so that a supervisor killed with
+    SIGKILL leaves no node running on its own. None (no preexec_fn) elsewhere."""
+    if not sys.platform.startswith("linux"):
+        return None
+    import ctypes
+    import signal
+
+    prctl, parent = ctypes.CDLL(None, use_errno=True).prctl, os.getpid()  # looked up before the fork
+
+    def arm() -> None:
+        prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM))
+        if os.getppid() != parent:  # the parent died before the request took effect
+            os.kill(os.getpid(), signal.SIGTERM)
+
+    return arm

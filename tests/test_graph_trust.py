@@ -271,6 +271,38 @@ def test_an_exported_discovery_range_reaches_the_nodes(ros_subprocess_env):
     assert (environ["ROS_AUTOMATIC_DISCOVERY_RANGE"], environ["ROS_DOMAIN_ID"]) == ("OFF", "37")
 
 
+def test_a_killed_graph_takes_its_nodes_with_it(ros_subprocess_env):
+    """`gacc graph` killed with SIGKILL, which it cannot catch: its world node still stops
+    (rosenv.stopped_with_parent), instead of running on with no parent."""
+    import os
+    import signal
+
+    graph = Proc([sys.executable, "-m", "gacc_ros.cli", "graph", "--params", str(ROOT / "config" / "graph.yaml"),
+                  "--only", "world_node"], ros_subprocess_env)
+    child = None
+    try:
+        assert graph.wait_for("world: env 1", 120), graph.text()[-2000:]
+        (child,) = _children(graph.p.pid)
+        os.kill(graph.p.pid, signal.SIGKILL)
+        graph.p.wait(timeout=30)
+        deadline = time.monotonic() + 60
+        while (state := _state(child)) not in ("gone", "Z") and time.monotonic() < deadline:
+            time.sleep(0.05)
+    finally:
+        graph.stop()
+        if child is not None and _state(child) not in ("gone", "Z"):
+            os.kill(child, signal.SIGKILL)  # the failure is reported below, and leaves nothing running
+    assert state in ("gone", "Z"), state  # it exited (a zombie until its new parent reaps it)
+
+
+def _state(pid: int) -> str:
+    """A process's state letter from /proc (R, S, Z, ...), or "gone"."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return "gone"
+
+
 @pytest.mark.parametrize("how", ["--domain", "ROS_DOMAIN_ID"])
 def test_a_domain_id_out_of_range_is_one_line_and_exit_2(how, ros_subprocess_env):
     import subprocess

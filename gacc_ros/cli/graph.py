@@ -10,7 +10,8 @@ controller_node, evolution_manager* -> evolution_manager, node name = the sectio
 (`/**/world_node` included), in --namespace if given. Every process gets the exported
 ROS_AUTOMATIC_DISCOVERY_RANGE (LOCALHOST if none is exported) and the ROS_DOMAIN_ID
 (--domain, else $ROS_DOMAIN_ID, else one from the PID). It returns when the manager exits (or, without a manager, on Ctrl-C),
-stopping the others with SIGINT, then SIGKILL after a grace period.
+stopping the others with SIGINT, then SIGKILL after a grace period. Killed itself (even by
+SIGKILL), it takes its processes with it: each gets SIGTERM (rosenv.stopped_with_parent).
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ def run(args: argparse.Namespace) -> int:
     from gacc_ros.errors import ConfigError
     from gacc_ros.interface.parameters import check_params_file
     from gacc_ros.nodes.graph_plan import check_robots, namespace, processes
-    from gacc_ros.rosenv import default_domain_id, domain_id, ros_env
+    from gacc_ros.rosenv import default_domain_id, domain_id, ros_env, stopped_with_parent
 
     data = check_params_file(args.params)
     ns = namespace(args.namespace)  # a bad one: one line, before any process starts
@@ -81,13 +82,16 @@ def run(args: argparse.Namespace) -> int:
     domain = args.domain if args.domain is not None else domain_id(exported) if exported else default_domain_id()
     env = ros_env(domain_id=domain)
     print(f"gacc graph: ROS_DOMAIN_ID={domain}, {', '.join(n for n, _ in procs)}", file=sys.stderr, flush=True)
-    children = [(name, subprocess.Popen(command(exe, name, os.path.abspath(args.params), args.namespace,
-                                                args.use_sim_time), env=env))
-                for name, exe in procs]
     signal.signal(signal.SIGTERM, _interrupt)
-    managers = [p for name, p in children if name.startswith("evolution_manager")]
+    children: list[tuple[str, subprocess.Popen]] = []
     code = 0
     try:
+        # a signal while they start stops those started; each dies with this process too
+        for name, exe in procs:
+            children.append((name, subprocess.Popen(command(exe, name, os.path.abspath(args.params), args.namespace,
+                                                            args.use_sim_time), env=env,
+                                                    preexec_fn=stopped_with_parent())))
+        managers = [p for name, p in children if name.startswith("evolution_manager")]
         while True:
             dead = [(n, p.returncode) for n, p in children if p.poll() is not None and p.returncode != 0]
             if dead:  # whichever node it is, the manager included: name it and how it ended
