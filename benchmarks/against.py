@@ -2,12 +2,15 @@
 share the machine's load.
 
     python benchmarks/against.py REV generation [--rounds 2]
+    python benchmarks/against.py REV pool [--rounds 2]
     python benchmarks/against.py REV recording [--rounds 3]
 
 generation: a paper-scale CONE generation (environment 9, team 50, 10 x 1000 iterations,
 Table 1's population, 2 workers) under each kernel version of this checkout and under REV's
 code; each process compiles or loads its kernels, runs a warm-up generation and prints the
-seconds of 3 more. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
+seconds of 3 more. pool: the batch pool, 2 processes, 64 worlds of 100 robots in environment
+10 (random-weight teams, 1 x 500 iterations), likewise; prints M robot-steps/s of 3 calls
+after a warm-up. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
 on each revision's package); prints the recorded lifetime's multiple of its simulation, min
 and median of 40 rounds. REV is checked out into a temporary git worktree, removed at the end.
 """
@@ -40,6 +43,23 @@ for _ in range(3):
 pool.close()
 print(" ".join(f"{t:.3f}" for t in times))
 """
+POOL = """
+import sys, time
+import numpy as np
+from gacc_ros import params as P
+from gacc_ros.evaluation import PoolEvaluator
+extra = {"epochs": 1, "iterations": 500, **({"kernel": int(sys.argv[1])} if len(sys.argv) > 1 else {})}
+teams = np.random.default_rng(0).uniform(-1, 1, (64, 100, 4, 24))
+pool = PoolEvaluator("10", 100, P.merge(P.defaults(), extra), workers=2)
+pool.evaluate(teams[:2], np.arange(2))
+rates = []
+for _ in range(3):
+    t = time.perf_counter()
+    pool.evaluate(teams, np.arange(64))
+    rates.append(64 * 100 * 500 / (time.perf_counter() - t) / 1e6)
+pool.close()
+print(" ".join(f"{r:.2f}" for r in rates))
+"""
 RECORDING = f"""
 import sys
 sys.path.insert(0, {str(ROOT / "benchmarks")!r})
@@ -60,7 +80,7 @@ def _time(script: str, code: Path, *kernel: str) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("rev")
-    ap.add_argument("what", choices=("generation", "recording"))
+    ap.add_argument("what", choices=("generation", "pool", "recording"))
     ap.add_argument("--rounds", type=int, default=2)
     a = ap.parse_args()
     old = Path(tempfile.mkdtemp(prefix="gacc-rev-")) / "tree"
@@ -68,9 +88,10 @@ def main() -> None:
                    capture_output=True)
     try:
         for r in range(a.rounds):
-            if a.what == "generation":
-                line = f"{a.rev} {_time(GENERATION, old)} | kernel 1 {_time(GENERATION, ROOT, '1')} | " \
-                       f"kernel 2 {_time(GENERATION, ROOT, '2')}"
+            if a.what in ("generation", "pool"):
+                script = GENERATION if a.what == "generation" else POOL
+                line = f"{a.rev} {_time(script, old)} | kernel 1 {_time(script, ROOT, '1')} | " \
+                       f"kernel 2 {_time(script, ROOT, '2')}"
             else:
                 line = f"{a.rev} {_time(RECORDING, old)} | this checkout {_time(RECORDING, ROOT)}"
             print(f"round {r + 1}: {line}", flush=True)
