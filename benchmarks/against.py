@@ -3,6 +3,7 @@ share the machine's load.
 
     python benchmarks/against.py REV generation [--rounds 2]
     python benchmarks/against.py REV pool [--rounds 2]
+    python benchmarks/against.py REV lifetime [--rounds 3]
     python benchmarks/against.py REV recording [--rounds 3]
 
 generation: a paper-scale CONE generation (environment 9, team 50, 10 x 1000 iterations,
@@ -10,7 +11,9 @@ Table 1's population, 2 workers) under each kernel version of this checkout and 
 code; each process compiles or loads its kernels, runs a warm-up generation and prints the
 seconds of 3 more. pool: the batch pool, 2 processes, 64 worlds of 100 robots in environment
 10 (random-weight teams, 1 x 500 iterations), likewise; prints M robot-steps/s of 3 calls
-after a warm-up. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
+after a warm-up. lifetime: an evolved team at work, the team-50 grid's CONE run 0 in
+environment 9, 8 worlds x 2 epochs x 1000 iterations in one process, under kernels 1 and 2
+(REV must know the parameter `kernel`); prints ns a robot-step, the fastest of 5. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
 on each revision's package); prints the recorded lifetime's multiple of its simulation, min
 and median of 40 rounds. REV is checked out into a temporary git worktree, removed at the end.
 """
@@ -60,6 +63,23 @@ for _ in range(3):
 pool.close()
 print(" ".join(f"{r:.2f}" for r in rates))
 """
+LIFETIME = f"""
+import sys, time
+import numpy as np
+from gacc_ros import params as P
+from gacc_ros.evaluation import BatchEvaluator
+from gacc_ros.io import weights
+team = weights.load({str(ROOT / "benchmarks")!r} + "/../docs/results/team50/runs/cone/env9/team50/run00/best_team.json")[0]
+ev = BatchEvaluator("9", 50, P.merge(P.defaults(), {{"epochs": 2, "iterations": 1000, "kernel": int(sys.argv[1])}}))
+teams = np.repeat(team[None], 8, axis=0)
+ev.evaluate(teams, np.arange(8))
+times = []
+for _ in range(5):
+    t = time.perf_counter()
+    ev.evaluate(teams, np.arange(8))
+    times.append(time.perf_counter() - t)
+print(f"{{min(times) / (8 * 50 * 2000) * 1e9:.1f}}")
+"""
 RECORDING = f"""
 import sys
 sys.path.insert(0, {str(ROOT / "benchmarks")!r})
@@ -80,7 +100,7 @@ def _time(script: str, code: Path, *kernel: str) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("rev")
-    ap.add_argument("what", choices=("generation", "pool", "recording"))
+    ap.add_argument("what", choices=("generation", "pool", "lifetime", "recording"))
     ap.add_argument("--rounds", type=int, default=2)
     a = ap.parse_args()
     old = Path(tempfile.mkdtemp(prefix="gacc-rev-")) / "tree"
@@ -92,6 +112,9 @@ def main() -> None:
                 script = GENERATION if a.what == "generation" else POOL
                 line = f"{a.rev} {_time(script, old)} | kernel 1 {_time(script, ROOT, '1')} | " \
                        f"kernel 2 {_time(script, ROOT, '2')}"
+            elif a.what == "lifetime":
+                line = " | ".join(f"{who} kernel {k} {_time(LIFETIME, code, k)}" for k in ("1", "2")
+                                  for who, code in ((a.rev, old), ("this checkout", ROOT)))
             else:
                 line = f"{a.rev} {_time(RECORDING, old)} | this checkout {_time(RECORDING, ROOT)}"
             print(f"round {r + 1}: {line}", flush=True)

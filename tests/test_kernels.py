@@ -77,8 +77,8 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     networks); returns every array they wrote, per iteration."""
     rf, ri, bf, bi, btype = state.rf[0], state.ri[0], state.bf[0], state.bi[0], state.btype
     n, Q, g = rf.shape[0], bf.shape[0], int(cfg[F.C_GRID])
-    head = [np.zeros(g * g, dtype=np.int64) for _ in range(2)]
-    nxt = [np.zeros(n, dtype=np.int64), np.zeros(Q, dtype=np.int64)]
+    head = [np.zeros(g * g, dtype=np.int64) for _ in range(3)]
+    nxt = [np.zeros(n, dtype=np.int64), np.zeros(Q, dtype=np.int64), np.zeros(Q, dtype=np.int64)]
     cells = np.zeros(n, dtype=np.int64)
     inputs, hid, out = np.zeros((n, 16)), np.zeros((4, n)), np.zeros((4, n))
     behaviour, switches, stats = np.zeros((n, 8), dtype=np.int64), np.zeros(n, dtype=np.int64), np.zeros(F.NSTAT)
@@ -87,7 +87,8 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     for t in range(iterations):
         grid.build(rf[:, F.X], rf[:, F.Y], cfg[F.C_CELL], g, head[0], nxt[0], cells)
         grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.FREE, cfg[F.C_CELL], g, head[1], nxt[1])
-        sense(rf, ri, bf, bi, btype, cfg, head[0], nxt[0], head[1], nxt[1], inputs)
+        grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.PLACED, cfg[F.C_CELL], g, head[2], nxt[2])
+        sense(rf, ri, bf, bi, btype, cfg, head[0], nxt[0], head[1], nxt[1], head[2], nxt[2], inputs)
         forward(wt, np.vstack([inputs.T, rf[:, F.HIDDEN:F.HIDDEN + 4].T]), hid, out)
         rf[:, F.HIDDEN:F.HIDDEN + 4] = hid.T
         actions = np.argmax(out, axis=0)  # the first of the highest, as policies._argmax4

@@ -327,3 +327,52 @@ def test_the_old_move_frame_key_is_read_with_its_old_polarity():
     assert P.merge(P.defaults(), {"move_frame": 1})["move_world_frame"] == 0
     assert P.merge(P.defaults(), {"move_frame": 0})["move_world_frame"] == 1
     assert "move_frame" not in P.merge(P.defaults(), {"move_frame": 0})
+
+
+def test_light_through_the_block_grids_is_every_block_seen_from_every_robot():
+    """The light sensors read the free and placed blocks through their grid lists
+    (step.block_grid): for an evolved team gathered at the zone (57 blocks placed), every
+    reading equals the maximum over every block of the rule in sensors.py, computed here
+    block by block for each robot (I-7b)."""
+    from pathlib import Path
+
+    from gacc_ros import params as P
+    from gacc_ros.io import weights as weights_io
+    from gacc_ros.task import environments
+    from gacc_ros.world import batch, sensors
+    from gacc_ros.world.state import new_epoch
+    from gacc_ros.world.step import scratch_shape, sense_only
+
+    team = weights_io.load(Path(__file__).resolve().parents[1] / "docs/results/team50/runs/cone/env9/team50/run00/best_team.json")[0]
+    cfg = F.make_cfg(P.defaults())
+    env = environments.get("9")
+    st = new_epoch(env, 50, cfg, np.arange(1), 0, np.zeros((1, 50), dtype=np.int64))
+    batch.run_epoch(st, cfg, env.rule, team[None], 500, 2, np.zeros((1, 50, 8), dtype=np.int64),
+                    np.zeros((1, 50), dtype=np.int64))
+    rf, ri, bf, bi, btype = st.rf[0], st.ri[0], st.bf[0], st.bi[0], st.btype
+    assert (bi[:, F.BSTATE] == F.PLACED).sum() > 40
+    inputs = np.zeros((50, 16))
+    sense_only(rf, ri, bf, bi, btype, cfg, np.zeros(scratch_shape(cfg, 50, bf.shape[0]), dtype=np.int64), inputs)
+    rng, delta, lo, hi = cfg[F.C_RANGE], cfg[F.C_DELTA], cfg[F.C_ZONE_LO], cfg[F.C_ZONE_HI]
+    near = 0
+    for i in range(50):
+        x, y, setting = rf[i, F.X], rf[i, F.Y], ri[i, F.SETTING]
+        c, s = math.cos(rf[i, F.HEADING]), math.sin(rf[i, F.HEADING])
+        intensity = cfg[F.C_INT_A] if setting == F.SETTING_A else cfg[F.C_INT_B]
+        at_zone = lo - rng <= x <= hi + rng and lo - rng <= y <= hi + rng
+        near += at_zone
+        want = np.zeros(8)
+        for k in range(bf.shape[0]):
+            state = bi[k, F.BSTATE]
+            if setting == F.SETTING_OFF or btype[k] != setting - 1 or not (state == F.FREE or state == F.PLACED and at_zone):
+                continue
+            dx, dy = bf[k, 0] - x, bf[k, 1] - y
+            d2 = dx * dx + dy * dy
+            if d2 <= rng * rng:
+                q = sensors._octant.py_func(c * dx + s * dy, c * dy - s * dx)  # the quadrant rule (tested above)
+                want[q] = max(want[q], (rng - max(math.sqrt(d2), delta)) / (rng - delta) * intensity)
+        held = ri[i, F.CARRY]
+        if held >= 0 and btype[held] == setting - 1:
+            want[0] = intensity  # carry_light 1: at contact, in the front quadrant
+        np.testing.assert_array_equal(inputs[i, 8:], want, err_msg=f"robot {i}")
+    assert near >= 10  # robots at the zone, where the placed blocks' lights count

@@ -54,7 +54,7 @@ class Bench:
         outputs = np.asarray(outputs, dtype=float).reshape(-1, 4)
         actions = outputs.argmax(axis=1).astype(np.int64)
         s = self.s
-        _, _, bh, bn = self._grids()
+        _, _, bh, bn, _, _ = self._grids()
         actuators.act(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, self.cfg, outputs, actions,
                       Tally(self.behaviour, self.switches, self.stats), self.t, bh, bn)
         if settle:
@@ -71,16 +71,18 @@ class Bench:
         g = int(cfg[F.C_GRID])
         rh, rn = np.zeros(g * g, dtype=np.int64), np.zeros(n, dtype=np.int64)
         bh, bn = np.zeros(g * g, dtype=np.int64), np.zeros(max(Q, 1), dtype=np.int64)[:Q]
+        ph, pn = np.zeros(g * g, dtype=np.int64), np.zeros(max(Q, 1), dtype=np.int64)[:Q]
         grid.build(s.rf[0, :, F.X], s.rf[0, :, F.Y], cfg[F.C_CELL], g, rh, rn, np.zeros(n, dtype=np.int64))
         grid.build_where(s.bf[0, :, 0], s.bf[0, :, 1], s.bi[0, :, F.BSTATE], F.FREE, cfg[F.C_CELL], g, bh, bn)
-        return rh, rn, bh, bn
+        grid.build_where(s.bf[0, :, 0], s.bf[0, :, 1], s.bi[0, :, F.BSTATE], F.PLACED, cfg[F.C_CELL], g, ph, pn)
+        return rh, rn, bh, bn, ph, pn
 
     def sense(self):
         """Network inputs (n, 16) of the current state."""
         from gacc_ros.world import sensors
 
         s, cfg = self.s, self.cfg
-        rh, rn, bh, bn = self._grids()
+        rh, rn, bh, bn, ph, pn = self._grids()
         inputs = np.zeros((s.rf.shape[1], 16))
-        sensors.sense(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, rh, rn, bh, bn, inputs)
+        sensors.sense(s.rf[0], s.ri[0], s.bf[0], s.bi[0], s.btype, cfg, rh, rn, bh, bn, ph, pn, inputs)
         return inputs

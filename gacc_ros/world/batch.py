@@ -125,12 +125,12 @@ def _run_epoch(world, team, tally, track, epoch):
         networks = all_networks(w_ri)  # kinds are fixed for the epoch
         if networks:  # the hidden state lives in xin's rows for the epoch, and goes back to rf after it
             hidden_lanes(w_rf, xin, True)
-        drops = -1.0  # the drop count when the free blocks' grid was built (-1: not yet)
+        drops = placed = -1.0  # the drop and placement counts when the block grids were built (-1: not yet)
         for t in range(iterations):
             if networks:  # before_contacts with the network run across robots: the same bits, faster
-                if w_stats[ST_DROPS] != drops:  # only a drop frees a block (step.sense_kept_blocks)
+                if w_stats[ST_DROPS] != drops or w_stats[ST_PLACED] != placed:  # (step.sense_kept_blocks)
                     block_grid(w_bf, w_bi, cfg, si)
-                    drops = w_stats[ST_DROPS]
+                    drops, placed = w_stats[ST_DROPS], w_stats[ST_PLACED]
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)
                 decide_lanes(w_weights_t, xin, hid, out, actions, lazy)

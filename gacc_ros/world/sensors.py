@@ -153,14 +153,22 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
 
 
 @numba.njit(cache=True, inline="always")
-def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, light, setting, intensity, hc, hs):
-    """The structures' lights near the zone and the held block's light (I-7b)."""
+def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, phead, pnext, light, setting, intensity, hc, hs):
+    """The structures' lights near the zone and the held block's light (I-7b). phead/pnext:
+    the placed blocks' grid lists, so a robot at the zone looks at its 3x3 cells, not at every
+    block (a light is a maximum: the order it is seen in does not matter)."""
     rng, delta = cfg[C_RANGE], cfg[C_DELTA]
     x, y = rf[i, X], rf[i, Y]
     if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
         # placed blocks keep their lights: a robot in or near the zone sees the structures
-        for k in range(bf.shape[0]):
-            _light(light, k, PLACED, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
+        grid = int(cfg[C_GRID])
+        cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+        for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+            for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+                k = phead[gx * grid + gy]
+                while k >= 0:
+                    _light(light, k, PLACED, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
+                    k = pnext[k]
     carried = ri[i, CARRY]
     if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
         # the held block's light, at contact: in the front quadrant, where the gripper holds
@@ -186,12 +194,12 @@ def _keep(i, rf, ir, light, seen):
 
 
 @kernel
-def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
+def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, phead, pnext, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
 
-    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build); the
-    readings are maxima and NEAREST2 a minimum, so the order of a list does not matter, and a
-    listed block that is no longer free is skipped.
+    rhead/rnext, bhead/bnext and phead/pnext are grid lists of robots, of free blocks and of
+    placed blocks (grid.build); the readings are maxima and NEAREST2 a minimum, so the order of
+    a list does not matter, and a listed block no longer in its state is skipped.
     """
     vector = cfg[C_KERNEL] > 1.0  # version 2: the heading is kept as its vector (world/heading.py)
     for i in range(rf.shape[0]):
@@ -212,6 +220,6 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, inputs):
         near_seen, nearest2 = _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting,
                                           intensity, hc, hs)
         seen |= near_seen
-        _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, light, setting, intensity, hc, hs)
+        _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, phead, pnext, light, setting, intensity, hc, hs)
         rf[i, NEAREST2] = nearest2
         _keep(i, rf, ir, light, seen)

@@ -14,12 +14,13 @@ import numba
 from gacc_ros.control.policies import decide
 from gacc_ros.jit import kernel
 from gacc_ros.world import actuators, grid, sensors
-from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, X, Y
+from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, PLACED, X, Y
 
 
 # scratch_i's rows (scratch_shape): the robots' grid lists (grid.build) and each robot's cell,
-# kept for the contacts (contacts.resolve), and the free blocks' grid lists
+# kept for the contacts (contacts.resolve), the free and the placed blocks' grid lists
 R_HEAD, R_NEXT, B_HEAD, B_NEXT, R_CELL = range(5)
+P_HEAD, P_NEXT = 6, 7  # (row 5: WANTED)
 WANTED = 5  # its first two entries: the types a block may be placed of now (actuators.wanted_types)
 
 
@@ -27,31 +28,34 @@ WANTED = 5  # its first two entries: the types a block may be placed of now (act
 def scratch_shape(cfg, n, Q):
     """The shape of sense_only's integer scratch for n robots and Q blocks."""
     g = int(cfg[C_GRID])
-    return 6, max(g * g, n, Q, 2)
+    return 8, max(g * g, n, Q, 2)
 
 
 @kernel
 def block_grid(bf, bi, cfg, scratch_i):
-    """The free blocks' grid lists in scratch_i."""
+    """The free blocks' and the placed blocks' grid lists in scratch_i."""
     g = int(cfg[C_GRID])
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
     grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], FREE, cfg[C_CELL], g, bhead, bnext)
+    grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], PLACED, cfg[C_CELL], g, scratch_i[P_HEAD, : g * g],
+                     scratch_i[P_NEXT, : bf.shape[0]])
 
 
 @kernel
 def sense_kept_blocks(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
-    """sense_only with the block grid scratch_i already holds (block_grid): that grid may list
-    blocks gripped since, which the sensing and the actions skip, but must list every free
-    block where it lies. In the batch world only a drop frees a block, so the batch world
-    rebuilds it only after a drop."""
+    """sense_only with the block grids scratch_i already holds (block_grid): they may list
+    blocks gripped since, which the sensing and the actions skip, but must list every free and
+    every placed block where it lies. In the batch world only a drop frees a block and only a
+    placement places one, so the batch world rebuilds them only after either."""
     n = rf.shape[0]
     g = int(cfg[C_GRID])
     rhead, rnext, rcell = scratch_i[R_HEAD, : g * g], scratch_i[R_NEXT, :n], scratch_i[R_CELL, :n]
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
     grid.build(rf[:, X], rf[:, Y], cfg[C_CELL], g, rhead, rnext, rcell)
-    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_f[:n, :16])
+    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_i[P_HEAD, : g * g],
+                  scratch_i[P_NEXT, : bf.shape[0]], scratch_f[:n, :16])
 
 
 @kernel
