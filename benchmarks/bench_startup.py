@@ -27,7 +27,8 @@ COMMANDS = {
     "unknown_env": ["simulate", "--env", "99", "--team-size", "2", "--controller", "heuristic"],
     "missing_bag": ["info", "/nonexistent/bag"],
     "evolve_unknown_env": ["evolve", "--method", "cone", "--env", "99", "--team-size", "2", "--out", "/tmp/gacc-bench-none"],
-    "bad_out_dir": ["simulate", "--env", "1", "--team-size", "2", "--controller", "heuristic", "--png", "/nonexistent/a.png"],
+    # under a file, so that no user (root included, for whom a missing folder is made) can write it
+    "bad_out_dir": ["simulate", "--env", "1", "--team-size", "2", "--controller", "heuristic", "--png", "README.md/a.png"],
 }
 
 
