@@ -140,6 +140,14 @@ DAMAGES = {
     "best_sparse_3gb": (lambda r: _sparse(r / RUN0 / "best_team.json", 3 << 30), "more than the limit of"),
     "team_folder_x": (lambda r: (r / "runs/cone/env4/team20").rename(r / "runs/cone/env4/teamX"),
                       "teamX/run00: not a run folder"),
+    "run_not_planned": (lambda r: write_run(r / "runs/cone/env4/team20/run02",
+                                            {"method": "cone", "env": "4", "team": 20, "run": 2, "seed": 102},
+                                            PARAMS, 2, GRID),
+                        "run02/rows.csv: holds run 2 of cone in environment 4 at team 20, which grid.json beside "
+                        "it does not plan"),
+    "table_not_planned": (lambda r: (r / "results.csv").write_text((r / RUN0 / "rows.csv").read_text()
+                                                                   .replace("cone,", "mesp,")),
+                          "results.csv: holds run 0 of mesp in environment 4 at team 20, which grid.json"),
     "grid_no_methods": (lambda r: _grid_json(r, methods=DROP), "grid.json: 'methods' must be a non-empty list"),
     "grid_params_list": (lambda r: _grid_json(r, params=[1, 2]), "grid.json: 'params' must be a mapping"),
     "grid_methods_int": (lambda r: _grid_json(r, methods=3), "grid.json: 'methods' must be a non-empty list"),

@@ -41,6 +41,7 @@ def load_results(path: str | Path, grid: dict | None = None) -> list[dict]:
     from gacc_ros.analysis.tables import KEY, read_results
 
     path = Path(path)
+    planned = planned_runs(grid) if grid is not None else None
     if path.is_dir() and not (path / "results.csv").exists():
         folders = kept.run_folders(path)
         if not folders:
@@ -48,14 +49,18 @@ def load_results(path: str | Path, grid: dict | None = None) -> list[dict]:
         rows, seen = [], {}
         for d in folders:
             f = d / "rows.csv"
-            for r in kept.check_run(d, kept.run_folder(d, path), grid):
+            checked = kept.check_run(d, kept.run_folder(d, path), grid)
+            _check_planned(checked, planned, f)
+            for r in checked:
                 key = tuple(r[k] for k in KEY)
                 if key in seen:
                     raise ConfigError(f"{f}: repeats the rows of {seen[key]}")
                 seen[key] = f
                 rows.append(r)
     else:
-        rows = read_results(path / "results.csv" if path.is_dir() else path)
+        table = path / "results.csv" if path.is_dir() else path
+        rows = read_results(table)
+        _check_planned(rows, planned, table)
     for r in rows:
         r["dataset"] = LESIONED if (r["lesioned"] and r["method"] == "cone") else (
             f"{r['method']}_lesioned" if r["lesioned"] else r["method"])
@@ -145,19 +150,34 @@ def placed_mean(runs, ds, env, team):
     return (float(np.mean(v)), float(np.std(v, ddof=1)) if len(v) > 1 else 0.0, len(v)) if v else None
 
 
-def incomplete_cells(runs: list[dict], grid_cfg: dict | None) -> list[tuple[str, str, int, int, int]]:
-    """(method, env, team, runs there, runs planned) for every cell of grid.json's blocks that has
-    fewer finished runs than planned (a grid still running, or one that lost runs)."""
+def planned_runs(grid_cfg: dict) -> dict[tuple[str, str, int], set[int]]:
+    """(method, env, team) -> the run numbers grid.json's blocks plan there."""
     from gacc_ros.analysis.kept import blocks
 
-    if not grid_cfg:
-        return []
     planned = defaultdict(set)
     for methods, envs, teams, n in blocks(grid_cfg):  # checked (kept.check_grid): at most MAX_GRID_RUNS runs
         for m in methods:
             for e in envs:
                 for t in teams:
                     planned[(m, str(e), int(t))].update(range(int(n)))
+    return dict(planned)
+
+
+def _check_planned(rows: list[dict], planned: dict | None, source: Path) -> None:
+    """Every row is of a run grid.json plans (None: no grid.json): a table or run folder of
+    another grid, mixed in, would otherwise enter its statistics unseen."""
+    for r in rows if planned is not None else ():
+        if r["run"] not in planned.get((r["method"], str(r["env"]), r["team"]), ()):
+            raise ConfigError(f"{source}: holds run {r['run']} of {r['method']} in environment {r['env']} at team "
+                              f"{r['team']}, which grid.json beside it does not plan")
+
+
+def incomplete_cells(runs: list[dict], grid_cfg: dict | None) -> list[tuple[str, str, int, int, int]]:
+    """(method, env, team, runs there, runs planned) for every cell of grid.json's blocks that has
+    fewer finished runs than planned (a grid still running, or one that lost runs)."""
+    if not grid_cfg:
+        return []
+    planned = planned_runs(grid_cfg)
     have = defaultdict(set)
     for r in runs:
         if r["dataset"] == r["method"]:  # unlesioned
