@@ -50,6 +50,7 @@ GRIDS = {
     "g_shaped_escape.yaml": _grid(shaped="../shaped.json"),
     "g_shaped_missing.yaml": _grid(shaped="no_such_shaped.json"),
     "g_shaped_garbage.yaml": _grid(shaped="garbage_shaped.json"),
+    "g_shaped_symlink_out.yaml": _grid(shaped="link_out/shaped.json"),
     "g_shaped_and_shaping.yaml": _grid(shaped="garbage_shaped.json", shaping={"generations": 1}),
     "g_seeding_unknown.yaml": _grid(seeding="by_method"),
     "g_results_file.yaml": _grid(results="a_file.txt"),
@@ -84,6 +85,7 @@ CASES = [(f"grid:{name}", ["experiment", "--config", name, "--num-cpus", "1"], n
     ("g_shaped_escape.yaml", "'shaped' must be a relative path"),
     ("g_shaped_missing.yaml", "no_such_shaped.json: no such shaped controller file"),
     ("g_shaped_garbage.yaml", "garbage_shaped.json"),
+    ("g_shaped_symlink_out.yaml", "'shaped' link_out/shaped.json: leads outside the repository"),
     ("g_shaped_and_shaping.yaml", "'shaping' must then be null"),
     ("g_seeding_unknown.yaml", "'seeding' must be one of paired, per_method"),
     ("g_results_file.yaml", "'results' a_file.txt: a_file.txt is a file, not a folder"),
@@ -139,6 +141,7 @@ def sandbox(tmp_path_factory):
     (work / "garbage_shaped.json").write_text("{not json")
     (work / "a_file.txt").write_text("a file, not a folder")
     (s / "outside").mkdir()
+    (s / "outside" / "shaped.json").write_text("{not json")  # read, it would be refused as garbage: not reached
     (work / "link_out").symlink_to(s / "outside")
     _kept(work / "kept_bad", {("cone", 0): (HEAD + BODY).encode().replace(b"cone", b"co\xffne", 1)})
     run0 = rows_text({"method": "cone", "env": "4", "team": 20, "run": 0, "seed": 100},

@@ -500,7 +500,15 @@ def _shaped_bytes(cfg: GridConfig) -> bytes:
     if not path.exists():
         raise ConfigError(f"{path}: no such shaped controller file (the grid's 'shaped'; make one with "
                           f"gacc shape --out DIR and copy DIR/shaped_controller.json there)")
+    _inside_working_dir(path, "shaped")
     return read_bytes(path, "shaped controller file")
+
+
+def _inside_working_dir(path: Path, key: str) -> None:
+    """A config's path stays in the working directory once symbolic links are followed (the
+    config's own check, relative and without '..', cannot see a link)."""
+    if not path.resolve().is_relative_to(Path.cwd().resolve()):
+        raise ConfigError(f"'{key}' {path}: leads outside the repository ({path.resolve()}, through a symbolic link)")
 
 
 def ensure_shaping(cfg: GridConfig, out: Path, quiet: bool = False) -> np.ndarray | None:
@@ -578,9 +586,7 @@ def _kept_folder(cfg: GridConfig, out: Path) -> Path | None:
         probe = probe.parent
     if probe.exists() and not probe.is_dir():
         raise ConfigError(f"'results' {kept}: {probe} is a file, not a folder")
-    here = Path.cwd().resolve()
-    if not kept.resolve().is_relative_to(here):
-        raise ConfigError(f"'results' {kept}: leads outside the repository ({kept.resolve()}, through a symbolic link)")
+    _inside_working_dir(kept, "results")
     if kept.resolve() == out.resolve():
         raise ConfigError(f"{out}: is the grid's 'results' folder; --out must be another (it holds checkpoints)")
     if out.resolve().is_relative_to(kept.resolve()):
