@@ -6,7 +6,9 @@ from a random start. The generation's robot-steps per second count everything `r
 does (ask, evaluation, tell: selection, recombination, mutation, GST/SST); the evaluation's
 count only the pool's evaluate calls inside it. Their gap is the share outside the kernel, so a
 regression in the algorithm's bookkeeping shows. Each kernel version (common.KERNELS) runs its
-own algorithm and pool, their generations interleaved. Each record carries the machine's load.
+own algorithm and pool, on one worker and on every core, their generations interleaved, so the
+speed-up of every core over one worker is measured on the same work. Each record carries the
+machine's load.
 """
 
 from __future__ import annotations
@@ -49,19 +51,26 @@ class _Timed:
 
 
 def run() -> list[dict]:
-    workers = os.cpu_count() or 1
-    timed = {kernel: _Timed(kernel, workers) for kernel in KERNELS}
+    cores = os.cpu_count() or 1
+    counts = sorted({1, cores})  # one worker and every core: the scaling of a generation, measured
+    timed = {(kernel, workers): _Timed(kernel, workers) for kernel in KERNELS for workers in counts}
     try:
         for one in timed.values():
             one.generation()  # starts and compiles the workers
             one.evaluate_s = one.whole_s = one.steps = 0
         for _ in range(GENERATIONS):
-            for one in timed.values():  # interleaved: the versions share the machine's load
+            for one in timed.values():  # interleaved: the versions and worker counts share the machine's load
                 one.generation()
     finally:
         for one in timed.values():
             one.pool.close()
-    return [r for kernel, one in timed.items() for r in _records(one, kernel, workers)]
+    records = [r for (kernel, workers), one in timed.items() for r in _records(one, kernel, workers)]
+    for kernel in KERNELS:
+        if cores > 1:
+            records.append({"name": "generation speed-up, every core over one worker", "unit": "x",
+                            "value": round(timed[(kernel, 1)].whole_s / timed[(kernel, cores)].whole_s, 3),
+                            "env": ENV, "robots": TEAM, "processes": cores, "kernel": kernel, **conditions()})
+    return records
 
 
 def _records(one: _Timed, kernel: int, workers: int) -> list[dict]:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import socket
 import subprocess
 import sys
@@ -66,10 +67,18 @@ def wait_for_nodes(address: str, want: int, procs: list, logs: list, seconds: fl
 
 
 @pytest.fixture
-def cluster():
+def cluster(monkeypatch):
     port = free_port()
     address = f"127.0.0.1:{port}"
     temp = tempfile.mkdtemp(prefix="ray", dir="/tmp")  # short: Ray's socket paths must fit 107 bytes
+    # Ray's token authentication: `ray start --head` refuses to start without a token (only a
+    # bare ray.init makes one), so on a new machine the cluster gets its own, shared by its
+    # nodes and drivers through the environment, and ~/.ray is left alone.
+    token = Path(temp) / "auth_token"
+    token.write_text(secrets.token_hex(32))
+    token.chmod(0o600)
+    monkeypatch.setenv("RAY_AUTH_TOKEN_PATH", str(token))
+    monkeypatch.delenv("RAY_AUTH_TOKEN", raising=False)
     # Ray takes the machine's own address for its nodes (a --node-ip-address of 127.0.0.1
     # leaves drivers waiting for a raylet on the other address); both nodes are this machine.
     logs = [Path(temp) / "head.log", Path(temp) / "worker.log"]
