@@ -87,10 +87,10 @@ def run(args: argparse.Namespace) -> int:
     code = 0
     try:
         # a signal while they start stops those started; each dies with this process too
+        arm = stopped_with_parent()
         for name, exe in procs:
             children.append((name, subprocess.Popen(command(exe, name, os.path.abspath(args.params), args.namespace,
-                                                            args.use_sim_time), env=env,
-                                                    preexec_fn=stopped_with_parent())))
+                                                            args.use_sim_time), env=env, preexec_fn=arm)))
         managers = [p for name, p in children if name.startswith("evolution_manager")]
         while True:
             dead = [(n, p.returncode) for n, p in children if p.poll() is not None and p.returncode != 0]

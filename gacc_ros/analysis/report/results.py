@@ -166,7 +166,9 @@ def planned_runs(grid_cfg: dict) -> dict[tuple[str, str, int], set[int]]:
 def _check_planned(rows: list[dict], planned: dict | None, source: Path) -> None:
     """Every row is of a run grid.json plans (None: no grid.json): a table or run folder of
     another grid, mixed in, would otherwise enter its statistics unseen."""
-    for r in rows if planned is not None else ():
+    if planned is None:
+        return
+    for r in rows:
         if r["run"] not in planned.get((r["method"], str(r["env"]), r["team"]), ()):
             raise ConfigError(f"{source}: holds run {r['run']} of {r['method']} in environment {r['env']} at team "
                               f"{r['team']}, which grid.json beside it does not plan")
