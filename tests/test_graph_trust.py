@@ -264,8 +264,9 @@ def test_an_exported_discovery_range_reaches_the_nodes(ros_subprocess_env):
         while not _children(graph.p.pid) and time.monotonic() < deadline and graph.p.poll() is None:
             time.sleep(0.05)
         (child,) = _children(graph.p.pid)
-        environ = dict(kv.split("=", 1) for kv in Path(f"/proc/{child}/environ").read_text().split("\0") if "=" in kv)
         assert graph.wait_for("world: env 1", 120), graph.text()[-2000:]  # the node runs under it
+        # read once it runs: between fork and exec (its preexec_fn) a child still holds the parent's environment
+        environ = dict(kv.split("=", 1) for kv in Path(f"/proc/{child}/environ").read_text().split("\0") if "=" in kv)
     finally:
         graph.stop()
     assert (environ["ROS_AUTOMATIC_DISCOVERY_RANGE"], environ["ROS_DOMAIN_ID"]) == ("OFF", "37")
