@@ -8,6 +8,8 @@ many iterations, and every array they write is compared by equality, not a toler
 
 from __future__ import annotations
 
+import functools
+
 import numba
 import numpy as np
 import pytest
@@ -22,6 +24,7 @@ from gacc_ros.world.state import Tally, new_epoch
 pytestmark = [pytest.mark.fast]
 
 
+@functools.cache  # one reference a kernel: every case has the same argument types, so it compiles once
 def _reference(kernel):
     return numba.njit(kernel.py_func)
 
