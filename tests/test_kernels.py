@@ -14,6 +14,7 @@ import numba
 import numpy as np
 import pytest
 
+from gacc_ros.world import versions
 from gacc_ros import params as P
 from gacc_ros.control import network
 from gacc_ros.core import layout as F
@@ -66,6 +67,24 @@ def test_grid_lists_are_the_python_loops_lists():
     np.testing.assert_array_equal(nxt, ref_nxt)
 
 
+def test_the_table_by_type_is_a_sort_by_type_cell_and_index():
+    rng = np.random.default_rng(6)
+    g, cell = 7, 0.5
+    xs, ys = rng.uniform(-0.3, g * cell + 0.3, 300), rng.uniform(-0.3, g * cell + 0.3, 300)
+    states, types = rng.integers(0, 3, 300), rng.integers(0, 2, 300)
+    start, order = np.full(2 * g * g + 1, 7, dtype=np.int64), np.zeros(300, dtype=np.int64)
+    grid.build_by_type(xs, ys, states, 1, types, cell, g, start, order)
+    cx = np.clip((xs / cell).astype(int), 0, g - 1)
+    cy = np.clip((ys / cell).astype(int), 0, g - 1)
+    key = types * g * g + cx * g + cy
+    kept = np.flatnonzero(states == 1)
+    ref = kept[np.lexsort((kept, key[kept]))]  # by key, then index
+    np.testing.assert_array_equal(order[: len(kept)], ref)
+    for k in range(2 * g * g):
+        np.testing.assert_array_equal(order[start[k]:start[k + 1]], ref[key[ref] == k])
+    assert start[0] == 0 and start[-1] == len(kept)
+
+
 def _world(n, seed, kernel=1):
     params = P.merge(P.defaults(), {"kernel": kernel})
     env = environments.get("10")
@@ -80,7 +99,7 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     networks); returns every array they wrote, per iteration."""
     rf, ri, bf, bi, btype = state.rf[0], state.ri[0], state.bf[0], state.bi[0], state.btype
     n, Q, g = rf.shape[0], bf.shape[0], int(cfg[F.C_GRID])
-    head = [np.zeros(g * g, dtype=np.int64) for _ in range(3)]
+    head = [np.zeros(g * g, dtype=np.int64) for _ in range(2)] + [np.zeros(2 * g * g + 1, dtype=np.int64)]
     nxt = [np.zeros(n, dtype=np.int64), np.zeros(Q, dtype=np.int64), np.zeros(Q, dtype=np.int64)]
     cells = np.zeros(n, dtype=np.int64)
     inputs, hid, out = np.zeros((n, 16)), np.zeros((4, n)), np.zeros((4, n))
@@ -90,7 +109,7 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     for t in range(iterations):
         grid.build(rf[:, F.X], rf[:, F.Y], cfg[F.C_CELL], g, head[0], nxt[0], cells)
         grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.FREE, cfg[F.C_CELL], g, head[1], nxt[1])
-        grid.build_where(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.PLACED, cfg[F.C_CELL], g, head[2], nxt[2])
+        grid.build_by_type(bf[:, 0], bf[:, 1], bi[:, F.BSTATE], F.PLACED, btype, cfg[F.C_CELL], g, head[2], nxt[2])
         sense(rf, ri, bf, bi, btype, cfg, head[0], nxt[0], head[1], nxt[1], head[2], nxt[2], inputs)
         forward(wt, np.vstack([inputs.T, rf[:, F.HIDDEN:F.HIDDEN + 4].T]), hid, out)
         rf[:, F.HIDDEN:F.HIDDEN + 4] = hid.T
@@ -101,7 +120,7 @@ def _iterate(sense, act, forward, state, cfg, weights, iterations):
     return trace
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 @pytest.mark.parametrize("n", [20, 100])
 def test_kernels_are_their_reference_counted_compilation_bit_for_bit(n, kernel):
     env, cfg, state, weights = _world(n, 11, kernel)

@@ -71,10 +71,11 @@ class Bench:
         g = int(cfg[F.C_GRID])
         rh, rn = np.zeros(g * g, dtype=np.int64), np.zeros(n, dtype=np.int64)
         bh, bn = np.zeros(g * g, dtype=np.int64), np.zeros(max(Q, 1), dtype=np.int64)[:Q]
-        ph, pn = np.zeros(g * g, dtype=np.int64), np.zeros(max(Q, 1), dtype=np.int64)[:Q]
+        ph, pn = np.zeros(2 * g * g + 1, dtype=np.int64), np.zeros(max(Q, 1), dtype=np.int64)[:Q]
         grid.build(s.rf[0, :, F.X], s.rf[0, :, F.Y], cfg[F.C_CELL], g, rh, rn, np.zeros(n, dtype=np.int64))
         grid.build_where(s.bf[0, :, 0], s.bf[0, :, 1], s.bi[0, :, F.BSTATE], F.FREE, cfg[F.C_CELL], g, bh, bn)
-        grid.build_where(s.bf[0, :, 0], s.bf[0, :, 1], s.bi[0, :, F.BSTATE], F.PLACED, cfg[F.C_CELL], g, ph, pn)
+        grid.build_by_type(s.bf[0, :, 0], s.bf[0, :, 1], s.bi[0, :, F.BSTATE], F.PLACED, s.btype, cfg[F.C_CELL], g,
+                           ph, pn)
         return rh, rn, bh, bn, ph, pn
 
     def sense(self):

@@ -129,7 +129,7 @@ def _run_epoch(world, team, tally, track, epoch):
         for t in range(iterations):
             if networks:  # before_contacts with the network run across robots: the same bits, faster
                 if w_stats[ST_DROPS] != drops or w_stats[ST_PLACED] != placed:  # (step.sense_kept_blocks)
-                    block_grid(w_bf, w_bi, cfg, si)
+                    block_grid(w_bf, w_bi, btype, cfg, si)
                     drops, placed = w_stats[ST_DROPS], w_stats[ST_PLACED]
                 # in the network's layout throughout: the sensing writes xin's rows, the actions read out's
                 sense_kept_blocks(w_rf, w_ri, w_bf, w_bi, btype, cfg, si, xin_t)

@@ -48,3 +48,27 @@ def build_where(xs, ys, states, wanted, cell, grid, head, nxt):
             _link(i, xs[i], ys[i], cell, grid, head, nxt)
         else:
             nxt[i] = -1
+
+
+@kernel
+def build_by_type(xs, ys, states, wanted, types, cell, grid, start, order):
+    """The items whose state is `wanted`, sorted by type, then cell, then index: type T's items
+    in cell c are order[start[T * G + c] : start[T * G + c + 1]] (G = grid * grid), so that a
+    row of adjacent cells is one run of order. start (2 G + 1,), order (N,); types 0 or 1."""
+    G = grid * grid
+    start[: 2 * G + 1] = 0
+    for i in range(xs.shape[0]):
+        if states[i] == wanted:
+            cx, cy = cell_of(xs[i], ys[i], cell, grid)
+            start[types[i] * G + cx * grid + cy + 1] += 1
+    for c in range(2 * G):
+        start[c + 1] += start[c]
+    for i in range(xs.shape[0]):  # start[key] is key's next free place while the items go in
+        if states[i] == wanted:
+            cx, cy = cell_of(xs[i], ys[i], cell, grid)
+            key = types[i] * G + cx * grid + cy
+            order[start[key]] = i
+            start[key] += 1
+    for key in range(2 * G, 0, -1):  # each key's start back from its end
+        start[key] = start[key - 1]
+    start[0] = 0

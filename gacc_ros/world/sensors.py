@@ -23,7 +23,7 @@ import numpy as np
 from gacc_ros.jit import kernel
 from gacc_ros.world import heading
 from gacc_ros.world.grid import cell_of
-from gacc_ros.core.layout import (C_CARRY_LIGHT, C_KERNEL, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, PLACED, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
+from gacc_ros.core.layout import (C_CARRY_LIGHT, C_KERNEL, C_PLACED_LIGHT, C_ZONE_HI, C_ZONE_LO, CARRY, C_CELL, C_DELTA, C_GRID, C_INT_A, C_INT_B, C_L, C_R, C_RANGE, C_SENSOR_WORLD_FRAME, FREE, HEADING,
                                    HEADING_COS, HEADING_SIN, HEADING_TRIG, IR, IR_SEEN, LIGHT, NEAREST2, SETTING, SETTING_OFF, X, Y, BSTATE)
 
 TWO_PI = 2.0 * math.pi
@@ -106,22 +106,37 @@ def _walls(ir, x, y, L, hc, hs, rng, delta):
 
 
 @numba.njit(cache=True, inline="always")
-def _light(light, k, state, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity):
-    """Block k, if it is in `state` and of the light setting's type and within range of (x, y):
-    raise its quadrant's light."""
-    if bi[k, BSTATE] == state and btype[k] == setting - 1:
-        dx = bf[k, 0] - x
-        dy = bf[k, 1] - y
-        d2 = dx * dx + dy * dy
-        if d2 <= rng * rng:
-            q = _rel_octant(dx, dy, hc, hs)
-            v = reading(math.sqrt(d2), rng, delta) * intensity
-            if v > light[q]:
-                light[q] = v
+def _block_light(light2, k, bf, x, y, hc, hs, rng):
+    """Block k, if within range of (x, y): lower its quadrant's squared distance light2[q]
+    (_lights turns each quadrant's into its light)."""
+    dx = bf[k, 0] - x
+    dy = bf[k, 1] - y
+    d2 = dx * dx + dy * dy
+    if d2 <= rng * rng:
+        q = _rel_octant(dx, dy, hc, hs)
+        if d2 < light2[q]:
+            light2[q] = d2
 
 
 @numba.njit(cache=True, inline="always")
-def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, intensity, hc, hs):
+def _light(light2, k, state, bf, bi, btype, setting, x, y, hc, hs, rng):
+    """Block k, if it is in `state` and of the light setting's type: _block_light."""
+    if bi[k, BSTATE] == state and btype[k] == setting - 1:
+        _block_light(light2, k, bf, x, y, hc, hs, rng)
+
+
+@numba.njit(cache=True, inline="always")
+def _lights(light, rng, delta, intensity):
+    """Each quadrant's light from its closest block's squared distance (inf: none). A reading
+    only falls with distance, so the closest block's is the largest: the same bits as the
+    largest of every block's reading, with one square root a quadrant instead of one a block."""
+    for q in range(8):
+        d2 = light[q]
+        light[q] = reading(math.sqrt(d2), rng, delta) * intensity if d2 <= rng * rng else 0.0
+
+
+@numba.njit(cache=True, inline="always")
+def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc, hs):
     """The robots (IR) and free blocks of the light setting's type (light) in robot i's 3x3
     cells; whether a robot is in IR range, and the squared distance to the closest robot."""
     rng, delta, R = cfg[C_RANGE], cfg[C_DELTA], cfg[C_R]
@@ -147,28 +162,30 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
             if setting != SETTING_OFF:
                 k = bhead[gx * grid + gy]
                 while k >= 0:
-                    _light(light, k, FREE, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
+                    _light(light, k, FREE, bf, bi, btype, setting, x, y, hc, hs, rng)
                     k = bnext[k]
     return seen, nearest2
 
 
 @numba.njit(cache=True, inline="always")
-def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, phead, pnext, light, setting, intensity, hc, hs):
-    """The structures' lights near the zone and the held block's light (I-7b). phead/pnext:
-    the placed blocks' grid lists, so a robot at the zone looks at its 3x3 cells, not at every
-    block (a light is a maximum: the order it is seen in does not matter)."""
+def _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, pstart, porder, light, setting, intensity, hc, hs):
+    """The structures' lights near the zone and the held block's light (I-7b). pstart/porder:
+    the placed blocks by type and cell (grid.build_by_type), so a robot at the zone looks only at
+    the blocks of its setting's type in its 3x3 cells, a row of cells at a time (a light is a
+    maximum: the order it is seen in does not matter; a placed block stays placed). light holds
+    each quadrant's closest block's squared distance (sense) until _lights turns it into light."""
     rng, delta = cfg[C_RANGE], cfg[C_DELTA]
     x, y = rf[i, X], rf[i, Y]
     if setting != SETTING_OFF and cfg[C_PLACED_LIGHT] > 0.0 and near_zone(x, y, rng, cfg):
         # placed blocks keep their lights: a robot in or near the zone sees the structures
         grid = int(cfg[C_GRID])
         cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+        y0, y1 = max(cy - 1, 0), min(cy + 1, grid - 1)
         for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
-            for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
-                k = phead[gx * grid + gy]
-                while k >= 0:
-                    _light(light, k, PLACED, bf, bi, btype, setting, x, y, hc, hs, rng, delta, intensity)
-                    k = pnext[k]
+            row = (setting - 1) * grid * grid + gx * grid
+            for p in range(pstart[row + y0], pstart[row + y1 + 1]):
+                _block_light(light, porder[p], bf, x, y, hc, hs, rng)
+    _lights(light, rng, delta, intensity)
     carried = ri[i, CARRY]
     if carried >= 0 and btype[carried] == setting - 1 and cfg[C_CARRY_LIGHT] > 0.0:
         # the held block's light, at contact: in the front quadrant, where the gripper holds
@@ -194,12 +211,13 @@ def _keep(i, rf, ir, light, seen):
 
 
 @kernel
-def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, phead, pnext, inputs):
+def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, pstart, porder, inputs):
     """Update rf's IR/light fields of one world and write network inputs (n, 16).
 
-    rhead/rnext, bhead/bnext and phead/pnext are grid lists of robots, of free blocks and of
-    placed blocks (grid.build); the readings are maxima and NEAREST2 a minimum, so the order of
-    a list does not matter, and a listed block no longer in its state is skipped.
+    rhead/rnext and bhead/bnext are grid lists of robots and of free blocks (grid.build), and
+    pstart/porder the placed blocks by type and cell (grid.build_by_type); the readings are
+    maxima and NEAREST2 a minimum, so the order of a list does not matter, and a listed free
+    block no longer free is skipped.
     """
     vector = cfg[C_KERNEL] > 1.0  # version 2: the heading is kept as its vector (world/heading.py)
     for i in range(rf.shape[0]):
@@ -213,13 +231,13 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, phead, pnext, 
         ir = inputs[i, :8]  # the readings are gathered in the robot's input row (SI-0..7, SI-8..15)
         light = inputs[i, 8:16]
         ir[:] = 0.0
-        light[:] = 0.0
+        light[:] = np.inf  # each quadrant's closest block's squared distance, until _lights
         seen = _walls(ir, rf[i, X], rf[i, Y], cfg[C_L], hc, hs, cfg[C_RANGE], cfg[C_DELTA])
         setting = ri[i, SETTING]
         intensity = cfg[C_INT_A] if setting == 1 else cfg[C_INT_B]
-        near_seen, nearest2 = _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting,
-                                          intensity, hc, hs)
+        near_seen, nearest2 = _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc,
+                                          hs)
         seen |= near_seen
-        _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, phead, pnext, light, setting, intensity, hc, hs)
+        _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, pstart, porder, light, setting, intensity, hc, hs)
         rf[i, NEAREST2] = nearest2
         _keep(i, rf, ir, light, seen)

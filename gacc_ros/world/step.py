@@ -18,9 +18,10 @@ from gacc_ros.core.layout import BSTATE, C_CELL, C_GRID, FREE, PLACED, X, Y
 
 
 # scratch_i's rows (scratch_shape): the robots' grid lists (grid.build) and each robot's cell,
-# kept for the contacts (contacts.resolve), the free and the placed blocks' grid lists
+# kept for the contacts (contacts.resolve), the free blocks' grid lists, and the placed blocks
+# sorted by type and cell (grid.build_by_type: its start and order)
 R_HEAD, R_NEXT, B_HEAD, B_NEXT, R_CELL = range(5)
-P_HEAD, P_NEXT = 6, 7  # (row 5: WANTED)
+P_START, P_ORDER = 6, 7  # (row 5: WANTED)
 WANTED = 5  # its first two entries: the types a block may be placed of now (actuators.wanted_types)
 
 
@@ -28,18 +29,18 @@ WANTED = 5  # its first two entries: the types a block may be placed of now (act
 def scratch_shape(cfg, n, Q):
     """The shape of sense_only's integer scratch for n robots and Q blocks."""
     g = int(cfg[C_GRID])
-    return 8, max(g * g, n, Q, 2)
+    return 8, max(2 * g * g + 1, n, Q, 2)
 
 
 @kernel
-def block_grid(bf, bi, cfg, scratch_i):
-    """The free blocks' and the placed blocks' grid lists in scratch_i."""
+def block_grid(bf, bi, btype, cfg, scratch_i):
+    """The free blocks' grid lists and the placed blocks' table in scratch_i."""
     g = int(cfg[C_GRID])
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
     grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], FREE, cfg[C_CELL], g, bhead, bnext)
-    grid.build_where(bf[:, 0], bf[:, 1], bi[:, BSTATE], PLACED, cfg[C_CELL], g, scratch_i[P_HEAD, : g * g],
-                     scratch_i[P_NEXT, : bf.shape[0]])
+    grid.build_by_type(bf[:, 0], bf[:, 1], bi[:, BSTATE], PLACED, btype, cfg[C_CELL], g,
+                       scratch_i[P_START, : 2 * g * g + 1], scratch_i[P_ORDER, : bf.shape[0]])
 
 
 @kernel
@@ -54,15 +55,15 @@ def sense_kept_blocks(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
     bhead = scratch_i[B_HEAD, : g * g]
     bnext = scratch_i[B_NEXT, : bf.shape[0]]
     grid.build(rf[:, X], rf[:, Y], cfg[C_CELL], g, rhead, rnext, rcell)
-    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_i[P_HEAD, : g * g],
-                  scratch_i[P_NEXT, : bf.shape[0]], scratch_f[:n, :16])
+    sensors.sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, scratch_i[P_START, : 2 * g * g + 1],
+                  scratch_i[P_ORDER, : bf.shape[0]], scratch_f[:n, :16])
 
 
 @kernel
 def sense_only(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f):
     """Build the robot and free-block grids in scratch_i (scratch_shape) and write the network
     inputs to scratch_f[:n, :16]."""
-    block_grid(bf, bi, cfg, scratch_i)
+    block_grid(bf, bi, btype, cfg, scratch_i)
     sense_kept_blocks(rf, ri, bf, bi, btype, cfg, scratch_i, scratch_f)
 
 
