@@ -73,7 +73,7 @@ SPECS: dict[str, Spec] = {
     "epochs": Spec(10, int, 1, 1000, "epochs per lifetime (Table 1)"),
     "iterations": Spec(1000, int, 1, 100000, "iterations per epoch (Table 1)"),
     "contact_iterations": Spec(2, int, 0, 16, "relaxation passes of the batch world's contact resolution"),
-    "kernel": Spec(1, int, 1, 2, "the world kernel's version (world/versions.py): 1 the reference arithmetic; 2 the heading a unit vector, no cos, sin or atan2 in a robot-step, the logistic's exponential in SIMD lanes; a run never resumes across versions"),
+    "kernel": Spec(1, int, 1, 3, "the world kernel's version (world/versions.py): 1 the reference arithmetic; 2 the heading a unit vector, no cos, sin or atan2 in a robot-step, the logistic's exponential in SIMD lanes; 3 version 2 with every robot whose rim is in IR range seen (1 and 2 miss some two grid cells away); a run never resumes across versions"),
     # --- neuro-evolution (sections 2, 4.4, Table 1) ---
     "generations": Spec(100, int, 1, 100000, "generations per run (Table 1)"),
     "genotypes_per_population": Spec(0, int, 0, 100000, "genotypes per population; 0 = Table 1 (10000 / team size)"),

@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from gacc_ros.world import versions
 from gacc_ros import params as P
 from gacc_ros.evaluation import REGISTRY, SYNTHETIC, TARGET, EvalResult, make_evaluator
 from gacc_ros.evolution import registry
@@ -43,7 +44,7 @@ def _same(a: EvalResult, b: EvalResult) -> bool:
             and (a.robot_fitness is None or np.array_equal(a.robot_fitness, b.robot_fitness)))
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 @pytest.mark.parametrize("name, workers", EVALUATORS)
 def test_evaluator_contract(name, workers, kernel):
     teams, seeds = _teams(4), np.array([5, 6, 5, 9])

@@ -22,6 +22,7 @@ import numpy as np
 import pytest
 import yaml
 
+from gacc_ros.world import versions
 from gacc_ros import params as P
 from gacc_ros.control.network import robot_step
 from gacc_ros.evaluation import make_evaluator
@@ -112,7 +113,7 @@ def read_bag(bag: Path) -> dict[str, list]:
     return out
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 def test_split_step_equals_step(kernel):
     """PymunkWorld.sense + robot_step + apply is the embedded iteration, bit for bit (no ROS),
     in either kernel version (the world node's split step)."""
@@ -147,7 +148,7 @@ def test_world_state_carries_every_epoch_statistic(ros_workspace):
     assert len(WorldState().stats) == layout.NSTAT == len(layout.STAT_NAMES)
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_subprocess_env, kernel):
     bag = tmp_path / "bag"
     params = write_params(tmp_path / "graph.yaml", iterations=30, manager={"bag": str(bag)}, shared={"kernel": kernel})
@@ -165,7 +166,7 @@ def test_graph_lifetimes_equal_embedded_evaluator(tmp_path, ros_workspace, ros_s
         recs = []
         res = ev.evaluate(team, np.array([life.seed], dtype=np.int64), on_epoch=lambda e, s, r: recs.append(r))
         rec = recs[0]
-        if kernel == 2 and k == 0:  # the versions differ in these poses' bits: the graph really ran version 2
+        if kernel > 1 and k == 0:  # the versions differ in these poses' bits: the graph really ran that version
             other = []
             make_evaluator("1", 3, {**p, "kernel": 1}, kind="pymunk").evaluate(
                 team, np.array([life.seed], dtype=np.int64), on_epoch=lambda e, s, r: other.append(r))

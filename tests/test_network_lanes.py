@@ -14,6 +14,7 @@ import numba
 import numpy as np
 import pytest
 
+from gacc_ros.world import versions
 from gacc_ros import params as P
 from gacc_ros.control import network
 from gacc_ros.control.policies import decide
@@ -47,7 +48,7 @@ def test_libm_exp_is_math_exp_bit_for_bit():
     np.testing.assert_array_equal(a.view(np.int64), b.view(np.int64))
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 @pytest.mark.parametrize("n", [1, 7, 20, 100])
 def test_network_across_robots_is_forward_bit_for_bit(n, kernel):
     rng = np.random.default_rng(n)
@@ -104,7 +105,7 @@ def _start(n, seed, kernel=1):
     return env, cfg, state, weights
 
 
-@pytest.mark.parametrize("kernel", [1, 2])
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
 @pytest.mark.parametrize("seed", [3, 12, 23])
 def test_batch_epoch_is_the_shared_halves_bit_for_bit(seed, kernel):
     """Seeds 12 and 23 drop blocks: the batch world rebuilds its free-block grid only after a

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from gacc_ros.core import layout as F
+from gacc_ros.world import versions
 from tests.worlds import Bench
 
 pytestmark = [pytest.mark.fast]
@@ -71,6 +72,20 @@ def test_ir_reads_robots_rim_and_walls_and_keeps_random_values_until_first_obsta
     ir = bench.sense()[:, :8]
     assert not ir[0].any()  # robot 0 has met an obstacle before: nothing in range now reads 0
     assert ir[1, 0] == pytest.approx((RANGE - 0.2) / (RANGE - DELTA), abs=1e-12)
+
+
+@pytest.mark.parametrize("kernel", sorted(versions.VERSIONS))
+def test_ir_reads_a_rim_in_range_two_grid_cells_away_from_kernel_3(kernel):
+    # the same rim gap, 0.4975 m (in range): once one cell apart, once two (cells are 0.5 m)
+    for x0, cells_apart in ((1.01, 1), (0.99, 2)):
+        bench = Bench([(x0, 5.0), (x0 + 0.525, 5.0)], kernel=kernel)
+        assert int((x0 + 0.525) / bench.cfg[F.C_CELL]) - int(x0 / bench.cfg[F.C_CELL]) == cells_apart
+        bench.rf[:, F.IR:F.IR + 8] = 0.0
+        ir = bench.sense()[:, :8]
+        expected = (RANGE - (0.525 - 0.0275)) / (RANGE - DELTA)
+        missed = cells_apart == 2 and kernel < 3  # versions 1 and 2 look at 3x3 cells only (world/versions.py)
+        assert ir[0, 0] == (0.0 if missed else pytest.approx(expected, abs=1e-12))
+        assert ir[1, 4] == (0.0 if missed else pytest.approx(expected, abs=1e-12))
 
 
 def test_distances_below_delta_read_as_delta():

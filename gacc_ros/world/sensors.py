@@ -136,9 +136,12 @@ def _lights(light, rng, delta, intensity):
 
 
 @numba.njit(cache=True, inline="always")
-def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc, hs):
-    """The robots (IR) and free blocks of the light setting's type (light) in robot i's 3x3
-    cells; whether a robot is in IR range, and the squared distance to the closest robot."""
+def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc, hs, rim):
+    """The robots (IR) and free blocks of the light setting's type (light) around robot i;
+    whether a robot is in IR range, and the squared distance to the closest robot looked at.
+    Blocks are looked for in the 3x3 cells (a cell is no smaller than the range); robots in the
+    cells their rims may reach from, which is more than 3x3 where a robot's centre is within R
+    of its cell's side (rim: kernel 3, world/versions.py; kernels 1 and 2 look at 3x3 cells only)."""
     rng, delta, R = cfg[C_RANGE], cfg[C_DELTA], cfg[C_R]
     grid = int(cfg[C_GRID])
     reach_r2 = (rng + R) * (rng + R)
@@ -146,8 +149,13 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
     seen = False
     nearest2 = np.inf
     cx, cy = cell_of(x, y, cfg[C_CELL], grid)
-    for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
-        for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+    if rim:
+        x0, y0 = cell_of(x - rng - R, y - rng - R, cfg[C_CELL], grid)
+        x1, y1 = cell_of(x + rng + R, y + rng + R, cfg[C_CELL], grid)
+    else:
+        x0, y0, x1, y1 = max(cx - 1, 0), max(cy - 1, 0), min(cx + 1, grid - 1), min(cy + 1, grid - 1)
+    for gx in range(x0, x1 + 1):
+        for gy in range(y0, y1 + 1):
             j = rhead[gx * grid + gy]
             while j >= 0:
                 if j != i:
@@ -159,7 +167,7 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
                     if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
                         seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
                 j = rnext[j]
-            if setting != SETTING_OFF:
+            if setting != SETTING_OFF and abs(gx - cx) <= 1 and abs(gy - cy) <= 1:
                 k = bhead[gx * grid + gy]
                 while k >= 0:
                     _light(light, k, FREE, bf, bi, btype, setting, x, y, hc, hs, rng)
@@ -220,6 +228,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, pstart, porder
     block no longer free is skipped.
     """
     vector = cfg[C_KERNEL] > 1.0  # version 2: the heading is kept as its vector (world/heading.py)
+    rim = cfg[C_KERNEL] > 2.0  # version 3: every robot whose rim is in range (_neighbours)
     for i in range(rf.shape[0]):
         if vector:
             hc, hs = (1.0, 0.0) if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else heading.vector(rf, i)
@@ -236,7 +245,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, pstart, porder
         setting = ri[i, SETTING]
         intensity = cfg[C_INT_A] if setting == 1 else cfg[C_INT_B]
         near_seen, nearest2 = _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc,
-                                          hs)
+                                          hs, rim)
         seen |= near_seen
         _held_and_placed_light(i, rf, ri, bf, bi, btype, cfg, pstart, porder, light, setting, intensity, hc, hs)
         rf[i, NEAREST2] = nearest2
