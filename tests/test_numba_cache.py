@@ -44,14 +44,21 @@ def test_a_second_clone_loads_what_the_first_compiled(tmp_path):
 
 def test_gacc_compile_leaves_nothing_to_compile(tmp_path, ros_subprocess_env):
     """From an empty cache (a new machine, or .ci/run), `gacc compile` compiles what the
-    commands then only load: an evolution recorded to a bag and the pymunk world compile nothing."""
+    commands then only load: an evolution recorded to a bag and the pymunk world compile nothing.
+    Under .ci/run, which has just run `gacc compile` into an empty cache of its own, the cache is
+    a copy of what that left (GACC_FRESH_KERNEL_CACHE), so CI compiles every kernel once."""
     cache = tmp_path / "cache"
-    cache.mkdir()
-    env = {**ros_subprocess_env, "NUMBA_CACHE_DIR": str(cache)}
     gacc = [sys.executable, "-m", "gacc_ros.cli"]
-    out = subprocess.run(gacc + ["compile"], capture_output=True, text=True, env=env, timeout=1800)
-    assert out.returncode == 0, out.stderr
-    assert out.stdout.splitlines()[-1].startswith("gacc compile: all kernels compiled or loaded in "), out.stdout
+    fresh = os.environ.get("GACC_FRESH_KERNEL_CACHE")
+    if fresh:
+        shutil.copytree(fresh, cache)
+    else:
+        cache.mkdir()
+    env = {**ros_subprocess_env, "NUMBA_CACHE_DIR": str(cache)}
+    if not fresh:
+        out = subprocess.run(gacc + ["compile"], capture_output=True, text=True, env=env, timeout=1800)
+        assert out.returncode == 0, out.stderr
+        assert out.stdout.splitlines()[-1].startswith("gacc compile: all kernels compiled or loaded in "), out.stdout
     files = sorted(p.relative_to(cache) for p in cache.rglob("*.nb[ic]"))  # one .nbc a compiled signature
     assert files
     for argv in (["evolve", "--method", "ccga", "--env", "2", "--team", "3", "--generations", "2", "--population", "6",
