@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from gacc_ros.core import layout as F
-from gacc_ros.world import versions
+from gacc_ros.world import sensors, versions
 from tests.worlds import Bench
 
 pytestmark = [pytest.mark.fast]
@@ -86,6 +86,48 @@ def test_ir_reads_a_rim_in_range_two_grid_cells_away_from_kernel_3(kernel):
         missed = cells_apart == 2 and kernel < 3  # versions 1 and 2 look at 3x3 cells only (world/versions.py)
         assert ir[0, 0] == (0.0 if missed else pytest.approx(expected, abs=1e-12))
         assert ir[1, 4] == (0.0 if missed else pytest.approx(expected, abs=1e-12))
+
+
+def test_kernel_3_ir_is_the_largest_reading_of_every_rim_and_wall_in_range():
+    """Kernel 3's IR reading of each quadrant is the largest over every other robot's rim and
+    every wall in range, computed pair by pair (I-5), where for some robots the largest is a
+    robot two grid cells away (which the 3x3 cells of kernels 1 and 2 miss)."""
+    R, L = 0.0275, 10.0
+    rng = np.random.default_rng(3)
+    # a random crowd, and 40 pairs planted along an axis across two cell sides, rims in range
+    pairs = []
+    for k in range(40):
+        a = np.array([rng.integers(2, 18) * 0.5 + rng.uniform(0.49, 0.499), rng.uniform(1.0, 9.0)])
+        b = a + [rng.uniform(0.505, 0.525), rng.uniform(-0.02, 0.02)]
+        pairs += [a, b] if k % 2 else [a[::-1], b[::-1]]
+    robots = np.vstack([rng.uniform(0.2, 9.8, (300, 2)), pairs])
+    n = len(robots)
+    bench = Bench(robots, kernel=3)
+    bench.rf[:, F.HEADING] = rng.uniform(-math.pi, math.pi, n)
+    bench.rf[:, F.IR:F.IR + 8] = 0.0
+    ir = bench.sense()[:, :8]
+    xy = bench.rf[:, [F.X, F.Y]]
+    cells = (xy / bench.cfg[F.C_CELL]).astype(int)
+    differ = 0  # robots whose readings the 3x3 cells would get wrong
+    for i in range(n):
+        c, s = math.cos(bench.rf[i, F.HEADING]), math.sin(bench.rf[i, F.HEADING])
+        x, y = xy[i]
+        want, near = np.zeros(8), np.zeros(8)
+        obstacles = [(L - x, 1.0, 0.0, True), (L - y, 0.0, 1.0, True), (x, -1.0, 0.0, True), (y, 0.0, -1.0, True)]
+        for j in np.flatnonzero(((xy - xy[i]) ** 2).sum(axis=1) <= (RANGE + R) ** 2):
+            dx, dy = xy[j, 0] - x, xy[j, 1] - y
+            if j != i:
+                in_3x3 = np.abs(cells[j] - cells[i]).max() <= 1
+                obstacles.append((math.sqrt(dx * dx + dy * dy) - R, dx, dy, in_3x3))
+        for d, dx, dy, in_3x3 in obstacles:
+            if d <= RANGE:
+                q = sensors._octant.py_func(c * dx + s * dy, c * dy - s * dx)
+                v = (RANGE - max(d, DELTA)) / (RANGE - DELTA)
+                want[q] = max(want[q], v)
+                near[q] = max(near[q], v) if in_3x3 else near[q]
+        np.testing.assert_array_equal(ir[i], want, err_msg=f"robot {i}")
+        differ += not np.array_equal(want, near)
+    assert differ >= 10
 
 
 def test_distances_below_delta_read_as_delta():

@@ -148,12 +148,17 @@ def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light
     x, y = rf[i, X], rf[i, Y]
     seen = False
     nearest2 = np.inf
-    cx, cy = cell_of(x, y, cfg[C_CELL], grid)
-    if rim:
-        x0, y0 = cell_of(x - rng - R, y - rng - R, cfg[C_CELL], grid)
-        x1, y1 = cell_of(x + rng + R, y + rng + R, cfg[C_CELL], grid)
-    else:
-        x0, y0, x1, y1 = max(cx - 1, 0), max(cy - 1, 0), min(cx + 1, grid - 1), min(cy + 1, grid - 1)
+    cell = cfg[C_CELL]
+    cx, cy = cell_of(x, y, cell, grid)
+    x0, y0, x1, y1 = max(cx - 1, 0), max(cy - 1, 0), min(cx + 1, grid - 1), min(cy + 1, grid - 1)
+    if rim:  # a rim in range may lie in the second cell over where the robot is near its cell's side
+        ext = rng + R - cell + 1e-9  # (a cell is no narrower than the range; the margin: rounding)
+        if ext > 0.0:
+            fx, fy = x - cx * cell, y - cy * cell  # where in its cell the robot is
+            x0 = max(x0 - 1, 0) if fx < ext else x0
+            y0 = max(y0 - 1, 0) if fy < ext else y0
+            x1 = min(x1 + 1, grid - 1) if fx > cell - ext else x1
+            y1 = min(y1 + 1, grid - 1) if fy > cell - ext else y1
     for gx in range(x0, x1 + 1):
         for gy in range(y0, y1 + 1):
             j = rhead[gx * grid + gy]
