@@ -12,8 +12,8 @@ code; each process compiles or loads its kernels, runs a warm-up generation and 
 seconds of 3 more. pool: the batch pool, 2 processes, 64 worlds of 100 robots in environment
 10 (random-weight teams, 1 x 500 iterations), likewise; prints M robot-steps/s of 3 calls
 after a warm-up. lifetime: an evolved team at work, the team-50 grid's CONE run 0 in
-environment 9, 8 worlds x 2 epochs x 1000 iterations in one process, under kernels 1 and 2
-(REV must know the parameter `kernel`); prints ns a robot-step, the fastest of 5. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
+environment 9, 8 worlds x 2 epochs x 1000 iterations in one process, REV's code under kernels 1
+and 2 (REV must know the parameter `kernel`) and this checkout's under each of its versions; prints ns a robot-step, the fastest of 5. recording: bench_bag's recorded lifetime (this checkout's benchmark, run
 on each revision's package); prints the recorded lifetime's multiple of its simulation, min
 and median of 40 rounds. REV is checked out into a temporary git worktree, removed at the end.
 """
@@ -27,7 +27,10 @@ import sys
 import tempfile
 from pathlib import Path
 
+from gacc_ros.world.versions import VERSIONS
+
 ROOT = Path(__file__).resolve().parents[1]
+KERNELS = tuple(str(k) for k in sorted(VERSIONS))  # this checkout's kernel versions
 GENERATION = """
 import sys, time
 from gacc_ros import params as P
@@ -110,11 +113,10 @@ def main() -> None:
         for r in range(a.rounds):
             if a.what in ("generation", "pool"):
                 script = GENERATION if a.what == "generation" else POOL
-                line = f"{a.rev} {_time(script, old)} | kernel 1 {_time(script, ROOT, '1')} | " \
-                       f"kernel 2 {_time(script, ROOT, '2')}"
+                line = " | ".join([f"{a.rev} {_time(script, old)}"] + [f"kernel {k} {_time(script, ROOT, k)}" for k in KERNELS])
             elif a.what == "lifetime":
-                line = " | ".join(f"{who} kernel {k} {_time(LIFETIME, code, k)}" for k in ("1", "2")
-                                  for who, code in ((a.rev, old), ("this checkout", ROOT)))
+                runs = [(a.rev, old, k) for k in ("1", "2")] + [("this checkout", ROOT, k) for k in KERNELS]
+                line = " | ".join(f"{who} kernel {k} {_time(LIFETIME, code, k)}" for who, code, k in runs)
             else:
                 line = f"{a.rev} {_time(RECORDING, old)} | this checkout {_time(RECORDING, ROOT)}"
             print(f"round {r + 1}: {line}", flush=True)

@@ -15,11 +15,12 @@ from gacc_ros.core import layout as F
 from gacc_ros.io import weights as weights_io
 from gacc_ros.world.batch import run_epoch
 from gacc_ros.world.state import new_epoch
+from gacc_ros.world.versions import VERSIONS
 
 ENV = "10"
-# the kernel versions each benchmark measures side by side, interleaved (world/versions.py);
-# GACC_BENCH_KERNELS=1 measures only the reference
-KERNELS = tuple(int(k) for k in os.environ.get("GACC_BENCH_KERNELS", "1,2").split(","))
+# the kernel versions each benchmark measures side by side, interleaved (world/versions.py): all
+# of them, or GACC_BENCH_KERNELS's (=1: only the reference)
+KERNELS = tuple(int(k) for k in os.environ.get("GACC_BENCH_KERNELS", ",".join(map(str, sorted(VERSIONS)))).split(","))
 
 
 # an evolved team (the team-50 grid's CONE run 0, environment 9, docs/results/team50): its

@@ -136,47 +136,82 @@ def _lights(light, rng, delta, intensity):
 
 
 @numba.njit(cache=True, inline="always")
-def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc, hs, rim):
-    """The robots (IR) and free blocks of the light setting's type (light) around robot i;
-    whether a robot is in IR range, and the squared distance to the closest robot looked at.
-    Blocks are looked for in the 3x3 cells (a cell is no smaller than the range); robots in the
-    cells their rims may reach from, which is more than 3x3 where a robot's centre is within R
-    of its cell's side (rim: kernel 3, world/versions.py; kernels 1 and 2 look at 3x3 cells only)."""
+def _robots(c, i, rf, rhead, rnext, ir, hc, hs, cfg, seen, nearest2):
+    """The robots of cell c in robot i's IR (3.3.2: their rims); whether one is in range, and
+    the squared distance to the closest robot, each updated from the values passed in."""
     rng, delta, R = cfg[C_RANGE], cfg[C_DELTA], cfg[C_R]
-    grid = int(cfg[C_GRID])
     reach_r2 = (rng + R) * (rng + R)
+    x, y = rf[i, X], rf[i, Y]
+    j = rhead[c]
+    while j >= 0:
+        if j != i:
+            dx = rf[j, X] - x
+            dy = rf[j, Y] - y
+            d2 = dx * dx + dy * dy
+            if d2 < nearest2:
+                nearest2 = d2
+            if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
+                seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
+        j = rnext[j]
+    return seen, nearest2
+
+
+@numba.njit(cache=True, inline="always")
+def _far_rims(i, cx, cy, rf, cfg, rhead, rnext, ir, hc, hs, seen, nearest2):
+    """Kernel 3 (world/versions.py): the robots two cells over whose rims may be in range. A
+    cell is no narrower than the range, but a rim reaches R farther: where robot i is within
+    ext of its cell's side, the strip of cells two over on that side, in the rows (columns) a
+    rim in range can lie in, |dy| <= h (corners only where h reaches a row over). (cx, cy):
+    robot i's cell."""
+    rng, R = cfg[C_RANGE], cfg[C_R]
+    cell, grid = cfg[C_CELL], int(cfg[C_GRID])
+    margin = 1e-9  # the tests below err towards looking at a cell more (rounding)
+    ext = rng + R - cell + margin
+    x, y = rf[i, X], rf[i, Y]
+    fx, fy = x - cx * cell, y - cy * cell  # where in its cell the robot is
+    if not (fx < ext or fx > cell - ext or fy < ext or fy > cell - ext):
+        return seen, nearest2  # most robots: no side near enough (and none when ext <= 0)
+    h = math.sqrt(max((rng + R) ** 2 - cell * cell, 0.0)) + margin
+    c0, r0 = cell_of(x - h, y - h, cell, grid)
+    c1, r1 = cell_of(x + h, y + h, cell, grid)
+    for side in range(4):
+        if side == 0:
+            far, gx, gy = fx < ext and cx >= 2, cx - 2, -1
+        elif side == 1:
+            far, gx, gy = fx > cell - ext and cx + 2 < grid, cx + 2, -1
+        elif side == 2:
+            far, gx, gy = fy < ext and cy >= 2, -1, cy - 2
+        else:
+            far, gx, gy = fy > cell - ext and cy + 2 < grid, -1, cy + 2
+        if far:
+            for k in range(r0, r1 + 1) if gy < 0 else range(c0, c1 + 1):
+                c = gx * grid + k if gy < 0 else k * grid + gy
+                seen, nearest2 = _robots(c, i, rf, rhead, rnext, ir, hc, hs, cfg, seen, nearest2)
+    return seen, nearest2
+
+
+@numba.njit(cache=True, inline="always")
+def _neighbours(i, rf, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, ir, light, setting, hc, hs, rim):
+    """The robots (IR) and free blocks of the light setting's type (light) in robot i's 3x3
+    cells, and with rim (kernel 3) the robots two cells over whose rims may be in range
+    (_far_rims); whether a robot is in IR range, and the squared distance to the closest robot
+    looked at."""
+    rng = cfg[C_RANGE]
+    grid = int(cfg[C_GRID])
     x, y = rf[i, X], rf[i, Y]
     seen = False
     nearest2 = np.inf
-    cell = cfg[C_CELL]
-    cx, cy = cell_of(x, y, cell, grid)
-    x0, y0, x1, y1 = max(cx - 1, 0), max(cy - 1, 0), min(cx + 1, grid - 1), min(cy + 1, grid - 1)
-    if rim:  # a rim in range may lie in the second cell over where the robot is near its cell's side
-        ext = rng + R - cell + 1e-9  # (a cell is no narrower than the range; the margin: rounding)
-        if ext > 0.0:
-            fx, fy = x - cx * cell, y - cy * cell  # where in its cell the robot is
-            x0 = max(x0 - 1, 0) if fx < ext else x0
-            y0 = max(y0 - 1, 0) if fy < ext else y0
-            x1 = min(x1 + 1, grid - 1) if fx > cell - ext else x1
-            y1 = min(y1 + 1, grid - 1) if fy > cell - ext else y1
-    for gx in range(x0, x1 + 1):
-        for gy in range(y0, y1 + 1):
-            j = rhead[gx * grid + gy]
-            while j >= 0:
-                if j != i:
-                    dx = rf[j, X] - x
-                    dy = rf[j, Y] - y
-                    d2 = dx * dx + dy * dy
-                    if d2 < nearest2:
-                        nearest2 = d2
-                    if d2 <= reach_r2:  # the square root only in reach (a NaN is not)
-                        seen |= _see(ir, math.sqrt(d2) - R, dx, dy, hc, hs, rng, delta)
-                j = rnext[j]
-            if setting != SETTING_OFF and abs(gx - cx) <= 1 and abs(gy - cy) <= 1:
+    cx, cy = cell_of(x, y, cfg[C_CELL], grid)
+    for gx in range(max(cx - 1, 0), min(cx + 2, grid)):
+        for gy in range(max(cy - 1, 0), min(cy + 2, grid)):
+            seen, nearest2 = _robots(gx * grid + gy, i, rf, rhead, rnext, ir, hc, hs, cfg, seen, nearest2)
+            if setting != SETTING_OFF:
                 k = bhead[gx * grid + gy]
                 while k >= 0:
                     _light(light, k, FREE, bf, bi, btype, setting, x, y, hc, hs, rng)
                     k = bnext[k]
+    if rim:
+        seen, nearest2 = _far_rims(i, cx, cy, rf, cfg, rhead, rnext, ir, hc, hs, seen, nearest2)
     return seen, nearest2
 
 
