@@ -238,7 +238,7 @@ def decide(rf, ri, bf, bi, btype, cfg, weights, inputs, key, t, outputs, actions
     """One world: fill outputs (n, 4) and actions (n,) from each robot's controller kind.
     wanted (2,): 1 where a block of that type may be placed now (world/actuators.wanted_types)."""
     n = rf.shape[0]
-    lanes = cfg[C_KERNEL] > 1.0  # kernel 2's logistic (network.sigmoid)
+    lanes = cfg[C_KERNEL] > 1.0  # kernels 2 and 3: their logistic (network.sigmoid)
     for i in range(n):
         kind = ri[i, KIND]
         if kind == KIND_NETWORK or kind == KIND_NETWORK_DROPPER or kind == KIND_NETWORK_FETCHER:

@@ -102,7 +102,7 @@ def _run_epoch(world, team, tally, track, epoch):
     cfg, iterations, passes = epoch
     B, n = rf.shape[0], rf.shape[1]
     record = track.pose.shape[0] > 0
-    lazy = cfg[C_KERNEL] > 1.0  # version 2: its logistic, and the networks' moves leave the angles to heading.angles
+    lazy = cfg[C_KERNEL] > 1.0  # versions 2 and 3: their logistic, and the networks' moves leave the angles to heading.angles
     rec_actions, rec_outputs, rec_inputs = track.actions, track.outputs, track.inputs
     si = np.zeros(scratch_shape(cfg, n, bf.shape[1]), dtype=np.int64)
     sf = np.zeros((n, 16))

@@ -267,7 +267,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, pstart, porder
     maxima and NEAREST2 a minimum, so the order of a list does not matter, and a listed free
     block no longer free is skipped.
     """
-    vector = cfg[C_KERNEL] > 1.0  # version 2: the heading is kept as its vector (world/heading.py)
+    vector = cfg[C_KERNEL] > 1.0  # versions 2 and 3: the heading is kept as its vector (world/heading.py)
     rim = cfg[C_KERNEL] > 2.0  # version 3: every robot whose rim is in range (_neighbours)
     for i in range(rf.shape[0]):
         if vector:
