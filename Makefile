@@ -8,6 +8,9 @@ GACC_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
 DOMAIN_ID := $(if $(strip $(ROS_DOMAIN_ID)),$(strip $(ROS_DOMAIN_ID)),$(GACC_DOMAIN_ID))
 TESTS ?= tests
 PYTEST_ARGS ?=
+# test processes (pytest-xdist); 0: one process. The ROS and Ray tests run on one of them (tests/conftest.py)
+TEST_WORKERS ?= 2
+XDIST = $(if $(filter 0,$(TEST_WORKERS)),,-n $(TEST_WORKERS) --dist loadgroup)
 # Every ROS process the targets start stays on this machine and in its own domain.
 ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST ROS_DOMAIN_ID=$(DOMAIN_ID)
 
@@ -27,11 +30,11 @@ setup:
 
 test: setup
 	@$(ROS_LOCAL) && echo "test: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
-		&& python -m pytest $(TESTS) $(PYTEST_ARGS)
+		&& python -m pytest $(XDIST) $(TESTS) $(PYTEST_ARGS)
 
 test-fast: setup
 	@$(ROS_LOCAL) && echo "test-fast: ROS_DOMAIN_ID=$$ROS_DOMAIN_ID ROS_AUTOMATIC_DISCOVERY_RANGE=$$ROS_AUTOMATIC_DISCOVERY_RANGE" \
-		&& python -m pytest $(TESTS) -m "not slow" $(PYTEST_ARGS)
+		&& python -m pytest $(XDIST) $(TESTS) -m "not slow" $(PYTEST_ARGS)
 
 demo: setup
 	@$(ROS_LOCAL) && gacc demo

@@ -26,6 +26,11 @@ Markers (setup.cfg registers them) are declared in each test file, so they move 
   marked slow (every package is in it); `make test` runs everything.
 - ros: the test uses one of the fixtures above (added here), or its file starts ROS itself
   (`pytest.mark.ros` in its `pytestmark`).
+
+`make test` runs two test processes (pytest-xdist, `--dist loadgroup`; `make test
+TEST_WORKERS=0` runs one). The tests that start ROS processes or a Ray instance (the ros
+marker, and the files in RAY_FILES) form one group, which runs on one worker, one test at a
+time as before; the rest are shared out. Each worker still gets a DDS domain of its own.
 """
 
 from __future__ import annotations
@@ -39,6 +44,9 @@ from gacc_ros.rosenv import default_domain_id, ros_env, workspace_install
 
 
 ROS_FIXTURES = {"ros_workspace", "ros_subprocess_env", "ros_domain_id"}
+# test files that run a grid (`gacc experiment`), which starts a Ray instance of its own
+RAY_FILES = {"test_cli_forgiving.py", "test_cluster.py", "test_grid.py", "test_hostile_grid.py",
+             "test_hostile_inputs.py", "test_kernel_version.py", "test_unbounded_inputs.py"}
 TIERS = ("fast", "slow")
 
 
@@ -67,6 +75,8 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
         item.add_marker(tier)
         if ROS_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.ros)
+        if item.get_closest_marker("ros") or item.path.name in RAY_FILES:
+            item.add_marker(pytest.mark.xdist_group("system"))  # one at a time, on one worker
         if "compiled_kernels" in item.fixturenames:  # first: before the module's own fixtures
             item.fixturenames.remove("compiled_kernels")
             item.fixturenames.insert(0, "compiled_kernels")
@@ -75,6 +85,10 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
 def pytest_configure(config: pytest.Config) -> None:
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("ROS_DOMAIN_ID", str(default_domain_id()))
+    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0")  # pytest-xdist's gw0, gw1, ...
+    if worker != "gw0":  # another worker, another domain: 50 further on, in 1..100
+        k = int(worker.removeprefix("gw"))
+        os.environ["ROS_DOMAIN_ID"] = str((int(os.environ["ROS_DOMAIN_ID"]) - 1 + 50 * k) % 100 + 1)
 
 
 @pytest.fixture(scope="session")

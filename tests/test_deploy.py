@@ -23,7 +23,7 @@ import yaml
 pytestmark = [pytest.mark.slow, pytest.mark.ros, pytest.mark.usefixtures("compiled_kernels")]
 
 os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
-os.environ["ROS_DOMAIN_ID"] = str(40 + os.getpid() % 50)
+os.environ.setdefault("ROS_DOMAIN_ID", str(40 + os.getpid() % 50))  # conftest has set this session's
 
 import rclpy  # noqa: E402  (after the environment above: rclpy reads it at init)
 from geometry_msgs.msg import Twist  # noqa: E402
