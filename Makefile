@@ -18,7 +18,7 @@ ROS_LOCAL = . install/setup.sh && export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 
 help:
 	@echo "make setup   .venv (requirements.lock), gacc_msgs into install/, gacc_ros editable"
-	@echo "make test    setup, then the tests (real rclpy, DDS on loopback)"
+	@echo "make test    setup, then the tests (real rclpy, DDS on loopback; two processes, TEST_WORKERS=0: one)"
 	@echo "make test-fast  setup, then the tests not marked slow (under 2 minutes; every package)"
 	@echo "make demo    setup, then the main job on the embedded default (gacc demo)"
 	@echo "make bench   setup, then benchmarks/bench_*.py -> benchmarks/out/<name>.json"

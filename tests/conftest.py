@@ -28,9 +28,10 @@ Markers (setup.cfg registers them) are declared in each test file, so they move 
   (`pytest.mark.ros` in its `pytestmark`).
 
 `make test` runs two test processes (pytest-xdist, `--dist loadgroup`; `make test
-TEST_WORKERS=0` runs one). The tests that start ROS processes or a Ray instance (the ros
-marker, and the files in RAY_FILES) form one group, which runs on one worker, one test at a
-time as before; the rest are shared out. Each worker still gets a DDS domain of its own.
+TEST_WORKERS=0` runs one). The tests of the files in RAY_FILES, which start Ray instances, form
+one group, and the other tests that start ROS processes (the ros marker) another; a group runs
+on one worker, one test at a time; the rest are shared out. Each worker has a DDS domain of its
+own, so a ROS test of the one group and of the other never hear each other.
 """
 
 from __future__ import annotations
@@ -75,8 +76,10 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list) -> None:
         item.add_marker(tier)
         if ROS_FIXTURES & set(item.fixturenames):
             item.add_marker(pytest.mark.ros)
-        if item.get_closest_marker("ros") or item.path.name in RAY_FILES:
-            item.add_marker(pytest.mark.xdist_group("system"))  # one at a time, on one worker
+        if item.path.name in RAY_FILES:  # one at a time on one worker: one Ray instance at a time
+            item.add_marker(pytest.mark.xdist_group("ray"))
+        elif item.get_closest_marker("ros"):  # likewise: the ROS graphs do not share the cores
+            item.add_marker(pytest.mark.xdist_group("ros"))
         if "compiled_kernels" in item.fixturenames:  # first: before the module's own fixtures
             item.fixturenames.remove("compiled_kernels")
             item.fixturenames.insert(0, "compiled_kernels")
