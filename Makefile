@@ -8,7 +8,7 @@ GACC_DOMAIN_ID ?= $(shell echo $$(( $$$$ % 100 + 1 )))
 DOMAIN_ID := $(if $(strip $(ROS_DOMAIN_ID)),$(strip $(ROS_DOMAIN_ID)),$(GACC_DOMAIN_ID))
 TESTS ?= tests
 PYTEST_ARGS ?=
-# test processes (pytest-xdist); 0: one process. The ROS and Ray tests run on one of them (tests/conftest.py)
+# test processes (pytest-xdist); 0: one process. The Ray tests, and the ROS tests, each run one at a time (tests/conftest.py)
 TEST_WORKERS ?= 2
 XDIST = $(if $(filter 0,$(TEST_WORKERS)),,-n $(TEST_WORKERS) --dist loadgroup)
 # Every ROS process the targets start stays on this machine and in its own domain.

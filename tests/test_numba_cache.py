@@ -49,13 +49,12 @@ def test_gacc_compile_leaves_nothing_to_compile(tmp_path, ros_subprocess_env):
     a copy of what that left (GACC_FRESH_KERNEL_CACHE), so CI compiles every kernel once."""
     cache = tmp_path / "cache"
     gacc = [sys.executable, "-m", "gacc_ros.cli"]
+    env = {**ros_subprocess_env, "NUMBA_CACHE_DIR": str(cache)}
     fresh = os.environ.get("GACC_FRESH_KERNEL_CACHE")
     if fresh:
         shutil.copytree(fresh, cache)
     else:
         cache.mkdir()
-    env = {**ros_subprocess_env, "NUMBA_CACHE_DIR": str(cache)}
-    if not fresh:
         out = subprocess.run(gacc + ["compile"], capture_output=True, text=True, env=env, timeout=1800)
         assert out.returncode == 0, out.stderr
         assert out.stdout.splitlines()[-1].startswith("gacc compile: all kernels compiled or loaded in "), out.stdout

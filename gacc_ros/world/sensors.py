@@ -268,7 +268,7 @@ def sense(rf, ri, bf, bi, btype, cfg, rhead, rnext, bhead, bnext, pstart, porder
     block no longer free is skipped.
     """
     vector = cfg[C_KERNEL] > 1.0  # versions 2 and 3: the heading is kept as its vector (world/heading.py)
-    rim = cfg[C_KERNEL] > 2.0  # version 3: every robot whose rim is in range (_neighbours)
+    rim = cfg[C_KERNEL] > 2.0  # version 3: every robot whose rim is in range (_far_rims)
     for i in range(rf.shape[0]):
         if vector:
             hc, hs = (1.0, 0.0) if cfg[C_SENSOR_WORLD_FRAME] > 0.0 else heading.vector(rf, i)
